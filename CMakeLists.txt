@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(urushi VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Software-only renderer of Japanese lacquer ware for GPU-less museum kiosks")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(URUSHI_BUILD_TESTS "Build the unit tests" ON)
+option(URUSHI_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(URUSHI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+include(cmake/UrushiWarnings.cmake)
+include(cmake/UrushiDependencies.cmake)
+
+add_subdirectory(core)
+add_subdirectory(platform)
+add_subdirectory(kiosk)
+
+if(URUSHI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(URUSHI_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

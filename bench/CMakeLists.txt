@@ -1,0 +1,2 @@
+add_executable(bench_raster bench_raster.cpp)
+target_link_libraries(bench_raster PRIVATE urushi::cli urushi::options benchmark::benchmark)

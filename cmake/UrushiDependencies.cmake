@@ -1,0 +1,15 @@
+# Every dependency is a Debian 12 package; `tools/install-deps.sh` installs them.
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(glm REQUIRED CONFIG)
+find_package(hwy REQUIRED CONFIG)
+
+if(URUSHI_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(URUSHI_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,12 @@
+# Compile options shared by every urushi target. No -march=native: the same binary must run on any
+# x86-64 or ARM64 kiosk; vector code uses runtime dispatch instead (see core/raster/README in ARCHITECTURE.md).
+add_library(urushi_options INTERFACE)
+add_library(urushi::options ALIAS urushi_options)
+target_compile_options(urushi_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+  -Wimplicit-fallthrough
+  # lrint() compiles to one rounding instruction only when it need not set errno.
+  -fno-math-errno)
+if(URUSHI_WARNINGS_AS_ERRORS)
+  target_compile_options(urushi_options INTERFACE -Werror)
+endif()

@@ -1,0 +1,75 @@
+#include "core/raster/framebuffer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace urushi {
+namespace {
+
+std::uint8_t to_unorm8(float c) {
+  if (!(c > 0.0f)) return 0;  // also NaN
+  if (c >= 1.0f) return 255;
+  return static_cast<std::uint8_t>(std::lrint(c * 255.0f));
+}
+
+}  // namespace
+
+Framebuffer::Framebuffer(int width, int height, Format format)
+    : width_(width), height_(height), format_(format) {
+  std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (format == Format::kRgba8)
+    colour8_.assign(n, 0);
+  else
+    colourf_.assign(n, RgbaF{0, 0, 0, 0});
+  depth_.assign(n, 1.0f);
+}
+
+void Framebuffer::clear_colour(const RgbaF& c) {
+  if (format_ == Format::kRgba8) {
+    std::uint32_t packed = std::uint32_t{to_unorm8(c.r)} | (std::uint32_t{to_unorm8(c.g)} << 8) |
+                           (std::uint32_t{to_unorm8(c.b)} << 16) | (std::uint32_t{to_unorm8(c.a)} << 24);
+    std::fill(colour8_.begin(), colour8_.end(), packed);
+  } else {
+    std::fill(colourf_.begin(), colourf_.end(), c);
+  }
+}
+
+void Framebuffer::clear_depth(float depth) { std::fill(depth_.begin(), depth_.end(), depth); }
+
+ImageRgba8 Framebuffer::to_image() const {
+  ImageRgba8 image(width_, height_);
+  for (int y = 0; y < height_; ++y) {
+    auto dst = image.row(height_ - 1 - y);
+    for (int x = 0; x < width_; ++x) {
+      if (format_ == Format::kRgba8) {
+        std::uint32_t p = colour8_row(y)[x];
+        dst[static_cast<std::size_t>(x)] = Rgba8{static_cast<std::uint8_t>(p), static_cast<std::uint8_t>(p >> 8),
+                                                 static_cast<std::uint8_t>(p >> 16),
+                                                 static_cast<std::uint8_t>(p >> 24)};
+      } else {
+        const RgbaF& p = colourf_row(y)[x];
+        dst[static_cast<std::size_t>(x)] = Rgba8{to_unorm8(p.r), to_unorm8(p.g), to_unorm8(p.b), to_unorm8(p.a)};
+      }
+    }
+  }
+  return image;
+}
+
+ImageRgbaF Framebuffer::to_image_f() const {
+  ImageRgbaF image(width_, height_);
+  for (int y = 0; y < height_; ++y) {
+    auto dst = image.row(height_ - 1 - y);
+    for (int x = 0; x < width_; ++x) {
+      if (format_ == Format::kRgbaF) {
+        dst[static_cast<std::size_t>(x)] = colourf_row(y)[x];
+      } else {
+        std::uint32_t p = colour8_row(y)[x];
+        auto c = [&](int shift) { return static_cast<float>((p >> shift) & 255u) / 255.0f; };
+        dst[static_cast<std::size_t>(x)] = RgbaF{c(0), c(8), c(16), c(24)};
+      }
+    }
+  }
+  return image;
+}
+
+}  // namespace urushi

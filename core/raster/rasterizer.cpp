@@ -1,0 +1,359 @@
+#include "core/raster/rasterizer.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/raster/sampler.h"
+#include "core/raster/setup.h"
+
+namespace urushi {
+namespace {
+
+constexpr std::size_t kChunkTriangles = 1024;  // setup work item; at most 7 clipped triangles each fit a uint16
+constexpr std::size_t kVertexBatch = 4096;
+constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
+
+// The triangles one chunk of the index buffer set up, and their bins: the triangles touching tile t are
+// entries[offsets[t] .. offsets[t+1]), in submission order.
+struct Chunk {
+  std::vector<TriangleCoverage> coverage;
+  std::vector<TriangleAttributes> attributes;
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint16_t> entries;
+};
+
+struct UnitProgram {
+  const Texture* texture;
+  sampling::SampleQuadFn sample;
+  TexEnv env;
+  int plane;  // of s/w; t/w follows
+};
+
+// Everything the fragment stage needs, resolved once per draw.
+struct FragmentProgram {
+  explicit FragmentProgram(const DrawState& state) : layout(state) {
+    int plane = 1 + (layout.colour ? 4 : 0);
+    for (int k = 0; k < layout.unit_count; ++k) {
+      const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
+      units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                  unit.env, plane};
+      plane += 2;
+    }
+  }
+  AttributeLayout layout;
+  UnitProgram units[kMaxTextureUnits]{};
+};
+
+inline void apply_env(TexEnv env, const float t[4], float p[4]) {
+  switch (env) {
+    case TexEnv::kReplace:
+      for (int c = 0; c < 4; ++c) p[c] = t[c];
+      break;
+    case TexEnv::kModulate:
+      for (int c = 0; c < 4; ++c) p[c] *= t[c];
+      break;
+    case TexEnv::kDecal:
+      for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f - t[3]) + t[c] * t[3];
+      break;
+    case TexEnv::kAdd:
+      for (int c = 0; c < 3; ++c) p[c] = std::fmin(p[c] + t[c], 1.0f);
+      p[3] *= t[3];
+      break;
+    case TexEnv::kCombineInterpolate:  // Arg0·Arg2 + Arg1·(1 − Arg2): texture, PREVIOUS, PREVIOUS alpha
+      for (int c = 0; c < 3; ++c) p[c] = t[c] * p[3] + p[c] * (1.0f - p[3]);
+      break;
+  }
+}
+
+// Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
+void shade_quad(const FragmentProgram& program, const TriangleAttributes& attr, int qx, int qy, unsigned mask,
+                float out[4][4]) {
+  float dx[4], dy[4], w[4];
+  for (int k = 0; k < 4; ++k) {
+    dx[k] = static_cast<float>(qx + (k & 1)) + 0.5f - attr.x0;
+    dy[k] = static_cast<float>(qy + (k >> 1)) + 0.5f - attr.y0;
+  }
+  auto eval = [&](const Plane& p, int k) { return p.a0 + p.ax * dx[k] + p.ay * dy[k]; };
+  for (int k = 0; k < 4; ++k) w[k] = 1.0f / eval(attr.planes[0], k);
+  for (int k = 0; k < 4; ++k) {
+    if (program.layout.colour) {
+      for (int c = 0; c < 4; ++c) out[k][c] = eval(attr.planes[1 + c], k) * w[k];
+    } else {
+      for (int c = 0; c < 4; ++c) out[k][c] = 1.0f;
+    }
+  }
+  for (int u = 0; u < program.layout.unit_count; ++u) {
+    const UnitProgram& unit = program.units[u];
+    sampling::Quad q;
+    for (int k = 0; k < 4; ++k) {
+      q.s[k] = eval(attr.planes[unit.plane], k) * w[k];
+      q.t[k] = eval(attr.planes[unit.plane + 1], k) * w[k];
+    }
+    sampling::QuadColour texel;
+    unit.sample(*unit.texture, q, mask, texel);
+    for (int k = 0; k < 4; ++k)
+      if (mask & (1u << k)) apply_env(unit.env, texel.rgba[k], out[k]);
+  }
+}
+
+inline std::uint32_t to_unorm8(float c) {
+  if (!(c > 0.0f)) return 0;
+  if (c >= 1.0f) return 255;
+  return static_cast<std::uint32_t>(std::lrint(c * 255.0f));
+}
+
+inline std::uint32_t pack8(const float c[4]) {
+  return to_unorm8(c[0]) | (to_unorm8(c[1]) << 8) | (to_unorm8(c[2]) << 16) | (to_unorm8(c[3]) << 24);
+}
+
+void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
+  if (fb.format() == Framebuffer::Format::kRgba8) {
+    std::uint32_t& dst = fb.colour8_row(y)[x];
+    if (blend == Blend::kOff) {
+      dst = pack8(c);
+      return;
+    }
+    float d[4];
+    for (int i = 0; i < 4; ++i) d[i] = static_cast<float>((dst >> (8 * i)) & 255u) / 255.0f;
+    float s[4];
+    for (int i = 0; i < 4; ++i) s[i] = std::fmin(std::fmax(c[i], 0.0f), 1.0f);
+    float r[4];
+    if (blend == Blend::kAdditive) {
+      // Saturating add of the two 8-bit values, as the unorm8 blend unit computes it.
+      std::uint32_t out = 0;
+      for (int i = 0; i < 4; ++i) out |= std::min(255u, to_unorm8(s[i]) + ((dst >> (8 * i)) & 255u)) << (8 * i);
+      dst = out;
+      return;
+    }
+    for (int i = 0; i < 4; ++i) r[i] = s[i] * s[3] + d[i] * (1.0f - s[3]);
+    dst = pack8(r);
+  } else {
+    RgbaF& dst = fb.colourf_row(y)[x];
+    if (blend == Blend::kOff) {
+      dst = {c[0], c[1], c[2], c[3]};
+    } else if (blend == Blend::kAdditive) {
+      dst = {dst.r + c[0], dst.g + c[1], dst.b + c[2], dst.a + c[3]};
+    } else {
+      float a = c[3];
+      dst = {c[0] * a + dst.r * (1 - a), c[1] * a + dst.g * (1 - a), c[2] * a + dst.b * (1 - a),
+             c[3] * a + dst.a * (1 - a)};
+    }
+  }
+}
+
+inline bool depth_passes(DepthFunc func, float z, float stored) {
+  switch (func) {
+    case DepthFunc::kLess: return z < stored;
+    case DepthFunc::kLequal: return z <= stored;
+    case DepthFunc::kAlways: return true;
+  }
+  return true;
+}
+
+inline float clamp_depth(float z) { return std::fmin(std::fmax(z, 0.0f), 1.0f); }
+
+}  // namespace
+
+struct Rasterizer::Impl {
+  explicit Impl(ThreadPool& p) : pool(p) {}
+  ThreadPool& pool;
+  std::vector<ClipVertex> vertices;
+  std::vector<Chunk> chunks;  // kept between draws to reuse their memory
+  std::size_t active_chunks = 0;
+  std::vector<std::vector<std::uint32_t>> tile_ids;  // per worker
+  std::vector<std::size_t> shaded;                   // per worker
+  Statistics statistics;
+
+  void raster_tile(int tile, int tiles_x, unsigned worker, const DrawState& state, const FragmentProgram& program,
+                   Framebuffer& fb);
+};
+
+Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {}
+Rasterizer::~Rasterizer() = default;
+const Rasterizer::Statistics& Rasterizer::last_draw() const { return impl_->statistics; }
+
+void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target) {
+  VertexArrays arrays;
+  arrays.positions = mesh.positions;
+  arrays.normals = mesh.normals;
+  arrays.uvs = mesh.uvs;
+  arrays.triangles = mesh.triangles;
+  draw(arrays, state, target);
+}
+
+void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target) {
+  Impl& m = *impl_;
+  m.statistics = {};
+  m.statistics.triangles_in = in.triangles.size();
+  if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport ||
+      target.height() > kMaxViewport || in.triangles.empty())
+    return;
+  assert(in.normals.empty() || in.normals.size() == in.positions.size());
+  assert(in.uvs.empty() || in.uvs.size() == in.positions.size());
+  assert(in.colours.empty() || in.colours.size() == in.positions.size());
+
+  // 1. Vertices.
+  const VertexProgram vertex_program(state);
+  m.vertices.resize(in.positions.size());
+  const std::size_t vertex_count = in.positions.size();
+  m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t batch, unsigned) {
+    std::size_t begin = batch * kVertexBatch, end = std::min(vertex_count, begin + kVertexBatch);
+    run_vertex_stage(vertex_program, in, begin, end, m.vertices.data());
+  });
+
+  // 2. Setup and binning, chunk by chunk.
+  const int tiles_x = (target.width() + kTileSize - 1) / kTileSize;
+  const int tiles_y = (target.height() + kTileSize - 1) / kTileSize;
+  const std::size_t tile_count = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
+  const std::size_t chunk_count = (in.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+  assert(chunk_count <= 0x10000);  // a chunk index must fit the upper half of a triangle id
+  if (m.chunks.size() < chunk_count) m.chunks.resize(chunk_count);
+  m.active_chunks = chunk_count;
+  bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
+  SetupTarget setup_target{target.width(), target.height(),
+                           state.cull != CullFace::kNone && culls_ccw, state.cull != CullFace::kNone && !culls_ccw};
+  const AttributeLayout layout(state);
+  m.pool.parallel_for(chunk_count, [&](std::size_t c, unsigned) {
+    Chunk& chunk = m.chunks[c];
+    chunk.coverage.clear();
+    chunk.attributes.clear();
+    std::size_t begin = c * kChunkTriangles, end = std::min(in.triangles.size(), begin + kChunkTriangles);
+    for (std::size_t t = begin; t < end; ++t) {
+      const glm::uvec3& tri = in.triangles[t];
+      if (tri.x >= vertex_count || tri.y >= vertex_count || tri.z >= vertex_count) continue;
+      setup_triangle(m.vertices[tri.x], m.vertices[tri.y], m.vertices[tri.z], setup_target, layout,
+                     chunk.coverage, chunk.attributes);
+    }
+    chunk.offsets.assign(tile_count + 1, 0);
+    auto for_each_tile = [&](const TriangleCoverage& tri, auto&& visit) {
+      for (int ty = tri.y0 / kTileSize; ty <= tri.y1 / kTileSize; ++ty)
+        for (int tx = tri.x0 / kTileSize; tx <= tri.x1 / kTileSize; ++tx)
+          visit(static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx));
+    };
+    for (const TriangleCoverage& tri : chunk.coverage) for_each_tile(tri, [&](std::size_t t) { ++chunk.offsets[t + 1]; });
+    for (std::size_t t = 0; t < tile_count; ++t) chunk.offsets[t + 1] += chunk.offsets[t];
+    chunk.entries.resize(chunk.offsets[tile_count]);
+    std::vector<std::uint32_t> fill(chunk.offsets.begin(), chunk.offsets.end() - 1);
+    for (std::size_t i = 0; i < chunk.coverage.size(); ++i)
+      for_each_tile(chunk.coverage[i], [&](std::size_t t) { chunk.entries[fill[t]++] = static_cast<std::uint16_t>(i); });
+  });
+  for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].coverage.size();
+
+  // 3. Tiles.
+  const FragmentProgram program(state);
+  m.tile_ids.resize(m.pool.size());
+  m.shaded.assign(m.pool.size(), 0);
+  m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
+    m.raster_tile(static_cast<int>(tile), tiles_x, worker, state, program, target);
+  });
+  for (std::size_t n : m.shaded) m.statistics.fragments_shaded += n;
+}
+
+void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const DrawState& state,
+                                   const FragmentProgram& program, Framebuffer& fb) {
+  const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
+  const int tx1 = std::min(fb.width(), tx0 + kTileSize) - 1, ty1 = std::min(fb.height(), ty0 + kTileSize) - 1;
+  const bool deferred = state.blend == Blend::kOff;
+  const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
+  std::vector<std::uint32_t>& ids = tile_ids[worker];
+  if (deferred) ids.assign(static_cast<std::size_t>(kTileSize) * kTileSize, kNoTriangle);
+  std::size_t shaded_here = 0;
+  for (std::size_t c = 0; c < active_chunks; ++c) {
+    const Chunk& chunk = chunks[c];
+    for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)];
+         e < chunk.offsets[static_cast<std::size_t>(tile) + 1]; ++e) {
+      const std::uint16_t index = chunk.entries[e];
+      const TriangleCoverage& tri = chunk.coverage[index];
+      const int x0 = std::max(tri.x0, tx0), x1 = std::min(tri.x1, tx1);
+      const int y0 = std::max(tri.y0, ty0), y1 = std::min(tri.y1, ty1);
+      if (x0 > x1 || y0 > y1) continue;
+      std::int64_t step_x[3], step_y[3], row[3];
+      for (int k = 0; k < 3; ++k) {
+        step_x[k] = std::int64_t{tri.a[k]} * kSubpixelOne;
+        step_y[k] = std::int64_t{tri.b[k]} * kSubpixelOne;
+      }
+      if (deferred) {
+        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
+        for (int k = 0; k < 3; ++k) row[k] = tri.c[k] + step_x[k] * x0 + step_y[k] * y0;
+        for (int y = y0; y <= y1; ++y) {
+          std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+          float* depth = fb.depth_row(y);
+          std::uint32_t* id_row = ids.data() + static_cast<std::ptrdiff_t>(y - ty0) * kTileSize - tx0;
+          for (int x = x0; x <= x1; ++x) {
+            if ((e0 | e1 | e2) >= 0) {
+              float z = clamp_depth(tri.z.a0 + tri.z.ax * static_cast<float>(x) + tri.z.ay * static_cast<float>(y));
+              if (!test || depth_passes(state.depth_func, z, depth[x])) {
+                if (write_depth) depth[x] = z;
+                id_row[x] = id;
+              }
+            }
+            e0 += step_x[0];
+            e1 += step_x[1];
+            e2 += step_x[2];
+          }
+          for (int k = 0; k < 3; ++k) row[k] += step_y[k];
+        }
+      } else {
+        const TriangleAttributes& attr = chunk.attributes[index];
+        for (int qy = y0 & ~1; qy <= y1; qy += 2) {
+          for (int qx = x0 & ~1; qx <= x1; qx += 2) {
+            unsigned mask = 0;
+            float z[4];
+            for (int k = 0; k < 4; ++k) {
+              int x = qx + (k & 1), y = qy + (k >> 1);
+              if (x < x0 || x > x1 || y < y0 || y > y1) continue;
+              bool inside = true;
+              for (int i = 0; i < 3; ++i) inside &= tri.c[i] + step_x[i] * x + step_y[i] * y >= 0;
+              if (!inside) continue;
+              z[k] = clamp_depth(tri.z.a0 + tri.z.ax * static_cast<float>(x) + tri.z.ay * static_cast<float>(y));
+              if (test && !depth_passes(state.depth_func, z[k], fb.depth_row(y)[x])) continue;
+              mask |= 1u << k;
+            }
+            if (!mask) continue;
+            float colour[4][4];
+            shade_quad(program, attr, qx, qy, mask, colour);
+            for (int k = 0; k < 4; ++k) {
+              if (!(mask & (1u << k))) continue;
+              int x = qx + (k & 1), y = qy + (k >> 1);
+              if (write_depth) fb.depth_row(y)[x] = z[k];
+              write_pixel(fb, state.blend, x, y, colour[k]);
+              ++shaded_here;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  if (deferred) {
+    for (int qy = ty0; qy <= ty1; qy += 2) {
+      for (int qx = tx0; qx <= tx1; qx += 2) {
+        std::uint32_t id[4];
+        for (int k = 0; k < 4; ++k) {
+          int x = qx + (k & 1), y = qy + (k >> 1);
+          id[k] = (x <= tx1 && y <= ty1) ? ids[static_cast<std::size_t>(y - ty0) * kTileSize + (x - tx0)] : kNoTriangle;
+        }
+        unsigned done = 0;
+        for (int k = 0; k < 4; ++k) {
+          if (id[k] == kNoTriangle || (done & (1u << k))) continue;
+          unsigned mask = 0;
+          for (int j = k; j < 4; ++j)
+            if (id[j] == id[k]) mask |= 1u << j;
+          done |= mask;
+          const TriangleAttributes& attr = chunks[id[k] >> 16].attributes[id[k] & 0xFFFFu];
+          float colour[4][4];
+          shade_quad(program, attr, qx, qy, mask, colour);
+          for (int j = 0; j < 4; ++j)
+            if (mask & (1u << j)) write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), colour[j]);
+          shaded_here += static_cast<std::size_t>(__builtin_popcount(mask));
+        }
+      }
+    }
+  }
+  shaded[worker] += shaded_here;
+}
+
+}  // namespace urushi

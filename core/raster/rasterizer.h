@@ -1,0 +1,53 @@
+// The fixed-function rasterizer: OpenGL 1.3's pipeline as llvmpipe computes it (FIXED_FUNCTION.md), on the CPU.
+//
+// How a draw runs:
+// 1. The vertex stage transforms, lights and texgens vertices in parallel ranges.
+// 2. Triangle setup (clipping, culling, fixed-point edges, attribute planes) runs in fixed chunks of triangles;
+//    each chunk bins its triangles into kTileSize² screen tiles, keeping submission order within a bin.
+// 3. Tiles are rasterized on the thread pool, each by one thread, reading the bins of every chunk in order. A
+//    tile's pixels depend only on its bins, so the picture is bit-identical whatever the thread count.
+// Within a tile, when blending is off the fragment stage is deferred: a first pass resolves coverage and the
+//    depth test into a per-pixel triangle index, and a second pass shades each visible pixel once. The result
+//    is exactly that of shading every fragment in order — with blending off, a pixel ends with the colour of
+//    the last fragment that passed its depth test — but hidden surfaces cost no texturing. With blending on,
+//    fragments are shaded and blended in submission order.
+// Textures are sampled per 2×2 pixel quad, so the level of detail comes from the quad's differences.
+#pragma once
+
+#include <memory>
+
+#include "core/base/thread_pool.h"
+#include "core/geometry/mesh.h"
+#include "core/raster/framebuffer.h"
+#include "core/raster/state.h"
+#include "core/raster/vertex_stage.h"
+
+namespace urushi {
+
+inline constexpr int kTileSize = 64;
+
+class Rasterizer {
+ public:
+  explicit Rasterizer(ThreadPool& pool);
+  ~Rasterizer();
+  Rasterizer(const Rasterizer&) = delete;
+  Rasterizer& operator=(const Rasterizer&) = delete;
+
+  // Draws indexed triangles into `target` (whose size must be within kMaxViewport). Indices must be in range
+  // (Mesh loaders check them); normals/uvs/colours, when given, have one entry per position.
+  void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target);
+  void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target);
+
+  struct Statistics {
+    std::size_t triangles_in = 0;      // submitted
+    std::size_t triangles_set_up = 0;  // after clipping and culling, inside the viewport
+    std::size_t fragments_shaded = 0;
+  };
+  const Statistics& last_draw() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace urushi

@@ -1,0 +1,191 @@
+#include "core/raster/setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace urushi {
+namespace {
+
+enum ClipPlane : unsigned { kNear, kFar, kLeft, kRight, kBottom, kTop, kPlaneCount };
+
+// Signed distance of a clip-space point to a plane; `g` scales the x/y planes (1 = the viewport's edge,
+// larger = the guard band's).
+float distance(const glm::vec4& c, unsigned plane, float gx, float gy) {
+  switch (plane) {
+    case kNear: return c.z + c.w;
+    case kFar: return c.w - c.z;
+    case kLeft: return c.x + gx * c.w;
+    case kRight: return gx * c.w - c.x;
+    case kBottom: return c.y + gy * c.w;
+    default: return gy * c.w - c.y;
+  }
+}
+
+unsigned outcode(const glm::vec4& c, float gx, float gy) {
+  unsigned code = 0;
+  for (unsigned p = 0; p < kPlaneCount; ++p)
+    if (distance(c, p, gx, gy) < 0.0f) code |= 1u << p;
+  return code;
+}
+
+bool finite(const glm::vec4& c) {
+  return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
+}
+
+ClipVertex lerp(const ClipVertex& from, const ClipVertex& to, float t) {
+  ClipVertex v;
+  v.clip = from.clip + t * (to.clip - from.clip);
+  v.colour = from.colour + t * (to.colour - from.colour);
+  for (int u = 0; u < kMaxTextureUnits; ++u) v.tex[u] = from.tex[u] + t * (to.tex[u] - from.tex[u]);
+  return v;
+}
+
+std::int32_t snap(float window) {
+  return static_cast<std::int32_t>(std::lrint((window - 0.5f) * static_cast<float>(kSubpixelOne)));
+}
+
+std::int32_t floor_div(std::int32_t a, std::int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+std::int32_t ceil_div(std::int32_t a, std::int32_t b) { return -floor_div(-a, b); }
+
+struct WindowVertex {
+  float x, y, z, oow;
+  std::int32_t fx, fy;
+};
+
+WindowVertex to_window(const ClipVertex& v, const SetupTarget& target) {
+  float oow = 1.0f / v.clip.w;
+  float half_w = 0.5f * static_cast<float>(target.width), half_h = 0.5f * static_cast<float>(target.height);
+  WindowVertex w;
+  w.x = v.clip.x * oow * half_w + half_w;
+  w.y = v.clip.y * oow * half_h + half_h;
+  w.z = v.clip.z * oow * 0.5f + 0.5f;
+  w.oow = oow;
+  w.fx = snap(w.x);
+  w.fy = snap(w.y);
+  return w;
+}
+
+void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout,
+          std::vector<TriangleCoverage>& coverage, std::vector<TriangleAttributes>& attributes) {
+  WindowVertex w[3] = {to_window(*v[0], target), to_window(*v[1], target), to_window(*v[2], target)};
+  std::int64_t area = std::int64_t{w[1].fx - w[0].fx} * (w[2].fy - w[0].fy) -
+                      std::int64_t{w[2].fx - w[0].fx} * (w[1].fy - w[0].fy);
+  if (area == 0) return;
+  bool ccw = area > 0;
+  bool front = ccw;  // front_ccw is folded into cull_front / cull_back by the caller
+  if ((front && target.cull_front) || (!front && target.cull_back)) return;
+
+  TriangleCoverage tri;
+  std::int32_t min_x = std::min({w[0].fx, w[1].fx, w[2].fx}), max_x = std::max({w[0].fx, w[1].fx, w[2].fx});
+  std::int32_t min_y = std::min({w[0].fy, w[1].fy, w[2].fy}), max_y = std::max({w[0].fy, w[1].fy, w[2].fy});
+  tri.x0 = std::max(0, ceil_div(min_x, kSubpixelOne));
+  tri.y0 = std::max(0, ceil_div(min_y, kSubpixelOne));
+  tri.x1 = std::min(target.width - 1, floor_div(max_x, kSubpixelOne));
+  tri.y1 = std::min(target.height - 1, floor_div(max_y, kSubpixelOne));
+  if (tri.x0 > tri.x1 || tri.y0 > tri.y1) return;
+
+  int order[3] = {0, 1, 2};
+  if (!ccw) std::swap(order[1], order[2]);
+  for (int e = 0; e < 3; ++e) {
+    const WindowVertex& a = w[order[e]];
+    const WindowVertex& b = w[order[(e + 1) % 3]];
+    std::int32_t ea = a.fy - b.fy, eb = b.fx - a.fx;
+    std::int64_t c = -(std::int64_t{ea} * a.fx + std::int64_t{eb} * a.fy);
+    bool inclusive = ea > 0 || (ea == 0 && eb > 0);
+    tri.a[e] = ea;
+    tri.b[e] = eb;
+    tri.c[e] = inclusive ? c : c - 1;
+  }
+
+  TriangleAttributes attr;
+  attr.x0 = w[0].x;
+  attr.y0 = w[0].y;
+  float dx1 = w[1].x - w[0].x, dy1 = w[1].y - w[0].y, dx2 = w[2].x - w[0].x, dy2 = w[2].y - w[0].y;
+  float det = dx1 * dy2 - dx2 * dy1;
+  float inv_det = det != 0.0f ? 1.0f / det : 0.0f;
+  auto plane = [&](float f0, float f1, float f2) {
+    float d1 = f1 - f0, d2 = f2 - f0;
+    return Plane{f0, (d1 * dy2 - d2 * dy1) * inv_det, (d2 * dx1 - d1 * dx2) * inv_det};
+  };
+  tri.z = plane(w[0].z, w[1].z, w[2].z);
+  tri.z.a0 -= tri.z.ax * (w[0].x - 0.5f) + tri.z.ay * (w[0].y - 0.5f);  // depth planes start at pixel (0, 0)
+  int p = 0;
+  attr.planes[p++] = plane(w[0].oow, w[1].oow, w[2].oow);
+  if (layout.colour) {
+    for (int c = 0; c < 4; ++c)
+      attr.planes[p++] = plane(v[0]->colour[c] * w[0].oow, v[1]->colour[c] * w[1].oow, v[2]->colour[c] * w[2].oow);
+  }
+  for (int k = 0; k < layout.unit_count; ++k) {
+    int u = layout.units[k];
+    for (int c = 0; c < 2; ++c)
+      attr.planes[p++] = plane(v[0]->tex[u][c] * w[0].oow, v[1]->tex[u][c] * w[1].oow, v[2]->tex[u][c] * w[2].oow);
+  }
+  coverage.push_back(tri);
+  attributes.push_back(attr);
+}
+
+}  // namespace
+
+AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{}, unit_count(0) {
+  bool any_texture = false;
+  for (int u = 0; u < kMaxTextureUnits; ++u) {
+    const TextureUnit& unit = state.units[static_cast<std::size_t>(u)];
+    if (!unit.texture) continue;
+    // The first enabled unit decides whether the primary colour reaches the fragment: REPLACE of an RGBA
+    // texture ignores it, so does an INTERPOLATE whose PREVIOUS is a REPLACE.
+    if (!any_texture && unit.env != TexEnv::kReplace) colour = true;
+    any_texture = true;
+    units[unit_count++] = u;
+  }
+  if (!any_texture) colour = true;
+  plane_count = 1 + (colour ? 4 : 0) + 2 * unit_count;
+}
+
+void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
+                    const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
+                    std::vector<TriangleAttributes>& attributes) {
+  if (!finite(v0.clip) || !finite(v1.clip) || !finite(v2.clip)) return;
+  // Trivially outside one side of the view volume: nothing to draw.
+  if (outcode(v0.clip, 1.0f, 1.0f) & outcode(v1.clip, 1.0f, 1.0f) & outcode(v2.clip, 1.0f, 1.0f)) return;
+
+  const float gx = kGuardBandPixels / (0.5f * static_cast<float>(target.width));
+  const float gy = kGuardBandPixels / (0.5f * static_cast<float>(target.height));
+  unsigned crossing = outcode(v0.clip, gx, gy) | outcode(v1.clip, gx, gy) | outcode(v2.clip, gx, gy);
+  if (crossing == 0) {
+    const ClipVertex* v[3] = {&v0, &v1, &v2};
+    emit(v, target, layout, coverage, attributes);
+    return;
+  }
+
+  // Sutherland–Hodgman against the crossed planes only. Each intersection is computed from the inside vertex
+  // towards the outside one, so that two triangles sharing a clipped edge get bit-identical new vertices.
+  ClipVertex buffers[2][3 + kPlaneCount];
+  int count = 3;
+  buffers[0][0] = v0;
+  buffers[0][1] = v1;
+  buffers[0][2] = v2;
+  int current = 0;
+  for (unsigned plane = 0; plane < kPlaneCount && count >= 3; ++plane) {
+    if (!(crossing & (1u << plane))) continue;
+    const ClipVertex* in = buffers[current];
+    ClipVertex* out = buffers[1 - current];
+    int out_count = 0;
+    for (int i = 0; i < count; ++i) {
+      const ClipVertex& a = in[i];
+      const ClipVertex& b = in[(i + 1) % count];
+      float da = distance(a.clip, plane, gx, gy), db = distance(b.clip, plane, gx, gy);
+      bool a_in = da >= 0.0f, b_in = db >= 0.0f;
+      if (a_in) out[out_count++] = a;
+      if (a_in != b_in) out[out_count++] = a_in ? lerp(a, b, da / (da - db)) : lerp(b, a, db / (db - da));
+    }
+    count = out_count;
+    current = 1 - current;
+  }
+  const ClipVertex* polygon = buffers[current];
+  for (int i = 1; i + 1 < count; ++i) {
+    const ClipVertex* v[3] = {&polygon[0], &polygon[i], &polygon[i + 1]};
+    emit(v, target, layout, coverage, attributes);
+  }
+}
+
+}  // namespace urushi

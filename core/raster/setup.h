@@ -1,0 +1,74 @@
+// Primitive assembly and triangle setup: clipping in homogeneous coordinates, the viewport transform, culling,
+// and the fixed-point edge functions and attribute planes the tile rasterizer evaluates.
+//
+// Numeric contract (FIXED_FUNCTION.md, "Window coordinates and coverage"):
+// - Vertices snap to 1/256 pixel (kSubpixelBits = 8, as llvmpipe's FIXED_ORDER), after moving the origin to the
+//   centre of pixel (0, 0): X = round_half_even((x_w − ½)·256). Pixel (i, j) is then sampled at (256i, 256j).
+// - Triangles are always clipped against the near and far planes, and against a guard band of
+//   kGuardBandPixels around the viewport in x and y; inside it no x/y clipping happens (as in llvmpipe), so
+//   clipping never moves an edge that lies in the picture. Snapped coordinates are within ±2^23, edge
+//   coefficients within ±2^24, and edge values within ±2^49: int64 holds them with room to spare.
+// - Coverage: E(X, Y) = A·X + B·Y + C > 0 inside a counter-clockwise triangle. Ties (E = 0) are inside on left
+//   edges (A > 0) and on horizontal bottom edges (A = 0, B > 0), outside on the others: llvmpipe's rule, which
+//   draws every edge shared by two triangles exactly once. The tie rule is folded into C, so that the test is E ≥ 0.
+// - Attributes (1/w, colour/w, s/w, t/w) and window z are planes a0 + ax·(x − x0) + ay·(y − y0) in float
+//   window coordinates, evaluated at pixel centres (i + ½, j + ½); colours and texture coordinates are
+//   perspective-correct: f = plane(f/w) / plane(1/w).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/raster/state.h"
+#include "core/raster/vertex_stage.h"
+
+namespace urushi {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
+inline constexpr float kGuardBandPixels = 16384.0f;
+inline constexpr int kMaxViewport = 16384;
+
+struct Plane {
+  float a0, ax, ay;
+};
+
+// What the coverage and depth pass needs: about 70 bytes per triangle.
+struct TriangleCoverage {
+  std::int64_t c[3];            // edge constants at the pixel (0, 0), tie rule folded in
+  std::int32_t a[3], b[3];      // edge coefficients per 1/256 pixel
+  std::int32_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
+  Plane z;
+};
+
+// The interpolated attributes, read only for visible pixels. Index: 0 = 1/w, 1..4 = colour/w, then s/w and t/w
+// for each enabled texture unit in order.
+inline constexpr int kMaxPlanes = 1 + 4 + 2 * kMaxTextureUnits;
+struct TriangleAttributes {
+  float x0, y0;  // the planes' origin, in window coordinates
+  Plane planes[kMaxPlanes];
+};
+
+// Which attributes the fragment stage reads; fixed per draw.
+struct AttributeLayout {
+  explicit AttributeLayout(const DrawState& state);
+  bool colour;                     // the primary colour is read (MODULATE, DECAL, ADD, no texture…)
+  int units[kMaxTextureUnits];     // enabled units in order
+  int unit_count;
+  int plane_count;
+};
+
+struct SetupTarget {
+  int width;
+  int height;
+  bool cull_front;  // after resolving front_ccw
+  bool cull_back;
+};
+
+// Sets up one triangle, clipping it first if it leaves the guard band or crosses the near or far plane; appends
+// zero to seven triangles to the outputs.
+void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
+                    const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
+                    std::vector<TriangleAttributes>& attributes);
+
+}  // namespace urushi

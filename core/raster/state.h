@@ -1,0 +1,96 @@
+// The fixed-function state of one draw, as OpenGL 1.3 names it. A DrawState is plain data: the kiosk and the
+// command-line tools fill one in, and Rasterizer::draw() reads it. Defaults are OpenGL's initial state where GL
+// has one (lighting off, white current colour, depth test off, LESS, no blending, CCW front faces).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace urushi {
+
+class Texture;
+
+inline constexpr int kMaxTextureUnits = 4;  // the kiosk uses three: residual, metal sphere map, lacquer coat
+
+// glLight with GL_POSITION already in eye space (GL multiplies it by the model-view at glLight time; callers
+// do the same). position.w == 0 makes a directional light shining from direction position.xyz; otherwise it
+// is a point light at position.xyz / position.w.
+struct Light {
+  glm::vec4 position{0, 0, 1, 0};
+  glm::vec4 ambient{0, 0, 0, 1};
+  glm::vec4 diffuse{1, 1, 1, 1};
+  float constant_attenuation = 1;  // point lights only (w != 0)
+  float linear_attenuation = 0;
+  float quadratic_attenuation = 0;
+};
+
+struct Material {  // front-face material; no specular term (the metal comes from the sphere map)
+  glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1};
+  glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1};
+  glm::vec4 emission{0, 0, 0, 1};
+};
+
+struct Lighting {
+  bool enabled = false;
+  glm::vec4 model_ambient{0.2f, 0.2f, 0.2f, 1};  // GL_LIGHT_MODEL_AMBIENT
+  Material material;
+  std::vector<Light> lights;
+};
+
+enum class TexGen : std::uint8_t {
+  kNone,       // the mesh's UVs
+  kSphereMap,  // GL_SPHERE_MAP from the eye-space position and normal, per vertex
+};
+
+enum class Wrap : std::uint8_t { kRepeat, kClampToEdge };
+
+enum class Filter : std::uint8_t {
+  kNearest,            // GL_NEAREST for min and mag
+  kLinear,             // GL_LINEAR for min and mag (bilinear, level 0)
+  kLinearMipmapLinear  // GL_LINEAR_MIPMAP_LINEAR min, GL_LINEAR mag (trilinear)
+};
+
+// Texture environment functions. kCombineInterpolate is GL_COMBINE with GL_INTERPOLATE for RGB and alpha,
+// Arg0 = this unit's texture, Arg1 = GL_PREVIOUS, Arg2 = GL_PREVIOUS alpha: the makie blend
+// a·sphere + (1−a)·residual of paper §4.3, where a is the residual texture's alpha (metal coverage p, Eq. 4).
+// With kCombineInterpolate the RGB is interpolated and the alpha passes PREVIOUS through.
+enum class TexEnv : std::uint8_t { kReplace, kModulate, kDecal, kAdd, kCombineInterpolate };
+
+struct TextureUnit {
+  const Texture* texture = nullptr;  // nullptr: unit disabled
+  TexEnv env = TexEnv::kModulate;
+  TexGen texgen = TexGen::kNone;
+  Filter filter = Filter::kLinear;
+  Wrap wrap_s = Wrap::kRepeat;
+  Wrap wrap_t = Wrap::kRepeat;
+};
+
+enum class CullFace : std::uint8_t { kNone, kBack, kFront };
+enum class DepthFunc : std::uint8_t { kLess, kLequal, kAlways };
+
+enum class Blend : std::uint8_t {
+  kOff,
+  kAdditive,  // ONE, ONE: sphere maps add light by light (paper §3.3)
+  kAlpha,     // SRC_ALPHA, ONE_MINUS_SRC_ALPHA
+};
+
+struct DrawState {
+  glm::mat4 model_view{1.0f};
+  glm::mat4 projection{1.0f};
+  bool normalize = false;                // GL_NORMALIZE
+  glm::vec4 colour{1, 1, 1, 1};          // glColor, used when lighting is off
+  bool clamp_vertex_colour = true;       // GL_CLAMP_VERTEX_COLOR; off lets HDR colours reach a float target
+  Lighting lighting;
+  std::array<TextureUnit, kMaxTextureUnits> units{};
+  CullFace cull = CullFace::kNone;
+  bool front_ccw = true;                 // glFrontFace(GL_CCW)
+  bool depth_test = false;
+  DepthFunc depth_func = DepthFunc::kLess;
+  bool depth_write = true;
+  Blend blend = Blend::kOff;
+};
+
+}  // namespace urushi

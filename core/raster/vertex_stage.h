@@ -1,0 +1,45 @@
+// The vertex stage of the fixed-function pipeline: model-view and projection transforms, the normal matrix and
+// GL_NORMALIZE, per-vertex lighting (the Gouraud colour) and sphere-map texture coordinate generation
+// (FIXED_FUNCTION.md, "Sphere-map texgen"). Each vertex is independent, so ranges run on any thread.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include <glm/glm.hpp>
+
+#include "core/raster/state.h"
+
+namespace urushi {
+
+// What a draw reads per vertex: positions and the triangles are required; normals are needed for lighting and
+// sphere-map texgen; uvs feed units without texgen; colours (glColorPointer) replace the current colour when
+// lighting is off. Spans that are empty are absent.
+struct VertexArrays {
+  std::span<const glm::vec3> positions;
+  std::span<const glm::vec3> normals;
+  std::span<const glm::vec2> uvs;
+  std::span<const glm::vec4> colours;
+  std::span<const glm::uvec3> triangles;
+};
+
+struct ClipVertex {
+  glm::vec4 clip;
+  glm::vec4 colour;
+  glm::vec2 tex[kMaxTextureUnits];
+};
+
+// Per-draw constants of the vertex stage.
+struct VertexProgram {
+  explicit VertexProgram(const DrawState& state);
+  const DrawState& state;
+  glm::mat4 model_view_projection;
+  glm::mat3 normal_matrix;
+  bool needs_eye;     // lighting or texgen reads the eye-space position
+  bool needs_normal;  // lighting or texgen reads the eye-space normal
+};
+
+void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std::size_t begin, std::size_t end,
+                      ClipVertex* out);
+
+}  // namespace urushi

@@ -1,0 +1,116 @@
+// `urushi`: the command-line tool. Each subcommand reads files and writes files; errors are one line on stderr
+// and a non-zero exit, and no output file is left half-written.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/base/thread_pool.h"
+#include "core/image/png.h"
+#include "kiosk/urushi/args.h"
+#include "kiosk/urushi/render_job.h"
+
+namespace urushi::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: urushi <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  demo     render the built-in demo scene (a makie bowl) to a PNG\n"
+    "  render   render a mesh with a residual texture and a sphere map to a PNG\n"
+    "\n"
+    "`urushi <command> --help` describes a command's options.\n";
+
+constexpr const char* kRenderUsage =
+    "usage: urushi render [options] --out FILE.png\n"
+    "\n"
+    "Draws a mesh as the makie pass of the paper (section 4.3): texture unit 0 holds the residual RGBA texture\n"
+    "(REPLACE, or MODULATE by the Gouraud colour with --light), unit 1 the metal's sphere map through sphere-map\n"
+    "texgen, interpolated by unit 0's alpha (the metal coverage).\n"
+    "\n"
+    "  --mesh FILE|NAME      OBJ file or built-in shape: bowl, box, tray, sphere, quad (default bowl)\n"
+    "  --texture FILE        residual RGBA texture, PNG or JPEG (default: a built-in makie pattern)\n"
+    "  --spheremap FILE      sphere map, PNG, JPEG or OpenEXR, or 'none' (default: a built-in gold map)\n"
+    "  --size WxH            picture size (default 1280x720)\n"
+    "  --eye X,Y,Z           camera position (default: framed from the mesh's bounds)\n"
+    "  --target X,Y,Z        point looked at (default: the centre of the mesh's bounds)\n"
+    "  --up X,Y,Z            up direction (default 0,1,0)\n"
+    "  --fov DEG             vertical field of view (default 40)\n"
+    "  --yaw DEG, --pitch DEG  turn the mesh: model-view = lookAt * Rx(pitch) * Ry(yaw)\n"
+    "  --filter nearest|bilinear|trilinear   texture filtering (default trilinear)\n"
+    "  --background R,G,B    clear colour, each in [0, 1] (default 0.08,0.08,0.09)\n"
+    "  --cull                cull back faces\n"
+    "  --light               Gouraud lighting from one directional light\n"
+    "  --threads N           rendering threads, 0 = one per core (default 0)\n"
+    "  --out FILE            the PNG to write\n"
+    "  --frames N            render N timed frames and print median_ms=... (after --warmup K untimed ones)\n";
+
+int fail(const Error& error) {
+  std::fprintf(stderr, "%s\n", error.message.c_str());
+  return 1;
+}
+
+int run_render(const std::string& command, const std::vector<std::string>& argv, bool demo) {
+  auto args = Args::parse(command, argv, render_option_names(), render_flag_names());
+  if (!args) return fail(args.error());
+  auto options = read_render_options(*args);
+  if (!options) return fail(options.error());
+  if (demo) {
+    options->light = true;
+    if (options->out.empty()) options->out = "demo.png";
+  }
+  if (options->out.empty() && options->frames == 0) return fail(Error{command + ": --out FILE is required"});
+
+  Scene scene;
+  if (Status s = prepare_scene(*options, scene); !s) return fail(s.error());
+  ThreadPool pool(static_cast<unsigned>(options->threads));
+  Rasterizer rasterizer(pool);
+  Framebuffer framebuffer(scene.width, scene.height);
+
+  for (int i = 0; i < options->warmup; ++i) render_scene(rasterizer, scene, framebuffer);
+  std::vector<double> times;
+  for (int i = 0; i < std::max(1, options->frames); ++i) {
+    auto start = std::chrono::steady_clock::now();
+    render_scene(rasterizer, scene, framebuffer);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  double median = times.size() % 2 ? times[times.size() / 2]
+                                    : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  if (options->frames > 0) std::printf("median_ms=%.3f\n", median);
+
+  if (!options->out.empty()) {
+    if (Status s = write_png(options->out, to_picture(framebuffer)); !s) return fail(s.error());
+    const auto& stats = rasterizer.last_draw();
+    std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu triangles, %zu drawn, %.1f ms, %u threads)\n", command.c_str(),
+                 options->out.c_str(), scene.width, scene.height, stats.triangles_in, stats.triangles_set_up,
+                 median, pool.size());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace urushi::cli
+
+int main(int argc, char** argv) {
+  using namespace urushi::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  std::string command = args[0];
+  args.erase(args.begin());
+  bool help = std::find(args.begin(), args.end(), "--help") != args.end();
+  if (command == "render" || command == "demo") {
+    if (help) {
+      std::fputs(kRenderUsage, stdout);
+      return 0;
+    }
+    return run_render("urushi " + command, args, command == "demo");
+  }
+  std::fprintf(stderr, "urushi: unknown command '%s'\n%s", command.c_str(), kUsage);
+  return 2;
+}

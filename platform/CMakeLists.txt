@@ -1,0 +1,1 @@
+# platform/: what touches devices (window presentation, cameras). Arrives with the kiosk and capture issues.

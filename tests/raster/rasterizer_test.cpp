@@ -1,0 +1,279 @@
+// Properties of the rasterizer that hold whatever the reference: watertight coverage with llvmpipe's tie rule,
+// clipping that never wraps or crashes, perspective-correct interpolation, and pictures that are bit-identical
+// whatever the thread count and whether the fragment stage is deferred or not.
+#include "core/raster/rasterizer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/demo/demo_assets.h"
+#include "kiosk/urushi/render_job.h"
+
+namespace urushi {
+namespace {
+
+struct Geometry {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec4> colours;
+  std::vector<glm::uvec3> triangles;
+  VertexArrays arrays() const {
+    VertexArrays a;
+    a.positions = positions;
+    a.colours = colours;
+    a.triangles = triangles;
+    return a;
+  }
+};
+
+// Window coordinates (pixels, y up) to NDC for a w×h target, so tests can place vertices on pixel centres.
+glm::vec3 window(float x, float y, int w, int h) {
+  return {x / static_cast<float>(w) * 2.0f - 1.0f, y / static_cast<float>(h) * 2.0f - 1.0f, 0.0f};
+}
+
+DrawState counting_state() {
+  DrawState s;  // identity matrices: positions are NDC
+  s.colour = {1.0f / 255.0f, 0, 0, 0};
+  s.blend = Blend::kAdditive;
+  return s;
+}
+
+int red(const Framebuffer& fb, int x, int y) { return static_cast<int>(fb.colour8_row(y)[x] & 255u); }
+
+TEST(Coverage, TieRuleIncludesLeftAndBottomEdgesOnly) {
+  const int w = 8, h = 8;
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  Geometry g;
+  // Vertices on pixel centres: every edge passes through centres.
+  g.positions = {window(1.5f, 1.5f, w, h), window(5.5f, 1.5f, w, h), window(1.5f, 5.5f, w, h)};
+  g.colours.assign(3, {1.0f / 255.0f, 0, 0, 0});
+  g.triangles = {{0, 1, 2}};
+  rasterizer.draw(g.arrays(), counting_state(), fb);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      // Left edge x = 1.5 and bottom edge y = 1.5 are in; the hypotenuse (i + j = 6 at centres) is out.
+      bool expected = i >= 1 && j >= 1 && i + j < 6;
+      EXPECT_EQ(red(fb, i, j), expected ? 1 : 0) << "pixel " << i << "," << j;
+    }
+}
+
+TEST(Coverage, TwoTrianglesOfASquareCoverEachCentreOnce) {
+  const int w = 8, h = 8;
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  Geometry g;
+  g.positions = {window(1.5f, 1.5f, w, h), window(5.5f, 1.5f, w, h), window(5.5f, 5.5f, w, h),
+                 window(1.5f, 5.5f, w, h)};
+  g.colours.assign(4, {1.0f / 255.0f, 0, 0, 0});
+  g.triangles = {{0, 1, 3}, {1, 2, 3}};
+  rasterizer.draw(g.arrays(), counting_state(), fb);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      bool inside = i >= 1 && i <= 4 && j >= 1 && j <= 4;  // [1.5, 5.5) in both axes
+      EXPECT_EQ(red(fb, i, j), inside ? 1 : 0) << "pixel " << i << "," << j;
+    }
+}
+
+// A jittered grid of triangles of both windings, larger than the screen: every pixel is hit exactly once.
+TEST(Coverage, JitteredMeshIsWatertight) {
+  const int w = 203, h = 117, n = 37;
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<float> jitter(-0.4f, 0.4f);
+  Geometry g;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      bool border = i == 0 || j == 0 || i == n || j == n;
+      float x = -1.3f + 2.6f * (static_cast<float>(i) + (border ? 0.0f : jitter(rng))) / n;
+      float y = -1.3f + 2.6f * (static_cast<float>(j) + (border ? 0.0f : jitter(rng))) / n;
+      // Some vertices snapped exactly onto pixel centres and edges, to exercise ties.
+      if ((i + j) % 5 == 0) {
+        x = (std::round((x + 1) * w / 2 - 0.5f) + 0.5f) / (w / 2.0f) - 1;
+        y = (std::round((y + 1) * h / 2 - 0.5f) + 0.5f) / (h / 2.0f) - 1;
+      }
+      g.positions.push_back({x, y, 0.0f});
+    }
+  g.colours.assign(g.positions.size(), {1.0f / 255.0f, 0, 0, 0});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      unsigned a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      bool flip = (i * 7 + j * 3) % 4 == 0;  // clockwise triangles too
+      if ((i + j) % 2) {
+        g.triangles.push_back(flip ? glm::uvec3(a, c, b) : glm::uvec3(a, b, c));
+        g.triangles.push_back(flip ? glm::uvec3(b, c, d) : glm::uvec3(b, d, c));
+      } else {
+        g.triangles.push_back(flip ? glm::uvec3(a, d, b) : glm::uvec3(a, b, d));
+        g.triangles.push_back(flip ? glm::uvec3(a, c, d) : glm::uvec3(a, d, c));
+      }
+    }
+  ThreadPool pool(2);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  rasterizer.draw(g.arrays(), counting_state(), fb);
+  int wrong = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) wrong += red(fb, x, y) != 1;
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(Clipping, HugeTriangleCoversTheScreenOnce) {
+  const int w = 64, h = 48;
+  Geometry g;
+  g.positions = {{-1e6f, -1e6f, 0.0f}, {1e6f, -1e6f, 0.0f}, {0.0f, 1e6f, 0.0f}};
+  g.colours.assign(3, {1.0f / 255.0f, 0, 0, 0});
+  g.triangles = {{0, 1, 2}};
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  rasterizer.draw(g.arrays(), counting_state(), fb);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) ASSERT_EQ(red(fb, x, y), 1) << x << "," << y;
+}
+
+TEST(Clipping, BadVerticesAreDroppedWithoutHarm) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  Geometry g;
+  g.positions = {{nan, 0, 0}, {0.5f, 0, 0}, {0, 0.5f, 0}, {inf, 0, 0}, {0.2f, 0.2f, 0}, {0.2f, 0.2f, 0}};
+  g.colours.assign(g.positions.size(), {1.0f / 255.0f, 0, 0, 0});
+  g.triangles = {{0, 1, 2}, {3, 1, 2}, {4, 5, 4}, {1, 2, 99}};  // NaN, inf, degenerate, index out of range
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(32, 32);
+  rasterizer.draw(g.arrays(), counting_state(), fb);
+  EXPECT_EQ(rasterizer.last_draw().triangles_set_up, 0u);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) ASSERT_EQ(red(fb, x, y), 0);
+}
+
+// A floor reaching behind the camera: the near plane must cut it, not let it wrap around through w < 0.
+TEST(Clipping, FloorCrossingTheNearPlaneStaysBelowTheHorizon) {
+  const int w = 64, h = 64;
+  Geometry g;
+  g.positions = {{-50, -1, 50}, {50, -1, 50}, {50, -1, -50}, {-50, -1, -50}};
+  g.colours.assign(4, {1.0f / 255.0f, 0, 0, 0});
+  g.triangles = {{0, 1, 2}, {0, 2, 3}};
+  DrawState s = counting_state();
+  s.projection = glm::mat4(1.0f);
+  ViewSpec view;
+  view.eye = {0, 0, 0};
+  view.target = {0, 0, -1};
+  view.fov_y_degrees = 90;
+  view.near = 0.1f;
+  view.far = 100.0f;
+  s.model_view = model_view_matrix(view);
+  s.projection = projection_matrix(view, w, h);
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  rasterizer.draw(g.arrays(), s, fb);
+  EXPECT_GT(rasterizer.last_draw().triangles_set_up, 2u);  // clipped into more pieces
+  for (int x = 0; x < w; ++x) {
+    EXPECT_EQ(red(fb, x, 0), 1) << "bottom row, x = " << x;      // the floor right below the camera
+    EXPECT_EQ(red(fb, x, h - 1), 0) << "top row, x = " << x;     // the sky
+    EXPECT_EQ(red(fb, x, h / 2 + 1), 0) << "above the horizon";
+  }
+}
+
+// Colour on a receding quad is linear in the world, not on the screen.
+TEST(Interpolation, IsPerspectiveCorrect) {
+  const int w = 64, h = 64;
+  Geometry g;
+  g.positions = {{-1, -1, -1}, {1, -1, -1}, {1, -1, -9}, {-1, -1, -9}};
+  g.colours = {{0, 0, 0, 1}, {0, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}};
+  g.triangles = {{0, 1, 2}, {0, 2, 3}};
+  ViewSpec view;
+  view.eye = {0, 0, 0};
+  view.target = {0, 0, -1};
+  view.fov_y_degrees = 90;
+  view.near = 0.5f;
+  view.far = 20.0f;
+  DrawState s;
+  s.model_view = model_view_matrix(view);
+  s.projection = projection_matrix(view, w, h);
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  rasterizer.draw(g.arrays(), s, fb);
+  int checked = 0;
+  for (int y = 0; y < h / 2; ++y) {
+    // The ray through the centre of pixel (w/2, y) meets the floor y = −1 at depth z = 1 / |ndc_y|.
+    float ndc_y = (static_cast<float>(y) + 0.5f) / (h / 2.0f) - 1.0f;
+    float z = 1.0f / -ndc_y;
+    if (z < 1.0f || z > 9.0f) continue;
+    float expected = (z - 1.0f) / 8.0f;
+    int got = red(fb, w / 2, y);
+    EXPECT_NEAR(got, expected * 255.0f, 1.0f) << "row " << y;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(VertexStage, SphereMapTexgenFollowsTheFormula) {
+  DrawState s;
+  Texture t = std::move(Texture::from_image(ImageRgba8(1, 1), false).value());
+  s.units[0].texture = &t;
+  s.units[0].texgen = TexGen::kSphereMap;
+  s.normalize = true;
+  std::vector<glm::vec3> positions = {{0.3f, -0.2f, -2.0f}};
+  std::vector<glm::vec3> normals = {glm::normalize(glm::vec3(0.4f, 0.5f, 1.0f))};
+  VertexArrays in;
+  in.positions = positions;
+  in.normals = normals;
+  ClipVertex out;
+  run_vertex_stage(VertexProgram(s), in, 0, 1, &out);
+  glm::vec3 u = glm::normalize(positions[0]), n = normals[0];
+  glm::vec3 r = u - 2.0f * n * glm::dot(n, u);
+  float m = 2.0f * std::sqrt(r.x * r.x + r.y * r.y + (r.z + 1) * (r.z + 1));
+  EXPECT_NEAR(out.tex[0].x, r.x / m + 0.5f, 1e-6f);
+  EXPECT_NEAR(out.tex[0].y, r.y / m + 0.5f, 1e-6f);
+}
+
+// The makie bowl at a small size, rendered with the given thread count.
+ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
+  cli::RenderOptions options;
+  options.width = 320;
+  options.height = 240;
+  options.texture_size = 256;
+  options.light = true;
+  cli::Scene scene;
+  EXPECT_TRUE(cli::prepare_scene(options, scene).ok());
+  if (opaque_blended) {
+    // SRC_ALPHA blending of opaque fragments equals no blending, but runs the immediate path.
+    scene.state.units[1].texture = nullptr;
+    ImageRgba8 opaque = make_demo_makie_texture(256);
+    for (Rgba8& p : opaque.pixels()) p.a = 255;
+    scene.texture = std::move(Texture::from_image(opaque, true).value());
+    scene.state.units[0].texture = &scene.texture;
+  }
+  ThreadPool pool(threads);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(scene.width, scene.height);
+  cli::render_scene(rasterizer, scene, fb);
+  if (!opaque_blended) return fb.to_image();
+  ImageRgba8 deferred = fb.to_image();
+  scene.state.blend = Blend::kAlpha;
+  cli::render_scene(rasterizer, scene, fb);
+  ImageRgba8 immediate = fb.to_image();
+  EXPECT_TRUE(deferred.pixels().size() == immediate.pixels().size() &&
+              std::equal(deferred.pixels().begin(), deferred.pixels().end(), immediate.pixels().begin()))
+      << "deferred and immediate shading differ";
+  return deferred;
+}
+
+TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
+  ImageRgba8 one = render_bowl(1);
+  for (unsigned threads : {2u, 3u, 8u}) {
+    ImageRgba8 many = render_bowl(threads);
+    ASSERT_EQ(one.size(), many.size());
+    EXPECT_TRUE(std::equal(one.pixels().begin(), one.pixels().end(), many.pixels().begin())) << threads << " threads";
+  }
+}
+
+TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
+
+}  // namespace
+}  // namespace urushi

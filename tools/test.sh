@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Builds urushi and runs every test (the README's test command; .ci/run calls exactly this).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release
+ctest --preset release -j "$(nproc)"
