@@ -8,7 +8,7 @@ function(urushi_test name)
   target_compile_definitions(test_${name} PRIVATE
     URUSHI_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures"
     URUSHI_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)

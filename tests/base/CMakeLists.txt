@@ -1,1 +1,3 @@
-
+urushi_test(base
+  SOURCES base_test.cpp
+  DEPENDS urushi::base)

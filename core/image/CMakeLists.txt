@@ -1,0 +1,13 @@
+urushi_module(image
+  SOURCES
+    colour.cpp
+    compare.cpp
+    exif.cpp
+    exr.cpp
+    file_input.cpp
+    image.cpp
+    image_io.cpp
+    jpeg.cpp
+    png.cpp
+  DEPENDS urushi::base
+  PRIVATE_DEPENDS PNG::PNG JPEG::JPEG OpenEXR::OpenEXR)

@@ -1,0 +1,23 @@
+// JPEG files through libjpeg-turbo, decoded from memory straight into RGBA8 (alpha 255). Grey and YCbCr
+// files use libjpeg-turbo's own RGBA output; CMYK/YCCK files (print workflows, some scanners) are turned into
+// RGB by the naive formula, which is enough to recognise the picture, not to manage colour. libjpeg's default
+// error handling would print and exit(), so errors longjmp back to us, and its warnings about corrupt or
+// missing data (for which it would invent grey pixels) are treated as errors: a truncated photograph must
+// fail, not show up half grey in the kiosk.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+#include "core/base/result.h"
+#include "core/image/image.h"
+
+namespace urushi {
+
+Result<ImageRgba8> read_jpeg(const std::filesystem::path& path);
+
+// EXIF ExposureTime in seconds from the file's APP1 segment, if the file is a readable JPEG that has one.
+// Only the markers before the image data are read, not the whole file.
+std::optional<double> read_jpeg_exposure_time(const std::filesystem::path& path);
+
+}  // namespace urushi

@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <vector>
+
+#include "core/base/atomic_file.h"
+#include "core/base/thread_pool.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "base" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(ThreadPool, RunsEveryItemExactlyOnce) {
+  for (unsigned threads : {1u, 2u, 5u}) {
+    ThreadPool pool(threads);
+    EXPECT_EQ(pool.size(), threads);
+    for (std::size_t count : {0u, 1u, 7u, 1000u}) {
+      std::vector<std::atomic<int>> hits(count);
+      std::atomic<unsigned> bad_worker{0};
+      pool.parallel_for(count, [&](std::size_t i, unsigned worker) {
+        hits[i].fetch_add(1);
+        if (worker >= threads) bad_worker.fetch_add(1);
+      });
+      for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << i;
+      EXPECT_EQ(bad_worker.load(), 0u);
+    }
+  }
+}
+
+TEST(ThreadPool, CanBeReusedManyTimes) {
+  ThreadPool pool(3);
+  std::atomic<long> sum{0};
+  for (int round = 0; round < 500; ++round) pool.parallel_for(10, [&](std::size_t i, unsigned) { sum += static_cast<long>(i); });
+  EXPECT_EQ(sum.load(), 500L * 45);
+}
+
+TEST(AtomicFile, WritesAndReplaces) {
+  fs::path dir = scratch("writes");
+  std::vector<std::byte> a(10, std::byte{1}), b(3, std::byte{2});
+  ASSERT_TRUE(write_file_atomically(dir / "f.bin", a).ok());
+  ASSERT_TRUE(write_file_atomically(dir / "f.bin", b).ok());
+  auto read = read_file(dir / "f.bin");
+  ASSERT_TRUE(read.ok());
+  EXPECT_EQ(*read, b);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no temporary left
+}
+
+TEST(AtomicFile, FailureNamesTheFileAndLeavesNothing) {
+  fs::path dir = scratch("fails");
+  std::vector<std::byte> a(10, std::byte{1});
+  Status s = write_file_atomically(dir / "missing-folder" / "f.bin", a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("missing-folder/f.bin"), std::string::npos);
+  EXPECT_EQ(s.error().message.find('\n'), std::string::npos);
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(AtomicPath, RemovesTheTemporaryUnlessCommitted) {
+  fs::path dir = scratch("path");
+  fs::path temporary;
+  {
+    AtomicPath path(dir / "out.exr");
+    temporary = path.temporary();
+    std::FILE* f = std::fopen(temporary.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fclose(f);
+  }
+  EXPECT_FALSE(fs::exists(temporary));
+  EXPECT_FALSE(fs::exists(dir / "out.exr"));
+}
+
+TEST(ReadFile, MissingFileIsAnError) {
+  auto r = read_file("/nonexistent/urushi/file");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("/nonexistent/urushi/file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace urushi

@@ -1,0 +1,102 @@
+// The `urushi` program seen from the shell: good runs write a picture; bad input gives one line on stderr, a
+// non-zero exit and no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/image/png.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code;
+  std::string err;
+  std::string out;
+};
+
+// Each test gets its own folder: ctest runs the tests of this file as parallel processes.
+fs::path scratch() {
+  static const fs::path dir = [] {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "cli" / (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CommandResult urushi(const std::string& args) {
+  fs::path err = scratch() / "stderr.txt", out = scratch() / "stdout.txt";
+  std::string command = std::string(URUSHI_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err), slurp(out)};
+}
+
+std::string fixture(const std::string& name) { return std::string(URUSHI_FIXTURES) + "/" + name; }
+
+void expect_one_line_failure(const std::string& args, const std::string& must_mention, const fs::path& output) {
+  CommandResult r = urushi(args);
+  EXPECT_NE(r.exit_code, 0) << args;
+  EXPECT_NE(r.err.find(must_mention), std::string::npos) << "stderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
+  EXPECT_FALSE(fs::exists(output)) << output;
+}
+
+TEST(Cli, RendersTheBowl) {
+  fs::path out = scratch() / "bowl.png";
+  CommandResult r = urushi("render --size 160x90 --light --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto image = read_png(out);
+  ASSERT_TRUE(image.ok());
+  EXPECT_EQ(image->width(), 160);
+  EXPECT_EQ(image->height(), 90);
+}
+
+TEST(Cli, FramesPrintTheMedian) {
+  CommandResult r = urushi("render --size 64x36 --frames 3 --warmup 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("median_ms=", 0), 0u) << r.out;
+}
+
+TEST(Cli, BadInputIsOneLineAndNoOutput) {
+  fs::path out = scratch() / "never.png";
+  std::string o = " --size 32x32 --out " + out.string();
+  expect_one_line_failure("render --mesh /nonexistent/cup.obj" + o, "/nonexistent/cup.obj", out);
+  expect_one_line_failure("render --mesh teapot" + o, "teapot", out);
+  expect_one_line_failure("render --mesh " + fixture("geometry/bad_index.obj") + o, "bad_index.obj", out);
+  expect_one_line_failure("render --mesh " + fixture("geometry/nan_vertex.obj") + o, "nan_vertex.obj", out);
+  expect_one_line_failure("render --texture " + fixture("image/truncated.png") + o, "truncated.png", out);
+  expect_one_line_failure("render --spheremap " + fixture("image/corrupt.exr") + o, "corrupt.exr", out);
+  expect_one_line_failure("render --size 0x10 --out " + out.string(), "--size", out);
+  expect_one_line_failure("render --size 100000x10 --out " + out.string(), "--size", out);
+  expect_one_line_failure("render --filter cubic" + o, "--filter", out);
+  expect_one_line_failure("render --eye 1,2" + o, "--eye", out);
+  expect_one_line_failure("render --bogus 1" + o, "--bogus", out);
+  expect_one_line_failure("render --size 32x32 --out /nonexistent/dir/x.png", "/nonexistent/dir/x.png",
+                          "/nonexistent/dir/x.png");
+}
+
+TEST(Cli, CameraInsideTheMeshStillRenders) {
+  fs::path out = scratch() / "inside.png";
+  CommandResult r = urushi("render --mesh sphere --eye 0,0,0 --target 0,0,-1 --size 64x64 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace urushi
