@@ -47,55 +47,60 @@ struct FragmentProgram {
   UnitProgram units[kMaxTextureUnits]{};
 };
 
-inline void apply_env(TexEnv env, const float t[4], float p[4]) {
+using simd::f32x4;
+
+// A quad's colours, channel by channel, one lane per pixel.
+struct QuadColour {
+  f32x4 r, g, b, a;
+};
+
+inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p) {
+  const f32x4 one = f32x4{} + 1.0f;
   switch (env) {
     case TexEnv::kReplace:
-      for (int c = 0; c < 4; ++c) p[c] = t[c];
+      p = {t.r, t.g, t.b, t.a};
       break;
     case TexEnv::kModulate:
-      for (int c = 0; c < 4; ++c) p[c] *= t[c];
+      p = {p.r * t.r, p.g * t.g, p.b * t.b, p.a * t.a};
       break;
     case TexEnv::kDecal:
-      for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f - t[3]) + t[c] * t[3];
+      p.r = p.r * (one - t.a) + t.r * t.a;
+      p.g = p.g * (one - t.a) + t.g * t.a;
+      p.b = p.b * (one - t.a) + t.b * t.a;
       break;
     case TexEnv::kAdd:
-      for (int c = 0; c < 3; ++c) p[c] = std::fmin(p[c] + t[c], 1.0f);
-      p[3] *= t[3];
+      p.r = simd::clamp(p.r + t.r, -1e30f, 1.0f);
+      p.g = simd::clamp(p.g + t.g, -1e30f, 1.0f);
+      p.b = simd::clamp(p.b + t.b, -1e30f, 1.0f);
+      p.a = p.a * t.a;
       break;
     case TexEnv::kCombineInterpolate:  // Arg0·Arg2 + Arg1·(1 − Arg2): texture, PREVIOUS, PREVIOUS alpha
-      for (int c = 0; c < 3; ++c) p[c] = t[c] * p[3] + p[c] * (1.0f - p[3]);
+      p.r = t.r * p.a + p.r * (one - p.a);
+      p.g = t.g * p.a + p.g * (one - p.a);
+      p.b = t.b * p.a + p.b * (one - p.a);
       break;
   }
 }
 
 // Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
 void shade_quad(const FragmentProgram& program, const TriangleAttributes& attr, int qx, int qy, unsigned mask,
-                float out[4][4]) {
-  float dx[4], dy[4], w[4];
-  for (int k = 0; k < 4; ++k) {
-    dx[k] = static_cast<float>(qx + (k & 1)) + 0.5f - attr.x0;
-    dy[k] = static_cast<float>(qy + (k >> 1)) + 0.5f - attr.y0;
-  }
-  auto eval = [&](const Plane& p, int k) { return p.a0 + p.ax * dx[k] + p.ay * dy[k]; };
-  for (int k = 0; k < 4; ++k) w[k] = 1.0f / eval(attr.planes[0], k);
-  for (int k = 0; k < 4; ++k) {
-    if (program.layout.colour) {
-      for (int c = 0; c < 4; ++c) out[k][c] = eval(attr.planes[1 + c], k) * w[k];
-    } else {
-      for (int c = 0; c < 4; ++c) out[k][c] = 1.0f;
-    }
+                QuadColour& out) {
+  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0;
+  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0;
+  auto eval = [&](const Plane& p) { return p.a0 + p.ax * dx + p.ay * dy; };
+  const f32x4 w = 1.0f / eval(attr.planes[0]);
+  if (program.layout.colour) {
+    out = {eval(attr.planes[1]) * w, eval(attr.planes[2]) * w, eval(attr.planes[3]) * w, eval(attr.planes[4]) * w};
+  } else {
+    const f32x4 one = f32x4{} + 1.0f;
+    out = {one, one, one, one};
   }
   for (int u = 0; u < program.layout.unit_count; ++u) {
     const UnitProgram& unit = program.units[u];
-    sampling::Quad q;
-    for (int k = 0; k < 4; ++k) {
-      q.s[k] = eval(attr.planes[unit.plane], k) * w[k];
-      q.t[k] = eval(attr.planes[unit.plane + 1], k) * w[k];
-    }
-    sampling::QuadColour texel;
+    const sampling::QuadCoords q{eval(attr.planes[unit.plane]) * w, eval(attr.planes[unit.plane + 1]) * w};
+    sampling::QuadTexels texel;
     unit.sample(*unit.texture, q, mask, texel);
-    for (int k = 0; k < 4; ++k)
-      if (mask & (1u << k)) apply_env(unit.env, texel.rgba[k], out[k]);
+    apply_env(unit.env, texel, out);
   }
 }
 
@@ -109,6 +114,21 @@ inline std::uint32_t pack8(const float c[4]) {
   return to_unorm8(c[0]) | (to_unorm8(c[1]) << 8) | (to_unorm8(c[2]) << 16) | (to_unorm8(c[3]) << 24);
 }
 
+// round_half_even(clamp(c)·255) of every lane, packed: GL's float → unorm8 conversion.
+inline simd::u32x4 pack8(const QuadColour& c) {
+  auto channel = [](f32x4 v) {
+    return reinterpret_cast<simd::u32x4>(simd::round_to_int(simd::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
+  return channel(c.r) | (channel(c.g) << 8) | (channel(c.b) << 16) | (channel(c.a) << 24);
+}
+
+inline void lane(const QuadColour& c, int k, float out[4]) {
+  out[0] = c.r[k];
+  out[1] = c.g[k];
+  out[2] = c.b[k];
+  out[3] = c.a[k];
+}
+
 void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
   if (fb.format() == Framebuffer::Format::kRgba8) {
     std::uint32_t& dst = fb.colour8_row(y)[x];
@@ -119,7 +139,7 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
     float d[4];
     for (int i = 0; i < 4; ++i) d[i] = static_cast<float>((dst >> (8 * i)) & 255u) / 255.0f;
     float s[4];
-    for (int i = 0; i < 4; ++i) s[i] = std::fmin(std::fmax(c[i], 0.0f), 1.0f);
+    for (int i = 0; i < 4; ++i) s[i] = (c[i] > 0.0f ? (c[i] < 1.0f ? c[i] : 1.0f) : 0.0f);
     float r[4];
     if (blend == Blend::kAdditive) {
       // Saturating add of the two 8-bit values, as the unorm8 blend unit computes it.
@@ -153,7 +173,7 @@ inline bool depth_passes(DepthFunc func, float z, float stored) {
   return true;
 }
 
-inline float clamp_depth(float z) { return std::fmin(std::fmax(z, 0.0f), 1.0f); }
+inline float clamp_depth(float z) { return z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f; }  // NaN → 0
 
 }  // namespace
 
@@ -202,6 +222,8 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t batch, unsigned) {
     std::size_t begin = batch * kVertexBatch, end = std::min(vertex_count, begin + kVertexBatch);
     run_vertex_stage(vertex_program, in, begin, end, m.vertices.data());
+    for (std::size_t i = begin; i < end; ++i)
+      m.vertices[i].clip_codes = clip_codes(m.vertices[i].clip, target.width(), target.height());
   });
 
   // 2. Setup and binning, chunk by chunk.
@@ -261,6 +283,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   std::vector<std::uint32_t>& ids = tile_ids[worker];
   if (deferred) ids.assign(static_cast<std::size_t>(kTileSize) * kTileSize, kNoTriangle);
   std::size_t shaded_here = 0;
+  int dirty_x0 = tx1 + 1, dirty_y0 = ty1 + 1, dirty_x1 = tx0 - 1, dirty_y1 = ty0 - 1;  // phase 2 skips the rest
   for (std::size_t c = 0; c < active_chunks; ++c) {
     const Chunk& chunk = chunks[c];
     for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)];
@@ -276,6 +299,10 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
         step_y[k] = std::int64_t{tri.b[k]} * kSubpixelOne;
       }
       if (deferred) {
+        dirty_x0 = std::min(dirty_x0, x0);
+        dirty_y0 = std::min(dirty_y0, y0);
+        dirty_x1 = std::max(dirty_x1, x1);
+        dirty_y1 = std::max(dirty_y1, y1);
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
         for (int k = 0; k < 3; ++k) row[k] = tri.c[k] + step_x[k] * x0 + step_y[k] * y0;
         for (int y = y0; y <= y1; ++y) {
@@ -313,13 +340,15 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
               mask |= 1u << k;
             }
             if (!mask) continue;
-            float colour[4][4];
+            QuadColour colour;
             shade_quad(program, attr, qx, qy, mask, colour);
             for (int k = 0; k < 4; ++k) {
               if (!(mask & (1u << k))) continue;
               int x = qx + (k & 1), y = qy + (k >> 1);
               if (write_depth) fb.depth_row(y)[x] = z[k];
-              write_pixel(fb, state.blend, x, y, colour[k]);
+              float rgba[4];
+              lane(colour, k, rgba);
+              write_pixel(fb, state.blend, x, y, rgba);
               ++shaded_here;
             }
           }
@@ -329,8 +358,8 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   }
 
   if (deferred) {
-    for (int qy = ty0; qy <= ty1; qy += 2) {
-      for (int qx = tx0; qx <= tx1; qx += 2) {
+    for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
+      for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
         std::uint32_t id[4];
         for (int k = 0; k < 4; ++k) {
           int x = qx + (k & 1), y = qy + (k >> 1);
@@ -344,10 +373,20 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
             if (id[j] == id[k]) mask |= 1u << j;
           done |= mask;
           const TriangleAttributes& attr = chunks[id[k] >> 16].attributes[id[k] & 0xFFFFu];
-          float colour[4][4];
+          QuadColour colour;
           shade_quad(program, attr, qx, qy, mask, colour);
-          for (int j = 0; j < 4; ++j)
-            if (mask & (1u << j)) write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), colour[j]);
+          if (fb.format() == Framebuffer::Format::kRgba8) {
+            simd::u32x4 packed = pack8(colour);
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+          } else {
+            for (int j = 0; j < 4; ++j) {
+              if (!(mask & (1u << j))) continue;
+              float c[4];
+              lane(colour, j, c);
+              write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), c);
+            }
+          }
           shaded_here += static_cast<std::size_t>(__builtin_popcount(mask));
         }
       }

@@ -1,7 +1,169 @@
 #include "core/raster/sampler.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
 namespace urushi::sampling {
 namespace {
+
+using simd::u32x4;
+
+// Coordinates beyond ±2^30 texels cannot be addressed by 32-bit arithmetic; clamp them first (REPEAT
+// coordinates that large have lost all sub-texel precision anyway).
+constexpr float kCoordinateLimit = 1073741824.0f;
+
+template <Wrap wrap>
+i32x4 wrap_index(i32x4 i, int size) {
+  if constexpr (wrap == Wrap::kRepeat) {
+    if ((size & (size - 1)) == 0) return i & (size - 1);
+    i32x4 m = i % size;
+    return m + ((m < 0) & size);  // the mathematical modulo: negative coordinates repeat too
+  } else {
+    return simd::clamp(i, 0, size - 1);
+  }
+}
+
+// Lane k of the 8-bit channels of `packed` as floats: exactly c/255, as GL's unorm8 conversion.
+void unpack(u32x4 packed, QuadTexels& out) {
+  const f32x4 scale = f32x4{} + 255.0f;
+  out.r = __builtin_convertvector(packed & 255u, f32x4) / scale;
+  out.g = __builtin_convertvector((packed >> 8) & 255u, f32x4) / scale;
+  out.b = __builtin_convertvector((packed >> 16) & 255u, f32x4) / scale;
+  out.a = __builtin_convertvector(packed >> 24, f32x4) / scale;
+}
+
+// The texel offsets and weights of bilinear filtering in one mip level, for every lane.
+template <Wrap ws, Wrap wt>
+struct BilinearTaps {
+  BilinearTaps(const Texture::Level& level, const QuadCoords& q) {
+    const float w = static_cast<float>(level.width) * 256.0f, h = static_cast<float>(level.height) * 256.0f;
+    i32x4 qs = simd::round_to_int(simd::clamp(q.s * w, -kCoordinateLimit, kCoordinateLimit)) - 128;
+    i32x4 qt = simd::round_to_int(simd::clamp(q.t * h, -kCoordinateLimit, kCoordinateLimit)) - 128;
+    i32x4 i0 = qs >> 8, j0 = qt >> 8;
+    a = qs & 255;
+    b = qt & 255;
+    x0 = wrap_index<ws>(i0, level.width);
+    x1 = wrap_index<ws>(i0 + 1, level.width);
+    row0 = wrap_index<wt>(j0, level.height) * level.width;
+    row1 = wrap_index<wt>(j0 + 1, level.height) * level.width;
+  }
+  std::uint32_t filter(const std::uint32_t* texels, int k) const {
+    const std::uint32_t* r0 = texels + row0[k];
+    const std::uint32_t* r1 = texels + row1[k];
+    return bilinear8(r0[x0[k]], r0[x1[k]], r1[x0[k]], r1[x1[k]], static_cast<std::uint32_t>(a[k]),
+                     static_cast<std::uint32_t>(b[k]));
+  }
+  i32x4 x0, x1, row0, row1, a, b;
+};
+
+template <Wrap ws, Wrap wt>
+i32x4 nearest_offsets(const Texture::Level& level, const QuadCoords& q) {
+  const float w = static_cast<float>(level.width), h = static_cast<float>(level.height);
+  i32x4 i = simd::floor_to_int(simd::clamp(q.s * w, -kCoordinateLimit, kCoordinateLimit));
+  i32x4 j = simd::floor_to_int(simd::clamp(q.t * h, -kCoordinateLimit, kCoordinateLimit));
+  return wrap_index<wt>(j, level.height) * level.width + wrap_index<ws>(i, level.width);
+}
+
+// Float bilinear: texel centres at half-integers, weights in float.
+template <Wrap ws, Wrap wt>
+RgbaF bilinearf(const Texture::Level& level, float s, float t) {
+  float u = std::clamp(s * static_cast<float>(level.width) - 0.5f, -kCoordinateLimit, kCoordinateLimit);
+  float v = std::clamp(t * static_cast<float>(level.height) - 0.5f, -kCoordinateLimit, kCoordinateLimit);
+  if (!(u == u)) u = 0.0f;  // NaN
+  if (!(v == v)) v = 0.0f;
+  float fu = std::floor(u), fv = std::floor(v);
+  float a = u - fu, b = v - fv;
+  i32x4 idx{static_cast<std::int32_t>(fu), static_cast<std::int32_t>(fu) + 1, static_cast<std::int32_t>(fv),
+            static_cast<std::int32_t>(fv) + 1};
+  i32x4 xs = wrap_index<ws>(idx, level.width), ys = wrap_index<wt>(idx, level.height);
+  auto at = [&](int x, int y) { return level.texelsf[static_cast<std::size_t>(y) * level.width + x]; };
+  RgbaF p00 = at(xs[0], ys[2]), p10 = at(xs[1], ys[2]), p01 = at(xs[0], ys[3]), p11 = at(xs[1], ys[3]);
+  auto mix = [&](float c00, float c10, float c01, float c11) {
+    float r0 = c00 + (c10 - c00) * a, r1 = c01 + (c11 - c01) * a;
+    return r0 + (r1 - r0) * b;
+  };
+  return {mix(p00.r, p10.r, p01.r, p11.r), mix(p00.g, p10.g, p01.g, p11.g), mix(p00.b, p10.b, p01.b, p11.b),
+          mix(p00.a, p10.a, p01.a, p11.a)};
+}
+
+void set_lane(QuadTexels& out, int k, const RgbaF& c) {
+  out.r[k] = c.r;
+  out.g[k] = c.g;
+  out.b[k] = c.b;
+  out.a[k] = c.a;
+}
+
+// The two mip levels to blend and the weight of the upper one, for trilinear filtering.
+struct MipChoice {
+  int lower = 0, upper = 0;
+  float weight = 0.0f;
+};
+
+MipChoice choose_levels(const Texture& texture, const QuadCoords& q) {
+  MipChoice m;
+  float lambda = level_of_detail(q, texture.width(), texture.height());
+  if (!(lambda > 0.0f)) return m;  // magnification: level 0, bilinear
+  const float max_level = static_cast<float>(texture.level_count() - 1);
+  lambda = lambda < max_level ? lambda : max_level;
+  float d = std::floor(lambda);
+  m.lower = static_cast<int>(d);
+  m.upper = std::min(m.lower + 1, texture.level_count() - 1);
+  m.weight = lambda - d;
+  return m;
+}
+
+template <Filter filter, Wrap ws, Wrap wt, Texture::Format format>
+void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, QuadTexels& out) {
+  const Texture::Level& base = texture.level(0);
+  if constexpr (format == Texture::Format::kRgba8) {
+    u32x4 packed{};
+    if constexpr (filter == Filter::kNearest) {
+      i32x4 offsets = nearest_offsets<ws, wt>(base, q);
+      for (int k = 0; k < 4; ++k)
+        if (mask & (1u << k)) packed[k] = base.texels8[static_cast<std::size_t>(offsets[k])];
+    } else {
+      MipChoice mip;
+      if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
+      const Texture::Level& l0 = texture.level(mip.lower);
+      const BilinearTaps<ws, wt> taps0(l0, q);
+      // The weight of the upper level is quantised to 1/256 like the bilinear weights.
+      const std::uint32_t weight = static_cast<std::uint32_t>(mip.weight * 256.0f);
+      if (weight == 0) {
+        for (int k = 0; k < 4; ++k)
+          if (mask & (1u << k)) packed[k] = taps0.filter(l0.texels8.data(), k);
+      } else {
+        const Texture::Level& l1 = texture.level(mip.upper);
+        const BilinearTaps<ws, wt> taps1(l1, q);
+        for (int k = 0; k < 4; ++k)
+          if (mask & (1u << k))
+            packed[k] = lerp8(taps0.filter(l0.texels8.data(), k), taps1.filter(l1.texels8.data(), k), weight);
+      }
+    }
+    unpack(packed, out);
+  } else {
+    if constexpr (filter == Filter::kNearest) {
+      i32x4 offsets = nearest_offsets<ws, wt>(base, q);
+      for (int k = 0; k < 4; ++k)
+        if (mask & (1u << k)) set_lane(out, k, base.texelsf[static_cast<std::size_t>(offsets[k])]);
+    } else {
+      MipChoice mip;
+      if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
+      const Texture::Level& l0 = texture.level(mip.lower);
+      const Texture::Level& l1 = texture.level(mip.upper);
+      for (int k = 0; k < 4; ++k) {
+        if (!(mask & (1u << k))) continue;
+        RgbaF c = bilinearf<ws, wt>(l0, q.s[k], q.t[k]);
+        if (mip.weight != 0.0f) {
+          RgbaF d = bilinearf<ws, wt>(l1, q.s[k], q.t[k]);
+          float f = mip.weight;
+          c = {c.r + (d.r - c.r) * f, c.g + (d.g - c.g) * f, c.b + (d.b - c.b) * f, c.a + (d.a - c.a) * f};
+        }
+        set_lane(out, k, c);
+      }
+    }
+  }
+}
 
 template <Filter f, Wrap ws, Wrap wt>
 SampleQuadFn by_format(Texture::Format format) {
@@ -20,6 +182,20 @@ SampleQuadFn by_wrap(Texture::Format format, Wrap ws, Wrap wt) {
 }
 
 }  // namespace
+
+float level_of_detail(const QuadCoords& q, int width, int height) {
+  float dsx = (q.s[kQuadRight] - q.s[kQuadRef]) * static_cast<float>(width);
+  float dtx = (q.t[kQuadRight] - q.t[kQuadRef]) * static_cast<float>(height);
+  float dsy = (q.s[kQuadOther] - q.s[kQuadRef]) * static_cast<float>(width);
+  float dty = (q.t[kQuadOther] - q.t[kQuadRef]) * static_cast<float>(height);
+  float rho_x2 = dsx * dsx + dtx * dtx, rho_y2 = dsy * dsy + dty * dty;
+  float rho2 = rho_x2 > rho_y2 ? rho_x2 : rho_y2;
+  if (!(rho2 > 0.0f)) return -128.0f;  // zero or NaN derivatives: magnification
+  if (rho2 > 3.0e38f) rho2 = 3.0e38f;
+  std::int32_t bits;
+  std::memcpy(&bits, &rho2, sizeof bits);
+  return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
+}
 
 SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   // Without a mip chain, trilinear filtering is bilinear (GL would call the texture incomplete; we are kinder).

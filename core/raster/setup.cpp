@@ -32,6 +32,10 @@ bool finite(const glm::vec4& c) {
   return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
 }
 
+glm::vec2 guard_band_scale(int width, int height) {
+  return {kGuardBandPixels / (0.5f * static_cast<float>(width)), kGuardBandPixels / (0.5f * static_cast<float>(height))};
+}
+
 ClipVertex lerp(const ClipVertex& from, const ClipVertex& to, float t) {
   ClipVertex v;
   v.clip = from.clip + t * (to.clip - from.clip);
@@ -75,14 +79,21 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
   bool front = ccw;  // front_ccw is folded into cull_front / cull_back by the caller
   if ((front && target.cull_front) || (!front && target.cull_back)) return;
 
-  TriangleCoverage tri;
   std::int32_t min_x = std::min({w[0].fx, w[1].fx, w[2].fx}), max_x = std::max({w[0].fx, w[1].fx, w[2].fx});
   std::int32_t min_y = std::min({w[0].fy, w[1].fy, w[2].fy}), max_y = std::max({w[0].fy, w[1].fy, w[2].fy});
-  tri.x0 = std::max(0, ceil_div(min_x, kSubpixelOne));
-  tri.y0 = std::max(0, ceil_div(min_y, kSubpixelOne));
-  tri.x1 = std::min(target.width - 1, floor_div(max_x, kSubpixelOne));
-  tri.y1 = std::min(target.height - 1, floor_div(max_y, kSubpixelOne));
-  if (tri.x0 > tri.x1 || tri.y0 > tri.y1) return;
+  const std::int32_t x0 = std::max(0, ceil_div(min_x, kSubpixelOne));
+  const std::int32_t y0 = std::max(0, ceil_div(min_y, kSubpixelOne));
+  const std::int32_t x1 = std::min(target.width - 1, floor_div(max_x, kSubpixelOne));
+  const std::int32_t y1 = std::min(target.height - 1, floor_div(max_y, kSubpixelOne));
+  if (x0 > x1 || y0 > y1) return;
+
+  // From here on the triangle is kept: build its records in place.
+  TriangleCoverage& tri = coverage.emplace_back();
+  TriangleAttributes& attr = attributes.emplace_back();
+  tri.x0 = x0;
+  tri.y0 = y0;
+  tri.x1 = x1;
+  tri.y1 = y1;
 
   int order[3] = {0, 1, 2};
   if (!ccw) std::swap(order[1], order[2]);
@@ -97,7 +108,6 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
     tri.c[e] = inclusive ? c : c - 1;
   }
 
-  TriangleAttributes attr;
   attr.x0 = w[0].x;
   attr.y0 = w[0].y;
   float dx1 = w[1].x - w[0].x, dy1 = w[1].y - w[0].y, dx2 = w[2].x - w[0].x, dy2 = w[2].y - w[0].y;
@@ -120,11 +130,15 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
     for (int c = 0; c < 2; ++c)
       attr.planes[p++] = plane(v[0]->tex[u][c] * w[0].oow, v[1]->tex[u][c] * w[1].oow, v[2]->tex[u][c] * w[2].oow);
   }
-  coverage.push_back(tri);
-  attributes.push_back(attr);
 }
 
 }  // namespace
+
+unsigned clip_codes(const glm::vec4& clip, int width, int height) {
+  if (!finite(clip)) return kNotFinite;
+  glm::vec2 g = guard_band_scale(width, height);
+  return outcode(clip, 1.0f, 1.0f) | (outcode(clip, g.x, g.y) << kOutsideGuardBandShift);
+}
 
 AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{}, unit_count(0) {
   bool any_texture = false;
@@ -144,19 +158,19 @@ AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
                     std::vector<TriangleAttributes>& attributes) {
-  if (!finite(v0.clip) || !finite(v1.clip) || !finite(v2.clip)) return;
+  const unsigned any = v0.clip_codes | v1.clip_codes | v2.clip_codes;
+  if (any & kNotFinite) return;
   // Trivially outside one side of the view volume: nothing to draw.
-  if (outcode(v0.clip, 1.0f, 1.0f) & outcode(v1.clip, 1.0f, 1.0f) & outcode(v2.clip, 1.0f, 1.0f)) return;
-
-  const float gx = kGuardBandPixels / (0.5f * static_cast<float>(target.width));
-  const float gy = kGuardBandPixels / (0.5f * static_cast<float>(target.height));
-  unsigned crossing = outcode(v0.clip, gx, gy) | outcode(v1.clip, gx, gy) | outcode(v2.clip, gx, gy);
+  if (v0.clip_codes & v1.clip_codes & v2.clip_codes & 0x3Fu) return;
+  const unsigned crossing = any >> kOutsideGuardBandShift;
   if (crossing == 0) {
     const ClipVertex* v[3] = {&v0, &v1, &v2};
     emit(v, target, layout, coverage, attributes);
     return;
   }
 
+  const glm::vec2 g = guard_band_scale(target.width, target.height);
+  const float gx = g.x, gy = g.y;
   // Sutherland–Hodgman against the crossed planes only. Each intersection is computed from the inside vertex
   // towards the outside one, so that two triangles sharing a clipped edge get bit-identical new vertices.
   ClipVertex buffers[2][3 + kPlaneCount];

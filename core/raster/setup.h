@@ -65,8 +65,14 @@ struct SetupTarget {
   bool cull_back;
 };
 
+// Bits 0–5: outside the view volume's near, far, left, right, bottom or top plane; bits 8–13: outside the
+// guard band (with near and far repeated), where x/y clipping is needed. NaN or infinite coordinates set bit 16.
+inline constexpr unsigned kOutsideGuardBandShift = 8;
+inline constexpr unsigned kNotFinite = 1u << 16;
+unsigned clip_codes(const glm::vec4& clip, int width, int height);
+
 // Sets up one triangle, clipping it first if it leaves the guard band or crosses the near or far plane; appends
-// zero to seven triangles to the outputs.
+// zero to seven triangles to the outputs. The vertices' clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
                     std::vector<TriangleAttributes>& attributes);

@@ -25,6 +25,7 @@ struct VertexArrays {
 
 struct ClipVertex {
   glm::vec4 clip;
+  unsigned clip_codes;  // planes this vertex is outside of (setup.h); set after the vertex stage
   glm::vec4 colour;
   glm::vec2 tex[kMaxTextureUnits];
 };
