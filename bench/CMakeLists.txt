@@ -1,2 +1,5 @@
 add_executable(bench_raster bench_raster.cpp)
 target_link_libraries(bench_raster PRIVATE urushi::cli urushi::options benchmark::benchmark)
+
+add_executable(bench_obj bench_obj.cpp)
+target_link_libraries(bench_obj PRIVATE urushi::geometry urushi::options benchmark::benchmark)

@@ -1,0 +1,3 @@
+urushi_module(geometry
+  SOURCES mesh.cpp obj.cpp polygon.cpp profile.cpp shapes.cpp
+  DEPENDS urushi::base glm::glm)
