@@ -6,6 +6,7 @@
 #include "core/geometry/obj.h"
 #include "core/geometry/shapes.h"
 #include "core/image/image_io.h"
+#include "core/raster/setup.h"
 
 namespace urushi::cli {
 namespace {
