@@ -18,7 +18,9 @@ constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 
 // The triangles one chunk of the index buffer set up, and their bins: the triangles touching tile t are
 // entries[offsets[t] .. offsets[t+1]), in submission order.
-struct Chunk {
+// Aligned to keep chunks that different threads fill off each other's cache lines: emplace_back writes the
+// vectors' headers for every triangle, and false sharing there once cost half the setup's speed.
+struct alignas(128) Chunk {
   std::vector<TriangleCoverage> coverage;
   std::vector<TriangleAttributes> attributes;
   std::vector<std::uint32_t> offsets;
@@ -32,9 +34,70 @@ struct UnitProgram {
   int plane;  // of s/w; t/w follows
 };
 
+inline bool depth_passes(DepthFunc func, float z, float stored) {
+  switch (func) {
+    case DepthFunc::kLess: return z < stored;
+    case DepthFunc::kLequal: return z <= stored;
+    case DepthFunc::kAlways: return true;
+  }
+  return true;
+}
+
+inline float clamp_depth(float z) { return z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f; }  // NaN → 0
+
+// Window z at pixel (x, y), in this association so that a row can hoist a0 + ay·y.
+inline float depth_at(const Plane& z, int x, int y) {
+  return clamp_depth((z.a0 + z.ay * static_cast<float>(y)) + z.ax * static_cast<float>(x));
+}
+
+// The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
+// `ids` (indexed by window x + kTileSize·y, already offset by the tile's origin) the triangle whose fragment
+// last passed. Specialised per depth state, so the inner loop carries no state.
+template <DepthFunc func, bool test, bool write>
+void cover(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Framebuffer& fb, std::uint32_t* ids,
+           std::uint32_t id) {
+  const std::int64_t sx0 = std::int64_t{tri.a[0]} * kSubpixelOne, sx1 = std::int64_t{tri.a[1]} * kSubpixelOne,
+                     sx2 = std::int64_t{tri.a[2]} * kSubpixelOne;
+  const std::int64_t sy0 = std::int64_t{tri.b[0]} * kSubpixelOne, sy1 = std::int64_t{tri.b[1]} * kSubpixelOne,
+                     sy2 = std::int64_t{tri.b[2]} * kSubpixelOne;
+  std::int64_t r0 = tri.c[0] + sx0 * x0 + sy0 * y0, r1 = tri.c[1] + sx1 * x0 + sy1 * y0,
+               r2 = tri.c[2] + sx2 * x0 + sy2 * y0;
+  const float zx = tri.z.ax;
+  for (int y = y0; y <= y1; ++y, r0 += sy0, r1 += sy1, r2 += sy2) {
+    std::int64_t e0 = r0, e1 = r1, e2 = r2;
+    float* depth = fb.depth_row(y);
+    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y) * kTileSize;
+    const float z_row = tri.z.a0 + tri.z.ay * static_cast<float>(y);
+    for (int x = x0; x <= x1; ++x, e0 += sx0, e1 += sx1, e2 += sx2) {
+      if ((e0 | e1 | e2) < 0) continue;
+      const float z = clamp_depth(z_row + zx * static_cast<float>(x));
+      if (test && !depth_passes(func, z, depth[x])) continue;
+      if (write) depth[x] = z;
+      id_row[x] = id;
+    }
+  }
+}
+
+using CoverFn = void (*)(const TriangleCoverage&, int, int, int, int, Framebuffer&, std::uint32_t*, std::uint32_t);
+
+template <DepthFunc func>
+CoverFn select_cover(bool test, bool write) {
+  if (!test) return &cover<func, false, false>;
+  return write ? &cover<func, true, true> : &cover<func, true, false>;
+}
+
+CoverFn select_cover(const DrawState& s) {
+  switch (s.depth_func) {
+    case DepthFunc::kLess: return select_cover<DepthFunc::kLess>(s.depth_test, s.depth_write);
+    case DepthFunc::kLequal: return select_cover<DepthFunc::kLequal>(s.depth_test, s.depth_write);
+    case DepthFunc::kAlways: return select_cover<DepthFunc::kAlways>(s.depth_test, s.depth_write);
+  }
+  return nullptr;
+}
+
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
-  explicit FragmentProgram(const DrawState& state) : layout(state) {
+  explicit FragmentProgram(const DrawState& state) : layout(state), cover(select_cover(state)) {
     int plane = 1 + (layout.colour ? 4 : 0);
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
@@ -44,6 +107,7 @@ struct FragmentProgram {
     }
   }
   AttributeLayout layout;
+  CoverFn cover;
   UnitProgram units[kMaxTextureUnits]{};
 };
 
@@ -164,17 +228,6 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
   }
 }
 
-inline bool depth_passes(DepthFunc func, float z, float stored) {
-  switch (func) {
-    case DepthFunc::kLess: return z < stored;
-    case DepthFunc::kLequal: return z <= stored;
-    case DepthFunc::kAlways: return true;
-  }
-  return true;
-}
-
-inline float clamp_depth(float z) { return z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f; }  // NaN → 0
-
 }  // namespace
 
 struct Rasterizer::Impl {
@@ -293,7 +346,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
       const int x0 = std::max(tri.x0, tx0), x1 = std::min(tri.x1, tx1);
       const int y0 = std::max(tri.y0, ty0), y1 = std::min(tri.y1, ty1);
       if (x0 > x1 || y0 > y1) continue;
-      std::int64_t step_x[3], step_y[3], row[3];
+      std::int64_t step_x[3], step_y[3];
       for (int k = 0; k < 3; ++k) {
         step_x[k] = std::int64_t{tri.a[k]} * kSubpixelOne;
         step_y[k] = std::int64_t{tri.b[k]} * kSubpixelOne;
@@ -304,25 +357,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
         dirty_x1 = std::max(dirty_x1, x1);
         dirty_y1 = std::max(dirty_y1, y1);
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-        for (int k = 0; k < 3; ++k) row[k] = tri.c[k] + step_x[k] * x0 + step_y[k] * y0;
-        for (int y = y0; y <= y1; ++y) {
-          std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-          float* depth = fb.depth_row(y);
-          std::uint32_t* id_row = ids.data() + static_cast<std::ptrdiff_t>(y - ty0) * kTileSize - tx0;
-          for (int x = x0; x <= x1; ++x) {
-            if ((e0 | e1 | e2) >= 0) {
-              float z = clamp_depth(tri.z.a0 + tri.z.ax * static_cast<float>(x) + tri.z.ay * static_cast<float>(y));
-              if (!test || depth_passes(state.depth_func, z, depth[x])) {
-                if (write_depth) depth[x] = z;
-                id_row[x] = id;
-              }
-            }
-            e0 += step_x[0];
-            e1 += step_x[1];
-            e2 += step_x[2];
-          }
-          for (int k = 0; k < 3; ++k) row[k] += step_y[k];
-        }
+        program.cover(tri, x0, y0, x1, y1, fb, ids.data() - static_cast<std::ptrdiff_t>(ty0) * kTileSize - tx0, id);
       } else {
         const TriangleAttributes& attr = chunk.attributes[index];
         for (int qy = y0 & ~1; qy <= y1; qy += 2) {
@@ -335,7 +370,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
               bool inside = true;
               for (int i = 0; i < 3; ++i) inside &= tri.c[i] + step_x[i] * x + step_y[i] * y >= 0;
               if (!inside) continue;
-              z[k] = clamp_depth(tri.z.a0 + tri.z.ax * static_cast<float>(x) + tri.z.ay * static_cast<float>(y));
+              z[k] = depth_at(tri.z, x, y);
               if (test && !depth_passes(state.depth_func, z[k], fb.depth_row(y)[x])) continue;
               mask |= 1u << k;
             }
