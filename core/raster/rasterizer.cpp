@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "core/raster/sampler.h"
@@ -22,7 +23,10 @@ constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 // vectors' headers for every triangle, and false sharing there once cost half the setup's speed.
 struct alignas(128) Chunk {
   std::vector<TriangleCoverage> coverage;
-  std::vector<TriangleAttributes> attributes;
+  std::vector<float> attributes;  // AttributeLayout::stride() floats per triangle
+  TriangleAttributes attributes_of(std::size_t i, int stride) const {
+    return {attributes.data() + i * static_cast<std::size_t>(stride)};
+  }
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint16_t> entries;
 };
@@ -51,34 +55,92 @@ inline float depth_at(const Plane& z, int x, int y) {
 }
 
 // The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
-// `ids` (indexed by window x + kTileSize·y, already offset by the tile's origin) the triangle whose fragment
+// `ids` (its slot for pixel (x0, y0); rows kTileSize apart) the triangle whose fragment
 // last passed. Specialised per depth state, so the inner loop carries no state.
 template <DepthFunc func, bool test, bool write>
-void cover(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Framebuffer& fb, std::uint32_t* ids,
-           std::uint32_t id) {
+inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint32_t id) {
+  if (test && !depth_passes(func, z, depth)) return;
+  if (write) depth = z;
+  id_slot = id;
+}
+
+// Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
+template <DepthFunc func, bool test, bool write>
+void cover_large(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Framebuffer& fb,
+                 std::uint32_t* ids, std::uint32_t id) {  // ids: the slot of pixel (x0, y0)
   const std::int64_t sx0 = std::int64_t{tri.a[0]} * kSubpixelOne, sx1 = std::int64_t{tri.a[1]} * kSubpixelOne,
                      sx2 = std::int64_t{tri.a[2]} * kSubpixelOne;
   const std::int64_t sy0 = std::int64_t{tri.b[0]} * kSubpixelOne, sy1 = std::int64_t{tri.b[1]} * kSubpixelOne,
                      sy2 = std::int64_t{tri.b[2]} * kSubpixelOne;
   std::int64_t r0 = tri.c[0] + sx0 * x0 + sy0 * y0, r1 = tri.c[1] + sx1 * x0 + sy1 * y0,
                r2 = tri.c[2] + sx2 * x0 + sy2 * y0;
-  const float zx = tri.z.ax;
   for (int y = y0; y <= y1; ++y, r0 += sy0, r1 += sy1, r2 += sy2) {
     std::int64_t e0 = r0, e1 = r1, e2 = r2;
-    float* depth = fb.depth_row(y);
-    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y) * kTileSize;
+    float* depth = fb.depth_row(y) + x0;
+    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
     const float z_row = tri.z.a0 + tri.z.ay * static_cast<float>(y);
     for (int x = x0; x <= x1; ++x, e0 += sx0, e1 += sx1, e2 += sx2) {
       if ((e0 | e1 | e2) < 0) continue;
-      const float z = clamp_depth(z_row + zx * static_cast<float>(x));
-      if (test && !depth_passes(func, z, depth[x])) continue;
-      if (write) depth[x] = z;
-      id_row[x] = id;
+      cover_pixel<func, test, write>(clamp_depth(z_row + tri.z.ax * static_cast<float>(x)), depth[x - x0],
+                                     id_row[x - x0], id);
     }
   }
 }
 
-using CoverFn = void (*)(const TriangleCoverage&, int, int, int, int, Framebuffer&, std::uint32_t*, std::uint32_t);
+// The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
+// `ids` (its slot for pixel (x0, y0); rows kTileSize apart) the triangle whose fragment
+// last passed. Four pixels of a row at a time in 32-bit lanes (see TriangleCoverage); specialised per depth
+// state, so that the inner loop carries no state. `tile_x1` bounds the vector stores: pixels right of the tile
+// belong to another thread.
+template <DepthFunc func, bool test, bool write>
+void cover(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, int tile_x1, Framebuffer& fb,
+           std::uint32_t* ids, std::uint32_t id) {
+  if (!tri.small) return cover_large<func, test, write>(tri, x0, y0, x1, y1, fb, ids, id);
+  using simd::f32x4;
+  using simd::i32x4;
+  const i32x4 lane{0, 1, 2, 3};
+  const f32x4 lanef{0, 1, 2, 3};
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
+               r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
+  const i32x4 step0 = lane * tri.a[0], step1 = lane * tri.a[1], step2 = lane * tri.a[2];
+  const std::int32_t a4_0 = 4 * tri.a[0], a4_1 = 4 * tri.a[1], a4_2 = 4 * tri.a[2];
+  const f32x4 zx = f32x4{} + tri.z.ax;
+  for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
+    i32x4 e0 = r0 + step0, e1 = r1 + step1, e2 = r2 + step2;
+    float* depth = fb.depth_row(y) + x0;
+    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
+    const float z_row = tri.z.a0 + tri.z.ay * static_cast<float>(y);
+    for (int x = x0, i = 0; x <= x1; x += 4, i += 4, e0 += a4_0, e1 += a4_1, e2 += a4_2) {
+      i32x4 inside = ((e0 | e1 | e2) >= 0) & ((lane + x) <= x1);
+      if (!simd::any(inside)) continue;
+      const f32x4 z = simd::clamp(z_row + zx * (lanef + static_cast<float>(x)), 0.0f, 1.0f);
+      if (x + 3 <= tile_x1) {
+        f32x4 d;
+        std::memcpy(&d, depth + i, sizeof d);
+        i32x4 pass = inside;
+        if constexpr (test) {
+          if constexpr (func == DepthFunc::kLess) pass &= z < d;
+          if constexpr (func == DepthFunc::kLequal) pass &= z <= d;
+        }
+        if constexpr (write) {
+          d = pass ? z : d;
+          std::memcpy(depth + i, &d, sizeof d);
+        }
+        i32x4 old;
+        std::memcpy(&old, id_row + i, sizeof old);
+        old = pass ? static_cast<std::int32_t>(id) : old;
+        std::memcpy(id_row + i, &old, sizeof old);
+      } else {
+        for (int k = 0; k < 4; ++k)
+          if (inside[k]) cover_pixel<func, test, write>(z[k], depth[i + k], id_row[i + k], id);
+      }
+    }
+  }
+}
+
+using CoverFn = void (*)(const TriangleCoverage&, int, int, int, int, int, Framebuffer&, std::uint32_t*,
+                         std::uint32_t);
 
 template <DepthFunc func>
 CoverFn select_cover(bool test, bool write) {
@@ -147,21 +209,24 @@ inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p) 
 }
 
 // Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
-void shade_quad(const FragmentProgram& program, const TriangleAttributes& attr, int qx, int qy, unsigned mask,
+void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask,
                 QuadColour& out) {
-  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0;
-  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0;
-  auto eval = [&](const Plane& p) { return p.a0 + p.ax * dx + p.ay * dy; };
-  const f32x4 w = 1.0f / eval(attr.planes[0]);
+  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0();
+  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0();
+  auto eval = [&](int k) {
+    const Plane p = attr.plane(k);
+    return p.a0 + p.ax * dx + p.ay * dy;
+  };
+  const f32x4 w = 1.0f / eval(0);
   if (program.layout.colour) {
-    out = {eval(attr.planes[1]) * w, eval(attr.planes[2]) * w, eval(attr.planes[3]) * w, eval(attr.planes[4]) * w};
+    out = {eval(1) * w, eval(2) * w, eval(3) * w, eval(4) * w};
   } else {
     const f32x4 one = f32x4{} + 1.0f;
     out = {one, one, one, one};
   }
   for (int u = 0; u < program.layout.unit_count; ++u) {
     const UnitProgram& unit = program.units[u];
-    const sampling::QuadCoords q{eval(attr.planes[unit.plane]) * w, eval(attr.planes[unit.plane + 1]) * w};
+    const sampling::QuadCoords q{eval(unit.plane) * w, eval(unit.plane + 1) * w};
     sampling::QuadTexels texel;
     unit.sample(*unit.texture, q, mask, texel);
     apply_env(unit.env, texel, out);
@@ -357,9 +422,10 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
         dirty_x1 = std::max(dirty_x1, x1);
         dirty_y1 = std::max(dirty_y1, y1);
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-        program.cover(tri, x0, y0, x1, y1, fb, ids.data() - static_cast<std::ptrdiff_t>(ty0) * kTileSize - tx0, id);
+        program.cover(tri, x0, y0, x1, y1, tx1, fb,
+                      ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
       } else {
-        const TriangleAttributes& attr = chunk.attributes[index];
+        const TriangleAttributes attr = chunk.attributes_of(index, program.layout.stride());
         for (int qy = y0 & ~1; qy <= y1; qy += 2) {
           for (int qx = x0 & ~1; qx <= x1; qx += 2) {
             unsigned mask = 0;
@@ -407,7 +473,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
           for (int j = k; j < 4; ++j)
             if (id[j] == id[k]) mask |= 1u << j;
           done |= mask;
-          const TriangleAttributes& attr = chunks[id[k] >> 16].attributes[id[k] & 0xFFFFu];
+          const TriangleAttributes attr = chunks[id[k] >> 16].attributes_of(id[k] & 0xFFFFu, program.layout.stride());
           QuadColour colour;
           shade_quad(program, attr, qx, qy, mask, colour);
           if (fb.format() == Framebuffer::Format::kRgba8) {

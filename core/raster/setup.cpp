@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace urushi {
 namespace {
@@ -50,6 +51,7 @@ std::int32_t snap(float window) {
 
 std::int32_t floor_div(std::int32_t a, std::int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int32_t ceil_div(std::int32_t a, std::int32_t b) { return -floor_div(-a, b); }
+std::int64_t floor_div64(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 struct WindowVertex {
   float x, y, z, oow;
@@ -70,7 +72,7 @@ WindowVertex to_window(const ClipVertex& v, const SetupTarget& target) {
 }
 
 void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout,
-          std::vector<TriangleCoverage>& coverage, std::vector<TriangleAttributes>& attributes) {
+          std::vector<TriangleCoverage>& coverage, std::vector<float>& attributes) {
   WindowVertex w[3] = {to_window(*v[0], target), to_window(*v[1], target), to_window(*v[2], target)};
   std::int64_t area = std::int64_t{w[1].fx - w[0].fx} * (w[2].fy - w[0].fy) -
                       std::int64_t{w[2].fx - w[0].fx} * (w[1].fy - w[0].fy);
@@ -89,7 +91,9 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
 
   // From here on the triangle is kept: build its records in place.
   TriangleCoverage& tri = coverage.emplace_back();
-  TriangleAttributes& attr = attributes.emplace_back();
+  const std::size_t start = attributes.size();
+  attributes.resize(start + static_cast<std::size_t>(layout.stride()));
+  float* attr = attributes.data() + start;
   tri.x0 = x0;
   tri.y0 = y0;
   tri.x1 = x1;
@@ -107,9 +111,17 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
     tri.b[e] = eb;
     tri.c[e] = inclusive ? c : c - 1;
   }
+  tri.small = true;
+  for (int e = 0; e < 3; ++e) {
+    std::int64_t k0 = floor_div64(tri.c[e], kSubpixelOne) + std::int64_t{tri.a[e]} * x0 + std::int64_t{tri.b[e]} * y0;
+    std::int64_t reach = std::llabs(k0) + std::llabs(std::int64_t{tri.a[e]}) * (x1 - x0 + 4) +
+                         std::llabs(std::int64_t{tri.b[e]}) * (y1 - y0 + 1);
+    tri.small = tri.small && reach < (std::int64_t{1} << 30);
+    tri.k0[e] = tri.small ? static_cast<std::int32_t>(k0) : 0;
+  }
 
-  attr.x0 = w[0].x;
-  attr.y0 = w[0].y;
+  attr[0] = w[0].x;
+  attr[1] = w[0].y;
   float dx1 = w[1].x - w[0].x, dy1 = w[1].y - w[0].y, dx2 = w[2].x - w[0].x, dy2 = w[2].y - w[0].y;
   float det = dx1 * dy2 - dx2 * dy1;
   float inv_det = det != 0.0f ? 1.0f / det : 0.0f;
@@ -117,18 +129,24 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
     float d1 = f1 - f0, d2 = f2 - f0;
     return Plane{f0, (d1 * dy2 - d2 * dy1) * inv_det, (d2 * dx1 - d1 * dx2) * inv_det};
   };
+  float* out = attr + 2;
+  auto store = [&](const Plane& p) {
+    out[0] = p.a0;
+    out[1] = p.ax;
+    out[2] = p.ay;
+    out += 3;
+  };
   tri.z = plane(w[0].z, w[1].z, w[2].z);
   tri.z.a0 -= tri.z.ax * (w[0].x - 0.5f) + tri.z.ay * (w[0].y - 0.5f);  // depth planes start at pixel (0, 0)
-  int p = 0;
-  attr.planes[p++] = plane(w[0].oow, w[1].oow, w[2].oow);
+  store(plane(w[0].oow, w[1].oow, w[2].oow));
   if (layout.colour) {
     for (int c = 0; c < 4; ++c)
-      attr.planes[p++] = plane(v[0]->colour[c] * w[0].oow, v[1]->colour[c] * w[1].oow, v[2]->colour[c] * w[2].oow);
+      store(plane(v[0]->colour[c] * w[0].oow, v[1]->colour[c] * w[1].oow, v[2]->colour[c] * w[2].oow));
   }
   for (int k = 0; k < layout.unit_count; ++k) {
     int u = layout.units[k];
     for (int c = 0; c < 2; ++c)
-      attr.planes[p++] = plane(v[0]->tex[u][c] * w[0].oow, v[1]->tex[u][c] * w[1].oow, v[2]->tex[u][c] * w[2].oow);
+      store(plane(v[0]->tex[u][c] * w[0].oow, v[1]->tex[u][c] * w[1].oow, v[2]->tex[u][c] * w[2].oow));
   }
 }
 
@@ -157,7 +175,7 @@ AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{
 
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
-                    std::vector<TriangleAttributes>& attributes) {
+                    std::vector<float>& attributes) {
   const unsigned any = v0.clip_codes | v1.clip_codes | v2.clip_codes;
   if (any & kNotFinite) return;
   // Trivially outside one side of the view volume: nothing to draw.

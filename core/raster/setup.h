@@ -33,20 +33,31 @@ struct Plane {
   float a0, ax, ay;
 };
 
-// What the coverage and depth pass needs: about 70 bytes per triangle.
+// What the coverage and depth pass needs: 96 bytes per triangle.
+//
+// Pixel (i, j) is inside when every E = 256·(a·i + b·j) + c ≥ 0. Because c = 256·⌊c/256⌋ + r with 0 ≤ r < 256,
+// that is exactly K = a·i + b·j + ⌊c/256⌋ ≥ 0: the same test in whole pixels. For all but huge triangles K fits
+// 32 bits over the bounding box, measured from its corner (k0 = K at (x0, y0)); `small` says so, and lets the
+// tile pass test four pixels at a time in 32-bit lanes.
 struct TriangleCoverage {
   std::int64_t c[3];            // edge constants at the pixel (0, 0), tie rule folded in
-  std::int32_t a[3], b[3];      // edge coefficients per 1/256 pixel
+  std::int32_t a[3], b[3];      // edge coefficients per 1/256 pixel, and per pixel in K
+  std::int32_t k0[3];           // K at (x0, y0), when small
   std::int32_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
   Plane z;
+  bool small;
 };
 
-// The interpolated attributes, read only for visible pixels. Index: 0 = 1/w, 1..4 = colour/w, then s/w and t/w
-// for each enabled texture unit in order.
+// The interpolated attributes, read only for visible pixels: AttributeLayout::stride() floats per triangle, the
+// planes' origin (x0, y0) in window coordinates and then a0, ax, ay of each plane. Plane 0 is 1/w, planes 1–4
+// colour/w when the layout has colour, then s/w and t/w for each enabled texture unit in order. Only the
+// planes a draw reads are stored, to keep setup's memory traffic small.
 inline constexpr int kMaxPlanes = 1 + 4 + 2 * kMaxTextureUnits;
 struct TriangleAttributes {
-  float x0, y0;  // the planes' origin, in window coordinates
-  Plane planes[kMaxPlanes];
+  const float* data;
+  float x0() const { return data[0]; }
+  float y0() const { return data[1]; }
+  Plane plane(int k) const { return {data[2 + 3 * k], data[3 + 3 * k], data[4 + 3 * k]}; }
 };
 
 // Which attributes the fragment stage reads; fixed per draw.
@@ -56,6 +67,7 @@ struct AttributeLayout {
   int units[kMaxTextureUnits];     // enabled units in order
   int unit_count;
   int plane_count;
+  int stride() const { return 2 + 3 * plane_count; }
 };
 
 struct SetupTarget {
@@ -75,6 +87,6 @@ unsigned clip_codes(const glm::vec4& clip, int width, int height);
 // zero to seven triangles to the outputs. The vertices' clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
-                    std::vector<TriangleAttributes>& attributes);
+                    std::vector<float>& attributes);
 
 }  // namespace urushi

@@ -55,6 +55,17 @@ inline i32x4 clamp(i32x4 x, std::int32_t lo, std::int32_t hi) {
   return up < h ? up : h;
 }
 
+// Whether any lane of a comparison result (0 or all ones per lane) is set.
+inline bool any(i32x4 mask) {
+#if defined(__SSE2__)
+  return _mm_movemask_epi8(reinterpret_cast<__m128i>(mask)) != 0;
+#elif defined(__ARM_NEON)
+  return vmaxvq_u32(reinterpret_cast<uint32x4_t>(mask)) != 0;
+#else
+  return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
+#endif
+}
+
 // Two RGBA8 texels widened to 16-bit lanes: [a.r a.g a.b a.a b.r b.g b.b b.a].
 inline u16x8 widen_pair(std::uint32_t a, std::uint32_t b) {
 #if defined(__SSE2__)
