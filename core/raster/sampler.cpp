@@ -24,13 +24,14 @@ i32x4 wrap_index(i32x4 i, int size) {
   }
 }
 
-// Lane k of the 8-bit channels of `packed` as floats: exactly c/255, as GL's unorm8 conversion.
+// The 8-bit channels of `packed` as floats, c · float(1/255): llvmpipe's unorm8 → float conversion
+// (lp_build_unsigned_norm_to_float multiplies by the rounded reciprocal; it does not divide).
 void unpack(u32x4 packed, QuadTexels& out) {
-  const f32x4 scale = f32x4{} + 255.0f;
-  out.r = __builtin_convertvector(packed & 255u, f32x4) / scale;
-  out.g = __builtin_convertvector((packed >> 8) & 255u, f32x4) / scale;
-  out.b = __builtin_convertvector((packed >> 16) & 255u, f32x4) / scale;
-  out.a = __builtin_convertvector(packed >> 24, f32x4) / scale;
+  const f32x4 scale = f32x4{} + (1.0f / 255.0f);
+  out.r = __builtin_convertvector(packed & 255u, f32x4) * scale;
+  out.g = __builtin_convertvector((packed >> 8) & 255u, f32x4) * scale;
+  out.b = __builtin_convertvector((packed >> 16) & 255u, f32x4) * scale;
+  out.a = __builtin_convertvector(packed >> 24, f32x4) * scale;
 }
 
 // The texel offsets and weights of bilinear filtering in one mip level, for every lane.

@@ -26,7 +26,7 @@ struct QuadCoords {
   f32x4 s, t;
 };
 
-// One float RGBA per lane, channel by channel; for RGBA8 textures the exact texel/255.
+// One float RGBA per lane, channel by channel; for RGBA8 textures texel · float(1/255), as llvmpipe converts.
 struct QuadTexels {
   f32x4 r, g, b, a;
 };
