@@ -340,8 +340,7 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t batch, unsigned) {
     std::size_t begin = batch * kVertexBatch, end = std::min(vertex_count, begin + kVertexBatch);
     run_vertex_stage(vertex_program, in, begin, end, m.vertices.data());
-    for (std::size_t i = begin; i < end; ++i)
-      m.vertices[i].clip_codes = clip_codes(m.vertices[i].clip, target.width(), target.height());
+    for (std::size_t i = begin; i < end; ++i) project_vertex(m.vertices[i], target.width(), target.height());
   });
 
   // 2. Setup and binning, chunk by chunk.
@@ -459,21 +458,23 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   }
 
   if (deferred) {
+    // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
+    static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    const int stride = program.layout.stride();
     for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
+      const std::uint32_t* row0 = ids.data() + static_cast<std::size_t>(qy - ty0) * kTileSize;
+      const std::uint32_t* row1 = row0 + kTileSize;
       for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
-        std::uint32_t id[4];
-        for (int k = 0; k < 4; ++k) {
-          int x = qx + (k & 1), y = qy + (k >> 1);
-          id[k] = (x <= tx1 && y <= ty1) ? ids[static_cast<std::size_t>(y - ty0) * kTileSize + (x - tx0)] : kNoTriangle;
-        }
+        const int i = qx - tx0;
+        const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
         unsigned done = 0;
         for (int k = 0; k < 4; ++k) {
           if (id[k] == kNoTriangle || (done & (1u << k))) continue;
-          unsigned mask = 0;
-          for (int j = k; j < 4; ++j)
+          unsigned mask = 1u << k;
+          for (int j = k + 1; j < 4; ++j)
             if (id[j] == id[k]) mask |= 1u << j;
           done |= mask;
-          const TriangleAttributes attr = chunks[id[k] >> 16].attributes_of(id[k] & 0xFFFFu, program.layout.stride());
+          const TriangleAttributes attr = chunks[id[k] >> 16].attributes_of(id[k] & 0xFFFFu, stride);
           QuadColour colour;
           shade_quad(program, attr, qx, qy, mask, colour);
           if (fb.format() == Framebuffer::Format::kRgba8) {
@@ -488,7 +489,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
               write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), c);
             }
           }
-          shaded_here += static_cast<std::size_t>(__builtin_popcount(mask));
+          shaded_here += kLanes[mask];
         }
       }
     }

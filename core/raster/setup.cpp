@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 namespace urushi {
 namespace {
@@ -51,29 +50,26 @@ std::int32_t snap(float window) {
 
 std::int32_t floor_div(std::int32_t a, std::int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int32_t ceil_div(std::int32_t a, std::int32_t b) { return -floor_div(-a, b); }
-std::int64_t floor_div64(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-struct WindowVertex {
-  float x, y, z, oow;
-  std::int32_t fx, fy;
-};
-
-WindowVertex to_window(const ClipVertex& v, const SetupTarget& target) {
-  float oow = 1.0f / v.clip.w;
-  float half_w = 0.5f * static_cast<float>(target.width), half_h = 0.5f * static_cast<float>(target.height);
+WindowVertex to_window(const glm::vec4& clip, int width, int height) {
+  float oow = 1.0f / clip.w;
+  float half_w = 0.5f * static_cast<float>(width), half_h = 0.5f * static_cast<float>(height);
   WindowVertex w;
-  w.x = v.clip.x * oow * half_w + half_w;
-  w.y = v.clip.y * oow * half_h + half_h;
-  w.z = v.clip.z * oow * 0.5f + 0.5f;
+  w.x = clip.x * oow * half_w + half_w;
+  w.y = clip.y * oow * half_h + half_h;
+  w.z = clip.z * oow * 0.5f + 0.5f;
   w.oow = oow;
   w.fx = snap(w.x);
   w.fy = snap(w.y);
   return w;
 }
 
-void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout,
+// `projected`: the vertices' window coordinates are set (they came straight from the vertex stage).
+void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, const AttributeLayout& layout,
           std::vector<TriangleCoverage>& coverage, std::vector<float>& attributes) {
-  WindowVertex w[3] = {to_window(*v[0], target), to_window(*v[1], target), to_window(*v[2], target)};
+  WindowVertex w[3];
+  for (int i = 0; i < 3; ++i)
+    w[i] = projected ? v[i]->window : to_window(v[i]->clip, target.width, target.height);
   std::int64_t area = std::int64_t{w[1].fx - w[0].fx} * (w[2].fy - w[0].fy) -
                       std::int64_t{w[2].fx - w[0].fx} * (w[1].fy - w[0].fy);
   if (area == 0) return;
@@ -111,13 +107,14 @@ void emit(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayo
     tri.b[e] = eb;
     tri.c[e] = inclusive ? c : c - 1;
   }
-  tri.small = true;
+  // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the three pixels a
+  // vector may overshoot it by) is below (|a| + |b|)·1027 < 2^30.
+  constexpr std::int32_t kSmall = 1024 * kSubpixelOne;
+  tri.small = max_x - min_x < kSmall && max_y - min_y < kSmall;
   for (int e = 0; e < 3; ++e) {
-    std::int64_t k0 = floor_div64(tri.c[e], kSubpixelOne) + std::int64_t{tri.a[e]} * x0 + std::int64_t{tri.b[e]} * y0;
-    std::int64_t reach = std::llabs(k0) + std::llabs(std::int64_t{tri.a[e]}) * (x1 - x0 + 4) +
-                         std::llabs(std::int64_t{tri.b[e]}) * (y1 - y0 + 1);
-    tri.small = tri.small && reach < (std::int64_t{1} << 30);
-    tri.k0[e] = tri.small ? static_cast<std::int32_t>(k0) : 0;
+    tri.k0[e] = tri.small ? static_cast<std::int32_t>((tri.c[e] >> kSubpixelBits) + std::int64_t{tri.a[e]} * x0 +
+                                                      std::int64_t{tri.b[e]} * y0)
+                          : 0;
   }
 
   attr[0] = w[0].x;
@@ -158,6 +155,11 @@ unsigned clip_codes(const glm::vec4& clip, int width, int height) {
   return outcode(clip, 1.0f, 1.0f) | (outcode(clip, g.x, g.y) << kOutsideGuardBandShift);
 }
 
+void project_vertex(ClipVertex& v, int width, int height) {
+  v.clip_codes = clip_codes(v.clip, width, height);
+  if ((v.clip_codes & ~0x3Fu) == 0) v.window = to_window(v.clip, width, height);  // finite, inside the band
+}
+
 AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{}, unit_count(0) {
   bool any_texture = false;
   for (int u = 0; u < kMaxTextureUnits; ++u) {
@@ -183,7 +185,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   const unsigned crossing = any >> kOutsideGuardBandShift;
   if (crossing == 0) {
     const ClipVertex* v[3] = {&v0, &v1, &v2};
-    emit(v, target, layout, coverage, attributes);
+    emit(v, true, target, layout, coverage, attributes);
     return;
   }
 
@@ -216,7 +218,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   const ClipVertex* polygon = buffers[current];
   for (int i = 1; i + 1 < count; ++i) {
     const ClipVertex* v[3] = {&polygon[0], &polygon[i], &polygon[i + 1]};
-    emit(v, target, layout, coverage, attributes);
+    emit(v, false, target, layout, coverage, attributes);
   }
 }
 

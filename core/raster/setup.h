@@ -38,7 +38,7 @@ struct Plane {
 // Pixel (i, j) is inside when every E = 256·(a·i + b·j) + c ≥ 0. Because c = 256·⌊c/256⌋ + r with 0 ≤ r < 256,
 // that is exactly K = a·i + b·j + ⌊c/256⌋ ≥ 0: the same test in whole pixels. For all but huge triangles K fits
 // 32 bits over the bounding box, measured from its corner (k0 = K at (x0, y0)); `small` says so, and lets the
-// tile pass test four pixels at a time in 32-bit lanes.
+// tile pass test four pixels at a time in 32-bit lanes. (⌊c/256⌋ is c >> 8: an arithmetic shift floors.)
 struct TriangleCoverage {
   std::int64_t c[3];            // edge constants at the pixel (0, 0), tie rule folded in
   std::int32_t a[3], b[3];      // edge coefficients per 1/256 pixel, and per pixel in K
@@ -82,6 +82,10 @@ struct SetupTarget {
 inline constexpr unsigned kOutsideGuardBandShift = 8;
 inline constexpr unsigned kNotFinite = 1u << 16;
 unsigned clip_codes(const glm::vec4& clip, int width, int height);
+
+// Sets clip_codes and, for a vertex inside the guard band, its window coordinates: each vertex is projected
+// once, not once per triangle that uses it.
+void project_vertex(ClipVertex& v, int width, int height);
 
 // Sets up one triangle, clipping it first if it leaves the guard band or crosses the near or far plane; appends
 // zero to seven triangles to the outputs. The vertices' clip_codes must be set.

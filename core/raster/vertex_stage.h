@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include <glm/glm.hpp>
@@ -23,9 +24,17 @@ struct VertexArrays {
   std::span<const glm::uvec3> triangles;
 };
 
+// A vertex in window coordinates: float position, window z, 1/w, and the position snapped to fixed point
+// (setup.h).
+struct WindowVertex {
+  float x, y, z, oow;
+  std::int32_t fx, fy;
+};
+
 struct ClipVertex {
   glm::vec4 clip;
   unsigned clip_codes;  // planes this vertex is outside of (setup.h); set after the vertex stage
+  WindowVertex window;  // valid when the vertex is inside the guard band (setup.h, project_vertex)
   glm::vec4 colour;
   glm::vec2 tex[kMaxTextureUnits];
 };

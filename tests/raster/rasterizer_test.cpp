@@ -137,6 +137,25 @@ TEST(Clipping, HugeTriangleCoversTheScreenOnce) {
     for (int x = 0; x < w; ++x) ASSERT_EQ(red(fb, x, y), 1) << x << "," << y;
 }
 
+// The same through the deferred path (blending off, depth test on), whose huge-triangle coverage is 64-bit.
+TEST(Clipping, HugeTriangleIsDrawnByTheDeferredPass) {
+  const int w = 96, h = 80;
+  Geometry g;
+  g.positions = {{-1e5f, -1e5f, 0.5f}, {1e5f, -1e5f, 0.5f}, {0.0f, 1e5f, 0.5f}, window(10, 10, w, h),
+                 window(30, 10, w, h), window(10, 30, w, h)};
+  g.colours = {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}};
+  g.positions[3].z = g.positions[4].z = g.positions[5].z = 0.9f;  // behind the huge one
+  g.triangles = {{0, 1, 2}, {3, 4, 5}};
+  DrawState s;
+  s.depth_test = true;
+  ThreadPool pool(2);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(w, h);
+  rasterizer.draw(g.arrays(), s, fb);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) ASSERT_EQ(fb.colour8_row(y)[x], 0xFF00FF00u) << x << "," << y;
+}
+
 TEST(Clipping, BadVerticesAreDroppedWithoutHarm) {
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   Geometry g;
