@@ -12,6 +12,11 @@ std::uint8_t to_unorm8(float c) {
   return static_cast<std::uint8_t>(std::lrint(c * 255.0f));
 }
 
+std::uint32_t pack(const RgbaF& c) {
+  return std::uint32_t{to_unorm8(c.r)} | (std::uint32_t{to_unorm8(c.g)} << 8) |
+         (std::uint32_t{to_unorm8(c.b)} << 16) | (std::uint32_t{to_unorm8(c.a)} << 24);
+}
+
 }  // namespace
 
 Framebuffer::Framebuffer(int width, int height, Format format)
@@ -25,16 +30,26 @@ Framebuffer::Framebuffer(int width, int height, Format format)
 }
 
 void Framebuffer::clear_colour(const RgbaF& c) {
-  if (format_ == Format::kRgba8) {
-    std::uint32_t packed = std::uint32_t{to_unorm8(c.r)} | (std::uint32_t{to_unorm8(c.g)} << 8) |
-                           (std::uint32_t{to_unorm8(c.b)} << 16) | (std::uint32_t{to_unorm8(c.a)} << 24);
-    std::fill(colour8_.begin(), colour8_.end(), packed);
-  } else {
+  if (format_ == Format::kRgba8)
+    std::fill(colour8_.begin(), colour8_.end(), pack(c));
+  else
     std::fill(colourf_.begin(), colourf_.end(), c);
-  }
 }
 
 void Framebuffer::clear_depth(float depth) { std::fill(depth_.begin(), depth_.end(), depth); }
+
+void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
+  const std::size_t begin = static_cast<std::size_t>(y0) * width_, end = static_cast<std::size_t>(y1) * width_;
+  if (format_ == Format::kRgba8) {
+    std::fill(colour8_.begin() + static_cast<std::ptrdiff_t>(begin),
+              colour8_.begin() + static_cast<std::ptrdiff_t>(end), pack(c));
+  } else {
+    std::fill(colourf_.begin() + static_cast<std::ptrdiff_t>(begin),
+              colourf_.begin() + static_cast<std::ptrdiff_t>(end), c);
+  }
+  std::fill(depth_.begin() + static_cast<std::ptrdiff_t>(begin), depth_.begin() + static_cast<std::ptrdiff_t>(end),
+            depth);
+}
 
 ImageRgba8 Framebuffer::to_image() const {
   ImageRgba8 image(width_, height_);

@@ -313,6 +313,15 @@ Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {
 Rasterizer::~Rasterizer() = default;
 const Rasterizer::Statistics& Rasterizer::last_draw() const { return impl_->statistics; }
 
+void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
+  constexpr int kBand = 32;  // rows per work item
+  const int bands = (target.height() + kBand - 1) / kBand;
+  impl_->pool.parallel_for(static_cast<std::size_t>(bands), [&](std::size_t band, unsigned) {
+    const int y0 = static_cast<int>(band) * kBand;
+    target.clear_rows(y0, std::min(target.height(), y0 + kBand), colour, depth);
+  });
+}
+
 void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target) {
   VertexArrays arrays;
   arrays.positions = mesh.positions;
@@ -398,7 +407,9 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   const bool deferred = state.blend == Blend::kOff;
   const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
   std::vector<std::uint32_t>& ids = tile_ids[worker];
-  if (deferred) ids.assign(static_cast<std::size_t>(kTileSize) * kTileSize, kNoTriangle);
+  // Kept all kNoTriangle between tiles: each tile resets only the rectangle it wrote.
+  if (ids.size() != static_cast<std::size_t>(kTileSize) * kTileSize)
+    ids.assign(static_cast<std::size_t>(kTileSize) * kTileSize, kNoTriangle);
   std::size_t shaded_here = 0;
   int dirty_x0 = tx1 + 1, dirty_y0 = ty1 + 1, dirty_x1 = tx0 - 1, dirty_y1 = ty0 - 1;  // phase 2 skips the rest
   for (std::size_t c = 0; c < active_chunks; ++c) {
@@ -492,6 +503,10 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
           shaded_here += kLanes[mask];
         }
       }
+    }
+    for (int y = dirty_y0; y <= dirty_y1; ++y) {
+      std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
+      std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);
     }
   }
   shaded[worker] += shaded_here;

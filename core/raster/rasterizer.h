@@ -38,6 +38,9 @@ class Rasterizer {
   void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target);
   void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target);
 
+  // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
+  void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);
+
   struct Statistics {
     std::size_t triangles_in = 0;      // submitted
     std::size_t triangles_set_up = 0;  // after clipping and culling, inside the viewport

@@ -173,8 +173,7 @@ Status prepare_scene(const RenderOptions& o, Scene& scene) {
 }
 
 void render_scene(Rasterizer& rasterizer, const Scene& scene, Framebuffer& target) {
-  target.clear_colour(scene.background);
-  target.clear_depth(1.0f);
+  rasterizer.clear(target, scene.background, 1.0f);
   rasterizer.draw(scene.mesh, scene.state, target);
 }
 
