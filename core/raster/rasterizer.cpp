@@ -34,6 +34,7 @@ struct alignas(128) Chunk {
 struct UnitProgram {
   const Texture* texture;
   sampling::SampleQuadFn sample;
+  sampling::SampleQuad8Fn sample8;  // RGBA8 textures only
   TexEnv env;
   int plane;  // of s/w; t/w follows
 };
@@ -159,18 +160,25 @@ CoverFn select_cover(const DrawState& s) {
 
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
-  explicit FragmentProgram(const DrawState& state) : layout(state), cover(select_cover(state)) {
+  FragmentProgram(const DrawState& state, Framebuffer::Format target)
+      : layout(state), cover(select_cover(state)) {
     int plane = 1 + (layout.colour ? 4 : 0);
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
       units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
-                  unit.env, plane};
+                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t), unit.env, plane};
       plane += 2;
     }
+    // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
+    // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
+    eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
+                layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
+                (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
   }
   AttributeLayout layout;
   CoverFn cover;
   UnitProgram units[kMaxTextureUnits]{};
+  bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
 };
 
 using simd::f32x4;
@@ -231,6 +239,43 @@ void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx,
     unit.sample(*unit.texture, q, mask, texel);
     apply_env(unit.env, texel, out);
   }
+}
+
+// INTERPOLATE of two pixels in 8 bits: (T·a + P·(255−a) + 127) div 255 per RGB channel with a = P's alpha,
+// alpha passing P through; x div 255 = (x + 1 + (x >> 8)) >> 8 for every x the sum can reach (≤ 65152).
+inline std::uint64_t interpolate8(std::uint32_t t0, std::uint32_t t1, std::uint32_t p0, std::uint32_t p1) {
+  using simd::u16x8;
+  const u16x8 t = simd::widen_pair(t0, t1), p = simd::widen_pair(p0, p1);
+#if defined(__clang__)
+  const u16x8 a = __builtin_shufflevector(p, p, 3, 3, 3, 3, 7, 7, 7, 7);
+#else
+  const u16x8 a = __builtin_shuffle(p, u16x8{3, 3, 3, 3, 7, 7, 7, 7});
+#endif
+  const u16x8 x = t * a + p * (255 - a) + 127;
+  const u16x8 q = (x + 1 + (x >> 8)) >> 8;
+  const u16x8 alpha{0, 0, 0, 0xFFFF, 0, 0, 0, 0xFFFF};
+  return simd::narrow_pair((q & ~alpha) | (p & alpha));
+}
+
+// shade_quad for FragmentProgram::eight_bit draws: the packed RGBA8 colours of the lanes of `mask`.
+simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask) {
+  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0();
+  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0();
+  auto eval = [&](int k) {
+    const Plane p = attr.plane(k);
+    return p.a0 + p.ax * dx + p.ay * dy;
+  };
+  const f32x4 w = 1.0f / eval(0);
+  simd::u32x4 residual, metal;
+  const UnitProgram& u0 = program.units[0];
+  u0.sample8(*u0.texture, {eval(u0.plane) * w, eval(u0.plane + 1) * w}, mask, residual);
+  if (program.layout.unit_count == 1) return residual;
+  const UnitProgram& u1 = program.units[1];
+  u1.sample8(*u1.texture, {eval(u1.plane) * w, eval(u1.plane + 1) * w}, mask, metal);
+  std::uint64_t low = interpolate8(metal[0], metal[1], residual[0], residual[1]);
+  std::uint64_t high = interpolate8(metal[2], metal[3], residual[2], residual[3]);
+  return simd::u32x4{static_cast<std::uint32_t>(low), static_cast<std::uint32_t>(low >> 32),
+                     static_cast<std::uint32_t>(high), static_cast<std::uint32_t>(high >> 32)};
 }
 
 inline std::uint32_t to_unorm8(float c) {
@@ -391,7 +436,7 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].coverage.size();
 
   // 3. Tiles.
-  const FragmentProgram program(state);
+  const FragmentProgram program(state, target.format());
   m.tile_ids.resize(m.pool.size());
   m.shaded.assign(m.pool.size(), 0);
   m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
@@ -486,18 +531,24 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
             if (id[j] == id[k]) mask |= 1u << j;
           done |= mask;
           const TriangleAttributes attr = chunks[id[k] >> 16].attributes_of(id[k] & 0xFFFFu, stride);
-          QuadColour colour;
-          shade_quad(program, attr, qx, qy, mask, colour);
-          if (fb.format() == Framebuffer::Format::kRgba8) {
-            simd::u32x4 packed = pack8(colour);
+          if (program.eight_bit) {
+            const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
             for (int j = 0; j < 4; ++j)
               if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
           } else {
-            for (int j = 0; j < 4; ++j) {
-              if (!(mask & (1u << j))) continue;
-              float c[4];
-              lane(colour, j, c);
-              write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), c);
+            QuadColour colour;
+            shade_quad(program, attr, qx, qy, mask, colour);
+            if (fb.format() == Framebuffer::Format::kRgba8) {
+              const simd::u32x4 packed = pack8(colour);
+              for (int j = 0; j < 4; ++j)
+                if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+            } else {
+              for (int j = 0; j < 4; ++j) {
+                if (!(mask & (1u << j))) continue;
+                float c[4];
+                lane(colour, j, c);
+                write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), c);
+              }
             }
           }
           shaded_here += kLanes[mask];

@@ -114,33 +114,41 @@ MipChoice choose_levels(const Texture& texture, const QuadCoords& q) {
   return m;
 }
 
+// RGBA8 textures: the filtered texels of the lanes of `mask`, packed.
+template <Filter filter, Wrap ws, Wrap wt>
+void sample_quad8(const Texture& texture, const QuadCoords& q, unsigned mask, u32x4& packed) {
+  const Texture::Level& base = texture.level(0);
+  packed = u32x4{};
+  if constexpr (filter == Filter::kNearest) {
+    i32x4 offsets = nearest_offsets<ws, wt>(base, q);
+    for (int k = 0; k < 4; ++k)
+      if (mask & (1u << k)) packed[k] = base.texels8[static_cast<std::size_t>(offsets[k])];
+  } else {
+    MipChoice mip;
+    if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
+    const Texture::Level& l0 = texture.level(mip.lower);
+    const BilinearTaps<ws, wt> taps0(l0, q);
+    // The weight of the upper level is quantised to 1/256 like the bilinear weights.
+    const std::uint32_t weight = static_cast<std::uint32_t>(mip.weight * 256.0f);
+    if (weight == 0) {
+      for (int k = 0; k < 4; ++k)
+        if (mask & (1u << k)) packed[k] = taps0.filter(l0.texels8.data(), k);
+    } else {
+      const Texture::Level& l1 = texture.level(mip.upper);
+      const BilinearTaps<ws, wt> taps1(l1, q);
+      for (int k = 0; k < 4; ++k)
+        if (mask & (1u << k))
+          packed[k] = lerp8(taps0.filter(l0.texels8.data(), k), taps1.filter(l1.texels8.data(), k), weight);
+    }
+  }
+}
+
 template <Filter filter, Wrap ws, Wrap wt, Texture::Format format>
 void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, QuadTexels& out) {
   const Texture::Level& base = texture.level(0);
   if constexpr (format == Texture::Format::kRgba8) {
-    u32x4 packed{};
-    if constexpr (filter == Filter::kNearest) {
-      i32x4 offsets = nearest_offsets<ws, wt>(base, q);
-      for (int k = 0; k < 4; ++k)
-        if (mask & (1u << k)) packed[k] = base.texels8[static_cast<std::size_t>(offsets[k])];
-    } else {
-      MipChoice mip;
-      if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
-      const Texture::Level& l0 = texture.level(mip.lower);
-      const BilinearTaps<ws, wt> taps0(l0, q);
-      // The weight of the upper level is quantised to 1/256 like the bilinear weights.
-      const std::uint32_t weight = static_cast<std::uint32_t>(mip.weight * 256.0f);
-      if (weight == 0) {
-        for (int k = 0; k < 4; ++k)
-          if (mask & (1u << k)) packed[k] = taps0.filter(l0.texels8.data(), k);
-      } else {
-        const Texture::Level& l1 = texture.level(mip.upper);
-        const BilinearTaps<ws, wt> taps1(l1, q);
-        for (int k = 0; k < 4; ++k)
-          if (mask & (1u << k))
-            packed[k] = lerp8(taps0.filter(l0.texels8.data(), k), taps1.filter(l1.texels8.data(), k), weight);
-      }
-    }
+    u32x4 packed;
+    sample_quad8<filter, ws, wt>(texture, q, mask, packed);
     unpack(packed, out);
   } else {
     if constexpr (filter == Filter::kNearest) {
@@ -164,6 +172,15 @@ void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, Qua
       }
     }
   }
+}
+
+template <Filter f>
+SampleQuad8Fn by_wrap8(Wrap ws, Wrap wt) {
+  if (ws == Wrap::kRepeat)
+    return wt == Wrap::kRepeat ? &sample_quad8<f, Wrap::kRepeat, Wrap::kRepeat>
+                               : &sample_quad8<f, Wrap::kRepeat, Wrap::kClampToEdge>;
+  return wt == Wrap::kRepeat ? &sample_quad8<f, Wrap::kClampToEdge, Wrap::kRepeat>
+                             : &sample_quad8<f, Wrap::kClampToEdge, Wrap::kClampToEdge>;
 }
 
 template <Filter f, Wrap ws, Wrap wt>
@@ -196,6 +213,17 @@ float level_of_detail(const QuadCoords& q, int width, int height) {
   std::int32_t bits;
   std::memcpy(&bits, &rho2, sizeof bits);
   return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
+}
+
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  if (texture.format() != Texture::Format::kRgba8) return nullptr;
+  if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
+  switch (filter) {
+    case Filter::kNearest: return by_wrap8<Filter::kNearest>(wrap_s, wrap_t);
+    case Filter::kLinear: return by_wrap8<Filter::kLinear>(wrap_s, wrap_t);
+    case Filter::kLinearMipmapLinear: return by_wrap8<Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
+  }
+  return nullptr;
 }
 
 SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {

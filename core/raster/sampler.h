@@ -65,4 +65,9 @@ using SampleQuadFn = void (*)(const Texture&, const QuadCoords&, unsigned mask, 
 // The specialised sampler for a unit's texture format, filter and wrap modes.
 SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
+// For RGBA8 textures, the same sampler returning the lanes' texels packed (no float conversion), for
+// texture environments that stay in 8 bits; nullptr for float textures.
+using SampleQuad8Fn = void (*)(const Texture&, const QuadCoords&, unsigned mask, simd::u32x4& out);
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
+
 }  // namespace urushi::sampling

@@ -94,6 +94,20 @@ inline std::uint32_t narrow_low4(u16x8 v) {
 #endif
 }
 
+// All eight lanes (each at most 255) packed into two RGBA8 texels, lanes 0–3 in the low word.
+inline std::uint64_t narrow_pair(u16x8 v) {
+#if defined(__SSE2__)
+  __m128i i = reinterpret_cast<__m128i>(v);
+  return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_packus_epi16(i, i)));
+#elif defined(__ARM_NEON)
+  return vget_lane_u64(vreinterpret_u64_u8(vmovn_u16(v)), 0);
+#else
+  std::uint64_t out = 0;
+  for (int i = 0; i < 8; ++i) out |= std::uint64_t{v[i]} << (8 * i);
+  return out;
+#endif
+}
+
 // Swaps the two 64-bit halves.
 inline u16x8 swap_halves(u16x8 v) {
 #if defined(__clang__)

@@ -298,5 +298,27 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 
+// The unlit makie pass runs in 8-bit integers into an RGBA8 target; into a float target it takes the float
+// pipeline. Both must give the same picture, for every filter.
+TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
+  for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
+    cli::RenderOptions options;
+    options.width = 320;
+    options.height = 240;
+    options.texture_size = 256;
+    options.filter = filter;
+    cli::Scene scene;
+    ASSERT_TRUE(cli::prepare_scene(options, scene).ok());
+    ThreadPool pool(2);
+    Rasterizer rasterizer(pool);
+    Framebuffer eight(scene.width, scene.height), wide(scene.width, scene.height, Framebuffer::Format::kRgbaF);
+    cli::render_scene(rasterizer, scene, eight);
+    cli::render_scene(rasterizer, scene, wide);
+    ImageRgba8 a = eight.to_image(), b = wide.to_image();
+    EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()))
+        << "filter " << static_cast<int>(filter);
+  }
+}
+
 }  // namespace
 }  // namespace urushi
