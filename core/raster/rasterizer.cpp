@@ -22,11 +22,7 @@ constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 // Aligned to keep chunks that different threads fill off each other's cache lines: emplace_back writes the
 // vectors' headers for every triangle, and false sharing there once cost half the setup's speed.
 struct alignas(128) Chunk {
-  std::vector<TriangleCoverage> coverage;
-  std::vector<float> attributes;  // AttributeLayout::stride() floats per triangle
-  TriangleAttributes attributes_of(std::size_t i, int stride) const {
-    return {attributes.data() + i * static_cast<std::size_t>(stride)};
-  }
+  SetupOutput triangles;
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint16_t> entries;
 };
@@ -411,14 +407,13 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   const AttributeLayout layout(state);
   m.pool.parallel_for(chunk_count, [&](std::size_t c, unsigned) {
     Chunk& chunk = m.chunks[c];
-    chunk.coverage.clear();
-    chunk.attributes.clear();
+    chunk.triangles.reset(layout.stride());
     std::size_t begin = c * kChunkTriangles, end = std::min(in.triangles.size(), begin + kChunkTriangles);
     for (std::size_t t = begin; t < end; ++t) {
       const glm::uvec3& tri = in.triangles[t];
       if (tri.x >= vertex_count || tri.y >= vertex_count || tri.z >= vertex_count) continue;
       setup_triangle(m.vertices[tri.x], m.vertices[tri.y], m.vertices[tri.z], setup_target, layout,
-                     chunk.coverage, chunk.attributes);
+                     chunk.triangles);
     }
     chunk.offsets.assign(tile_count + 1, 0);
     auto for_each_tile = [&](const TriangleCoverage& tri, auto&& visit) {
@@ -426,14 +421,17 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
         for (int tx = tri.x0 / kTileSize; tx <= tri.x1 / kTileSize; ++tx)
           visit(static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx));
     };
-    for (const TriangleCoverage& tri : chunk.coverage) for_each_tile(tri, [&](std::size_t t) { ++chunk.offsets[t + 1]; });
+    const std::size_t set_up = chunk.triangles.size();
+    for (std::size_t i = 0; i < set_up; ++i)
+      for_each_tile(chunk.triangles.coverage(i), [&](std::size_t t) { ++chunk.offsets[t + 1]; });
     for (std::size_t t = 0; t < tile_count; ++t) chunk.offsets[t + 1] += chunk.offsets[t];
     chunk.entries.resize(chunk.offsets[tile_count]);
     std::vector<std::uint32_t> fill(chunk.offsets.begin(), chunk.offsets.end() - 1);
-    for (std::size_t i = 0; i < chunk.coverage.size(); ++i)
-      for_each_tile(chunk.coverage[i], [&](std::size_t t) { chunk.entries[fill[t]++] = static_cast<std::uint16_t>(i); });
+    for (std::size_t i = 0; i < set_up; ++i)
+      for_each_tile(chunk.triangles.coverage(i),
+                    [&](std::size_t t) { chunk.entries[fill[t]++] = static_cast<std::uint16_t>(i); });
   });
-  for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].coverage.size();
+  for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].triangles.size();
 
   // 3. Tiles.
   const FragmentProgram program(state, target.format());
@@ -462,7 +460,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
     for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)];
          e < chunk.offsets[static_cast<std::size_t>(tile) + 1]; ++e) {
       const std::uint16_t index = chunk.entries[e];
-      const TriangleCoverage& tri = chunk.coverage[index];
+      const TriangleCoverage& tri = chunk.triangles.coverage(index);
       const int x0 = std::max(tri.x0, tx0), x1 = std::min(tri.x1, tx1);
       const int y0 = std::max(tri.y0, ty0), y1 = std::min(tri.y1, ty1);
       if (x0 > x1 || y0 > y1) continue;
@@ -480,7 +478,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
         program.cover(tri, x0, y0, x1, y1, tx1, fb,
                       ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
       } else {
-        const TriangleAttributes attr = chunk.attributes_of(index, program.layout.stride());
+        const TriangleAttributes attr = chunk.triangles.attributes(index);
         for (int qy = y0 & ~1; qy <= y1; qy += 2) {
           for (int qx = x0 & ~1; qx <= x1; qx += 2) {
             unsigned mask = 0;
@@ -516,7 +514,6 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   if (deferred) {
     // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
     static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    const int stride = program.layout.stride();
     for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
       const std::uint32_t* row0 = ids.data() + static_cast<std::size_t>(qy - ty0) * kTileSize;
       const std::uint32_t* row1 = row0 + kTileSize;
@@ -530,7 +527,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
           for (int j = k + 1; j < 4; ++j)
             if (id[j] == id[k]) mask |= 1u << j;
           done |= mask;
-          const TriangleAttributes attr = chunks[id[k] >> 16].attributes_of(id[k] & 0xFFFFu, stride);
+          const TriangleAttributes attr = chunks[id[k] >> 16].triangles.attributes(id[k] & 0xFFFFu);
           if (program.eight_bit) {
             const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
             for (int j = 0; j < 4; ++j)

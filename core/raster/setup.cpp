@@ -66,7 +66,7 @@ WindowVertex to_window(const glm::vec4& clip, int width, int height) {
 
 // `projected`: the vertices' window coordinates are set (they came straight from the vertex stage).
 void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, const AttributeLayout& layout,
-          std::vector<TriangleCoverage>& coverage, std::vector<float>& attributes) {
+          SetupOutput& out) {
   WindowVertex w[3];
   for (int i = 0; i < 3; ++i)
     w[i] = projected ? v[i]->window : to_window(v[i]->clip, target.width, target.height);
@@ -86,10 +86,8 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
   if (x0 > x1 || y0 > y1) return;
 
   // From here on the triangle is kept: build its records in place.
-  TriangleCoverage& tri = coverage.emplace_back();
-  const std::size_t start = attributes.size();
-  attributes.resize(start + static_cast<std::size_t>(layout.stride()));
-  float* attr = attributes.data() + start;
+  float* attr;
+  TriangleCoverage& tri = out.append(attr);
   tri.x0 = x0;
   tri.y0 = y0;
   tri.x1 = x1;
@@ -126,12 +124,12 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
     float d1 = f1 - f0, d2 = f2 - f0;
     return Plane{f0, (d1 * dy2 - d2 * dy1) * inv_det, (d2 * dx1 - d1 * dx2) * inv_det};
   };
-  float* out = attr + 2;
+  float* next = attr + 2;
   auto store = [&](const Plane& p) {
-    out[0] = p.a0;
-    out[1] = p.ax;
-    out[2] = p.ay;
-    out += 3;
+    next[0] = p.a0;
+    next[1] = p.ax;
+    next[2] = p.ay;
+    next += 3;
   };
   tri.z = plane(w[0].z, w[1].z, w[2].z);
   tri.z.a0 -= tri.z.ax * (w[0].x - 0.5f) + tri.z.ay * (w[0].y - 0.5f);  // depth planes start at pixel (0, 0)
@@ -176,8 +174,7 @@ AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{
 }
 
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
-                    const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
-                    std::vector<float>& attributes) {
+                    const AttributeLayout& layout, SetupOutput& out) {
   const unsigned any = v0.clip_codes | v1.clip_codes | v2.clip_codes;
   if (any & kNotFinite) return;
   // Trivially outside one side of the view volume: nothing to draw.
@@ -185,7 +182,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   const unsigned crossing = any >> kOutsideGuardBandShift;
   if (crossing == 0) {
     const ClipVertex* v[3] = {&v0, &v1, &v2};
-    emit(v, true, target, layout, coverage, attributes);
+    emit(v, true, target, layout, out);
     return;
   }
 
@@ -202,15 +199,15 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   for (unsigned plane = 0; plane < kPlaneCount && count >= 3; ++plane) {
     if (!(crossing & (1u << plane))) continue;
     const ClipVertex* in = buffers[current];
-    ClipVertex* out = buffers[1 - current];
+    ClipVertex* clipped = buffers[1 - current];
     int out_count = 0;
     for (int i = 0; i < count; ++i) {
       const ClipVertex& a = in[i];
       const ClipVertex& b = in[(i + 1) % count];
       float da = distance(a.clip, plane, gx, gy), db = distance(b.clip, plane, gx, gy);
       bool a_in = da >= 0.0f, b_in = db >= 0.0f;
-      if (a_in) out[out_count++] = a;
-      if (a_in != b_in) out[out_count++] = a_in ? lerp(a, b, da / (da - db)) : lerp(b, a, db / (db - da));
+      if (a_in) clipped[out_count++] = a;
+      if (a_in != b_in) clipped[out_count++] = a_in ? lerp(a, b, da / (da - db)) : lerp(b, a, db / (db - da));
     }
     count = out_count;
     current = 1 - current;
@@ -218,7 +215,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   const ClipVertex* polygon = buffers[current];
   for (int i = 1; i + 1 < count; ++i) {
     const ClipVertex* v[3] = {&polygon[0], &polygon[i], &polygon[i + 1]};
-    emit(v, false, target, layout, coverage, attributes);
+    emit(v, false, target, layout, out);
   }
 }
 

@@ -16,6 +16,7 @@
 //   perspective-correct: f = plane(f/w) / plane(1/w).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -77,6 +78,36 @@ struct SetupTarget {
   bool cull_back;
 };
 
+// The triangles one chunk of a draw sets up: grow-only buffers kept from draw to draw, so that once they have
+// grown, appending a triangle costs neither an allocation nor zero-filling.
+class SetupOutput {
+ public:
+  void reset(int stride) {
+    count_ = 0;
+    stride_ = static_cast<std::size_t>(stride);
+    attributes_.resize(coverage_.size() * stride_);
+  }
+  std::size_t size() const { return count_; }
+  const TriangleCoverage& coverage(std::size_t i) const { return coverage_[i]; }
+  TriangleAttributes attributes(std::size_t i) const { return {attributes_.data() + i * stride_}; }
+
+  // Room for one more triangle: its coverage record and stride() floats of attributes.
+  TriangleCoverage& append(float*& attributes) {
+    if (count_ == coverage_.size()) {
+      coverage_.resize(std::max<std::size_t>(256, 2 * coverage_.size()));
+      attributes_.resize(coverage_.size() * stride_);
+    }
+    attributes = attributes_.data() + count_ * stride_;
+    return coverage_[count_++];
+  }
+
+ private:
+  std::vector<TriangleCoverage> coverage_;
+  std::vector<float> attributes_;
+  std::size_t count_ = 0;
+  std::size_t stride_ = 0;
+};
+
 // Bits 0–5: outside the view volume's near, far, left, right, bottom or top plane; bits 8–13: outside the
 // guard band (with near and far repeated), where x/y clipping is needed. NaN or infinite coordinates set bit 16.
 inline constexpr unsigned kOutsideGuardBandShift = 8;
@@ -90,7 +121,6 @@ void project_vertex(ClipVertex& v, int width, int height);
 // Sets up one triangle, clipping it first if it leaves the guard band or crosses the near or far plane; appends
 // zero to seven triangles to the outputs. The vertices' clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
-                    const AttributeLayout& layout, std::vector<TriangleCoverage>& coverage,
-                    std::vector<float>& attributes);
+                    const AttributeLayout& layout, SetupOutput& out);
 
 }  // namespace urushi
