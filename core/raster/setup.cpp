@@ -6,35 +6,25 @@
 namespace urushi {
 namespace {
 
-enum ClipPlane : unsigned { kNear, kFar, kLeft, kRight, kBottom, kTop, kPlaneCount };
+// The view volume's planes in the order llvmpipe's draw module clips against them (draw_pipe_clip.c).
+enum ClipPlane : unsigned { kRight, kLeft, kTop, kBottom, kNear, kFar, kPlaneCount };
 
-// Signed distance of a clip-space point to a plane; `g` scales the x/y planes (1 = the viewport's edge,
-// larger = the guard band's).
-float distance(const glm::vec4& c, unsigned plane, float gx, float gy) {
+// Signed distance of a clip-space point to a plane: negative outside.
+float distance(const glm::vec4& c, unsigned plane) {
   switch (plane) {
+    case kRight: return c.w - c.x;
+    case kLeft: return c.x + c.w;
+    case kTop: return c.w - c.y;
+    case kBottom: return c.y + c.w;
     case kNear: return c.z + c.w;
-    case kFar: return c.w - c.z;
-    case kLeft: return c.x + gx * c.w;
-    case kRight: return gx * c.w - c.x;
-    case kBottom: return c.y + gy * c.w;
-    default: return gy * c.w - c.y;
+    default: return c.w - c.z;
   }
-}
-
-unsigned outcode(const glm::vec4& c, float gx, float gy) {
-  unsigned code = 0;
-  for (unsigned p = 0; p < kPlaneCount; ++p)
-    if (distance(c, p, gx, gy) < 0.0f) code |= 1u << p;
-  return code;
 }
 
 bool finite(const glm::vec4& c) {
   return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
 }
 
-glm::vec2 guard_band_scale(int width, int height) {
-  return {kGuardBandPixels / (0.5f * static_cast<float>(width)), kGuardBandPixels / (0.5f * static_cast<float>(height))};
-}
 
 ClipVertex lerp(const ClipVertex& from, const ClipVertex& to, float t) {
   ClipVertex v;
@@ -147,15 +137,17 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
 
 }  // namespace
 
-unsigned clip_codes(const glm::vec4& clip, int width, int height) {
+unsigned clip_codes(const glm::vec4& clip) {
   if (!finite(clip)) return kNotFinite;
-  glm::vec2 g = guard_band_scale(width, height);
-  return outcode(clip, 1.0f, 1.0f) | (outcode(clip, g.x, g.y) << kOutsideGuardBandShift);
+  unsigned code = 0;
+  for (unsigned p = 0; p < kPlaneCount; ++p)
+    if (distance(clip, p) < 0.0f) code |= 1u << p;
+  return code;
 }
 
 void project_vertex(ClipVertex& v, int width, int height) {
-  v.clip_codes = clip_codes(v.clip, width, height);
-  if ((v.clip_codes & ~0x3Fu) == 0) v.window = to_window(v.clip, width, height);  // finite, inside the band
+  v.clip_codes = clip_codes(v.clip);
+  if (v.clip_codes == 0) v.window = to_window(v.clip, width, height);
 }
 
 AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{}, unit_count(0) {
@@ -175,21 +167,19 @@ AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{
 
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, SetupOutput& out) {
-  const unsigned any = v0.clip_codes | v1.clip_codes | v2.clip_codes;
-  if (any & kNotFinite) return;
+  const unsigned crossing = v0.clip_codes | v1.clip_codes | v2.clip_codes;
+  if (crossing & kNotFinite) return;
   // Trivially outside one side of the view volume: nothing to draw.
-  if (v0.clip_codes & v1.clip_codes & v2.clip_codes & 0x3Fu) return;
-  const unsigned crossing = any >> kOutsideGuardBandShift;
+  if (v0.clip_codes & v1.clip_codes & v2.clip_codes) return;
   if (crossing == 0) {
     const ClipVertex* v[3] = {&v0, &v1, &v2};
     emit(v, true, target, layout, out);
     return;
   }
 
-  const glm::vec2 g = guard_band_scale(target.width, target.height);
-  const float gx = g.x, gy = g.y;
-  // Sutherland–Hodgman against the crossed planes only. Each intersection is computed from the inside vertex
-  // towards the outside one, so that two triangles sharing a clipped edge get bit-identical new vertices.
+  // Sutherland–Hodgman against the crossed planes only, as draw_pipe_clip.c does it: each intersection is
+  // interpolated from the outside vertex towards the inside one (so two triangles sharing a clipped edge get
+  // bit-identical new vertices), and the polygon is fanned as (i−1, i, 0).
   ClipVertex buffers[2][3 + kPlaneCount];
   int count = 3;
   buffers[0][0] = v0;
@@ -204,17 +194,17 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
     for (int i = 0; i < count; ++i) {
       const ClipVertex& a = in[i];
       const ClipVertex& b = in[(i + 1) % count];
-      float da = distance(a.clip, plane, gx, gy), db = distance(b.clip, plane, gx, gy);
+      float da = distance(a.clip, plane), db = distance(b.clip, plane);
       bool a_in = da >= 0.0f, b_in = db >= 0.0f;
       if (a_in) clipped[out_count++] = a;
-      if (a_in != b_in) clipped[out_count++] = a_in ? lerp(a, b, da / (da - db)) : lerp(b, a, db / (db - da));
+      if (a_in != b_in) clipped[out_count++] = a_in ? lerp(b, a, db / (db - da)) : lerp(a, b, da / (da - db));
     }
     count = out_count;
     current = 1 - current;
   }
   const ClipVertex* polygon = buffers[current];
-  for (int i = 1; i + 1 < count; ++i) {
-    const ClipVertex* v[3] = {&polygon[0], &polygon[i], &polygon[i + 1]};
+  for (int i = 2; i < count; ++i) {
+    const ClipVertex* v[3] = {&polygon[i - 1], &polygon[i], &polygon[0]};
     emit(v, false, target, layout, out);
   }
 }

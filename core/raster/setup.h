@@ -4,10 +4,12 @@
 // Numeric contract (FIXED_FUNCTION.md, "Window coordinates and coverage"):
 // - Vertices snap to 1/256 pixel (kSubpixelBits = 8, as llvmpipe's FIXED_ORDER), after moving the origin to the
 //   centre of pixel (0, 0): X = round_half_even((x_w − ½)·256). Pixel (i, j) is then sampled at (256i, 256j).
-// - Triangles are always clipped against the near and far planes, and against a guard band of
-//   kGuardBandPixels around the viewport in x and y; inside it no x/y clipping happens (as in llvmpipe), so
-//   clipping never moves an edge that lies in the picture. Snapped coordinates are within ±2^23, edge
-//   coefficients within ±2^24, and edge values within ±2^49: int64 holds them with room to spare.
+// - Triangles that cross a plane of the view volume are clipped against it, in x and y as well as near and
+//   far, as llvmpipe's draw module does (draw_pipe_clip.c: same plane order, same intersection arithmetic).
+//   Clipping at the viewport rather than at a wide guard band also keeps far-off vertices out of the attribute
+//   planes, whose rounding they would otherwise magnify where a texture is minified hundreds of times.
+//   Snapped coordinates are then within [−2^7, 2^22], edge coefficients within ±2^23 and edge values within
+//   ±2^46: int64 holds them with room to spare.
 // - Coverage: E(X, Y) = A·X + B·Y + C > 0 inside a counter-clockwise triangle. Ties (E = 0) are inside on left
 //   edges (A > 0) and on horizontal bottom edges (A = 0, B > 0), outside on the others: llvmpipe's rule, which
 //   draws every edge shared by two triangles exactly once. The tie rule is folded into C, so that the test is E ≥ 0.
@@ -27,7 +29,6 @@ namespace urushi {
 
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
-inline constexpr float kGuardBandPixels = 16384.0f;
 inline constexpr int kMaxViewport = 16384;
 
 struct Plane {
@@ -108,18 +109,16 @@ class SetupOutput {
   std::size_t stride_ = 0;
 };
 
-// Bits 0–5: outside the view volume's near, far, left, right, bottom or top plane; bits 8–13: outside the
-// guard band (with near and far repeated), where x/y clipping is needed. NaN or infinite coordinates set bit 16.
-inline constexpr unsigned kOutsideGuardBandShift = 8;
+// Bits 0–5: outside the view volume's right, left, top, bottom, near or far plane. NaN or infinite coordinates
+// set kNotFinite instead.
 inline constexpr unsigned kNotFinite = 1u << 16;
-unsigned clip_codes(const glm::vec4& clip, int width, int height);
+unsigned clip_codes(const glm::vec4& clip);
 
-// Sets clip_codes and, for a vertex inside the guard band, its window coordinates: each vertex is projected
+// Sets clip_codes and, for a vertex inside the view volume, its window coordinates: each vertex is projected
 // once, not once per triangle that uses it.
 void project_vertex(ClipVertex& v, int width, int height);
 
-// Sets up one triangle, clipping it first if it leaves the guard band or crosses the near or far plane; appends
-// zero to seven triangles to the outputs. The vertices' clip_codes must be set.
+// Sets up one triangle, clipping it first if it leaves the view volume; appends zero to seven triangles. The vertices' clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, SetupOutput& out);
 

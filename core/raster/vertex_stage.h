@@ -34,7 +34,7 @@ struct WindowVertex {
 struct ClipVertex {
   glm::vec4 clip;
   unsigned clip_codes;  // planes this vertex is outside of (setup.h); set after the vertex stage
-  WindowVertex window;  // valid when the vertex is inside the guard band (setup.h, project_vertex)
+  WindowVertex window;  // valid when the vertex is inside the view volume (setup.h, project_vertex)
   glm::vec4 colour;
   glm::vec2 tex[kMaxTextureUnits];
 };
