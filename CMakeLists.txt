@@ -30,6 +30,4 @@ endif()
 if(URUSHI_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-if(URUSHI_WITH_LLVMPIPE)
-  add_subdirectory(tools/llvmpipe)
-endif()
+add_subdirectory(tools/llvmpipe)  # the OSMesa parts only with URUSHI_WITH_LLVMPIPE

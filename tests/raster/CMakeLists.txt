@@ -1,3 +1,3 @@
 urushi_test(raster
-  SOURCES sampler_test.cpp rasterizer_test.cpp
-  DEPENDS urushi::raster urushi::demo urushi::cli)
+  SOURCES sampler_test.cpp rasterizer_test.cpp golden_test.cpp
+  DEPENDS urushi::raster urushi::demo urushi::cli urushi::llvmpipe_scenes)
