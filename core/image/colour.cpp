@@ -77,13 +77,6 @@ std::uint8_t linear_to_srgb8(float linear) {
                                    thresholds.begin());
 }
 
-std::uint8_t float_to_unorm8(float value) {
-  float scaled = value * 255.0f;
-  if (!(scaled > 0.0f)) return 0;  // also NaN
-  if (scaled >= 255.0f) return 255;
-  return static_cast<std::uint8_t>(std::lrint(scaled));  // default rounding mode: half to even
-}
-
 ImageRgbaF to_linear(const ImageRgba8& image) {
   return convert<Rgba8, RgbaF>(image, srgb8_to_linear, unorm8_to_float);
 }

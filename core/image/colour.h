@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "core/image/image.h"
@@ -29,7 +30,12 @@ inline float srgb8_to_linear(std::uint8_t code) {
 std::uint8_t linear_to_srgb8(float linear);
 
 // OpenGL float -> unorm8: round_half_even(value * 255) with the product taken in float, clamped; NaN -> 0.
-std::uint8_t float_to_unorm8(float value);
+inline std::uint8_t float_to_unorm8(float value) {
+  const float scaled = value * 255.0f;
+  if (!(scaled > 0.0f)) return 0;  // also NaN
+  if (scaled >= 255.0f) return 255;
+  return static_cast<std::uint8_t>(std::lrint(scaled));  // default rounding mode: half to even
+}
 
 // With the sRGB curve on R, G, B; alpha is always linear (a / 255 and float_to_unorm8).
 ImageRgbaF to_linear(const ImageRgba8& image);

@@ -1,20 +1,16 @@
 #include "core/raster/framebuffer.h"
 
+#include "core/image/colour.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace urushi {
 namespace {
 
-std::uint8_t to_unorm8(float c) {
-  if (!(c > 0.0f)) return 0;  // also NaN
-  if (c >= 1.0f) return 255;
-  return static_cast<std::uint8_t>(std::lrint(c * 255.0f));
-}
-
 std::uint32_t pack(const RgbaF& c) {
-  return std::uint32_t{to_unorm8(c.r)} | (std::uint32_t{to_unorm8(c.g)} << 8) |
-         (std::uint32_t{to_unorm8(c.b)} << 16) | (std::uint32_t{to_unorm8(c.a)} << 24);
+  return std::uint32_t{float_to_unorm8(c.r)} | (std::uint32_t{float_to_unorm8(c.g)} << 8) |
+         (std::uint32_t{float_to_unorm8(c.b)} << 16) | (std::uint32_t{float_to_unorm8(c.a)} << 24);
 }
 
 }  // namespace
@@ -63,7 +59,7 @@ ImageRgba8 Framebuffer::to_image() const {
                                                  static_cast<std::uint8_t>(p >> 24)};
       } else {
         const RgbaF& p = colourf_row(y)[x];
-        dst[static_cast<std::size_t>(x)] = Rgba8{to_unorm8(p.r), to_unorm8(p.g), to_unorm8(p.b), to_unorm8(p.a)};
+        dst[static_cast<std::size_t>(x)] = Rgba8{float_to_unorm8(p.r), float_to_unorm8(p.g), float_to_unorm8(p.b), float_to_unorm8(p.a)};
       }
     }
   }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/image/colour.h"
 #include "core/raster/sampler.h"
 #include "core/raster/setup.h"
 
@@ -274,11 +275,7 @@ simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr,
                      static_cast<std::uint32_t>(high), static_cast<std::uint32_t>(high >> 32)};
 }
 
-inline std::uint32_t to_unorm8(float c) {
-  if (!(c > 0.0f)) return 0;
-  if (c >= 1.0f) return 255;
-  return static_cast<std::uint32_t>(std::lrint(c * 255.0f));
-}
+inline std::uint32_t to_unorm8(float c) { return float_to_unorm8(c); }
 
 inline std::uint32_t pack8(const float c[4]) {
   return to_unorm8(c[0]) | (to_unorm8(c[1]) << 8) | (to_unorm8(c[2]) << 16) | (to_unorm8(c[3]) << 24);
