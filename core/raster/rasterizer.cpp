@@ -17,6 +17,12 @@ namespace {
 constexpr std::size_t kChunkTriangles = 1024;  // setup work item; at most 7 clipped triangles each fit a uint16
 constexpr std::size_t kVertexBatch = 4096;
 constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
+constexpr std::uint32_t kPrefetchAhead = 6;
+
+// Starts loading `lines` cache lines from `address` (a hint; no effect on results).
+inline void prefetch(const void* address, int lines) {
+  for (int i = 0; i < lines; ++i) __builtin_prefetch(static_cast<const char*>(address) + 64 * i);
+}
 
 // The triangles one chunk of the index buffer set up, and their bins: the triangles touching tile t are
 // entries[offsets[t] .. offsets[t+1]), in submission order.
@@ -454,8 +460,11 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   int dirty_x0 = tx1 + 1, dirty_y0 = ty1 + 1, dirty_x1 = tx0 - 1, dirty_y1 = ty0 - 1;  // phase 2 skips the rest
   for (std::size_t c = 0; c < active_chunks; ++c) {
     const Chunk& chunk = chunks[c];
-    for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)];
-         e < chunk.offsets[static_cast<std::size_t>(tile) + 1]; ++e) {
+    const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
+    for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)]; e < end; ++e) {
+      // Setup wrote megabytes since this record: ask for it a few triangles ahead (a 96-byte record spans two
+      // cache lines), or the pass waits on memory for every small triangle.
+      if (e + kPrefetchAhead < end) prefetch(&chunk.triangles.coverage(chunk.entries[e + kPrefetchAhead]), 2);
       const std::uint16_t index = chunk.entries[e];
       const TriangleCoverage& tri = chunk.triangles.coverage(index);
       const int x0 = std::max(tri.x0, tx0), x1 = std::min(tri.x1, tx1);
@@ -517,6 +526,11 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
       for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
         const int i = qx - tx0;
         const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
+        // The same for the attributes of the triangles two quads on.
+        if (i + 5 < kTileSize) {
+          for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
+            if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);
+        }
         unsigned done = 0;
         for (int k = 0; k < 4; ++k) {
           if (id[k] == kNoTriangle || (done & (1u << k))) continue;
