@@ -70,14 +70,13 @@ inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint
 
 // Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
 template <DepthFunc func, bool test, bool write>
-void cover_large(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Framebuffer& fb,
-                 std::uint32_t* ids, std::uint32_t id) {  // ids: the slot of pixel (x0, y0)
+void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
+                 Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {  // ids: the slot of pixel (x0, y0)
   const std::int64_t sx0 = std::int64_t{tri.a[0]} * kSubpixelOne, sx1 = std::int64_t{tri.a[1]} * kSubpixelOne,
                      sx2 = std::int64_t{tri.a[2]} * kSubpixelOne;
   const std::int64_t sy0 = std::int64_t{tri.b[0]} * kSubpixelOne, sy1 = std::int64_t{tri.b[1]} * kSubpixelOne,
                      sy2 = std::int64_t{tri.b[2]} * kSubpixelOne;
-  std::int64_t r0 = tri.c[0] + sx0 * x0 + sy0 * y0, r1 = tri.c[1] + sx1 * x0 + sy1 * y0,
-               r2 = tri.c[2] + sx2 * x0 + sy2 * y0;
+  std::int64_t r0 = c[0] + sx0 * x0 + sy0 * y0, r1 = c[1] + sx1 * x0 + sy1 * y0, r2 = c[2] + sx2 * x0 + sy2 * y0;
   for (int y = y0; y <= y1; ++y, r0 += sy0, r1 += sy1, r2 += sy2) {
     std::int64_t e0 = r0, e1 = r1, e2 = r2;
     float* depth = fb.depth_row(y) + x0;
@@ -97,9 +96,9 @@ void cover_large(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Fr
 // state, so that the inner loop carries no state. `tile_x1` bounds the vector stores: pixels right of the tile
 // belong to another thread.
 template <DepthFunc func, bool test, bool write>
-void cover(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, int tile_x1, Framebuffer& fb,
-           std::uint32_t* ids, std::uint32_t id) {
-  if (!tri.small) return cover_large<func, test, write>(tri, x0, y0, x1, y1, fb, ids, id);
+void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, int tile_x1,
+           Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {
+  if (!tri.small()) return cover_large<func, test, write>(tri, c, x0, y0, x1, y1, fb, ids, id);
   using simd::f32x4;
   using simd::i32x4;
   const i32x4 lane{0, 1, 2, 3};
@@ -143,8 +142,8 @@ void cover(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, int tile
   }
 }
 
-using CoverFn = void (*)(const TriangleCoverage&, int, int, int, int, int, Framebuffer&, std::uint32_t*,
-                         std::uint32_t);
+using CoverFn = void (*)(const TriangleCoverage&, const std::int64_t*, int, int, int, int, int, Framebuffer&,
+                         std::uint32_t*, std::uint32_t);
 
 template <DepthFunc func>
 CoverFn select_cover(bool test, bool write) {
@@ -467,21 +466,17 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
       if (e + kPrefetchAhead < end) prefetch(&chunk.triangles.coverage(chunk.entries[e + kPrefetchAhead]), 2);
       const std::uint16_t index = chunk.entries[e];
       const TriangleCoverage& tri = chunk.triangles.coverage(index);
-      const int x0 = std::max(tri.x0, tx0), x1 = std::min(tri.x1, tx1);
-      const int y0 = std::max(tri.y0, ty0), y1 = std::min(tri.y1, ty1);
+      const int x0 = std::max<int>(tri.x0, tx0), x1 = std::min<int>(tri.x1, tx1);
+      const int y0 = std::max<int>(tri.y0, ty0), y1 = std::min<int>(tri.y1, ty1);
+      const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
       if (x0 > x1 || y0 > y1) continue;
-      std::int64_t step_x[3], step_y[3];
-      for (int k = 0; k < 3; ++k) {
-        step_x[k] = std::int64_t{tri.a[k]} * kSubpixelOne;
-        step_y[k] = std::int64_t{tri.b[k]} * kSubpixelOne;
-      }
       if (deferred) {
         dirty_x0 = std::min(dirty_x0, x0);
         dirty_y0 = std::min(dirty_y0, y0);
         dirty_x1 = std::max(dirty_x1, x1);
         dirty_y1 = std::max(dirty_y1, y1);
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-        program.cover(tri, x0, y0, x1, y1, tx1, fb,
+        program.cover(tri, edge_c, x0, y0, x1, y1, tx1, fb,
                       ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
       } else {
         const TriangleAttributes attr = chunk.triangles.attributes(index);
@@ -492,9 +487,7 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
             for (int k = 0; k < 4; ++k) {
               int x = qx + (k & 1), y = qy + (k >> 1);
               if (x < x0 || x > x1 || y < y0 || y > y1) continue;
-              bool inside = true;
-              for (int i = 0; i < 3; ++i) inside &= tri.c[i] + step_x[i] * x + step_y[i] * y >= 0;
-              if (!inside) continue;
+              if (!covers(tri, edge_c, x, y)) continue;
               z[k] = depth_at(tri.z, x, y);
               if (test && !depth_passes(state.depth_func, z[k], fb.depth_row(y)[x])) continue;
               mask |= 1u << k;

@@ -78,13 +78,14 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
   // From here on the triangle is kept: build its records in place.
   float* attr;
   TriangleCoverage& tri = out.append(attr);
-  tri.x0 = x0;
-  tri.y0 = y0;
-  tri.x1 = x1;
-  tri.y1 = y1;
+  tri.x0 = static_cast<std::int16_t>(x0);
+  tri.y0 = static_cast<std::int16_t>(y0);
+  tri.x1 = static_cast<std::int16_t>(x1);
+  tri.y1 = static_cast<std::int16_t>(y1);
 
   int order[3] = {0, 1, 2};
   if (!ccw) std::swap(order[1], order[2]);
+  std::int64_t edge_c[3];
   for (int e = 0; e < 3; ++e) {
     const WindowVertex& a = w[order[e]];
     const WindowVertex& b = w[order[(e + 1) % 3]];
@@ -93,17 +94,18 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
     bool inclusive = ea > 0 || (ea == 0 && eb > 0);
     tri.a[e] = ea;
     tri.b[e] = eb;
-    tri.c[e] = inclusive ? c : c - 1;
+    edge_c[e] = inclusive ? c : c - 1;
   }
   // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the three pixels a
   // vector may overshoot it by) is below (|a| + |b|)·1027 < 2^30.
-  constexpr std::int32_t kSmall = 1024 * kSubpixelOne;
-  tri.small = max_x - min_x < kSmall && max_y - min_y < kSmall;
+  constexpr std::int32_t kSmallExtent = 1024 * kSubpixelOne;
+  const bool small = max_x - min_x < kSmallExtent && max_y - min_y < kSmallExtent;
   for (int e = 0; e < 3; ++e) {
-    tri.k0[e] = tri.small ? static_cast<std::int32_t>((tri.c[e] >> kSubpixelBits) + std::int64_t{tri.a[e]} * x0 +
-                                                      std::int64_t{tri.b[e]} * y0)
-                          : 0;
+    tri.k0[e] = small ? static_cast<std::int32_t>((edge_c[e] >> kSubpixelBits) + std::int64_t{tri.a[e]} * x0 +
+                                                  std::int64_t{tri.b[e]} * y0)
+                      : 0;
   }
+  tri.large = small ? kSmall : out.keep_edge_constants(edge_c);
 
   attr[0] = w[0].x;
   attr[1] = w[0].y;

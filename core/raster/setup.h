@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -35,20 +36,35 @@ struct Plane {
   float a0, ax, ay;
 };
 
-// What the coverage and depth pass needs: 96 bytes per triangle.
+// What the coverage and depth pass needs: one 64-byte cache line per triangle.
 //
 // Pixel (i, j) is inside when every E = 256·(a·i + b·j) + c ≥ 0. Because c = 256·⌊c/256⌋ + r with 0 ≤ r < 256,
 // that is exactly K = a·i + b·j + ⌊c/256⌋ ≥ 0: the same test in whole pixels. For all but huge triangles K fits
-// 32 bits over the bounding box, measured from its corner (k0 = K at (x0, y0)); `small` says so, and lets the
-// tile pass test four pixels at a time in 32-bit lanes. (⌊c/256⌋ is c >> 8: an arithmetic shift floors.)
-struct TriangleCoverage {
-  std::int64_t c[3];            // edge constants at the pixel (0, 0), tie rule folded in
+// 32 bits over the bounding box, measured from its corner (k0 = K at (x0, y0)), and the tile pass tests four
+// pixels at a time in 32-bit lanes. Huge triangles (`large` ≠ kSmall) keep their 64-bit c in SetupOutput.
+// (⌊c/256⌋ is c >> 8: an arithmetic shift floors.)
+inline constexpr std::uint32_t kSmall = 0xFFFFFFFFu;
+struct alignas(64) TriangleCoverage {
   std::int32_t a[3], b[3];      // edge coefficients per 1/256 pixel, and per pixel in K
   std::int32_t k0[3];           // K at (x0, y0), when small
-  std::int32_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
+  std::int16_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
   Plane z;
-  bool small;
+  std::uint32_t large;          // kSmall, or where SetupOutput keeps the 64-bit edge constants
+  bool small() const { return large == kSmall; }
 };
+static_assert(sizeof(TriangleCoverage) == 64);
+
+// Whether pixel (x, y) of the bounding box is covered, tie rule included; `c`: SetupOutput::edge_constants.
+inline bool covers(const TriangleCoverage& t, const std::int64_t* c, int x, int y) {
+  bool inside = true;
+  if (t.small()) {
+    for (int e = 0; e < 3; ++e) inside &= t.k0[e] + t.a[e] * (x - t.x0) + t.b[e] * (y - t.y0) >= 0;
+  } else {
+    for (int e = 0; e < 3; ++e)
+      inside &= c[e] + std::int64_t{t.a[e]} * kSubpixelOne * x + std::int64_t{t.b[e]} * kSubpixelOne * y >= 0;
+  }
+  return inside;
+}
 
 // The interpolated attributes, read only for visible pixels: AttributeLayout::stride() floats per triangle, the
 // planes' origin (x0, y0) in window coordinates and then a0, ax, ay of each plane. Plane 0 is 1/w, planes 1–4
@@ -85,11 +101,21 @@ class SetupOutput {
  public:
   void reset(int stride) {
     count_ = 0;
+    large_count_ = 0;
     stride_ = static_cast<std::size_t>(stride);
     attributes_.resize(coverage_.size() * stride_);
   }
   std::size_t size() const { return count_; }
   const TriangleCoverage& coverage(std::size_t i) const { return coverage_[i]; }
+  // The 64-bit edge constants of a triangle that is not small (nullptr for a small one).
+  const std::int64_t* edge_constants(const TriangleCoverage& t) const {
+    return t.small() ? nullptr : large_[t.large].data();
+  }
+  std::uint32_t keep_edge_constants(const std::int64_t c[3]) {
+    if (large_count_ == large_.size()) large_.resize(std::max<std::size_t>(16, 2 * large_.size()));
+    large_[large_count_] = {c[0], c[1], c[2]};
+    return static_cast<std::uint32_t>(large_count_++);
+  }
   TriangleAttributes attributes(std::size_t i) const { return {attributes_.data() + i * stride_}; }
 
   // Room for one more triangle: its coverage record and stride() floats of attributes.
@@ -105,6 +131,8 @@ class SetupOutput {
  private:
   std::vector<TriangleCoverage> coverage_;
   std::vector<float> attributes_;
+  std::vector<std::array<std::int64_t, 3>> large_;
+  std::size_t large_count_ = 0;
   std::size_t count_ = 0;
   std::size_t stride_ = 0;
 };
