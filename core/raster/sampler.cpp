@@ -42,20 +42,19 @@ struct BilinearTaps {
     i32x4 qs = simd::round_to_int(simd::clamp(q.s * w, -kCoordinateLimit, kCoordinateLimit)) - 128;
     i32x4 qt = simd::round_to_int(simd::clamp(q.t * h, -kCoordinateLimit, kCoordinateLimit)) - 128;
     i32x4 i0 = qs >> 8, j0 = qt >> 8;
-    a = qs & 255;
-    b = qt & 255;
-    x0 = wrap_index<ws>(i0, level.width);
-    x1 = wrap_index<ws>(i0 + 1, level.width);
-    row0 = wrap_index<wt>(j0, level.height) * level.width;
-    row1 = wrap_index<wt>(j0 + 1, level.height) * level.width;
+    const i32x4 x0 = wrap_index<ws>(i0, level.width), x1 = wrap_index<ws>(i0 + 1, level.width);
+    const i32x4 row0 = wrap_index<wt>(j0, level.height) * level.width;
+    const i32x4 row1 = wrap_index<wt>(j0 + 1, level.height) * level.width;
+    // To memory once: the lanes are then read as scalars, which SSE2 cannot extract from a register cheaply.
+    const i32x4 lanes[6] = {row0 + x0, row0 + x1, row1 + x0, row1 + x1, qs & 255, qt & 255};
+    std::memcpy(values, lanes, sizeof values);
   }
   std::uint32_t filter(const std::uint32_t* texels, int k) const {
-    const std::uint32_t* r0 = texels + row0[k];
-    const std::uint32_t* r1 = texels + row1[k];
-    return bilinear8(r0[x0[k]], r0[x1[k]], r1[x0[k]], r1[x1[k]], static_cast<std::uint32_t>(a[k]),
-                     static_cast<std::uint32_t>(b[k]));
+    return bilinear8(texels[values[0][k]], texels[values[1][k]], texels[values[2][k]], texels[values[3][k]],
+                     static_cast<std::uint32_t>(values[4][k]), static_cast<std::uint32_t>(values[5][k]));
   }
-  i32x4 x0, x1, row0, row1, a, b;
+  // Per lane: the offsets of texels (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1), then the weights a and b.
+  alignas(16) std::int32_t values[6][4];
 };
 
 template <Wrap ws, Wrap wt>
@@ -107,10 +106,9 @@ MipChoice choose_levels(const Texture& texture, const QuadCoords& q) {
   if (!(lambda > 0.0f)) return m;  // magnification: level 0, bilinear
   const float max_level = static_cast<float>(texture.level_count() - 1);
   lambda = lambda < max_level ? lambda : max_level;
-  float d = std::floor(lambda);
-  m.lower = static_cast<int>(d);
+  m.lower = static_cast<int>(lambda);  // floor, as λ > 0 (std::floor is a library call before SSE4.1)
   m.upper = std::min(m.lower + 1, texture.level_count() - 1);
-  m.weight = lambda - d;
+  m.weight = lambda - static_cast<float>(m.lower);
   return m;
 }
 
