@@ -100,7 +100,7 @@ struct MipChoice {
   float weight = 0.0f;
 };
 
-MipChoice choose_levels(const Texture& texture, const QuadCoords& q) {
+[[gnu::always_inline]] inline MipChoice choose_levels(const Texture& texture, const QuadCoords& q) {
   MipChoice m;
   float lambda = level_of_detail(q, texture.width(), texture.height());
   if (!(lambda > 0.0f)) return m;  // magnification: level 0, bilinear
