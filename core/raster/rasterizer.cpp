@@ -115,7 +115,9 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
     std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
     const float z_row = tri.z.a0 + tri.z.ay * static_cast<float>(y);
     for (int x = x0, i = 0; x <= x1; x += 4, i += 4, e0 += a4_0, e1 += a4_1, e2 += a4_2) {
-      i32x4 inside = ((e0 | e1 | e2) >= 0) & ((lane + x) <= x1);
+      // Lanes right of x1 need no mask inside the tile: there they lie outside the triangle's bounding box,
+      // which holds every covered pixel, so the edge test already rejects them.
+      i32x4 inside = (e0 | e1 | e2) >= 0;
       if (!simd::any(inside)) continue;
       const f32x4 z = simd::clamp(z_row + zx * (lanef + static_cast<float>(x)), 0.0f, 1.0f);
       if (x + 3 <= tile_x1) {
@@ -135,7 +137,7 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
         old = pass ? static_cast<std::int32_t>(id) : old;
         std::memcpy(id_row + i, &old, sizeof old);
       } else {
-        for (int k = 0; k < 4; ++k)
+        for (int k = 0; k < 4 && x + k <= x1; ++k)
           if (inside[k]) cover_pixel<func, test, write>(z[k], depth[i + k], id_row[i + k], id);
       }
     }
@@ -524,18 +526,29 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
           for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
             if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);
         }
+        // Most quads inside a surface belong to one triangle: then there is one group of four.
+        const bool whole = id[0] == id[1] && id[0] == id[2] && id[0] == id[3];
+        if (whole && id[0] == kNoTriangle) continue;
         unsigned done = 0;
         for (int k = 0; k < 4; ++k) {
           if (id[k] == kNoTriangle || (done & (1u << k))) continue;
-          unsigned mask = 1u << k;
-          for (int j = k + 1; j < 4; ++j)
-            if (id[j] == id[k]) mask |= 1u << j;
+          unsigned mask = 0xFu;
+          if (!whole) {
+            mask = 1u << k;
+            for (int j = k + 1; j < 4; ++j)
+              if (id[j] == id[k]) mask |= 1u << j;
+          }
           done |= mask;
           const TriangleAttributes attr = chunks[id[k] >> 16].triangles.attributes(id[k] & 0xFFFFu);
           if (program.eight_bit) {
             const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
-            for (int j = 0; j < 4; ++j)
-              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+            if (mask == 0xFu) {
+              std::memcpy(fb.colour8_row(qy) + qx, &packed, 8);
+              std::memcpy(fb.colour8_row(qy + 1) + qx, reinterpret_cast<const char*>(&packed) + 8, 8);
+            } else {
+              for (int j = 0; j < 4; ++j)
+                if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+            }
           } else {
             QuadColour colour;
             shade_quad(program, attr, qx, qy, mask, colour);
