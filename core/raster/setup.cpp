@@ -38,8 +38,9 @@ std::int32_t snap(float window) {
   return static_cast<std::int32_t>(std::lrint((window - 0.5f) * static_cast<float>(kSubpixelOne)));
 }
 
-std::int32_t floor_div(std::int32_t a, std::int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-std::int32_t ceil_div(std::int32_t a, std::int32_t b) { return -floor_div(-a, b); }
+// ⌊a/256⌋ and ⌈a/256⌉ (C++20's >> on a negative value is an arithmetic shift, which floors).
+std::int32_t floor_pixel(std::int32_t a) { return a >> kSubpixelBits; }
+std::int32_t ceil_pixel(std::int32_t a) { return -((-a) >> kSubpixelBits); }
 
 WindowVertex to_window(const glm::vec4& clip, int width, int height) {
   float oow = 1.0f / clip.w;
@@ -69,10 +70,10 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
 
   std::int32_t min_x = std::min({w[0].fx, w[1].fx, w[2].fx}), max_x = std::max({w[0].fx, w[1].fx, w[2].fx});
   std::int32_t min_y = std::min({w[0].fy, w[1].fy, w[2].fy}), max_y = std::max({w[0].fy, w[1].fy, w[2].fy});
-  const std::int32_t x0 = std::max(0, ceil_div(min_x, kSubpixelOne));
-  const std::int32_t y0 = std::max(0, ceil_div(min_y, kSubpixelOne));
-  const std::int32_t x1 = std::min(target.width - 1, floor_div(max_x, kSubpixelOne));
-  const std::int32_t y1 = std::min(target.height - 1, floor_div(max_y, kSubpixelOne));
+  const std::int32_t x0 = std::max(0, ceil_pixel(min_x));
+  const std::int32_t y0 = std::max(0, ceil_pixel(min_y));
+  const std::int32_t x1 = std::min(target.width - 1, floor_pixel(max_x));
+  const std::int32_t y1 = std::min(target.height - 1, floor_pixel(max_y));
   if (x0 > x1 || y0 > y1) return;
 
   // From here on the triangle is kept: build its records in place.
