@@ -421,9 +421,11 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
     }
     chunk.offsets.assign(tile_count + 1, 0);
     auto for_each_tile = [&](const TriangleCoverage& tri, auto&& visit) {
-      for (int ty = tri.y0 / kTileSize; ty <= tri.y1 / kTileSize; ++ty)
-        for (int tx = tri.x0 / kTileSize; tx <= tri.x1 / kTileSize; ++tx)
-          visit(static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x) + static_cast<std::size_t>(tx));
+      // Bounding boxes lie inside the viewport, so the coordinates are not negative.
+      const unsigned tx0 = static_cast<unsigned>(tri.x0) / kTileSize, tx1 = static_cast<unsigned>(tri.x1) / kTileSize;
+      const unsigned ty0 = static_cast<unsigned>(tri.y0) / kTileSize, ty1 = static_cast<unsigned>(tri.y1) / kTileSize;
+      for (unsigned ty = ty0; ty <= ty1; ++ty)
+        for (unsigned tx = tx0; tx <= tx1; ++tx) visit(std::size_t{ty} * static_cast<std::size_t>(tiles_x) + tx);
     };
     const std::size_t set_up = chunk.triangles.size();
     for (std::size_t i = 0; i < set_up; ++i)
