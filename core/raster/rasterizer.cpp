@@ -26,8 +26,8 @@ inline void prefetch(const void* address, int lines) {
 
 // The triangles one chunk of the index buffer set up, and their bins: the triangles touching tile t are
 // entries[offsets[t] .. offsets[t+1]), in submission order.
-// Aligned to keep chunks that different threads fill off each other's cache lines: emplace_back writes the
-// vectors' headers for every triangle, and false sharing there once cost half the setup's speed.
+// Aligned to keep chunks that different threads fill off each other's cache lines: appending a triangle writes
+// the chunk's counters.
 struct alignas(128) Chunk {
   SetupOutput triangles;
   std::vector<std::uint32_t> offsets;
@@ -220,27 +220,39 @@ inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p) 
   }
 }
 
+// A triangle's attribute planes at the four pixel centres of the quad whose lower-left pixel is (qx, qy),
+// perspective-correct: plane(f/w) / plane(1/w).
+struct QuadPlanes {
+  QuadPlanes(TriangleAttributes a, int qx, int qy)
+      : attr(a),
+        dx((f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - a.x0()),
+        dy((f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - a.y0()),
+        w(1.0f / linear(0)) {}
+  f32x4 linear(int k) const {
+    const Plane p = attr.plane(k);
+    return p.a0 + p.ax * dx + p.ay * dy;
+  }
+  f32x4 operator[](int k) const { return linear(k) * w; }
+  sampling::QuadCoords coords(int plane) const { return {(*this)[plane], (*this)[plane + 1]}; }
+
+  TriangleAttributes attr;
+  f32x4 dx, dy, w;
+};
+
 // Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
 void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask,
                 QuadColour& out) {
-  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0();
-  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0();
-  auto eval = [&](int k) {
-    const Plane p = attr.plane(k);
-    return p.a0 + p.ax * dx + p.ay * dy;
-  };
-  const f32x4 w = 1.0f / eval(0);
+  const QuadPlanes planes(attr, qx, qy);
   if (program.layout.colour) {
-    out = {eval(1) * w, eval(2) * w, eval(3) * w, eval(4) * w};
+    out = {planes[1], planes[2], planes[3], planes[4]};
   } else {
     const f32x4 one = f32x4{} + 1.0f;
     out = {one, one, one, one};
   }
   for (int u = 0; u < program.layout.unit_count; ++u) {
     const UnitProgram& unit = program.units[u];
-    const sampling::QuadCoords q{eval(unit.plane) * w, eval(unit.plane + 1) * w};
     sampling::QuadTexels texel;
-    unit.sample(*unit.texture, q, mask, texel);
+    unit.sample(*unit.texture, planes.coords(unit.plane), mask, texel);
     apply_env(unit.env, texel, out);
   }
 }
@@ -263,29 +275,22 @@ inline std::uint64_t interpolate8(std::uint32_t t0, std::uint32_t t1, std::uint3
 
 // shade_quad for FragmentProgram::eight_bit draws: the packed RGBA8 colours of the lanes of `mask`.
 simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask) {
-  const f32x4 dx = (f32x4{0, 1, 0, 1} + static_cast<float>(qx)) + 0.5f - attr.x0();
-  const f32x4 dy = (f32x4{0, 0, 1, 1} + static_cast<float>(qy)) + 0.5f - attr.y0();
-  auto eval = [&](int k) {
-    const Plane p = attr.plane(k);
-    return p.a0 + p.ax * dx + p.ay * dy;
-  };
-  const f32x4 w = 1.0f / eval(0);
+  const QuadPlanes planes(attr, qx, qy);
   simd::u32x4 residual, metal;
   const UnitProgram& u0 = program.units[0];
-  u0.sample8(*u0.texture, {eval(u0.plane) * w, eval(u0.plane + 1) * w}, mask, residual);
+  u0.sample8(*u0.texture, planes.coords(u0.plane), mask, residual);
   if (program.layout.unit_count == 1) return residual;
   const UnitProgram& u1 = program.units[1];
-  u1.sample8(*u1.texture, {eval(u1.plane) * w, eval(u1.plane + 1) * w}, mask, metal);
+  u1.sample8(*u1.texture, planes.coords(u1.plane), mask, metal);
   std::uint64_t low = interpolate8(metal[0], metal[1], residual[0], residual[1]);
   std::uint64_t high = interpolate8(metal[2], metal[3], residual[2], residual[3]);
   return simd::u32x4{static_cast<std::uint32_t>(low), static_cast<std::uint32_t>(low >> 32),
                      static_cast<std::uint32_t>(high), static_cast<std::uint32_t>(high >> 32)};
 }
 
-inline std::uint32_t to_unorm8(float c) { return float_to_unorm8(c); }
-
 inline std::uint32_t pack8(const float c[4]) {
-  return to_unorm8(c[0]) | (to_unorm8(c[1]) << 8) | (to_unorm8(c[2]) << 16) | (to_unorm8(c[3]) << 24);
+  return std::uint32_t{float_to_unorm8(c[0])} | (std::uint32_t{float_to_unorm8(c[1])} << 8) |
+         (std::uint32_t{float_to_unorm8(c[2])} << 16) | (std::uint32_t{float_to_unorm8(c[3])} << 24);
 }
 
 // round_half_even(clamp(c)·255) of every lane, packed: GL's float → unorm8 conversion.
@@ -310,19 +315,20 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
       dst = pack8(c);
       return;
     }
-    float d[4];
-    for (int i = 0; i < 4; ++i) d[i] = static_cast<float>((dst >> (8 * i)) & 255u) / 255.0f;
-    float s[4];
-    for (int i = 0; i < 4; ++i) s[i] = (c[i] > 0.0f ? (c[i] < 1.0f ? c[i] : 1.0f) : 0.0f);
-    float r[4];
     if (blend == Blend::kAdditive) {
       // Saturating add of the two 8-bit values, as the unorm8 blend unit computes it.
       std::uint32_t out = 0;
-      for (int i = 0; i < 4; ++i) out |= std::min(255u, to_unorm8(s[i]) + ((dst >> (8 * i)) & 255u)) << (8 * i);
+      for (int i = 0; i < 4; ++i)
+        out |= std::min(255u, std::uint32_t{float_to_unorm8(c[i])} + ((dst >> (8 * i)) & 255u)) << (8 * i);
       dst = out;
       return;
     }
-    for (int i = 0; i < 4; ++i) r[i] = s[i] * s[3] + d[i] * (1.0f - s[3]);
+    const float a = c[3] > 0.0f ? (c[3] < 1.0f ? c[3] : 1.0f) : 0.0f;
+    float r[4];
+    for (int i = 0; i < 4; ++i) {
+      const float s = c[i] > 0.0f ? (c[i] < 1.0f ? c[i] : 1.0f) : 0.0f;
+      r[i] = s * a + static_cast<float>((dst >> (8 * i)) & 255u) / 255.0f * (1.0f - a);
+    }
     dst = pack8(r);
   } else {
     RgbaF& dst = fb.colourf_row(y)[x];
