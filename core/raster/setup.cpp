@@ -65,8 +65,7 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
                       std::int64_t{w[2].fx - w[0].fx} * (w[1].fy - w[0].fy);
   if (area == 0) return;
   bool ccw = area > 0;
-  bool front = ccw;  // front_ccw is folded into cull_front / cull_back by the caller
-  if ((front && target.cull_front) || (!front && target.cull_back)) return;
+  if ((ccw && target.cull_ccw) || (!ccw && target.cull_cw)) return;
 
   std::int32_t min_x = std::min({w[0].fx, w[1].fx, w[2].fx}), max_x = std::max({w[0].fx, w[1].fx, w[2].fx});
   std::int32_t min_y = std::min({w[0].fy, w[1].fy, w[2].fy}), max_y = std::max({w[0].fy, w[1].fy, w[2].fy});

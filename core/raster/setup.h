@@ -91,8 +91,8 @@ struct AttributeLayout {
 struct SetupTarget {
   int width;
   int height;
-  bool cull_front;  // after resolving front_ccw
-  bool cull_back;
+  bool cull_ccw;  // counter-clockwise triangles (in window coordinates) are culled, front_ccw resolved
+  bool cull_cw;
 };
 
 // The triangles one chunk of a draw sets up: grow-only buffers kept from draw to draw, so that once they have
