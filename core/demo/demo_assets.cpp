@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/hash.h"
 #include "core/image/colour.h"
 
 namespace urushi {
@@ -12,15 +13,6 @@ namespace {
 float smoothstep(float a, float b, float x) {
   float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
-}
-
-// A well-mixed integer hash, for the deterministic scatter of gold grains.
-std::uint32_t hash(std::uint32_t x, std::uint32_t y) {
-  std::uint32_t h = x * 0x8da6b343u ^ y * 0xd8163841u;
-  h ^= h >> 13;
-  h *= 0x85ebca6bu;
-  h ^= h >> 16;
-  return h;
 }
 
 // Seigaiha: overlapping rows of concentric arcs. Returns how much of the point a gold line covers.
@@ -58,7 +50,7 @@ ImageRgba8 make_demo_makie_texture(int size) {
       float waves = v > 0.45f && v < 0.95f ? seigaiha(u, v) : 0.0f;
       // Sprinkled gold: grains whose density fades (bokashi) from the band's edge.
       float density = 0.85f * std::exp(-std::fabs(v - 0.35f) * 18.0f);
-      float grain = static_cast<float>(hash(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) & 0xFFFF) /
+      float grain = static_cast<float>(hash2(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) & 0xFFFF) /
                     65535.0f;
       float sprinkle = grain < density ? 0.6f + 0.4f * grain : 0.0f;
       float p = std::clamp(std::max(waves * 0.95f, sprinkle * (1.0f - band)), 0.0f, 1.0f);

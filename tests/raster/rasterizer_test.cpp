@@ -179,7 +179,6 @@ TEST(Clipping, FloorCrossingTheNearPlaneStaysBelowTheHorizon) {
   g.colours.assign(4, {1.0f / 255.0f, 0, 0, 0});
   g.triangles = {{0, 1, 2}, {0, 2, 3}};
   DrawState s = counting_state();
-  s.projection = glm::mat4(1.0f);
   ViewSpec view;
   view.eye = {0, 0, 0};
   view.target = {0, 0, -1};

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/base/hash.h"
 #include "core/demo/demo_assets.h"
 #include "core/geometry/shapes.h"
 #include "core/raster/camera.h"
@@ -66,14 +67,6 @@ namespace {
 
 constexpr int kWidth = 640, kHeight = 480;
 
-std::uint32_t hash(std::uint32_t x, std::uint32_t y) {
-  std::uint32_t h = x * 0x8da6b343u ^ y * 0xd8163841u;
-  h ^= h >> 13;
-  h *= 0x85ebca6bu;
-  h ^= h >> 16;
-  return h;
-}
-
 std::uint8_t to8(int v) {
   return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
 }
@@ -90,7 +83,7 @@ ImageRgba8 make_detail_texture(int size, int divide = 1) {
       if ((x + y) % 4 == 0) r = r * 3 / 4, g = g * 3 / 4, b = b * 3 / 4;
       r += x / 8 - 16;
       b += y / 8 - 16;
-      int n = static_cast<int>(hash(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) % 25) - 12;
+      int n = static_cast<int>(hash2(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) % 25) - 12;
       image.at(x, y) = {to8((r + n) / divide), to8((g + n) / divide), to8((b - n) / divide), 255};
     }
   }
@@ -191,7 +184,7 @@ Status fill_rule(SceneSetup& scene) {
     for (int i = 0; i <= n; ++i) {
       float x = 8.0f * static_cast<float>(i) + 0.5f, y = 8.0f * static_cast<float>(j) + 0.5f;
       if (i > 0 && i < n && j > 0 && j < n) {
-        std::uint32_t h = hash(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+        std::uint32_t h = hash2(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
         x += 0.25f * static_cast<float>(static_cast<int>(h % 9) - 4);
         y += 0.25f * static_cast<float>(static_cast<int>((h >> 8) % 9) - 4);
       }
