@@ -106,4 +106,11 @@ using ImageRgba8 = Image<Rgba8>;
 using ImageRgba16 = Image<Rgba16>;
 using ImageRgbaF = Image<RgbaF>;
 
+// The same picture with alpha 255 everywhere: for pictures whose alpha is data (the makie pass leaves the metal
+// coverage there), not transparency, before they are shown or stored.
+inline ImageRgba8 opaque(ImageRgba8 image) {
+  for (Rgba8& p : image.pixels()) p.a = 255;
+  return image;
+}
+
 }  // namespace urushi

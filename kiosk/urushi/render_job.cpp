@@ -178,9 +178,7 @@ void render_scene(Rasterizer& rasterizer, const Scene& scene, Framebuffer& targe
 }
 
 ImageRgba8 to_picture(const Framebuffer& framebuffer) {
-  ImageRgba8 picture = framebuffer.to_image();
-  for (Rgba8& p : picture.pixels()) p.a = 255;
-  return picture;
+  return opaque(framebuffer.to_image());
 }
 
 }  // namespace urushi::cli

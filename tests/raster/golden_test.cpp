@@ -59,8 +59,7 @@ TEST_P(Golden, MatchesLlvmpipe) {
   Framebuffer fb(setup.width, setup.height);
   rasterizer.clear(fb, setup.clear, 1.0f);
   rasterizer.draw(setup.arrays(), setup.state, fb);
-  ImageRgba8 picture = fb.to_image();
-  for (Rgba8& p : picture.pixels()) p.a = 255;  // goldens are stored opaque
+  const ImageRgba8 picture = opaque(fb.to_image());  // goldens are stored opaque
 
   const std::string name = c.scene + "-" + c.label;
   auto golden = read_png(std::filesystem::path(URUSHI_FIXTURES) / "raster" / "llvmpipe" / (name + ".png"));

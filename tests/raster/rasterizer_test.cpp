@@ -252,12 +252,18 @@ TEST(VertexStage, SphereMapTexgenFollowsTheFormula) {
   EXPECT_NEAR(out.tex[0].y, r.y / m + 0.5f, 1e-6f);
 }
 
-// The makie bowl at a small size, rendered with the given thread count.
-ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
+// The makie bowl at a small size, to keep the tests quick.
+cli::RenderOptions small_bowl() {
   cli::RenderOptions options;
   options.width = 320;
   options.height = 240;
   options.texture_size = 256;
+  return options;
+}
+
+// The lit makie bowl, rendered with the given thread count.
+ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
+  cli::RenderOptions options = small_bowl();
   options.light = true;
   cli::Scene scene;
   EXPECT_TRUE(cli::prepare_scene(options, scene).ok());
@@ -266,9 +272,7 @@ ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
     // alpha is exactly 1 (an interpolated colour's alpha need not be).
     scene.state.units[1].texture = nullptr;
     scene.state.units[0].env = TexEnv::kReplace;
-    ImageRgba8 opaque = make_demo_makie_texture(256);
-    for (Rgba8& p : opaque.pixels()) p.a = 255;
-    scene.texture = std::move(Texture::from_image(opaque, true).value());
+    scene.texture = std::move(Texture::from_image(opaque(make_demo_makie_texture(256)), true).value());
     scene.state.units[0].texture = &scene.texture;
   }
   ThreadPool pool(threads);
@@ -301,10 +305,7 @@ TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 // pipeline. Both must give the same picture, for every filter.
 TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
   for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
-    cli::RenderOptions options;
-    options.width = 320;
-    options.height = 240;
-    options.texture_size = 256;
+    cli::RenderOptions options = small_bowl();
     options.filter = filter;
     cli::Scene scene;
     ASSERT_TRUE(cli::prepare_scene(options, scene).ok());

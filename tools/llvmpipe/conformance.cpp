@@ -42,10 +42,6 @@ int fail(const std::string& message) {
   return 1;
 }
 
-ImageRgba8 opaque(ImageRgba8 image) {
-  for (Rgba8& p : image.pixels()) p.a = 255;
-  return image;
-}
 
 ImageRgba8 render_urushi(Rasterizer& rasterizer, const VertexArrays& arrays, const DrawState& state,
                          int width, int height, const RgbaF& clear) {
