@@ -8,6 +8,8 @@ urushi_module(image
     image.cpp
     image_io.cpp
     jpeg.cpp
+    plot.cpp
     png.cpp
-  DEPENDS urushi::base
+    text.cpp
+  DEPENDS urushi::base glm::glm
   PRIVATE_DEPENDS PNG::PNG JPEG::JPEG OpenEXR::OpenEXR)

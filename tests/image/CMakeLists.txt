@@ -9,6 +9,7 @@ urushi_test(image
     image_test.cpp
     image_io_test.cpp
     jpeg_test.cpp
+    plot_test.cpp
     png_test.cpp
   DEPENDS urushi::image PNG::PNG OpenEXR::OpenEXR)
 
