@@ -47,6 +47,17 @@ void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
             depth);
 }
 
+void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, float depth) {
+  const std::uint32_t packed = pack(c);
+  for (int y = y0; y <= y1; ++y) {
+    if (format_ == Format::kRgba8)
+      std::fill(colour8_row(y) + x0, colour8_row(y) + x1 + 1, packed);
+    else
+      std::fill(colourf_row(y) + x0, colourf_row(y) + x1 + 1, c);
+    std::fill(depth_row(y) + x0, depth_row(y) + x1 + 1, depth);
+  }
+}
+
 ImageRgba8 Framebuffer::to_image() const {
   ImageRgba8 image(width_, height_);
   for (int y = 0; y < height_; ++y) {

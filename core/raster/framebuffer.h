@@ -26,6 +26,8 @@ class Framebuffer {
   void clear_depth(float depth = 1.0f);
   // The same for rows [y0, y1) only, so that threads can share a clear.
   void clear_rows(int y0, int y1, const RgbaF& colour, float depth);
+  // The same for the pixels [x0, x1] × [y0, y1], inclusive: one tile.
+  void clear_rect(int x0, int y0, int x1, int y1, const RgbaF& colour, float depth);
 
   // RGBA8 texels packed little-endian (r in the low byte).
   std::uint32_t* colour8_row(int y) { return &colour8_[static_cast<std::size_t>(y) * width_]; }

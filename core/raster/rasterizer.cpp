@@ -189,6 +189,7 @@ struct FragmentProgram {
   CoverFn cover;
   UnitProgram units[kMaxTextureUnits]{};
   bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
+  bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
 };
 
 using simd::f32x4;
@@ -350,6 +351,90 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
   }
 }
 
+// Blended fragments of an untextured triangle (Gouraud colour only: the sphere-map meshes of §3.3, which add
+// light by light), four pixels of a row at a time. Without textures nothing needs a 2×2 quad, so rows are
+// covered as in cover(); colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
+// pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
+std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
+                          int y0, int x1, int y1, Framebuffer& fb) {
+  using simd::i32x4;
+  const i32x4 lane{0, 1, 2, 3};
+  const f32x4 lanef{0, 1, 2, 3};
+  const int xa = x0 & ~3;  // as in cover(): lanes left of x0 are left of the bounding box
+  const int dx = xa - tri.x0, dy = y0 - tri.y0;
+  std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
+               r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
+  const i32x4 step0 = lane * tri.a[0], step1 = lane * tri.a[1], step2 = lane * tri.a[2];
+  // The meshes' triangles are long and thin, and the bounding box of a thin diagonal triangle is mostly empty:
+  // each row visits only the span its edges allow, K_e = r_e + a_e·(x − xa) ≥ 0, solved in double (exact enough
+  // to within a pixel; the edge test below stays the exact one).
+  double inv_a[3];
+  for (int e = 0; e < 3; ++e) inv_a[e] = tri.a[e] != 0 ? 1.0 / tri.a[e] : 0.0;
+  const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
+  const bool float_target = fb.format() == Framebuffer::Format::kRgbaF;
+  const bool additive_float = float_target && state.blend == Blend::kAdditive && !test && !write_depth;
+  const Plane p0 = attr.plane(0), pr = attr.plane(1), pg = attr.plane(2), pb = attr.plane(3), pa = attr.plane(4);
+  std::size_t shaded = 0;
+  for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
+    double lo = x0, hi = x1;
+    const std::int32_t row[3] = {r0, r1, r2};
+    for (int e = 0; e < 3; ++e) {
+      if (tri.a[e] > 0) lo = std::max(lo, xa - row[e] * inv_a[e] - 1.0);
+      else if (tri.a[e] < 0) hi = std::min(hi, xa - row[e] * inv_a[e] + 1.0);
+      else if (row[e] < 0) hi = lo - 1.0;
+    }
+    if (lo > hi) continue;
+    const int sx = static_cast<int>(lo) & ~3, ex = static_cast<int>(hi);  // lo ≥ x0 ≥ 0
+    const std::int32_t skip = sx - xa;
+    i32x4 e0 = r0 + tri.a[0] * skip + step0, e1 = r1 + tri.a[1] * skip + step1, e2 = r2 + tri.a[2] * skip + step2;
+    const f32x4 fy = (f32x4{} + static_cast<float>(y)) + 0.5f - attr.y0();
+    for (int x = sx; x <= ex; x += 4, e0 += 4 * tri.a[0], e1 += 4 * tri.a[1], e2 += 4 * tri.a[2]) {
+      // Lanes right of x1 may still be inside the triangle when x1 is the tile's edge: mask them explicitly.
+      const i32x4 inside = ((e0 | e1 | e2) >= 0) & ((lane + x) <= x1);
+      if (!simd::any(inside)) continue;
+      const f32x4 fx = (lanef + static_cast<float>(x)) + 0.5f - attr.x0();
+      auto linear = [&](const Plane& p) { return p.a0 + p.ax * fx + p.ay * fy; };
+      const f32x4 w = 1.0f / linear(p0);
+      const f32x4 r = linear(pr) * w, g = linear(pg) * w, b = linear(pb) * w, a = linear(pa) * w;
+      if (additive_float && x + 3 <= x1) {
+        // Whole groups of the float target at once: lanes outside the triangle add zero, which leaves any
+        // value as it was (the pixels belong to this tile, so to this thread).
+        const f32x4 zero{};
+        f32x4 px[4] = {f32x4{r[0], g[0], b[0], a[0]}, f32x4{r[1], g[1], b[1], a[1]},
+                       f32x4{r[2], g[2], b[2], a[2]}, f32x4{r[3], g[3], b[3], a[3]}};
+        float* dst = &fb.colourf_row(y)[x].r;  // RgbaF is four packed floats
+        for (int k = 0; k < 4; ++k) {
+          f32x4 d;
+          std::memcpy(&d, dst + 4 * k, sizeof d);
+          d += inside[k] ? px[k] : zero;
+          std::memcpy(dst + 4 * k, &d, sizeof d);
+        }
+        shaded += static_cast<std::size_t>(-(inside[0] + inside[1] + inside[2] + inside[3]));  // lanes are 0 or −1
+        continue;
+      }
+      for (int k = 0; k < 4; ++k) {
+        if (!inside[k]) continue;
+        const int px = x + k;
+        if (test || write_depth) {
+          const float z = depth_at(tri.z, px, y);
+          float& stored = fb.depth_row(y)[px];
+          if (test && !depth_passes(state.depth_func, z, stored)) continue;
+          if (write_depth) stored = z;
+        }
+        if (float_target && state.blend == Blend::kAdditive) {
+          RgbaF& dst = fb.colourf_row(y)[px];
+          dst = {dst.r + r[k], dst.g + g[k], dst.b + b[k], dst.a + a[k]};
+        } else {
+          const float c[4] = {r[k], g[k], b[k], a[k]};
+          write_pixel(fb, state.blend, px, y, c);
+        }
+        ++shaded;
+      }
+    }
+  }
+  return shaded;
+}
+
 }  // namespace
 
 struct Rasterizer::Impl {
@@ -363,7 +448,7 @@ struct Rasterizer::Impl {
   Statistics statistics;
 
   void raster_tile(int tile, int tiles_x, unsigned worker, const DrawState& state, const FragmentProgram& program,
-                   Framebuffer& fb);
+                   const ClearValues* clear_first, Framebuffer& fb);
 };
 
 Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {}
@@ -388,13 +473,18 @@ void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& tar
   draw(arrays, state, target);
 }
 
-void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target) {
+void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target,
+                      const ClearValues* clear_first) {
   Impl& m = *impl_;
   m.statistics = {};
   m.statistics.triangles_in = in.triangles.size();
   if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport ||
-      target.height() > kMaxViewport || in.triangles.empty())
+      target.height() > kMaxViewport)
     return;
+  if (in.triangles.empty()) {
+    if (clear_first) clear(target, clear_first->colour, clear_first->depth);
+    return;
+  }
   assert(in.normals.empty() || in.normals.size() == in.positions.size());
   assert(in.uvs.empty() || in.uvs.size() == in.positions.size());
   assert(in.colours.empty() || in.colours.size() == in.positions.size());
@@ -456,15 +546,17 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   m.tile_ids.resize(m.pool.size());
   m.shaded.assign(m.pool.size(), 0);
   m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
-    m.raster_tile(static_cast<int>(tile), tiles_x, worker, state, program, target);
+    m.raster_tile(static_cast<int>(tile), tiles_x, worker, state, program, clear_first, target);
   });
   for (std::size_t n : m.shaded) m.statistics.fragments_shaded += n;
 }
 
 void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const DrawState& state,
-                                   const FragmentProgram& program, Framebuffer& fb) {
+                                   const FragmentProgram& program, const ClearValues* clear_first,
+                                   Framebuffer& fb) {
   const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
   const int tx1 = std::min(fb.width(), tx0 + kTileSize) - 1, ty1 = std::min(fb.height(), ty0 + kTileSize) - 1;
+  if (clear_first) fb.clear_rect(tx0, ty0, tx1, ty1, clear_first->colour, clear_first->depth);
   const bool deferred = state.blend == Blend::kOff;
   const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
   std::vector<std::uint32_t>& ids = tile_ids[worker];
@@ -494,6 +586,8 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
         program.cover(tri, edge_c, x0, y0, x1, y1, tx1, fb,
                       ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
+      } else if (program.gouraud_only && tri.small()) {
+        shaded_here += blend_gouraud(state, tri, chunk.triangles.attributes(index), x0, y0, x1, y1, fb);
       } else {
         const TriangleAttributes attr = chunk.triangles.attributes(index);
         for (int qy = y0 & ~1; qy <= y1; qy += 2) {

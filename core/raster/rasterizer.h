@@ -33,9 +33,18 @@ class Rasterizer {
   Rasterizer(const Rasterizer&) = delete;
   Rasterizer& operator=(const Rasterizer&) = delete;
 
+  struct ClearValues {
+    RgbaF colour;
+    float depth = 1.0f;
+  };
+
   // Draws indexed triangles into `target` (whose size must be within kMaxViewport). Indices must be in range
-  // (Mesh loaders check them); normals/uvs/colours, when given, have one entry per position.
-  void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target);
+  // (Mesh loaders check them); normals/uvs/colours, when given, have one entry per position. With
+  // `clear_first`, the draw is glClear then the draw, but each tile is cleared just before it is drawn, while
+  // it sits in the cache: for draws that blend into their target (sphere maps, §3.3), the clear then costs no
+  // extra pass over memory.
+  void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target,
+            const ClearValues* clear_first = nullptr);
   void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target);
 
   // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
