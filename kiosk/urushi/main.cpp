@@ -9,7 +9,9 @@
 #include "core/base/thread_pool.h"
 #include "core/image/png.h"
 #include "kiosk/urushi/args.h"
+#include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/render_job.h"
+#include "kiosk/urushi/spheremap_command.h"
 
 namespace urushi::cli {
 namespace {
@@ -18,8 +20,10 @@ constexpr const char* kUsage =
     "usage: urushi <command> [options]\n"
     "\n"
     "commands:\n"
+    "  brdf     tabulate a BRDF in the specular frame (paper section 3.1) and report table accuracy\n"
     "  demo     render the built-in demo scene (a makie bowl) to a PNG\n"
     "  render   render a mesh with a residual texture and a sphere map to a PNG\n"
+    "  spheremap  the sphere map of a BRDF under lights, per pixel or by the fast mesh (sections 3.2-3.3)\n"
     "\n"
     "`urushi <command> --help` describes a command's options.\n";
 
@@ -104,6 +108,8 @@ int main(int argc, char** argv) {
   std::string command = args[0];
   args.erase(args.begin());
   bool help = std::find(args.begin(), args.end(), "--help") != args.end();
+  if (command == "brdf") return run_brdf(args);
+  if (command == "spheremap") return run_spheremap(args);
   if (command == "render" || command == "demo") {
     if (help) {
       std::fputs(kRenderUsage, stdout);

@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "core/demo/demo_assets.h"
 #include "kiosk/urushi/render_job.h"
 
@@ -318,6 +320,57 @@ TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
     EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()))
         << "filter " << static_cast<int>(filter);
   }
+}
+
+}  // namespace
+}  // namespace urushi
+
+namespace urushi {
+namespace {
+
+// Untextured blended triangles take their own row-by-row path (blend_gouraud, for the sphere-map meshes); its
+// colours must be exactly those the quad pipeline computes. A non-overlapping jittered mesh in perspective, with
+// random vertex colours, drawn once with blending off (deferred quads) and once adding onto black (rows): every
+// pixel gets one fragment, so the two pictures must be bit-identical.
+TEST(Interpolation, BlendedRowsEqualQuadShading) {
+  const int w = 211, h = 149, n = 23;
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> jitter(-0.25f, 0.25f), colour(0.0f, 4.0f), depth(-3.0f, -1.5f);
+  Geometry g;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const bool border = i == 0 || j == 0 || i == n || j == n;
+      const float z = depth(rng);
+      g.positions.push_back({(-1.2f + 2.4f * (i + (border ? 0.0f : jitter(rng))) / n) * -z,
+                             (-1.2f + 2.4f * (j + (border ? 0.0f : jitter(rng))) / n) * -z, z});
+      g.colours.push_back({colour(rng), colour(rng), colour(rng), 0.0f});
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const unsigned a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      g.triangles.push_back({a, b, d});
+      g.triangles.push_back({a, d, c});
+    }
+  DrawState s;
+  s.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(w) / h, 0.5f, 10.0f);
+  s.clamp_vertex_colour = false;
+  ThreadPool pool(2);
+  Rasterizer rasterizer(pool);
+  Framebuffer quads(w, h, Framebuffer::Format::kRgbaF), rows(w, h, Framebuffer::Format::kRgbaF);
+  rasterizer.clear(quads, RgbaF{0, 0, 0, 0});
+  rasterizer.draw(g.arrays(), s, quads);
+  s.blend = Blend::kAdditive;
+  const Rasterizer::ClearValues black{RgbaF{0, 0, 0, 0}, 1.0f};
+  rasterizer.draw(g.arrays(), s, rows, &black);  // the fused clear, too
+  int differ = 0, lit = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const RgbaF a = quads.colourf_row(y)[x], b = rows.colourf_row(y)[x];
+      lit += a.r + a.g + a.b > 0.0f;
+      differ += !(a == b);
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(lit, w * h / 2);  // the mesh really covers the picture
 }
 
 }  // namespace

@@ -1,0 +1,11 @@
+urushi_module(brdf
+  SOURCES
+    brdf_source.cpp
+    comparison_tables.cpp
+    furnace.cpp
+    merl.cpp
+    models.cpp
+    presets.cpp
+    specular_frame_table.cpp
+    table_error.cpp
+  DEPENDS urushi::base glm::glm)

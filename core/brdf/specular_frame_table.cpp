@@ -1,0 +1,480 @@
+#include "core/brdf/specular_frame_table.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <optional>
+
+#include "core/base/atomic_file.h"
+
+namespace urushi {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kHalfPi = 0.5f * kPi;
+
+// One axis of a lookup: up to four nodes and their weights; `pole` marks nodes reached across a pole.
+struct Taps {
+  int count = 0;
+  int index[4] = {0, 0, 0, 0};
+  float weight[4] = {0, 0, 0, 0};
+  bool pole[4] = {false, false, false, false};
+};
+
+// A node index past an end of an axis, as the node it equals. An axis with nodes on its ends mirrors about the end
+// node (−1 → 1); a centred axis, whose end lies half a cell beyond its first node, about the end itself (−1 → 0).
+int resolve(int r, int n, bool centred, AxisEnd lower, AxisEnd upper, bool& pole) {
+  const int half = centred ? 1 : 0;
+  if (r < 0) {
+    if (lower == AxisEnd::kPole) pole = true;
+    r = lower == AxisEnd::kClamp ? 0 : -r - half;
+  }
+  if (r > n - 1) r = upper == AxisEnd::kMirror ? 2 * (n - 1) - r + half : n - 1;
+  return std::clamp(r, 0, n - 1);  // a mirror of a one- or two-node axis can still fall outside
+}
+
+Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpolation interpolation) {
+  Taps t;
+  const int n = axis.count;
+  if (n == 1) {
+    t.count = 1;
+    t.weight[0] = 1.0f;
+    return t;
+  }
+  const float p = axis.position(x);  // from −½ on a centred axis: the half cell before its first node
+  const int i = std::min(static_cast<int>(std::floor(p)), n - 2);
+  const float u = p - static_cast<float>(i);
+  if (interpolation == Interpolation::kMultilinear) {
+    t.count = 2;
+    for (int m = 0; m < 2; ++m) t.index[m] = resolve(i + m, n, axis.centred, lower, upper, t.pole[m]);
+    t.weight[0] = 1.0f - u;
+    t.weight[1] = u;
+    return t;
+  }
+  // Catmull–Rom: the cubic through nodes i and i+1 whose slopes there are the central differences.
+  const float u2 = u * u, u3 = u2 * u;
+  t.count = 4;
+  t.weight[0] = 0.5f * (-u3 + 2.0f * u2 - u);
+  t.weight[1] = 0.5f * (3.0f * u3 - 5.0f * u2 + 2.0f);
+  t.weight[2] = 0.5f * (-3.0f * u3 + 4.0f * u2 + u);
+  t.weight[3] = 0.5f * (u3 - u2);
+  for (int m = 0; m < 4; ++m) t.index[m] = resolve(i - 1 + m, n, axis.centred, lower, upper, t.pole[m]);
+  return t;
+}
+
+// The direction just above the horizon nearest to ω (ω itself when it is above): what a node below the horizon
+// holds instead of the zero of the convention. Nearest in angle, so that interpolation across the horizon blends
+// values of neighbouring directions, not of directions far along some coordinate line.
+glm::vec3 lift(const glm::vec3& w) {
+  if (w.z >= kHorizonZ) return w;
+  const float r = std::sqrt(w.x * w.x + w.y * w.y);
+  const float scale = std::sqrt(1.0f - kHorizonZ * kHorizonZ);
+  if (r < 1e-12f) return {scale, 0.0f, kHorizonZ};
+  return {w.x / r * scale, w.y / r * scale, kHorizonZ};
+}
+
+Rgb sanitize(const Rgb& f) {
+  Rgb out;
+  for (int c = 0; c < 3; ++c) out[c] = std::isfinite(f[c]) && f[c] > 0.0f ? f[c] : 0.0f;
+  return out;
+}
+
+std::string format_float(float v) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);  // shortest text that reads back exactly
+  return std::string(buffer, end);
+}
+
+bool parse_float(std::string_view s, float& out) {
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+bool parse_int(std::string_view s, int& out) {
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+std::vector<std::string_view> words(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    std::size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+const char* interpolation_word(Interpolation i) { return i == Interpolation::kCubic ? "cubic" : "multilinear"; }
+const char* values_word(ValueSpace v) { return v == ValueSpace::kLog ? "log" : "linear"; }
+
+constexpr float kGradings[] = {1.0f, 1.5f, 2.0f, 2.5f, 3.0f, 4.0f};
+constexpr int kMaxNodes = 4096;      // per axis, in files
+constexpr int kMaxEntries = 1 << 24;  // in files: keeps a corrupt header from asking for gigabytes
+
+}  // namespace
+
+float GradedAxis::node(int k) const {
+  if (count <= 1 && !centred) return lo;
+  const float u = centred ? (static_cast<float>(k) + 0.5f) / static_cast<float>(count)
+                          : static_cast<float>(k) / static_cast<float>(count - 1);
+  return lo + (hi - lo) * (grading == 1.0f ? u : std::pow(u, grading));
+}
+
+float GradedAxis::position(float x) const {
+  if (count <= 1) return 0.0f;
+  float u = (x - lo) / (hi - lo);
+  u = u > 0.0f ? (u < 1.0f ? u : 1.0f) : 0.0f;  // NaN → 0
+  const float g = grading == 1.0f ? u : std::pow(u, 1.0f / grading);
+  if (!centred) return g * static_cast<float>(count - 1);
+  // Half a cell at each end lies outside the nodes: the lower half cell is interpolated towards the mirror or pole
+  // image of the first node (resolve()), the upper one is constant.
+  return std::clamp(g * static_cast<float>(count) - 0.5f, -0.5f, static_cast<float>(count - 1));
+}
+
+TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<Rgb> entries)
+    : shape_(shape), options_(options), entries_(std::move(entries)) {
+  stored_ = entries_;
+  if (options_.values == ValueSpace::kLog) {
+    Rgb top(0.0f);
+    for (const Rgb& e : entries_) top = glm::max(top, e);
+    epsilon_ = glm::max(1e-6f * top, Rgb(1e-30f));
+    for (Rgb& v : stored_) v = glm::log(v + epsilon_);
+  }
+}
+
+Rgb TableGrid::lookup(float x0, float x1, float x2) const {
+  const Taps t0 = taps(shape_.axes[0], shape_.lower[0], shape_.upper[0], x0, options_.interpolation);
+  const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
+  const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
+  const int n2 = shape_.axes[2].count;
+  Rgb v(0.0f);
+  for (int a = 0; a < t0.count; ++a) {
+    for (int b = 0; b < t1.count; ++b) {
+      const float wab = t0.weight[a] * t1.weight[b];
+      const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
+      const std::size_t row = (static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2;
+      for (int c = 0; c < t2.count; ++c) {
+        const int k = flip ? n2 - 1 - t2.index[c] : t2.index[c];
+        v += (wab * t2.weight[c]) * stored_[row + k];
+      }
+    }
+  }
+  if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
+  return sanitize(v);
+}
+
+std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
+                             const std::function<DirectionPair(float, float, float)>& node_pair) {
+  std::vector<Rgb> out;
+  out.reserve(static_cast<std::size_t>(shape.entries()));
+  for (int i = 0; i < shape.axes[0].count; ++i) {
+    for (int j = 0; j < shape.axes[1].count; ++j) {
+      for (int k = 0; k < shape.axes[2].count; ++k) {
+        const DirectionPair p = node_pair(shape.axes[0].node(i), shape.axes[1].node(j), shape.axes[2].node(k));
+        out.push_back(sanitize(source.eval(lift(p.wi), lift(p.wo))));
+      }
+    }
+  }
+  return out;
+}
+
+std::size_t choose_grid(const Brdf& source, std::span<const GridShape> shapes, TableOptions options,
+                        const TableCoordinates& coordinates, const NodeDirections& node_pair) {
+  struct Pass {
+    DirectionSet set;
+    ErrorReference reference;
+    std::vector<glm::vec3> coordinates;
+  };
+  auto make_pass = [&](int per_incidence) {
+    auto pass = std::make_unique<Pass>();
+    pass->set = training_directions(per_incidence);
+    pass->reference = make_reference(source, pass->set);
+    for (const DirectionPair& p : pass->set.pairs) pass->coordinates.push_back(coordinates(p));
+    return pass;
+  };
+  std::vector<Rgb> values;
+  auto score = [&](const Pass& pass, const GridShape& shape) {
+    const TableGrid grid(shape, options, sample_grid(shape, source, node_pair));
+    values.clear();
+    for (const glm::vec3& c : pass.coordinates) values.push_back(grid.lookup(c.x, c.y, c.z));
+    return measure_error(values, pass.reference).rms;
+  };
+  const auto coarse = make_pass(kCoarseTrainingPairsPerIncidence);
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t i = 0; i < shapes.size(); ++i) ranked.emplace_back(score(*coarse, shapes[i]), i);
+  std::sort(ranked.begin(), ranked.end());  // by error, then by index
+  ranked.resize(std::min<std::size_t>(ranked.size(), kFinalists));
+  const auto full = make_pass(kTrainingPairsPerIncidence);
+  for (auto& [rms, i] : ranked) rms = score(*full, shapes[i]);
+  std::sort(ranked.begin(), ranked.end());
+  return ranked.front().second;
+}
+
+std::span<const int> candidate_counts() {
+  static constexpr int kCounts[] = {1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32};
+  return kCounts;
+}
+
+SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const glm::vec3& wo) {
+  const float r = std::sqrt(wi.x * wi.x + wi.y * wi.y);
+  const float ux = r > 1e-12f ? wi.x / r : 1.0f, uy = r > 1e-12f ? wi.y / r : 0.0f;
+  // s = mirror(ωi); t = (n − (n·s)s)/|…| = cos ψ·u + sin ψ·n, u the horizontal direction of ωi; b ⊥ both.
+  const float cs = -wi.x * wo.x - wi.y * wo.y + wi.z * wo.z;
+  const float ct = wi.z * (ux * wo.x + uy * wo.y) + r * wo.z;
+  const float cb = std::abs(-uy * wo.x + ux * wo.y);
+  return {std::atan2(r, wi.z), std::atan2(std::sqrt(ct * ct + cb * cb), cs), std::atan2(cb, ct)};
+}
+
+DirectionPair specular_frame_directions(float psi, float theta, float phi) {
+  const float sp = std::sin(psi), cp = std::cos(psi), st = std::sin(theta), ct = std::cos(theta);
+  const glm::vec3 s(-sp, 0.0f, cp), t(cp, 0.0f, sp), b(0.0f, 1.0f, 0.0f);
+  return {glm::vec3(sp, 0.0f, cp), ct * s + st * (std::cos(phi) * t + std::sin(phi) * b)};
+}
+
+GridShape SpecularFrameTable::grid_shape(const SpecularFrameLayout& l) {
+  GridShape shape;
+  shape.axes[0] = {l.n_psi, 0.0f, kHalfPi, 1.0f, l.psi_centred};
+  shape.axes[1] = {l.n_theta, 0.0f, l.theta_max, l.theta_grading};
+  shape.axes[2] = {l.n_phi, 0.0f, kPi, 1.0f};
+  shape.lower = {AxisEnd::kMirror, AxisEnd::kPole, AxisEnd::kMirror};
+  shape.upper = {AxisEnd::kClamp, AxisEnd::kClamp, AxisEnd::kMirror};
+  return shape;
+}
+
+SpecularFrameTable::SpecularFrameTable(const SpecularFrameLayout& layout, std::vector<Rgb> entries,
+                                       std::string source_name)
+    : layout_(layout), grid_(grid_shape(layout), layout.options, std::move(entries)),
+      source_name_(std::move(source_name)) {}
+
+SpecularFrameTable SpecularFrameTable::build(const Brdf& source, const SpecularFrameLayout& layout) {
+  return SpecularFrameTable(layout, sample_grid(grid_shape(layout), source, specular_frame_node_pair), source.name());
+}
+
+DirectionPair specular_frame_node_pair(float psi, float theta, float phi) {
+  const DirectionPair p = specular_frame_directions(psi, theta, phi);
+  if (p.wo.z >= kHorizonZ) return p;
+  // z of ωo as ψ varies at fixed (θ, φ): cos θ cos ψ + sin θ cos φ sin ψ = R cos(ψ − δ). The node's (θ, φ) is above
+  // the horizon for ψ up to δ + acos(kHorizonZ / R); past it, the node takes the value there.
+  const float a = std::cos(theta), b = std::sin(theta) * std::cos(phi);
+  const float r = std::sqrt(a * a + b * b);
+  if (r > kHorizonZ) {
+    const float psi_star = std::atan2(b, a) + std::acos(kHorizonZ / r) - 1e-5f;
+    if (psi_star >= 0.0f && psi_star < psi) return specular_frame_directions(psi_star, theta, phi);
+  }
+  return p;  // no incidence shows this (θ, φ) (θ > π/2 on the far side): sample_grid lifts ωo
+}
+
+Rgb SpecularFrameTable::eval(const glm::vec3& wi, const glm::vec3& wo) const {
+  if (!(wi.z > 0.0f && wo.z > 0.0f)) return Rgb(0.0f);
+  const SpecularFrameCoordinates c = specular_frame_coordinates(wi, wo);
+  return grid_.lookup(c.psi, c.theta, c.phi);
+}
+
+std::string SpecularFrameTable::name() const {
+  return "specular-frame table " + std::to_string(layout_.n_psi) + "x" + std::to_string(layout_.n_theta) + "x" +
+         std::to_string(layout_.n_phi) + " of " + source_name_;
+}
+
+SpecularFrameCoordinates SpecularFrameTable::node(int i_psi, int i_theta, int i_phi) const {
+  const GridShape& s = grid_.shape();
+  return {s.axes[0].node(i_psi), s.axes[1].node(i_theta), s.axes[2].node(i_phi)};
+}
+
+DirectionPair SpecularFrameTable::node_directions(int i_psi, int i_theta, int i_phi) const {
+  const SpecularFrameCoordinates c = node(i_psi, i_theta, i_phi);
+  const DirectionPair p = specular_frame_node_pair(c.psi, c.theta, c.phi);
+  return {lift(p.wi), lift(p.wo)};
+}
+
+Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions options) {
+  if (budget < 16 || budget > 1000000)
+    return Error{"table budget " + std::to_string(budget) + " is outside [16, 1000000] entries"};
+  std::vector<SpecularFrameLayout> layouts;
+  std::vector<GridShape> shapes;
+  for (int n_psi : candidate_counts()) {
+    for (int n_phi : candidate_counts()) {
+      const int n_theta = budget / (n_psi * n_phi);
+      if (n_theta < 3) continue;
+      for (bool centred : {true, false}) {
+        for (float grading : kGradings) {
+          layouts.push_back({n_psi, n_theta, n_phi, kHalfPi, grading, centred, options});
+          shapes.push_back(SpecularFrameTable::grid_shape(layouts.back()));
+        }
+      }
+    }
+  }
+  const std::size_t best = choose_grid(
+      source, shapes, options,
+      [](const DirectionPair& p) {
+        const SpecularFrameCoordinates c = specular_frame_coordinates(p.wi, p.wo);
+        return glm::vec3(c.psi, c.theta, c.phi);
+      },
+      specular_frame_node_pair);
+  return SpecularFrameTable::build(source, layouts[best]);
+}
+
+Status write_table(const std::filesystem::path& path, const SpecularFrameTable& table) {
+  const SpecularFrameLayout& l = table.layout();
+  std::string source = table.source_name();
+  std::replace(source.begin(), source.end(), '\n', ' ');
+  std::string text = std::string(kTableMagic) + " " + std::to_string(kTableVersion) + "\n";
+  text += "source " + source + "\n";
+  text += "psi " + std::to_string(l.n_psi) + (l.psi_centred ? " centred" : " ends") + "\n";
+  text += "theta " + std::to_string(l.n_theta) + " " + format_float(l.theta_max) + " " +
+          format_float(l.theta_grading) + "\n";
+  text += "phi " + std::to_string(l.n_phi) + "\n";
+  text += std::string("interpolation ") + interpolation_word(l.options.interpolation) + "\n";
+  text += std::string("values ") + values_word(l.options.values) + "\n";
+  text += "entries " + std::to_string(table.entries().size()) + "\n";
+  for (const Rgb& e : table.entries())
+    text += format_float(e.r) + " " + format_float(e.g) + " " + format_float(e.b) + "\n";
+  text += "end\n";
+  return write_file_atomically(path, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+bool looks_like_table(std::span<const std::byte> bytes) {
+  if (bytes.size() <= kTableMagic.size()) return false;
+  if (std::memcmp(bytes.data(), kTableMagic.data(), kTableMagic.size()) != 0) return false;
+  const char next = static_cast<char>(bytes[kTableMagic.size()]);
+  return next == ' ' || next == '\n' || next == '\r';
+}
+
+Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
+  auto bytes = read_file(path);
+  if (!bytes) return bytes.error();
+  const std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
+  const std::string where = path.string();
+  std::size_t at = 0;
+  int line_number = 0;
+  // The next line, without its end; false at the end of the file.
+  auto next_line = [&](std::string_view& line) {
+    if (at >= text.size()) return false;
+    std::size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) end = text.size();
+    line = text.substr(at, end - at);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    at = end + 1;
+    ++line_number;
+    return true;
+  };
+  auto fail = [&](const std::string& problem) {
+    return Error{where + ":" + std::to_string(line_number) + ": " + problem};
+  };
+  auto quoted = [](std::string_view s) {
+    std::string q(s.substr(0, 40));
+    for (char& c : q)
+      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+    return "'" + q + (s.size() > 40 ? "...'" : "'");
+  };
+  std::string_view line;
+  // A header line "key values…"; the error names the key that was expected.
+  auto header = [&](const char* key, std::vector<std::string_view>& values) -> std::optional<Error> {
+    if (!next_line(line)) return fail(std::string("file ends before the '") + key + "' line");
+    std::vector<std::string_view> w = words(line);
+    if (w.empty() || w[0] != key) return fail(std::string("expected '") + key + " ...', got " + quoted(line));
+    values.assign(w.begin() + 1, w.end());
+    return std::nullopt;
+  };
+  auto count = [&](const char* key, std::string_view value, int& out) -> std::optional<Error> {
+    if (!parse_int(value, out) || out < 1 || out > kMaxNodes)
+      return fail(std::string(key) + " count must be a whole number from 1 to " + std::to_string(kMaxNodes) +
+                  ", got " + quoted(value));
+    return std::nullopt;
+  };
+
+  if (!next_line(line)) {
+    line_number = 1;
+    return fail("empty file, not a specular-frame table");
+  }
+  {
+    std::vector<std::string_view> w = words(line);
+    if (w.empty() || w[0] != kTableMagic)
+      return fail("not a specular-frame table (the first line must be '" + std::string(kTableMagic) + " " +
+                  std::to_string(kTableVersion) + "')");
+    int version = 0;
+    if (w.size() != 2 || !parse_int(w[1], version)) return fail("bad version line " + quoted(line));
+    if (version != kTableVersion)
+      return fail("table version " + std::to_string(version) + ", but this urushi reads version " +
+                  std::to_string(kTableVersion));
+  }
+  SpecularFrameLayout layout;
+  std::vector<std::string_view> v;
+  if (auto e = header("source", v)) return *e;
+  std::string source_name;
+  for (std::string_view s : v) source_name += (source_name.empty() ? "" : " ") + std::string(s);
+  if (auto e = header("psi", v)) return *e;
+  if (v.size() != 2 || (v[1] != "centred" && v[1] != "ends"))
+    return fail("expected 'psi COUNT centred|ends', got " + quoted(line));
+  if (auto e = count("psi", v[0], layout.n_psi)) return *e;
+  layout.psi_centred = v[1] == "centred";
+  if (auto e = header("theta", v)) return *e;
+  if (v.size() != 3) return fail("expected 'theta COUNT THETA_MAX GRADING', got " + quoted(line));
+  if (auto e = count("theta", v[0], layout.n_theta)) return *e;
+  if (!parse_float(v[1], layout.theta_max) || !(layout.theta_max > 0.0f && layout.theta_max <= kPi))
+    return fail("theta_max must be in (0, pi], got " + quoted(v[1]));
+  if (!parse_float(v[2], layout.theta_grading) ||
+      !(layout.theta_grading >= 0.25f && layout.theta_grading <= 16.0f))
+    return fail("theta grading must be in [0.25, 16], got " + quoted(v[2]));
+  if (auto e = header("phi", v)) return *e;
+  if (v.size() != 1) return fail("expected 'phi COUNT', got " + quoted(line));
+  if (auto e = count("phi", v[0], layout.n_phi)) return *e;
+  if (auto e = header("interpolation", v)) return *e;
+  if (v.size() == 1 && v[0] == "cubic") {
+    layout.options.interpolation = Interpolation::kCubic;
+  } else if (v.size() == 1 && v[0] == "multilinear") {
+    layout.options.interpolation = Interpolation::kMultilinear;
+  } else {
+    return fail("interpolation must be 'cubic' or 'multilinear', got " + quoted(line));
+  }
+  if (auto e = header("values", v)) return *e;
+  if (v.size() == 1 && v[0] == "log") {
+    layout.options.values = ValueSpace::kLog;
+  } else if (v.size() == 1 && v[0] == "linear") {
+    layout.options.values = ValueSpace::kLinear;
+  } else {
+    return fail("values must be 'log' or 'linear', got " + quoted(line));
+  }
+  if (auto e = header("entries", v)) return *e;
+  const long long grid = static_cast<long long>(layout.n_psi) * layout.n_theta * layout.n_phi;
+  const std::string grid_text = std::to_string(layout.n_psi) + "x" + std::to_string(layout.n_theta) + "x" +
+                                std::to_string(layout.n_phi) + " = " + std::to_string(grid);
+  if (grid > kMaxEntries) return fail("grid " + grid_text + " is larger than " + std::to_string(kMaxEntries));
+  int declared = 0;
+  if (v.size() != 1 || !parse_int(v[0], declared)) return fail("expected 'entries COUNT', got " + quoted(line));
+  if (declared != grid) return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
+
+  std::vector<Rgb> entries;
+  entries.reserve(static_cast<std::size_t>(grid));
+  for (long long i = 0; i < grid; ++i) {
+    if (!next_line(line))
+      return fail("file ends after " + std::to_string(i) + " of " + std::to_string(grid) + " entries");
+    std::vector<std::string_view> w = words(line);
+    Rgb e;
+    if (w.size() != 3) return fail("expected an entry 'R G B', got " + quoted(line));
+    for (int c = 0; c < 3; ++c) {
+      if (!parse_float(w[c], e[c])) {
+        // from_chars reads "nan" and "inf" too; those are named as what they are, below.
+        return fail("entry " + quoted(w[c]) + " is not a number");
+      }
+      if (!std::isfinite(e[c])) return fail("entry " + quoted(w[c]) + " is not finite");
+      if (e[c] < 0.0f) return fail("entry " + quoted(w[c]) + " is negative");
+    }
+    entries.push_back(e);
+  }
+  if (!next_line(line) || words(line) != std::vector<std::string_view>{"end"})
+    return fail("expected 'end' after " + std::to_string(grid) + " entries");
+  while (next_line(line)) {
+    if (!words(line).empty()) return fail("unexpected text after 'end': " + quoted(line));
+  }
+  return SpecularFrameTable(layout, std::move(entries), source_name);
+}
+
+}  // namespace urushi

@@ -1,0 +1,197 @@
+// The paper's BRDF table (§3.1, Fig. 3): an isotropic BRDF tabulated in a spherical coordinate system whose polar
+// axis is the specular direction s = mirror(ωi), so that the sharp peak of a directional-diffuse BRDF sits at
+// the pole, where the grid is dense:
+//
+//   f(ψi; θ, φ)   ψi  the incidence angle of ωi from the normal n,
+//                 θ   the angle between ωo and s,
+//                 φ   the azimuth of ωo about s, measured from t = the component of n perpendicular to s
+//                     (normalised): φ = 0 leans from s towards the normal, φ = π towards the horizon on the far
+//                     side; b = s × t is perpendicular to the plane of incidence. An isotropic BRDF is symmetric
+//                     about the plane of incidence, f(ψ; θ, φ) = f(ψ; θ, −φ), so φ is folded to [0, π].
+//                     At ψi = 0, t is the direction of ωi's (vanishing) horizontal part, or x; f does not
+//                     depend on φ there.
+//
+// The grid: ψ_j uniform on [0, π/2]; θ_k = θmax·(k/(Nθ−1))^γ graded towards the pole (γ = 1 uniform); φ_l uniform
+// on [0, π]. tabulate() chooses Nψ, Nθ, Nφ, γ and θmax within a budget of entries by the error on the training
+// directions of table_error.h (disjoint from the validation directions every report uses).
+//
+// Nodes whose directions lie below the horizon (θ past the horizon on their meridian, and the last ψ node, at
+// grazing incidence) hold the value at the nearest direction just above it (z = kHorizonZ, same azimuth): the
+// BRDF is zero below the horizon by convention, but a zero node would drag the interpolated values of the cells
+// that straddle the horizon towards zero, where the true BRDF is not. Nearest in angle, not along the meridian:
+// at grazing incidence the meridians cross the horizon close to s, and a node moved along its meridian would
+// carry the bright lobe into cells far from it (measured: 8× errors at ψ = 83° with 4 azimuths).
+//
+// Interpolation (TableGrid below) is tensor-product Catmull–Rom in the graded coordinates — cubic in k, not in θ —
+// on log(f + ε): docs/brdf.md "Table accuracy" has the measurements behind that default (a lobe is close to a
+// Gaussian in θ, whose log is a parabola; linear values overshoot in the tails between nodes, and multilinear
+// lookups flatten the peak). Every lookup is clamped to ≥ 0 and finite.
+//
+// The comparison tables (comparison_tables.h) are the same TableGrid with other coordinates.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/base/result.h"
+#include "core/brdf/brdf.h"
+#include "core/brdf/table_error.h"
+
+namespace urushi {
+
+// Directions this close to the horizon (ω·n = kHorizonZ) stand in for the nodes below it.
+inline constexpr float kHorizonZ = 1e-3f;
+
+enum class Interpolation { kMultilinear, kCubic };  // cubic = Catmull–Rom, C1, in each axis's graded index
+enum class ValueSpace { kLinear, kLog };            // interpolate f, or log(f + ε) with ε = 1e-6 of the top entry
+
+struct TableOptions {
+  Interpolation interpolation = Interpolation::kCubic;
+  ValueSpace values = ValueSpace::kLog;
+};
+
+// One axis: `count` nodes on [lo, hi], node k at lo + (hi − lo)·u_k^grading with u_k = k/(count − 1) — nodes on
+// both ends — or, `centred`, u_k = (k + ½)/count, the centres of `count` equal cells as MERL's bins are. One node
+// (at lo, or at the middle when centred) makes the table constant along the axis.
+struct GradedAxis {
+  int count = 1;
+  float lo = 0.0f;
+  float hi = 1.0f;
+  float grading = 1.0f;
+  bool centred = false;
+
+  float node(int k) const;
+  float position(float x) const;  // continuous node index of x, clamped to [0, count − 1]; NaN → 0
+};
+
+// What a cubic lookup finds past an end of an axis.
+enum class AxisEnd {
+  kClamp,   // the end node repeats
+  kMirror,  // f is even about the end node: an azimuth at 0 or π, ψ at 0 (ψ → −ψ is ωi turned by π)
+  kPole,    // the lower end is the pole of a polar angle whose azimuth is axis 2 (uniform on [0, π], folded):
+            // crossing the pole at azimuth φ arrives at azimuth π − φ
+};
+
+struct GridShape {
+  std::array<GradedAxis, 3> axes;
+  std::array<AxisEnd, 3> lower{AxisEnd::kClamp, AxisEnd::kClamp, AxisEnd::kClamp};
+  std::array<AxisEnd, 3> upper{AxisEnd::kClamp, AxisEnd::kClamp, AxisEnd::kClamp};
+  int entries() const { return axes[0].count * axes[1].count * axes[2].count; }
+};
+
+// Three-dimensional table of RGB entries, axis 2 varying fastest, interpolated as TableOptions says.
+class TableGrid {
+ public:
+  TableGrid() = default;
+  TableGrid(const GridShape& shape, TableOptions options, std::vector<Rgb> entries);
+
+  Rgb lookup(float x0, float x1, float x2) const;  // coordinates in the axes' own units
+  const GridShape& shape() const { return shape_; }
+  TableOptions options() const { return options_; }
+  const std::vector<Rgb>& entries() const { return entries_; }
+  std::size_t index(int i0, int i1, int i2) const {
+    return (static_cast<std::size_t>(i0) * shape_.axes[1].count + i1) * shape_.axes[2].count + i2;
+  }
+
+ private:
+  GridShape shape_;
+  TableOptions options_;
+  std::vector<Rgb> entries_;  // f at the nodes, as tabulated and stored in files
+  std::vector<Rgb> stored_;   // what is interpolated: f, or log(f + ε)
+  Rgb epsilon_{0.0f};
+};
+
+// The source at every node of `shape`; `node_pair(x0, x1, x2)` gives the directions of the node at those
+// coordinates, which are moved to the nearest direction just above the horizon where they lie below it.
+std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
+                             const std::function<DirectionPair(float, float, float)>& node_pair);
+
+// The node counts that the budget searches of tabulate() try for all but one axis (which takes what the budget
+// leaves), a roughly geometric series.
+std::span<const int> candidate_counts();
+
+// The search behind every tabulate(): the index of the candidate shape whose table has the lowest RMS relative
+// error on the training directions (table_error.h). A first pass measures every candidate on a coarse training
+// set (kCoarseTrainingPairsPerIncidence), and the kFinalists best are measured again on the full one; ties go to
+// the earlier candidate, so the choice is deterministic.
+inline constexpr int kCoarseTrainingPairsPerIncidence = 80;
+inline constexpr int kFinalists = 8;
+using TableCoordinates = std::function<glm::vec3(const DirectionPair&)>;  // a pair's coordinates in the axes' units
+using NodeDirections = std::function<DirectionPair(float, float, float)>;  // a node's directions (sample_grid)
+std::size_t choose_grid(const Brdf& source, std::span<const GridShape> shapes, TableOptions options,
+                        const TableCoordinates& coordinates, const NodeDirections& node_pair);
+
+// Coordinates of the specular frame (above) of a pair of directions above the horizon.
+struct SpecularFrameCoordinates {
+  float psi;    // ψi, [0, π/2]
+  float theta;  // θ, [0, π]
+  float phi;    // φ folded, [0, π]
+};
+SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const glm::vec3& wo);
+
+// The pair with those coordinates, ωi in the xz-plane (azimuth 0). ωo may be below the horizon.
+DirectionPair specular_frame_directions(float psi, float theta, float phi);
+// The directions at which a node of the table is evaluated: its own, or, when ωo is below the horizon, the same
+// (θ, φ) at the largest incidence ψ* < ψ that still shows it (ωo just above the horizon); see the header comment.
+DirectionPair specular_frame_node_pair(float psi, float theta, float phi);
+
+struct SpecularFrameLayout {
+  int n_psi = 8;
+  int n_theta = 16;
+  int n_phi = 4;
+  float theta_max = 3.14159265f;  // θ of the last node; the table is constant in θ beyond it
+  float theta_grading = 2.0f;     // γ
+  bool psi_centred = true;        // ψ nodes at cell centres, (j + ½)·90°/Nψ, or on both ends, j·90°/(Nψ − 1)
+  TableOptions options;
+  int entries() const { return n_psi * n_theta * n_phi; }
+};
+
+class SpecularFrameTable final : public Brdf {
+ public:
+  // Tabulates `source` on the layout's nodes.
+  static SpecularFrameTable build(const Brdf& source, const SpecularFrameLayout& layout);
+  // A table from stored entries (ψ-major, then θ, then φ fastest), as read_table() makes them.
+  SpecularFrameTable(const SpecularFrameLayout& layout, std::vector<Rgb> entries, std::string source_name);
+
+  Rgb eval(const glm::vec3& wi, const glm::vec3& wo) const override;
+  std::string name() const override;
+
+  const SpecularFrameLayout& layout() const { return layout_; }
+  const std::string& source_name() const { return source_name_; }
+  const std::vector<Rgb>& entries() const { return grid_.entries(); }
+  Rgb entry(int i_psi, int i_theta, int i_phi) const { return entries()[grid_.index(i_psi, i_theta, i_phi)]; }
+  // The coordinates (ψ, θ, φ) of a node, as the axes define them (before any move above the horizon).
+  SpecularFrameCoordinates node(int i_psi, int i_theta, int i_phi) const;
+  // The directions at which the node's entry was evaluated: the node's own, or the nearest above the horizon.
+  DirectionPair node_directions(int i_psi, int i_theta, int i_phi) const;
+
+  static GridShape grid_shape(const SpecularFrameLayout& layout);
+
+ private:
+  SpecularFrameLayout layout_;
+  TableGrid grid_;
+  std::string source_name_;
+};
+
+// The best specular-frame table of at most `budget` RGB entries (16 ≤ budget ≤ 10^6): the search tries every Nψ
+// and Nφ of candidate_counts(), Nθ = what the budget leaves (at least 3), γ ∈ {1, 1.5, 2, 2.5, 3, 4} and θmax ∈
+// {π/2, 3π/4, π}, and keeps the lowest RMS relative error on the training directions.
+Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions options = {});
+
+// The table file (docs/brdf.md "Table file format"): text, first line "urushi-specular-frame-table 1".
+inline constexpr std::string_view kTableMagic = "urushi-specular-frame-table";
+inline constexpr int kTableVersion = 1;
+
+// Written atomically (core/base/atomic_file.h); entries round-trip bit-exactly.
+Status write_table(const std::filesystem::path& path, const SpecularFrameTable& table);
+// Errors are one line, "path:line: problem".
+Result<SpecularFrameTable> read_table(const std::filesystem::path& path);
+// Whether `bytes` begin like a table file (the magic word), for load_brdf() to tell tables from other files.
+bool looks_like_table(std::span<const std::byte> bytes);
+
+}  // namespace urushi

@@ -1,0 +1,81 @@
+// The fast re-calculation of a sphere map (paper §3.3): instead of shading every pixel, each light gets an
+// adaptive mesh over the part of the disc it lights, only the mesh's vertices are shaded with the BRDF, the
+// triangles between them are Gouraud-interpolated by the fixed-function rasterizer, and the lights' meshes add up
+// by additive blending into a float target.
+//
+// The mesh follows the BRDF. For a light from l and the viewer at V = +z, the pixel with normal N reflects the
+// view ray into R = 2(N·V)N − V, and the angle θ between the outgoing direction V and the light's specular
+// direction about N — the polar angle of the specular-frame table (§3.1) — equals the angle between R and l
+// (reflecting both about N preserves it). So curves of constant θ are circles around l on the sphere of
+// reflection directions, mapped onto the disc by N = normalize(R + V): the "ellipsoidal curves" of §3.3,
+// centred on the highlight at N = normalize(l + V). The terminator N·l = 0 is the curve R·l = −V·l, a curve of
+// constant θ too (θt = arccos(−V·l)), so rings from θ = 0 to θt cover exactly the lit part of the disc; the ring
+// at θt passes through R = −V, which maps onto the rim, so the outer rings run along the rim of the lit side.
+// - Rings (curves of constant θ) are spaced uniformly in log(1 + θ/w), w the BRDF's lobe width: dense near the
+//   highlight, sparse far from it.
+// - Along each ring the vertices are spaced at equal arc length in the disc (the discrete arc-length
+//   reparameterisation of §3.3), starting on the radial curve φ = 0 that runs from the highlight towards R = −V.
+//   Unlike the paper's mesh, rings do not all have the same number of vertices: each gets as many as its length
+//   needs, and neighbouring rings are zipped together by relative arc length, so that the small rings round the
+//   highlight are not crowded with slivers (which cost the rasterizer per row, not per pixel).
+// - Vertices on the rim are pushed slightly outside the disc so that the chords between them leave no pixel of
+//   the disc uncovered; pixels outside the disc are overwritten by extend_rim() afterwards.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/base/thread_pool.h"
+#include "core/raster/framebuffer.h"
+#include "core/spheremap/sphere_map.h"
+
+namespace urushi {
+
+struct SphereMapMeshOptions {
+  int rings = 20;          // curves of constant θ between the highlight centre and the terminator
+  float edge = 0.15f;      // target distance between neighbours on a ring, in disc units (the disc is 2 wide)
+  int min_segments = 24;   // vertices on the shortest ring
+  int max_segments = 96;   // vertices on the longest ring
+};
+
+// One light's mesh in disc coordinates, with the radiance its vertices were shaded with.
+struct LightMesh {
+  std::vector<glm::vec2> positions;
+  std::vector<Rgb> radiance;
+  std::vector<glm::uvec3> triangles;
+};
+
+// The angular half-width of the BRDF's specular lobe (radians): where, at 30° incidence, f falls to half its
+// value at the mirror direction (above the value 1 rad away). Clamped to [0.005, 0.6].
+float lobe_width(const Brdf& brdf);
+
+// The mesh of §3.3 for one light, shaded, for a map_size² map; empty when the light lights nothing of the
+// visible hemisphere.
+LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float lobe_width, int map_size,
+                           const SphereMapMeshOptions& options = {});
+
+class FastSphereMap {
+ public:
+  explicit FastSphereMap(ThreadPool& pool, SphereMapMeshOptions options = {});
+  ~FastSphereMap();
+
+  // Recomputes the map for `lights` (valid, see validate_lights) into `target`, a size×size RGBA float
+  // framebuffer: meshes are built and shaded light by light in parallel, then drawn in one additive draw.
+  // The BRDF's lobe width is measured once per BRDF object.
+  void render(const Brdf& brdf, std::span<const SphereLight> lights, Framebuffer& target);
+
+  // The map of the last render() as an image (rows top-down, the rim extended outside the disc).
+  static ImageRgbaF image(const Framebuffer& target);
+
+  const std::vector<LightMesh>& meshes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The meshes drawn over a picture of the map (the paper's Fig. 4, right), one colour per light.
+ImageRgba8 draw_mesh_overlay(const ImageRgba8& picture, std::span<const LightMesh> meshes);
+
+}  // namespace urushi

@@ -1,0 +1,125 @@
+#include "core/spheremap/sphere_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/image/colour.h"
+
+namespace urushi {
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// An orthonormal tangent frame at n; which one does not matter for an isotropic BRDF.
+void tangent_frame(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  t = glm::normalize(glm::cross(helper, n));
+  b = glm::cross(n, t);
+}
+
+float luminance(const RgbaF& p) { return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b; }
+
+}  // namespace
+
+Status validate_lights(std::span<const SphereLight> lights) {
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const SphereLight& l = lights[i];
+    const std::string where = "light " + std::to_string(i + 1);
+    if (!(std::isfinite(l.intensity) && l.intensity > 0.0f))
+      return error_at(where, "intensity must be a positive number");
+    if (!finite(l.colour) || l.colour.r < 0.0f || l.colour.g < 0.0f || l.colour.b < 0.0f ||
+        l.colour.r + l.colour.g + l.colour.b <= 0.0f)
+      return error_at(where, "colour must be non-negative and not black");
+    if (l.kind == SphereLight::Kind::kDirectional) {
+      if (!finite(l.direction) || glm::length(l.direction) < 1e-6f) return error_at(where, "direction is zero");
+    } else {
+      if (!finite(l.position)) return error_at(where, "position is not finite");
+      if (glm::length(l.position) <= 1.0f) return error_at(where, "point light inside the unit sphere");
+      if (!finite(l.falloff) || l.falloff.x < 0.0f || l.falloff.y < 0.0f || l.falloff.z < 0.0f ||
+          l.falloff.x + l.falloff.y + l.falloff.z <= 0.0f)
+        return error_at(where, "falloff kc, kl, kq must be non-negative and not all zero");
+    }
+  }
+  return {};
+}
+
+Incidence incidence(const SphereLight& light, const glm::vec3& n) {
+  if (light.kind == SphereLight::Kind::kDirectional)
+    return {glm::normalize(light.direction), light.colour * light.intensity};
+  const glm::vec3 to_light = light.position - n;
+  const float d = glm::length(to_light);
+  const float attenuation = light.falloff.x + light.falloff.y * d + light.falloff.z * d * d;
+  return {to_light / d, light.colour * (light.intensity / attenuation)};
+}
+
+Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const glm::vec3& n) {
+  glm::vec3 t, b;
+  tangent_frame(n, t, b);
+  const glm::vec3 view(0, 0, 1);
+  const glm::vec3 wo(glm::dot(view, t), glm::dot(view, b), glm::dot(view, n));
+  Rgb sum(0.0f);
+  for (const SphereLight& light : lights) {
+    const Incidence in = incidence(light, n);
+    const float cosine = glm::dot(n, in.direction);
+    if (cosine <= 0.0f) continue;
+    const glm::vec3 wi(glm::dot(in.direction, t), glm::dot(in.direction, b), cosine);
+    sum += brdf.eval(wi, wo) * in.irradiance * cosine;
+  }
+  return sum;
+}
+
+void extend_rim(ImageRgbaF& map) {
+  const int size = map.width();
+  const float half = 0.5f * static_cast<float>(size);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const glm::vec2 p = disc_position(x, y, size);
+      const float r = glm::length(p);
+      if (r < 1.0f) continue;
+      // Walk in along the radius to the last pixel whose centre is inside the disc.
+      glm::vec2 q = p / r;
+      int sx = x, sy = y;
+      for (float k = 1.0f; k > 0.0f; k -= 0.5f / half) {
+        sx = std::clamp(static_cast<int>(std::floor((q.x * k + 1.0f) * half)), 0, size - 1);
+        sy = std::clamp(static_cast<int>(std::floor((1.0f - q.y * k) * half)), 0, size - 1);
+        if (glm::length(disc_position(sx, sy, size)) < 1.0f) break;
+      }
+      map.at(x, y) = map.at(sx, sy);
+    }
+  }
+}
+
+SphereMapError compare_sphere_maps(const ImageRgbaF& reference, const ImageRgbaF& map) {
+  SphereMapError e;
+  const int size = reference.width();
+  for (const RgbaF& p : reference.pixels()) e.peak = std::max<double>(e.peak, luminance(p));
+  if (e.peak <= 0.0 || map.width() != size || map.height() != reference.height()) return e;
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      if (glm::length(disc_position(x, y, size)) >= 1.0f) continue;
+      const double ref = luminance(reference.at(x, y));
+      const double d = std::abs(luminance(map.at(x, y)) - ref) / e.peak;
+      sum += d * d;
+      ++count;
+      e.max = std::max(e.max, d);
+      if (ref > 0.1 * e.peak) e.max_in_highlight = std::max(e.max_in_highlight, d);
+    }
+  }
+  e.rms = count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+  return e;
+}
+
+ImageRgba8 sphere_map_picture(const ImageRgbaF& map, float exposure) {
+  const float scale = std::exp2(exposure);
+  ImageRgba8 picture(map.width(), map.height());
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const RgbaF& p = map.pixels()[i];
+    picture.pixels()[i] = {linear_to_srgb8(p.r * scale), linear_to_srgb8(p.g * scale),
+                           linear_to_srgb8(p.b * scale), 255};
+  }
+  return picture;
+}
+
+}  // namespace urushi

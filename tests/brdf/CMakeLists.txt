@@ -1,0 +1,3 @@
+urushi_test(brdf
+  SOURCES models_test.cpp merl_test.cpp table_test.cpp
+  DEPENDS urushi::brdf)

@@ -1,0 +1,3 @@
+urushi_test(spheremap
+  SOURCES spheremap_test.cpp
+  DEPENDS urushi::spheremap)
