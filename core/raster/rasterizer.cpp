@@ -374,6 +374,7 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
   const bool float_target = fb.format() == Framebuffer::Format::kRgbaF;
   const bool additive_float = float_target && state.blend == Blend::kAdditive && !test && !write_depth;
   const Plane p0 = attr.plane(0), pr = attr.plane(1), pg = attr.plane(2), pb = attr.plane(3), pa = attr.plane(4);
+  const bool affine = p0.a0 == 1.0f && p0.ax == 0.0f && p0.ay == 0.0f;
   std::size_t shaded = 0;
   for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
     double lo = x0, hi = x1;
@@ -394,8 +395,10 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
       if (!simd::any(inside)) continue;
       const f32x4 fx = (lanef + static_cast<float>(x)) + 0.5f - attr.x0();
       auto linear = [&](const Plane& p) { return p.a0 + p.ax * fx + p.ay * fy; };
-      const f32x4 w = 1.0f / linear(p0);
-      const f32x4 r = linear(pr) * w, g = linear(pg) * w, b = linear(pb) * w, a = linear(pa) * w;
+      // Orthographic draws (the sphere maps) have 1/w ≡ 1, and x · (1/1) is x: skip the divide, same bits.
+      const f32x4 w = affine ? f32x4{} + 1.0f : 1.0f / linear(p0);
+      const f32x4 r = affine ? linear(pr) : linear(pr) * w, g = affine ? linear(pg) : linear(pg) * w,
+                  b = affine ? linear(pb) : linear(pb) * w, a = affine ? linear(pa) : linear(pa) * w;
       if (additive_float && x + 3 <= x1) {
         // Whole groups of the float target at once: lanes outside the triangle add zero, which leaves any
         // value as it was (the pixels belong to this tile, so to this thread).
