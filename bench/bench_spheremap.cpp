@@ -1,0 +1,50 @@
+// Google Benchmark of sphere-map generation (paper §3.2–3.3): the per-pixel reference against the fast
+// re-calculation, for 1, 3 and 10 lights spread over the sphere (urushi spheremap --spread N) at 256² and 512²,
+// gold-metallic-paint, 2 threads. The fast path's error against the reference is a counter of the same run.
+//   bench_spheremap --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "core/brdf/presets.h"
+#include "core/spheremap/fast_spheremap.h"
+#include "core/spheremap/reference.h"
+#include "kiosk/urushi/spheremap_command.h"
+
+namespace urushi {
+namespace {
+
+void BM_SphereMap(benchmark::State& state) {
+  const int size = static_cast<int>(state.range(0)), lights_count = static_cast<int>(state.range(1));
+  const bool fast = state.range(2) != 0;
+  const BrdfPtr brdf = *make_preset("gold-metallic-paint");
+  const auto lights = cli::spread_lights(lights_count);
+  ThreadPool pool(2);
+  FastSphereMap fast_map(pool);
+  Framebuffer target(size, size, Framebuffer::Format::kRgbaF);
+  ImageRgbaF map;
+  for (auto _ : state) {
+    if (fast) {
+      fast_map.render(*brdf, lights, target);
+      benchmark::DoNotOptimize(target.colourf_row(0));
+    } else {
+      map = render_reference_sphere_map(*brdf, lights, size, pool);
+      benchmark::DoNotOptimize(map.data());
+    }
+  }
+  if (fast) {
+    const SphereMapError e =
+        compare_sphere_maps(render_reference_sphere_map(*brdf, lights, size, pool), FastSphereMap::image(target));
+    state.counters["rms_of_peak"] = e.rms;
+    state.counters["max_in_highlight"] = e.max_in_highlight;
+  }
+}
+
+BENCHMARK(BM_SphereMap)
+    ->ArgNames({"size", "lights", "fast"})
+    ->ArgsProduct({{256, 512}, {1, 3, 10}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace urushi
+
+BENCHMARK_MAIN();
