@@ -355,8 +355,96 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
 // light by light), four pixels of a row at a time. Without textures nothing needs a 2×2 quad, so rows are
 // covered as in cover(); colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
 // pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
+// The row span of a small triangle: the x range where every K_e = r_e + a_e·(x − xa) ≥ 0, solved in double (to
+// within a pixel: callers keep the exact edge test), clipped to [x0, x1]. False when the row is empty.
+inline bool row_span(const TriangleCoverage& tri, const double inv_a[3], const std::int32_t row[3], int xa, int x0,
+                     int x1, int& sx, int& ex) {
+  double lo = x0, hi = x1;
+  for (int e = 0; e < 3; ++e) {
+    if (tri.a[e] > 0) lo = std::max(lo, xa - row[e] * inv_a[e] - 1.0);
+    else if (tri.a[e] < 0) hi = std::min(hi, xa - row[e] * inv_a[e] + 1.0);
+    else if (row[e] < 0) return false;
+  }
+  if (lo > hi) return false;
+  sx = static_cast<int>(lo) & ~3;  // lo ≥ x0 ≥ 0
+  ex = static_cast<int>(hi);
+  return true;
+}
+
+// blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target, no
+// depth. Everything a group needs is hoisted out of the loops; the arithmetic per pixel is blend_gouraud's.
+std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
+                             Framebuffer& fb) {
+  using simd::i32x4;
+  const i32x4 lane{0, 1, 2, 3};
+  const f32x4 lanef{0, 1, 2, 3};
+  const int xa = x0 & ~3;
+  const int dx = xa - tri.x0, dy = y0 - tri.y0;
+  std::int32_t row[3];
+  double inv_a[3];
+  i32x4 step[3], a4[3];
+  for (int e = 0; e < 3; ++e) {
+    row[e] = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;
+    inv_a[e] = tri.a[e] != 0 ? 1.0 / tri.a[e] : 0.0;
+    step[e] = lane * tri.a[e];
+    a4[e] = i32x4{} + 4 * tri.a[e];
+  }
+  f32x4 a0[4], ax[4];
+  float ay[4];
+  for (int c = 0; c < 4; ++c) {
+    const Plane p = attr.plane(1 + c);
+    a0[c] = f32x4{} + p.a0;
+    ax[c] = f32x4{} + p.ax;
+    ay[c] = p.ay;
+  }
+  const i32x4 last = i32x4{} + x1;
+  std::size_t shaded = 0;
+  for (int y = y0; y <= y1; ++y) {
+    int sx, ex;
+    if (row_span(tri, inv_a, row, xa, x0, x1, sx, ex)) {
+      const std::int32_t skip = sx - xa;
+      i32x4 e0 = row[0] + tri.a[0] * skip + step[0], e1 = row[1] + tri.a[1] * skip + step[1],
+            e2 = row[2] + tri.a[2] * skip + step[2];
+      const f32x4 fy = (f32x4{} + static_cast<float>(y)) + 0.5f - attr.y0();
+      f32x4 ayfy[4];
+      for (int c = 0; c < 4; ++c) ayfy[c] = ay[c] * fy;
+      i32x4 lanes = lane + sx;
+      float* dst = &fb.colourf_row(y)[sx].r;  // RgbaF is four packed floats
+      for (int x = sx; x <= ex; x += 4, e0 += a4[0], e1 += a4[1], e2 += a4[2], lanes += 4, dst += 16) {
+        const i32x4 inside = ((e0 | e1 | e2) >= 0) & (lanes <= last);
+        if (!simd::any(inside)) continue;
+        const f32x4 fx = (lanef + static_cast<float>(x)) + 0.5f - attr.x0();
+        f32x4 px[4];
+        for (int c = 0; c < 4; ++c) px[c] = (a0[c] + ax[c] * fx) + ayfy[c];
+        if (x + 3 <= x1) {
+          simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+          for (int k = 0; k < 4; ++k) {
+            f32x4 d;
+            std::memcpy(&d, dst + 4 * k, sizeof d);
+            d += reinterpret_cast<f32x4>(reinterpret_cast<i32x4>(px[k]) & (i32x4{} + inside[k]));
+            std::memcpy(dst + 4 * k, &d, sizeof d);
+          }
+        } else {
+          for (int k = 0; k < 4; ++k)
+            if (inside[k])
+              for (int c = 0; c < 4; ++c) dst[4 * k + c] += px[c][k];
+        }
+        shaded += static_cast<std::size_t>(-(inside[0] + inside[1] + inside[2] + inside[3]));  // lanes are 0 or −1
+      }
+    }
+    for (int e = 0; e < 3; ++e) row[e] += tri.b[e];
+  }
+  return shaded;
+}
+
 std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
                           int y0, int x1, int y1, Framebuffer& fb) {
+  {
+    const Plane p0 = attr.plane(0);
+    if (fb.format() == Framebuffer::Format::kRgbaF && state.blend == Blend::kAdditive && !state.depth_test &&
+        p0.a0 == 1.0f && p0.ax == 0.0f && p0.ay == 0.0f)
+      return add_gouraud_rows(tri, attr, x0, y0, x1, y1, fb);
+  }
   using simd::i32x4;
   const i32x4 lane{0, 1, 2, 3};
   const f32x4 lanef{0, 1, 2, 3};
@@ -402,14 +490,13 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
       if (additive_float && x + 3 <= x1) {
         // Whole groups of the float target at once: lanes outside the triangle add zero, which leaves any
         // value as it was (the pixels belong to this tile, so to this thread).
-        const f32x4 zero{};
-        f32x4 px[4] = {f32x4{r[0], g[0], b[0], a[0]}, f32x4{r[1], g[1], b[1], a[1]},
-                       f32x4{r[2], g[2], b[2], a[2]}, f32x4{r[3], g[3], b[3], a[3]}};
-        float* dst = &fb.colourf_row(y)[x].r;  // RgbaF is four packed floats
+        f32x4 px[4] = {r, g, b, a};
+        simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+        float* dst = &fb.colourf_row(y)[x].r;          // RgbaF is four packed floats
         for (int k = 0; k < 4; ++k) {
           f32x4 d;
           std::memcpy(&d, dst + 4 * k, sizeof d);
-          d += inside[k] ? px[k] : zero;
+          d += reinterpret_cast<f32x4>(reinterpret_cast<i32x4>(px[k]) & (i32x4{} + inside[k]));
           std::memcpy(dst + 4 * k, &d, sizeof d);
         }
         shaded += static_cast<std::size_t>(-(inside[0] + inside[1] + inside[2] + inside[3]));  // lanes are 0 or −1

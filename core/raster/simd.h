@@ -55,6 +55,25 @@ inline i32x4 clamp(i32x4 x, std::int32_t lo, std::int32_t hi) {
   return up < h ? up : h;
 }
 
+// The 4×4 matrix held in four row vectors, transposed in place (SSE's unpack/movelh pattern, NEON's zip).
+inline void transpose4(f32x4& a, f32x4& b, f32x4& c, f32x4& d) {
+#if defined(__clang__)
+  const f32x4 t0 = __builtin_shufflevector(a, b, 0, 4, 1, 5), t1 = __builtin_shufflevector(a, b, 2, 6, 3, 7);
+  const f32x4 t2 = __builtin_shufflevector(c, d, 0, 4, 1, 5), t3 = __builtin_shufflevector(c, d, 2, 6, 3, 7);
+  a = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  b = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  c = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  d = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+#else
+  const f32x4 t0 = __builtin_shuffle(a, b, i32x4{0, 4, 1, 5}), t1 = __builtin_shuffle(a, b, i32x4{2, 6, 3, 7});
+  const f32x4 t2 = __builtin_shuffle(c, d, i32x4{0, 4, 1, 5}), t3 = __builtin_shuffle(c, d, i32x4{2, 6, 3, 7});
+  a = __builtin_shuffle(t0, t2, i32x4{0, 1, 4, 5});
+  b = __builtin_shuffle(t0, t2, i32x4{2, 3, 6, 7});
+  c = __builtin_shuffle(t1, t3, i32x4{0, 1, 4, 5});
+  d = __builtin_shuffle(t1, t3, i32x4{2, 3, 6, 7});
+#endif
+}
+
 // Whether any lane of a comparison result (0 or all ones per lane) is set.
 inline bool any(i32x4 mask) {
 #if defined(__SSE2__)
