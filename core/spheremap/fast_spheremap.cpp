@@ -11,9 +11,6 @@ namespace urushi {
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
-// Rim vertices move out to this radius: a chord between rim vertices Δα apart stays outside the unit circle
-// while cos(Δα/2) ≥ 1/kRimPush, i.e. up to Δα = 0.48 rad — wider than any rim step of the meshes here.
-constexpr float kRimPush = 1.03f;
 // The angular scale (radians) over which rings crowd towards the terminator.
 constexpr float kRimWidth = 0.15f;
 
@@ -101,14 +98,25 @@ std::vector<float> ring_angles(float theta_last, float width, int count) {
   std::vector<float> thetas(static_cast<std::size_t>(count) + 1);
   thetas.front() = 0.0f;
   thetas.back() = theta_last;
+  // g is increasing and smooth: Newton from the previous ring converges in a few steps (g' = 1/(w + θ) +
+  // 1/(w_rim + θt − θ)), kept inside the bracket [previous ring, θt].
+  float theta = 0.0f;
   for (int k = 1; k < count; ++k) {
     const float target = g0 + (g1 - g0) * static_cast<float>(k) / static_cast<float>(count);
-    float lo = 0.0f, hi = theta_last;
-    for (int i = 0; i < 24; ++i) {
-      const float mid = 0.5f * (lo + hi);
-      (g(mid) < target ? lo : hi) = mid;
+    float lo = theta, hi = theta_last;
+    for (int i = 0; i < 8; ++i) {
+      const float value = g(theta) - target;
+      if (value < 0.0f) lo = theta; else hi = theta;
+      const float slope = 1.0f / (width + theta) + 1.0f / (kRimWidth + theta_last - theta);
+      float next = theta - value / slope;
+      if (!(next > lo && next < hi)) next = 0.5f * (lo + hi);
+      if (std::abs(next - theta) < 1e-6f * theta_last) {
+        theta = next;
+        break;
+      }
+      theta = next;
     }
-    thetas[static_cast<std::size_t>(k)] = 0.5f * (lo + hi);
+    thetas[static_cast<std::size_t>(k)] = theta;
   }
   return thetas;
 }
@@ -153,6 +161,7 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   // inwards across the whole last ring of triangles.
   const float rim_radius = 1.0f - 1.0f / static_cast<float>(std::max(2, map_size));
   const float rim_nz = std::sqrt(1.0f - rim_radius * rim_radius);
+  const float push = 1.0f / std::cos(std::min(options.edge, 0.7f));  // twice the sagitta of the widest rim chord
   auto add_vertex = [&](const glm::vec3& n) {
     glm::vec3 shade = n;
     if (n.z < rim_nz) {
@@ -160,10 +169,11 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
       shade = r > 0.0f ? glm::vec3(glm::vec2(n) * (rim_radius / r), rim_nz) : glm::vec3(0, 0, 1);
     }
     mesh.radiance.push_back(sphere_radiance(brdf, one, shade));
-    // Every vertex within the outermost pixel's reach of the rim moves out, so that chords between them never
-    // cut pixels off the disc, and rings there stay in order (all at kRimPush).
+    // Vertices within the outermost pixel's reach of the rim move out onto a circle just outside it, so that
+    // the chords between them (at most options.edge apart) never cut pixels off the disc.
     glm::vec2 p(n.x, n.y);
-    if (glm::length(p) > rim_radius) p *= kRimPush / std::max(glm::length(p), 1e-6f);
+    const float r = glm::length(p);
+    if (r > rim_radius) p *= push / r;
     mesh.positions.push_back(p);
   };
 
@@ -189,12 +199,15 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
       while (i + 2 < curve.size() && curve[i + 1].length < target) ++i;
       const float l0 = curve[i].length, l1 = curve[i + 1].length;
       const float a = l1 > l0 ? (target - l0) / (l1 - l0) : 0.0f;
-      if (!normal_at(frame, theta, curve[i].phi + a * (curve[i + 1].phi - curve[i].phi), n)) n = glm::vec3(0, 0, 1);
+      const float phi = curve[i].phi + a * (curve[i + 1].phi - curve[i].phi);
+      if (!normal_at(frame, theta, phi, n)) n = glm::vec3(0, 0, 1);
       current.push_back(static_cast<unsigned>(mesh.positions.size()));
       add_vertex(n);
     }
     // Stitch to the ring inside: both start on the radial curve φ = 0 and run the same way, so advancing on
-    // whichever ring's next vertex comes first in relative arc length zips the two without overlaps.
+    // whichever ring's next vertex comes first in relative arc length zips the two together. (Merging by φ, or
+    // by the shorter diagonal, was tried and folds far more triangles over: near the rim the map onto the disc
+    // shears φ, and the rings' rim arcs mislead the diagonals.)
     const std::size_t na = previous.size(), nb = current.size();
     std::size_t ia = 0, ib = 0;
     while (ia < na || ib < nb) {
