@@ -98,5 +98,39 @@ TEST(Cli, CameraInsideTheMeshStillRenders) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+TEST(Spheremap, WritesTheMapTheOverlayAndTheError) {
+  const fs::path exr = scratch() / "map.exr", png = scratch() / "map.png", overlay = scratch() / "mesh.png";
+  CommandResult r = urushi("spheremap --fast --compare --spread 3 --size 64 --out " + exr.string() +
+                           " --mesh-overlay " + overlay.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(exr));
+  EXPECT_NE(r.out.find("rms="), std::string::npos) << r.out;
+  auto picture = read_png(overlay);
+  ASSERT_TRUE(picture.ok()) << picture.error().message;
+  EXPECT_EQ(picture->width(), 64);
+  r = urushi("spheremap --brdf silver-metallic-paint --lights \"directional 0,1,1 colour 1,0.9,0.8 intensity 2; "
+             "point 3,3,8 intensity 40 falloff 1,0,0.01\" --size 48 --out " + png.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(png));
+}
+
+TEST(Spheremap, BadInputIsOneLineAndNoOutput) {
+  const fs::path out = scratch() / "never.exr";
+  const std::string to = " --out " + out.string();
+  expect_one_line_failure("spheremap --lights \"directional 0,0,0\"" + to, "light 1: direction is zero", out);
+  expect_one_line_failure("spheremap --lights \"directional 0,0,1 intensity -2\"" + to, "intensity", out);
+  expect_one_line_failure("spheremap --lights \"directional 0,0,1; point 0,0,0.5\"" + to, "light 2", out);
+  expect_one_line_failure("spheremap --lights \"spot 0,0,1\"" + to, "'spot'", out);
+  expect_one_line_failure("spheremap --size 0" + to, "--size", out);
+  expect_one_line_failure("spheremap --size 100000" + to, "--size", out);
+  expect_one_line_failure("spheremap --brdf no-such-paint" + to, "presets:", out);
+  expect_one_line_failure("spheremap --mesh-overlay " + (scratch() / "m.png").string() + to, "needs --fast", out);
+  const fs::path short_merl = scratch() / "short.binary";
+  std::ofstream(short_merl) << "not a MERL file at all";
+  expect_one_line_failure("spheremap --brdf " + short_merl.string() + to, short_merl.string(), out);
+  expect_one_line_failure("spheremap --out " + (scratch() / "map.tiff").string(), "must end in .exr or .png",
+                          scratch() / "map.tiff");
+}
+
 }  // namespace
 }  // namespace urushi
