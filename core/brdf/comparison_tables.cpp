@@ -10,12 +10,14 @@ namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kHalfPi = 0.5f * kPi;
 
-// Past the specular-frame table's counts: a uniform grid that must resolve a 1° lobe needs hundreds of nodes on
-// an axis.
-constexpr int kFoilCounts[] = {1,  2,  3,  4,  5,  6,  7,  8,  10, 12,  14,  16,  20,  24,  28,
+// Past the specular-frame table's counts: a uniform grid that must resolve a 1° lobe needs hundreds of nodes
+// on an axis.
+constexpr int kFoilCounts[] = {1,  2,  3,  4,  5,  6,  7,  8,   10,  12,  14,  16,  20,  24,  28,
                                32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 256, 320, 384, 512};
 
-std::string dims(int a, int b, int c) { return std::to_string(a) + "x" + std::to_string(b) + "x" + std::to_string(c); }
+std::string dims(int a, int b, int c) {
+  return std::to_string(a) + "x" + std::to_string(b) + "x" + std::to_string(c);
+}
 
 Error bad_budget(int budget) {
   return Error{"table budget " + std::to_string(budget) + " is outside [16, 10000000] entries"};
@@ -57,11 +59,11 @@ GridShape half_shape(const HalfDifferenceLayout& l) {
   return s;
 }
 
-// A node of the half-difference grid below the horizon keeps its h and moves along θd until both directions are
-// just above the horizon: z of ωi and ωo is cos θh cos θd ∓ sin θh cos φd sin θd, the lower of the two decides,
-// and it falls below the horizon first as θd grows from 0 (where both are h). Measured against lifting each
-// direction to its nearest above the horizon (what sample_grid does otherwise, and what suits the specular
-// frame): gold-metallic-paint2 at 500 entries, RMS 15 % against 29 %, so the foil gets the treatment it prefers.
+// A node of the half-difference grid below the horizon keeps its h and moves along θd until both directions
+// are just above the horizon: z of ωi and ωo is cos θh cos θd ∓ sin θh cos φd sin θd, the lower of the two
+// decides, and it falls below the horizon first as θd grows from 0 (where both are h). Measured against
+// lifting each direction to its nearest above the horizon (what sample_grid does to any node left below):
+// gold-metallic-paint2 at 500 entries, RMS 15 % against 29 %, so the foil gets the treatment it prefers.
 DirectionPair half_node_pair(float theta_h, float theta_d, float phi_d) {
   theta_h = std::min(theta_h, std::acos(kHorizonZ));
   const float a = std::cos(theta_h), b = -std::sin(theta_h) * std::abs(std::cos(phi_d));
@@ -74,12 +76,21 @@ DirectionPair half_node_pair(float theta_h, float theta_d, float phi_d) {
 }
 
 // Every split of the budget among the axes: two counts from kFoilCounts, the third what is left (at least 2).
+// Above kLargeBudget only splits whose axes differ by at most kMaxRatio in node count are tried — the best
+// splits at smaller budgets are all of that kind, and building each candidate of 10^5 entries costs ~10 ms.
+constexpr int kLargeBudget = 20000;
+constexpr int kMaxRatio = 16;
+
 template <class Layout, class MakeLayout>
 std::vector<Layout> splits(int budget, MakeLayout make_layout) {
   std::vector<Layout> out;
   for (int a : kFoilCounts) {
     for (int b : kFoilCounts) {
       if (static_cast<long long>(a) * b * 2 > budget) continue;
+      if (budget > kLargeBudget) {
+        const int c = budget / (a * b);
+        if (std::max({a, b, c}) > kMaxRatio * std::min({a, b, c})) continue;
+      }
       for (bool centred : {true, false}) out.push_back(make_layout(a, b, budget / (a * b), centred));
     }
   }
@@ -90,8 +101,8 @@ std::vector<Layout> splits(int budget, MakeLayout make_layout) {
 
 NormalFrameGrid NormalFrameGrid::build(const Brdf& source, const NormalFrameLayout& layout) {
   const GridShape shape = normal_shape(layout);
-  return NormalFrameGrid(layout, TableGrid(shape, layout.options, sample_grid(shape, source, normal_node_pair)),
-                         source.name());
+  return NormalFrameGrid(
+      layout, TableGrid(shape, layout.options, sample_grid(shape, source, normal_node_pair)), source.name());
 }
 
 Rgb NormalFrameGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
@@ -101,7 +112,8 @@ Rgb NormalFrameGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 }
 
 std::string NormalFrameGrid::name() const {
-  return "normal-frame grid " + dims(layout_.n_theta_i, layout_.n_theta_o, layout_.n_phi) + " of " + source_name_;
+  return "normal-frame grid " + dims(layout_.n_theta_i, layout_.n_theta_o, layout_.n_phi) + " of " +
+         source_name_;
 }
 
 HalfDifferenceCoordinates half_difference_coordinates(const glm::vec3& wi, const glm::vec3& wo) {
@@ -126,8 +138,8 @@ DirectionPair half_difference_directions(float theta_h, float theta_d, float phi
 
 HalfDifferenceGrid HalfDifferenceGrid::build(const Brdf& source, const HalfDifferenceLayout& layout) {
   const GridShape shape = half_shape(layout);
-  return HalfDifferenceGrid(layout, TableGrid(shape, layout.options, sample_grid(shape, source, half_node_pair)),
-                            source.name());
+  return HalfDifferenceGrid(
+      layout, TableGrid(shape, layout.options, sample_grid(shape, source, half_node_pair)), source.name());
 }
 
 Rgb HalfDifferenceGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
@@ -148,7 +160,8 @@ Result<NormalFrameGrid> tabulate_normal_frame(const Brdf& source, int budget, Ta
   });
   std::vector<GridShape> shapes;
   for (const auto& l : layouts) shapes.push_back(normal_shape(l));
-  const std::size_t best = choose_grid(source, shapes, options, normal_frame_coordinates, normal_node_pair);
+  const std::size_t best =
+      GridSearch(source, options, normal_frame_coordinates, normal_node_pair).choose(shapes);
   return NormalFrameGrid::build(source, layouts[best]);
 }
 
@@ -160,13 +173,14 @@ Result<HalfDifferenceGrid> tabulate_half_difference(const Brdf& source, int budg
   });
   std::vector<GridShape> shapes;
   for (const auto& l : layouts) shapes.push_back(half_shape(l));
-  const std::size_t best = choose_grid(
-      source, shapes, options,
+  const GridSearch search(
+      source, options,
       [](const DirectionPair& p) {
         const HalfDifferenceCoordinates c = half_difference_coordinates(p.wi, p.wo);
         return glm::vec3(c.theta_h, c.theta_d, c.phi_d);
       },
       half_node_pair);
+  const std::size_t best = search.choose(shapes);
   return HalfDifferenceGrid::build(source, layouts[best]);
 }
 

@@ -1,20 +1,22 @@
-// The two foils the specular-frame table (specular_frame_table.h) is measured against, built from any BRDF within
-// the same budget of RGB entries, with the same interpolation (TableGrid) and the same care at the horizon, so
-// that what differs is only where the nodes sit:
+// The two foils the specular-frame table (specular_frame_table.h) is measured against, built from any BRDF
+// within the same budget of RGB entries, with the same interpolation (TableGrid) and the same care at the
+// horizon, so that what differs is only where the nodes sit:
 //
-// - NormalFrameGrid, f(θi, θo, Δφ): the "spherical coordinate system with polar axis along the surface normal and
-//   a uniform grid of points" that the paper (§3.1) says needs "up to hundred thousand of tabular entries" for a
-//   specular peak. θi, θo uniform on [0, π/2], Δφ = |φo − φi| uniform on [0, π] (folded by the symmetry of an
-//   isotropic BRDF about the plane of incidence).
-// - HalfDifferenceGrid, f(θh, θd, φd): Rusinkiewicz's (1998) halfway/difference coordinates, which the paper cites
-//   (§3.1) and which MERL's measured BRDFs use: h = (ωi + ωo)/|ωi + ωo| with polar angle θh, and d = ωi in the
-//   frame where h is the pole, (θd, φd), φd folded to [0, π] by the same mirror symmetry. θd and φd uniform; θh
-//   uniform (grading 1) or, as MERL stores it, uniform in √θh (grading 2: θh_k = (π/2)(k/(N−1))²).
-//   Ngan et al. 2005 found that lobes about h fit measured paints better than lobes about s, so this grid is the
-//   serious competitor; docs/brdf.md says where each wins.
+// - NormalFrameGrid, f(θi, θo, Δφ): the "spherical coordinate system with polar axis along the surface normal
+// and
+//   a uniform grid of points" that the paper (§3.1) says needs "up to hundred thousand of tabular entries"
+//   for a specular peak. θi, θo uniform on [0, π/2], Δφ = |φo − φi| uniform on [0, π] (folded by the symmetry
+//   of an isotropic BRDF about the plane of incidence).
+// - HalfDifferenceGrid, f(θh, θd, φd): Rusinkiewicz's (1998) halfway/difference coordinates, which the paper
+// cites
+//   (§3.1) and which MERL's measured BRDFs use: h = (ωi + ωo)/|ωi + ωo| with polar angle θh, and d = ωi in
+//   the frame where h is the pole, (θd, φd), φd folded to [0, π] by the same mirror symmetry. θd and φd
+//   uniform; θh uniform (grading 1) or, as MERL stores it, uniform in √θh (grading 2: θh_k =
+//   (π/2)(k/(N−1))²). Ngan et al. 2005 found that lobes about h fit measured paints better than lobes about
+//   s, so this grid is the serious competitor; docs/brdf.md says where each wins.
 //
-// Only the mirror symmetry is used, as for the specular-frame table; reciprocity would halve the normal-frame and
-// half-difference grids (θi ↔ θo, φd ↔ φd + π) but not the specular-frame one.
+// Only the mirror symmetry is used, as for the specular-frame table; reciprocity would halve the normal-frame
+// and half-difference grids (θi ↔ θo, φd ↔ φd + π) but not the specular-frame one.
 #pragma once
 
 #include "core/base/result.h"
@@ -83,9 +85,10 @@ class HalfDifferenceGrid final : public Brdf {
   std::string source_name_;
 };
 
-// The best grid of each kind within `budget` entries (16 ≤ budget ≤ 10^7), chosen as tabulate() chooses: every
-// split of the budget among the axes (two counts from the candidate list, the third what the budget leaves), with
-// the polar axes that reach the horizon centred or not, by the RMS relative error on the training directions.
+// The best grid of each kind within `budget` entries (16 ≤ budget ≤ 10^7), chosen as tabulate() chooses:
+// every split of the budget among the axes (two counts from the candidate list, the third what the budget
+// leaves), with the polar axes that reach the horizon centred or not, by the RMS relative error on the
+// training directions.
 Result<NormalFrameGrid> tabulate_normal_frame(const Brdf& source, int budget, TableOptions options = {});
 Result<HalfDifferenceGrid> tabulate_half_difference(const Brdf& source, int budget, float theta_h_grading,
                                                     TableOptions options = {});

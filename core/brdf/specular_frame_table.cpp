@@ -25,8 +25,9 @@ struct Taps {
   bool pole[4] = {false, false, false, false};
 };
 
-// A node index past an end of an axis, as the node it equals. An axis with nodes on its ends mirrors about the end
-// node (−1 → 1); a centred axis, whose end lies half a cell beyond its first node, about the end itself (−1 → 0).
+// A node index past an end of an axis, as the node it equals. An axis with nodes on its ends mirrors about
+// the end node (−1 → 1); a centred axis, whose end lies half a cell beyond its first node, about the end
+// itself (−1 → 0).
 int resolve(int r, int n, bool centred, AxisEnd lower, AxisEnd upper, bool& pole) {
   const int half = centred ? 1 : 0;
   if (r < 0) {
@@ -66,9 +67,9 @@ Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpo
   return t;
 }
 
-// The direction just above the horizon nearest to ω (ω itself when it is above): what a node below the horizon
-// holds instead of the zero of the convention. Nearest in angle, so that interpolation across the horizon blends
-// values of neighbouring directions, not of directions far along some coordinate line.
+// The direction just above the horizon nearest to ω (ω itself when it is above): what a node below the
+// horizon holds instead of the zero of the convention. Nearest in angle, so that interpolation across the
+// horizon blends values of neighbouring directions, not of directions far along some coordinate line.
 glm::vec3 lift(const glm::vec3& w) {
   if (w.z >= kHorizonZ) return w;
   const float r = std::sqrt(w.x * w.x + w.y * w.y);
@@ -112,11 +113,15 @@ std::vector<std::string_view> words(std::string_view line) {
   return out;
 }
 
-const char* interpolation_word(Interpolation i) { return i == Interpolation::kCubic ? "cubic" : "multilinear"; }
-const char* values_word(ValueSpace v) { return v == ValueSpace::kLog ? "log" : "linear"; }
+const char* interpolation_word(Interpolation i) {
+  return i == Interpolation::kCubic ? "cubic" : "multilinear";
+}
+const char* values_word(ValueSpace v) {
+  return v == ValueSpace::kLog ? "log" : "linear";
+}
 
 constexpr float kGradings[] = {1.0f, 1.5f, 2.0f, 2.5f, 3.0f, 4.0f};
-constexpr int kMaxNodes = 4096;      // per axis, in files
+constexpr int kMaxNodes = 4096;       // per axis, in files
 constexpr int kMaxEntries = 1 << 24;  // in files: keeps a corrupt header from asking for gigabytes
 
 }  // namespace
@@ -134,8 +139,8 @@ float GradedAxis::position(float x) const {
   u = u > 0.0f ? (u < 1.0f ? u : 1.0f) : 0.0f;  // NaN → 0
   const float g = grading == 1.0f ? u : std::pow(u, 1.0f / grading);
   if (!centred) return g * static_cast<float>(count - 1);
-  // Half a cell at each end lies outside the nodes: the lower half cell is interpolated towards the mirror or pole
-  // image of the first node (resolve()), the upper one is constant.
+  // Half a cell at each end lies outside the nodes: the lower half cell is interpolated towards the mirror or
+  // pole image of the first node (resolve()), the upper one is constant.
   return std::clamp(g * static_cast<float>(count) - 0.5f, -0.5f, static_cast<float>(count - 1));
 }
 
@@ -160,7 +165,8 @@ Rgb TableGrid::lookup(float x0, float x1, float x2) const {
     for (int b = 0; b < t1.count; ++b) {
       const float wab = t0.weight[a] * t1.weight[b];
       const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
-      const std::size_t row = (static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2;
+      const std::size_t row =
+          (static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2;
       for (int c = 0; c < t2.count; ++c) {
         const int k = flip ? n2 - 1 - t2.index[c] : t2.index[c];
         v += (wab * t2.weight[c]) * stored_[row + k];
@@ -178,7 +184,8 @@ std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
   for (int i = 0; i < shape.axes[0].count; ++i) {
     for (int j = 0; j < shape.axes[1].count; ++j) {
       for (int k = 0; k < shape.axes[2].count; ++k) {
-        const DirectionPair p = node_pair(shape.axes[0].node(i), shape.axes[1].node(j), shape.axes[2].node(k));
+        const DirectionPair p =
+            node_pair(shape.axes[0].node(i), shape.axes[1].node(j), shape.axes[2].node(k));
         out.push_back(sanitize(source.eval(lift(p.wi), lift(p.wo))));
       }
     }
@@ -186,13 +193,15 @@ std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
   return out;
 }
 
-std::size_t choose_grid(const Brdf& source, std::span<const GridShape> shapes, TableOptions options,
-                        const TableCoordinates& coordinates, const NodeDirections& node_pair) {
-  struct Pass {
-    DirectionSet set;
-    ErrorReference reference;
-    std::vector<glm::vec3> coordinates;
-  };
+struct GridSearch::Pass {
+  DirectionSet set;
+  ErrorReference reference;
+  std::vector<glm::vec3> coordinates;
+};
+
+GridSearch::GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates,
+                       NodeDirections node_pair)
+    : source_(source), options_(options), node_pair_(std::move(node_pair)) {
   auto make_pass = [&](int per_incidence) {
     auto pass = std::make_unique<Pass>();
     pass->set = training_directions(per_incidence);
@@ -200,20 +209,31 @@ std::size_t choose_grid(const Brdf& source, std::span<const GridShape> shapes, T
     for (const DirectionPair& p : pass->set.pairs) pass->coordinates.push_back(coordinates(p));
     return pass;
   };
+  coarse_ = make_pass(kCoarseTrainingPairsPerIncidence);
+  full_ = make_pass(kTrainingPairsPerIncidence);
+}
+
+GridSearch::~GridSearch() = default;
+
+double GridSearch::score(const Pass& pass, const GridShape& shape) const {
+  const TableGrid grid(shape, options_, sample_grid(shape, source_, node_pair_));
   std::vector<Rgb> values;
-  auto score = [&](const Pass& pass, const GridShape& shape) {
-    const TableGrid grid(shape, options, sample_grid(shape, source, node_pair));
-    values.clear();
-    for (const glm::vec3& c : pass.coordinates) values.push_back(grid.lookup(c.x, c.y, c.z));
-    return measure_error(values, pass.reference).rms;
-  };
-  const auto coarse = make_pass(kCoarseTrainingPairsPerIncidence);
+  values.reserve(pass.coordinates.size());
+  for (const glm::vec3& c : pass.coordinates) values.push_back(grid.lookup(c.x, c.y, c.z));
+  return measure_error(values, pass.reference).rms;
+}
+
+std::vector<std::pair<double, std::size_t>> GridSearch::rank(std::span<const GridShape> shapes) const {
   std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t i = 0; i < shapes.size(); ++i) ranked.emplace_back(score(*coarse, shapes[i]), i);
+  for (std::size_t i = 0; i < shapes.size(); ++i) ranked.emplace_back(score(*coarse_, shapes[i]), i);
   std::sort(ranked.begin(), ranked.end());  // by error, then by index
+  return ranked;
+}
+
+std::size_t GridSearch::choose(std::span<const GridShape> shapes) const {
+  auto ranked = rank(shapes);
   ranked.resize(std::min<std::size_t>(ranked.size(), kFinalists));
-  const auto full = make_pass(kTrainingPairsPerIncidence);
-  for (auto& [rms, i] : ranked) rms = score(*full, shapes[i]);
+  for (auto& [rms, i] : ranked) rms = score(*full_, shapes[i]);
   std::sort(ranked.begin(), ranked.end());
   return ranked.front().second;
 }
@@ -251,18 +271,20 @@ GridShape SpecularFrameTable::grid_shape(const SpecularFrameLayout& l) {
 
 SpecularFrameTable::SpecularFrameTable(const SpecularFrameLayout& layout, std::vector<Rgb> entries,
                                        std::string source_name)
-    : layout_(layout), grid_(grid_shape(layout), layout.options, std::move(entries)),
+    : layout_(layout),
+      grid_(grid_shape(layout), layout.options, std::move(entries)),
       source_name_(std::move(source_name)) {}
 
 SpecularFrameTable SpecularFrameTable::build(const Brdf& source, const SpecularFrameLayout& layout) {
-  return SpecularFrameTable(layout, sample_grid(grid_shape(layout), source, specular_frame_node_pair), source.name());
+  return SpecularFrameTable(layout, sample_grid(grid_shape(layout), source, specular_frame_node_pair),
+                            source.name());
 }
 
 DirectionPair specular_frame_node_pair(float psi, float theta, float phi) {
   const DirectionPair p = specular_frame_directions(psi, theta, phi);
   if (p.wo.z >= kHorizonZ) return p;
-  // z of ωo as ψ varies at fixed (θ, φ): cos θ cos ψ + sin θ cos φ sin ψ = R cos(ψ − δ). The node's (θ, φ) is above
-  // the horizon for ψ up to δ + acos(kHorizonZ / R); past it, the node takes the value there.
+  // z of ωo as ψ varies at fixed (θ, φ): cos θ cos ψ + sin θ cos φ sin ψ = R cos(ψ − δ). The node's (θ, φ) is
+  // above the horizon for ψ up to δ + acos(kHorizonZ / R); past it, the node takes the value there.
   const float a = std::cos(theta), b = std::sin(theta) * std::cos(phi);
   const float r = std::sqrt(a * a + b * b);
   if (r > kHorizonZ) {
@@ -279,8 +301,8 @@ Rgb SpecularFrameTable::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 }
 
 std::string SpecularFrameTable::name() const {
-  return "specular-frame table " + std::to_string(layout_.n_psi) + "x" + std::to_string(layout_.n_theta) + "x" +
-         std::to_string(layout_.n_phi) + " of " + source_name_;
+  return "specular-frame table " + std::to_string(layout_.n_psi) + "x" + std::to_string(layout_.n_theta) +
+         "x" + std::to_string(layout_.n_phi) + " of " + source_name_;
 }
 
 SpecularFrameCoordinates SpecularFrameTable::node(int i_psi, int i_theta, int i_phi) const {
@@ -297,28 +319,50 @@ DirectionPair SpecularFrameTable::node_directions(int i_psi, int i_theta, int i_
 Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions options) {
   if (budget < 16 || budget > 1000000)
     return Error{"table budget " + std::to_string(budget) + " is outside [16, 1000000] entries"};
-  std::vector<SpecularFrameLayout> layouts;
-  std::vector<GridShape> shapes;
-  for (int n_psi : candidate_counts()) {
-    for (int n_phi : candidate_counts()) {
-      const int n_theta = budget / (n_psi * n_phi);
-      if (n_theta < 3) continue;
-      for (bool centred : {true, false}) {
-        for (float grading : kGradings) {
-          layouts.push_back({n_psi, n_theta, n_phi, kHalfPi, grading, centred, options});
-          shapes.push_back(SpecularFrameTable::grid_shape(layouts.back()));
-        }
-      }
-    }
-  }
-  const std::size_t best = choose_grid(
-      source, shapes, options,
+  const GridSearch search(
+      source, options,
       [](const DirectionPair& p) {
         const SpecularFrameCoordinates c = specular_frame_coordinates(p.wi, p.wo);
         return glm::vec3(c.psi, c.theta, c.phi);
       },
       specular_frame_node_pair);
-  return SpecularFrameTable::build(source, layouts[best]);
+  auto layouts_of = [&](int n_psi, int n_phi, std::span<const float> gradings,
+                        std::span<const bool> centrings) {
+    std::vector<SpecularFrameLayout> out;
+    const int n_theta = budget / (n_psi * n_phi);
+    for (bool centred : centrings)
+      for (float grading : gradings)
+        out.push_back({n_psi, n_theta, n_phi, kHalfPi, grading, centred, options});
+    return out;
+  };
+  auto shapes_of = [](const std::vector<SpecularFrameLayout>& layouts) {
+    std::vector<GridShape> shapes;
+    for (const auto& l : layouts) shapes.push_back(SpecularFrameTable::grid_shape(l));
+    return shapes;
+  };
+  // First the split of the budget among ψ and φ (Nθ takes the rest), at two gradings and both ψ placements;
+  // then every grading for the kSplits best splits. Measured against trying everything at once: the same
+  // choices to within 10 % of the error, in a fifth of the time.
+  constexpr float kFirstGradings[] = {1.0f, 2.5f};
+  constexpr bool kBothCentrings[] = {false, true};
+  std::vector<SpecularFrameLayout> first;
+  for (int n_psi : candidate_counts()) {
+    for (int n_phi : candidate_counts()) {
+      if (budget / (n_psi * n_phi) < 3) continue;
+      for (const auto& l : layouts_of(n_psi, n_phi, kFirstGradings, kBothCentrings)) first.push_back(l);
+    }
+  }
+  constexpr std::size_t kSplits = 6;
+  std::vector<std::pair<int, int>> splits;
+  for (const auto& [rms, i] : search.rank(shapes_of(first))) {
+    const std::pair<int, int> split{first[i].n_psi, first[i].n_phi};
+    if (std::find(splits.begin(), splits.end(), split) == splits.end()) splits.push_back(split);
+    if (splits.size() == kSplits) break;
+  }
+  std::vector<SpecularFrameLayout> second;
+  for (const auto& [n_psi, n_phi] : splits)
+    for (const auto& l : layouts_of(n_psi, n_phi, kGradings, kBothCentrings)) second.push_back(l);
+  return SpecularFrameTable::build(source, second[search.choose(shapes_of(second))]);
 }
 
 Status write_table(const std::filesystem::path& path, const SpecularFrameTable& table) {
@@ -448,8 +492,10 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
                                 std::to_string(layout.n_phi) + " = " + std::to_string(grid);
   if (grid > kMaxEntries) return fail("grid " + grid_text + " is larger than " + std::to_string(kMaxEntries));
   int declared = 0;
-  if (v.size() != 1 || !parse_int(v[0], declared)) return fail("expected 'entries COUNT', got " + quoted(line));
-  if (declared != grid) return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
+  if (v.size() != 1 || !parse_int(v[0], declared))
+    return fail("expected 'entries COUNT', got " + quoted(line));
+  if (declared != grid)
+    return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
 
   std::vector<Rgb> entries;
   entries.reserve(static_cast<std::size_t>(grid));

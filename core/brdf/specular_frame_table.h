@@ -1,31 +1,38 @@
-// The paper's BRDF table (§3.1, Fig. 3): an isotropic BRDF tabulated in a spherical coordinate system whose polar
-// axis is the specular direction s = mirror(ωi), so that the sharp peak of a directional-diffuse BRDF sits at
-// the pole, where the grid is dense:
+// The paper's BRDF table (§3.1, Fig. 3): an isotropic BRDF tabulated in a spherical coordinate system whose
+// polar axis is the specular direction s = mirror(ωi), so that the sharp peak of a directional-diffuse BRDF
+// sits at the pole, where the grid is dense:
 //
 //   f(ψi; θ, φ)   ψi  the incidence angle of ωi from the normal n,
 //                 θ   the angle between ωo and s,
 //                 φ   the azimuth of ωo about s, measured from t = the component of n perpendicular to s
-//                     (normalised): φ = 0 leans from s towards the normal, φ = π towards the horizon on the far
-//                     side; b = s × t is perpendicular to the plane of incidence. An isotropic BRDF is symmetric
-//                     about the plane of incidence, f(ψ; θ, φ) = f(ψ; θ, −φ), so φ is folded to [0, π].
-//                     At ψi = 0, t is the direction of ωi's (vanishing) horizontal part, or x; f does not
-//                     depend on φ there.
+//                     (normalised): φ = 0 leans from s towards the normal, φ = π towards the horizon on the
+//                     far side; b = s × t is perpendicular to the plane of incidence. An isotropic BRDF is
+//                     symmetric about the plane of incidence, f(ψ; θ, φ) = f(ψ; θ, −φ), so φ is folded to
+//                     [0, π]. At ψi = 0, t is the direction of ωi's (vanishing) horizontal part, or x; f does
+//                     not depend on φ there.
 //
-// The grid: ψ_j uniform on [0, π/2]; θ_k = θmax·(k/(Nθ−1))^γ graded towards the pole (γ = 1 uniform); φ_l uniform
-// on [0, π]. tabulate() chooses Nψ, Nθ, Nφ, γ and θmax within a budget of entries by the error on the training
-// directions of table_error.h (disjoint from the validation directions every report uses).
+// The grid: ψ_j uniform on [0, π/2], either at the centres of Nψ equal cells, (j + ½)·90°/Nψ, or with nodes
+// on both ends, j·90°/(Nψ − 1); θ_k = θmax·(k/(Nθ−1))^γ graded towards the pole (γ = 1 uniform), constant
+// past θmax; φ_l uniform on [0, π]. tabulate() chooses Nψ, Nθ, Nφ, γ and the ψ placement within a budget of
+// entries by the error on the training directions of table_error.h (disjoint from the validation directions
+// of every report). Centred ψ nodes never sample grazing incidence itself, where Cook–Torrance's V-cavity
+// model diverges as 1/cos²ψ at the specular direction; nodes on the ends cover ψ near 0 and 90° better for
+// the Lafortune lobes.
 //
-// Nodes whose directions lie below the horizon (θ past the horizon on their meridian, and the last ψ node, at
-// grazing incidence) hold the value at the nearest direction just above it (z = kHorizonZ, same azimuth): the
-// BRDF is zero below the horizon by convention, but a zero node would drag the interpolated values of the cells
-// that straddle the horizon towards zero, where the true BRDF is not. Nearest in angle, not along the meridian:
-// at grazing incidence the meridians cross the horizon close to s, and a node moved along its meridian would
-// carry the bright lobe into cells far from it (measured: 8× errors at ψ = 83° with 4 azimuths).
+// Nodes below the horizon. The BRDF is zero below the horizon by convention, but a zero node would drag the
+// interpolated values of the cells that straddle the horizon towards zero, where the true BRDF is not. A node
+// whose ωo is below the horizon holds instead the value at the same (θ, φ) and the largest incidence ψ* < ψ
+// at which that ωo is still (just) above it — the lobe's own continuation, since in the specular frame the
+// lobe hardly changes shape with ψ. Nodes that no incidence shows (θ > π/2 on the far side) hold the value at
+// the nearest direction just above the horizon (z = kHorizonZ). Measured on gold-metallic-paint2 at 5000
+// entries, validation RMS / max: 0.07 % / 0.7 % this way, 4 % / 250 % with every node moved to its nearest
+// direction above the horizon (at grazing ψ that direction is near s, so the peak leaks into the cells of the
+// next ψ row), and worse still moving nodes along their meridian of constant φ (the peak leaks across φ).
 //
-// Interpolation (TableGrid below) is tensor-product Catmull–Rom in the graded coordinates — cubic in k, not in θ —
-// on log(f + ε): docs/brdf.md "Table accuracy" has the measurements behind that default (a lobe is close to a
-// Gaussian in θ, whose log is a parabola; linear values overshoot in the tails between nodes, and multilinear
-// lookups flatten the peak). Every lookup is clamped to ≥ 0 and finite.
+// Interpolation (TableGrid below) is tensor-product Catmull–Rom in the graded coordinates — cubic in k, not
+// in θ — on log(f + ε): docs/brdf.md "Table accuracy" has the measurements behind that default (a lobe is
+// close to a Gaussian in θ, whose log is a parabola; linear values overshoot in the tails between nodes, and
+// multilinear lookups flatten the peak). Every lookup is clamped to ≥ 0 and finite.
 //
 // The comparison tables (comparison_tables.h) are the same TableGrid with other coordinates.
 #pragma once
@@ -33,6 +40,7 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -48,16 +56,16 @@ namespace urushi {
 inline constexpr float kHorizonZ = 1e-3f;
 
 enum class Interpolation { kMultilinear, kCubic };  // cubic = Catmull–Rom, C1, in each axis's graded index
-enum class ValueSpace { kLinear, kLog };            // interpolate f, or log(f + ε) with ε = 1e-6 of the top entry
+enum class ValueSpace { kLinear, kLog };  // interpolate f, or log(f + ε) with ε = 1e-6 of the top entry
 
 struct TableOptions {
   Interpolation interpolation = Interpolation::kCubic;
   ValueSpace values = ValueSpace::kLog;
 };
 
-// One axis: `count` nodes on [lo, hi], node k at lo + (hi − lo)·u_k^grading with u_k = k/(count − 1) — nodes on
-// both ends — or, `centred`, u_k = (k + ½)/count, the centres of `count` equal cells as MERL's bins are. One node
-// (at lo, or at the middle when centred) makes the table constant along the axis.
+// One axis: `count` nodes on [lo, hi], node k at lo + (hi − lo)·u_k^grading with u_k = k/(count − 1) — nodes
+// on both ends — or, `centred`, u_k = (k + ½)/count, the centres of `count` equal cells as MERL's bins are.
+// One node (at lo, or at the middle when centred) makes the table constant along the axis.
 struct GradedAxis {
   int count = 1;
   float lo = 0.0f;
@@ -73,8 +81,8 @@ struct GradedAxis {
 enum class AxisEnd {
   kClamp,   // the end node repeats
   kMirror,  // f is even about the end node: an azimuth at 0 or π, ψ at 0 (ψ → −ψ is ωi turned by π)
-  kPole,    // the lower end is the pole of a polar angle whose azimuth is axis 2 (uniform on [0, π], folded):
-            // crossing the pole at azimuth φ arrives at azimuth π − φ
+  kPole,  // the lower end is the pole of a polar angle whose azimuth is axis 2 (uniform on [0, π], folded):
+          // crossing the pole at azimuth φ arrives at azimuth π − φ
 };
 
 struct GridShape {
@@ -111,20 +119,43 @@ class TableGrid {
 std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
                              const std::function<DirectionPair(float, float, float)>& node_pair);
 
-// The node counts that the budget searches of tabulate() try for all but one axis (which takes what the budget
-// leaves), a roughly geometric series.
+// The node counts that the budget searches of tabulate() try for all but one axis (which takes what the
+// budget leaves), a roughly geometric series.
 std::span<const int> candidate_counts();
 
-// The search behind every tabulate(): the index of the candidate shape whose table has the lowest RMS relative
-// error on the training directions (table_error.h). A first pass measures every candidate on a coarse training
-// set (kCoarseTrainingPairsPerIncidence), and the kFinalists best are measured again on the full one; ties go to
-// the earlier candidate, so the choice is deterministic.
+// The search behind every tabulate(): which candidate shape gives the table with the lowest RMS relative
+// error on the training directions (table_error.h). rank() measures candidates on a coarse training set
+// (kCoarseTrainingPairsPerIncidence); choose() ranks them so and measures the kFinalists best again on the
+// full one. Ties go to the earlier candidate, so the choice is deterministic.
 inline constexpr int kCoarseTrainingPairsPerIncidence = 80;
 inline constexpr int kFinalists = 8;
-using TableCoordinates = std::function<glm::vec3(const DirectionPair&)>;  // a pair's coordinates in the axes' units
-using NodeDirections = std::function<DirectionPair(float, float, float)>;  // a node's directions (sample_grid)
-std::size_t choose_grid(const Brdf& source, std::span<const GridShape> shapes, TableOptions options,
-                        const TableCoordinates& coordinates, const NodeDirections& node_pair);
+using TableCoordinates =
+    std::function<glm::vec3(const DirectionPair&)>;  // a pair's coordinates in the axes' units
+using NodeDirections =
+    std::function<DirectionPair(float, float, float)>;  // a node's directions (sample_grid)
+
+class GridSearch {
+ public:
+  GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates,
+             NodeDirections node_pair);
+  ~GridSearch();
+  GridSearch(const GridSearch&) = delete;
+  GridSearch& operator=(const GridSearch&) = delete;
+
+  // (coarse RMS, index into shapes) of every candidate, best first.
+  std::vector<std::pair<double, std::size_t>> rank(std::span<const GridShape> shapes) const;
+  // The index of the best candidate.
+  std::size_t choose(std::span<const GridShape> shapes) const;
+
+ private:
+  struct Pass;
+  double score(const Pass& pass, const GridShape& shape) const;
+
+  const Brdf& source_;
+  TableOptions options_;
+  NodeDirections node_pair_;
+  std::unique_ptr<Pass> coarse_, full_;
+};
 
 // Coordinates of the specular frame (above) of a pair of directions above the horizon.
 struct SpecularFrameCoordinates {
@@ -136,8 +167,9 @@ SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const g
 
 // The pair with those coordinates, ωi in the xz-plane (azimuth 0). ωo may be below the horizon.
 DirectionPair specular_frame_directions(float psi, float theta, float phi);
-// The directions at which a node of the table is evaluated: its own, or, when ωo is below the horizon, the same
-// (θ, φ) at the largest incidence ψ* < ψ that still shows it (ωo just above the horizon); see the header comment.
+// The directions at which a node of the table is evaluated: its own, or, when ωo is below the horizon, the
+// same (θ, φ) at the largest incidence ψ* < ψ that still shows it (ωo just above the horizon); see the header
+// comment.
 DirectionPair specular_frame_node_pair(float psi, float theta, float phi);
 
 struct SpecularFrameLayout {
@@ -146,7 +178,7 @@ struct SpecularFrameLayout {
   int n_phi = 4;
   float theta_max = 3.14159265f;  // θ of the last node; the table is constant in θ beyond it
   float theta_grading = 2.0f;     // γ
-  bool psi_centred = true;        // ψ nodes at cell centres, (j + ½)·90°/Nψ, or on both ends, j·90°/(Nψ − 1)
+  bool psi_centred = true;  // ψ nodes at cell centres, (j + ½)·90°/Nψ, or on both ends, j·90°/(Nψ − 1)
   TableOptions options;
   int entries() const { return n_psi * n_theta * n_phi; }
 };
@@ -178,9 +210,10 @@ class SpecularFrameTable final : public Brdf {
   std::string source_name_;
 };
 
-// The best specular-frame table of at most `budget` RGB entries (16 ≤ budget ≤ 10^6): the search tries every Nψ
-// and Nφ of candidate_counts(), Nθ = what the budget leaves (at least 3), γ ∈ {1, 1.5, 2, 2.5, 3, 4} and θmax ∈
-// {π/2, 3π/4, π}, and keeps the lowest RMS relative error on the training directions.
+// The best specular-frame table of at most `budget` RGB entries (16 ≤ budget ≤ 10^6), by RMS relative error
+// on the training directions (GridSearch): every Nψ and Nφ of candidate_counts() with Nθ what the budget
+// leaves (at least 3), ranked at γ ∈ {1, 2.5} with ψ centred or on the ends; then γ ∈ {1, 1.5, 2, 2.5, 3, 4}
+// for the six best splits. θmax = π/2 (docs/brdf.md says why).
 Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions options = {});
 
 // The table file (docs/brdf.md "Table file format"): text, first line "urushi-specular-frame-table 1".

@@ -1,25 +1,25 @@
-// How well a table (specular_frame_table.h, comparison_tables.h) — or any BRDF — reproduces a source BRDF, on a
-// fixed, deterministic set of direction pairs. The paper claims for its specular-frame table "a high and almost
-// uniform accuracy" with several hundred entries where a uniform normal-frame grid needs ~100 000 (§3.1); these
-// numbers are how urushi checks that claim (docs/brdf.md).
+// How well a table (specular_frame_table.h, comparison_tables.h) — or any BRDF — reproduces a source BRDF, on
+// a fixed, deterministic set of direction pairs. The paper claims for its specular-frame table "a high and
+// almost uniform accuracy" with several hundred entries where a uniform normal-frame grid needs ~100 000
+// (§3.1); these numbers are how urushi checks that claim (docs/brdf.md).
 //
 // The direction sets. Each holds kIncidences incidence angles ψ spread over [0°, 90°) — the validation set at
-// ψ_j = (j + 1/4)·9°, the training set at (j + 3/4)·9°, so that no incidence of one is in the other — each with
-// its own azimuth, and for each incidence a fixed number of outgoing directions ωo above the horizon:
+// ψ_j = (j + 1/4)·9°, the training set at (j + 3/4)·9°, so that no incidence of one is in the other — each
+// with its own azimuth, and for each incidence a fixed number of outgoing directions ωo above the horizon:
 //   40 % uniform over the hemisphere (in solid angle), and
 //   15 % each uniform in cones of half-angle 1°, 3°, 10° and 30° about the specular direction s = mirror(ωi),
 //   which is also where a lobe about the half vector sits for a fixed ωi; the 1° cone resolves the sharpest
 //   lobe of the presets (red-metallic-paint, n = 3070, about 1° wide) and the 30° cone the broad ones.
-// The specular direction itself is always the first ωo. Samples come from a fixed-seed generator (splitmix64),
-// different seeds for the two sets, so every run, every machine, sees the same pairs.
+// The specular direction itself is always the first ωo. Samples come from a fixed-seed generator
+// (splitmix64), different seeds for the two sets, so every run, every machine, sees the same pairs.
 //
 // The error. Per pair and per linear RGB channel c, the relative error
 //   e_c = |f̂_c − f_c| / max(f_c, kErrorFloor · peak_c(ψ)),
-// with peak_c(ψ) the largest f_c the source takes over the set's directions at that incidence. The floor keeps
-// the far tails of a sharp lobe — where f is a thousandth of the peak and invisible next to it in a sphere map —
-// from dominating, while an error of the peak or its shoulders counts fully. A pair's error is the largest of its
-// three channels (gold's blue channel is small but its colour shift shows); a set's RMS and maximum are over
-// all its pairs.
+// with peak_c(ψ) the largest f_c the source takes over the set's directions at that incidence. The floor
+// keeps the far tails of a sharp lobe — where f is a thousandth of the peak and invisible next to it in a
+// sphere map — from dominating, while an error of the peak or its shoulders counts fully. A pair's error is
+// the largest of its three channels (gold's blue channel is small but its colour shift shows); a set's RMS
+// and maximum are over all its pairs.
 #pragma once
 
 #include <span>
@@ -41,9 +41,9 @@ struct DirectionPair {
 };
 
 struct DirectionSet {
-  std::string name;                  // "validation" or "training"
-  std::vector<float> incidences;     // ψ of each group, radians
-  int per_incidence = 0;             // pairs [j·per_incidence, (j + 1)·per_incidence) have incidence j
+  std::string name;               // "validation" or "training"
+  std::vector<float> incidences;  // ψ of each group, radians
+  int per_incidence = 0;          // pairs [j·per_incidence, (j + 1)·per_incidence) have incidence j
   std::vector<DirectionPair> pairs;
 };
 

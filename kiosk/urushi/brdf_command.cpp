@@ -23,11 +23,14 @@ constexpr const char* kBrdfUsage =
     "usage: urushi brdf tabulate --brdf SPEC --budget N --out FILE\n"
     "       urushi brdf report --brdf SPEC [--budgets N,N,...] [--csv FILE] [--plot FILE.png]\n"
     "\n"
-    "The paper's BRDF table (section 3.1): f(psi_i; theta, phi) in a spherical frame whose pole is the specular\n"
-    "direction, graded towards the pole. SPEC is a preset name (gold-metallic-paint, ...), a table file or a\n"
+    "The paper's BRDF table (section 3.1): f(psi_i; theta, phi) in a spherical frame whose pole is the "
+    "specular\n"
+    "direction, graded towards the pole. SPEC is a preset name (gold-metallic-paint, ...), a table file or "
+    "a\n"
     "MERL file. docs/brdf.md describes the table, its file format and its accuracy.\n"
     "\n"
-    "tabulate  chooses the grid (N_psi x N_theta x N_phi, grading) of at most N entries (default 500) with the\n"
+    "tabulate  chooses the grid (N_psi x N_theta x N_phi, grading) of at most N entries (default 500) with "
+    "the\n"
     "          lowest error on the training directions, writes it to FILE and prints its validation error\n"
     "report    prints, per budget, the RMS and maximum relative error on the validation directions of the\n"
     "          specular-frame table, the uniform normal-frame grid f(theta_i, theta_o, dphi) and the\n"
@@ -36,7 +39,9 @@ constexpr const char* kBrdfUsage =
     "\n"
     "  --brdf SPEC                 the BRDF to tabulate\n"
     "  --budget N                  entries (RGB triples) the table may hold, 16 to 1000000\n"
-    "  --budgets N,N,...           budgets of the report\n"
+    "  --budgets N,N,...           budgets of the report (16 to 1000000 each)\n"
+    "  --tables K,K,...            which tables to report: specular-frame, normal-frame, half-diff,\n"
+    "                              half-diff-sqrt (default all)\n"
     "  --out FILE                  the table file to write\n"
     "  --csv FILE                  also write the report as CSV\n"
     "  --plot FILE.png             also plot error against table size, log-log\n"
@@ -46,22 +51,6 @@ constexpr const char* kBrdfUsage =
 int fail(const Error& error) {
   std::fprintf(stderr, "%s\n", error.message.c_str());
   return 1;
-}
-
-// load_brdf() knows presets and MERL files; table files are read here by their first line, so that a table can be
-// reported on (or re-tabulated) whether or not load_brdf() recognises it yet.
-Result<BrdfPtr> load_source(const std::string& spec) {
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(spec, ec)) {
-    auto bytes = read_file(spec);
-    if (!bytes) return bytes.error();
-    if (looks_like_table(*bytes)) {
-      auto table = read_table(spec);
-      if (!table) return table.error();
-      return BrdfPtr(std::make_shared<SpecularFrameTable>(std::move(*table)));
-    }
-  }
-  return load_brdf(spec);
 }
 
 Result<TableOptions> read_options(const Args& args) {
@@ -97,8 +86,30 @@ Result<std::vector<int>> read_budgets(const Args& args) {
     int v = 0;
     auto [ptr, ec] = std::from_chars(text.data() + start, text.data() + comma, v);
     if (comma == start || ec != std::errc() || ptr != text.data() + comma || v < 16 || v > 1000000)
-      return args.error("budgets", "expects whole numbers from 16 to 1000000 separated by commas, got '" + text + "'");
+      return args.error("budgets",
+                        "expects whole numbers from 16 to 1000000 separated by commas, got '" + text + "'");
     out.push_back(v);
+    start = comma + 1;
+  }
+  return out;
+}
+
+constexpr const char* kTableKinds[] = {"specular-frame", "normal-frame", "half-diff", "half-diff-sqrt"};
+
+Result<std::vector<std::string>> read_tables(const Args& args) {
+  std::vector<std::string> out;
+  const auto text = args.text("tables");
+  if (!text) return std::vector<std::string>(std::begin(kTableKinds), std::end(kTableKinds));
+  std::size_t start = 0;
+  while (start <= text->size()) {
+    std::size_t comma = text->find(',', start);
+    if (comma == std::string::npos) comma = text->size();
+    const std::string kind = text->substr(start, comma - start);
+    if (std::find(std::begin(kTableKinds), std::end(kTableKinds), kind) == std::end(kTableKinds))
+      return args.error(
+          "tables",
+          "expects names from specular-frame,normal-frame,half-diff,half-diff-sqrt, got '" + *text + "'");
+    out.push_back(kind);
     start = comma + 1;
   }
   return out;
@@ -136,7 +147,7 @@ int run_tabulate(const std::vector<std::string>& argv) {
   auto options = read_options(*args);
   if (!options) return fail(options.error());
   if (Status s = check_output(command, *out); !s) return fail(s.error());
-  auto source = load_source(*spec);
+  auto source = load_brdf(*spec);
   if (!source) return fail(source.error());
 
   auto table = tabulate(**source, *budget, *options);
@@ -144,10 +155,11 @@ int run_tabulate(const std::vector<std::string>& argv) {
   if (Status s = write_table(*out, *table); !s) return fail(s.error());
   const SpecularFrameLayout& l = table->layout();
   const TableError e = validation_error(*table, **source);
-  std::fprintf(stderr,
-               "%s: wrote %s (%s = %d entries, theta_max %.4g, grading %.3g; validation error rms %s, max %s)\n",
-               command.c_str(), out->c_str(), grid_text(l.n_psi, l.n_theta, l.n_phi).c_str(), l.entries(),
-               l.theta_max, l.theta_grading, percent(e.rms).c_str(), percent(e.max).c_str());
+  std::fprintf(
+      stderr,
+      "%s: wrote %s (%s = %d entries, theta_max %.4g, grading %.3g; validation error rms %s, max %s)\n",
+      command.c_str(), out->c_str(), grid_text(l.n_psi, l.n_theta, l.n_phi).c_str(), l.entries(), l.theta_max,
+      l.theta_grading, percent(e.rms).c_str(), percent(e.max).c_str());
   return 0;
 }
 
@@ -159,13 +171,13 @@ struct ReportRow {
   TableError error;
 };
 
-// RMS (with markers) and maximum (thin, no markers) relative error against the entries each table holds, log-log,
-// one colour per kind of table.
+// RMS (with markers) and maximum (thin, no markers) relative error against the entries each table holds,
+// log-log, one colour per kind of table.
 PlotSpec error_plot(const std::string& brdf, const std::vector<ReportRow>& rows) {
   PlotSpec spec;
   spec.title = "Table accuracy: " + brdf;
   spec.x_label = "table entries (RGB)";
-  spec.y_label = "relative error";
+  spec.y_label = "relative error (marked: RMS; plain: max)";
   spec.log_x = spec.log_y = true;
   std::vector<std::string> kinds;
   for (const ReportRow& r : rows)
@@ -177,8 +189,7 @@ PlotSpec error_plot(const std::string& brdf, const std::vector<ReportRow>& rows)
       series.colour = plot_colour(static_cast<int>(k));
       series.markers = pass == 0;
       for (const ReportRow& r : rows) {
-        if (r.table == kinds[k])
-          series.points.emplace_back(r.entries, pass == 0 ? r.error.rms : r.error.max);
+        if (r.table == kinds[k]) series.points.emplace_back(r.entries, pass == 0 ? r.error.rms : r.error.max);
       }
       spec.series.push_back(std::move(series));
     }
@@ -189,7 +200,8 @@ PlotSpec error_plot(const std::string& brdf, const std::vector<ReportRow>& rows)
 
 int run_report(const std::vector<std::string>& argv) {
   const std::string command = "urushi brdf report";
-  auto args = Args::parse(command, argv, {"brdf", "budgets", "csv", "plot", "interpolation", "values"}, {});
+  auto args =
+      Args::parse(command, argv, {"brdf", "budgets", "tables", "csv", "plot", "interpolation", "values"}, {});
   if (!args) return fail(args.error());
   auto spec = args->text("brdf");
   if (!spec) return fail(Error{command + ": --brdf SPEC is required"});
@@ -197,19 +209,22 @@ int run_report(const std::vector<std::string>& argv) {
   if (!budgets) return fail(budgets.error());
   auto options = read_options(*args);
   if (!options) return fail(options.error());
+  auto tables = read_tables(*args);
+  if (!tables) return fail(tables.error());
   const auto csv = args->text("csv");
   const auto plot = args->text("plot");
   for (const auto& path : {csv, plot}) {
     if (!path) continue;
     if (Status s = check_output(command, *path); !s) return fail(s.error());
   }
-  auto source = load_source(*spec);
+  auto source = load_brdf(*spec);
   if (!source) return fail(source.error());
 
   const DirectionSet validation = validation_directions();
   const ErrorReference reference = make_reference(**source, validation);
-  std::printf("%s: relative error on the validation directions (%d incidences x %d), floor %.0f%% of the peak\n",
-              (*source)->name().c_str(), kIncidences, kValidationPairsPerIncidence, 100.0 * kErrorFloor);
+  std::printf(
+      "%s: relative error on the validation directions (%d incidences x %d), floor %.0f%% of the peak\n",
+      (*source)->name().c_str(), kIncidences, kValidationPairsPerIncidence, 100.0 * kErrorFloor);
   std::printf("%-8s %-16s %8s %-12s %10s %10s\n", "budget", "table", "entries", "grid", "rms", "max");
   std::vector<ReportRow> rows;
   auto add = [&](int budget, const char* kind, int entries, std::string grid, const Brdf& table) {
@@ -219,21 +234,29 @@ int run_report(const std::vector<std::string>& argv) {
                 percent(r.error.rms).c_str(), percent(r.error.max).c_str());
     std::fflush(stdout);
   };
+  auto wanted = [&](const char* kind) {
+    return std::find(tables->begin(), tables->end(), kind) != tables->end();
+  };
   for (int budget : *budgets) {
-    auto s = tabulate(**source, budget, *options);
-    if (!s) return fail(s.error());
-    const SpecularFrameLayout& l = s->layout();
-    add(budget, "specular-frame", l.entries(), grid_text(l.n_psi, l.n_theta, l.n_phi), *s);
-    auto n = tabulate_normal_frame(**source, budget, *options);
-    if (!n) return fail(n.error());
-    add(budget, "normal-frame", n->layout().entries(),
-        grid_text(n->layout().n_theta_i, n->layout().n_theta_o, n->layout().n_phi), *n);
+    if (wanted("specular-frame")) {
+      auto s = tabulate(**source, budget, *options);
+      if (!s) return fail(s.error());
+      const SpecularFrameLayout& l = s->layout();
+      add(budget, "specular-frame", l.entries(), grid_text(l.n_psi, l.n_theta, l.n_phi), *s);
+    }
+    if (wanted("normal-frame")) {
+      auto n = tabulate_normal_frame(**source, budget, *options);
+      if (!n) return fail(n.error());
+      const NormalFrameLayout& l = n->layout();
+      add(budget, "normal-frame", l.entries(), grid_text(l.n_theta_i, l.n_theta_o, l.n_phi), *n);
+    }
     for (float grading : {1.0f, 2.0f}) {
+      const char* kind = grading == 1.0f ? "half-diff" : "half-diff-sqrt";
+      if (!wanted(kind)) continue;
       auto h = tabulate_half_difference(**source, budget, grading, *options);
       if (!h) return fail(h.error());
-      const HalfDifferenceLayout& hl = h->layout();
-      add(budget, grading == 1.0f ? "half-diff" : "half-diff-sqrt", hl.entries(),
-          grid_text(hl.n_theta_h, hl.n_theta_d, hl.n_phi_d), *h);
+      const HalfDifferenceLayout& l = h->layout();
+      add(budget, kind, l.entries(), grid_text(l.n_theta_h, l.n_theta_d, l.n_phi_d), *h);
     }
   }
 
@@ -245,8 +268,8 @@ int run_report(const std::vector<std::string>& argv) {
     const std::string brdf = (*source)->name();
     for (const ReportRow& r : rows) {
       char line[512];
-      std::snprintf(line, sizeof line, "\"%s\",%d,%s,%d,%s,%.6g,%.6g\n", brdf.c_str(), r.budget, r.table.c_str(),
-                    r.entries, r.grid.c_str(), r.error.rms, r.error.max);
+      std::snprintf(line, sizeof line, "\"%s\",%d,%s,%d,%s,%.6g,%.6g\n", brdf.c_str(), r.budget,
+                    r.table.c_str(), r.entries, r.grid.c_str(), r.error.rms, r.error.max);
       text += line;
     }
     if (Status s = write_file_atomically(*csv, std::as_bytes(std::span(text.data(), text.size()))); !s)

@@ -1,7 +1,8 @@
 // `urushi brdf`: the paper's specular-frame BRDF table (§3.1) from the command line —
 //   urushi brdf tabulate --brdf SPEC --budget N --out FILE    writes a table file (docs/brdf.md)
 //   urushi brdf report --brdf SPEC [--budgets …] [--csv F] [--plot F.png]
-//                                                             the error of the three tables against the source
+//                                                             the error of the three tables against the
+//                                                             source
 // Errors are one line on stderr and a non-zero exit, and leave no output file.
 #pragma once
 

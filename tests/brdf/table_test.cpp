@@ -1,5 +1,6 @@
-// The specular-frame table of the paper (§3.1) and its two foils: values at the nodes, the symmetry that lets φ be
-// folded, accuracy against budget, the paper's claim on a sharp lobe, the file format, and safety everywhere.
+// The specular-frame table of the paper (§3.1) and its two foils: values at the nodes, the symmetry that lets
+// φ be folded, accuracy against budget, the paper's claim on a sharp lobe, the file format, and safety
+// everywhere.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +68,8 @@ TEST(SpecularFrame, CoordinatesRoundTrip) {
     }
   }
   // φ = 0 leans towards the normal: with ωi in the xz-plane, ωo at φ = 0 is higher than at φ = π.
-  EXPECT_GT(specular_frame_directions(0.8f, 0.3f, 0.0f).wo.z, specular_frame_directions(0.8f, 0.3f, kPi).wo.z);
+  EXPECT_GT(specular_frame_directions(0.8f, 0.3f, 0.0f).wo.z,
+            specular_frame_directions(0.8f, 0.3f, kPi).wo.z);
   // The pole is the mirror direction.
   const glm::vec3 wi = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
   EXPECT_NEAR(specular_frame_coordinates(wi, mirror(wi)).theta, 0.0f, 1e-6f);
@@ -76,28 +78,29 @@ TEST(SpecularFrame, CoordinatesRoundTrip) {
 TEST(SpecularFrame, TableEqualsSourceAtNodes) {
   const BrdfPtr source = preset("gold-metallic-paint3");
   for (const TableOptions& options : kAllOptions) {
-   for (bool centred : {true, false}) {
-    const SpecularFrameTable table = SpecularFrameTable::build(*source, {6, 14, 5, kPi, 2.5f, centred, options});
-    int checked = 0;
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 14; ++j) {
-        for (int k = 0; k < 5; ++k) {
-          const DirectionPair p = table.node_directions(i, j, k);
-          // Every entry, lifted or not, is the source at the directions the node stands for.
-          ASSERT_TRUE(close(table.entry(i, j, k), source->eval(p.wi, p.wo), 1e-6f));
-          // Where the node is its own direction, the table reproduces its entry there.
-          const SpecularFrameCoordinates c = table.node(i, j, k);
-          const DirectionPair own = specular_frame_directions(c.psi, c.theta, c.phi);
-          if (own.wo.z < kHorizonZ || own.wi.z < kHorizonZ) continue;
-          EXPECT_TRUE(close(table.eval(p.wi, p.wo), table.entry(i, j, k), 2e-3f))
-              << "node " << i << "," << j << "," << k << ": " << table.eval(p.wi, p.wo).r << " vs "
-              << table.entry(i, j, k).r;
-          ++checked;
+    for (bool centred : {true, false}) {
+      const SpecularFrameTable table =
+          SpecularFrameTable::build(*source, {6, 14, 5, kPi, 2.5f, centred, options});
+      int checked = 0;
+      for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j < 14; ++j) {
+          for (int k = 0; k < 5; ++k) {
+            const DirectionPair p = table.node_directions(i, j, k);
+            // Every entry, lifted or not, is the source at the directions the node stands for.
+            ASSERT_TRUE(close(table.entry(i, j, k), source->eval(p.wi, p.wo), 1e-6f));
+            // Where the node is its own direction, the table reproduces its entry there.
+            const SpecularFrameCoordinates c = table.node(i, j, k);
+            const DirectionPair own = specular_frame_directions(c.psi, c.theta, c.phi);
+            if (own.wo.z < kHorizonZ || own.wi.z < kHorizonZ) continue;
+            EXPECT_TRUE(close(table.eval(p.wi, p.wo), table.entry(i, j, k), 2e-3f))
+                << "node " << i << "," << j << "," << k << ": " << table.eval(p.wi, p.wo).r << " vs "
+                << table.entry(i, j, k).r;
+            ++checked;
+          }
         }
       }
+      EXPECT_GT(checked, 200);
     }
-    EXPECT_GT(checked, 200);
-   }
   }
 }
 
@@ -211,9 +214,10 @@ TEST(Tables, ErrorFallsWithBudget) {
 }
 
 // The paper's claim (§3.1): several hundred entries in the specular frame against ~100 000 on a uniform grid.
-// On the stress case (a lobe ~2° wide) at 500 entries we measured RMS 1.8 % for the specular-frame table, 1000 %
-// for the normal-frame grid (which cannot place a node within the lobe: it spreads the peak over whole cells),
-// 15 % for the half-difference grid with MERL's √θh (docs/brdf.md).
+// On the stress case (a lobe ~2° wide) at 500 entries we measured, RMS / max relative error on the validation
+// directions: specular-frame table 0.40 % / 4.6 %, normal-frame grid 58 % / 100 % (no node falls within the
+// lobe at most incidences, so the best grid it can choose leaves the peak out), half-difference grid with
+// MERL's √θh 15 % / 350 % (docs/brdf.md).
 TEST(Tables, SpecularFrameBeatsTheUniformGridOnASharpLobe) {
   const BrdfPtr source = preset("gold-metallic-paint2");
   auto s = tabulate(*source, 500);
@@ -222,10 +226,10 @@ TEST(Tables, SpecularFrameBeatsTheUniformGridOnASharpLobe) {
   ASSERT_TRUE(s.ok() && n.ok() && h.ok());
   const TableError es = validation_error(*s, *source), en = validation_error(*n, *source),
                    eh = validation_error(*h, *source);
-  EXPECT_LT(es.rms, 0.03);
-  EXPECT_LT(es.max, 0.3);
+  EXPECT_LT(es.rms, 0.01);
+  EXPECT_LT(es.max, 0.1);
   EXPECT_GT(en.rms, 50.0 * es.rms);
-  EXPECT_GT(eh.rms, 3.0 * es.rms);
+  EXPECT_GT(eh.rms, 10.0 * es.rms);
 }
 
 TEST(Tables, BadBudgetIsAnError) {
@@ -239,8 +243,8 @@ TEST(Tables, BadBudgetIsAnError) {
 TEST(TableFile, RoundTripIsBitExact) {
   const BrdfPtr source = preset("gold-metallic-paint2");
   for (const TableOptions& options : kAllOptions) {
-    const SpecularFrameTable table =
-        SpecularFrameTable::build(*source, {5, 17, 3, 2.0f, 2.5f, options.values == ValueSpace::kLog, options});
+    const SpecularFrameTable table = SpecularFrameTable::build(
+        *source, {5, 17, 3, 2.0f, 2.5f, options.values == ValueSpace::kLog, options});
     const fs::path path = output_dir() / "table.txt";
     ASSERT_TRUE(write_table(path, table).ok());
     auto read = read_table(path);
@@ -256,7 +260,8 @@ TEST(TableFile, RoundTripIsBitExact) {
     EXPECT_EQ(a.options.interpolation, b.options.interpolation);
     EXPECT_EQ(a.options.values, b.options.values);
     ASSERT_EQ(table.entries().size(), read->entries().size());
-    EXPECT_EQ(std::memcmp(table.entries().data(), read->entries().data(), table.entries().size() * sizeof(Rgb)), 0);
+    EXPECT_EQ(
+        std::memcmp(table.entries().data(), read->entries().data(), table.entries().size() * sizeof(Rgb)), 0);
     EXPECT_EQ(read->name(), table.name());
     const glm::vec3 wi = direction(0.7f, 0.2f), wo = direction(0.75f, 3.2f);
     const Rgb x = table.eval(wi, wo), y = read->eval(wi, wo);
@@ -290,7 +295,8 @@ TEST(TableFile, BadFilesGiveOneLineErrors) {
     const char* expect;  // in the message, after "path:line: "
   };
   const Case cases[] = {
-      {"version", replace("urushi-specular-frame-table 1", "urushi-specular-frame-table 2"), ":1: table version 2"},
+      {"version", replace("urushi-specular-frame-table 1", "urushi-specular-frame-table 2"),
+       ":1: table version 2"},
       {"nan", replace(first_entry_line, "nan 0.1 0.1"), ":9: entry 'nan' is not finite"},
       {"inf", replace(first_entry_line, "0.1 inf 0.1"), ":9: entry 'inf' is not finite"},
       {"negative", replace(first_entry_line, "0.1 0.1 -0.5"), ":9: entry '-0.5' is negative"},
@@ -331,8 +337,8 @@ TEST(TableFile, WriteIsAtomic) {
   EXPECT_FALSE(fs::exists(path));
 }
 
-// A dense sweep over both hemispheres, grazing angles and degenerate pairs included: never NaN, never negative,
-// and zero below the horizon.
+// A dense sweep over both hemispheres, grazing angles and degenerate pairs included: never NaN, never
+// negative, and zero below the horizon.
 TEST(Tables, EvalIsFiniteAndNonNegativeEverywhere) {
   const BrdfPtr sources[] = {preset("gold-metallic-paint2"), preset("gold-metallic-paint-ct")};
   for (const BrdfPtr& source : sources) {
@@ -341,12 +347,14 @@ TEST(Tables, EvalIsFiniteAndNonNegativeEverywhere) {
       for (bool centred : {true, false}) {
         tables.push_back(std::make_unique<SpecularFrameTable>(
             SpecularFrameTable::build(*source, {5, 20, 3, kPi, 3.0f, centred, o})));
-        tables.push_back(std::make_unique<NormalFrameGrid>(NormalFrameGrid::build(*source, {6, 6, 5, centred, o})));
         tables.push_back(
-            std::make_unique<HalfDifferenceGrid>(HalfDifferenceGrid::build(*source, {6, 6, 5, 2.0f, centred, o})));
+            std::make_unique<NormalFrameGrid>(NormalFrameGrid::build(*source, {6, 6, 5, centred, o})));
+        tables.push_back(std::make_unique<HalfDifferenceGrid>(
+            HalfDifferenceGrid::build(*source, {6, 6, 5, 2.0f, centred, o})));
       }
     }
-    const float thetas[] = {0.0f, 1e-4f, 0.02f, 0.3f, 0.8f, 1.2f, 1.5f, 1.5697f, 1.5707f, kPi / 2, 1.6f, 2.5f, kPi};
+    const float thetas[] = {0.0f,    1e-4f,   0.02f,   0.3f, 0.8f, 1.2f, 1.5f,
+                            1.5697f, 1.5707f, kPi / 2, 1.6f, 2.5f, kPi};
     for (const auto& table : tables) {
       int nonzero = 0;
       for (float ti : thetas) {
