@@ -372,67 +372,83 @@ inline bool row_span(const TriangleCoverage& tri, const double inv_a[3], const s
 }
 
 // blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target, no
-// depth. Everything a group needs is hoisted out of the loops; the arithmetic per pixel is blend_gouraud's.
+// depth. Their triangles are long and thin — a row crosses two or three pixels — so instead of four pixels per
+// vector (mostly empty lanes), each row's exact span is found once and every pixel in it is one vector of its
+// four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits.
 std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
                              Framebuffer& fb) {
-  using simd::i32x4;
-  const i32x4 lane{0, 1, 2, 3};
-  const f32x4 lanef{0, 1, 2, 3};
-  const int xa = x0 & ~3;
-  const int dx = xa - tri.x0, dy = y0 - tri.y0;
-  std::int32_t row[3];
-  double inv_a[3];
-  i32x4 step[3], a4[3];
+  // Each edge bounds the row's span on one side: pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e
+  // its value at (x0, y). An edge with a_e > 0 bounds it on the left at i = ⌈−K_e/a_e⌉, one with a_e < 0 on the
+  // right at ⌊K_e/−a_e⌋. Both bounds are walked from row to row exactly, in integers, as a quotient and a
+  // remainder (Bresenham's way): K grows by b_e per row, b_e = |a_e|·q + r with 0 ≤ r < |a_e|.
+  struct EdgeWalk {
+    std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
+  };
+  auto floor_div = [](std::int64_t n, std::int64_t d) {  // d > 0
+    return n >= 0 ? n / d : -((-n + d - 1) / d);
+  };
+  // A triangle has one or two edges on each side and at most one horizontal edge (a_e = 0), which puts whole
+  // rows in or out. Unused slots hold edges that never bind, so the row loop has no loops of its own.
+  constexpr std::int32_t kFar = 1 << 29;
+  EdgeWalk left[2] = {{-kFar, 0, 0, 0, 1}, {-kFar, 0, 0, 0, 1}}, right[2] = {{kFar, 0, 0, 0, 1}, {kFar, 0, 0, 0, 1}};
+  int lefts = 0, rights = 0;
+  std::int32_t level = 0, level_step = 0;  // K and b of the horizontal edge, if any
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
   for (int e = 0; e < 3; ++e) {
-    row[e] = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;
-    inv_a[e] = tri.a[e] != 0 ? 1.0 / tri.a[e] : 0.0;
-    step[e] = lane * tri.a[e];
-    a4[e] = i32x4{} + 4 * tri.a[e];
+    const std::int64_t k = std::int64_t{tri.k0[e]} + std::int64_t{tri.a[e]} * dx + std::int64_t{tri.b[e]} * dy;
+    const std::int32_t a = tri.a[e], b = tri.b[e];
+    if (a > 0 && lefts < 2) {
+      const std::int64_t q = floor_div(k, a), qb = floor_div(b, a);
+      left[lefts++] = {static_cast<std::int32_t>(-q), static_cast<std::int32_t>(k - a * q),
+                       static_cast<std::int32_t>(qb), static_cast<std::int32_t>(b - a * qb), a};
+    } else if (a < 0 && rights < 2) {
+      const std::int64_t q = floor_div(k, -a), qb = floor_div(b, -a);
+      right[rights++] = {static_cast<std::int32_t>(q), static_cast<std::int32_t>(k + a * q),
+                         static_cast<std::int32_t>(qb), static_cast<std::int32_t>(b + a * qb), -a};
+    } else {
+      level = static_cast<std::int32_t>(k);
+      level_step = b;
+    }
   }
-  f32x4 a0[4], ax[4];
-  float ay[4];
+  auto walk = [](EdgeWalk& w, std::int32_t direction) {
+    w.bound += direction * w.step;
+    w.rest += w.carry;
+    if (w.rest >= w.a) {
+      w.rest -= w.a;
+      w.bound += direction;
+    }
+  };
+
+  f32x4 a0, ax, ay;
   for (int c = 0; c < 4; ++c) {
     const Plane p = attr.plane(1 + c);
-    a0[c] = f32x4{} + p.a0;
-    ax[c] = f32x4{} + p.ax;
+    a0[c] = p.a0;
+    ax[c] = p.ax;
     ay[c] = p.ay;
   }
-  const i32x4 last = i32x4{} + x1;
+  const int width = x1 - x0;
   std::size_t shaded = 0;
   for (int y = y0; y <= y1; ++y) {
-    int sx, ex;
-    if (row_span(tri, inv_a, row, xa, x0, x1, sx, ex)) {
-      const std::int32_t skip = sx - xa;
-      i32x4 e0 = row[0] + tri.a[0] * skip + step[0], e1 = row[1] + tri.a[1] * skip + step[1],
-            e2 = row[2] + tri.a[2] * skip + step[2];
-      const f32x4 fy = (f32x4{} + static_cast<float>(y)) + 0.5f - attr.y0();
-      f32x4 ayfy[4];
-      for (int c = 0; c < 4; ++c) ayfy[c] = ay[c] * fy;
-      i32x4 lanes = lane + sx;
-      float* dst = &fb.colourf_row(y)[sx].r;  // RgbaF is four packed floats
-      for (int x = sx; x <= ex; x += 4, e0 += a4[0], e1 += a4[1], e2 += a4[2], lanes += 4, dst += 16) {
-        const i32x4 inside = ((e0 | e1 | e2) >= 0) & (lanes <= last);
-        if (!simd::any(inside)) continue;
-        const f32x4 fx = (lanef + static_cast<float>(x)) + 0.5f - attr.x0();
-        f32x4 px[4];
-        for (int c = 0; c < 4; ++c) px[c] = (a0[c] + ax[c] * fx) + ayfy[c];
-        if (x + 3 <= x1) {
-          simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
-          for (int k = 0; k < 4; ++k) {
-            f32x4 d;
-            std::memcpy(&d, dst + 4 * k, sizeof d);
-            d += reinterpret_cast<f32x4>(reinterpret_cast<i32x4>(px[k]) & (i32x4{} + inside[k]));
-            std::memcpy(dst + 4 * k, &d, sizeof d);
-          }
-        } else {
-          for (int k = 0; k < 4; ++k)
-            if (inside[k])
-              for (int c = 0; c < 4; ++c) dst[4 * k + c] += px[c][k];
-        }
-        shaded += static_cast<std::size_t>(-(inside[0] + inside[1] + inside[2] + inside[3]));  // lanes are 0 or −1
+    const int i0 = std::max({0, left[0].bound, left[1].bound});
+    const int i1 = std::min({width, right[0].bound, right[1].bound});
+    if (level >= 0 && i0 <= i1) {
+      const float fy = static_cast<float>(y) + 0.5f - attr.y0();
+      const f32x4 row_base = ay * fy;
+      float* dst = &fb.colourf_row(y)[x0 + i0].r;  // RgbaF is four packed floats
+      for (int i = i0; i <= i1; ++i, dst += 4) {
+        const float fx = static_cast<float>(x0 + i) + 0.5f - attr.x0();
+        f32x4 d;
+        std::memcpy(&d, dst, sizeof d);
+        d += (a0 + ax * fx) + row_base;
+        std::memcpy(dst, &d, sizeof d);
       }
+      shaded += static_cast<std::size_t>(i1 - i0 + 1);
     }
-    for (int e = 0; e < 3; ++e) row[e] += tri.b[e];
+    walk(left[0], -1);
+    walk(left[1], -1);
+    walk(right[0], 1);
+    walk(right[1], 1);
+    level += level_step;
   }
   return shaded;
 }
