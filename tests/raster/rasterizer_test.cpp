@@ -328,11 +328,11 @@ TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
 namespace urushi {
 namespace {
 
-// Untextured blended triangles take their own row-by-row path (blend_gouraud, for the sphere-map meshes); its
-// colours must be exactly those the quad pipeline computes. A non-overlapping jittered mesh in perspective, with
+// Untextured blended triangles take their own row-by-row paths (blend_gouraud, and add_gouraud_rows for the
+// orthographic sphere-map meshes); their colours must be exactly those the quad pipeline computes. A non-overlapping jittered mesh in perspective, with
 // random vertex colours, drawn once with blending off (deferred quads) and once adding onto black (rows): every
 // pixel gets one fragment, so the two pictures must be bit-identical.
-TEST(Interpolation, BlendedRowsEqualQuadShading) {
+void expect_blended_rows_equal_quad_shading(bool perspective) {
   const int w = 211, h = 149, n = 23;
   std::mt19937 rng(99);
   std::uniform_real_distribution<float> jitter(-0.25f, 0.25f), colour(0.0f, 4.0f), depth(-3.0f, -1.5f);
@@ -352,7 +352,8 @@ TEST(Interpolation, BlendedRowsEqualQuadShading) {
       g.triangles.push_back({a, d, c});
     }
   DrawState s;
-  s.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(w) / h, 0.5f, 10.0f);
+  if (perspective) s.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(w) / h, 0.5f, 10.0f);
+  else for (glm::vec3& p : g.positions) p = glm::vec3(p.x / -p.z, p.y / -p.z, 0.0f);  // 1/w ≡ 1: the sphere maps' rows
   s.clamp_vertex_colour = false;
   ThreadPool pool(2);
   Rasterizer rasterizer(pool);
@@ -372,6 +373,9 @@ TEST(Interpolation, BlendedRowsEqualQuadShading) {
   EXPECT_EQ(differ, 0);
   EXPECT_GT(lit, w * h / 2);  // the mesh really covers the picture
 }
+
+TEST(Interpolation, BlendedRowsEqualQuadShading) { expect_blended_rows_equal_quad_shading(true); }
+TEST(Interpolation, OrthographicAdditiveRowsEqualQuadShading) { expect_blended_rows_equal_quad_shading(false); }
 
 }  // namespace
 }  // namespace urushi
