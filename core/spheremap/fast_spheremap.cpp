@@ -1,6 +1,7 @@
 #include "core/spheremap/fast_spheremap.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -33,9 +34,17 @@ RingFrame ring_frame(const glm::vec3& l) {
   return f;
 }
 
-// The sphere normal whose reflection of the view ray is R(θ, φ), or false at R = −V itself (the whole rim).
-bool normal_at(const RingFrame& f, float theta, float phi, glm::vec3& n) {
-  const glm::vec3 r = std::cos(theta) * f.l + std::sin(theta) * (std::cos(phi) * f.e1 + std::sin(phi) * f.e2);
+// A ring θ of the frame, with its sine and cosine worked out once.
+struct Ring {
+  const RingFrame& f;
+  float cos_theta, sin_theta;
+  Ring(const RingFrame& frame, float theta) : f(frame), cos_theta(std::cos(theta)), sin_theta(std::sin(theta)) {}
+};
+
+// The sphere normal whose reflection of the view ray is R(θ, φ) on the ring, or false at R = −V itself (the
+// whole rim).
+bool normal_at(const Ring& ring, float cos_phi, float sin_phi, glm::vec3& n) {
+  const glm::vec3 r = ring.cos_theta * ring.f.l + ring.sin_theta * (cos_phi * ring.f.e1 + sin_phi * ring.f.e2);
   const glm::vec3 h = r + glm::vec3(0, 0, 1);
   const float len = glm::length(h);
   if (len < 1e-7f) return false;
@@ -46,44 +55,54 @@ bool normal_at(const RingFrame& f, float theta, float phi, glm::vec3& n) {
 
 // A point of a ring's image in the disc, at azimuth φ, with the arc length from φ = 0.
 struct RingSample {
-  float phi;
+  float cos_phi, sin_phi;
   glm::vec2 p;
   float length;
 };
 
 // The image of the ring θ as a polyline whose chords are at most max_chord long: uniform in φ, then bisected
 // where the image moves fast — rings near the terminator sweep along half the rim while φ crosses a tiny range
-// around 0, and a chord there would cut straight across the disc.
-void trace_ring(const RingFrame& f, float theta, float max_chord, std::vector<RingSample>& out) {
+// around 0, and a chord there would cut straight across the disc. Azimuths travel as (cos φ, sin φ): a span's
+// midpoint is the normalised sum of its ends, no trigonometry.
+void trace_ring(const Ring& ring, float max_chord, std::vector<RingSample>& out) {
   constexpr int kStart = 32, kMaxDepth = 24;
-  auto point = [&](float phi) {
+  static const std::array<glm::vec2, kStart + 1> start = [] {
+    std::array<glm::vec2, kStart + 1> a{};
+    for (int i = 0; i <= kStart; ++i) {
+      const double phi = 2.0 * std::numbers::pi * i / kStart;
+      a[static_cast<std::size_t>(i)] = glm::vec2(static_cast<float>(std::cos(phi)), static_cast<float>(std::sin(phi)));
+    }
+    return a;
+  }();
+  auto point = [&](glm::vec2 cs) {
     glm::vec3 n;
-    if (!normal_at(f, theta, phi, n)) n = glm::vec3(0, 0, 1);
+    if (!normal_at(ring, cs.x, cs.y, n)) n = glm::vec3(0, 0, 1);
     return glm::vec2(n.x, n.y);
   };
-  out.clear();
-  out.push_back({0.0f, point(0.0f), 0.0f});
   struct Span {
-    float phi0, phi1;
-    glm::vec2 p0, p1;
+    glm::vec2 cs0, cs1, p0, p1;
     int depth;
   };
-  std::vector<Span> stack;
+  std::array<Span, kStart + kMaxDepth + 1> stack;  // depth first: at most one pending sibling per level
+  std::size_t top = 0;
+  std::array<glm::vec2, kStart + 1> points;
+  for (std::size_t i = 0; i <= kStart; ++i) points[i] = point(start[i]);
+  out.clear();
+  out.push_back({1.0f, 0.0f, points[0], 0.0f});
   for (int i = kStart - 1; i >= 0; --i) {
-    const float a = 2.0f * kPi * static_cast<float>(i) / kStart, b = 2.0f * kPi * static_cast<float>(i + 1) / kStart;
-    stack.push_back({a, b, point(a), point(b), 0});
+    const auto k = static_cast<std::size_t>(i);
+    stack[top++] = {start[k], start[k + 1], points[k], points[k + 1], 0};
   }
-  while (!stack.empty()) {  // depth first, leftmost span on top: samples come out in order of φ
-    const Span s = stack.back();
-    stack.pop_back();
-    if (s.depth < kMaxDepth && glm::length(s.p1 - s.p0) > max_chord) {
-      const float mid = 0.5f * (s.phi0 + s.phi1);
+  while (top > 0) {  // leftmost span on top: samples come out in order of φ
+    const Span sp = stack[--top];
+    if (sp.depth < kMaxDepth && glm::length(sp.p1 - sp.p0) > max_chord) {
+      const glm::vec2 mid = glm::normalize(sp.cs0 + sp.cs1);
       const glm::vec2 pm = point(mid);
-      stack.push_back({mid, s.phi1, pm, s.p1, s.depth + 1});
-      stack.push_back({s.phi0, mid, s.p0, pm, s.depth + 1});
+      stack[top++] = {mid, sp.cs1, pm, sp.p1, sp.depth + 1};
+      stack[top++] = {sp.cs0, mid, sp.p0, pm, sp.depth + 1};
       continue;
     }
-    out.push_back({s.phi1, s.p1, out.back().length + glm::length(s.p1 - s.p0)});
+    out.push_back({sp.cs1.x, sp.cs1.y, sp.p1, out.back().length + glm::length(sp.p1 - sp.p0)});
   }
 }
 
@@ -154,6 +173,10 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   if (theta_last <= 1e-4f) return mesh;
   const int rings = std::max(1, options.rings);
   const std::span<const SphereLight> one(&light, 1);
+  const std::size_t expected = static_cast<std::size_t>(rings) * static_cast<std::size_t>(options.min_segments + 16);
+  mesh.positions.reserve(expected);
+  mesh.radiance.reserve(expected);
+  mesh.triangles.reserve(2 * expected);
 
   // No pixel centre of a size×size map lies closer to the rim than half a pixel, and within that last half
   // pixel the view grazes the sphere and a lobe tilted towards grazing (|Cxy| > Cz) soars: vertices on the rim
@@ -178,7 +201,7 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   };
 
   glm::vec3 n;
-  normal_at(frame, 0.0f, 0.0f, n);
+  normal_at(Ring(frame, 0.0f), 1.0f, 0.0f, n);
   add_vertex(n);  // the highlight centre
 
   // Each ring gets as many vertices as its length in the disc asks for (options.edge, at least options.min_segments),
@@ -188,7 +211,8 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   const std::vector<float> thetas = ring_angles(theta_last, width, rings);
   for (int k = 1; k <= rings; ++k) {
     const float theta = thetas[static_cast<std::size_t>(k)];
-    trace_ring(frame, theta, 0.5f * options.edge, curve);
+    const Ring ring(frame, theta);
+    trace_ring(ring, 0.5f * options.edge, curve);
     const float total = curve.back().length;
     const int segments = std::clamp(static_cast<int>(std::ceil(total / options.edge)), options.min_segments,
                                     std::max(options.min_segments, options.max_segments));
@@ -199,8 +223,11 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
       while (i + 2 < curve.size() && curve[i + 1].length < target) ++i;
       const float l0 = curve[i].length, l1 = curve[i + 1].length;
       const float a = l1 > l0 ? (target - l0) / (l1 - l0) : 0.0f;
-      const float phi = curve[i].phi + a * (curve[i + 1].phi - curve[i].phi);
-      if (!normal_at(frame, theta, phi, n)) n = glm::vec3(0, 0, 1);
+      // Between two samples, (cos φ, sin φ) interpolated and renormalised: the sample points are close enough
+      // (a chord of at most edge/2) that this is the azimuth at that share of the arc to well within a pixel.
+      const glm::vec2 cs = glm::normalize(glm::mix(glm::vec2(curve[i].cos_phi, curve[i].sin_phi),
+                                                   glm::vec2(curve[i + 1].cos_phi, curve[i + 1].sin_phi), a));
+      if (!normal_at(ring, cs.x, cs.y, n)) n = glm::vec3(0, 0, 1);
       current.push_back(static_cast<unsigned>(mesh.positions.size()));
       add_vertex(n);
     }
