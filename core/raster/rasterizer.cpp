@@ -384,7 +384,7 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
   struct EdgeWalk {
     std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
   };
-  auto floor_div = [](std::int64_t n, std::int64_t d) {  // d > 0
+  auto floor_div = [](std::int32_t n, std::int32_t d) {  // d > 0; 32 bits hold every K and b of a small triangle
     return n >= 0 ? n / d : -((-n + d - 1) / d);
   };
   // A triangle has one or two edges on each side and at most one horizontal edge (a_e = 0), which puts whole
@@ -395,18 +395,16 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
   std::int32_t level = 0, level_step = 0;  // K and b of the horizontal edge, if any
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
   for (int e = 0; e < 3; ++e) {
-    const std::int64_t k = std::int64_t{tri.k0[e]} + std::int64_t{tri.a[e]} * dx + std::int64_t{tri.b[e]} * dy;
+    const std::int32_t k = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;  // within the bounding box: |K| < 2^30
     const std::int32_t a = tri.a[e], b = tri.b[e];
     if (a > 0 && lefts < 2) {
-      const std::int64_t q = floor_div(k, a), qb = floor_div(b, a);
-      left[lefts++] = {static_cast<std::int32_t>(-q), static_cast<std::int32_t>(k - a * q),
-                       static_cast<std::int32_t>(qb), static_cast<std::int32_t>(b - a * qb), a};
+      const std::int32_t q = floor_div(k, a), qb = floor_div(b, a);
+      left[lefts++] = {-q, k - a * q, qb, b - a * qb, a};
     } else if (a < 0 && rights < 2) {
-      const std::int64_t q = floor_div(k, -a), qb = floor_div(b, -a);
-      right[rights++] = {static_cast<std::int32_t>(q), static_cast<std::int32_t>(k + a * q),
-                         static_cast<std::int32_t>(qb), static_cast<std::int32_t>(b + a * qb), -a};
+      const std::int32_t q = floor_div(k, -a), qb = floor_div(b, -a);
+      right[rights++] = {q, k + a * q, qb, b + a * qb, -a};
     } else {
-      level = static_cast<std::int32_t>(k);
+      level = k;
       level_step = b;
     }
   }
