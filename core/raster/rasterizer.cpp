@@ -68,6 +68,67 @@ inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint
   id_slot = id;
 }
 
+// The exact span of covered pixels in each row of a small triangle (32-bit edges, see TriangleCoverage), walked
+// from row to row in integers — for long, thin triangles (add_gouraud_rows); for the bowl's small ones, testing
+// the edges four pixels at a time (cover) costs less than the divisions that start the walk. Pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e the edge's value at
+// (x0, y): an edge with a_e > 0 bounds the span on the left at ⌈−K_e/a_e⌉, one with a_e < 0 on the right at
+// ⌊K_e/−a_e⌋, and each bound moves by a quotient and a remainder per row (Bresenham's way), since K_e grows by
+// b_e = |a_e|·q + r, 0 ≤ r < |a_e|. A triangle has one or two edges on each side and at most one horizontal edge
+// (a_e = 0), which puts whole rows in or out; unused slots hold edges that never bind.
+class RowSpans {
+ public:
+  RowSpans(const TriangleCoverage& tri, int x0, int y0, int x1) : width_(x1 - x0) {
+    const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+    int lefts = 0, rights = 0;
+    for (int e = 0; e < 3; ++e) {
+      const std::int32_t k = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;  // inside the bounding box: |K| < 2^30
+      const std::int32_t a = tri.a[e], b = tri.b[e];
+      if (a > 0 && lefts < 2) {
+        const std::int32_t q = floor_div(k, a), qb = floor_div(b, a);
+        left_[lefts++] = {-q, k - a * q, qb, b - a * qb, a};
+      } else if (a < 0 && rights < 2) {
+        const std::int32_t q = floor_div(k, -a), qb = floor_div(b, -a);
+        right_[rights++] = {q, k + a * q, qb, b + a * qb, -a};
+      } else {
+        level_ = k;
+        level_step_ = b;
+      }
+    }
+  }
+  // The current row's span [i0, i1] relative to x0, inside [0, x1 − x0]; false when the row has none.
+  bool span(int& i0, int& i1) const {
+    i0 = std::max({0, left_[0].bound, left_[1].bound});
+    i1 = std::min({width_, right_[0].bound, right_[1].bound});
+    return level_ >= 0 && i0 <= i1;
+  }
+  void next_row() {
+    walk(left_[0], -1);
+    walk(left_[1], -1);
+    walk(right_[0], 1);
+    walk(right_[1], 1);
+    level_ += level_step_;
+  }
+
+ private:
+  struct Walk {
+    std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
+  };
+  static constexpr std::int32_t kFar = 1 << 29;
+  static std::int32_t floor_div(std::int32_t n, std::int32_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
+  static void walk(Walk& w, std::int32_t direction) {
+    w.bound += direction * w.step;
+    w.rest += w.carry;
+    if (w.rest >= w.a) {
+      w.rest -= w.a;
+      w.bound += direction;
+    }
+  }
+  Walk left_[2] = {{-kFar, 0, 0, 0, 1}, {-kFar, 0, 0, 0, 1}};
+  Walk right_[2] = {{kFar, 0, 0, 0, 1}, {kFar, 0, 0, 0, 1}};
+  std::int32_t level_ = 0, level_step_ = 0;  // K and b of the horizontal edge, if any
+  int width_;
+};
+
 // Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
 template <DepthFunc func, bool test, bool write>
 void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
@@ -377,46 +438,7 @@ inline bool row_span(const TriangleCoverage& tri, const double inv_a[3], const s
 // four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits.
 std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
                              Framebuffer& fb) {
-  // Each edge bounds the row's span on one side: pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e
-  // its value at (x0, y). An edge with a_e > 0 bounds it on the left at i = ⌈−K_e/a_e⌉, one with a_e < 0 on the
-  // right at ⌊K_e/−a_e⌋. Both bounds are walked from row to row exactly, in integers, as a quotient and a
-  // remainder (Bresenham's way): K grows by b_e per row, b_e = |a_e|·q + r with 0 ≤ r < |a_e|.
-  struct EdgeWalk {
-    std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
-  };
-  auto floor_div = [](std::int32_t n, std::int32_t d) {  // d > 0; 32 bits hold every K and b of a small triangle
-    return n >= 0 ? n / d : -((-n + d - 1) / d);
-  };
-  // A triangle has one or two edges on each side and at most one horizontal edge (a_e = 0), which puts whole
-  // rows in or out. Unused slots hold edges that never bind, so the row loop has no loops of its own.
-  constexpr std::int32_t kFar = 1 << 29;
-  EdgeWalk left[2] = {{-kFar, 0, 0, 0, 1}, {-kFar, 0, 0, 0, 1}}, right[2] = {{kFar, 0, 0, 0, 1}, {kFar, 0, 0, 0, 1}};
-  int lefts = 0, rights = 0;
-  std::int32_t level = 0, level_step = 0;  // K and b of the horizontal edge, if any
-  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
-  for (int e = 0; e < 3; ++e) {
-    const std::int32_t k = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;  // within the bounding box: |K| < 2^30
-    const std::int32_t a = tri.a[e], b = tri.b[e];
-    if (a > 0 && lefts < 2) {
-      const std::int32_t q = floor_div(k, a), qb = floor_div(b, a);
-      left[lefts++] = {-q, k - a * q, qb, b - a * qb, a};
-    } else if (a < 0 && rights < 2) {
-      const std::int32_t q = floor_div(k, -a), qb = floor_div(b, -a);
-      right[rights++] = {q, k + a * q, qb, b + a * qb, -a};
-    } else {
-      level = k;
-      level_step = b;
-    }
-  }
-  auto walk = [](EdgeWalk& w, std::int32_t direction) {
-    w.bound += direction * w.step;
-    w.rest += w.carry;
-    if (w.rest >= w.a) {
-      w.rest -= w.a;
-      w.bound += direction;
-    }
-  };
-
+  RowSpans spans(tri, x0, y0, x1);
   f32x4 a0, ax, ay;
   for (int c = 0; c < 4; ++c) {
     const Plane p = attr.plane(1 + c);
@@ -424,29 +446,21 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
     ax[c] = p.ax;
     ay[c] = p.ay;
   }
-  const int width = x1 - x0;
   std::size_t shaded = 0;
-  for (int y = y0; y <= y1; ++y) {
-    const int i0 = std::max({0, left[0].bound, left[1].bound});
-    const int i1 = std::min({width, right[0].bound, right[1].bound});
-    if (level >= 0 && i0 <= i1) {
-      const float fy = static_cast<float>(y) + 0.5f - attr.y0();
-      const f32x4 row_base = ay * fy;
-      float* dst = &fb.colourf_row(y)[x0 + i0].r;  // RgbaF is four packed floats
-      for (int i = i0; i <= i1; ++i, dst += 4) {
-        const float fx = static_cast<float>(x0 + i) + 0.5f - attr.x0();
-        f32x4 d;
-        std::memcpy(&d, dst, sizeof d);
-        d += (a0 + ax * fx) + row_base;
-        std::memcpy(dst, &d, sizeof d);
-      }
-      shaded += static_cast<std::size_t>(i1 - i0 + 1);
+  for (int y = y0; y <= y1; ++y, spans.next_row()) {
+    int i0, i1;
+    if (!spans.span(i0, i1)) continue;
+    const float fy = static_cast<float>(y) + 0.5f - attr.y0();
+    const f32x4 row_base = ay * fy;
+    float* dst = &fb.colourf_row(y)[x0 + i0].r;  // RgbaF is four packed floats
+    for (int i = i0; i <= i1; ++i, dst += 4) {
+      const float fx = static_cast<float>(x0 + i) + 0.5f - attr.x0();
+      f32x4 d;
+      std::memcpy(&d, dst, sizeof d);
+      d += (a0 + ax * fx) + row_base;
+      std::memcpy(dst, &d, sizeof d);
     }
-    walk(left[0], -1);
-    walk(left[1], -1);
-    walk(right[0], 1);
-    walk(right[1], 1);
-    level += level_step;
+    shaded += static_cast<std::size_t>(i1 - i0 + 1);
   }
   return shaded;
 }
