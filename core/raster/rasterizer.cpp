@@ -164,12 +164,6 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
   using simd::i32x4;
   const i32x4 lane{0, 1, 2, 3};
   const f32x4 lanef{0, 1, 2, 3};
-  // Groups of four start at multiples of 4, so that neighbouring triangles load and store the same 16 bytes of
-  // depth and ids: a load that overlaps part of an earlier, unaligned store cannot be forwarded from it and
-  // waits for the store to reach the cache, which cost a quarter of this pass. Lanes left of x0 lie left of
-  // the triangle's bounding box (the tile's own left edge is a multiple of 4), so the edge test rejects them.
-  ids -= x0 & 3;
-  x0 &= ~3;
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
   std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
                r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
