@@ -97,7 +97,7 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
     edge_c[e] = inclusive ? c : c - 1;
   }
   // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the three pixels a
-  // vector may overshoot it by on either side) is below (|a| + |b|)·1030 < 2^30.
+  // vector may overshoot it by) is below (|a| + |b|)·1027 < 2^30.
   constexpr std::int32_t kSmallExtent = 1024 * kSubpixelOne;
   const bool small = max_x - min_x < kSmallExtent && max_y - min_y < kSmallExtent;
   for (int e = 0; e < 3; ++e) {
