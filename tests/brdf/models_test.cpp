@@ -4,7 +4,13 @@
 #include <numbers>
 #include <random>
 
+#include <filesystem>
+#include <fstream>
+
+#include "core/brdf/brdf_source.h"
 #include "core/brdf/furnace.h"
+#include "core/brdf/merl.h"
+#include "core/brdf/specular_frame_table.h"
 #include "core/brdf/models.h"
 #include "core/brdf/presets.h"
 
@@ -190,6 +196,40 @@ TEST(Presets, UnknownNameListsThePresets) {
   ASSERT_FALSE(brdf.ok());
   EXPECT_NE(brdf.error().message.find("gold-metallic-paint2"), std::string::npos);
   EXPECT_EQ(brdf.error().message.find('\n'), std::string::npos);
+}
+
+// load_brdf, as the command line and exhibit files name BRDFs: a preset, a table file, a MERL file — each read
+// back to the BRDF it was made from — and a file that is neither.
+TEST(BrdfSource, ReadsPresetsTablesAndMerlFiles) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "brdf" / "source";
+  fs::create_directories(dir);
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  const glm::vec3 wi = direction(0.4f, 0.0f), wo = direction(0.45f, kPi - 0.1f);
+
+  auto preset = load_brdf("gold-metallic-paint");
+  ASSERT_TRUE(preset.ok());
+  EXPECT_EQ((*preset)->eval(wi, wo), gold->eval(wi, wo));
+
+  auto table = tabulate(*gold, 500);
+  ASSERT_TRUE(table.ok());
+  ASSERT_TRUE(write_table(dir / "gold.table", *table).ok());
+  auto from_table = load_brdf((dir / "gold.table").string());
+  ASSERT_TRUE(from_table.ok()) << from_table.error().message;
+  EXPECT_NEAR((*from_table)->eval(wi, wo).r, gold->eval(wi, wo).r, 0.03f * gold->eval(wi, wo).r);
+
+  const auto merl = tabulate_merl(*gold, "gold");
+  ASSERT_TRUE(write_merl((dir / "gold.binary").string(), *merl).ok());
+  auto from_merl = load_brdf((dir / "gold.binary").string());
+  ASSERT_TRUE(from_merl.ok()) << from_merl.error().message;
+  EXPECT_NEAR((*from_merl)->eval(wi, wo).r, gold->eval(wi, wo).r, 0.05f * gold->eval(wi, wo).r);
+  fs::remove(dir / "gold.binary");  // 35 MB
+
+  std::ofstream(dir / "notes.csv") << "theta,phi,value\n";
+  auto neither = load_brdf((dir / "notes.csv").string());
+  ASSERT_FALSE(neither.ok());
+  EXPECT_NE(neither.error().message.find("not a BRDF file"), std::string::npos) << neither.error().message;
+  EXPECT_FALSE(load_brdf((dir / "missing.binary").string()).ok());
 }
 
 }  // namespace
