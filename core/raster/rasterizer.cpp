@@ -406,26 +406,6 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
   }
 }
 
-// Blended fragments of an untextured triangle (Gouraud colour only: the sphere-map meshes of §3.3, which add
-// light by light), four pixels of a row at a time. Without textures nothing needs a 2×2 quad, so rows are
-// covered as in cover(); colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
-// pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
-// The row span of a small triangle: the x range where every K_e = r_e + a_e·(x − xa) ≥ 0, solved in double (to
-// within a pixel: callers keep the exact edge test), clipped to [x0, x1]. False when the row is empty.
-inline bool row_span(const TriangleCoverage& tri, const double inv_a[3], const std::int32_t row[3], int xa, int x0,
-                     int x1, int& sx, int& ex) {
-  double lo = x0, hi = x1;
-  for (int e = 0; e < 3; ++e) {
-    if (tri.a[e] > 0) lo = std::max(lo, xa - row[e] * inv_a[e] - 1.0);
-    else if (tri.a[e] < 0) hi = std::min(hi, xa - row[e] * inv_a[e] + 1.0);
-    else if (row[e] < 0) return false;
-  }
-  if (lo > hi) return false;
-  sx = static_cast<int>(lo) & ~3;  // lo ≥ x0 ≥ 0
-  ex = static_cast<int>(hi);
-  return true;
-}
-
 // blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target, no
 // depth. Their triangles are long and thin — a row crosses two or three pixels — so instead of four pixels per
 // vector (mostly empty lanes), each row's exact span is found once and every pixel in it is one vector of its
@@ -459,6 +439,10 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
   return shaded;
 }
 
+// Blended fragments of an untextured triangle (Gouraud colour only, like the sphere-map meshes of §3.3, which
+// add light by light). Without textures nothing needs a 2×2 quad, so each row's exact span (RowSpans) is shaded
+// four pixels at a time; colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
+// pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
 std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
                           int y0, int x1, int y1, Framebuffer& fb) {
   {
@@ -470,39 +454,21 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
   using simd::i32x4;
   const i32x4 lane{0, 1, 2, 3};
   const f32x4 lanef{0, 1, 2, 3};
-  const int xa = x0 & ~3;  // as in cover(): lanes left of x0 are left of the bounding box
-  const int dx = xa - tri.x0, dy = y0 - tri.y0;
-  std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
-               r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
-  const i32x4 step0 = lane * tri.a[0], step1 = lane * tri.a[1], step2 = lane * tri.a[2];
-  // The meshes' triangles are long and thin, and the bounding box of a thin diagonal triangle is mostly empty:
-  // each row visits only the span its edges allow, K_e = r_e + a_e·(x − xa) ≥ 0, solved in double (exact enough
-  // to within a pixel; the edge test below stays the exact one).
-  double inv_a[3];
-  for (int e = 0; e < 3; ++e) inv_a[e] = tri.a[e] != 0 ? 1.0 / tri.a[e] : 0.0;
+  RowSpans spans(tri, x0, y0, x1);
   const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
   const bool float_target = fb.format() == Framebuffer::Format::kRgbaF;
   const bool additive_float = float_target && state.blend == Blend::kAdditive && !test && !write_depth;
   const Plane p0 = attr.plane(0), pr = attr.plane(1), pg = attr.plane(2), pb = attr.plane(3), pa = attr.plane(4);
   const bool affine = p0.a0 == 1.0f && p0.ax == 0.0f && p0.ay == 0.0f;
   std::size_t shaded = 0;
-  for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
-    double lo = x0, hi = x1;
-    const std::int32_t row[3] = {r0, r1, r2};
-    for (int e = 0; e < 3; ++e) {
-      if (tri.a[e] > 0) lo = std::max(lo, xa - row[e] * inv_a[e] - 1.0);
-      else if (tri.a[e] < 0) hi = std::min(hi, xa - row[e] * inv_a[e] + 1.0);
-      else if (row[e] < 0) hi = lo - 1.0;
-    }
-    if (lo > hi) continue;
-    const int sx = static_cast<int>(lo) & ~3, ex = static_cast<int>(hi);  // lo ≥ x0 ≥ 0
-    const std::int32_t skip = sx - xa;
-    i32x4 e0 = r0 + tri.a[0] * skip + step0, e1 = r1 + tri.a[1] * skip + step1, e2 = r2 + tri.a[2] * skip + step2;
+  for (int y = y0; y <= y1; ++y, spans.next_row()) {
+    int i0, i1;
+    if (!spans.span(i0, i1)) continue;
+    const i32x4 from = i32x4{} + (x0 + i0), to = i32x4{} + (x0 + i1);
     const f32x4 fy = (f32x4{} + static_cast<float>(y)) + 0.5f - attr.y0();
-    for (int x = sx; x <= ex; x += 4, e0 += 4 * tri.a[0], e1 += 4 * tri.a[1], e2 += 4 * tri.a[2]) {
-      // Lanes right of x1 may still be inside the triangle when x1 is the tile's edge: mask them explicitly.
-      const i32x4 inside = ((e0 | e1 | e2) >= 0) & ((lane + x) <= x1);
-      if (!simd::any(inside)) continue;
+    for (int x = (x0 + i0) & ~3; x <= x0 + i1; x += 4) {
+      // Groups start at multiples of 4, inside the tile (its left edge is one); lanes off the span stay out.
+      const i32x4 inside = ((lane + x) >= from) & ((lane + x) <= to);
       const f32x4 fx = (lanef + static_cast<float>(x)) + 0.5f - attr.x0();
       auto linear = [&](const Plane& p) { return p.a0 + p.ax * fx + p.ay * fy; };
       // Orthographic draws (the sphere maps) have 1/w ≡ 1, and x · (1/1) is x: skip the divide, same bits.
