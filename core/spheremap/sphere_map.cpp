@@ -1,6 +1,7 @@
 #include "core/spheremap/sphere_map.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "core/image/colour.h"
@@ -90,10 +91,11 @@ void extend_rim(ImageRgbaF& map) {
 }
 
 SphereMapError compare_sphere_maps(const ImageRgbaF& reference, const ImageRgbaF& map) {
+  assert(map.width() == reference.width() && map.height() == reference.height());
   SphereMapError e;
   const int size = reference.width();
   for (const RgbaF& p : reference.pixels()) e.peak = std::max<double>(e.peak, luminance(p));
-  if (e.peak <= 0.0 || map.width() != size || map.height() != reference.height()) return e;
+  if (e.peak <= 0.0) return e;
   double sum = 0.0;
   std::size_t count = 0;
   for (int y = 0; y < size; ++y) {

@@ -63,7 +63,7 @@ void extend_rim(ImageRgbaF& map);
 
 // How far a sphere map strays from a reference, inside the disc, on luminance, relative to the reference's
 // peak luminance: RMS over the disc, the largest error over the disc, and the largest where the reference
-// exceeds a tenth of its peak (the highlights).
+// exceeds a tenth of its peak (the highlights). The maps must be the same size; a black reference gives zeros.
 struct SphereMapError {
   double peak = 0.0;
   double rms = 0.0;

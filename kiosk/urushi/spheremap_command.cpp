@@ -1,6 +1,7 @@
 #include "kiosk/urushi/spheremap_command.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,8 +43,9 @@ constexpr const char* kUsage =
     "  --out FILE            .exr (linear float radiance) or .png\n";
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                                                 [](char a, char b) { return std::tolower(a) == b; });
+  return s.size() >= suffix.size() &&
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
 }
 
 Result<glm::vec3> parse_triple(const std::string& text, const std::string& where) {
