@@ -178,7 +178,9 @@ int run_spheremap(const std::vector<std::string>& argv) {
     if (fast) fast_map.render(**brdf, lights, target);
     else map = render_reference_sphere_map(**brdf, lights, *size, pool);
   };
-  for (int i = 0; i < *warmup; ++i) render();
+  // A first render measures the BRDF's lobe and grows every buffer; --compare's one timed render comes after it.
+  const int warmups = *warmup > 0 || *frames > 0 || !args->flag("compare") ? *warmup : 1;
+  for (int i = 0; i < warmups; ++i) render();
   std::vector<double> times;
   for (int i = 0; i < std::max(1, *frames); ++i) {
     const auto start = std::chrono::steady_clock::now();
