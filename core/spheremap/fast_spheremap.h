@@ -11,15 +11,20 @@
 // centred on the highlight at N = normalize(l + V). The terminator N·l = 0 is the curve R·l = −V·l, a curve of
 // constant θ too (θt = arccos(−V·l)), so rings from θ = 0 to θt cover exactly the lit part of the disc; the ring
 // at θt passes through R = −V, which maps onto the rim, so the outer rings run along the rim of the lit side.
-// - Rings (curves of constant θ) are spaced uniformly in log(1 + θ/w), w the BRDF's lobe width: dense near the
-//   highlight, sparse far from it.
+// - Rings (curves of constant θ) are spaced uniformly in log(1 + θ/w) − log(1 + (θt − θ)/w_rim), w the BRDF's
+//   lobe width: dense near the highlight and again near the terminator, whose rings run along the rim where the
+//   view grazes the sphere; sparse between.
 // - Along each ring the vertices are spaced at equal arc length in the disc (the discrete arc-length
 //   reparameterisation of §3.3), starting on the radial curve φ = 0 that runs from the highlight towards R = −V.
 //   Unlike the paper's mesh, rings do not all have the same number of vertices: each gets as many as its length
 //   needs, and neighbouring rings are zipped together by relative arc length, so that the small rings round the
 //   highlight are not crowded with slivers (which cost the rasterizer per row, not per pixel).
-// - Vertices on the rim are pushed slightly outside the disc so that the chords between them leave no pixel of
-//   the disc uncovered; pixels outside the disc are overwritten by extend_rim() afterwards.
+// - Vertices on the rim are shaded at the outermost pixel centre and pushed slightly outside the disc, so that
+//   the chords between them leave no pixel of the disc uncovered; pixels outside the disc are overwritten by
+//   extend_rim() afterwards.
+// Known limits (tests/spheremap): a few pixels at the two corners where the terminator meets the rim stay
+// unlit (their radiance is ≈ 0), and for lights well behind the sphere, whose rings all pass close to R = −V
+// where the map onto the disc is singular, a few per cent of the lit crescent is covered twice.
 #pragma once
 
 #include <memory>
