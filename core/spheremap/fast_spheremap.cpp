@@ -149,8 +149,7 @@ float lobe_width(const Brdf& brdf) {
   const glm::vec3 axis(0, 1, 0);  // turn ωo away from s out of the plane of incidence, staying above the horizon
   auto value = [&](float theta) {
     const glm::vec3 wo = std::cos(theta) * s + std::sin(theta) * axis;
-    const Rgb f = brdf.eval(wi, wo);
-    return 0.2126f * f.r + 0.7152f * f.g + 0.0722f * f.b;
+    return luminance(brdf.eval(wi, wo));
   };
   const float peak = value(0.0f), floor = value(1.0f);
   const float half = floor + 0.5f * (peak - floor);

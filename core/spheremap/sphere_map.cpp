@@ -18,8 +18,6 @@ void tangent_frame(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
   b = glm::cross(n, t);
 }
 
-float luminance(const RgbaF& p) { return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b; }
-
 }  // namespace
 
 Status validate_lights(std::span<const SphereLight> lights) {
@@ -90,11 +88,17 @@ void extend_rim(ImageRgbaF& map) {
   }
 }
 
+float peak_luminance(const ImageRgbaF& map) {
+  float peak = 0.0f;
+  for (const RgbaF& p : map.pixels()) peak = std::max(peak, luminance(p));
+  return peak;
+}
+
 SphereMapError compare_sphere_maps(const ImageRgbaF& reference, const ImageRgbaF& map) {
   assert(map.width() == reference.width() && map.height() == reference.height());
   SphereMapError e;
   const int size = reference.width();
-  for (const RgbaF& p : reference.pixels()) e.peak = std::max<double>(e.peak, luminance(p));
+  e.peak = peak_luminance(reference);
   if (e.peak <= 0.0) return e;
   double sum = 0.0;
   std::size_t count = 0;

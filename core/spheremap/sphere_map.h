@@ -61,6 +61,13 @@ inline glm::vec2 disc_position(int x, int y, int size) {
 // its radius crosses the rim.
 void extend_rim(ImageRgbaF& map);
 
+// Rec. 709 luminance of linear RGB: what the error measures and the picture's exposure are taken on.
+inline float luminance(const Rgb& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+inline float luminance(const RgbaF& p) { return luminance(Rgb(p.r, p.g, p.b)); }
+
+// The largest luminance of a map.
+float peak_luminance(const ImageRgbaF& map);
+
 // How far a sphere map strays from a reference, inside the disc, on luminance, relative to the reference's
 // peak luminance: RMS over the disc, the largest error over the disc, and the largest where the reference
 // exceeds a tenth of its peak (the highlights). The maps must be the same size; a black reference gives zeros.

@@ -58,12 +58,6 @@ Result<glm::vec3> parse_triple(const std::string& text, const std::string& where
   return v;
 }
 
-float peak_luminance(const ImageRgbaF& map) {
-  float peak = 0.0f;
-  for (const RgbaF& p : map.pixels()) peak = std::max(peak, 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b);
-  return peak;
-}
-
 }  // namespace
 
 Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
