@@ -183,6 +183,15 @@ Rgb MerlBrdf::eval_trilinear(const glm::vec3& wi, const glm::vec3& wo) const {
   return f;
 }
 
+bool looks_like_merl(std::span<const std::byte> bytes) {
+  if (bytes.size() < 12) return false;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint64_t d = load_le(bytes.data() + 4 * k, 4);
+    if (d < 1 || d > 180) return false;
+  }
+  return true;
+}
+
 Result<std::shared_ptr<const MerlBrdf>> read_merl(const std::string& path) {
   auto file = read_file(path);
   if (!file) return file.error();

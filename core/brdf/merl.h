@@ -18,6 +18,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,10 @@ class MerlBrdf final : public Brdf {
   std::string name_;
   MerlLookup lookup_;
 };
+
+// Whether `bytes` begin like a MERL file (three little-endian int32 dimensions, each from 1 to 180; read_merl
+// checks their product), for load_brdf() to tell MERL files from files that are no BRDF at all.
+bool looks_like_merl(std::span<const std::byte> bytes);
 
 // Reads a MERL .binary file; the BRDF is named "merl <file name>". Errors are one line naming the file.
 Result<std::shared_ptr<const MerlBrdf>> read_merl(const std::string& path);
