@@ -5,4 +5,4 @@ add_executable(bench_obj bench_obj.cpp)
 target_link_libraries(bench_obj PRIVATE urushi::geometry urushi::options benchmark::benchmark)
 
 add_executable(bench_spheremap bench_spheremap.cpp)
-target_link_libraries(bench_spheremap PRIVATE urushi::cli urushi::options benchmark::benchmark)
+target_link_libraries(bench_spheremap PRIVATE urushi::core urushi::options benchmark::benchmark)

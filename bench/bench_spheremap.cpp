@@ -7,7 +7,6 @@
 #include "core/brdf/presets.h"
 #include "core/spheremap/fast_spheremap.h"
 #include "core/spheremap/reference.h"
-#include "kiosk/urushi/spheremap_command.h"
 
 namespace urushi {
 namespace {
@@ -16,7 +15,7 @@ void BM_SphereMap(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0)), lights_count = static_cast<int>(state.range(1));
   const bool fast = state.range(2) != 0;
   const BrdfPtr brdf = *make_preset("gold-metallic-paint");
-  const auto lights = cli::spread_lights(lights_count);
+  const auto lights = spread_lights(lights_count);
   ThreadPool pool(2);
   FastSphereMap fast_map(pool);
   Framebuffer target(size, size, Framebuffer::Format::kRgbaF);

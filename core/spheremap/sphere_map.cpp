@@ -42,6 +42,17 @@ Status validate_lights(std::span<const SphereLight> lights) {
   return {};
 }
 
+std::vector<SphereLight> spread_lights(int count, float intensity) {
+  std::vector<SphereLight> lights(static_cast<std::size_t>(std::max(0, count)));
+  for (int i = 0; i < count; ++i) {
+    const float z = 1.0f - 1.6f * (static_cast<float>(i) + 0.5f) / static_cast<float>(count);  // down to −0.6
+    const float r = std::sqrt(1.0f - z * z), a = 2.39996323f * static_cast<float>(i);     // golden angle
+    lights[static_cast<std::size_t>(i)].direction = {r * std::cos(a), r * std::sin(a), z};
+    lights[static_cast<std::size_t>(i)].intensity = intensity / static_cast<float>(count);
+  }
+  return lights;
+}
+
 Incidence incidence(const SphereLight& light, const glm::vec3& n) {
   if (light.kind == SphereLight::Kind::kDirectional)
     return {glm::normalize(light.direction), light.colour * light.intensity};

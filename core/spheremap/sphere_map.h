@@ -13,6 +13,7 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/base/result.h"
 #include "core/brdf/brdf.h"
@@ -40,6 +41,11 @@ struct SphereLight {
 // Errors name the light ("light 2: …"): a zero or non-finite direction, a point light inside the sphere,
 // zero, negative or non-finite intensity or colour, a falloff that is zero or negative anywhere outside the sphere.
 Status validate_lights(std::span<const SphereLight> lights);
+
+// `count` directional lights spread evenly over the sphere of directions (a golden-angle spiral from the viewer's
+// side to 53° behind the sphere), of total intensity `intensity`: the many-light scene of the benchmarks, the
+// tests and `urushi spheremap --spread`.
+std::vector<SphereLight> spread_lights(int count, float intensity = 3.0f);
 
 // The irradiance a light gives at the sphere point `n` (unit sphere, eye space), and the direction towards it.
 struct Incidence {

@@ -100,17 +100,6 @@ Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
   return lights;
 }
 
-std::vector<SphereLight> spread_lights(int count, float intensity) {
-  std::vector<SphereLight> lights(static_cast<std::size_t>(std::max(0, count)));
-  for (int i = 0; i < count; ++i) {
-    const float z = 1.0f - 1.6f * (static_cast<float>(i) + 0.5f) / static_cast<float>(count);  // down to −0.6
-    const float r = std::sqrt(1.0f - z * z), a = 2.39996323f * static_cast<float>(i);     // golden angle
-    lights[static_cast<std::size_t>(i)].direction = {r * std::cos(a), r * std::sin(a), z};
-    lights[static_cast<std::size_t>(i)].intensity = intensity / static_cast<float>(count);
-  }
-  return lights;
-}
-
 int run_spheremap(const std::vector<std::string>& argv) {
   const std::string command = "urushi spheremap";
   auto fail = [](const Error& e) {

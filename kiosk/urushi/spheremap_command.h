@@ -22,8 +22,4 @@ int run_spheremap(const std::vector<std::string>& argv);
 // in eye space (+z towards the viewer; point positions in sphere radii). Checked with validate_lights.
 Result<std::vector<SphereLight>> parse_lights(const std::string& text);
 
-// `count` directional lights spread evenly over the sphere of directions (a Fibonacci spiral, the first towards
-// the viewer), of total intensity `intensity`: the benchmark's and the report's many-light scene.
-std::vector<SphereLight> spread_lights(int count, float intensity = 3.0f);
-
 }  // namespace urushi::cli

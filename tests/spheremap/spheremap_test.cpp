@@ -17,16 +17,6 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-std::vector<SphereLight> spread(int count) {
-  std::vector<SphereLight> lights(static_cast<std::size_t>(count));
-  for (int i = 0; i < count; ++i) {
-    const float z = 1.0f - 1.6f * (i + 0.5f) / count, r = std::sqrt(1.0f - z * z), a = 2.39996323f * i;
-    lights[static_cast<std::size_t>(i)].direction = {r * std::cos(a), r * std::sin(a), z};
-    lights[static_cast<std::size_t>(i)].intensity = 3.0f / count;
-  }
-  return lights;
-}
-
 ImageRgbaF fast_map(const Brdf& brdf, const std::vector<SphereLight>& lights, int size, unsigned threads = 2) {
   ThreadPool pool(threads);
   FastSphereMap fast(pool);
@@ -79,7 +69,7 @@ TEST(Reference, OutsideTheDiscRepeatsTheRim) {
 TEST(Reference, BitIdenticalWhateverTheThreadCount) {
   const BrdfPtr gold = *make_preset("gold-metallic-paint");
   ThreadPool one(1), three(3);
-  const auto lights = spread(3);
+  const auto lights = spread_lights(3);
   EXPECT_EQ(render_reference_sphere_map(*gold, lights, 96, one).pixels().size(), 96u * 96u);
   const ImageRgbaF a = render_reference_sphere_map(*gold, lights, 96, one);
   const ImageRgbaF b = render_reference_sphere_map(*gold, lights, 96, three);
@@ -93,7 +83,7 @@ TEST(FastSphereMap, MatchesTheReferenceWithinOnePercentOfPeak) {
   for (const char* name : {"gold-metallic-paint", "silver-metallic-paint", "gold-metallic-paint2"}) {
     const BrdfPtr brdf = *make_preset(name);
     for (int count : {1, 3, 10}) {
-      const auto lights = spread(count);
+      const auto lights = spread_lights(count);
       const SphereMapError e =
           compare_sphere_maps(render_reference_sphere_map(*brdf, lights, 256, pool), fast_map(*brdf, lights, 256));
       EXPECT_LT(e.rms, 0.01) << name << ", " << count << " lights";
@@ -126,7 +116,7 @@ TEST(FastSphereMap, LightBehindTheSphereLightsNothing) {
 
 TEST(FastSphereMap, BitIdenticalWhateverTheThreadCount) {
   const BrdfPtr gold = *make_preset("gold-metallic-paint");
-  const auto lights = spread(5);
+  const auto lights = spread_lights(5);
   const ImageRgbaF a = fast_map(*gold, lights, 128, 1), b = fast_map(*gold, lights, 128, 3);
   EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()));
 }
