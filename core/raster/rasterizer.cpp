@@ -69,65 +69,88 @@ inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint
 }
 
 // The exact span of covered pixels in each row of a small triangle (32-bit edges, see TriangleCoverage), walked
-// from row to row in integers — for long, thin triangles (add_gouraud_rows); for the bowl's small ones, testing
-// the edges four pixels at a time (cover) costs less than the divisions that start the walk. Pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e the edge's value at
-// (x0, y): an edge with a_e > 0 bounds the span on the left at ⌈−K_e/a_e⌉, one with a_e < 0 on the right at
-// ⌊K_e/−a_e⌋, and each bound moves by a quotient and a remainder per row (Bresenham's way), since K_e grows by
-// b_e = |a_e|·q + r, 0 ≤ r < |a_e|. A triangle has one or two edges on each side and at most one horizontal edge
-// (a_e = 0), which puts whole rows in or out; unused slots hold edges that never bind.
-class RowSpans {
- public:
-  RowSpans(const TriangleCoverage& tri, int x0, int y0, int x1) : width_(x1 - x0) {
-    const int dx = x0 - tri.x0, dy = y0 - tri.y0;
-    int lefts = 0, rights = 0;
-    for (int e = 0; e < 3; ++e) {
-      const std::int32_t k = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;  // inside the bounding box: |K| < 2^30
-      const std::int32_t a = tri.a[e], b = tri.b[e];
-      if (a > 0 && lefts < 2) {
-        const std::int32_t q = floor_div(k, a), qb = floor_div(b, a);
-        left_[lefts++] = {-q, k - a * q, qb, b - a * qb, a};
-      } else if (a < 0 && rights < 2) {
-        const std::int32_t q = floor_div(k, -a), qb = floor_div(b, -a);
-        right_[rights++] = {q, k + a * q, qb, b + a * qb, -a};
-      } else {
-        level_ = k;
-        level_step_ = b;
-      }
-    }
-  }
-  // The current row's span [i0, i1] relative to x0, inside [0, x1 − x0]; false when the row has none.
-  bool span(int& i0, int& i1) const {
-    i0 = std::max({0, left_[0].bound, left_[1].bound});
-    i1 = std::min({width_, right_[0].bound, right_[1].bound});
-    return level_ >= 0 && i0 <= i1;
-  }
-  void next_row() {
-    walk(left_[0], -1);
-    walk(left_[1], -1);
-    walk(right_[0], 1);
-    walk(right_[1], 1);
-    level_ += level_step_;
-  }
+// from row to row in integers — for long, thin triangles (add_gouraud_rows, blend_gouraud); for the bowl's small
+// ones, testing the edges four pixels at a time (cover) costs less than the divisions that start the walk.
+// Pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e the edge's value at (x0, y): an edge with a_e > 0
+// bounds the span on the left at ⌈−K_e/a_e⌉, one with a_e < 0 on the right at ⌊K_e/−a_e⌋, and each bound moves
+// by a quotient and a remainder per row (Bresenham's way), since K_e grows by b_e = |a_e|·q + r, 0 ≤ r < |a_e|.
+// The a_e of a closed triangle sum to zero, so it has two edges on one side and one on the other, or one on each
+// side and a horizontal edge (a_e = 0), which puts whole rows in or out. The row loop is specialised on those
+// counts, so that it walks only real edges and keeps them in registers.
+namespace row_spans {
 
- private:
-  struct Walk {
-    std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
-  };
-  static constexpr std::int32_t kFar = 1 << 29;
-  static std::int32_t floor_div(std::int32_t n, std::int32_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
-  static void walk(Walk& w, std::int32_t direction) {
-    w.bound += direction * w.step;
-    w.rest += w.carry;
-    if (w.rest >= w.a) {
-      w.rest -= w.a;
-      w.bound += direction;
+struct Walk {
+  std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
+};
+
+inline std::int32_t floor_div(std::int32_t n, std::int32_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
+
+// One row down, without a branch on the remainder's carry (which is taken at random).
+template <int direction>
+inline void walk(Walk& w) {
+  w.rest += w.carry;
+  const std::int32_t over = -static_cast<std::int32_t>(w.rest >= w.a);  // 0 or −1
+  w.rest -= w.a & over;
+  w.bound += direction * (w.step - over);
+}
+
+struct Edges {
+  Walk left[2], right[2];
+  int lefts = 0, rights = 0;
+  std::int32_t level = 0, level_step = 0;  // K and b of the horizontal edge, if any
+};
+
+template <int L, int R, typename Visit>
+inline std::size_t rows(const Edges& edges, int width, int y0, int y1, Visit& visit) {
+  Walk left[L], right[R];
+  for (int k = 0; k < L; ++k) left[k] = edges.left[k];
+  for (int k = 0; k < R; ++k) right[k] = edges.right[k];
+  std::int32_t level = edges.level;
+  const std::int32_t level_step = edges.level_step;
+  std::size_t covered = 0;
+  for (int y = y0; y <= y1; ++y) {
+    int i0 = std::max(0, left[0].bound), i1 = std::min(width, right[0].bound);
+    if constexpr (L == 2) i0 = std::max(i0, left[1].bound);
+    if constexpr (R == 2) i1 = std::min(i1, right[1].bound);
+    if ((L + R == 2 ? level >= 0 : true) && i0 <= i1) {
+      visit(y, i0, i1);
+      covered += static_cast<std::size_t>(i1 - i0 + 1);
+    }
+    for (int k = 0; k < L; ++k) walk<-1>(left[k]);
+    for (int k = 0; k < R; ++k) walk<1>(right[k]);
+    if constexpr (L + R == 2) level += level_step;
+  }
+  return covered;
+}
+
+// Calls visit(y, i0, i1) for each row y in [y0, y1] that the triangle covers, with its span [x0 + i0, x0 + i1]
+// clipped to [x0, x1]; returns the pixels covered.
+template <typename Visit>
+std::size_t for_each(const TriangleCoverage& tri, int x0, int y0, int x1, int y1, Visit&& visit) {
+  Edges edges;
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  for (int e = 0; e < 3; ++e) {
+    const std::int32_t k = tri.k0[e] + tri.a[e] * dx + tri.b[e] * dy;  // inside the bounding box: |K| < 2^30
+    const std::int32_t a = tri.a[e], b = tri.b[e];
+    if (a > 0 && edges.lefts < 2) {
+      const std::int32_t q = floor_div(k, a), qb = floor_div(b, a);
+      edges.left[edges.lefts++] = {-q, k - a * q, qb, b - a * qb, a};
+    } else if (a < 0 && edges.rights < 2) {
+      const std::int32_t q = floor_div(k, -a), qb = floor_div(b, -a);
+      edges.right[edges.rights++] = {q, k + a * q, qb, b + a * qb, -a};
+    } else {
+      edges.level = k;
+      edges.level_step = b;
     }
   }
-  Walk left_[2] = {{-kFar, 0, 0, 0, 1}, {-kFar, 0, 0, 0, 1}};
-  Walk right_[2] = {{kFar, 0, 0, 0, 1}, {kFar, 0, 0, 0, 1}};
-  std::int32_t level_ = 0, level_step_ = 0;  // K and b of the horizontal edge, if any
-  int width_;
-};
+  const int width = x1 - x0;
+  if (edges.lefts == 2) return rows<2, 1>(edges, width, y0, y1, visit);
+  if (edges.rights == 2) return rows<1, 2>(edges, width, y0, y1, visit);
+  if (edges.lefts == 1 && edges.rights == 1) return rows<1, 1>(edges, width, y0, y1, visit);
+  return 0;  // degenerate: setup culls triangles of zero area
+}
+
+}  // namespace row_spans
 
 // Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
 template <DepthFunc func, bool test, bool write>
@@ -412,7 +435,6 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
 // four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits.
 std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
                              Framebuffer& fb) {
-  RowSpans spans(tri, x0, y0, x1);
   f32x4 a0, ax, ay;
   for (int c = 0; c < 4; ++c) {
     const Plane p = attr.plane(1 + c);
@@ -420,27 +442,26 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
     ax[c] = p.ax;
     ay[c] = p.ay;
   }
-  std::size_t shaded = 0;
-  for (int y = y0; y <= y1; ++y, spans.next_row()) {
-    int i0, i1;
-    if (!spans.span(i0, i1)) continue;
-    const float fy = static_cast<float>(y) + 0.5f - attr.y0();
+  const float vx = attr.x0(), vy = attr.y0();
+  RgbaF* const rows = fb.colourf_row(0);
+  const std::size_t stride = static_cast<std::size_t>(fb.width());
+  auto shade = [&](int y, int i0, int i1) {
+    const float fy = static_cast<float>(y) + 0.5f - vy;
     const f32x4 row_base = ay * fy;
-    float* dst = &fb.colourf_row(y)[x0 + i0].r;  // RgbaF is four packed floats
-    for (int i = i0; i <= i1; ++i, dst += 4) {
-      const float fx = static_cast<float>(x0 + i) + 0.5f - attr.x0();
+    float* dst = &rows[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x0 + i0)].r;  // 4 floats
+    for (int x = x0 + i0; x <= x0 + i1; ++x, dst += 4) {
+      const float fx = static_cast<float>(x) + 0.5f - vx;
       f32x4 d;
       std::memcpy(&d, dst, sizeof d);
       d += (a0 + ax * fx) + row_base;
       std::memcpy(dst, &d, sizeof d);
     }
-    shaded += static_cast<std::size_t>(i1 - i0 + 1);
-  }
-  return shaded;
+  };
+  return row_spans::for_each(tri, x0, y0, x1, y1, shade);
 }
 
 // Blended fragments of an untextured triangle (Gouraud colour only, like the sphere-map meshes of §3.3, which
-// add light by light). Without textures nothing needs a 2×2 quad, so each row's exact span (RowSpans) is shaded
+// add light by light). Without textures nothing needs a 2×2 quad, so each row's exact span (row_spans) is shaded
 // four pixels at a time; colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
 // pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
 std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
@@ -454,16 +475,13 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
   using simd::i32x4;
   const i32x4 lane{0, 1, 2, 3};
   const f32x4 lanef{0, 1, 2, 3};
-  RowSpans spans(tri, x0, y0, x1);
   const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
   const bool float_target = fb.format() == Framebuffer::Format::kRgbaF;
   const bool additive_float = float_target && state.blend == Blend::kAdditive && !test && !write_depth;
   const Plane p0 = attr.plane(0), pr = attr.plane(1), pg = attr.plane(2), pb = attr.plane(3), pa = attr.plane(4);
   const bool affine = p0.a0 == 1.0f && p0.ax == 0.0f && p0.ay == 0.0f;
   std::size_t shaded = 0;
-  for (int y = y0; y <= y1; ++y, spans.next_row()) {
-    int i0, i1;
-    if (!spans.span(i0, i1)) continue;
+  row_spans::for_each(tri, x0, y0, x1, y1, [&](int y, int i0, int i1) {
     const i32x4 from = i32x4{} + (x0 + i0), to = i32x4{} + (x0 + i1);
     const f32x4 fy = (f32x4{} + static_cast<float>(y)) + 0.5f - attr.y0();
     for (int x = (x0 + i0) & ~3; x <= x0 + i1; x += 4) {
@@ -509,7 +527,7 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
         ++shaded;
       }
     }
-  }
+  });
   return shaded;
 }
 
