@@ -22,6 +22,7 @@ include(cmake/UrushiDependencies.cmake)
 add_subdirectory(core)
 add_subdirectory(platform)
 add_subdirectory(kiosk)
+add_subdirectory(tools/synth)  # the synthetic camera and makie item behind fixtures/makie
 
 if(URUSHI_BUILD_TESTS)
   enable_testing()

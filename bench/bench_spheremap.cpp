@@ -1,10 +1,14 @@
 // Google Benchmark of sphere-map generation (paper §3.2–3.3): the per-pixel reference against the fast
 // re-calculation, for 1, 3 and 10 lights spread over the sphere (urushi spheremap --spread N) at 256² and 512²,
-// gold-metallic-paint, 2 threads. The fast path's error against the reference is a counter of the same run.
+// 2 threads, with gold-metallic-paint as its analytic Lafortune fit (table:0) and as the paper's specular-frame
+// table of it (table:1, 490 entries, as `urushi brdf tabulate --budget 500` makes it): the reference evaluates the
+// BRDF at every pixel, the fast path only at the mesh's vertices. The fast path's error against the reference
+// of the same BRDF is a counter of the same run.
 //   bench_spheremap --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "core/brdf/presets.h"
+#include "core/brdf/specular_frame_table.h"
 #include "core/spheremap/fast_spheremap.h"
 #include "core/spheremap/reference.h"
 
@@ -13,8 +17,10 @@ namespace {
 
 void BM_SphereMap(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0)), lights_count = static_cast<int>(state.range(1));
-  const bool fast = state.range(2) != 0;
-  const BrdfPtr brdf = *make_preset("gold-metallic-paint");
+  const bool fast = state.range(2) != 0, table = state.range(3) != 0;
+  static const BrdfPtr analytic = *make_preset("gold-metallic-paint");
+  static const BrdfPtr tabulated = std::make_shared<SpecularFrameTable>(*tabulate(*analytic, 500));
+  const BrdfPtr brdf = table ? tabulated : analytic;
   const auto lights = spread_lights(lights_count);
   ThreadPool pool(2);
   FastSphereMap fast_map(pool);
@@ -38,8 +44,8 @@ void BM_SphereMap(benchmark::State& state) {
 }
 
 BENCHMARK(BM_SphereMap)
-    ->ArgNames({"size", "lights", "fast"})
-    ->ArgsProduct({{256, 512}, {1, 3, 10}, {0, 1}})
+    ->ArgNames({"size", "lights", "fast", "table"})
+    ->ArgsProduct({{256, 512}, {1, 3, 10}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -6,6 +6,7 @@ find_package(JPEG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(glm REQUIRED CONFIG)
 find_package(hwy REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)  # bracket sidecars, exhibit files
 
 if(URUSHI_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -211,7 +211,7 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   for (int k = 1; k <= rings; ++k) {
     const float theta = thetas[static_cast<std::size_t>(k)];
     const Ring ring(frame, theta);
-    trace_ring(ring, 0.5f * options.edge, curve);
+    trace_ring(ring, options.edge, curve);
     const float total = curve.back().length;
     const int segments = std::clamp(static_cast<int>(std::ceil(total / options.edge)), options.min_segments,
                                     std::max(options.min_segments, options.max_segments));

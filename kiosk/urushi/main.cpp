@@ -10,6 +10,8 @@
 #include "core/image/png.h"
 #include "kiosk/urushi/args.h"
 #include "kiosk/urushi/brdf_command.h"
+#include "kiosk/urushi/hdr_command.h"
+#include "kiosk/urushi/makie_command.h"
 #include "kiosk/urushi/render_job.h"
 #include "kiosk/urushi/spheremap_command.h"
 
@@ -22,6 +24,8 @@ constexpr const char* kUsage =
     "commands:\n"
     "  brdf     tabulate a BRDF in the specular frame (paper section 3.1) and report table accuracy\n"
     "  demo     render the built-in demo scene (a makie bowl) to a PNG\n"
+    "  hdr      recover a camera's response and merge exposure brackets to radiance (section 4.1)\n"
+    "  makie    decompose a makie photo into the RGBA texture: metal alpha and residual colour (section 4.2)\n"
     "  render   render a mesh with a residual texture and a sphere map to a PNG\n"
     "  spheremap  the sphere map of a BRDF under lights, per pixel or by the fast mesh (sections 3.2-3.3)\n"
     "\n"
@@ -110,6 +114,8 @@ int main(int argc, char** argv) {
   bool help = std::find(args.begin(), args.end(), "--help") != args.end();
   if (command == "brdf") return run_brdf(args);
   if (command == "spheremap") return run_spheremap(args);
+  if (command == "hdr") return run_hdr(args);
+  if (command == "makie") return run_makie(args);
   if (command == "render" || command == "demo") {
     if (help) {
       std::fputs(kRenderUsage, stdout);

@@ -1,0 +1,4 @@
+// Placeholder: the makie benchmark arrives with core/makie.
+#include <benchmark/benchmark.h>
+
+BENCHMARK_MAIN();

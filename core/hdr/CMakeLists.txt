@@ -1,0 +1,3 @@
+urushi_module(hdr
+  SOURCES placeholder.cpp
+  DEPENDS urushi::base urushi::image glm::glm)

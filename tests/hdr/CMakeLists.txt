@@ -1,0 +1,1 @@
+# Placeholder: urushi_test(hdr ...) arrives with core/hdr.

@@ -1,0 +1,1 @@
+# Placeholder: the synthetic camera library (urushi::synth) and the fixture generator arrive here.
