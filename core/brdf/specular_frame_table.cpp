@@ -146,12 +146,15 @@ float GradedAxis::position(float x) const {
 
 TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<Rgb> entries)
     : shape_(shape), options_(options), entries_(std::move(entries)) {
-  stored_ = entries_;
   if (options_.values == ValueSpace::kLog) {
     Rgb top(0.0f);
     for (const Rgb& e : entries_) top = glm::max(top, e);
     epsilon_ = glm::max(1e-6f * top, Rgb(1e-30f));
-    for (Rgb& v : stored_) v = glm::log(v + epsilon_);
+  }
+  stored_.reserve(entries_.size());
+  for (const Rgb& e : entries_) {
+    const Rgb v = options_.values == ValueSpace::kLog ? glm::log(e + epsilon_) : e;
+    stored_.push_back(Lanes{v.r, v.g, v.b, 0.0f});
   }
 }
 
@@ -160,19 +163,21 @@ Rgb TableGrid::lookup(float x0, float x1, float x2) const {
   const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
   const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
   const int n2 = shape_.axes[2].count;
-  Rgb v(0.0f);
+  int flipped[4];  // axis 2's taps seen across one pole, where the azimuth turns by π
+  for (int c = 0; c < t2.count; ++c) flipped[c] = n2 - 1 - t2.index[c];
+  Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
   for (int a = 0; a < t0.count; ++a) {
     for (int b = 0; b < t1.count; ++b) {
-      const float wab = t0.weight[a] * t1.weight[b];
       const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
-      const std::size_t row =
-          (static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2;
-      for (int c = 0; c < t2.count; ++c) {
-        const int k = flip ? n2 - 1 - t2.index[c] : t2.index[c];
-        v += (wab * t2.weight[c]) * stored_[row + k];
-      }
+      const Lanes* row =
+          &stored_[(static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2];
+      const int* k = flip ? flipped : t2.index;
+      Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
+      for (int c = 0; c < t2.count; ++c) along += t2.weight[c] * row[k[c]];
+      sum += (t0.weight[a] * t1.weight[b]) * along;
     }
   }
+  Rgb v(sum[0], sum[1], sum[2]);
   if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
   return sanitize(v);
 }

@@ -110,7 +110,10 @@ class TableGrid {
   GridShape shape_;
   TableOptions options_;
   std::vector<Rgb> entries_;  // f at the nodes, as tabulated and stored in files
-  std::vector<Rgb> stored_;   // what is interpolated: f, or log(f + ε)
+  // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
+  // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline).
+  using Lanes = float __attribute__((vector_size(16)));
+  std::vector<Lanes> stored_;
   Rgb epsilon_{0.0f};
 };
 
