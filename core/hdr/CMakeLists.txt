@@ -1,3 +1,4 @@
 urushi_module(hdr
-  SOURCES placeholder.cpp
-  DEPENDS urushi::base urushi::image glm::glm)
+  SOURCES bracket.cpp response.cpp calibrate.cpp merge.cpp linearise.cpp
+  DEPENDS urushi::base urushi::image glm::glm
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

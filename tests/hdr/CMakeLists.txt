@@ -1,1 +1,5 @@
-# Placeholder: urushi_test(hdr ...) arrives with core/hdr.
+urushi_test(hdr
+  SOURCES hdr_test.cpp bracket_test.cpp cli_test.cpp
+  DEPENDS urushi::hdr urushi::image)
+target_compile_definitions(test_hdr PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
+add_dependencies(test_hdr urushi)

@@ -1,0 +1,190 @@
+#include "core/hdr/bracket.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/base/atomic_file.h"
+#include "core/image/image_io.h"
+#include "core/image/jpeg.h"
+#include "core/image/png.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out.precision(6);
+  out << s << " s";
+  return out.str();
+}
+
+// The bit depth byte of the IHDR chunk (signature 8 + length 4 + type 4 + width 4 + height 4 bytes in).
+// read_png16 scales 8-bit files up, so the depth has to come from the header to choose the binning.
+int png_bit_depth(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[25] = {};
+  if (!in.read(header, sizeof header)) return 0;
+  return static_cast<unsigned char>(header[24]);
+}
+
+struct Codes {
+  int width = 0, height = 0, levels = 0;
+  std::vector<std::uint16_t> rgb;
+};
+
+template <class Pixel>
+Codes codes_of(const Image<Pixel>& image, int levels, int shift) {
+  Codes c{image.width(), image.height(), levels, {}};
+  c.rgb.resize(image.size() * 3);
+  std::size_t i = 0;
+  for (const Pixel& p : image.pixels()) {
+    c.rgb[i++] = static_cast<std::uint16_t>(p.r >> shift);
+    c.rgb[i++] = static_cast<std::uint16_t>(p.g >> shift);
+    c.rgb[i++] = static_cast<std::uint16_t>(p.b >> shift);
+  }
+  return c;
+}
+
+Result<Codes> read_shot(const fs::path& path) {
+  auto format = detect_image_format(path);
+  if (!format) return format.error();
+  if (*format == ImageFormat::OpenExr)
+    return error_at(path.string(), "an OpenEXR file is already radiance; a bracket's shots are PNG or JPEG photos");
+  if (*format == ImageFormat::Jpeg) {
+    auto image = read_jpeg(path);
+    if (!image) return image.error();
+    return codes_of(*image, kLevels8, 0);
+  }
+  if (png_bit_depth(path) == 16) {
+    auto image = read_png16(path);
+    if (!image) return image.error();
+    return codes_of(*image, kLevels16, 6);  // 65536 / 1024: keep the top ten bits
+  }
+  auto image = read_png(path);
+  if (!image) return image.error();
+  return codes_of(*image, kLevels8, 0);
+}
+
+Status add_shot(Bracket& bracket, const fs::path& path, double exposure) {
+  auto codes = read_shot(path);
+  if (!codes) return codes.error();
+  if (bracket.codes.empty()) {
+    bracket.width = codes->width;
+    bracket.height = codes->height;
+    bracket.levels = codes->levels;
+  } else if (codes->width != bracket.width || codes->height != bracket.height) {
+    return error_at(path.string(), std::to_string(codes->width) + "x" + std::to_string(codes->height) +
+                                       ", but the first shot is " + std::to_string(bracket.width) + "x" +
+                                       std::to_string(bracket.height));
+  } else if (codes->levels != bracket.levels) {
+    return error_at(path.string(), "a " + std::string(codes->levels == kLevels16 ? "16" : "8") +
+                                       "-bit shot among shots of the other depth");
+  }
+  bracket.files.push_back(path.string());
+  bracket.exposures.push_back(exposure);
+  bracket.codes.push_back(std::move(codes->rgb));
+  return {};
+}
+
+}  // namespace
+
+Status validate_bracket(const Bracket& b) {
+  if (b.shots() < 2)
+    return error_at(b.source, "a bracket needs at least two shots, got " + std::to_string(b.shots()));
+  if (b.codes.size() != b.shots() || b.files.size() != b.shots())
+    return error_at(b.source, "shots, files and exposures disagree in number");
+  if (b.levels < 2 || b.levels > 65536) return error_at(b.source, "levels must be 2 … 65536");
+  if (Status s = check_image_size(b.source, b.width, b.height); !s) return s;
+  for (std::size_t j = 0; j < b.shots(); ++j) {
+    const double t = b.exposures[j];
+    if (!std::isfinite(t) || t <= 0)
+      return error_at(b.files[j], "exposure time " + std::to_string(t) + " is not a positive number of seconds");
+    if (j > 0 && t == b.exposures[j - 1])
+      return error_at(b.files[j], "exposure " + seconds(t) + " duplicates the previous shot's");
+    if (j > 0 && t < b.exposures[j - 1])
+      return error_at(b.files[j], "exposure " + seconds(t) + " is shorter than the previous shot's " +
+                                      seconds(b.exposures[j - 1]) + " (shots must be in increasing exposure)");
+    if (b.codes[j].size() != b.pixels() * 3) return error_at(b.files[j], "wrong number of codes for the size");
+  }
+  const std::uint16_t top = static_cast<std::uint16_t>(b.levels - 1);
+  bool any_black = false, any_white = false;
+  for (const auto& shot : b.codes) {
+    for (std::uint16_t z : shot) {
+      if (z > 0 && z < top) return {};
+      any_black |= z == 0;
+      any_white |= z >= top;
+    }
+  }
+  if (any_black && !any_white) return error_at(b.source, "every shot is black (all codes 0): nothing to measure");
+  if (any_white && !any_black) return error_at(b.source, "every shot is white (all codes clipped): nothing to measure");
+  return error_at(b.source, "every code of every shot is black or clipped: nothing to measure");
+}
+
+Result<Bracket> read_bracket(const fs::path& sidecar) {
+  const std::string where = sidecar.string();
+  auto bytes = read_file(sidecar);
+  if (!bytes) return bytes.error();
+  const auto* text = reinterpret_cast<const char*>(bytes->data());
+  const nlohmann::json doc = nlohmann::json::parse(text, text + bytes->size(), nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) return error_at(where, "not valid JSON");
+  if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
+    return error_at(where, "no \"format\": expected \"urushi-bracket 1\"");
+  if (doc["format"] != "urushi-bracket 1")
+    return error_at(where, "format \"" + doc["format"].get<std::string>() + "\" is not \"urushi-bracket 1\"");
+  if (!doc.contains("shots") || !doc["shots"].is_array()) return error_at(where, "no \"shots\" array");
+
+  Bracket bracket;
+  bracket.source = where;
+  const fs::path folder = sidecar.parent_path();
+  const auto& shots = doc["shots"];
+  for (std::size_t j = 0; j < shots.size(); ++j) {
+    const auto& shot = shots[j];
+    const std::string which = where + ": shot " + std::to_string(j + 1);
+    if (!shot.is_object() || !shot.contains("file") || !shot["file"].is_string())
+      return Error{which + ": no \"file\" name"};
+    const std::string file = shot["file"].get<std::string>();
+    if (!shot.contains("exposure_s")) return Error{which + " (" + file + "): exposure_s missing"};
+    if (!shot["exposure_s"].is_number()) return Error{which + " (" + file + "): exposure_s is not a number"};
+    if (Status s = add_shot(bracket, folder / file, shot["exposure_s"].get<double>()); !s) return s.error();
+  }
+  if (Status s = validate_bracket(bracket); !s) return s.error();
+  return bracket;
+}
+
+Result<Bracket> read_jpeg_bracket(const std::vector<fs::path>& jpegs) {
+  Bracket bracket;
+  bracket.source = jpegs.empty() ? "--jpegs" : jpegs.front().string();
+  std::vector<std::pair<double, fs::path>> sorted;
+  for (const fs::path& p : jpegs) {
+    auto format = detect_image_format(p);
+    if (!format) return format.error();
+    if (*format != ImageFormat::Jpeg) return error_at(p.string(), "not a JPEG file (exposures come from EXIF)");
+    auto t = read_jpeg_exposure_time(p);
+    if (!t) return error_at(p.string(), "no EXIF exposure time");
+    sorted.emplace_back(*t, p);
+  }
+  std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [t, p] : sorted)
+    if (Status s = add_shot(bracket, p, t); !s) return s.error();
+  if (Status s = validate_bracket(bracket); !s) return s.error();
+  return bracket;
+}
+
+Status check_rect(const std::string& where, const FrameRect& r, int width, int height) {
+  if (r.width <= 0 || r.height <= 0) return error_at(where, "the rectangle is empty");
+  if (r.x < 0 || r.y < 0 || static_cast<long long>(r.x) + r.width > width ||
+      static_cast<long long>(r.y) + r.height > height)
+    return error_at(where, "rectangle " + std::to_string(r.x) + "," + std::to_string(r.y) + "," +
+                               std::to_string(r.width) + "," + std::to_string(r.height) + " is not inside the " +
+                               std::to_string(width) + "x" + std::to_string(height) + " frame");
+  return {};
+}
+
+}  // namespace urushi
