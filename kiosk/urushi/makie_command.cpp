@@ -1,12 +1,306 @@
 #include "kiosk/urushi/makie_command.h"
 
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "core/base/thread_pool.h"
+#include "core/image/exr.h"
+#include "core/image/image_io.h"
+#include "core/image/png.h"
+#include "core/makie/basis.h"
+#include "core/makie/decompose.h"
+#include "core/makie/photo.h"
+#include "core/makie/texture.h"
+#include "kiosk/urushi/args.h"
+#include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {
+namespace {
 
-int run_makie(const std::vector<std::string>&) {
-  std::fprintf(stderr, "urushi makie: not built yet\n");
-  return 1;
+constexpr const char* kUsage =
+    "usage: urushi makie --photo FILE (--urushi… ) (--metal… ) --out TEXTURE.png [options]\n"
+    "\n"
+    "Decomposes a photo of a makie item into the RGBA texture of paper section 4.2: alpha = p, the fraction "
+    "of\n"
+    "metal (Eq. 4: p = min_l T'_l / m'_l with T' = A^-1 T, m' = A^-1 m, A = [c1 c2 c3]), RGB = the residual\n"
+    "T - p m, the coloured urushi, which the kiosk shades as a Lambertian reflectance.\n"
+    "\n"
+    "  --photo FILE          the item: OpenEXR (linear radiance; alpha 0 = flagged by the HDR merge) or an\n"
+    "                        8/16-bit PNG or JPEG, linearised by --gamma\n"
+    "  --gamma srgb|G        transfer curve of PNG/JPEG photos and samples: the sRGB curve (default) or "
+    "code^G\n"
+    "  --urushi R,G,B        a coloured urushi's colour c_l, linear RGB\n"
+    "  --urushi-sample FILE  ... or the robust mean of a photo of its sample board\n"
+    "  --urushi-rect X,Y,W,H ... or of a rectangle of the item photo (pixels, y = 0 at the top)\n"
+    "                        one to three urushi colours in any mix of the three forms, numbered in order\n"
+    "  --metal R,G,B | --metal-sample FILE | --metal-rect X,Y,W,H   the metal's colour m, likewise (once)\n"
+    "  --white R,G,B | --white-sample FILE | --white-rect X,Y,W,H   a white reference under the same light: "
+    "the\n"
+    "                        residual is divided by it (reflectance, white-balanced) before encoding\n"
+    "  --exposure EV         instead of a white: the residual times 2^EV (default 0: photo units unchanged)\n"
+    "  --max-condition K     refuse colour bases worse conditioned than K (default 50, about 2.3 degrees\n"
+    "                        between two colours)\n"
+    "  --out FILE.png        the texture: RGB = residual in sRGB, alpha = p (linear)\n"
+    "  --exr FILE.exr        also the texture in linear float (same scaled residual, alpha = p)\n"
+    "  --preview FILE.png    photo, alpha and residual side by side, labelled, with the colours used\n"
+    "  --threads N           threads, 0 = one per core (default 0)\n"
+    "\n"
+    "Robust mean: per channel, the mean of the middle half of the sample's pixels, skipping clipped (top "
+    "code)\n"
+    "and flagged (alpha 0) pixels. With fewer than three urushi colours the basis is completed by vectors "
+    "no\n"
+    "urushi reaches (see core/makie/basis.h). Metal outside the cone of the urushi colours is reported and "
+    "Eq. 4\n"
+    "then uses only the components where m' > 0.\n";
+
+// The colour options that may repeat (one to three urushi); everything else goes through Args.
+constexpr const char* kUrushiForms[] = {"urushi", "urushi-sample", "urushi-rect"};
+
+struct ColourSource {
+  std::string option;  // "urushi-rect", "metal", ...
+  std::string value;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
+}
+
+// Comma-separated numbers; nullopt unless exactly `count` finite ones.
+template <class T>
+std::optional<std::vector<T>> parse_list(const std::string& text, std::size_t count) {
+  std::vector<T> out;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (true) {
+    T v{};
+    auto [next, ec] = std::from_chars(p, end, v);
+    if (ec != std::errc() || next == p) return std::nullopt;
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(v)) return std::nullopt;
+    }
+    out.push_back(v);
+    p = next;
+    if (p == end) break;
+    if (*p != ',') return std::nullopt;
+    ++p;
+  }
+  if (out.size() != count) return std::nullopt;
+  return out;
+}
+
+struct Loader {
+  std::string command;
+  TransferCurve transfer;
+  const ImageRgbaF* photo;
+  std::string photo_path;
+
+  Error fail(const ColourSource& s, const std::string& problem) const {
+    return Error{command + ": --" + s.option + " " + s.value + ": " + problem};
+  }
+
+  // The colour a --X, --X-sample or --X-rect option names, linear RGB.
+  Result<glm::vec3> colour(const ColourSource& s) const {
+    const bool sample = ends_with(s.option, "-sample"), rect = ends_with(s.option, "-rect");
+    if (sample) {
+      auto image = read_linear_photo(s.value, transfer);
+      if (!image) return Error{command + ": --" + s.option + " " + image.error().message};
+      return robust_mean(*image, std::nullopt, command + ": --" + s.option + " " + s.value);
+    }
+    if (rect) {
+      auto v = parse_list<int>(s.value, 4);
+      if (!v) return fail(s, "expects X,Y,W,H (whole numbers)");
+      return robust_mean(*photo, PixelRect{(*v)[0], (*v)[1], (*v)[2], (*v)[3]},
+                         command + ": --" + s.option + " " + s.value + " in " + photo_path);
+    }
+    // A typed colour: strict about the problems a typo causes.
+    auto v = parse_list<float>(s.value, 3);  // NaN and infinity are refused here
+    if (!v) return fail(s, "expects three finite numbers R,G,B (linear)");
+    const glm::vec3 c((*v)[0], (*v)[1], (*v)[2]);
+    if (c.x < 0 || c.y < 0 || c.z < 0) return fail(s, "a colour cannot be negative");
+    if (c.x + c.y + c.z <= 0) return fail(s, "a colour cannot be black");
+    return c;
+  }
+};
+
+}  // namespace
+
+int run_makie(const std::vector<std::string>& argv) {
+  const std::string command = "urushi makie";
+  auto fail = [](const Error& e) {
+    std::fprintf(stderr, "%s\n", e.message.c_str());
+    return 1;
+  };
+  if (std::find(argv.begin(), argv.end(), "--help") != argv.end()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  // Pull the repeatable urushi options out (in order) before Args, which allows each option once.
+  std::vector<ColourSource> urushi;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const bool repeatable = std::any_of(std::begin(kUrushiForms), std::end(kUrushiForms),
+                                        [&](const char* f) { return argv[i] == std::string("--") + f; });
+    if (!repeatable) {
+      rest.push_back(argv[i]);
+      continue;
+    }
+    if (i + 1 >= argv.size()) return fail(Error{command + ": " + argv[i] + " needs a value"});
+    urushi.push_back({argv[i].substr(2), argv[i + 1]});
+    ++i;
+  }
+  auto args = Args::parse(command, rest,
+                          {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample",
+                           "white-rect", "exposure", "max-condition", "out", "exr", "preview", "threads"},
+                          {});
+  if (!args) return fail(args.error());
+  const auto start = std::chrono::steady_clock::now();
+
+  const std::string photo_path = args->text("photo").value_or("");
+  const std::string out = args->text("out").value_or("");
+  const std::string exr = args->text("exr").value_or("");
+  const std::string preview = args->text("preview").value_or("");
+  if (photo_path.empty()) return fail(Error{command + ": --photo FILE is required"});
+  if (out.empty()) return fail(Error{command + ": --out FILE.png is required"});
+  if (!ends_with(out, ".png")) return fail(args->error("out", "'" + out + "' must end in .png"));
+  if (!exr.empty() && !ends_with(exr, ".exr"))
+    return fail(args->error("exr", "'" + exr + "' must end in .exr"));
+  if (!preview.empty() && !ends_with(preview, ".png"))
+    return fail(args->error("preview", "'" + preview + "' must end in .png"));
+  if (urushi.empty() || urushi.size() > 3)
+    return fail(Error{
+        command + ": give one to three urushi colours (--urushi, --urushi-sample or --urushi-rect), got " +
+        std::to_string(urushi.size())});
+  auto pick_one = [&](const std::string& name, bool required) -> Result<std::optional<ColourSource>> {
+    std::optional<ColourSource> found;
+    for (const std::string& form : {name, name + "-sample", name + "-rect"})
+      if (auto v = args->text(form)) {
+        if (found)
+          return Error{command + ": give only one of --" + name + ", --" + name + "-sample, --" + name +
+                       "-rect"};
+        found = ColourSource{form, *v};
+      }
+    if (!found && required)
+      return Error{command + ": the metal's colour is required (--metal, --metal-sample or --metal-rect)"};
+    return found;
+  };
+  auto metal_source = pick_one("metal", true);
+  if (!metal_source) return fail(metal_source.error());
+  auto white_source = pick_one("white", false);
+  if (!white_source) return fail(white_source.error());
+  if (*white_source && args->text("exposure"))
+    return fail(args->error("exposure", "and a white reference exclude each other"));
+  auto threads = args->integer("threads", 0, 0, 256);
+  if (!threads) return fail(threads.error());
+  auto exposure = args->number("exposure", 0.0f, -64.0f, 64.0f);
+  if (!exposure) return fail(exposure.error());
+  auto max_condition = args->number("max-condition", kMaxMakieCondition, 1.0f, 1e6f);
+  if (!max_condition) return fail(max_condition.error());
+
+  auto transfer = parse_transfer_curve(command + ": --gamma", args->text("gamma").value_or("srgb"));
+  if (!transfer) return fail(transfer.error());
+  auto format = detect_image_format(photo_path);
+  if (!format) return fail(error_at(command + ": --photo", format.error().message));
+  if (*format == ImageFormat::OpenExr && args->text("gamma"))
+    return fail(
+        args->error("gamma", "applies to PNG/JPEG photos; " + photo_path + " is OpenEXR, linear already"));
+
+  // Stages weighted by rough cost; reading and writing files dominate big photos.
+  Progress progress("makie", 100);
+  auto photo = read_linear_photo(photo_path, *transfer);
+  if (!photo) return fail(error_at(command + ": --photo", photo.error().message));
+  progress.advance(30);
+
+  const Loader loader{command, *transfer, &*photo, photo_path};
+  MakieColours colours;
+  for (const ColourSource& s : urushi) {
+    auto c = loader.colour(s);
+    if (!c) return fail(c.error());
+    colours.urushi.push_back(*c);
+  }
+  auto metal = loader.colour(**metal_source);
+  if (!metal) return fail(metal.error());
+  colours.metal = *metal;
+  glm::vec3 scale(std::exp2(*exposure));
+  if (*white_source) {
+    auto white = loader.colour(**white_source);
+    if (!white) return fail(white.error());
+    if (!(white->x > 0 && white->y > 0 && white->z > 0))
+      return fail(loader.fail(**white_source, "a white reference needs every channel above zero"));
+    scale = 1.0f / *white;
+  }
+  auto basis = make_makie_basis(colours, *max_condition, command);
+  if (!basis) return fail(basis.error());
+  progress.advance(5);
+
+  ThreadPool pool(static_cast<unsigned>(*threads));
+  const auto decompose_start = std::chrono::steady_clock::now();
+  // In place unless the preview still needs the photo.
+  ImageRgbaF kept_photo;
+  if (!preview.empty()) kept_photo = *photo;
+  const int width = photo->width(), height = photo->height();
+  ImageRgbaF& decomposition = *photo;
+  decompose_makie(decomposition, *basis, decomposition, pool);
+  const double decompose_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - decompose_start).count();
+  progress.advance(10);
+
+  // Every output is made in memory first and written only then, and a failed write removes what this run
+  // already wrote: a bad destination never leaves a texture without its EXR or preview.
+  struct Output {
+    std::string path;
+    std::function<Status()> write;
+  };
+  const ImageRgba8 texture = makie_texture(decomposition, scale, pool);
+  std::vector<Output> outputs{{out, [&] { return write_png(out, texture); }}};
+  ImageRgbaF texture_linear;
+  if (!exr.empty()) {
+    texture_linear = makie_texture_linear(decomposition, scale, pool);
+    outputs.push_back({exr, [&] { return write_exr(exr, texture_linear, ExrPixelType::Float); }});
+  }
+  ImageRgba8 preview_picture;
+  if (!preview.empty()) {
+    preview_picture = makie_preview(kept_photo, decomposition, *basis, scale);
+    outputs.push_back({preview, [&] { return write_png(preview, preview_picture); }});
+  }
+  progress.advance(15);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (Status s = outputs[i].write(); !s) {
+      for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(outputs[j].path);
+      return fail(error_at(command, s.error().message));
+    }
+    progress.advance(40 / outputs.size());
+  }
+
+  std::string used;
+  auto append = [&](const std::string& name, glm::vec3 c) {
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "%s%s=%.4g,%.4g,%.4g", used.empty() ? "" : " ", name.c_str(), c.x,
+                  c.y, c.z);
+    used += buffer;
+  };
+  for (std::size_t l = 0; l < colours.urushi.size(); ++l)
+    append("c" + std::to_string(l + 1), colours.urushi[l]);
+  append("m", colours.metal);
+  std::string cone;
+  for (int l : basis->outside_cone) cone += (cone.empty() ? "" : ",") + std::to_string(l + 1);
+  if (!cone.empty()) cone = " metal outside the urushi cone (m'<=0 for c" + cone + ": left out of Eq. 4)";
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr,
+               "%s: wrote %s (%dx%d, %s, condition %.3g, metal on %.1f%% of texels,%s decomposition %.1f ms, "
+               "total %.0f ms, %u threads)\n",
+               command.c_str(), out.c_str(), width, height, used.c_str(), basis->condition,
+               100.0 * metal_share(decomposition), cone.empty() ? "" : (cone + ",").c_str(), decompose_ms,
+               total_ms, pool.size());
+  return 0;
 }
 
 }  // namespace urushi::cli

@@ -1,0 +1,136 @@
+// `urushi makie` seen from the shell, on fixtures/decompose: a good run writes the texture, its EXR and the
+// preview with p close to the truth; bad input gives one line on stderr naming the option or file, a non-zero
+// exit and no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/image/exr.h"
+#include "core/image/png.h"
+#include "tests/makie/fixture_colours.h"
+#include "tests/makie/synthetic_item.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code;
+  std::string err;
+};
+
+fs::path scratch() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path d =
+      fs::path(URUSHI_TEST_OUTPUT) / "makie" / (std::string(info->test_suite_name()) + "." + info->name());
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string fixture(const std::string& name) {
+  return std::string(URUSHI_FIXTURES) + "/decompose/" + name;
+}
+
+CommandResult makie(const std::string& args) {
+  const fs::path err = scratch() / "stderr.txt";
+  const std::string command = std::string(URUSHI_BINARY) + " makie " + args + " >/dev/null 2>" + err.string();
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
+}
+
+const std::string kSamples = " --urushi-sample " + fixture("red_sample.png") + " --urushi-sample " +
+                             fixture("green_sample.png") + " --urushi-sample " + fixture("white_sample.png");
+
+TEST(MakieCli, DecomposesTheFixture) {
+  const fs::path out = scratch() / "texture.png", exr = scratch() / "texture.exr",
+                 preview = scratch() / "preview.png";
+  fs::remove(out), fs::remove(exr), fs::remove(preview);
+  const CommandResult r =
+      makie("--photo " + fixture("item.png") + kSamples + " --metal-rect " + testing::kFixtureGoldRect +
+            " --out " + out.string() + " --exr " + exr.string() + " --preview " + preview.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("96x64"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("condition"), std::string::npos) << r.err;
+  auto texture = read_png(out);
+  ASSERT_TRUE(texture.ok()) << texture.error().message;
+  auto linear = read_exr(exr);
+  ASSERT_TRUE(linear.ok()) << linear.error().message;
+  ASSERT_TRUE(read_png(preview).ok());
+  const auto truth = testing::make_item(
+      testing::kFixtureWidth, testing::kFixtureHeight,
+      {testing::kFixtureRed, testing::kFixtureGreen, testing::kFixtureWhite}, testing::kFixtureGold);
+  // The photo is 8-bit sRGB and the colours come from 16×16 samples with 2 % noise: p within a few codes.
+  double error = 0;
+  for (std::size_t k = 0; k < truth.p.size(); ++k) {
+    error += std::abs(texture->data()[k].a / 255.0 - truth.p[k]);
+    EXPECT_NEAR(linear->data()[k].a, texture->data()[k].a / 255.0, 0.5 / 255 + 1e-6);
+  }
+  const double mean = error / static_cast<double>(truth.p.size());
+  RecordProperty("mean_p_error", std::to_string(mean));
+  EXPECT_LT(mean, 0.02);
+}
+
+TEST(MakieCli, TypedColoursAndOneUrushiRect) {
+  const fs::path out = scratch() / "texture.png";
+  fs::remove(out);
+  const CommandResult r =
+      makie("--photo " + fixture("item.png") + " --urushi-rect " + testing::kFixtureRedRect +
+            " --urushi 0.04,0.22,0.03 --urushi 0.55,0.53,0.48 --metal 0.85,0.62,0.22 --out " + out.string() +
+            " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+void expect_one_line_failure(const std::string& args, const std::vector<std::string>& must_mention) {
+  const fs::path dir = scratch();
+  const fs::path out = dir / "never.png", exr = dir / "never.exr", preview = dir / "never_preview.png";
+  const CommandResult r =
+      makie(args + " --out " + out.string() + " --exr " + exr.string() + " --preview " + preview.string());
+  EXPECT_NE(r.exit_code, 0) << args;
+  for (const std::string& m : must_mention)
+    EXPECT_NE(r.err.find(m), std::string::npos) << args << "\nstderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(exr));
+  EXPECT_FALSE(fs::exists(preview));
+}
+
+TEST(MakieCli, BadInputIsOneLineAndNoOutput) {
+  const std::string photo = " --photo " + fixture("item.png");
+  const std::string metal = " --metal 0.85,0.62,0.22";
+  expect_one_line_failure(photo + " --urushi -0.1,0.2,0.3" + metal, {"--urushi -0.1,0.2,0.3", "negative"});
+  expect_one_line_failure(photo + " --urushi nan,0.2,0.3" + metal, {"--urushi nan,0.2,0.3", "finite"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal inf,1,1", {"--metal inf,1,1"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1" + metal, {"--urushi 0.4,0.1"});
+  expect_one_line_failure(" --photo " + fixture("truncated.png") + " --urushi 0.4,0.1,0.1" + metal,
+                          {"truncated.png"});
+  expect_one_line_failure(" --photo /nonexistent/item.png --urushi 0.4,0.1,0.1" + metal,
+                          {"/nonexistent/item.png"});
+  expect_one_line_failure(photo + " --urushi-sample " + fixture("truncated.png") + metal,
+                          {"--urushi-sample", "truncated.png"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal-rect 90,60,10,10",
+                          {"--metal-rect 90,60,10,10", "item.png", "not inside", "96x64"});
+  expect_one_line_failure(photo + " --urushi-rect 0,0,5 " + metal, {"--urushi-rect 0,0,5"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --urushi 0.4,0.101,0.1" + metal,
+                          {"urushi 1", "urushi 2", "condition number"});
+  expect_one_line_failure(photo + metal, {"one to three urushi"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1", {"metal"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal 1,1,1 --metal-rect 1,1,9,9",
+                          {"only one of --metal"});
+}
+
+}  // namespace
+}  // namespace urushi
