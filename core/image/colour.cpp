@@ -1,6 +1,8 @@
 #include "core/image/colour.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -70,11 +72,36 @@ const std::array<float, 256>& srgb8_to_linear_table() {
   return table;
 }
 
+// The code is the number of thresholds ≤ x. Instead of a binary search, the float's top 16 bits (exponent and
+// 7 mantissa bits: intervals 2^−7 wide relative to x) index the count at the interval's lower end, and at most
+// two thresholds can follow inside it (near 1 they are 0.9 % apart, wider than an interval).
+namespace {
+constexpr int kIntervalShift = 16;
+constexpr std::uint32_t kOneKey = 0x3F800000u >> kIntervalShift;  // the key of 1.0f: everything above is 255
+
+const std::array<std::uint8_t, kOneKey>& srgb8_interval_codes() {
+  static const std::array<std::uint8_t, kOneKey> codes = [] {
+    const auto& thresholds = srgb8_thresholds();
+    std::array<std::uint8_t, kOneKey> c{};
+    for (std::uint32_t key = 0; key < kOneKey; ++key) {
+      const float lower = std::bit_cast<float>(key << kIntervalShift);
+      c[key] = static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), lower) -
+                                         thresholds.begin());
+    }
+    return c;
+  }();
+  return codes;
+}
+}  // namespace
+
 std::uint8_t linear_to_srgb8(float linear) {
   if (!(linear > 0.0f)) return 0;  // also NaN
+  const std::uint32_t key = std::bit_cast<std::uint32_t>(linear) >> kIntervalShift;
+  if (key >= kOneKey) return 255;
   const auto& thresholds = srgb8_thresholds();
-  return static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), linear) -
-                                   thresholds.begin());
+  unsigned code = srgb8_interval_codes()[key];
+  while (code < 255 && thresholds[code] <= linear) ++code;
+  return static_cast<std::uint8_t>(code);
 }
 
 ImageRgbaF to_linear(const ImageRgba8& image) {

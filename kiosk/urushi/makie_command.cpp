@@ -23,6 +23,11 @@
 namespace urushi::cli {
 namespace {
 
+// The reflectance of a gold or silver finish in its strongest channel: what stands in for a white reference when
+// an HDR photo comes without one.
+constexpr float kMetalReflectance = 0.9f;
+
+
 constexpr const char* kUsage =
     "usage: urushi makie --photo FILE (--urushi… ) (--metal… ) --out TEXTURE.png [options]\n"
     "\n"
@@ -43,7 +48,9 @@ constexpr const char* kUsage =
     "  --white R,G,B | --white-sample FILE | --white-rect X,Y,W,H   a white reference under the same light: "
     "the\n"
     "                        residual is divided by it (reflectance, white-balanced) before encoding\n"
-    "  --exposure EV         instead of a white: the residual times 2^EV (default 0: photo units unchanged)\n"
+    "  --exposure EV         instead of a white: the residual times 2^EV (default for PNG/JPEG photos: 0,\n"
+    "                        photo units unchanged; for OpenEXR radiance, whose units are the camera's, the\n"
+    "                        metal's strongest channel is taken as 90% of white)\n"
     "  --max-condition K     refuse colour bases worse conditioned than K (default 50, about 2.3 degrees\n"
     "                        between two colours)\n"
     "  --out FILE.png        the texture: RGB = residual in sRGB, alpha = p (linear)\n"
@@ -235,6 +242,13 @@ int run_makie(const std::vector<std::string>& argv) {
     if (!(white->x > 0 && white->y > 0 && white->z > 0))
       return fail(loader.fail(**white_source, "a white reference needs every channel above zero"));
     scale = 1.0f / *white;
+  } else if (!args->text("exposure") && *format == ImageFormat::OpenExr) {
+    // A merged radiance image is in the camera's arbitrary units (Debevec's g(mid) = 0), where "unchanged"
+    // means nothing: without a white reference the metal sample stands in for one. Gold and silver finishes
+    // reflect about 90 % in their strongest channel, so that channel is taken as 0.9 of white — one factor for
+    // all channels, which keeps the photo's colour balance (dividing by gold per channel would turn it blue).
+    const float strongest = std::max({colours.metal.x, colours.metal.y, colours.metal.z});
+    scale = glm::vec3(kMetalReflectance / strongest);
   }
   auto basis = make_makie_basis(colours, *max_condition, command);
   if (!basis) return fail(basis.error());
