@@ -53,6 +53,40 @@ CommandResult makie(const std::string& args) {
 const std::string kSamples = " --urushi-sample " + fixture("red_sample.png") + " --urushi-sample " +
                              fixture("green_sample.png") + " --urushi-sample " + fixture("white_sample.png");
 
+// An HDR photo is in the camera's units: without --white or --exposure the metal's strongest channel is taken
+// as 0.9 of white (one factor for all channels), so the texture neither saturates nor depends on the units.
+TEST(MakieCli, ScalesAnHdrPhotoByTheMetal) {
+  const fs::path photo = scratch() / "photo.exr", out = scratch() / "texture.png", exr = scratch() / "texture.exr";
+  const glm::vec3 red(400, 60, 30), metal(2000, 1500, 700);  // camera units, far above 1
+  ImageRgbaF image(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const glm::vec3 t = x < 4 ? red : metal;
+      image.at(x, y) = {t.x, t.y, t.z, 1.0f};
+    }
+  ASSERT_TRUE(write_exr(photo, image, ExrPixelType::Float).ok());
+  const CommandResult r = makie("--photo " + photo.string() + " --urushi 400,60,30 --urushi 20,400,40 --urushi "
+                                "30,40,400 --metal 2000,1500,700 --out " + out.string() + " --exr " +
+                                exr.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto linear = read_exr(exr);
+  ASSERT_TRUE(linear.ok()) << linear.error().message;
+  const float scale = 0.9f / 2000.0f;
+  EXPECT_NEAR(linear->at(0, 0).r, red.x * scale, 1e-5f);
+  EXPECT_NEAR(linear->at(0, 0).g, red.y * scale, 1e-5f);
+  EXPECT_NEAR(linear->at(0, 0).b, red.z * scale, 1e-5f);
+  EXPECT_NEAR(linear->at(0, 0).a, 0.0f, 1e-6f);
+  EXPECT_NEAR(linear->at(7, 0).a, 1.0f, 1e-5f);
+  // --exposure overrides it: 2^0 leaves the camera's units.
+  ASSERT_EQ(makie("--photo " + photo.string() + " --urushi 400,60,30 --urushi 20,400,40 --urushi 30,40,400 "
+                  "--metal 2000,1500,700 --exposure 0 --out " + out.string() + " --exr " + exr.string())
+                .exit_code,
+            0);
+  linear = read_exr(exr);
+  ASSERT_TRUE(linear.ok());
+  EXPECT_NEAR(linear->at(0, 0).r, red.x, 1e-2f);
+}
+
 TEST(MakieCli, DecomposesTheFixture) {
   const fs::path out = scratch() / "texture.png", exr = scratch() / "texture.exr",
                  preview = scratch() / "preview.png";
