@@ -1,6 +1,8 @@
 #include "kiosk/urushi/args.h"
 
+#include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 
 namespace urushi::cli {
@@ -13,6 +15,15 @@ bool parse_float(const std::string& s, float& out) {
 }
 
 }  // namespace
+
+int fail(const Error& error) {
+  std::fprintf(stderr, "%s\n", error.message.c_str());
+  return 1;
+}
+
+bool asks_for_help(const std::vector<std::string>& argv) {
+  return std::find(argv.begin(), argv.end(), "--help") != argv.end();
+}
 
 Result<Args> Args::parse(const std::string& command, const std::vector<std::string>& argv,
                          const std::set<std::string>& options, const std::set<std::string>& flags) {

@@ -14,6 +14,12 @@
 
 namespace urushi::cli {
 
+// A command's failure: the error's one line on stderr, and exit code 1.
+int fail(const Error& error);
+
+// Whether `--help` is among a command's arguments.
+bool asks_for_help(const std::vector<std::string>& argv);
+
 class Args {
  public:
   // `command` prefixes error messages ("urushi render"); `options` take a value, `flags` do not.

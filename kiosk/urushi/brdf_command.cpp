@@ -48,11 +48,6 @@ constexpr const char* kBrdfUsage =
     "  --interpolation cubic|multilinear   (default cubic)\n"
     "  --values log|linear         interpolate log f or f (default log)\n";
 
-int fail(const Error& error) {
-  std::fprintf(stderr, "%s\n", error.message.c_str());
-  return 1;
-}
-
 Result<TableOptions> read_options(const Args& args) {
   TableOptions o;
   if (auto v = args.text("interpolation")) {

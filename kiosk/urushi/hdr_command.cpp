@@ -45,11 +45,6 @@ constexpr const char* kUsage =
     "with file names relative to it and exposures strictly increasing. 8-bit shots have 256 codes, 16-bit PNG\n"
     "shots are binned to 1024. With --jpegs the exposures come from EXIF and the files may be in any order.\n";
 
-int fail(const Error& e) {
-  std::fprintf(stderr, "%s\n", e.message.c_str());
-  return 1;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -186,7 +181,7 @@ int run_hdr(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
-  if (std::find(rest.begin(), rest.end(), "--help") != rest.end()) {
+  if (asks_for_help(rest)) {
     std::fputs(kUsage, stdout);
     return 0;
   }

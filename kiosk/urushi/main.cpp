@@ -55,11 +55,6 @@ constexpr const char* kRenderUsage =
     "  --out FILE            the PNG to write\n"
     "  --frames N            render N timed frames and print median_ms=... (after --warmup K untimed ones)\n";
 
-int fail(const Error& error) {
-  std::fprintf(stderr, "%s\n", error.message.c_str());
-  return 1;
-}
-
 int run_render(const std::string& command, const std::vector<std::string>& argv, bool demo) {
   auto args = Args::parse(command, argv, render_option_names(), render_flag_names());
   if (!args) return fail(args.error());
@@ -111,7 +106,7 @@ int main(int argc, char** argv) {
   }
   std::string command = args[0];
   args.erase(args.begin());
-  bool help = std::find(args.begin(), args.end(), "--help") != args.end();
+  bool help = asks_for_help(args);
   if (command == "brdf") return run_brdf(args);
   if (command == "spheremap") return run_spheremap(args);
   if (command == "hdr") return run_hdr(args);

@@ -141,11 +141,7 @@ struct Loader {
 
 int run_makie(const std::vector<std::string>& argv) {
   const std::string command = "urushi makie";
-  auto fail = [](const Error& e) {
-    std::fprintf(stderr, "%s\n", e.message.c_str());
-    return 1;
-  };
-  if (std::find(argv.begin(), argv.end(), "--help") != argv.end()) {
+  if (asks_for_help(argv)) {
     std::fputs(kUsage, stdout);
     return 0;
   }

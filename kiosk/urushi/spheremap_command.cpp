@@ -102,11 +102,7 @@ Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
 
 int run_spheremap(const std::vector<std::string>& argv) {
   const std::string command = "urushi spheremap";
-  auto fail = [](const Error& e) {
-    std::fprintf(stderr, "%s\n", e.message.c_str());
-    return 1;
-  };
-  if (std::find(argv.begin(), argv.end(), "--help") != argv.end()) {
+  if (asks_for_help(argv)) {
     std::fputs(kUsage, stdout);
     return 0;
   }

@@ -9,17 +9,15 @@
 #include <sstream>
 
 #include "core/image/png.h"
+#include "tests/support/urushi_command.h"
 
 namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code;
-  std::string err;
-  std::string out;
-};
+using testing::CommandResult;
+using testing::slurp;
 
 // Each test gets its own folder: ctest runs the tests of this file as parallel processes.
 fs::path scratch() {
@@ -33,28 +31,12 @@ fs::path scratch() {
   return dir;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CommandResult urushi(const std::string& args) {
-  fs::path err = scratch() / "stderr.txt", out = scratch() / "stdout.txt";
-  std::string command = std::string(URUSHI_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-  int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err), slurp(out)};
-}
+CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
 
 std::string fixture(const std::string& name) { return std::string(URUSHI_FIXTURES) + "/" + name; }
 
 void expect_one_line_failure(const std::string& args, const std::string& must_mention, const fs::path& output) {
-  CommandResult r = urushi(args);
-  EXPECT_NE(r.exit_code, 0) << args;
-  EXPECT_NE(r.err.find(must_mention), std::string::npos) << "stderr: " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
-  EXPECT_FALSE(fs::exists(output)) << output;
+  testing::expect_one_line_failure(urushi(args), args, must_mention, output);
 }
 
 TEST(Cli, RendersTheBowl) {

@@ -12,16 +12,14 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "tests/hdr/synthetic_bracket.h"
+#include "tests/support/urushi_command.h"
 
 namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code;
-  std::string err;
-};
+using testing::CommandResult;
 
 fs::path scratch() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -30,22 +28,10 @@ fs::path scratch() {
   return d;
 }
 
-CommandResult urushi(const std::string& args) {
-  const fs::path err = scratch() / "stderr.txt";
-  const std::string command = std::string(URUSHI_BINARY) + " " + args + " >/dev/null 2>" + err.string();
-  const int status = std::system(command.c_str());
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
-}
+CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
 
 void expect_one_line_failure(const std::string& args, const std::string& must_mention, const fs::path& output) {
-  const CommandResult r = urushi(args);
-  EXPECT_NE(r.exit_code, 0) << args;
-  EXPECT_NE(r.err.find(must_mention), std::string::npos) << "stderr: " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
-  EXPECT_FALSE(fs::exists(output)) << output;
+  testing::expect_one_line_failure(urushi(args), args, must_mention, output);
 }
 
 // A small 5-shot bracket on disk; the sidecar's path.

@@ -13,16 +13,15 @@
 #include "core/image/png.h"
 #include "tests/makie/fixture_colours.h"
 #include "tests/makie/synthetic_item.h"
+#include "tests/support/urushi_command.h"
 
 namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code;
-  std::string err;
-};
+using testing::CommandResult;
+using testing::slurp;
 
 fs::path scratch() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -32,23 +31,11 @@ fs::path scratch() {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string fixture(const std::string& name) {
   return std::string(URUSHI_FIXTURES) + "/decompose/" + name;
 }
 
-CommandResult makie(const std::string& args) {
-  const fs::path err = scratch() / "stderr.txt";
-  const std::string command = std::string(URUSHI_BINARY) + " makie " + args + " >/dev/null 2>" + err.string();
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
-}
+CommandResult makie(const std::string& args) { return testing::run_urushi("makie " + args, scratch()); }
 
 const std::string kSamples = " --urushi-sample " + fixture("red_sample.png") + " --urushi-sample " +
                              fixture("green_sample.png") + " --urushi-sample " + fixture("white_sample.png");
