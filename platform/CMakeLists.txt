@@ -1,1 +1,2 @@
-# platform/: what touches devices (window presentation, cameras). Arrives with the kiosk and capture issues.
+# platform/: what touches devices (window presentation, cameras), each part optional at build time.
+add_subdirectory(present)

@@ -1,0 +1,3 @@
+urushi_module(interaction
+  SOURCES placeholder.cpp
+  DEPENDS urushi::base glm::glm)
