@@ -1,0 +1,164 @@
+#include "core/render/exhibit_renderer.h"
+
+#include <map>
+#include <numbers>
+
+#include "core/brdf/models.h"
+#include "core/raster/framebuffer.h"
+#include "core/raster/rasterizer.h"
+#include "core/spheremap/fast_spheremap.h"
+
+namespace urushi {
+namespace {
+
+constexpr float kInvPi = std::numbers::inv_pi_v<float>;
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool same_lights(std::span<const SphereLight> a, const std::vector<SphereLight>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const SphereLight &x = a[i], &y = b[i];
+    if (x.kind != y.kind || x.direction != y.direction || x.position != y.position || x.colour != y.colour ||
+        x.intensity != y.intensity || x.falloff != y.falloff)
+      return false;
+  }
+  return true;
+}
+
+// Where a light shines from, for the Gouraud lighting of the urushi: exhibit lights are directional or distant
+// points, so both become directions (the sphere maps treat them the same way).
+glm::vec3 towards(const SphereLight& light) {
+  return glm::normalize(light.kind == SphereLight::Kind::kDirectional ? light.direction : light.position);
+}
+
+}  // namespace
+
+BrdfPtr make_coat_brdf(const CoatLayer& coat) {
+  CookTorrance::Params p;
+  p.kd = Rgb(0.0f);
+  p.ks = Rgb(coat.strength);
+  p.roughness = coat.roughness;
+  p.distribution = CookTorrance::Distribution::kGgx;
+  p.shadowing = CookTorrance::Shadowing::kSmith;
+  const float r = (coat.ior - 1.0f) / (coat.ior + 1.0f);
+  p.fresnel.kind = CookTorrance::Fresnel::Kind::kSchlick;
+  p.fresnel.f0 = Rgb(r * r);
+  return std::make_shared<CookTorrance>(p, "urushi clear coat");
+}
+
+struct ExhibitRenderer::Impl {
+  Impl(ThreadPool& p, int size, CoatLayer c)
+      : pool(p), rasterizer(p), map_size(size), coat(c), coat_brdf(make_coat_brdf(c)) {}
+
+  // One BRDF's sphere map and the lights it was made for.
+  struct Map {
+    std::unique_ptr<FastSphereMap> maker;
+    Framebuffer target;
+    Texture texture;
+    std::vector<SphereLight> lights;
+    bool made = false;
+  };
+
+  ThreadPool& pool;
+  Rasterizer rasterizer;
+  int map_size;
+  CoatLayer coat;
+  BrdfPtr coat_brdf;
+  std::map<const Brdf*, Map> maps;
+  Framebuffer frame;
+  RenderTimes times;
+
+  // The map of `brdf` under `lights`, remade only if the lights changed since it was made.
+  const Texture& map_for(const Brdf& brdf, std::span<const SphereLight> lights) {
+    Map& m = maps[&brdf];
+    if (m.made && same_lights(lights, m.lights)) return m.texture;
+    if (!m.maker) {
+      m.maker = std::make_unique<FastSphereMap>(pool);
+      m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+    }
+    m.maker->render(brdf, lights, m.target);
+    // A sphere map made from valid lights and a finite BRDF is a valid picture of map_size².
+    m.texture = *Texture::from_image(FastSphereMap::image(m.target), false, "sphere map");
+    m.lights.assign(lights.begin(), lights.end());
+    m.made = true;
+    ++times.sphere_maps_made;
+    return m.texture;
+  }
+};
+
+ExhibitRenderer::ExhibitRenderer(ThreadPool& pool, int sphere_map_size, CoatLayer coat)
+    : impl_(std::make_unique<Impl>(pool, sphere_map_size, coat)) {}
+ExhibitRenderer::~ExhibitRenderer() = default;
+
+const RenderTimes& ExhibitRenderer::last_times() const { return impl_->times; }
+
+const Texture* ExhibitRenderer::sphere_map(const Brdf* brdf) const {
+  auto it = impl_->maps.find(brdf);
+  return it == impl_->maps.end() || !it->second.made ? nullptr : &it->second.texture;
+}
+
+void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<const SphereLight> lights,
+                             const glm::mat4& view, const glm::mat4& projection, const RenderLook& look, int width,
+                             int height, ImageRgba8& out) {
+  Impl& m = *impl_;
+  m.times = {};
+  auto start = std::chrono::steady_clock::now();
+  const Texture* coat_map = m.coat.strength > 0.0f ? &m.map_for(*m.coat_brdf, lights) : nullptr;
+  std::map<const Brdf*, const Texture*> metal_maps;
+  for (const RenderPiece& piece : pieces)
+    if (piece.metal && !metal_maps.count(piece.metal)) metal_maps[piece.metal] = &m.map_for(*piece.metal, lights);
+  m.times.sphere_maps_ms = m.times.sphere_maps_made > 0 ? ms_since(start) : 0.0;
+
+  start = std::chrono::steady_clock::now();
+  if (m.frame.width() != width || m.frame.height() != height)
+    m.frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF);
+  m.rasterizer.clear(m.frame, look.background, 1.0f);
+
+  DrawState state;
+  state.projection = projection;
+  state.normalize = true;
+  state.depth_test = true;
+  state.depth_func = DepthFunc::kLess;
+  state.clamp_vertex_colour = false;  // HDR: the lights' radiance may exceed 1
+  state.lighting.enabled = true;
+  state.lighting.model_ambient = glm::vec4(look.ambient * kInvPi, 1.0f);
+  state.lighting.material.ambient = {1, 1, 1, 1};
+  state.lighting.material.diffuse = {1, 1, 1, 1};
+  for (const SphereLight& l : lights) {
+    Light light;
+    light.position = glm::vec4(towards(l), 0.0f);
+    light.diffuse = glm::vec4(l.colour * (l.intensity * kInvPi), 1.0f);
+    state.lighting.lights.push_back(light);
+  }
+  TextureUnit& urushi = state.units[0];
+  urushi.env = TexEnv::kModulate;
+  urushi.filter = Filter::kLinearMipmapLinear;
+  TextureUnit& metal = state.units[1];
+  metal.env = TexEnv::kCombineInterpolate;
+  metal.texgen = TexGen::kSphereMap;
+  metal.filter = Filter::kLinear;
+  metal.wrap_s = metal.wrap_t = Wrap::kClampToEdge;
+  TextureUnit& coat = state.units[2];
+  coat.texture = coat_map;
+  coat.env = TexEnv::kAdd;
+  coat.texgen = TexGen::kSphereMap;
+  coat.filter = Filter::kLinear;
+  coat.wrap_s = coat.wrap_t = Wrap::kClampToEdge;
+  for (const RenderPiece& piece : pieces) {
+    if (!piece.mesh || !piece.residual) continue;
+    state.model_view = view * piece.model;
+    urushi.texture = piece.residual;
+    metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
+    m.rasterizer.draw(*piece.mesh, state, m.frame);
+  }
+  m.times.raster_ms = ms_since(start);
+
+  start = std::chrono::steady_clock::now();
+  look.tone.apply(m.frame, out, m.pool);
+  m.times.tone_ms = ms_since(start);
+}
+
+}  // namespace urushi

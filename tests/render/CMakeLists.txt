@@ -1,0 +1,3 @@
+urushi_test(render
+  SOURCES render_test.cpp
+  DEPENDS urushi::render urushi::geometry urushi::brdf)

@@ -1,0 +1,180 @@
+// The kiosk's frame (core/render): the tone mapper's table against the curve it tabulates, and the exhibit
+// renderer's physics — the urushi's Lambertian radiance through the residual texture and Gouraud lighting, the
+// metal's through the sphere map, the coat's highlight — on a sphere whose answer is known.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <bit>
+#include <cmath>
+#include <numbers>
+
+#include "core/brdf/models.h"
+#include "core/geometry/shapes.h"
+#include "core/image/colour.h"
+#include "core/raster/camera.h"
+#include "core/render/exhibit_renderer.h"
+#include "core/render/tone_map.h"
+
+namespace urushi {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+TEST(ToneMap, TableFollowsTheCurveWithinRounding) {
+  for (ToneCurve curve : {ToneCurve::kClamp, ToneCurve::kReinhard, ToneCurve::kAces}) {
+    const ToneMapper tone(0.5f, curve);
+    for (double x = 1e-5; x < 1e3; x *= 1.0007) {
+      const double exact = 255.0 * linear_to_srgb(static_cast<float>(apply_tone_curve(curve, std::exp2(0.5) * x)));
+      EXPECT_NEAR(tone.code(static_cast<float>(x)), exact, 0.5 + 0.15) << tone_curve_name(curve) << " x = " << x;
+    }
+    EXPECT_EQ(tone.code(0.0f), 0);
+    EXPECT_EQ(tone.code(-1.0f), 0);
+    EXPECT_EQ(tone.code(std::nanf("")), 0);
+    EXPECT_EQ(tone.code(std::numeric_limits<float>::infinity()), 255);
+  }
+}
+
+TEST(ToneMap, OneStopOfExposureIsExactlyADoubledInput) {
+  // Keys of x and 2x differ by one in the exponent, and the table is evaluated at interval centres, which
+  // double exactly: the codes must be identical, not just close.
+  const ToneMapper base(0.0f, ToneCurve::kAces), brighter(1.0f, ToneCurve::kAces);
+  for (float x = 1e-4f; x < 100.0f; x *= 1.01f) EXPECT_EQ(brighter.code(x), base.code(2.0f * x)) << x;
+}
+
+TEST(ToneMap, CodesRiseWithRadiance) {
+  const ToneMapper tone(0.0f, ToneCurve::kAces);
+  int previous = 0;
+  for (float x = 1e-6f; x < 1e4f; x *= 1.001f) {
+    EXPECT_GE(tone.code(x), previous) << x;
+    previous = tone.code(x);
+  }
+  EXPECT_EQ(previous, 255);
+}
+
+ImageRgbaF uniform(Rgb rho, float p) {
+  return ImageRgbaF(64, 64, RgbaF{rho.r, rho.g, rho.b, p});
+}
+
+struct SphereScene {
+  Mesh mesh = make_sphere(1.0f, 96, 48);
+  glm::mat4 view = glm::lookAt(glm::vec3(0, 0, 6), glm::vec3(0), glm::vec3(0, 1, 0));
+  glm::mat4 projection = glm::perspective(glm::radians(25.0f), 1.0f, 1.0f, 20.0f);
+  std::vector<SphereLight> lights = {SphereLight{}};  // from the viewer, intensity 1
+  RenderLook look;
+  SphereScene() {
+    look.background = {0, 0, 0, 1};
+    look.ambient = Rgb(0.0f);
+    look.tone = ToneMapper(0.0f, ToneCurve::kClamp);
+  }
+};
+
+ImageRgba8 render_sphere(ThreadPool& pool, const SphereScene& s, const Texture& residual, const Brdf* metal,
+                         CoatLayer coat) {
+  ExhibitRenderer renderer(pool, 256, coat);
+  const RenderPiece piece{&s.mesh, &residual, metal, glm::mat4(1.0f)};
+  ImageRgba8 out;
+  renderer.render({&piece, 1}, s.lights, s.view, s.projection, s.look, 128, 128, out);
+  return out;
+}
+
+TEST(ExhibitRenderer, UrushiIsLambertianRadianceThroughTheResidual) {
+  ThreadPool pool(2);
+  SphereScene s;
+  const Rgb rho(0.8f, 0.4f, 0.1f);
+  const Texture residual = *Texture::from_image(uniform(rho, 0.0f), true);
+  const ImageRgba8 picture = render_sphere(pool, s, residual, nullptr, CoatLayer{.strength = 0.0f});
+  // Facing the light and the viewer: L = ρ/π · I · cos 0.
+  const Rgba8 centre = picture.at(64, 64);
+  EXPECT_NEAR(centre.r, linear_to_srgb8(rho.r / kPi), 1);
+  EXPECT_NEAR(centre.g, linear_to_srgb8(rho.g / kPi), 1);
+  EXPECT_NEAR(centre.b, linear_to_srgb8(rho.b / kPi), 1);
+  EXPECT_EQ(picture.at(2, 2).r, 0) << "background";
+}
+
+TEST(ExhibitRenderer, LambertianMetalThroughTheSphereMapMatchesTheUrushiPath) {
+  // The same Lambertian reflectance once as urushi (residual texture, p = 0) and once as metal (sphere map,
+  // p = 1): the multitexture blend must give the same picture up to interpolation (per-vertex Gouraud against
+  // per-vertex sphere-map coordinates and a bilinear map). Seen from far away, so that the sphere map's distant
+  // viewer holds: up close, sphere-map texgen reflects each vertex's own view ray, and a Lambertian surface
+  // looked up that way is shaded as if its normal were tilted by up to half the view ray's angle off the axis
+  // (the approximation the ray tracer of a later issue measures).
+  ThreadPool pool(2);
+  SphereScene s;
+  s.view = glm::lookAt(glm::vec3(0, 0, 80), glm::vec3(0), glm::vec3(0, 1, 0));
+  s.projection = glm::perspective(glm::radians(1.8f), 1.0f, 70.0f, 90.0f);
+  s.lights[0].direction = glm::normalize(glm::vec3(0.5f, 0.6f, 0.62f));
+  const Rgb rho(0.7f, 0.5f, 0.3f);
+  const Lambert lambert(rho);
+  const Texture as_urushi = *Texture::from_image(uniform(rho, 0.0f), true);
+  const Texture as_metal = *Texture::from_image(uniform(Rgb(0.0f), 1.0f), true);
+  const ImageRgba8 a = render_sphere(pool, s, as_urushi, &lambert, CoatLayer{.strength = 0.0f});
+  const ImageRgba8 b = render_sphere(pool, s, as_metal, &lambert, CoatLayer{.strength = 0.0f});
+  double total = 0;
+  int covered = 0, far = 0;
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 128; ++x) {
+      const int d = std::abs(a.at(x, y).g - b.at(x, y).g);
+      if (a.at(x, y).g == 0 && b.at(x, y).g == 0) continue;
+      ++covered;
+      total += d;
+      far += d > 6;
+    }
+  ASSERT_GT(covered, 2000);
+  EXPECT_LT(total / covered, 1.5) << "mean |difference| in codes";
+  EXPECT_LT(far, covered / 50) << "pixels more than 6 codes apart";
+}
+
+TEST(ExhibitRenderer, CoatAddsAHighlightAtTheMirrorDirection) {
+  ThreadPool pool(2);
+  SphereScene s;
+  const Texture black = *Texture::from_image(uniform(Rgb(0.02f), 0.0f), true);
+  const ImageRgba8 bare = render_sphere(pool, s, black, nullptr, CoatLayer{.strength = 0.0f});
+  const ImageRgba8 coated = render_sphere(pool, s, black, nullptr, CoatLayer{});
+  // Light and viewer both on +z: the highlight sits at the sphere's centre on screen.
+  int brightest = 0, bx = 0, by = 0;
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 128; ++x)
+      if (coated.at(x, y).g > brightest) brightest = coated.at(x, y).g, bx = x, by = y;
+  EXPECT_NEAR(bx, 64, 3);
+  EXPECT_NEAR(by, 64, 3);
+  EXPECT_GT(brightest, bare.at(64, 64).g + 40) << "a glossy coat's highlight stands far above the black lacquer";
+  EXPECT_NEAR(coated.at(64, 20).g, bare.at(64, 20).g, 2) << "away from the highlight the coat adds little";
+}
+
+TEST(ExhibitRenderer, SphereMapsAreRemadeOnlyWhenLightsMove) {
+  ThreadPool pool(2);
+  SphereScene s;
+  const Lambert lambert(Rgb(0.5f));
+  const Texture residual = *Texture::from_image(uniform(Rgb(0.3f), 0.5f), true);
+  ExhibitRenderer renderer(pool, 128);
+  RenderPiece piece{&s.mesh, &residual, &lambert, glm::mat4(1.0f)};
+  ImageRgba8 out;
+  renderer.render({&piece, 1}, s.lights, s.view, s.projection, s.look, 64, 64, out);
+  EXPECT_EQ(renderer.last_times().sphere_maps_made, 2) << "the metal's and the coat's";
+  piece.model = glm::rotate(glm::mat4(1.0f), 0.3f, glm::vec3(0, 1, 0));  // the piece turns, the lights stay
+  renderer.render({&piece, 1}, s.lights, s.view, s.projection, s.look, 64, 64, out);
+  EXPECT_EQ(renderer.last_times().sphere_maps_made, 0);
+  s.lights[0].direction = glm::vec3(0.1f, 0.0f, 1.0f);
+  renderer.render({&piece, 1}, s.lights, s.view, s.projection, s.look, 64, 64, out);
+  EXPECT_EQ(renderer.last_times().sphere_maps_made, 2);
+}
+
+TEST(ExhibitRenderer, SameBitsAtOneAndTwoThreads) {
+  SphereScene s;
+  s.lights[0].direction = glm::normalize(glm::vec3(-0.4f, 0.5f, 0.7f));
+  CookTorrance::Params params;
+  params.kd = Rgb(0.06f, 0.03f, 0.005f);
+  params.ks = Rgb(0.5f, 0.3f, 0.07f);
+  const CookTorrance gold(params);
+  const Texture residual = *Texture::from_image(uniform(Rgb(0.4f, 0.05f, 0.02f), 0.4f), true);
+  ThreadPool one(1), two(2);
+  const ImageRgba8 a = render_sphere(one, s, residual, &gold, CoatLayer{});
+  const ImageRgba8 b = render_sphere(two, s, residual, &gold, CoatLayer{});
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin(),
+                         [](const Rgba8& p, const Rgba8& q) { return p.r == q.r && p.g == q.g && p.b == q.b; }));
+}
+
+}  // namespace
+}  // namespace urushi
