@@ -65,27 +65,39 @@ i32x4 nearest_offsets(const Texture::Level& level, const QuadCoords& q) {
   return wrap_index<wt>(j, level.height) * level.width + wrap_index<ws>(i, level.width);
 }
 
-// Float bilinear: texel centres at half-integers, weights in float.
+// Float bilinear: texel centres at half-integers, weights in float. Offsets and weights are found for the four
+// lanes at once; each lane then filters its four texels as whole RGBA vectors (the same lerps, channel by
+// channel, as a scalar loop would do, so the same bits).
 template <Wrap ws, Wrap wt>
-RgbaF bilinearf(const Texture::Level& level, float s, float t) {
-  float u = std::clamp(s * static_cast<float>(level.width) - 0.5f, -kCoordinateLimit, kCoordinateLimit);
-  float v = std::clamp(t * static_cast<float>(level.height) - 0.5f, -kCoordinateLimit, kCoordinateLimit);
-  if (!(u == u)) u = 0.0f;  // NaN
-  if (!(v == v)) v = 0.0f;
-  float fu = std::floor(u), fv = std::floor(v);
-  float a = u - fu, b = v - fv;
-  i32x4 idx{static_cast<std::int32_t>(fu), static_cast<std::int32_t>(fu) + 1, static_cast<std::int32_t>(fv),
-            static_cast<std::int32_t>(fv) + 1};
-  i32x4 xs = wrap_index<ws>(idx, level.width), ys = wrap_index<wt>(idx, level.height);
-  auto at = [&](int x, int y) { return level.texelsf[static_cast<std::size_t>(y) * level.width + x]; };
-  RgbaF p00 = at(xs[0], ys[2]), p10 = at(xs[1], ys[2]), p01 = at(xs[0], ys[3]), p11 = at(xs[1], ys[3]);
-  auto mix = [&](float c00, float c10, float c01, float c11) {
-    float r0 = c00 + (c10 - c00) * a, r1 = c01 + (c11 - c01) * a;
-    return r0 + (r1 - r0) * b;
-  };
-  return {mix(p00.r, p10.r, p01.r, p11.r), mix(p00.g, p10.g, p01.g, p11.g), mix(p00.b, p10.b, p01.b, p11.b),
-          mix(p00.a, p10.a, p01.a, p11.a)};
-}
+struct BilinearTapsF {
+  BilinearTapsF(const Texture::Level& level, const QuadCoords& q) {
+    const f32x4 zero{};
+    const f32x4 su = q.s * static_cast<float>(level.width) - 0.5f, tv = q.t * static_cast<float>(level.height) - 0.5f;
+    const f32x4 u = su == su ? simd::clamp(su, -kCoordinateLimit, kCoordinateLimit) : zero;  // NaN → 0
+    const f32x4 v = tv == tv ? simd::clamp(tv, -kCoordinateLimit, kCoordinateLimit) : zero;
+    const i32x4 i0 = simd::floor_to_int(u), j0 = simd::floor_to_int(v);
+    const f32x4 a = u - __builtin_convertvector(i0, f32x4), b = v - __builtin_convertvector(j0, f32x4);
+    const i32x4 x0 = wrap_index<ws>(i0, level.width), x1 = wrap_index<ws>(i0 + 1, level.width);
+    const i32x4 row0 = wrap_index<wt>(j0, level.height) * level.width;
+    const i32x4 row1 = wrap_index<wt>(j0 + 1, level.height) * level.width;
+    const i32x4 lanes[4] = {row0 + x0, row0 + x1, row1 + x0, row1 + x1};
+    std::memcpy(offsets, lanes, sizeof offsets);
+    std::memcpy(weight_a, &a, sizeof weight_a);
+    std::memcpy(weight_b, &b, sizeof weight_b);
+  }
+  f32x4 filter(const RgbaF* texels, int k) const {
+    auto load = [&](int tap) {
+      f32x4 p;
+      std::memcpy(&p, &texels[offsets[tap][k]], sizeof p);
+      return p;
+    };
+    const f32x4 p00 = load(0), p10 = load(1), p01 = load(2), p11 = load(3);
+    const f32x4 r0 = p00 + (p10 - p00) * weight_a[k], r1 = p01 + (p11 - p01) * weight_a[k];
+    return r0 + (r1 - r0) * weight_b[k];
+  }
+  alignas(16) std::int32_t offsets[4][4];
+  alignas(16) float weight_a[4], weight_b[4];
+};
 
 void set_lane(QuadTexels& out, int k, const RgbaF& c) {
   out.r[k] = c.r;
@@ -157,17 +169,21 @@ void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, Qua
       MipChoice mip;
       if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
       const Texture::Level& l0 = texture.level(mip.lower);
-      const Texture::Level& l1 = texture.level(mip.upper);
-      for (int k = 0; k < 4; ++k) {
-        if (!(mask & (1u << k))) continue;
-        RgbaF c = bilinearf<ws, wt>(l0, q.s[k], q.t[k]);
-        if (mip.weight != 0.0f) {
-          RgbaF d = bilinearf<ws, wt>(l1, q.s[k], q.t[k]);
-          float f = mip.weight;
-          c = {c.r + (d.r - c.r) * f, c.g + (d.g - c.g) * f, c.b + (d.b - c.b) * f, c.a + (d.a - c.a) * f};
-        }
-        set_lane(out, k, c);
+      const BilinearTapsF<ws, wt> taps0(l0, q);
+      f32x4 px[4];
+      for (int k = 0; k < 4; ++k) px[k] = taps0.filter(l0.texelsf.data(), k);
+      if (mip.weight != 0.0f) {
+        const Texture::Level& l1 = texture.level(mip.upper);
+        const BilinearTapsF<ws, wt> taps1(l1, q);
+        for (int k = 0; k < 4; ++k) px[k] += (taps1.filter(l1.texelsf.data(), k) - px[k]) * mip.weight;
       }
+      // Lanes outside `mask` are filtered too (their offsets are wrapped or clamped, so in range) and ignored.
+      (void)mask;
+      simd::transpose4(px[0], px[1], px[2], px[3]);
+      out.r = px[0];
+      out.g = px[1];
+      out.b = px[2];
+      out.a = px[3];
     }
   }
 }
