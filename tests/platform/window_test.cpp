@@ -1,0 +1,321 @@
+// The GLFW window presenter, opened for real on a private Xvfb with Mesa's software GL (LIBGL_ALWAYS_SOFTWARE=1,
+// as on a kiosk without a GPU): a known frame comes back from GL's buffer (glReadPixels) and from the X server exactly
+// (tolerance 0: a frame of the window's size is copied texel for pixel with GL_NEAREST, no arithmetic touches
+// it), and equals the headless presenter's PNG of the same frame; a smaller frame is letterboxed; a resize, the
+// window manager's close request, mouse, wheel and keys arrive as InputEvents stamped with the caller's clock;
+// and with no display, or an unreachable one, opening fails with one line. Each test starts its own Xvfb (ctest
+// runs each test in its own process) and skips when the binary is missing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <thread>
+
+#include "core/image/png.h"
+#include "platform/present/presenter.h"
+#include "platform/present/window_testing.h"
+#include "xvfb.h"
+
+#if URUSHI_HAVE_GLFW
+#include <GLFW/glfw3.h>
+
+#include "platform/present/glfw_input.h"
+#endif
+
+namespace urushi {
+namespace {
+
+void expect_one_line(const Error& error) {
+  EXPECT_FALSE(error.message.empty());
+  EXPECT_EQ(error.message.find('\n'), std::string::npos) << error.message;
+}
+
+// Sets an environment variable for one scope, restoring the old value (or its absence) afterwards.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value) ::setenv(name, value, 1);
+    else ::unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (old_) ::setenv(name_, old_->c_str(), 1);
+    else ::unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+TEST(NoDisplay, OpeningFailsWithOneLineNamingTheVariables) {
+  ScopedEnv display("DISPLAY", nullptr), wayland("WAYLAND_DISPLAY", nullptr);
+  const auto window = open_window_presenter({});
+  ASSERT_FALSE(window.ok());
+  expect_one_line(window.error());
+#if URUSHI_HAVE_GLFW
+  EXPECT_NE(window.error().message.find("DISPLAY"), std::string::npos) << window.error().message;
+#else
+  EXPECT_NE(window.error().message.find("without GLFW"), std::string::npos) << window.error().message;
+#endif
+}
+
+TEST(NoDisplay, AnUnreachableDisplayFailsWithOneLine) {
+  int number = 59999;  // a display nobody serves
+  while (std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(number))) --number;
+  const std::string name = ":" + std::to_string(number);
+  ScopedEnv display("DISPLAY", name.c_str()), wayland("WAYLAND_DISPLAY", nullptr);
+  const auto window = open_window_presenter({});
+  ASSERT_FALSE(window.ok());
+  expect_one_line(window.error());
+#if URUSHI_HAVE_GLFW
+  EXPECT_NE(window.error().message.find(name), std::string::npos) << window.error().message;
+#endif
+}
+
+#if URUSHI_HAVE_GLFW
+
+TEST(GlfwInput, KeysAndModifiersMapToTheKiosksNames) {
+  using glfw_input::key_from_glfw;
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_LEFT), Key::kLeft);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_RIGHT), Key::kRight);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_UP), Key::kUp);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_DOWN), Key::kDown);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_EQUAL), Key::kPlus);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_KP_ADD), Key::kPlus);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_MINUS), Key::kMinus);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_KP_SUBTRACT), Key::kMinus);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_L), Key::kLight);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_HOME), Key::kHome);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_F), Key::kOverlay);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_ESCAPE), Key::kEscape);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_Q), Key::kQ);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_A), Key::kOther);
+  EXPECT_EQ(key_from_glfw(GLFW_KEY_UNKNOWN), Key::kOther);
+  EXPECT_EQ(glfw_input::modifiers_from_glfw(GLFW_MOD_SHIFT | GLFW_MOD_SUPER), kShift | kSuper);
+  EXPECT_EQ(glfw_input::modifiers_from_glfw(GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_CAPS_LOCK), kControl | kAlt);
+}
+
+#endif
+
+ImageRgba8 test_frame(int width, int height) {
+  ImageRgba8 frame(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      frame.at(x, y) = {std::uint8_t(x * 3), std::uint8_t(y * 5), std::uint8_t((x * 7) ^ (y * 11)),
+                        std::uint8_t(x + y)};  // alpha is data: the window must not blend with it
+  return frame;
+}
+
+// The largest difference of R, G or B between two pictures of one size (-1 if the sizes differ).
+int max_rgb_difference(const ImageRgba8& a, const ImageRgba8& b) {
+  if (a.width() != b.width() || a.height() != b.height()) return -1;
+  int worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Rgba8 p = a.pixels()[i], q = b.pixels()[i];
+    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b)});
+  }
+  return worst;
+}
+
+class Window : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if !URUSHI_HAVE_GLFW
+    GTEST_SKIP() << "urushi was built without GLFW: no window to test";
+#endif
+    const std::string binary = xvfb_testing::find_xvfb();
+    if (binary.empty()) GTEST_SKIP() << "Xvfb is not installed (apt-get install xvfb): the window test is skipped";
+    auto server = xvfb_testing::Xvfb::start(binary, 1024, 768);
+    ASSERT_TRUE(server.ok()) << server.error().message;
+    server_ = std::move(*server);
+    display_.emplace("DISPLAY", server_->display().c_str());
+    wayland_.emplace("WAYLAND_DISPLAY", nullptr);
+    software_.emplace("LIBGL_ALWAYS_SOFTWARE", "1");
+  }
+  void TearDown() override {
+    window_.reset();  // the window goes before its server
+    server_.reset();
+  }
+
+  Presenter& open(glm::ivec2 size) {
+    WindowOptions options;
+    options.title = "urushi test";
+    options.size = size;
+    auto window = open_window_presenter(options);
+    EXPECT_TRUE(window.ok()) << window.error().message;
+    if (!window.ok()) throw std::runtime_error(window.error().message);
+    window_ = std::move(*window);
+    return *window_;
+  }
+
+  // Polls until `wanted` returns true for an event (at most 5 s); every event polled is appended to `seen`.
+  bool poll_until(const std::function<bool(const InputEvent&)>& wanted, std::vector<InputEvent>& seen,
+                  double now = 1.0) {
+    for (int i = 0; i < 500; ++i) {
+      bool found = false;
+      for (const InputEvent& event : window_->poll(now)) {
+        seen.push_back(event);
+        found = found || wanted(event);
+      }
+      if (found) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  std::unique_ptr<xvfb_testing::Xvfb> server_;
+  std::unique_ptr<Presenter> window_;
+  std::optional<ScopedEnv> display_, wayland_, software_;
+};
+
+TEST_F(Window, ShowsTheFrameExactlyAsTheHeadlessPngHasIt) {
+  Presenter& window = open({320, 200});
+  ASSERT_EQ(window.size(), glm::ivec2(320, 200));  // no window manager: the size asked for
+  const ImageRgba8 frame = test_frame(320, 200);
+  ASSERT_TRUE(window_testing::capture_presents(window).ok());
+  ASSERT_TRUE(window.present(frame).ok());
+  window.poll(0);
+
+  const auto drawn = window_testing::last_captured_present(window);
+  ASSERT_TRUE(drawn.ok()) << drawn.error().message;
+  EXPECT_EQ(max_rgb_difference(*drawn, frame), 0);
+  const auto screenshot = window_testing::x11_screenshot(window);
+  ASSERT_TRUE(screenshot.ok()) << screenshot.error().message;
+  EXPECT_EQ(max_rgb_difference(*screenshot, frame), 0);
+
+  const auto folder = std::filesystem::path(URUSHI_TEST_OUTPUT) / "platform" / "window_vs_headless";
+  std::filesystem::remove_all(folder);
+  auto headless = open_headless_presenter(folder, window.size());
+  ASSERT_TRUE(headless.ok());
+  ASSERT_TRUE((*headless)->present(frame).ok());
+  const auto png = read_png(folder / "frame_000000.png");
+  ASSERT_TRUE(png.ok());
+  EXPECT_EQ(max_rgb_difference(*screenshot, *png), 0);
+  if (HasFailure()) (void)write_png(folder / "screenshot.png", *screenshot);
+}
+
+TEST_F(Window, FullScreenTakesTheMonitorsMode) {
+  WindowOptions options;
+  options.fullscreen = true;
+  options.size = {320, 200};  // ignored: the monitor's own mode wins
+  auto window = open_window_presenter(options);
+  ASSERT_TRUE(window.ok()) << window.error().message;
+  window_ = std::move(*window);
+  EXPECT_EQ(window_->size(), glm::ivec2(1024, 768));  // the Xvfb screen
+  const ImageRgba8 frame = test_frame(1024, 768);
+  ASSERT_TRUE(window_->present(frame).ok());
+  const auto shown = window_testing::x11_screenshot(*window_);
+  ASSERT_TRUE(shown.ok()) << shown.error().message;
+  EXPECT_EQ(max_rgb_difference(*shown, frame), 0);
+}
+
+TEST_F(Window, ASmallerFrameIsLetterboxedKeepingItsAspect) {
+  Presenter& window = open({320, 200});
+  // 100x100 into 320x200: scaled by 2 to 200x200, centred, black bars of 60 pixels left and right.
+  const Rgba8 colour{200, 100, 50, 7};
+  ASSERT_TRUE(window.present(ImageRgba8(100, 100, colour)).ok());
+  const auto shown = window_testing::x11_screenshot(window);
+  ASSERT_TRUE(shown.ok()) << shown.error().message;
+  int wrong_bar = 0, wrong_picture = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const Rgba8 p = shown->at(x, y);
+      if (x < 60 || x >= 260) wrong_bar += p.r || p.g || p.b;
+      else wrong_picture += p.r != colour.r || p.g != colour.g || p.b != colour.b;
+    }
+  EXPECT_EQ(wrong_bar, 0);
+  EXPECT_EQ(wrong_picture, 0);
+}
+
+TEST_F(Window, AResizeIsReportedAndFollowed) {
+  Presenter& window = open({320, 200});
+  ASSERT_TRUE(window.present(test_frame(320, 200)).ok());
+  ASSERT_TRUE(window_testing::request_window_size(window, {400, 300}).ok());
+  std::vector<InputEvent> seen;
+  const auto is_resize = [](const InputEvent& e) { return e.kind == InputEvent::Kind::kResize; };
+  ASSERT_TRUE(poll_until(is_resize, seen, 42.5)) << "no kResize within 5 s";
+  const InputEvent resize = *std::find_if(seen.begin(), seen.end(), is_resize);
+  EXPECT_EQ(resize.x, 400);
+  EXPECT_EQ(resize.y, 300);
+  EXPECT_EQ(resize.time_s, 42.5);
+  EXPECT_EQ(window.size(), glm::ivec2(400, 300));
+  const ImageRgba8 frame = test_frame(400, 300);
+  ASSERT_TRUE(window.present(frame).ok());
+  const auto shown = window_testing::x11_screenshot(window);
+  ASSERT_TRUE(shown.ok());
+  EXPECT_EQ(max_rgb_difference(*shown, frame), 0);
+}
+
+TEST_F(Window, TheCloseButtonIsReportedAndTheWindowStays) {
+  Presenter& window = open({160, 120});
+  ASSERT_TRUE(window.present(test_frame(160, 120)).ok());
+  ASSERT_TRUE(window_testing::send_close_request(window).ok());
+  std::vector<InputEvent> seen;
+  ASSERT_TRUE(poll_until([](const InputEvent& e) { return e.kind == InputEvent::Kind::kClose; }, seen))
+      << "no kClose within 5 s";
+  // The kiosk decides: the window is still there and still shows frames.
+  ASSERT_TRUE(window.present(test_frame(160, 120)).ok());
+  const auto shown = window_testing::x11_screenshot(window);
+  ASSERT_TRUE(shown.ok());
+  EXPECT_EQ(max_rgb_difference(*shown, test_frame(160, 120)), 0);
+}
+
+TEST_F(Window, MouseWheelAndKeysBecomeInputEvents) {
+  Presenter& window = open({320, 200});
+  ASSERT_TRUE(window.present(test_frame(320, 200)).ok());
+  using K = InputEvent::Kind;
+  std::vector<InputEvent> seen;
+  const auto wait_for = [&](K kind) {
+    return poll_until([kind](const InputEvent& e) { return e.kind == kind; }, seen, 7.0);
+  };
+  ASSERT_TRUE(window_testing::move_x11_pointer(window, 50, 60).ok());
+  window.poll(7.0);  // (hover moves are not reported, but the position is kept for the press)
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  seen.clear();
+  for (const InputEvent& e : window.poll(7.0)) seen.push_back(e);
+  EXPECT_TRUE(seen.empty()) << "a hover move was reported";
+  ASSERT_TRUE(window_testing::send_x11_button(window, true, 1).ok());
+  ASSERT_TRUE(wait_for(K::kPointerDown));
+  ASSERT_TRUE(window_testing::move_x11_pointer(window, 70, 80).ok());
+  ASSERT_TRUE(wait_for(K::kPointerMove));
+  ASSERT_TRUE(window_testing::send_x11_button(window, false, 1).ok());
+  ASSERT_TRUE(wait_for(K::kPointerUp));
+  ASSERT_TRUE(window_testing::send_x11_button(window, true, 4).ok());  // the wheel, away from the user
+  ASSERT_TRUE(wait_for(K::kScroll));
+  ASSERT_TRUE(window_testing::send_x11_key(window, true, 0xff51 /* XK_Left */, 1 /* ShiftMask */).ok());
+  ASSERT_TRUE(wait_for(K::kKeyDown));
+  ASSERT_TRUE(window_testing::send_x11_key(window, false, 0xff51, 1).ok());
+  ASSERT_TRUE(wait_for(K::kKeyUp));
+  ASSERT_TRUE(window_testing::send_x11_key(window, true, 'q', 4 /* ControlMask */).ok());
+  ASSERT_TRUE(poll_until([](const InputEvent& e) { return e.key == Key::kQ; }, seen, 7.0));
+
+  std::vector<InputEvent> events;
+  for (const InputEvent& e : seen)
+    if (e.kind != K::kPointerMove || events.empty() || events.back().kind != K::kPointerMove) events.push_back(e);
+  ASSERT_EQ(events.size(), 7u);
+  EXPECT_EQ(events[0].kind, K::kPointerDown);
+  EXPECT_EQ(events[0].pointer, 0);
+  EXPECT_EQ(events[0].x, 50);
+  EXPECT_EQ(events[0].y, 60);
+  EXPECT_EQ(events[1].kind, K::kPointerMove);
+  EXPECT_EQ(events[1].x, 70);
+  EXPECT_EQ(events[1].y, 80);
+  EXPECT_EQ(events[2].kind, K::kPointerUp);
+  EXPECT_EQ(events[3].kind, K::kScroll);
+  EXPECT_GT(events[3].y, 0);  // zoom in
+  EXPECT_EQ(events[4].kind, K::kKeyDown);
+  EXPECT_EQ(events[4].key, Key::kLeft);
+  EXPECT_EQ(events[4].modifiers, kShift);
+  EXPECT_EQ(events[5].kind, K::kKeyUp);
+  EXPECT_EQ(events[5].key, Key::kLeft);
+  EXPECT_EQ(events[6].kind, K::kKeyDown);
+  EXPECT_EQ(events[6].key, Key::kQ);
+  EXPECT_EQ(events[6].modifiers, kControl);
+  for (const InputEvent& e : events) EXPECT_EQ(e.time_s, 7.0);
+}
+
+}  // namespace
+}  // namespace urushi
