@@ -1,3 +1,3 @@
 urushi_module(demo
   SOURCES demo_assets.cpp
-  DEPENDS urushi::image glm::glm)
+  DEPENDS urushi::base urushi::image urushi::makie glm::glm)

@@ -6,6 +6,9 @@
 
 #include "core/base/hash.h"
 #include "core/image/colour.h"
+#include "core/makie/basis.h"
+#include "core/makie/decompose.h"
+#include "core/makie/texture.h"
 
 namespace urushi {
 namespace {
@@ -38,32 +41,67 @@ float seigaiha(float u, float v) {
 
 }  // namespace
 
+namespace {
+
+constexpr glm::vec3 kBlack{0.010f, 0.008f, 0.007f};  // linear reflectance of roiro and shu urushi
+constexpr glm::vec3 kRed{0.32f, 0.018f, 0.012f};
+constexpr glm::vec3 kGold{0.90f, 0.62f, 0.22f};       // the gold powder's apparent reflectance under the light
+
+// The pattern at texel (x, y): how much red urushi lies under it (the rest is black) and the gold's coverage p.
+struct PatternTexel {
+  float band, p;
+};
+
+PatternTexel pattern(int x, int y, int size) {
+  float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(size);
+  float v = 1.0f - (static_cast<float>(y) + 0.5f) / static_cast<float>(size);
+  float band = smoothstep(0.30f, 0.305f, v) * (1.0f - smoothstep(0.395f, 0.40f, v));
+  float waves = v > 0.45f && v < 0.95f ? seigaiha(u, v) : 0.0f;
+  // Sprinkled gold: grains whose density fades (bokashi) from the band's edge.
+  float density = 0.85f * std::exp(-std::fabs(v - 0.35f) * 18.0f);
+  float grain =
+      static_cast<float>(hash2(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) & 0xFFFF) / 65535.0f;
+  float sprinkle = grain < density ? 0.6f + 0.4f * grain : 0.0f;
+  return {band, std::clamp(std::max(waves * 0.95f, sprinkle * (1.0f - band)), 0.0f, 1.0f)};
+}
+
+}  // namespace
+
 ImageRgba8 make_demo_makie_texture(int size) {
   ImageRgba8 image(size, size);
-  const float black[3] = {0.010f, 0.008f, 0.007f};  // linear radiance factors of roiro and shu urushi
-  const float red[3] = {0.32f, 0.018f, 0.012f};
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(size);
-      float v = 1.0f - (static_cast<float>(y) + 0.5f) / static_cast<float>(size);
-      float band = smoothstep(0.30f, 0.305f, v) * (1.0f - smoothstep(0.395f, 0.40f, v));
-      float waves = v > 0.45f && v < 0.95f ? seigaiha(u, v) : 0.0f;
-      // Sprinkled gold: grains whose density fades (bokashi) from the band's edge.
-      float density = 0.85f * std::exp(-std::fabs(v - 0.35f) * 18.0f);
-      float grain = static_cast<float>(hash2(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y)) & 0xFFFF) /
-                    65535.0f;
-      float sprinkle = grain < density ? 0.6f + 0.4f * grain : 0.0f;
-      float p = std::clamp(std::max(waves * 0.95f, sprinkle * (1.0f - band)), 0.0f, 1.0f);
+      const PatternTexel t = pattern(x, y, size);
+      const glm::vec3 c = kBlack + (kRed - kBlack) * t.band;
       Rgba8& out = image.at(x, y);
-      float c[3];
-      for (int i = 0; i < 3; ++i) c[i] = black[i] + (red[i] - black[i]) * band;
-      out.r = linear_to_srgb8(c[0]);
-      out.g = linear_to_srgb8(c[1]);
-      out.b = linear_to_srgb8(c[2]);
-      out.a = static_cast<std::uint8_t>(std::lrint(p * 255.0f));
+      out.r = linear_to_srgb8(c.r);
+      out.g = linear_to_srgb8(c.g);
+      out.b = linear_to_srgb8(c.b);
+      out.a = static_cast<std::uint8_t>(std::lrint(t.p * 255.0f));
     }
   }
   return image;
+}
+
+DemoMakiePhoto make_demo_makie_photo(int size) {
+  DemoMakiePhoto photo{ImageRgbaF(size, size), kBlack, kRed, kGold};
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const PatternTexel t = pattern(x, y, size);
+      // Eq. 1: the gold covers p of the texel, the urushi the rest, black and red in the band's share.
+      const glm::vec3 q = (1.0f - t.p) * (kBlack + (kRed - kBlack) * t.band);
+      const glm::vec3 radiance = t.p * kGold + q;
+      photo.radiance.at(x, y) = {radiance.r, radiance.g, radiance.b, 1.0f};
+    }
+  }
+  return photo;
+}
+
+ImageRgbaF make_demo_makie_residual(int size, ThreadPool& pool) {
+  const DemoMakiePhoto photo = make_demo_makie_photo(size);
+  // Two urushi colours: the basis is completed by their cross product (basis.h); well conditioned.
+  const MakieBasis basis = *make_makie_basis(MakieColours{{photo.black, photo.red}, photo.gold});
+  return makie_texture_linear(decompose_makie(photo.radiance, basis, pool), glm::vec3(1.0f), pool);
 }
 
 ImageRgba8 make_demo_sphere_map(int size, glm::vec3 light) {

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/base/thread_pool.h"
 #include "core/image/image.h"
 
 namespace urushi {
@@ -13,6 +14,19 @@ namespace urushi {
 // A size×size makie pattern: black (roiro) ground, a band of red (shu) urushi, waves (seigaiha) and a scatter of
 // sprinkled gold whose density fades at the edges (bokashi). RGB is sRGB-encoded, alpha linear.
 ImageRgba8 make_demo_makie_texture(int size);
+
+// The same pattern as a photograph of the item under a white light of unit irradiance, so that radiance is
+// reflectance (paper Eq. 1: T = p·m + Σ q_l·c_l, with black and red urushi and gold), with the colours the
+// decomposition needs: what a curator would photograph, for the built-in exhibit.
+struct DemoMakiePhoto {
+  ImageRgbaF radiance;  // rows top-down, alpha 1
+  glm::vec3 black, red, gold;
+};
+DemoMakiePhoto make_demo_makie_photo(int size);
+
+// The built-in exhibit's makie texture: the photo above decomposed by the makie pipeline (core/makie, Eqs. 3–4):
+// RGB the residual urushi reflectance (linear), alpha the recovered metal fraction p.
+ImageRgbaF make_demo_makie_residual(int size, ThreadPool& pool);
 
 // A size×size sphere map (FIXED_FUNCTION.md's layout; rows top-down, as files store them) of a gold metallic
 // finish lit from `light` (eye space, towards the light), sRGB-encoded. Texels outside the unit disc repeat the

@@ -1,0 +1,3 @@
+urushi_test(demo
+  SOURCES demo_test.cpp
+  DEPENDS urushi::demo)
