@@ -80,8 +80,13 @@ struct ExhibitRenderer::Impl {
       m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
     }
     m.maker->render(brdf, lights, m.target);
+    ImageRgbaF picture = FastSphereMap::image(m.target);
+    // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
+    // own map does not: it reflects at the surface).
+    if (&brdf != coat_brdf.get() && coat.tint != Rgb(1.0f))
+      for (RgbaF& p : picture.pixels()) p = {p.r * coat.tint.r, p.g * coat.tint.g, p.b * coat.tint.b, p.a};
     // A sphere map made from valid lights and a finite BRDF is a valid picture of map_size².
-    m.texture = *Texture::from_image(FastSphereMap::image(m.target), false, "sphere map");
+    m.texture = *Texture::from_image(picture, false, "sphere map");
     m.lights.assign(lights.begin(), lights.end());
     m.made = true;
     ++times.sphere_maps_made;
@@ -124,13 +129,13 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   state.depth_func = DepthFunc::kLess;
   state.clamp_vertex_colour = false;  // HDR: the lights' radiance may exceed 1
   state.lighting.enabled = true;
-  state.lighting.model_ambient = glm::vec4(look.ambient * kInvPi, 1.0f);
+  state.lighting.model_ambient = glm::vec4(look.ambient * m.coat.tint * kInvPi, 1.0f);
   state.lighting.material.ambient = {1, 1, 1, 1};
   state.lighting.material.diffuse = {1, 1, 1, 1};
   for (const SphereLight& l : lights) {
     Light light;
     light.position = glm::vec4(towards(l), 0.0f);
-    light.diffuse = glm::vec4(l.colour * (l.intensity * kInvPi), 1.0f);
+    light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
     state.lighting.lights.push_back(light);
   }
   TextureUnit& urushi = state.units[0];

@@ -40,6 +40,7 @@ struct CoatLayer {
   float ior = 1.5f;
   float roughness = 0.06f;
   float strength = 1.0f;  // 0: no coat
+  Rgb tint{1.0f};         // the coat's transmittance (a yellowish varnish): scales the urushi and metal below
 };
 
 // The coat as a BRDF: GGX with Smith shadowing and Schlick Fresnel from F0 = ((n − 1)/(n + 1))², no diffuse part.

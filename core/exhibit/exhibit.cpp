@@ -1,0 +1,32 @@
+#include "core/exhibit/exhibit.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace urushi {
+
+glm::mat4 placement_matrix(const Placement& p) {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), p.position);
+  m = glm::rotate(m, glm::radians(p.rotation_deg.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(p.rotation_deg.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(p.rotation_deg.x), glm::vec3(1, 0, 0));
+  return glm::scale(m, p.scale);
+}
+
+std::vector<Light> default_lights() {
+  Light key;
+  key.direction = {0.6f, 0.9f, 0.8f};
+  key.colour = {1.0f, 0.92f, 0.8f};
+  key.intensity = 2.5f;
+  Light fill;
+  fill.direction = {-0.8f, 0.4f, 0.3f};
+  fill.colour = {0.75f, 0.85f, 1.0f};
+  fill.intensity = 0.6f;
+  return {key, fill};
+}
+
+const std::vector<std::string>& exhibit_shape_names() {
+  static const std::vector<std::string> names = {"bowl", "box", "box-body", "box-lid", "cup", "tray", "sphere", "quad"};
+  return names;
+}
+
+}  // namespace urushi

@@ -1,0 +1,338 @@
+// Exhibit files: good files read into exactly the expected Exhibit (defaults filled in), every kind of bad file
+// refused with one line naming the file, the key and the problem, paths resolved against the exhibit's folder,
+// the texture memory budget checked from headers alone, the built-in exhibit equal to exhibits/builtin.json,
+// and every exhibit in exhibits/ reading and loading.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/exhibit/builtin.h"
+#include "core/exhibit/image_header.h"
+#include "core/exhibit/load.h"
+#include "core/exhibit/parse.h"
+#include "core/image/colour.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kFixtures = fs::path(URUSHI_FIXTURES) / "exhibit";
+const fs::path kExhibits = fs::path(URUSHI_EXHIBITS);
+
+glm::vec3 srgb(unsigned code) {
+  return {srgb8_to_linear(static_cast<std::uint8_t>(code >> 16)), srgb8_to_linear(static_cast<std::uint8_t>(code >> 8)),
+          srgb8_to_linear(static_cast<std::uint8_t>(code))};
+}
+
+Exhibit read_ok(const fs::path& path) {
+  auto e = read_exhibit(path);
+  EXPECT_TRUE(e.ok()) << (e.ok() ? "" : e.error().message);
+  return e.ok() ? *e : Exhibit{};
+}
+
+TEST(Parse, MinimalFileGetsEveryDefault) {
+  const fs::path file = kFixtures / "good/minimal.json";
+  Exhibit expected;
+  expected.source = file;
+  Piece bowl;
+  bowl.name = "piece 1";
+  bowl.shape = "bowl";
+  expected.pieces = {bowl};
+  expected.lights = default_lights();
+  const Exhibit e = read_ok(file);
+  EXPECT_EQ(e, expected);
+  // The documented defaults (docs/exhibit.md), spelled out once more so that a silent change shows up here.
+  EXPECT_EQ(e.attract.turntable_speed_deg_s, 5.6f);
+  EXPECT_EQ(e.attract.resume_delay_s, 3.0f);
+  EXPECT_EQ(e.attract.idle_timeout_s, 90.0f);
+  EXPECT_EQ(e.coat.ior, 1.5f);
+  EXPECT_EQ(e.pieces[0].texture, TextureKind::kBuiltin);
+  EXPECT_EQ(e.pieces[0].brdf, "gold-metallic-paint");
+  EXPECT_EQ(e.tone_mapping, ToneMapping::kAces);
+  EXPECT_EQ(e.kiosk.quit, (KeyChord{true, true, true, false, "q"}));
+  EXPECT_EQ(e.kiosk.frame_size, glm::ivec2(1280, 720));
+  EXPECT_TRUE(e.kiosk.fullscreen);
+}
+
+TEST(Parse, FullFileSetsEveryKey) {
+  const fs::path file = kFixtures / "good/full.json";
+  const fs::path assets = (kFixtures / "assets").lexically_normal();
+  Exhibit x;
+  x.source = file;
+  x.title = "Inro with autumn grasses";
+  x.caption = "Edo period, 18th century.\nGold and silver hiramakie on black urushi.";
+  Piece a;
+  a.name = "case";
+  a.mesh = assets / "cube.obj";
+  a.placement = {{0.01f, 0.02f, -0.03f}, {90.0f, 45.0f, -10.0f}, glm::vec3(0.05f)};
+  a.texture = TextureKind::kFile;
+  a.texture_file = assets / "makie.png";
+  a.urushi = srgb(0x200000);
+  a.brdf = "silver-metallic-paint";
+  Piece b;
+  b.name = "stand";
+  b.shape = "tray";
+  b.placement.scale = {1.0f, 0.5f, 2.0f};
+  b.texture = TextureKind::kNone;
+  b.urushi = {0.5f, 0.25f, 0.125f};
+  b.brdf = "gold-paint";
+  Piece c;
+  c.name = "piece 3";
+  c.shape = "box-lid";
+  c.texture = TextureKind::kFile;
+  c.texture_file = assets / "makie.jpg";
+  Piece d;
+  d.name = "piece 4";
+  d.shape = "cup";
+  x.pieces = {a, b, c, d};
+  x.coat = {1.6f, 0.8f, srgb(0xfff0c0)};
+  Light head;
+  head.frame = Light::Frame::kCamera;
+  head.direction = {0, 0, 1};
+  head.intensity = 3.0f;
+  Light lamp;
+  lamp.kind = Light::Kind::kPoint;
+  lamp.position = {1, 2, 3};
+  lamp.colour = {1.0f, 0.5f, 0.25f};
+  lamp.intensity = 20.0f;
+  lamp.falloff = {1.0f, 0.0f, 0.5f};
+  x.lights = {head, lamp};
+  x.camera = {40.0f, {0.0f, 0.1f, 0.0f}, 30.0f, 10.0f, 0.8f, {-90.0f, 90.0f}, {0.0f, 60.0f}, {0.5f, 2.0f}};
+  x.background = srgb(0x102030);
+  x.exposure_ev = -1.5f;
+  x.tone_mapping = ToneMapping::kReinhard;
+  x.attract = {-10.0f, 5.0f, 2.0f, 120.0f, 4.0f};
+  x.kiosk = {{1920, 1080}, false, true, 64, KeyChord{true, false, false, true, "f12"}};
+  EXPECT_EQ(read_ok(file), x);
+}
+
+TEST(Parse, PathsResolveAgainstTheExhibitsFolder) {
+  // The fixture names "../../assets/...", which exists only relative to its own folder, not to the test's.
+  const Exhibit e = read_ok(kFixtures / "good/nested/relative.json");
+  ASSERT_EQ(e.pieces.size(), 1u);
+  EXPECT_EQ(e.pieces[0].mesh, (kFixtures / "assets/cube.obj").lexically_normal());
+  EXPECT_EQ(e.pieces[0].texture_file, (kFixtures / "assets/makie.jpg").lexically_normal());
+  EXPECT_FALSE(fs::exists("../../assets/cube.obj"));
+  auto loaded = load_exhibit(e);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->pieces[0].mesh->triangles.size(), 12u);
+  EXPECT_EQ(loaded->pieces[0].texture->width(), 16);
+}
+
+TEST(Parse, WrittenOutAndReadBackIsTheSame) {
+  const fs::path folder = fs::path(URUSHI_TEST_OUTPUT) / "exhibit";
+  fs::create_directories(folder);
+  for (const char* name : {"good/full.json", "good/minimal.json"}) {
+    const Exhibit e = read_ok(kFixtures / name);
+    // Written into another folder, so the relative paths have to be rewritten to still find the assets.
+    const fs::path out = folder / (std::string(fs::path(name).stem()) + "_written.json");
+    std::ofstream(out) << exhibit_to_json(e, folder);
+    Exhibit back = read_ok(out);
+    back.source = e.source;
+    EXPECT_EQ(back, e) << name;
+  }
+}
+
+// Each bad fixture, the key its error must name and words of the problem. The message must be one line that
+// starts with the file's path.
+struct BadCase {
+  const char* file;
+  const char* key;
+  const char* problem;
+};
+
+const BadCase kBadCases[] = {
+    {"syntax.json", "", ":4:12: syntax error while parsing object - unexpected string literal"},  // the missing comma
+    {"not_an_object.json", "", "an exhibit is a JSON object"},
+    {"unknown_key_typo.json", "pieces[1].textur: ", "unknown key 'textur' (did you mean 'texture'?)"},
+    {"unknown_key.json", "sound: ", "unknown key 'sound' (allowed: format, title, caption, pieces"},
+    {"wrong_type.json", "camera.fov: ", "expected a number, got a string \"wide\""},
+    {"out_of_range.json", "attract.turntable_speed: ", "500 is out of range [-90, 90]"},
+    {"home_outside_limits.json", "camera.home.pitch: ", "80 is outside camera.pitch_limits [0, 60]"},
+    {"missing_mesh.json", "pieces[0].mesh: ", "no such file '../assets/nothing.obj'"},
+    {"missing_texture.json", "pieces[0].texture: ", "no such file '../assets/nothing.png'"},
+    {"missing_brdf.json", "pieces[0].brdf: ", "no such file '../assets/gold.table'"},
+    {"unknown_preset.json", "pieces[0].brdf: ", "unknown BRDF preset 'gold-metalic-paint' (did you mean 'gold-metallic-paint'?)"},
+    {"over_budget.json", "pieces[0].texture: ",
+     "'header_4096.png' (4096x4096, 85.3 MB with mipmaps) brings the textures to 85.3 MB, over kiosk.texture_budget_mb = 64"},
+    // The same file twice counts once; the built-in pattern (1024², 5.3 MB) is what takes 85.3 MB over 88.
+    {"over_budget_together.json", "pieces[2].texture: ", "the built-in pattern (1024x1024, 5.3 MB with mipmaps) brings the textures to 90.7 MB"},
+    {"texture_too_wide.json", "pieces[0].texture: ", "'header_20000.png' is 20000x64, larger than the renderer's 16384"},
+    {"not_an_image.json", "pieces[0].texture: ", "not_an_image.png: not a PNG or JPEG file"},
+    {"wrong_version.json", "format: ", "\"urushi-exhibit 2\" is not a format this urushi reads (\"urushi-exhibit 1\")"},
+    {"missing_format.json", "format: ", "missing"},
+    {"shape_and_mesh.json", "pieces[0]: ", "give either 'shape' or 'mesh', not both"},
+    {"bad_shape.json", "pieces[0].shape: ", "'bowel' is not one of bowl, box"},
+    {"bad_chord.json", "kiosk.quit_chord: ", "needs at least two modifiers"},
+    {"bad_tone.json", "tone_mapping: ", "'filmic' is not one of aces, reinhard, none"},
+    {"bad_colour.json", "background: ", "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got \"#12345\""},
+    {"no_pieces.json", "pieces: ", "expected an array of 1 to 64 pieces"},
+    {"idle_before_resume.json", "attract.idle_timeout: ", "must be longer than attract.resume_delay (100 s)"},
+    {"fractional_size.json", "kiosk.frame_size[0]: ", "expected a whole number, got a number 1280.5"},
+    {"directional_position.json", "lights[0].position: ", "a directional light has a direction"},
+};
+
+TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
+  for (const BadCase& c : kBadCases) {
+    const fs::path file = kFixtures / "bad" / c.file;
+    ASSERT_TRUE(fs::exists(file)) << file;
+    auto e = read_exhibit(file);
+    ASSERT_FALSE(e.ok()) << c.file;
+    const std::string& m = e.error().message;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(file.string(), 0), 0u) << m;
+    const std::string rest = m.substr(file.string().size());
+    if (*c.key) {
+      EXPECT_EQ(rest.rfind(std::string(": ") + c.key, 0), 0u) << c.file << ": " << m;
+    }
+    EXPECT_NE(m.find(c.problem), std::string::npos) << c.file << ": " << m;
+  }
+}
+
+TEST(Parse, SyntaxErrorGivesLineAndColumn) {
+  auto e = parse_exhibit("{\n  \"format\": \"urushi-exhibit 1\",\n  \"pieces\": [}\n", "x.json");
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().message.rfind("x.json:3:14: syntax error while parsing value", 0), 0u) << e.error().message;
+}
+
+TEST(Parse, UnknownKeyFarFromAnyListsTheAllowedOnes) {
+  auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "camera": {"zzz": 1}})", "x.json");
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().message,
+            "x.json: camera.zzz: unknown key 'zzz' (allowed: fov, target, home, yaw_limits, pitch_limits, distance_limits)");
+}
+
+TEST(Parse, BudgetCountsMipChains) {
+  EXPECT_EQ(texture_bytes(1, 1), 4u);
+  EXPECT_EQ(texture_bytes(4, 2), 4u * (8 + 2 + 1));      // 4x2, 2x1, 1x1
+  EXPECT_EQ(texture_bytes(1024, 1024), 5592404u);       // 4 · (4^11 − 1) / 3
+  // The budget is inclusive: exactly at it passes, one megabyte less fails. 4096² with mips is 85.33 MB.
+  const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl", "texture": "assets/header_4096.png"}], )";
+  EXPECT_TRUE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 86}})", kFixtures / "x.json").ok());
+  EXPECT_FALSE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 85}})", kFixtures / "x.json").ok());
+}
+
+TEST(ImageHeader, SizesFromPngAndJpegHeaders) {
+  EXPECT_EQ(*read_image_size(kFixtures / "assets/makie.png"), glm::ivec2(8, 8));
+  EXPECT_EQ(*read_image_size(kFixtures / "assets/makie.jpg"), glm::ivec2(16, 16));  // has an EXIF segment first
+  EXPECT_EQ(*read_image_size(kFixtures / "assets/header_20000.png"), glm::ivec2(20000, 64));
+  EXPECT_EQ(*read_image_size(fs::path(URUSHI_FIXTURES) / "image/cmyk.jpg"), glm::ivec2(8, 8));
+  auto truncated = read_image_size(fs::path(URUSHI_FIXTURES) / "image/truncated.png");
+  EXPECT_TRUE(truncated.ok());  // the header is whole; decoding is what fails, at load time
+  auto text = read_image_size(kFixtures / "assets/not_an_image.png");
+  ASSERT_FALSE(text.ok());
+  EXPECT_NE(text.error().message.find("not a PNG or JPEG file"), std::string::npos);
+}
+
+TEST(Load, ErrorsKeepTheExhibitsShape) {
+  struct Case {
+    const char* file;
+    const char* key;
+    const char* problem;
+  } cases[] = {
+      {"load_bad_mesh.json", "pieces[0].mesh: ", "bad_index.obj:6:"},
+      {"load_not_a_brdf.json", "pieces[0].brdf: ", "not a BRDF file"},
+  };
+  for (const Case& c : cases) {
+    const fs::path file = kFixtures / "bad" / c.file;
+    const Exhibit e = read_ok(file);  // the file itself is fine: what it names is not
+    auto loaded = load_exhibit(e);
+    ASSERT_FALSE(loaded.ok()) << c.file;
+    const std::string& m = loaded.error().message;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(file.string() + ": " + c.key, 0), 0u) << m;
+    EXPECT_NE(m.find(c.problem), std::string::npos) << m;
+  }
+}
+
+TEST(Load, SharedFilesAreLoadedOnce) {
+  const Exhibit e = read_ok(kFixtures / "good/full.json");
+  auto loaded = load_exhibit(e);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_EQ(loaded->pieces.size(), 4u);
+  const LoadedPiece& first = loaded->pieces[0];
+  EXPECT_EQ(first.mesh->triangles.size(), 12u);
+  EXPECT_EQ(first.texture->width(), 8);
+  EXPECT_FALSE(first.builtin_texture);
+  EXPECT_EQ(first.brdf->name(), "lafortune silver-metallic-paint");
+  EXPECT_EQ(loaded->pieces[1].texture, nullptr);       // "none"
+  EXPECT_FALSE(loaded->pieces[1].builtin_texture);
+  EXPECT_TRUE(loaded->pieces[3].builtin_texture);      // "builtin" stays a flag
+  EXPECT_EQ(loaded->pieces[3].texture, nullptr);
+  // placement: scale 0.05, then x, y, z turns, then the move: the cube's corner lands where the matrix says.
+  const glm::vec4 corner = first.model * glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  EXPECT_NEAR(glm::length(glm::vec3(corner) - glm::vec3(0.01f, 0.02f, -0.03f)), 0.05f * std::sqrt(0.75f), 1e-6f);
+}
+
+TEST(Load, PlacementTurnsXThenYThenZ) {
+  Placement p;
+  p.rotation_deg = {90.0f, 90.0f, 0.0f};
+  p.position = {1.0f, 0.0f, 0.0f};
+  p.scale = glm::vec3(2.0f);
+  // +y, scaled to 2, turned 90° about x to +z·2, then 90° about y to +x·2, then moved by +x.
+  const glm::vec4 q = placement_matrix(p) * glm::vec4(0, 1, 0, 1);
+  EXPECT_NEAR(q.x, 3.0f, 1e-5f);
+  EXPECT_NEAR(q.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(q.z, 0.0f, 1e-5f);
+}
+
+TEST(Builtin, AgreesWithExhibitsBuiltinJson) {
+  Exhibit from_file = read_ok(kExhibits / "builtin.json");
+  from_file.source.clear();
+  EXPECT_EQ(from_file, builtin_exhibit());
+  // If this fails after a change to builtin.cpp, the file to put in exhibits/builtin.json is here:
+  const fs::path out = fs::path(URUSHI_TEST_OUTPUT) / "exhibit";
+  fs::create_directories(out);
+  std::ofstream(out / "builtin.json") << exhibit_to_json(builtin_exhibit(), kExhibits);
+}
+
+TEST(Builtin, IsTheBoxAndCupOnATrayInBlackRedAndGold) {
+  const Exhibit e = builtin_exhibit();
+  ASSERT_EQ(e.pieces.size(), 3u);
+  EXPECT_EQ(e.pieces[0].shape, "tray");
+  EXPECT_EQ(e.pieces[1].shape, "box");
+  EXPECT_EQ(e.pieces[2].shape, "cup");
+  EXPECT_EQ(e.pieces[1].texture, TextureKind::kBuiltin);
+  EXPECT_EQ(e.pieces[1].brdf, "gold-metallic-paint");
+  EXPECT_GT(e.pieces[0].urushi.r, 5.0f * e.pieces[0].urushi.g);  // a red tray
+  // Room lights, so that a turning piece moves relative to them and the gold shifts colour.
+  EXPECT_GE(std::count_if(e.lights.begin(), e.lights.end(), [](const Light& l) { return l.frame == Light::Frame::kRoom; }), 1);
+  auto loaded = load_exhibit(e);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  // Box and cup stand on the tray's floor and within its rim, clear of each other.
+  std::vector<Bounds> placed;
+  for (const LoadedPiece& p : loaded->pieces) {
+    Mesh m = *p.mesh;
+    transform(m, p.model);
+    placed.push_back(bounds(m));
+  }
+  const Bounds& tray = placed[0];
+  for (int i : {1, 2}) {
+    EXPECT_NEAR(placed[i].min.y, 0.005f, 1e-4f) << i;
+    EXPECT_GT(placed[i].min.x, tray.min.x + 0.008f) << i;
+    EXPECT_LT(placed[i].max.x, tray.max.x - 0.008f) << i;
+    EXPECT_GT(placed[i].min.z, tray.min.z + 0.008f) << i;
+    EXPECT_LT(placed[i].max.z, tray.max.z - 0.008f) << i;
+  }
+  EXPECT_LT(placed[1].max.x, placed[2].min.x);
+}
+
+TEST(Exhibits, EveryExampleReadsAndLoads) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kExhibits)) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    auto e = read_exhibit(entry.path());
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    auto loaded = load_exhibit(*e);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    EXPECT_EQ(loaded->pieces.size(), e->pieces.size());
+  }
+  EXPECT_GE(count, 3);
+}
+
+}  // namespace
+}  // namespace urushi
