@@ -1,3 +1,3 @@
 urushi_module(interaction
-  SOURCES placeholder.cpp
+  SOURCES gestures.cpp interaction.cpp recording.cpp settings.cpp
   DEPENDS urushi::base glm::glm)
