@@ -8,7 +8,7 @@ add_executable(bench_spheremap bench_spheremap.cpp)
 target_link_libraries(bench_spheremap PRIVATE urushi::core urushi::options benchmark::benchmark)
 
 add_executable(bench_hdr bench_hdr.cpp)
-target_link_libraries(bench_hdr PRIVATE urushi::core urushi::options benchmark::benchmark)
+target_link_libraries(bench_hdr PRIVATE urushi::core urushi::synth urushi::options benchmark::benchmark)
 
 add_executable(bench_makie bench_makie.cpp)
 target_link_libraries(bench_makie PRIVATE urushi::core urushi::options benchmark::benchmark)

@@ -1,6 +1,6 @@
 // core/hdr against the goal: calibrate + merge of nine 640×480 shots faster than OpenCV's CalibrateDebevec +
-// MergeDebevec (≈ 0.43 s on this machine). The bracket is the synthetic camera of tests/hdr, built in memory, so file
-// decoding is not measured (nor is it in the OpenCV figure). Argument: threads.
+// MergeDebevec (≈ 0.43 s on this machine). The bracket is tests/hdr's scene shot in memory by tools/synth's camera,
+// so file decoding is not measured (nor is it in the OpenCV figure). Argument: threads.
 //   bench_hdr --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -13,7 +13,7 @@ namespace {
 
 const Bracket& bracket() {
   static const Bracket b =
-      synthetic::shoot(synthetic::lacquer_scene(640, 480), synthetic::Camera{}, synthetic::stops(9), 2024);
+      synthetic::shoot(synthetic::lacquer_scene(640, 480), synthetic::CameraModel{}, synthetic::stops(9), 2024);
   return b;
 }
 

@@ -47,7 +47,7 @@ std::string shots(const std::vector<double>& t) {
 }
 
 Bracket small_bracket(int shots = 3) {
-  return synthetic::shoot(synthetic::lacquer_scene(24, 16), synthetic::Camera{}, synthetic::stops(shots), 9);
+  return synthetic::shoot(synthetic::lacquer_scene(24, 16), synthetic::CameraModel{}, synthetic::stops(shots), 9);
 }
 
 void expect_error(const fs::path& sidecar, const std::string& names, const std::string& problem) {

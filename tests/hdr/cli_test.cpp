@@ -36,7 +36,7 @@ void expect_one_line_failure(const std::string& args, const std::string& must_me
 
 // A small 5-shot bracket on disk; the sidecar's path.
 fs::path write_bracket(const fs::path& dir) {
-  const Bracket b = synthetic::shoot(synthetic::lacquer_scene(64, 48), synthetic::Camera{}, synthetic::stops(9), 5);
+  const Bracket b = synthetic::shoot(synthetic::lacquer_scene(64, 48), synthetic::CameraModel{}, synthetic::stops(9), 5);
   std::string shots;
   for (std::size_t j = 0; j < b.shots(); ++j) {
     ImageRgba8 image(b.width, b.height);
@@ -59,14 +59,17 @@ TEST(HdrCli, CalibratesAndMerges) {
   const fs::path response = dir / "camera.response", radiance = dir / "radiance.exr", mask = dir / "mask.png";
   fs::remove(response);
   fs::remove(radiance);
-  CommandResult r = urushi("hdr calibrate --bracket " + sidecar.string() + " --samples 300 --neutral 10,10,4,4 --out " +
-                           response.string());
+  const FrameRect card = synthetic::patch_rect(synthetic::kGreyCard, 64, 48);
+  const std::string neutral = std::to_string(card.x) + "," + std::to_string(card.y) + "," +
+                              std::to_string(card.width) + "," + std::to_string(card.height);
+  CommandResult r = urushi("hdr calibrate --bracket " + sidecar.string() + " --samples 300 --neutral " + neutral +
+                           " --out " + response.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("9 shots"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   auto read = read_response(response);
   ASSERT_TRUE(read.ok()) << read.error().message;
-  EXPECT_NE(read->balance.find("neutral rectangle 10,10,4,4"), std::string::npos);
+  EXPECT_NE(read->balance.find("neutral rectangle " + neutral), std::string::npos) << read->balance;
 
   r = urushi("hdr merge --bracket " + sidecar.string() + " --response " + response.string() + " --out " +
              radiance.string() + " --mask " + mask.string());

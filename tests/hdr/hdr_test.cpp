@@ -19,67 +19,43 @@ namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
-using synthetic::Camera;
+using synthetic::CameraModel;
+using synthetic::response_error;
+using synthetic::ResponseError;
 
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
 }
 
-struct ResponseError {
-  double rms_stops = 0, worst_stops = 0;
-};
-
-// g against the camera's truth over codes whose hat weight is at least a tenth of the peak (below that the
-// merge hardly uses them), after the best least-squares offset per channel.
-ResponseError response_error(const CameraResponse& r, const Camera& camera, int c) {
-  const int lo = r.levels / 20, hi = r.levels - 1 - r.levels / 20;
-  double offset = 0;
-  for (int z = lo; z <= hi; ++z) offset += camera.true_g(z, c) - r.g[c][z];
-  offset /= hi - lo + 1;
-  ResponseError e;
-  for (int z = lo; z <= hi; ++z) {
-    const double d = (r.g[c][z] + offset - camera.true_g(z, c)) / std::log(2.0);
-    e.rms_stops += d * d;
-    e.worst_stops = std::max(e.worst_stops, std::abs(d));
-  }
-  e.rms_stops = std::sqrt(e.rms_stops / (hi - lo + 1));
-  return e;
-}
-
 // |ln(L/L_true)| per unflagged pixel and channel, after one least-squares log-scale per channel.
-std::array<std::vector<double>, 3> radiance_errors(const ImageRgbaF& merged, const synthetic::Scene& scene) {
+std::array<std::vector<double>, 3> radiance_errors(const ImageRgbaF& merged, const ImageRgbaF& scene) {
   std::array<std::vector<double>, 3> errors;
   for (int c = 0; c < 3; ++c) {
     double offset = 0;
     std::size_t n = 0;
     auto value = [&](const RgbaF& p) { return c == 0 ? p.r : c == 1 ? p.g : p.b; };
-    for (int y = 0; y < scene.height; ++y)
-      for (int x = 0; x < scene.width; ++x)
+    for (int y = 0; y < scene.height(); ++y)
+      for (int x = 0; x < scene.width(); ++x)
         if (merged.at(x, y).a > 0) {
-          offset += std::log(scene.at(x, y)[c]) - std::log(value(merged.at(x, y)));
+          offset += std::log(value(scene.at(x, y))) - std::log(value(merged.at(x, y)));
           ++n;
         }
     offset /= static_cast<double>(n);
-    for (int y = 0; y < scene.height; ++y)
-      for (int x = 0; x < scene.width; ++x)
+    for (int y = 0; y < scene.height(); ++y)
+      for (int x = 0; x < scene.width(); ++x)
         if (merged.at(x, y).a > 0)
-          errors[c].push_back(std::abs(std::log(value(merged.at(x, y))) + offset - std::log(scene.at(x, y)[c])));
+          errors[c].push_back(std::abs(std::log(value(merged.at(x, y))) + offset - std::log(value(scene.at(x, y)))));
   }
   return errors;
 }
 
-// The camera's own g; code 0 (ln 0) takes code 1's value, which is harmless because its weight is zero.
-CameraResponse true_response(const Camera& camera) {
-  CameraResponse truth{camera.levels, {}};
-  for (int c = 0; c < 3; ++c)
-    for (int z = 0; z < camera.levels; ++z) truth.g[c].push_back(camera.true_g(std::max(z, 1), c));
-  return truth;
-}
+float channel(const RgbaF& p, int c) { return c == 0 ? p.r : c == 1 ? p.g : p.b; }
 
 struct Fixture {
-  Camera camera;
-  synthetic::Scene scene = synthetic::lacquer_scene(160, 120);
+  CameraModel camera;
+  CameraResponse truth = synthetic::true_response(camera);
+  ImageRgbaF scene = synthetic::lacquer_scene(160, 120);
   Bracket bracket = synthetic::shoot(scene, camera, synthetic::stops(), 42);
 };
 
@@ -94,15 +70,20 @@ TEST(Calibrate, RecoversEachChannelsResponse) {
   ASSERT_TRUE(cal.ok()) << cal.error().message;
   EXPECT_GE(cal->samples, 900u);
   for (int c = 0; c < 3; ++c) {
-    const ResponseError e = response_error(cal->response, fixture().camera, c);
+    const ResponseError e = response_error(cal->response, fixture().truth, c);
     RecordProperty("rms_stops_" + std::to_string(c), std::to_string(e.rms_stops));
-    EXPECT_LT(e.rms_stops, 0.03) << "channel " << c;
-    EXPECT_LT(e.worst_stops, 0.12) << "channel " << c;
+    // Measured with seed 42: rms 0.017, 0.028, 0.020 stops, worst 0.032, 0.055, 0.031; bounds ~1.45x the worst.
+    EXPECT_LT(e.rms_stops, 0.04) << "channel " << c;
+    EXPECT_LT(e.worst_stops, 0.08) << "channel " << c;
     EXPECT_EQ(cal->response.g[c][128], 0.0) << "g(mid) = 0 fixes each channel's constant";
   }
-  // The channels' curves really differ, so a single shared curve would have failed the bound above.
-  EXPECT_GT(response_error(CameraResponse{256, {cal->response.g[1], cal->response.g[1], cal->response.g[1]}},
-                           fixture().camera, 0).worst_stops, 0.3);
+  // The channels' curves really differ, so a single shared curve would have failed the bound above (green's
+  // curve is off red's by 0.57 stops at worst and blue's by 0.87).
+  for (int c : {0, 2}) {
+    const double shared = response_error(CameraResponse{256, {cal->response.g[1], cal->response.g[1], cal->response.g[1]}},
+                                         fixture().truth, c).worst_stops;
+    EXPECT_GT(shared, 0.3) << "channel " << c;
+  }
 }
 
 TEST(Calibrate, SamplesCoverDarkAndBrightAndTheWholeFrame) {
@@ -137,9 +118,11 @@ TEST(Merge, RadianceWithinBoundsAfterOneScalePerChannel) {
   auto errors = radiance_errors(merged->radiance, fixture().scene);
   // The noise floor: the same bracket merged with the camera's true response. The darkest pixels of the
   // gradient are a few codes above black even in the longest shot, which is what the 99th percentile measures.
-  auto ideal = merge_bracket(fixture().bracket, true_response(fixture().camera), pool);
+  auto ideal = merge_bracket(fixture().bracket, fixture().truth, pool);
   auto floor = radiance_errors(ideal->radiance, fixture().scene);
   for (int c = 0; c < 3; ++c) {
+    // Measured: medians 0.020, 0.025, 0.022, 99th percentiles 0.31, 0.28, 0.28 (ln units); floor medians 0.028,
+    // 0.030, 0.023. Bounds ~1.4x the worst channel.
     EXPECT_LT(percentile(errors[c], 0.5), 0.035) << "channel " << c;
     EXPECT_LT(percentile(errors[c], 0.99), 0.40) << "channel " << c;
     EXPECT_LT(percentile(errors[c], 0.5), 1.15 * percentile(floor[c], 0.5) + 0.003) << "channel " << c;
@@ -151,31 +134,34 @@ TEST(Merge, OnlyTheClippedChannelLosesItsLongShots) {
   // by the channels (the smallest of the three hats) they would rest on the short shots, where they are a few
   // codes above black.
   const Fixture& f = fixture();
-  const CameraResponse truth = true_response(f.camera);
+  const CameraResponse& truth = f.truth;
   ThreadPool pool(1);
   auto merged = merge_bracket(f.bracket, truth, pool);
   ASSERT_TRUE(merged.ok());
   std::vector<double> per_channel[3], shared_weight;
-  for (int y = 0; y < f.scene.height; ++y)
-    for (int x = 0; x < f.scene.width; ++x) {
-      const double u = (x + 0.5) / f.scene.width, v = (y + 0.5) / f.scene.height;
-      if (!synthetic::region(u, v, synthetic::kRed)) continue;
+  const int width = f.scene.width(), height = f.scene.height();
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      if (!synthetic::in_region(x, y, width, height, synthetic::kRed)) continue;
       const RgbaF p = merged->radiance.at(x, y);
-      const float got[3] = {p.r, p.g, p.b};
-      for (int c = 0; c < 3; ++c) per_channel[c].push_back(std::abs(std::log(got[c] / f.scene.at(x, y)[c])));
+      for (int c = 0; c < 3; ++c)
+        per_channel[c].push_back(std::abs(std::log(channel(p, c) / channel(f.scene.at(x, y), c))));
       double sum = 0, total = 0;
-      const std::size_t i = static_cast<std::size_t>(y) * f.scene.width + x;
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
       for (std::size_t j = 0; j < f.bracket.shots(); ++j) {
         double w = 1e9;
         for (int c = 0; c < 3; ++c) w = std::min(w, hat_weight(f.bracket.codes[j][i * 3 + c], 256));
         sum += w * (truth.g[1][f.bracket.codes[j][i * 3 + 1]] - std::log(f.bracket.exposures[j]));
         total += w;
       }
-      shared_weight.push_back(std::abs(sum / total - std::log(f.scene.at(x, y)[1])));
+      shared_weight.push_back(std::abs(sum / total - std::log(f.scene.at(x, y).g)));
     }
   ASSERT_GT(per_channel[1].size(), 100u);
-  // Green and blue sit at the noise floor of their long shots (a 6 % photon noise per shot).
-  for (int c = 0; c < 3; ++c) EXPECT_LT(percentile(per_channel[c], 0.5), 0.04) << "channel " << c;
+  // Green and blue sit at the noise floor of their long shots (720 electrons in the longest, a 3.7 % photon
+  // noise). Measured medians 0.008, 0.022, 0.020 against 0.28 with a shared weight: 13x apart.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(percentile(per_channel[c], 0.5), 0.04) << "channel " << c;
+  }
   RecordProperty("shared_weight_median", std::to_string(percentile(shared_weight, 0.5)));
   EXPECT_GT(percentile(shared_weight, 0.5), 3 * percentile(per_channel[1], 0.5)) << "the test can tell the difference";
 }
@@ -193,8 +179,7 @@ TEST(Merge, PixelsClippedInEveryShotAreFlaggedWithBounds) {
   std::size_t gold = 0, flagged_gold = 0;
   for (int y = 0; y < b.height; ++y)
     for (int x = 0; x < b.width; ++x) {
-      const double u = (x + 0.5) / b.width, v = (y + 0.5) / b.height;
-      if (!synthetic::region(u, v, synthetic::kGold)) continue;
+      if (!synthetic::in_region(x, y, b.width, b.height, synthetic::kGold)) continue;
       ++gold;
       const RgbaF p = merged->radiance.at(x, y);
       if (p.a == 0 && merged->mask.at(x, y).r == 255) ++flagged_gold;
@@ -225,13 +210,10 @@ TEST(Merge, SameBitsAtOneAndTwoThreads) {
 }
 
 TEST(Calibrate, NeutralRectangleMakesTheCardGrey) {
-  // A grey card: equal radiance in all channels over a patch of the gradient.
+  // The scene's grey card: equal radiance in all channels.
   const Fixture& f = fixture();
-  synthetic::Scene scene = f.scene;
-  const FrameRect card{60, 10, 20, 12};
-  for (int y = card.y; y < card.y + card.height; ++y)
-    for (int x = card.x; x < card.x + card.width; ++x) scene.radiance[static_cast<std::size_t>(y) * scene.width + x] = {0.5, 0.5, 0.5};
-  const Bracket b = synthetic::shoot(scene, f.camera, synthetic::stops(), 7);
+  const Bracket& b = f.bracket;
+  const FrameRect card = synthetic::patch_rect(synthetic::kGreyCard, b.width, b.height);
   ThreadPool pool(2);
   CalibrationOptions options;
   options.neutral = card;
@@ -244,7 +226,7 @@ TEST(Calibrate, NeutralRectangleMakesTheCardGrey) {
   // Without the card the channels' constants are arbitrary, and here visibly unequal.
   auto plain = calibrate_response(b, {}, pool);
   const std::array<double, 3> p = mean_log_radiance(b, plain->response, card);
-  EXPECT_GT(std::abs(p[0] - p[1]) + std::abs(p[2] - p[1]), 0.05);
+  EXPECT_GT(std::abs(p[0] - p[1]) + std::abs(p[2] - p[1]), 0.15) << "measured 0.36";
 
   options.neutral = FrameRect{150, 110, 20, 20};
   auto outside = calibrate_response(b, options, pool);
@@ -253,15 +235,20 @@ TEST(Calibrate, NeutralRectangleMakesTheCardGrey) {
 }
 
 TEST(Calibrate, SixteenBitShotsUse1024Levels) {
-  Camera camera;
-  camera.levels = kLevels16;
-  const synthetic::Scene scene = synthetic::lacquer_scene(96, 72);
-  const Bracket b = synthetic::shoot(scene, camera, synthetic::stops(), 3);
+  const CameraModel camera;
+  const Bracket b = synthetic::shoot(synthetic::lacquer_scene(96, 72), camera, synthetic::stops(), 3, kLevels16);
   ThreadPool pool(2);
   auto cal = calibrate_response(b, {}, pool);
   ASSERT_TRUE(cal.ok()) << cal.error().message;
   ASSERT_EQ(cal->response.levels, 1024);
-  for (int c = 0; c < 3; ++c) EXPECT_LT(response_error(cal->response, camera, c).rms_stops, 0.05) << c;
+  const CameraResponse truth = synthetic::true_response(camera, kLevels16);
+  for (int c = 0; c < 3; ++c) {
+    // Measured: rms 0.016, 0.054, 0.038 stops, worst 0.043, 0.121, 0.077: 1024 unknowns per channel for the
+    // same 1000 samples leave each code fewer equations than at 256 levels, so g jitters more from code to code.
+    const ResponseError e = response_error(cal->response, truth, c);
+    EXPECT_LT(e.rms_stops, 0.08) << c;
+    EXPECT_LT(e.worst_stops, 0.18) << c;
+  }
 }
 
 TEST(Calibrate, UndeterminedResponseIsAnError) {

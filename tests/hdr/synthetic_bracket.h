@@ -1,7 +1,9 @@
-// A synthetic camera and scene for testing and benchmarking core/hdr: a known radiance image, a known, different
-// non-linear response per channel, photon shot noise and read noise from our own generator (splitmix64 and
-// Box–Muller: std::normal_distribution differs between standard libraries, and the tests state numeric bounds),
-// quantisation to codes and clipping. Header-only so bench/bench_hdr.cpp builds the same bracket.
+// A test scene for core/hdr, photographed in memory by the project's one simulated camera
+// (tools/synth/camera.h: per-channel toe, gamma and shoulder, shot and read noise, clipping, quantisation;
+// counter-based noise, so every shot is bit-identical at any thread count). This header only adds what the
+// HDR tests need on top: a radiance image with the cases that matter to calibration and merging, and the
+// conversion of shots to a Bracket's codes exactly as read_bracket makes them from PNGs (16-bit codes binned
+// to their top ten bits). Header-only so that bench/bench_hdr.cpp measures the same bracket.
 #pragma once
 
 #include <algorithm>
@@ -12,73 +14,44 @@
 #include <vector>
 
 #include "core/hdr/bracket.h"
+#include "core/hdr/response.h"
+#include "core/image/image.h"
+#include "tools/synth/camera.h"
 
 namespace urushi::synthetic {
 
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {  // splitmix64
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
-  double normal() {  // Box–Muller, one value per call
-    const double u = uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
-  }
-
- private:
-  std::uint64_t state_;
-};
-
-// Per channel a shoulder s = (1 + k) X / (X + k) of the sensor exposure X = E·Δt ∈ [0, 1] (clipped above), then a
-// gamma with a linear-ish toe, code/top = ((s + t)^(1/γ) − t^(1/γ)) / ((1 + t)^(1/γ) − t^(1/γ)): different per
-// channel so that no single transfer curve fits all three, and with a finite slope at black, as real cameras have
-// (a pure power law would spread the read noise over dozens of dark codes).
-struct Camera {
-  std::array<double, 3> gamma{2.2, 1.8, 2.6};
-  std::array<double, 3> knee{0.5, 1.0, 0.3};
-  double toe = 0.01;
-  double shot_noise = 2e-4;  // variance per unit exposure (a full well of 5000 electrons)
-  double read_noise = 2e-4;  // standard deviation: one or two codes at black, as in real 8-bit cameras
-  int levels = kLevels8;
-
-  double code(double exposure, int c) const {
-    const double x = std::max(0.0, exposure);
-    const double s = std::min(1.0, (1 + knee[c]) * x / (x + knee[c]));
-    const double a = std::pow(toe, 1.0 / gamma[c]), b = std::pow(1 + toe, 1.0 / gamma[c]);
-    return (std::pow(s + toe, 1.0 / gamma[c]) - a) / (b - a) * (levels - 1);
-  }
-  // ln X for the X whose noise-free code is exactly z: the truth for g(z).
-  double true_g(int z, int c) const {
-    const double a = std::pow(toe, 1.0 / gamma[c]), b = std::pow(1 + toe, 1.0 / gamma[c]);
-    const double s = std::pow(static_cast<double>(z) / (levels - 1) * (b - a) + a, gamma[c]) - toe;
-    return std::log(knee[c] * s / (1 + knee[c] - s));
-  }
-};
-
-struct Scene {
-  int width = 0, height = 0;
-  std::vector<std::array<double, 3>> radiance;  // row-major, top row first
-  const std::array<double, 3>& at(int x, int y) const { return radiance[static_cast<std::size_t>(y) * width + x]; }
-};
+using synth::CameraModel;
 
 // The patches, as fractions of the frame [u0, u1) × [v0, v1).
 inline constexpr std::array<double, 4> kBlack{0.05, 0.25, 0.05, 0.25};
 inline constexpr std::array<double, 4> kGold{0.70, 0.80, 0.70, 0.85};
 inline constexpr std::array<double, 4> kRed{0.40, 0.55, 0.70, 0.90};
+inline constexpr std::array<double, 4> kGreyCard{0.375, 0.50, 0.08, 0.18};
 inline bool region(double u, double v, const std::array<double, 4>& r) {
   return u >= r[0] && u < r[1] && v >= r[2] && v < r[3];
 }
+inline bool in_region(int x, int y, int width, int height, const std::array<double, 4>& r) {
+  return region((x + 0.5) / width, (y + 0.5) / height, r);
+}
+// The pixels of a patch, for --neutral.
+inline FrameRect patch_rect(const std::array<double, 4>& r, int width, int height) {
+  const int x0 = static_cast<int>(std::ceil(r[0] * width - 0.5)),
+            x1 = static_cast<int>(std::ceil(r[1] * width - 0.5));
+  const int y0 = static_cast<int>(std::ceil(r[2] * height - 0.5)),
+            y1 = static_cast<int>(std::ceil(r[3] * height - 0.5));
+  return {x0, y0, x1 - x0, y1 - y0};
+}
 
-// A lacquer-ware-like radiance image: a smooth gradient over 2^-8 … 2^7 (x) with slowly varying colour (y),
-// a deep black lacquer patch, a gold highlight far beyond the shortest shot, and a red patch whose red channel
-// alone clips in the long shots (the per-channel weighting case).
-inline Scene lacquer_scene(int width, int height) {
-  Scene s{width, height, std::vector<std::array<double, 3>>(static_cast<std::size_t>(width) * height)};
+// Radiance is in the camera's units: CameraModel's wells fill at E·Δt ≈ 0.01 (0.011, 0.010, 0.008 for R, G,
+// B), so a radiance of kUnit fills them in about one second.
+inline constexpr double kUnit = 0.01;
+
+// A lacquer-ware-like radiance image: a smooth gradient over 2^-8 … 2^7 units (x) with slowly varying colour
+// (y), a deep black lacquer patch, a gold highlight clipped even in the shortest shot of `stops()`, a red
+// patch whose red channel alone clips in all but the two shortest shots (the per-channel weighting case), and
+// a grey card.
+inline ImageRgbaF lacquer_scene(int width, int height) {
+  ImageRgbaF s(width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const double u = (x + 0.5) / width, v = (y + 0.5) / height;
@@ -87,40 +60,93 @@ inline Scene lacquer_scene(int width, int height) {
       if (region(u, v, kBlack)) e = {0.02, 0.02, 0.025};
       if (region(u, v, kGold)) e = {2000, 1500, 600};
       if (region(u, v, kRed)) e = {60.0, 0.06, 0.05};
-      s.radiance[static_cast<std::size_t>(y) * width + x] = e;
+      if (region(u, v, kGreyCard)) e = {0.5, 0.5, 0.5};
+      s.at(x, y) = RgbaF{static_cast<float>(e[0] * kUnit), static_cast<float>(e[1] * kUnit),
+                         static_cast<float>(e[2] * kUnit), 1.0f};
     }
   return s;
 }
 
-// Nine shots one stop apart, 1/256 s … 1 s.
+// Nine shots one stop apart, 1/256 s … 1 s (or `count` shots ending at `longest`).
 inline std::vector<double> stops(int count = 9, double longest = 1.0) {
-  std::vector<double> t(count);
-  for (int j = 0; j < count; ++j) t[j] = longest * std::exp2(j - (count - 1));
-  return t;
+  return synth::bracket_exposures(longest * std::exp2(1 - count), count);
 }
 
-inline Bracket shoot(const Scene& scene, const Camera& camera, const std::vector<double>& exposures,
-                     std::uint64_t seed) {
+// One shot's codes as a Bracket holds them: 8-bit codes as they are, 16-bit ones binned to kLevels16 like
+// read_bracket does with 16-bit PNGs.
+inline std::vector<std::uint16_t> shot_codes(const CameraModel& camera, const ImageRgbaF& scene,
+                                             double exposure, std::uint64_t seed, std::uint64_t shot,
+                                             int levels) {
+  std::vector<std::uint16_t> codes;
+  codes.reserve(scene.size() * 3);
+  if (levels == kLevels8) {
+    const ImageRgba8 image = synth::shoot8(camera, scene, exposure, seed, shot);
+    for (const Rgba8& p : image.pixels()) codes.insert(codes.end(), {p.r, p.g, p.b});
+  } else {
+    const int shift = 16 - static_cast<int>(std::log2(levels));
+    const ImageRgba16 image = synth::shoot16(camera, scene, exposure, seed, shot);
+    for (const Rgba16& p : image.pixels())
+      codes.insert(codes.end(),
+                   {static_cast<std::uint16_t>(p.r >> shift), static_cast<std::uint16_t>(p.g >> shift),
+                    static_cast<std::uint16_t>(p.b >> shift)});
+  }
+  return codes;
+}
+
+inline Bracket shoot(const ImageRgbaF& scene, const CameraModel& camera, const std::vector<double>& exposures,
+                     std::uint64_t seed, int levels = kLevels8) {
   Bracket b;
-  b.width = scene.width;
-  b.height = scene.height;
-  b.levels = camera.levels;
+  b.width = scene.width();
+  b.height = scene.height();
+  b.levels = levels;
   b.source = "synthetic";
-  Random random(seed);
   for (std::size_t j = 0; j < exposures.size(); ++j) {
     b.files.push_back("synthetic shot " + std::to_string(j + 1));
     b.exposures.push_back(exposures[j]);
-    std::vector<std::uint16_t> codes(b.pixels() * 3);
-    for (std::size_t i = 0; i < b.pixels(); ++i)
-      for (int c = 0; c < 3; ++c) {
-        const double x = scene.radiance[i][c] * exposures[j];
-        const double noisy = x + std::sqrt(camera.shot_noise * x + camera.read_noise * camera.read_noise) * random.normal();
-        const double code = std::round(camera.code(noisy, c));
-        codes[i * 3 + c] = static_cast<std::uint16_t>(std::clamp(code, 0.0, camera.levels - 1.0));
-      }
-    b.codes.push_back(std::move(codes));
+    b.codes.push_back(shot_codes(camera, scene, exposures[j], seed, j, levels));
   }
   return b;
+}
+
+// The camera's own g(z) at `levels` codes: ln(E·Δt) at the middle of what code z stands for. For 8-bit codes
+// that is the camera's true_log_response; a binned 16-bit code z covers 16-bit codes 64z … 64z + 63, whose
+// middle is half a 16-bit code below (64z + 32) / 65535, not at z / 1023. The end codes stand for ranges of
+// exposure (their hat weight is zero) and take the clipping thresholds.
+inline CameraResponse true_response(const CameraModel& camera, int levels = kLevels8) {
+  CameraResponse truth{levels, {}};
+  if (levels == kLevels8) {
+    truth.g = camera.true_log_response(kLevels8);
+    return truth;
+  }
+  const double bin = 65536.0 / levels;
+  for (int c = 0; c < 3; ++c)
+    for (int z = 0; z < levels; ++z) {
+      const double code16 = std::clamp(z * bin + (bin - 1) / 2, bin - 0.5, 65535 - bin + 0.5);
+      truth.g[c].push_back(
+          std::log(camera.saturation_exposure[c] * camera.response[c].exposure(code16 / 65535.0)));
+    }
+  return truth;
+}
+
+struct ResponseError {
+  double rms_stops = 0, worst_stops = 0;
+};
+
+// g against the camera's truth over codes whose hat weight is at least a tenth of the peak (below that the
+// merge hardly uses them), after the best least-squares offset per channel.
+inline ResponseError response_error(const CameraResponse& r, const CameraResponse& truth, int c) {
+  const int lo = r.levels / 20, hi = r.levels - 1 - r.levels / 20;
+  double offset = 0;
+  for (int z = lo; z <= hi; ++z) offset += truth.g[c][z] - r.g[c][z];
+  offset /= hi - lo + 1;
+  ResponseError e;
+  for (int z = lo; z <= hi; ++z) {
+    const double d = (r.g[c][z] + offset - truth.g[c][z]) / std::log(2.0);
+    e.rms_stops += d * d;
+    e.worst_stops = std::max(e.worst_stops, std::abs(d));
+  }
+  e.rms_stops = std::sqrt(e.rms_stops / (hi - lo + 1));
+  return e;
 }
 
 }  // namespace urushi::synthetic

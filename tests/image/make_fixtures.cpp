@@ -3,13 +3,10 @@
 //   cmake --build <build> --target make_image_fixtures
 //   <build>/tests/image/make_image_fixtures fixtures/image
 // The pictures come from patterns.h, which the tests compare against. The JPEGs need an encoder, which the
-// image module does not have (urushi never writes JPEG), so libjpeg is used directly here.
-#include <cstdio>
-// jpeglib.h needs FILE and size_t declared first.
-#include <jpeglib.h>
-
+// image module does not have (urushi never writes JPEG), so libjpeg is used directly (tests/support/write_jpeg.h).
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -21,6 +18,7 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "tests/image/patterns.h"
+#include "tests/support/write_jpeg.h"
 
 namespace {
 
@@ -42,41 +40,13 @@ std::vector<std::byte> contents(const std::filesystem::path& path) {
   return std::move(bytes).value();
 }
 
-// `components` bytes per pixel in `colour_space`; 4:4:4 sampling so the tiny gradient survives closely.
+// Quality 95 with 4:4:4 sampling, so the tiny gradient survives closely.
+constexpr int kJpegQuality = 95;
+
 void write_jpeg(const std::filesystem::path& path, int width, int height, int components,
                 J_COLOR_SPACE colour_space, const std::vector<unsigned char>& samples,
                 const std::vector<std::byte>& exif_tiff) {
-  jpeg_compress_struct cinfo;
-  jpeg_error_mgr errors;
-  cinfo.err = jpeg_std_error(&errors);
-  jpeg_create_compress(&cinfo);
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
-  jpeg_mem_dest(&cinfo, &buffer, &size);
-  cinfo.image_width = static_cast<JDIMENSION>(width);
-  cinfo.image_height = static_cast<JDIMENSION>(height);
-  cinfo.input_components = components;
-  cinfo.in_color_space = colour_space;
-  jpeg_set_defaults(&cinfo);
-  jpeg_set_quality(&cinfo, 95, TRUE);
-  for (int c = 0; c < cinfo.num_components; ++c) {
-    cinfo.comp_info[c].h_samp_factor = cinfo.comp_info[c].v_samp_factor = 1;
-  }
-  jpeg_start_compress(&cinfo, TRUE);
-  if (!exif_tiff.empty()) {
-    std::vector<unsigned char> app1 = {'E', 'x', 'i', 'f', 0, 0};
-    for (std::byte b : exif_tiff) app1.push_back(static_cast<unsigned char>(b));
-    jpeg_write_marker(&cinfo, JPEG_APP0 + 1, app1.data(), static_cast<unsigned>(app1.size()));
-  }
-  while (cinfo.next_scanline < cinfo.image_height) {
-    auto* row =
-        const_cast<unsigned char*>(samples.data()) + std::size_t{cinfo.next_scanline} * width * components;
-    jpeg_write_scanlines(&cinfo, &row, 1);
-  }
-  jpeg_finish_compress(&cinfo);
-  jpeg_destroy_compress(&cinfo);
-  check(write_file_atomically(path, std::span(reinterpret_cast<const std::byte*>(buffer), size)));
-  std::free(buffer);
+  check(urushi::testing::write_jpeg(path, width, height, components, colour_space, samples, kJpegQuality, exif_tiff));
 }
 
 void write_gradient_jpeg(const std::filesystem::path& path) {
