@@ -45,8 +45,16 @@ Exhibit builtin_exhibit() {
   lamp.position = {-0.4f, 0.5f, 1.5f};
   lamp.colour = srgb(0xffffff);
   lamp.intensity = 0.4f;
+  // A warm light from above and behind the pieces: its mirror images on the box's lid and on the tray are
+  // what show the urushi's gloss and carry the gold's highlight across the lid as the piece turns.
+  Light back;
+  back.direction = {0.1f, 0.8f, -0.7f};
+  back.colour = srgb(0xfff4e0);
+  back.intensity = 2.0f;
   e.lights = default_lights();
+  e.lights.push_back(back);
   e.lights.push_back(lamp);
+  e.exposure_ev = 0.5f;
 
   e.camera.target = {0.0f, 0.045f, 0.0f};
   e.camera.home_pitch_deg = 28.0f;

@@ -1,6 +1,6 @@
 // Running the `urushi` program from a test, as a user runs it from the shell: the tests of tests/cli,
 // tests/hdr and tests/makie check what it prints, what it exits with and which files it leaves.
-// URUSHI_BINARY is the program's path (set per test target in CMake).
+// URUSHI_BINARY is the urushi program's path (set per test target in CMake).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -28,13 +28,20 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
-// `urushi <args>` through the shell; stdout and stderr go to files in `folder` and come back in the result.
-inline CommandResult run_urushi(const std::string& args, const std::filesystem::path& folder) {
+// `<program> <args>` through the shell; stdout and stderr go to files in `folder` and come back in the result.
+inline CommandResult run_program(const std::string& program, const std::string& args,
+                                 const std::filesystem::path& folder) {
   const std::filesystem::path err = folder / "stderr.txt", out = folder / "stdout.txt";
-  const std::string command = std::string(URUSHI_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string command = program + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err), slurp(out)};
 }
+
+#ifdef URUSHI_BINARY
+inline CommandResult run_urushi(const std::string& args, const std::filesystem::path& folder) {
+  return run_program(URUSHI_BINARY, args, folder);
+}
+#endif
 
 // The project's rule for bad input: a non-zero exit, exactly one line on stderr mentioning the problem, and no
 // output file.

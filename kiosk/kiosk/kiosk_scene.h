@@ -1,0 +1,53 @@
+// What the kiosk draws from a loaded exhibit: the pieces as the renderer takes them (textures decoded to linear
+// reflectance, the built-in makie pattern made and decomposed once), the lights in eye space for a pose, the
+// camera for a pose, and the interaction settings the exhibit's timings and limits give.
+//
+// How a pose becomes a view. The visitor turns the *piece* (a turntable: yaw about the vertical axis through the
+// camera's target), raises or lowers the *camera* (pitch, an orbit about the target) and zooms (distance).
+// Lights fixed in the room therefore stay put relative to the camera while the piece turns — the sphere maps
+// keep until the pitch or the light gesture changes — and the gold's highlights travel over the turning
+// surface, which is the flip-flop a visitor should see. The light gesture turns the room's lights about the
+// vertical (light yaw) and tilts them towards or away from the viewer (light pitch).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/base/result.h"
+#include "core/base/thread_pool.h"
+#include "core/exhibit/load.h"
+#include "core/interaction/settings.h"
+#include "core/raster/texture.h"
+#include "core/render/exhibit_renderer.h"
+
+namespace urushi::kiosk {
+
+struct View {
+  glm::mat4 view{1.0f}, projection{1.0f};
+};
+
+class KioskScene {
+ public:
+  // Decodes the textures (errors name the exhibit and the piece) and makes the built-in pattern if a piece uses it.
+  static Result<std::unique_ptr<KioskScene>> make(LoadedExhibit loaded, ThreadPool& pool);
+
+  const Exhibit& exhibit() const { return loaded_.exhibit; }
+  InteractionSettings interaction_settings() const;
+  CoatLayer coat() const;
+  RenderLook look() const;
+
+  View view(const Pose& pose, int width, int height) const;
+  // The pieces, turned by the pose's yaw about the target's vertical axis.
+  std::vector<RenderPiece> pieces(const Pose& pose) const;
+  // Every light in eye space: room lights through the view (and the light gesture), camera lights as given.
+  std::vector<SphereLight> lights(const Pose& pose, const View& view) const;
+
+ private:
+  explicit KioskScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
+  LoadedExhibit loaded_;
+  std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
+};
+
+}  // namespace urushi::kiosk

@@ -1,0 +1,129 @@
+// The kiosk (kiosk/kiosk): how a pose becomes a view and lights, and `urushi-kiosk` run headless as a user or
+// a test would run it — the built-in exhibit against its golden frame, recorded input replayed, a bad exhibit.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/exhibit/builtin.h"
+#include "core/image/compare.h"
+#include "core/image/png.h"
+#include "core/interaction/recording.h"
+#include "kiosk/kiosk/kiosk_scene.h"
+#include "tests/support/urushi_command.h"
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "kiosk" / info->name();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+testing::CommandResult kiosk(const std::string& args, const fs::path& folder) {
+  return testing::run_program(URUSHI_KIOSK_BINARY, args, folder);
+}
+
+std::unique_ptr<kiosk::KioskScene> builtin_scene(ThreadPool& pool) {
+  auto loaded = load_exhibit(builtin_exhibit());
+  EXPECT_TRUE(loaded.ok());
+  auto scene = kiosk::KioskScene::make(std::move(*loaded), pool);
+  EXPECT_TRUE(scene.ok());
+  return std::move(*scene);
+}
+
+TEST(KioskScene, TurningThePieceKeepsTheLightsStillButRaisingTheCameraMovesThem) {
+  // The sphere maps live in eye space: they must keep while the turntable turns and change with the camera.
+  ThreadPool pool(2);
+  auto scene = builtin_scene(pool);
+  Pose pose = scene->interaction_settings().home;
+  const auto lights_at = [&](const Pose& p) { return scene->lights(p, scene->view(p, 640, 360)); };
+  const auto home = lights_at(pose);
+  pose.yaw += 40;
+  const auto turned = lights_at(pose);
+  ASSERT_EQ(home.size(), turned.size());
+  for (std::size_t i = 0; i < home.size(); ++i) EXPECT_EQ(home[i].direction, turned[i].direction) << i;
+  EXPECT_NE(scene->pieces(pose)[1].model, scene->pieces(scene->interaction_settings().home)[1].model);
+  pose.pitch += 10;
+  const auto raised = lights_at(pose);
+  int room_lights_moved = 0;
+  for (std::size_t i = 0; i < home.size(); ++i) room_lights_moved += home[i].direction != raised[i].direction;
+  EXPECT_EQ(room_lights_moved, 3) << "the room's three lights move against the camera; its own lamp does not";
+  pose.light_yaw = 30;
+  const auto offset = lights_at(pose);
+  EXPECT_NE(offset[0].direction, raised[0].direction) << "the light gesture turns the room's lights";
+}
+
+TEST(KioskCli, BuiltinExhibitMatchesItsGoldenFrame) {
+  const fs::path d = scratch();
+  const auto r = kiosk("--headless --frames 2 --size 640x360 --out " + (d / "frames").string(), d);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "frames" / "frame_000001.png"));
+  EXPECT_FALSE(fs::exists(d / "frames" / "frame_000002.png"));
+  auto frame = read_png(d / "frames" / "frame_000000.png");
+  auto golden = read_png(fs::path(URUSHI_FIXTURES) / "kiosk" / "builtin-640x360.png");
+  ASSERT_TRUE(frame.ok() && golden.ok());
+  // The same code renders the same bits on one machine; another CPU's libm may move a code here and there.
+  const ImageDiff diff = compare(*frame, *golden, 2);
+  EXPECT_GE(diff.fraction_within, 0.995) << diff.summary();
+  if (diff.fraction_within < 0.995) (void)write_png(d / "diff.png", diff_image(*frame, *golden, 2));
+}
+
+TEST(KioskCli, ReplayedInputIsRecordedBackAndMovesThePiece) {
+  const fs::path d = scratch();
+  const fs::path visitor = fs::path(URUSHI_FIXTURES) / "interaction" / "visitor.txt";
+  const fs::path recorded = d / "recorded.txt";
+  const auto r = kiosk("--headless --frames 60 --fps 5 --size 160x90 --replay " + visitor.string() + " --record " +
+                           recorded.string() + " --out " + (d / "frames").string(),
+                       d);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto original = read_recording(visitor);
+  auto back = read_recording(recorded);
+  ASSERT_TRUE(original.ok() && back.ok()) << (back.ok() ? "" : back.error().message);
+  // 60 frames at 5 fps cover the first 11.8 s of the recording: the events up to then, in order, unchanged.
+  std::size_t expected = 0;
+  while (expected < original->size() && (*original)[expected].time_s <= 59 / 5.0) ++expected;
+  ASSERT_EQ(back->size(), expected);
+  for (std::size_t i = 0; i < expected; ++i) EXPECT_EQ(format_event((*back)[i]), format_event((*original)[i])) << i;
+  // Without the input, the last frame shows the piece elsewhere.
+  const auto idle = kiosk("--headless --frames 60 --fps 5 --size 160x90 --out " + (d / "idle").string(), d);
+  ASSERT_EQ(idle.exit_code, 0) << idle.err;
+  auto a = read_png(d / "frames" / "frame_000059.png"), b = read_png(d / "idle" / "frame_000059.png");
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT(compare(*a, *b, 2).fraction_within, 0.95);
+}
+
+TEST(KioskCli, BadExhibitIsOneLineAndNoFrames) {
+  const fs::path d = scratch();
+  const fs::path bad = fs::path(URUSHI_FIXTURES) / "exhibit" / "bad" / "syntax.json";
+  const auto r = kiosk(bad.string() + " --headless --frames 3 --out " + (d / "frames").string(), d);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("syntax.json"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
+  const auto unknown = kiosk("--headless --speed 3", d);
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("--speed"), std::string::npos) << unknown.err;
+}
+
+TEST(KioskCli, WithoutADisplayFallsBackToHeadlessFrames) {
+  const fs::path d = scratch();
+  const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(URUSHI_KIOSK_BINARY) +
+                              " --frames 2 --size 160x90 --out " + (d / "fallback").string() + " 2>" +
+                              (d / "err.txt").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << testing::slurp(d / "err.txt");
+  const std::string err = testing::slurp(d / "err.txt");
+  EXPECT_NE(err.find("no display"), std::string::npos) << err;
+  EXPECT_NE(err.find("instead"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(d / "fallback" / "frame_000001.png"));
+}
+
+}  // namespace
+}  // namespace urushi
