@@ -9,25 +9,22 @@ namespace {
 glm::vec4 clamp01(const glm::vec4& c) { return glm::clamp(c, glm::vec4(0.0f), glm::vec4(1.0f)); }
 
 // OpenGL 1.3 §2.13.1, front face, no specular term, no colour material.
-glm::vec4 light_vertex(const Lighting& lighting, const glm::vec3& eye, const glm::vec3& normal) {
-  const Material& m = lighting.material;
-  glm::vec3 colour = glm::vec3(m.emission) + glm::vec3(lighting.model_ambient) * glm::vec3(m.ambient);
-  for (const Light& light : lighting.lights) {
-    glm::vec3 to_light;
+glm::vec4 light_vertex(const VertexProgram& program, const glm::vec3& eye, const glm::vec3& normal) {
+  const Material& m = program.state.lighting.material;
+  glm::vec3 colour = program.base_colour;
+  for (const VertexProgram::LightTerms& light : program.lights) {
+    glm::vec3 to_light = light.to_light;
     float attenuation = 1.0f;
-    if (light.position.w == 0.0f) {
-      to_light = glm::vec3(light.position);
-    } else {
-      to_light = glm::vec3(light.position) / light.position.w - eye;
+    if (!light.directional) {
+      const Light& l = program.state.lighting.lights[static_cast<std::size_t>(&light - program.lights.data())];
+      to_light = light.to_light - eye;
       float d = glm::length(to_light);
-      attenuation = 1.0f / (light.constant_attenuation + light.linear_attenuation * d +
-                            light.quadratic_attenuation * d * d);
+      attenuation = 1.0f / (l.constant_attenuation + l.linear_attenuation * d + l.quadratic_attenuation * d * d);
+      float length = glm::length(to_light);
+      if (length > 0.0f) to_light /= length;
     }
-    float length = glm::length(to_light);
-    if (length > 0.0f) to_light /= length;
     float n_dot_l = std::max(0.0f, glm::dot(normal, to_light));
-    colour += attenuation * (glm::vec3(light.ambient) * glm::vec3(m.ambient) +
-                             n_dot_l * glm::vec3(light.diffuse) * glm::vec3(m.diffuse));
+    colour += attenuation * (light.ambient + n_dot_l * light.diffuse * glm::vec3(m.diffuse));
   }
   return {colour, m.diffuse.a};
 }
@@ -52,6 +49,22 @@ VertexProgram::VertexProgram(const DrawState& s)
   for (const TextureUnit& unit : s.units) texgen |= unit.texture && unit.texgen == TexGen::kSphereMap;
   needs_eye = s.lighting.enabled || texgen;
   needs_normal = needs_eye;
+  const Material& m = s.lighting.material;
+  base_colour = glm::vec3(m.emission) + glm::vec3(s.lighting.model_ambient) * glm::vec3(m.ambient);
+  for (const Light& light : s.lighting.lights) {
+    LightTerms t;
+    t.directional = light.position.w == 0.0f;
+    if (t.directional) {
+      t.to_light = glm::vec3(light.position);
+      float length = glm::length(t.to_light);
+      if (length > 0.0f) t.to_light /= length;
+    } else {
+      t.to_light = glm::vec3(light.position) / light.position.w;
+    }
+    t.ambient = glm::vec3(light.ambient) * glm::vec3(m.ambient);
+    t.diffuse = glm::vec3(light.diffuse);
+    lights.push_back(t);
+  }
 }
 
 void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std::size_t begin, std::size_t end,
@@ -72,17 +85,21 @@ void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std:
       }
     }
     if (state.lighting.enabled)
-      v.colour = light_vertex(state.lighting, eye, normal);
+      v.colour = light_vertex(program, eye, normal);
     else
       v.colour = in.colours.empty() ? state.colour : in.colours[i];
     if (state.clamp_vertex_colour) v.colour = clamp01(v.colour);
+    bool sphere_done = false;  // units sharing sphere-map texgen share its coordinates
+    glm::vec2 sphere{0.0f};
     for (int u = 0; u < kMaxTextureUnits; ++u) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(u)];
       if (!unit.texture) continue;
-      if (unit.texgen == TexGen::kSphereMap)
-        v.tex[u] = sphere_map(eye, normal);
-      else
+      if (unit.texgen == TexGen::kSphereMap) {
+        if (!sphere_done) sphere = sphere_map(eye, normal), sphere_done = true;
+        v.tex[u] = sphere;
+      } else {
         v.tex[u] = in.uvs.empty() ? glm::vec2(0.0f) : in.uvs[i];
+      }
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -39,7 +40,9 @@ struct ClipVertex {
   glm::vec2 tex[kMaxTextureUnits];
 };
 
-// Per-draw constants of the vertex stage.
+// Per-draw constants of the vertex stage. Per light, what does not depend on the vertex is worked out once —
+// a directional light's unit vector and the ambient product — with exactly the arithmetic the per-vertex
+// formula would do, so the colours keep their bits.
 struct VertexProgram {
   explicit VertexProgram(const DrawState& state);
   const DrawState& state;
@@ -47,6 +50,14 @@ struct VertexProgram {
   glm::mat3 normal_matrix;
   bool needs_eye;     // lighting or texgen reads the eye-space position
   bool needs_normal;  // lighting or texgen reads the eye-space normal
+  struct LightTerms {
+    bool directional;
+    glm::vec3 to_light;  // directional: normalised; point: the position (divided by w)
+    glm::vec3 ambient;   // light ambient × material ambient
+    glm::vec3 diffuse;   // light diffuse (the material's is applied after n·l, in GL's order)
+  };
+  std::vector<LightTerms> lights;
+  glm::vec3 base_colour;  // emission + model ambient × material ambient
 };
 
 void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std::size_t begin, std::size_t end,
