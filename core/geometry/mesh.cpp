@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 namespace urushi {
 namespace {
@@ -105,6 +108,43 @@ void append(Mesh& mesh, const Mesh& other) {
   mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
   mesh.triangles.reserve(mesh.triangles.size() + other.triangles.size());
   for (const glm::uvec3& t : other.triangles) mesh.triangles.push_back(t + glm::uvec3(offset));
+}
+
+bool is_closed(const Mesh& mesh) {
+  if (mesh.triangles.empty()) return false;
+  // Positions to ids, exactly (seam duplicates have bit-identical positions).
+  auto key = [](const glm::vec3& p) {
+    std::uint32_t b[3];
+    std::memcpy(b, &p, sizeof b);
+    return (std::uint64_t{b[0]} * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t{b[1]} * 0xC2B2AE3D27D4EB4Full) ^
+           (std::uint64_t{b[2]} * 0x165667B19E3779F9ull);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::pair<glm::vec3, std::uint32_t>>> buckets;
+  std::vector<std::uint32_t> id(mesh.positions.size());
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    auto& bucket = buckets[key(mesh.positions[i])];
+    auto it = std::find_if(bucket.begin(), bucket.end(), [&](const auto& e) { return e.first == mesh.positions[i]; });
+    if (it == bucket.end()) it = bucket.insert(bucket.end(), {mesh.positions[i], next++});
+    id[i] = it->second;
+  }
+  // Each directed edge once, and its reverse once: +1 for a→b with a < b, −1 for the other way.
+  std::unordered_map<std::uint64_t, int> balance;
+  std::unordered_map<std::uint64_t, int> uses;
+  for (const glm::uvec3& t : mesh.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      std::uint32_t a = id[t[e]], b = id[t[(e + 1) % 3]];
+      if (a == b) return false;  // a degenerate edge
+      const int direction = a < b ? 1 : -1;
+      if (a > b) std::swap(a, b);
+      const std::uint64_t edge = (std::uint64_t{a} << 32) | b;
+      balance[edge] += direction;
+      ++uses[edge];
+    }
+  }
+  for (const auto& [edge, count] : uses)
+    if (count != 2 || balance[edge] != 0) return false;
+  return true;
 }
 
 }  // namespace urushi

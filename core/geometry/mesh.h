@@ -54,4 +54,9 @@ void transform(Mesh& mesh, const glm::mat4& matrix);
 // Appends `other`'s vertices and triangles, offsetting its indices.
 void append(Mesh& mesh, const Mesh& other);
 
+// Whether the mesh is a closed, consistently wound surface: every edge, taken by its end positions (vertices
+// split at UV seams count as one), is used exactly once in each direction. Only such a mesh may have its back
+// faces culled — a single-sided shell (a bowl modelled without thickness) shows its back faces from inside.
+bool is_closed(const Mesh& mesh);
+
 }  // namespace urushi

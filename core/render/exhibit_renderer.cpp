@@ -156,6 +156,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     if (!piece.mesh || !piece.residual) continue;
     state.model_view = view * piece.model;
     urushi.texture = piece.residual;
+    state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
     m.rasterizer.draw(*piece.mesh, state, m.frame);
   }

@@ -51,6 +51,7 @@ struct RenderPiece {
   const Texture* residual = nullptr;  // linear RGB reflectance, alpha = p; float or 8-bit
   const Brdf* metal = nullptr;        // nullptr: no metal on this piece (unit 1 off)
   glm::mat4 model{1.0f};
+  bool closed = false;                // a closed, consistently wound mesh (is_closed): its back faces are culled
 };
 
 struct RenderLook {

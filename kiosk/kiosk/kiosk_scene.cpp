@@ -77,6 +77,7 @@ Result<std::unique_ptr<KioskScene>> KioskScene::make(LoadedExhibit loaded, Threa
       texture = std::make_shared<const Texture>(std::move(*t));
     }
     scene->textures_.push_back(texture);
+    scene->closed_.push_back(is_closed(*piece.mesh));
   }
   return scene;
 }
@@ -147,7 +148,7 @@ std::vector<RenderPiece> KioskScene::pieces(const Pose& pose) const {
   for (std::size_t i = 0; i < loaded_.pieces.size(); ++i) {
     const LoadedPiece& p = loaded_.pieces[i];
     const bool metal = p.builtin_texture || p.texture;
-    out.push_back({p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model});
+    out.push_back({p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i]});
   }
   return out;
 }

@@ -48,6 +48,7 @@ class KioskScene {
   explicit KioskScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
   LoadedExhibit loaded_;
   std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
+  std::vector<bool> closed_;                               // per piece: is_closed(mesh), for back-face culling
 };
 
 }  // namespace urushi::kiosk

@@ -152,3 +152,30 @@ TEST(Mesh, AppendOffsetsIndices) {
 
 }  // namespace
 }  // namespace urushi
+
+namespace urushi {
+namespace {
+
+TEST(MeshClosed, BuiltInSolidsAreClosedAndAQuadIsNot) {
+  EXPECT_TRUE(is_closed(make_sphere(1.0f, 32, 16))) << "seam vertices are joined by position";
+  EXPECT_TRUE(is_closed(make_bowl()));
+  EXPECT_TRUE(is_closed(make_tray()));
+  const BoxMeshes box = make_box();
+  EXPECT_TRUE(is_closed(box.body));
+  EXPECT_TRUE(is_closed(box.lid));
+  EXPECT_FALSE(is_closed(make_quad()));
+  EXPECT_FALSE(is_closed(Mesh{}));
+}
+
+TEST(MeshClosed, AFlippedOrMissingTriangleOpensIt) {
+  Mesh sphere = make_sphere(1.0f, 16, 8);
+  Mesh flipped = sphere;
+  std::swap(flipped.triangles[5].y, flipped.triangles[5].z);
+  EXPECT_FALSE(is_closed(flipped)) << "inconsistent winding";
+  Mesh holed = sphere;
+  holed.triangles.erase(holed.triangles.begin() + 7);
+  EXPECT_FALSE(is_closed(holed));
+}
+
+}  // namespace
+}  // namespace urushi
