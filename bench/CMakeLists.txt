@@ -12,3 +12,6 @@ target_link_libraries(bench_hdr PRIVATE urushi::core urushi::synth urushi::optio
 
 add_executable(bench_makie bench_makie.cpp)
 target_link_libraries(bench_makie PRIVATE urushi::core urushi::options benchmark::benchmark)
+
+add_executable(bench_capture bench_capture.cpp)
+target_link_libraries(bench_capture PRIVATE urushi::capture urushi::options benchmark::benchmark)

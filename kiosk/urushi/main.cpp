@@ -10,6 +10,7 @@
 #include "core/image/png.h"
 #include "kiosk/urushi/args.h"
 #include "kiosk/urushi/brdf_command.h"
+#include "kiosk/urushi/capture_command.h"
 #include "kiosk/urushi/hdr_command.h"
 #include "kiosk/urushi/makie_command.h"
 #include "kiosk/urushi/render_job.h"
@@ -23,6 +24,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  brdf     tabulate a BRDF in the specular frame (paper section 3.1) and report table accuracy\n"
+    "  capture  list cameras and take exposure brackets of an item and its colour samples (section 4.1)\n"
     "  demo     render the built-in demo scene (a makie bowl) to a PNG\n"
     "  hdr      recover a camera's response and merge exposure brackets to radiance (section 4.1)\n"
     "  makie    decompose a makie photo into the RGBA texture: metal alpha and residual colour (section 4.2)\n"
@@ -110,6 +112,7 @@ int main(int argc, char** argv) {
   if (command == "brdf") return run_brdf(args);
   if (command == "spheremap") return run_spheremap(args);
   if (command == "hdr") return run_hdr(args);
+  if (command == "capture") return run_capture(args);
   if (command == "makie") return run_makie(args);
   if (command == "render" || command == "demo") {
     if (help) {

@@ -1,0 +1,4 @@
+// Placeholder: the capture conversions benchmark.
+#include <benchmark/benchmark.h>
+
+BENCHMARK_MAIN();

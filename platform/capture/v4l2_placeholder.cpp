@@ -1,0 +1,1 @@
+// Replaced by the V4L2 backend.

@@ -1,0 +1,1 @@
+# Placeholder: urushi_test(capture ...).

@@ -1,0 +1,1 @@
+# Placeholder: urushi_test(capture_v4l2 ...).
