@@ -1,9 +1,292 @@
 #include "kiosk/urushi/capture_command.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/base/thread_pool.h"
+#include "core/hdr/bracket.h"
+#include "core/hdr/calibrate.h"
+#include "core/hdr/merge.h"
+#include "core/image/exr.h"
+#include "core/image/png.h"
+#include "core/makie/basis.h"
+#include "core/makie/decompose.h"
+#include "core/makie/photo.h"
+#include "core/makie/texture.h"
 #include "kiosk/urushi/args.h"
+#include "platform/capture/bracketing.h"
+#include "platform/capture/camera.h"
+#include "platform/capture/libcamera_backend.h"
 
 namespace urushi::cli {
+namespace {
 
-int run_capture(const std::vector<std::string>&) { return fail(Error{"urushi capture: not built yet"}); }
+namespace fs = std::filesystem;
+using namespace urushi::capture;
+
+// As in `urushi makie`: without a white reference the metal's strongest channel stands for 90 % of white.
+constexpr float kMetalReflectance = 0.9f;
+
+constexpr const char* kUsage =
+    "usage: urushi capture --list\n"
+    "       urushi capture --camera ID --out DIR [options]\n"
+    "\n"
+    "Exposure brackets of a makie item and of its colour samples (paper section 4.1), with manual exposure and\n"
+    "gain, every shot saved as it arrives: DIR/<name>/shot_K.png and DIR/<name>/bracket.json (urushi-bracket 1,\n"
+    "the exposures read back from the camera; \"complete\": false until the last shot).\n"
+    "\n"
+    "  --list                the cameras of every backend built in, with their formats\n"
+    "  --camera ID           v4l2:/dev/videoN, libcamera:<id> or fixture:<folder with bracket.json>\n"
+    "                        (fixture options: fixture:DIR?stale=N&metadata=0|1&vanish=N); {name} in the\n"
+    "                        id is replaced by each subject's name, the camera reopened per subject\n"
+    "  --out DIR             where the brackets go (one folder per subject)\n"
+    "  --item NAME           the item's folder name (default item)\n"
+    "  --samples A,B,...     colour samples taken after the item, in order (e.g. black,red,gold)\n"
+    "  --pause               wait for Enter before each subject (to move the camera or the sample)\n"
+    "  --shots N             shots per bracket (default 9), one stop apart (--stops S)\n"
+    "  --middle SECONDS      the middle shot's exposure (default 1/32 s = 0.03125); out-of-range exposures\n"
+    "                        are clamped and reported, duplicates after clamping skipped\n"
+    "  --gain G              analogue gain (default 1)\n"
+    "  --format FOURCC --size WxH   the camera's pixel format and size (default: its largest)\n"
+    "  --merge               then merge every bracket to DIR/<name>.exr (urushi hdr merge), with the response\n"
+    "                        --response FILE or one calibrated from the item's bracket (DIR/camera.response)\n"
+    "  --makie               then the makie texture DIR/texture.png (urushi makie): samples as urushi colours,\n"
+    "                        --metal NAME as the metal (default: gold if sampled, else the last sample)\n"
+    "  --threads N           threads for merge and makie, 0 = one per core (default 0)\n"
+    "\n"
+    "Progress goes to stdout shot by shot; an error is one line on stderr, the shots taken stay on disk and\n"
+    "nothing is merged from an incomplete bracket.\n";
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string exposure_text(double s) {
+  char b[32];
+  if (s < 1) std::snprintf(b, sizeof b, "1/%.4g s", 1 / s);
+  else std::snprintf(b, sizeof b, "%.4g s", s);
+  return b;
+}
+
+std::string format_text(const FrameFormat& f) {
+  return f.fourcc + " " + std::to_string(f.width) + "x" + std::to_string(f.height);
+}
+
+int list() {
+  const std::vector<CameraInfo> cameras = list_cameras();
+  if (!libcamera_built()) std::printf("libcamera: not built in\n");
+  else if (auto lc = list_libcamera_cameras_checked(); !lc) std::printf("%s\n", lc.error().message.c_str());
+  else std::printf("libcamera %s: %zu cameras\n", libcamera_version().c_str(), lc->size());
+  if (cameras.empty()) std::printf("no camera found (a fixture folder works too: --camera fixture:DIR)\n");
+  for (const CameraInfo& c : cameras) {
+    std::printf("%s  (%s, %s)\n", c.id.c_str(), c.name.c_str(), c.backend.c_str());
+    auto camera = open_camera(c.id);
+    if (!camera) {
+      std::printf("  %s\n", camera.error().message.c_str());
+      continue;
+    }
+    for (const FrameFormat& f : (*camera)->formats()) std::printf("  %s\n", format_text(f).c_str());
+  }
+  return 0;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  std::string one;
+  while (std::getline(s, one, ',')) out.push_back(one);
+  return out;
+}
+
+bool good_name(const std::string& n) {
+  return !n.empty() && n != "." && n != ".." &&
+         std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+}
+
+}  // namespace
+
+int run_capture(const std::vector<std::string>& argv) {
+  const std::string command = "urushi capture";
+  if (asks_for_help(argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  auto args = Args::parse(command, argv,
+                          {"camera", "out", "item", "samples", "shots", "stops", "middle", "gain", "format", "size",
+                           "response", "metal", "threads"},
+                          {"list", "pause", "merge", "makie"});
+  if (!args) return fail(args.error());
+  if (args->flag("list")) return list();
+  const auto start = std::chrono::steady_clock::now();
+
+  const std::string camera_id = args->text("camera").value_or("");
+  const std::string out = args->text("out").value_or("");
+  if (camera_id.empty()) return fail(Error{command + ": --camera ID is required (see --list)"});
+  if (out.empty()) return fail(Error{command + ": --out DIR is required"});
+  const std::string item = args->text("item").value_or("item");
+  if (!good_name(item)) return fail(args->error("item", "'" + item + "' must be letters, digits, - or _"));
+  std::vector<std::string> samples;
+  if (auto s = args->text("samples")) samples = split(*s);
+  for (const std::string& s : samples)
+    if (!good_name(s) || s == item || std::count(samples.begin(), samples.end(), s) > 1)
+      return fail(args->error("samples", "'" + s + "' must be a distinct name of letters, digits, - or _"));
+  auto shots = args->integer("shots", kDefaultShots, 2, 32);
+  auto stops = args->number("stops", static_cast<float>(kDefaultStops), 0.1f, 4.0f);
+  auto middle = args->number("middle", 1.0f / 32, 1e-6f, 3600.0f);
+  auto gain = args->number("gain", 1.0f, 0.01f, 1000.0f);
+  auto threads = args->integer("threads", 0, 0, 256);
+  auto size = args->size("size", {0, 0}, 65535);
+  for (const Error* e : {shots ? nullptr : &shots.error(), stops ? nullptr : &stops.error(),
+                         middle ? nullptr : &middle.error(), gain ? nullptr : &gain.error(),
+                         threads ? nullptr : &threads.error(), size ? nullptr : &size.error()})
+    if (e) return fail(*e);
+  const bool makie = args->flag("makie");
+  const bool merge = args->flag("merge") || makie;
+  if (args->text("response") && !merge) return fail(args->error("response", "needs --merge"));
+  std::string metal;
+  if (makie) {
+    if (samples.size() < 2) return fail(args->error("makie", "needs --samples with one to three urushi and a metal"));
+    metal = args->text("metal").value_or(std::find(samples.begin(), samples.end(), "gold") != samples.end()
+                                             ? "gold" : samples.back());
+    if (std::find(samples.begin(), samples.end(), metal) == samples.end())
+      return fail(args->error("metal", "'" + metal + "' is not among --samples"));
+    if (samples.size() > 4) return fail(args->error("samples", "one to three urushi and a metal for --makie"));
+  } else if (args->text("metal")) {
+    return fail(args->error("metal", "needs --makie"));
+  }
+  std::optional<CameraResponse> given_response;
+  if (auto r = args->text("response")) {
+    auto read = read_response(*r);
+    if (!read) return fail(read.error());
+    given_response = std::move(*read);
+  }
+
+  // "{name}" in the id: one camera per subject, reopened for each (fixture folders, one bracket per subject).
+  const std::size_t placeholder = camera_id.find("{name}");
+  auto id_for = [&](const std::string& name) {
+    if (placeholder == std::string::npos) return camera_id;
+    return camera_id.substr(0, placeholder) + name + camera_id.substr(placeholder + 6);
+  };
+  auto camera = open_camera(id_for(item));
+  if (!camera) return fail(camera.error());
+  // The format: as asked (both parts must be offered together), else the largest offered.
+  const auto fourcc = args->text("format");
+  auto configure = [&](Camera& cam, const std::string& id) -> Result<FrameFormat> {
+    const std::vector<FrameFormat> offered = cam.formats();
+    if (offered.empty()) return error_at(id, "offers no frame format");
+    std::optional<FrameFormat> chosen;
+    for (const FrameFormat& f : offered) {
+      if (fourcc && f.fourcc != *fourcc) continue;
+      if (size->x && (f.width != size->x || f.height != size->y)) continue;
+      if (!chosen || f.width * f.height > chosen->width * chosen->height) chosen = f;
+    }
+    if (!chosen) {
+      std::string all;
+      for (const FrameFormat& f : offered) all += (all.empty() ? "" : ", ") + format_text(f);
+      std::string wanted = fourcc.value_or("any");
+      if (size->x) wanted += ' ' + std::to_string(size->x) + 'x' + std::to_string(size->y);
+      return error_at(id, "format " + wanted + " not offered (offers " + all + ")");
+    }
+    if (Status s = cam.configure(*chosen); !s) return s.error();
+    std::printf("%s: %s, %s\n", command.c_str(), id.c_str(), format_text(*chosen).c_str());
+    return *chosen;
+  };
+  if (auto f = configure(**camera, id_for(item)); !f) return fail(f.error());
+
+  BracketOptions options;
+  options.shots = *shots;
+  options.stops = *stops;
+  options.middle_exposure_s = *middle;
+  options.gain = *gain;
+  std::vector<std::string> subjects{item};
+  subjects.insert(subjects.end(), samples.begin(), samples.end());
+  std::size_t total_shots = 0;
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    const std::string& name = subjects[i];
+    if (i > 0 && placeholder != std::string::npos) {
+      camera = open_camera(id_for(name));
+      if (!camera) return fail(camera.error());
+      if (auto f = configure(**camera, id_for(name)); !f) return fail(f.error());
+    }
+    if (args->flag("pause")) {
+      std::printf("point the camera at %s and press Enter\n", name.c_str());
+      std::fflush(stdout);
+      std::string line;
+      std::getline(std::cin, line);
+    }
+    std::printf("%s: bracket of %s into %s\n", command.c_str(), name.c_str(), (fs::path(out) / name).string().c_str());
+    std::fflush(stdout);
+    auto bracket = take_bracket(**camera, options, fs::path(out) / name, [&](const Shot& s, int k, int n) {
+      std::printf("  %s %d/%d: %s (%s%s), gain %.3g, %d stale frames dropped\n", name.c_str(), k + 1, n,
+                  exposure_text(s.exposure_s).c_str(), s.confirmed ? "read back" : "as set",
+                  s.clamped ? ", clamped" : "", s.gain, s.dropped);
+      std::fflush(stdout);
+    });
+    if (!bracket) return fail(error_at(command, bracket.error().message));
+    for (const std::string& note : bracket->notes) std::printf("  note: %s\n", note.c_str());
+    total_shots += bracket->shots.size();
+  }
+  const double capture_s = since(start);
+  std::printf("%s: %zu brackets, %zu shots in %.3f s\n", command.c_str(), subjects.size(), total_shots, capture_s);
+  if (!merge) return 0;
+
+  // Merge: every bracket is read back from disk, so what is merged is exactly what was saved.
+  ThreadPool pool(static_cast<unsigned>(*threads));
+  std::vector<Bracket> brackets;
+  for (const std::string& name : subjects) {
+    const fs::path sidecar = fs::path(out) / name / "bracket.json";
+    if (bracket_incomplete(sidecar)) return fail(error_at(sidecar.string(), "incomplete bracket, not merged"));
+    auto b = read_bracket(sidecar);
+    if (!b) return fail(b.error());
+    brackets.push_back(std::move(*b));
+  }
+  CameraResponse response;
+  if (given_response) {
+    response = *given_response;
+  } else {
+    auto cal = calibrate_response(brackets[0], CalibrationOptions{}, pool);
+    if (!cal) return fail(cal.error());
+    response = cal->response;
+    const fs::path file = fs::path(out) / "camera.response";
+    if (Status s = write_response(file, response); !s) return fail(s.error());
+    std::printf("%s: calibrated the response from %s (%zu samples): %s\n", command.c_str(), item.c_str(),
+                cal->samples, file.string().c_str());
+  }
+  std::vector<ImageRgbaF> radiance;
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    auto merged = merge_bracket(brackets[i], response, pool);
+    if (!merged) return fail(error_at(brackets[i].source, merged.error().message));
+    const fs::path file = fs::path(out) / (subjects[i] + ".exr");
+    if (Status s = write_exr(file, merged->radiance, ExrPixelType::Float); !s) return fail(s.error());
+    std::printf("%s: merged %s (%zu flagged pixels): %s\n", command.c_str(), subjects[i].c_str(),
+                merged->flagged_pixels, file.string().c_str());
+    radiance.push_back(std::move(merged->radiance));
+  }
+  if (!makie) {
+    std::printf("%s: done in %.3f s\n", command.c_str(), since(start));
+    return 0;
+  }
+
+  MakieColours colours;
+  for (std::size_t i = 1; i < subjects.size(); ++i) {
+    auto c = robust_mean(radiance[i], std::nullopt, (fs::path(out) / (subjects[i] + ".exr")).string());
+    if (!c) return fail(c.error());
+    if (subjects[i] == metal) colours.metal = *c;
+    else colours.urushi.push_back(*c);
+  }
+  auto basis = make_makie_basis(colours, kMaxMakieCondition, command + ": --samples");
+  if (!basis) return fail(basis.error());
+  const float strongest = std::max({colours.metal.x, colours.metal.y, colours.metal.z});
+  const ImageRgbaF decomposition = decompose_makie(radiance[0], *basis, pool);
+  const ImageRgba8 texture = makie_texture(decomposition, glm::vec3(kMetalReflectance / strongest), pool);
+  const fs::path file = fs::path(out) / "texture.png";
+  if (Status s = write_png(file, texture); !s) return fail(s.error());
+  std::printf("%s: makie texture %s (metal %s on %.1f%% of texels); done in %.3f s\n", command.c_str(),
+              file.string().c_str(), metal.c_str(), 100.0 * metal_share(decomposition), since(start));
+  return 0;
+}
 
 }  // namespace urushi::cli

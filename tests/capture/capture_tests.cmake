@@ -1,1 +1,7 @@
-# Placeholder: urushi_test(capture ...).
+# The fixture source, bracketing, libcamera (as far as no camera allows) and `urushi capture`.
+urushi_test(capture
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixture_camera_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bracket_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_capture_test.cpp
+  DEPENDS urushi::capture urushi::hdr urushi::image)
+target_compile_definitions(test_capture PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
+add_dependencies(test_capture urushi)

@@ -1,1 +1,0 @@
-// Replaced by the capture registry and backends.

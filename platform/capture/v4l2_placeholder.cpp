@@ -1,1 +1,0 @@
-// Replaced by the V4L2 backend.
