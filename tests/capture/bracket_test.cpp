@@ -135,5 +135,24 @@ TEST(Bracket, VanishingCameraKeepsTheShotsAndTheirSidecar) {
   EXPECT_FALSE(fs::exists(dir / "shot_4.png"));
 }
 
+// A full disk (or any write that fails) mid-bracket: stands in here as a directory in the way of the next shot's
+// file, which makes its write fail whoever runs the test (root ignores permissions, so a read-only folder would not).
+TEST(Bracket, FailedWriteKeepsTheShotsTakenAndTheirSidecar) {
+  const fs::path dir = fresh("full");
+  auto camera = open("?stale=2&metadata=1");
+  auto block_next = [&](const Shot&, int index, int) {
+    if (index == 2) fs::create_directories(dir / "shot_3.png");
+  };
+  auto r = take_bracket(*camera, BracketOptions{}, dir, block_next);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("shot_3.png"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("3 of 9 shots kept"), std::string::npos) << r.error().message;
+  EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+  EXPECT_TRUE(bracket_incomplete(dir / "bracket.json"));
+  auto kept = read_bracket(dir / "bracket.json");
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  EXPECT_EQ(kept->shots(), 3u);
+}
+
 }  // namespace
 }  // namespace urushi::capture
