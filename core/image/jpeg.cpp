@@ -95,7 +95,7 @@ class JpegDecoder {
 // The two functions below are the only ones that call setjmp. They create no C++ objects and everything they
 // fill is owned by the caller, so the longjmp from fail() never skips a destructor.
 
-bool read_header(jpeg_decompress_struct& cinfo, JpegErrors& errors, const std::vector<std::byte>& bytes) {
+bool read_header(jpeg_decompress_struct& cinfo, JpegErrors& errors, std::span<const std::byte> bytes) {
   if (setjmp(errors.jump)) return false;
   jpeg_create_decompress(&cinfo);
   cinfo.progress = &errors.progress;
@@ -139,7 +139,7 @@ Error decode_failure(const std::string& where, const JpegErrors& errors) {
 }
 
 // Signature of every JPEG: SOI followed by the start of the next marker.
-bool has_jpeg_signature(const std::vector<std::byte>& bytes) {
+bool has_jpeg_signature(std::span<const std::byte> bytes) {
   const std::byte kStart[3] = {std::byte{0xFF}, std::byte{0xD8}, std::byte{0xFF}};
   return std::memcmp(bytes.data(), kStart, std::min<std::size_t>(bytes.size(), 3)) == 0;
 }
@@ -147,27 +147,33 @@ bool has_jpeg_signature(const std::vector<std::byte>& bytes) {
 }  // namespace
 
 Result<ImageRgba8> read_jpeg(const std::filesystem::path& path) {
-  const std::string where = path.string();
   auto bytes = read_input_file(path);
   if (!bytes.ok()) return bytes.error();
-  if (!has_jpeg_signature(*bytes)) return error_at(where, "not a JPEG file (bad signature)");
-  if (bytes->size() < 3) return error_at(where, "truncated JPEG (Premature end of JPEG file)");
+  ImageRgba8 image;
+  if (Status s = decode_jpeg(*bytes, path.string(), image); !s) return s.error();
+  return image;
+}
+
+Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& image) {
+  if (!has_jpeg_signature(bytes)) return error_at(where, "not a JPEG file (bad signature)");
+  if (bytes.size() < 3) return error_at(where, "truncated JPEG (Premature end of JPEG file)");
 
   try {
     JpegErrors errors;
     JpegDecoder decoder(errors);
     jpeg_decompress_struct& cinfo = decoder.cinfo();
-    if (!read_header(cinfo, errors, *bytes)) return decode_failure(where, errors);
+    if (!read_header(cinfo, errors, bytes)) return decode_failure(where, errors);
     if (auto size = check_image_size(where, cinfo.image_width, cinfo.image_height); !size.ok()) {
       return size.error();
     }
     // Both output layouts are 4 bytes a pixel, so CMYK is decoded into the image and converted in place.
-    ImageRgba8 image(static_cast<int>(cinfo.image_width), static_cast<int>(cinfo.image_height));
+    if (image.width() != static_cast<int>(cinfo.image_width) || image.height() != static_cast<int>(cinfo.image_height))
+      image = ImageRgba8(static_cast<int>(cinfo.image_width), static_cast<int>(cinfo.image_height));
     if (!read_scanlines(cinfo, errors, reinterpret_cast<unsigned char*>(image.data()))) {
       return decode_failure(where, errors);
     }
     if (cinfo.out_color_space == JCS_CMYK) cmyk_to_rgb(image, cinfo.saw_Adobe_marker);
-    return image;
+    return {};
   } catch (const std::bad_alloc&) {
     return error_at(where, "not enough memory to decode the JPEG");
   }

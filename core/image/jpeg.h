@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
+#include <string>
 
 #include "core/base/result.h"
 #include "core/image/image.h"
@@ -15,6 +17,11 @@
 namespace urushi {
 
 Result<ImageRgba8> read_jpeg(const std::filesystem::path& path);
+
+// The same decoding of a JPEG held in memory (a camera's MJPEG frame) into `out`, which is reallocated only when
+// its size differs, so that a stream of frames reuses one picture (fresh pages cost more than the decoding on
+// a VM). Errors start with `where`; `out` is then unspecified.
+Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& out);
 
 // EXIF ExposureTime in seconds from the file's APP1 segment, if the file is a readable JPEG that has one.
 // Only the markers before the image data are read, not the whole file.

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <string>
 
+#include "core/image/jpeg.h"
+
 namespace urushi::capture {
 namespace {
 
@@ -111,8 +113,7 @@ void nv12_to_rgba(const std::uint8_t* luma, std::size_t luma_stride, const std::
 
 namespace {
 
-// libjpeg's default error handling prints and exit()s; ours longjmps back with the message. Its warnings
-// about corrupt data (it would invent grey pixels) count as errors: a damaged frame must not pass as a shot.
+// For the encoder: libjpeg's default error handling prints and exit()s; ours longjmps back with the message.
 struct JpegErrors {
   jpeg_error_mgr manager;  // first: libjpeg hands the callbacks a pointer to it
   std::jmp_buf jump;
@@ -128,26 +129,7 @@ void jpeg_message(j_common_ptr cinfo, int level) {
   if (level < 0) jpeg_fail(cinfo);
 }
 
-// The two functions that call setjmp create no C++ objects, so the longjmp skips no destructor. UVC
-// cameras often leave the Huffman tables out of their frames; libjpeg-turbo then uses the standard ones.
-bool decode_header(jpeg_decompress_struct& cinfo, std::span<const std::uint8_t> jpeg, JpegErrors& errors) {
-  if (setjmp(errors.jump)) return false;
-  jpeg_mem_src(&cinfo, jpeg.data(), static_cast<unsigned long>(jpeg.size()));
-  jpeg_read_header(&cinfo, TRUE);
-  cinfo.out_color_space = JCS_EXT_RGBA;
-  return true;
-}
-bool decode_rows(jpeg_decompress_struct& cinfo, JpegErrors& errors, Rgba8* pixels) {
-  if (setjmp(errors.jump)) return false;
-  jpeg_start_decompress(&cinfo);
-  while (cinfo.output_scanline < cinfo.output_height) {
-    JSAMPROW row = reinterpret_cast<JSAMPROW>(pixels + std::size_t{cinfo.output_scanline} * cinfo.output_width);
-    jpeg_read_scanlines(&cinfo, &row, 1);
-  }
-  jpeg_finish_decompress(&cinfo);
-  return true;
-}
-
+// encode() calls setjmp and creates no C++ objects, so the longjmp skips no destructor.
 bool encode(jpeg_compress_struct& cinfo, JpegErrors& errors, const ImageRgba8& image, int quality,
             unsigned char** buffer, unsigned long* size) {
   if (setjmp(errors.jump)) return false;
@@ -169,27 +151,11 @@ bool encode(jpeg_compress_struct& cinfo, JpegErrors& errors, const ImageRgba8& i
 
 }  // namespace
 
+// Decoded by core/image's JPEG reader: the same libjpeg-turbo path, error handling and size checks as JPEG
+// files. (UVC cameras often leave the Huffman tables out of their frames; libjpeg-turbo then uses the standard
+// ones.)
 Status mjpeg_to_rgba(std::span<const std::uint8_t> jpeg, ImageRgba8& out) {
-  JpegErrors errors;
-  jpeg_decompress_struct cinfo;
-  std::memset(&cinfo, 0, sizeof cinfo);
-  cinfo.err = jpeg_std_error(&errors.manager);
-  errors.manager.error_exit = jpeg_fail;
-  errors.manager.emit_message = jpeg_message;
-  jpeg_create_decompress(&cinfo);
-  bool ok = decode_header(cinfo, jpeg, errors);
-  if (ok) {
-    if (Status size = check_image_size("", cinfo.image_width, cinfo.image_height); !size) {
-      jpeg_destroy_decompress(&cinfo);
-      return Error{"MJPEG frame: " + size.error().message};
-    }
-    if (out.width() != static_cast<int>(cinfo.image_width) || out.height() != static_cast<int>(cinfo.image_height))
-      out = ImageRgba8(static_cast<int>(cinfo.image_width), static_cast<int>(cinfo.image_height));
-    ok = decode_rows(cinfo, errors, out.data());
-  }
-  jpeg_destroy_decompress(&cinfo);
-  if (!ok) return Error{std::string("broken MJPEG frame: ") + errors.message};
-  return {};
+  return decode_jpeg(std::as_bytes(jpeg), "MJPEG frame", out);
 }
 
 // --- Encoders, for the emulated device and the benchmark ----------------------------------------------
