@@ -8,7 +8,7 @@ target_link_libraries(urushi_capture PUBLIC urushi::hdr PRIVATE nlohmann_json::n
 
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
-  pkg_check_modules(LIBCAMERA QUIET IMPORTED_TARGET libcamera)
+  pkg_check_modules(LIBCAMERA QUIET IMPORTED_TARGET GLOBAL libcamera)  # GLOBAL: the tests use it too
 endif()
 option(URUSHI_WITH_LIBCAMERA "Build the libcamera capture backend" ${LIBCAMERA_FOUND})
 if(URUSHI_WITH_LIBCAMERA AND NOT LIBCAMERA_FOUND)
@@ -16,7 +16,8 @@ if(URUSHI_WITH_LIBCAMERA AND NOT LIBCAMERA_FOUND)
 endif()
 if(URUSHI_WITH_LIBCAMERA)
   message(STATUS "urushi: libcamera ${LIBCAMERA_VERSION} capture backend")
-  target_sources(urushi_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_camera.cpp)
+  target_sources(urushi_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_camera.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_controls.cpp)
   target_link_libraries(urushi_capture PRIVATE PkgConfig::LIBCAMERA)
 else()
   target_sources(urushi_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_stub.cpp)

@@ -22,11 +22,13 @@
 
 #include "platform/capture/camera.h"
 #include "platform/capture/libcamera_backend.h"
+#include "platform/capture/libcamera_controls.h"
 
 namespace urushi::capture {
 namespace {
 
 namespace lc = libcamera;
+namespace ctl = libcamera_controls;
 
 #define URUSHI_LIBCAMERA_AT_LEAST(major, minor) \
   (LIBCAMERA_VERSION_MAJOR > (major) || (LIBCAMERA_VERSION_MAJOR == (major) && LIBCAMERA_VERSION_MINOR >= (minor)))
@@ -46,23 +48,6 @@ Result<std::shared_ptr<lc::CameraManager>> manager() {
   if (int r = m->start(); r < 0) return Error{"libcamera: the camera manager did not start: " + std::string(std::strerror(-r))};
   shared_manager = m;
   return m;
-}
-
-// Formats urushi converts itself; byte order in memory as libcamera (DRM) defines them.
-struct Layout {
-  lc::PixelFormat format;
-  int bytes;       // per pixel
-  int r, g, b;     // byte offsets
-};
-const Layout kLayouts[] = {{lc::formats::BGR888, 3, 0, 1, 2},
-                           {lc::formats::RGB888, 3, 2, 1, 0},
-                           {lc::formats::XBGR8888, 4, 0, 1, 2},
-                           {lc::formats::XRGB8888, 4, 2, 1, 0}};
-
-const Layout* layout_of(const lc::PixelFormat& f) {
-  for (const Layout& l : kLayouts)
-    if (l.format == f) return &l;
-  return nullptr;
 }
 
 std::string name_of(const std::shared_ptr<lc::Camera>& camera) {
@@ -113,8 +98,7 @@ class LibcameraCamera final : public Camera {
   Status configure(const FrameFormat& format) override {
     if (started_) return error_at(info_.id, "already configured");
     const lc::PixelFormat pixel = lc::PixelFormat::fromString(format.fourcc);
-    const Layout* layout = layout_of(pixel);
-    if (!layout)
+    if (!ctl::convertible(pixel))
       return error_at(info_.id, "format " + format.fourcc + " is not one urushi's libcamera backend converts "
                                 "(BGR888, RGB888, XBGR8888, XRGB8888)");
     config_ = camera_->generateConfiguration({lc::StreamRole::StillCapture});
@@ -135,7 +119,6 @@ class LibcameraCamera final : public Camera {
                                     std::to_string(format.height) + " not offered (it suggests " +
                                     stream.toString() + ")");
     if (int r = camera_->configure(config_.get()); r < 0) return errno_error("configure", r);
-    layout_ = layout;
     allocator_ = std::make_unique<lc::FrameBufferAllocator>(camera_);
     if (int r = allocator_->allocate(stream.stream()); r < 0) return errno_error("allocate buffers", r);
     for (const std::unique_ptr<lc::FrameBuffer>& buffer : allocator_->buffers(stream.stream())) {
@@ -152,29 +135,12 @@ class LibcameraCamera final : public Camera {
   }
 
   Result<ExposureSetting> set_exposure(double exposure_s, double gain) override {
-    ExposureSetting accepted{exposure_s, gain, false};
-    const lc::ControlInfoMap& map = camera_->controls();
-    if (auto it = map.find(&lc::controls::ExposureTime); it != map.end()) {
-      const double lo = it->second.min().get<int32_t>() * 1e-6, hi = it->second.max().get<int32_t>() * 1e-6;
-      if (hi > lo) {
-        accepted.clamped |= exposure_s < lo || exposure_s > hi;
-        accepted.exposure_s = std::clamp(exposure_s, lo, hi);
-      }
-    } else {
-      return error_at(info_.id, "has no manual exposure control");
-    }
-    if (auto it = map.find(&lc::controls::AnalogueGain); it != map.end()) {
-      const double lo = it->second.min().get<float>(), hi = it->second.max().get<float>();
-      if (hi > lo) {
-        accepted.clamped |= gain < lo || gain > hi;
-        accepted.gain = std::clamp(gain, lo, hi);
-      }
-    }
-    accepted.exposure_s = std::round(accepted.exposure_s * 1e6) * 1e-6;  // the control is in whole µs
+    auto accepted = ctl::accept_exposure(camera_->controls(), exposure_s, gain, info_.id);
+    if (!accepted) return accepted.error();
     std::lock_guard lock(mutex_);
-    exposure_s_ = accepted.exposure_s;
-    gain_ = accepted.gain;
-    return accepted;
+    exposure_s_ = accepted->exposure_s;
+    gain_ = accepted->gain;
+    return *accepted;
   }
 
   Result<Frame> capture(double timeout_s) override {
@@ -189,16 +155,21 @@ class LibcameraCamera final : public Camera {
     }
     if (request->status() == lc::Request::RequestCancelled) return error_at(info_.id, "the camera vanished");
     Frame frame;
-    const lc::ControlList& meta = request->metadata();
-    if (auto t = meta.get(lc::controls::ExposureTime)) {
-      frame.exposure_s = *t * 1e-6;
-      frame.exposure_confirmed = true;
-    } else {
-      frame.exposure_s = exposure_s_;
+    double requested_s, requested_gain;
+    {
+      std::lock_guard lock(mutex_);
+      requested_s = exposure_s_;
+      requested_gain = gain_;
     }
-    frame.gain = meta.get(lc::controls::AnalogueGain).value_or(static_cast<float>(gain_));
-    frame.sequence = meta.get(lc::controls::SensorTimestamp).value_or(0);
-    auto image = convert(*request->buffers().begin()->second);
+    const ctl::ReadBack read = ctl::read_metadata(request->metadata(), requested_s, requested_gain);
+    frame.exposure_s = read.exposure_s;
+    frame.gain = read.gain;
+    frame.exposure_confirmed = read.confirmed;
+    const lc::FrameBuffer& buffer = *request->buffers().begin()->second;
+    frame.sequence = buffer.metadata().sequence;
+    const bool damaged = buffer.metadata().status != lc::FrameMetadata::FrameSuccess;
+    auto image = damaged ? Result<ImageRgba8>(error_at(info_.id, "the camera returned a damaged frame"))
+                         : convert(buffer);
     request->reuse(lc::Request::ReuseBuffers);
     if (int r = queue(request); r < 0) return errno_error("re-queue a request", r);
     if (!image) return image.error();
@@ -214,15 +185,10 @@ class LibcameraCamera final : public Camera {
   }
 
   int queue(lc::Request* request) {
-    lc::ControlList& c = request->controls();
-    c.set(lc::controls::AeEnable, false);
-#if URUSHI_LIBCAMERA_AT_LEAST(0, 5)
-    c.set(lc::controls::ExposureTimeMode, lc::controls::ExposureTimeModeManual);
-    c.set(lc::controls::AnalogueGainMode, lc::controls::AnalogueGainModeManual);
-#endif
-    std::lock_guard lock(mutex_);
-    if (exposure_s_ > 0) c.set(lc::controls::ExposureTime, static_cast<int32_t>(std::lround(exposure_s_ * 1e6)));
-    c.set(lc::controls::AnalogueGain, static_cast<float>(gain_));
+    {
+      std::lock_guard lock(mutex_);
+      ctl::set_manual_controls(request->controls(), exposure_s_, gain_);
+    }
     return camera_->queueRequest(request);
   }
 
@@ -240,20 +206,9 @@ class LibcameraCamera final : public Camera {
     const std::size_t length = plane.offset + plane.length;
     void* map = mmap(nullptr, length, PROT_READ, MAP_SHARED, plane.fd.get(), 0);
     if (map == MAP_FAILED) return error_at(info_.id, std::string("cannot map a frame: ") + std::strerror(errno));
-    const auto* bytes = static_cast<const std::uint8_t*>(map) + plane.offset;
-    const int w = static_cast<int>(stream.size.width), h = static_cast<int>(stream.size.height);
-    if (static_cast<std::size_t>(stream.stride) * (h - 1) + static_cast<std::size_t>(w) * layout_->bytes > plane.length) {
-      munmap(map, length);
-      return error_at(info_.id, "frame smaller than its format");
-    }
-    ImageRgba8 image(w, h);
-    for (int y = 0; y < h; ++y) {
-      const std::uint8_t* row = bytes + static_cast<std::size_t>(y) * stream.stride;
-      for (int x = 0; x < w; ++x) {
-        const std::uint8_t* p = row + x * layout_->bytes;
-        image.at(x, y) = {p[layout_->r], p[layout_->g], p[layout_->b], 255};
-      }
-    }
+    auto image = ctl::frame_to_image(static_cast<const std::uint8_t*>(map) + plane.offset, plane.length,
+                                     static_cast<int>(stream.size.width), static_cast<int>(stream.size.height),
+                                     static_cast<int>(stream.stride), stream.pixelFormat, info_.id);
     munmap(map, length);
     return image;
   }
@@ -264,7 +219,6 @@ class LibcameraCamera final : public Camera {
   std::unique_ptr<lc::CameraConfiguration> config_;
   std::unique_ptr<lc::FrameBufferAllocator> allocator_;
   std::vector<std::unique_ptr<lc::Request>> requests_;
-  const Layout* layout_ = nullptr;
   bool started_ = false;
   std::mutex mutex_;
   std::condition_variable done_;

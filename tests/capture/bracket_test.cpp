@@ -135,6 +135,45 @@ TEST(Bracket, VanishingCameraKeepsTheShotsAndTheirSidecar) {
   EXPECT_FALSE(fs::exists(dir / "shot_4.png"));
 }
 
+// A camera that changes its frame size mid-bracket (a driver renegotiating after a replug, a misbehaving
+// pipeline): the shot is refused with both sizes named, and the shots of the right size stay.
+class ResizingCamera final : public Camera {
+ public:
+  ResizingCamera(std::unique_ptr<Camera> inner, int resize_from_frame) : inner_(std::move(inner)), from_(resize_from_frame) {}
+  const CameraInfo& info() const override { return inner_->info(); }
+  std::vector<FrameFormat> formats() override { return inner_->formats(); }
+  std::vector<ControlRange> controls() override { return inner_->controls(); }
+  Status configure(const FrameFormat& f) override { return inner_->configure(f); }
+  Result<ExposureSetting> set_exposure(double e, double g) override { return inner_->set_exposure(e, g); }
+  int queue_depth() const override { return inner_->queue_depth(); }
+  Result<Frame> capture(double timeout_s) override {
+    auto frame = inner_->capture(timeout_s);
+    if (frame && ++frames_ > from_) frame->image = ImageRgba8(frame->image.width() / 2, frame->image.height() / 2);
+    return frame;
+  }
+
+ private:
+  std::unique_ptr<Camera> inner_;
+  int from_, frames_ = 0;
+};
+
+TEST(Bracket, AFrameOfTheWrongSizeStopsTheBracketAndKeepsTheShots) {
+  const fs::path dir = fresh("resized");
+  // With metadata and one stale frame per change, each shot costs two frames: frame 7 is the fourth shot's.
+  ResizingCamera camera(open("?stale=1&metadata=1"), 6);
+  auto r = take_bracket(camera, BracketOptions{}, dir);
+  ASSERT_FALSE(r.ok());
+  const std::string& m = r.error().message;
+  EXPECT_NE(m.find("frame of 160x120, expected 320x240"), std::string::npos) << m;
+  EXPECT_NE(m.find("3 of 9 shots kept"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos);
+  EXPECT_TRUE(bracket_incomplete(dir / "bracket.json"));
+  auto kept = read_bracket(dir / "bracket.json");
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  EXPECT_EQ(kept->shots(), 3u);
+  EXPECT_FALSE(fs::exists(dir / "shot_3.png"));
+}
+
 // A full disk (or any write that fails) mid-bracket: stands in here as a directory in the way of the next shot's
 // file, which makes its write fail whoever runs the test (root ignores permissions, so a read-only folder would not).
 TEST(Bracket, FailedWriteKeepsTheShotsTakenAndTheirSidecar) {

@@ -5,3 +5,8 @@ urushi_test(capture
   DEPENDS urushi::capture urushi::hdr urushi::image)
 target_compile_definitions(test_capture PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
 add_dependencies(test_capture urushi)
+# The libcamera backend's control, metadata and frame code, on libcamera's own types without a camera.
+if(URUSHI_WITH_LIBCAMERA)
+  target_sources(test_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_controls_test.cpp)
+  target_link_libraries(test_capture PRIVATE PkgConfig::LIBCAMERA)
+endif()
