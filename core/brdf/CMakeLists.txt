@@ -1,6 +1,7 @@
 urushi_module(brdf
   SOURCES
     brdf_source.cpp
+    clear_coat.cpp
     comparison_tables.cpp
     furnace.cpp
     merl.cpp

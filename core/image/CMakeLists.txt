@@ -1,6 +1,7 @@
 urushi_module(image
   SOURCES
     colour.cpp
+    colour_difference.cpp
     compare.cpp
     exif.cpp
     exr.cpp

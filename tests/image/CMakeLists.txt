@@ -4,6 +4,7 @@ urushi_test(image
   SOURCES
     bad_input_test.cpp
     colour_test.cpp
+    colour_difference_test.cpp
     compare_test.cpp
     exr_test.cpp
     image_test.cpp
