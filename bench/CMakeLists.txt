@@ -15,3 +15,12 @@ target_link_libraries(bench_makie PRIVATE urushi::core urushi::options benchmark
 
 add_executable(bench_capture bench_capture.cpp)
 target_link_libraries(bench_capture PRIVATE urushi::capture urushi::options benchmark::benchmark)
+
+# The ray tracer's benchmark; Embree 3 (libembree-dev, amd64 only) is the optional comparison.
+add_executable(bench_raytrace bench_raytrace.cpp)
+target_link_libraries(bench_raytrace PRIVATE urushi::raytrace urushi::exhibit urushi::options benchmark::benchmark)
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  target_link_libraries(bench_raytrace PRIVATE embree)
+  target_compile_definitions(bench_raytrace PRIVATE URUSHI_HAVE_EMBREE)
+endif()

@@ -39,15 +39,15 @@ Exhibit builtin_exhibit() {
   cup.placement.rotation_deg = {0.0f, -30.0f, 0.0f};
   e.pieces = {tray, box, cup};
 
-  Light lamp;
-  lamp.kind = Light::Kind::kPoint;
-  lamp.frame = Light::Frame::kCamera;
+  ExhibitLight lamp;
+  lamp.kind = ExhibitLight::Kind::kPoint;
+  lamp.frame = ExhibitLight::Frame::kCamera;
   lamp.position = {-0.4f, 0.5f, 1.5f};
   lamp.colour = srgb(0xffffff);
   lamp.intensity = 0.4f;
   // A warm light from above and behind the pieces: its mirror images on the box's lid and on the tray are
   // what show the urushi's gloss and carry the gold's highlight across the lid as the piece turns.
-  Light back;
+  ExhibitLight back;
   back.direction = {0.1f, 0.8f, -0.7f};
   back.colour = srgb(0xfff4e0);
   back.intensity = 2.0f;

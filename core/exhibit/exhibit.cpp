@@ -12,12 +12,12 @@ glm::mat4 placement_matrix(const Placement& p) {
   return glm::scale(m, p.scale);
 }
 
-std::vector<Light> default_lights() {
-  Light key;
+std::vector<ExhibitLight> default_lights() {
+  ExhibitLight key;
   key.direction = {0.6f, 0.9f, 0.8f};
   key.colour = {1.0f, 0.92f, 0.8f};
   key.intensity = 2.5f;
-  Light fill;
+  ExhibitLight fill;
   fill.direction = {-0.8f, 0.4f, 0.3f};
   fill.colour = {0.75f, 0.85f, 1.0f};
   fill.intensity = 0.6f;

@@ -73,7 +73,7 @@ struct Coat {
   bool operator==(const Coat&) const = default;
 };
 
-struct Light {
+struct ExhibitLight {
   enum class Kind { kDirectional, kPoint };
   enum class Frame { kRoom, kCamera };  // fixed in the room (turns with nothing) or to the camera (head lamp)
   Kind kind = Kind::kDirectional;
@@ -83,7 +83,7 @@ struct Light {
   glm::vec3 colour{1.0f};                 // linear RGB in [0, 1]
   float intensity = 1.0f;                 // (0, 1000]: irradiance on a surface facing the light, before falloff
   glm::vec3 falloff{1.0f, 0.0f, 0.0f};    // point: E = intensity · colour / (kc + kl·d + kq·d²), each >= 0, kc > 0
-  bool operator==(const Light&) const = default;
+  bool operator==(const ExhibitLight&) const = default;
 };
 
 // The camera orbits `target`; yaw turns about +y (0 = looking from +z towards -z), pitch raises the eye
@@ -137,7 +137,7 @@ struct Exhibit {
   std::string caption;           // at most 2000 bytes; may hold line breaks
   std::vector<Piece> pieces;     // one to 64
   Coat coat;
-  std::vector<Light> lights;     // one to kMaxLights; default_lights() when the file has none
+  std::vector<ExhibitLight> lights;     // one to kMaxLights; default_lights() when the file has none
   Camera camera;
   glm::vec3 background{0.004f, 0.004f, 0.005f};  // linear RGB in [0, 1]
   float exposure_ev = 0.0f;      // [-10, 10]: radiance × 2^EV before tone mapping
@@ -149,7 +149,7 @@ struct Exhibit {
 
 // A warm key light above and to the right of the viewer and a cool fill from the left, both fixed in the room,
 // so that a turning piece sweeps its gold through the highlight and the flip-flop shows.
-std::vector<Light> default_lights();
+std::vector<ExhibitLight> default_lights();
 
 // Built-in shape names: core/geometry's ("bowl", "box", "tray", "sphere", "quad") and, for exhibits, the
 // box's two parts "box-body" and "box-lid" and a tea "cup".

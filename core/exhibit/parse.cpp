@@ -355,16 +355,16 @@ void read_piece(Reader& r, const Json& value, const std::string& path, std::size
   read_brdf(r, o, path, piece.brdf);
 }
 
-void read_light(Reader& r, const Json& value, const std::string& path, Light& light) {
+void read_light(Reader& r, const Json& value, const std::string& path, ExhibitLight& light) {
   const Json* o = r.object(value, path, kLightKeys);
   if (!o) return;
   if (!Reader::member(o, "type")) return r.fail(path, "missing 'type' (directional or point)");
   int kind = 0, frame = 0;
   r.choice(o, path, "type", kLightTypes, kind);
   r.choice(o, path, "fixed_to", kLightFrames, frame);
-  light.kind = kind == 0 ? Light::Kind::kDirectional : Light::Kind::kPoint;
-  light.frame = frame == 0 ? Light::Frame::kRoom : Light::Frame::kCamera;
-  const bool directional = light.kind == Light::Kind::kDirectional;
+  light.kind = kind == 0 ? ExhibitLight::Kind::kDirectional : ExhibitLight::Kind::kPoint;
+  light.frame = frame == 0 ? ExhibitLight::Frame::kRoom : ExhibitLight::Frame::kCamera;
+  const bool directional = light.kind == ExhibitLight::Kind::kDirectional;
   if (directional && (Reader::member(o, "position") || Reader::member(o, "falloff")))
     return r.fail(Reader::child(path, Reader::member(o, "position") ? "position" : "falloff"),
                   "a directional light has a direction, not a position or falloff");
@@ -736,11 +736,11 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
   doc["pieces"] = pieces;
   doc["coat"] = {{"ior", decimal(e.coat.ior)}, {"strength", decimal(e.coat.strength)}, {"tint", colour(e.coat.tint)}};
   Out lights = Out::array();
-  for (const Light& l : e.lights) {
+  for (const ExhibitLight& l : e.lights) {
     Out o;
-    const bool directional = l.kind == Light::Kind::kDirectional;
+    const bool directional = l.kind == ExhibitLight::Kind::kDirectional;
     o["type"] = directional ? "directional" : "point";
-    o["fixed_to"] = l.frame == Light::Frame::kRoom ? "room" : "camera";
+    o["fixed_to"] = l.frame == ExhibitLight::Frame::kRoom ? "room" : "camera";
     if (directional) o["direction"] = numbers(l.direction);
     else o["position"] = numbers(l.position);
     o["colour"] = colour(l.colour);

@@ -158,14 +158,14 @@ std::vector<SphereLight> KioskScene::lights(const Pose& pose, const View& view) 
   const glm::mat3 to_eye(view.view);
   const glm::mat3 offset = light_offset(pose, e.camera);
   std::vector<SphereLight> out;
-  for (const Light& l : e.lights) {
-    const bool room = l.frame == Light::Frame::kRoom;
+  for (const ExhibitLight& l : e.lights) {
+    const bool room = l.frame == ExhibitLight::Frame::kRoom;
     SphereLight s;
     s.kind = SphereLight::Kind::kDirectional;  // distant: the piece is small against the light's distance
     s.colour = l.colour;
     s.intensity = l.intensity;
     glm::vec3 towards = l.direction;
-    if (l.kind == Light::Kind::kPoint) {
+    if (l.kind == ExhibitLight::Kind::kPoint) {
       // A distant point light: its direction from the target, its falloff at the target's distance.
       // (The camera looks at the target from pose.distance: in eye space it is exactly (0, 0, −distance).)
       const glm::vec3 target = room ? e.camera.target : glm::vec3(0.0f, 0.0f, -static_cast<float>(pose.distance));
@@ -178,6 +178,35 @@ std::vector<SphereLight> KioskScene::lights(const Pose& pose, const View& view) 
     out.push_back(s);
   }
   return out;
+}
+
+MakieScene KioskScene::trace_scene(const Pose& pose, const View& view) const {
+  const Exhibit& e = loaded_.exhibit;
+  MakieScene scene;
+  for (const RenderPiece& p : pieces(pose)) scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal});
+  const glm::mat4 eye_to_room = glm::inverse(view.view);
+  const glm::mat3 offset = light_offset(pose, e.camera);
+  for (const ExhibitLight& l : e.lights) {
+    const bool room = l.frame == ExhibitLight::Frame::kRoom;
+    TraceLight t;
+    t.irradiance = l.colour * l.intensity;
+    t.falloff = l.falloff;
+    if (l.kind == ExhibitLight::Kind::kPoint) {
+      t.kind = TraceLight::Kind::kPoint;
+      t.position = room ? e.camera.target + offset * (l.position - e.camera.target)
+                        : glm::vec3(eye_to_room * glm::vec4(l.position, 1.0f));
+    } else {
+      t.direction = glm::normalize(room ? offset * l.direction : glm::mat3(eye_to_room) * l.direction);
+    }
+    scene.lights.push_back(t);
+  }
+  const CoatLayer c = coat();
+  scene.coat = ClearCoat{c.ior, c.roughness, c.strength, c.tint};
+  const RenderLook l = look();
+  scene.ambient = l.ambient;
+  scene.background = l.background;
+  scene.light_origin = e.camera.target;
+  return scene;
 }
 
 }  // namespace urushi::kiosk

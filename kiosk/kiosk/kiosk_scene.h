@@ -20,6 +20,7 @@
 #include "core/exhibit/load.h"
 #include "core/interaction/settings.h"
 #include "core/raster/texture.h"
+#include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_renderer.h"
 
 namespace urushi::kiosk {
@@ -43,6 +44,10 @@ class KioskScene {
   std::vector<RenderPiece> pieces(const Pose& pose) const;
   // Every light in eye space: room lights through the view (and the light gesture), camera lights as given.
   std::vector<SphereLight> lights(const Pose& pose, const View& view) const;
+  // The same pieces, lights and coat for the ray tracer (core/raytrace/makie_tracer.h), in room space: the
+  // lights where they really are — point lights at their positions, with their falloff at each point lit —
+  // not made distant as the sphere maps need them. The textures are the kiosk's own.
+  MakieScene trace_scene(const Pose& pose, const View& view) const;
 
  private:
   explicit KioskScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}

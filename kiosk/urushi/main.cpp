@@ -11,10 +11,12 @@
 #include "kiosk/urushi/args.h"
 #include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/capture_command.h"
+#include "kiosk/urushi/fidelity_command.h"
 #include "kiosk/urushi/hdr_command.h"
 #include "kiosk/urushi/makie_command.h"
 #include "kiosk/urushi/render_job.h"
 #include "kiosk/urushi/spheremap_command.h"
+#include "kiosk/urushi/trace_command.h"
 
 namespace urushi::cli {
 namespace {
@@ -26,10 +28,12 @@ constexpr const char* kUsage =
     "  brdf     tabulate a BRDF in the specular frame (paper section 3.1) and report table accuracy\n"
     "  capture  list cameras and take exposure brackets of an item and its colour samples (section 4.1)\n"
     "  demo     render the built-in demo scene (a makie bowl) to a PNG\n"
+    "  fidelity render an exhibit by the kiosk and by the ray tracer and measure the difference (CIEDE2000)\n"
     "  hdr      recover a camera's response and merge exposure brackets to radiance (section 4.1)\n"
     "  makie    decompose a makie photo into the RGBA texture: metal alpha and residual colour (section 4.2)\n"
     "  render   render a mesh with a residual texture and a sphere map to a PNG\n"
     "  spheremap  the sphere map of a BRDF under lights, per pixel or by the fast mesh (sections 3.2-3.3)\n"
+    "  trace    ray trace makie per pixel: the ground truth of the kiosk's sphere maps (sections 4.1, 6)\n"
     "\n"
     "`urushi <command> --help` describes a command's options.\n";
 
@@ -114,6 +118,8 @@ int main(int argc, char** argv) {
   if (command == "hdr") return run_hdr(args);
   if (command == "capture") return run_capture(args);
   if (command == "makie") return run_makie(args);
+  if (command == "trace") return run_trace(args);
+  if (command == "fidelity") return run_fidelity(args);
   if (command == "render" || command == "demo") {
     if (help) {
       std::fputs(kRenderUsage, stdout);

@@ -60,7 +60,7 @@ Result<glm::vec3> parse_triple(const std::string& text, const std::string& where
 
 }  // namespace
 
-Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
+Result<std::vector<SphereLight>> parse_light_list(const std::string& text) {
   std::vector<SphereLight> lights;
   std::stringstream all(text);
   std::string one;
@@ -96,7 +96,13 @@ Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
     lights.push_back(light);
   }
   if (lights.empty()) return Error{"no lights given"};
-  if (Status s = validate_lights(lights); !s) return s.error();
+  return lights;
+}
+
+Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
+  auto lights = parse_light_list(text);
+  if (!lights) return lights.error();
+  if (Status s = validate_lights(*lights); !s) return s.error();
   return lights;
 }
 

@@ -21,5 +21,8 @@ int run_spheremap(const std::vector<std::string>& argv);
 //   point X,Y,Z [colour R,G,B] [intensity I] [falloff KC,KL,KQ]
 // in eye space (+z towards the viewer; point positions in sphere radii). Checked with validate_lights.
 Result<std::vector<SphereLight>> parse_lights(const std::string& text);
+// The same syntax without validate_lights' sphere-map rules (point lights may be anywhere), for lights in
+// metres around an exhibit.
+Result<std::vector<SphereLight>> parse_light_list(const std::string& text);
 
 }  // namespace urushi::cli

@@ -3,3 +3,10 @@ urushi_test(cli
   DEPENDS urushi::image)
 target_compile_definitions(test_cli PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
 add_dependencies(test_cli urushi)
+
+# `urushi trace` and `urushi fidelity` (issue 7).
+urushi_test(trace_cli
+  SOURCES trace_cli_test.cpp
+  DEPENDS urushi::image nlohmann_json::nlohmann_json)
+target_compile_definitions(test_trace_cli PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
+add_dependencies(test_trace_cli urushi)

@@ -89,12 +89,12 @@ TEST(Parse, FullFileSetsEveryKey) {
   d.shape = "cup";
   x.pieces = {a, b, c, d};
   x.coat = {1.6f, 0.8f, srgb(0xfff0c0)};
-  Light head;
-  head.frame = Light::Frame::kCamera;
+  ExhibitLight head;
+  head.frame = ExhibitLight::Frame::kCamera;
   head.direction = {0, 0, 1};
   head.intensity = 3.0f;
-  Light lamp;
-  lamp.kind = Light::Kind::kPoint;
+  ExhibitLight lamp;
+  lamp.kind = ExhibitLight::Kind::kPoint;
   lamp.position = {1, 2, 3};
   lamp.colour = {1.0f, 0.5f, 0.25f};
   lamp.intensity = 20.0f;
@@ -299,7 +299,7 @@ TEST(Builtin, IsTheBoxAndCupOnATrayInBlackRedAndGold) {
   EXPECT_EQ(e.pieces[1].brdf, "gold-metallic-paint");
   EXPECT_GT(e.pieces[0].urushi.r, 5.0f * e.pieces[0].urushi.g);  // a red tray
   // Room lights, so that a turning piece moves relative to them and the gold shifts colour.
-  EXPECT_GE(std::count_if(e.lights.begin(), e.lights.end(), [](const Light& l) { return l.frame == Light::Frame::kRoom; }), 1);
+  EXPECT_GE(std::count_if(e.lights.begin(), e.lights.end(), [](const ExhibitLight& l) { return l.frame == ExhibitLight::Frame::kRoom; }), 1);
   auto loaded = load_exhibit(e);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   // Box and cup stand on the tray's floor and within its rim, clear of each other.
