@@ -17,7 +17,9 @@
 #include "core/exhibit/load.h"
 #include "core/raytrace/bvh.h"
 #include "core/raytrace/camera.h"
+#include "core/raytrace/makie_tracer.h"
 #include "core/raytrace/tiles.h"
+#include "kiosk/kiosk/kiosk_scene.h"
 
 #if defined(URUSHI_HAVE_EMBREE)
 #include <embree3/rtcore.h>
@@ -162,6 +164,36 @@ void BM_OwnShadow(benchmark::State& state) {
 BENCHMARK(BM_OwnBuild)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OwnPrimary)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OwnShadow)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A whole makie frame of the built-in exhibit as `urushi trace` renders it (1280×720, home pose, shadow rays to
+// its four lights, the BRDFs evaluated per sample): the BVH build excluded, the frame from rays to radiance.
+void BM_MakieFrame(benchmark::State& state) {
+  ThreadPool pool(static_cast<unsigned>(state.range(1)));
+  static std::unique_ptr<kiosk::KioskScene> exhibit = [&] {
+    auto loaded = load_exhibit(builtin_exhibit());
+    auto scene = kiosk::KioskScene::make(std::move(*loaded), pool);
+    return std::move(*scene);
+  }();
+  const Pose pose = exhibit->interaction_settings().home;
+  const kiosk::View view = exhibit->view(pose, kWidth, kHeight);
+  auto tracer = MakieTracer::make(exhibit->trace_scene(pose, view), pool);
+  TraceOptions options;
+  options.spp = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    ImageRgbaF frame = (*tracer)->render(view.view, view.projection, kWidth, kHeight, options, pool);
+    benchmark::DoNotOptimize(frame.pixels().data());
+  }
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(kWidth) * kHeight * options.spp,
+                                                   benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_MakieFrame)
+    ->ArgNames({"spp", "threads"})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({16, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 #if defined(URUSHI_HAVE_EMBREE)
 

@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages urushi builds with, and only those missing. Usable as root or through sudo.
 #   tools/install-deps.sh            build + test dependencies
 #   tools/install-deps.sh --mesa     also Mesa's OSMesa/llvmpipe, for the conformance and speed comparison
+#   tools/install-deps.sh --embree   also Embree 3 (amd64 only), the peer bench_raytrace compares the BVH with
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
@@ -10,6 +11,7 @@ packages=(build-essential cmake ninja-build pkg-config
 for arg in "$@"; do
   case "$arg" in
     --mesa) packages+=(libosmesa6-dev libgl1-mesa-dri) ;;
+    --embree) packages+=(libembree-dev) ;;
     *) echo "install-deps.sh: unknown option $arg" >&2; exit 2 ;;
   esac
 done
