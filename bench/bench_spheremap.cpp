@@ -2,8 +2,9 @@
 // re-calculation, for 1, 3 and 10 lights spread over the sphere (urushi spheremap --spread N) at 256² and 512²,
 // 2 threads, with gold-metallic-paint as its analytic Lafortune fit (table:0) and as the paper's specular-frame
 // table of it (table:1, 490 entries, as `urushi brdf tabulate --budget 500` makes it): the reference evaluates the
-// BRDF at every pixel, the fast path only at the mesh's vertices. The fast path's error against the reference
-// of the same BRDF is a counter of the same run.
+// BRDF at every pixel, the fast path only at the mesh's vertices, either with one disc mesh shared by all lights
+// and a lobe mesh per light (shared:1, the default from two lights on) or with one whole mesh per light (shared:0). The fast path's
+// error against the reference of the same BRDF is a counter of the same run.
 //   bench_spheremap --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -17,13 +18,15 @@ namespace {
 
 void BM_SphereMap(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0)), lights_count = static_cast<int>(state.range(1));
-  const bool fast = state.range(2) != 0, table = state.range(3) != 0;
+  const bool fast = state.range(2) != 0, table = state.range(3) != 0, shared = state.range(4) != 0;
   static const BrdfPtr analytic = *make_preset("gold-metallic-paint");
   static const BrdfPtr tabulated = std::make_shared<SpecularFrameTable>(*tabulate(*analytic, 500));
   const BrdfPtr brdf = table ? tabulated : analytic;
   const auto lights = spread_lights(lights_count);
   ThreadPool pool(2);
-  FastSphereMap fast_map(pool);
+  SphereMapMeshOptions options;
+  options.path = shared ? SphereMapMeshOptions::Path::kShared : SphereMapMeshOptions::Path::kPerLight;
+  FastSphereMap fast_map(pool, options);
   Framebuffer target(size, size, Framebuffer::Format::kRgbaF);
   ImageRgbaF map;
   for (auto _ : state) {
@@ -44,8 +47,9 @@ void BM_SphereMap(benchmark::State& state) {
 }
 
 BENCHMARK(BM_SphereMap)
-    ->ArgNames({"size", "lights", "fast", "table"})
-    ->ArgsProduct({{256, 512}, {1, 3, 10}, {0, 1}, {0, 1}})
+    ->ArgNames({"size", "lights", "fast", "table", "shared"})
+    ->ArgsProduct({{256, 512}, {1, 3, 10}, {0}, {0, 1}, {0}})
+    ->ArgsProduct({{256, 512}, {1, 3, 10}, {1}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

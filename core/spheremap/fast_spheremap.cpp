@@ -14,6 +14,12 @@ namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 // The angular scale (radians) over which rings crowd towards the terminator.
 constexpr float kRimWidth = 0.15f;
+// Where, as a share of a lobe mesh's reach, the disc mesh starts taking the light over (FastSphereMap's shared path).
+constexpr float kBlendStart = 0.5f;
+// The lobe meshes' least ring density, relative to that at the peak, squared (lobe_ring_angles).
+constexpr float kLobeRingFloor = 0.05f;
+// How far down a lobe must have fallen where its lobe mesh ends for the shared path to be chosen (kAuto).
+constexpr float kTail = 0.01f;
 
 // The polar frame of the reflection directions around a light: R(θ, φ) = cos θ l + sin θ (cos φ e1 + sin φ e2),
 // with φ = 0 towards R = −V.
@@ -140,6 +146,54 @@ std::vector<float> ring_angles(float theta_last, float width, int count) {
   return thetas;
 }
 
+// θ of rings 0 … count of a lobe mesh that stops at `cap`, short of the terminator: spaced so that Gouraud
+// interpolation between rings errs alike everywhere, for a lobe 2^−(θ/w)² (half its peak at w): linear
+// interpolation over Δθ errs by |f″|Δθ²/8, so the rings' density goes as √|f″|, with a floor for the inflection
+// (where f″ = 0 but f′ does not) and for the tail, where the disc mesh takes the light over (kBlendStart).
+std::vector<float> lobe_ring_angles(float cap, float width, int count) {
+  constexpr int kSteps = 256;
+  const float a = std::log(2.0f);
+  std::array<float, kSteps + 1> cumulative{};
+  auto density = [&](float theta) {
+    const float x = theta / width;
+    return std::sqrt(std::abs(4.0f * a * a * x * x - 2.0f * a) * std::exp(-a * x * x) / (2.0f * a) + kLobeRingFloor);
+  };
+  float previous = density(0.0f);
+  for (int i = 1; i <= kSteps; ++i) {
+    const float d = density(cap * static_cast<float>(i) / kSteps);
+    cumulative[static_cast<std::size_t>(i)] = cumulative[static_cast<std::size_t>(i - 1)] + 0.5f * (previous + d);
+    previous = d;
+  }
+  std::vector<float> thetas(static_cast<std::size_t>(count) + 1);
+  std::size_t i = 0;
+  for (int k = 0; k <= count; ++k) {
+    const float target = cumulative.back() * static_cast<float>(k) / static_cast<float>(count);
+    while (i + 1 < kSteps && cumulative[i + 1] < target) ++i;
+    const float span = cumulative[i + 1] - cumulative[i];
+    const float t = span > 0.0f ? std::clamp((target - cumulative[i]) / span, 0.0f, 1.0f) : 0.0f;
+    thetas[static_cast<std::size_t>(k)] = cap * (static_cast<float>(i) + t) / kSteps;
+  }
+  thetas.back() = cap;
+  return thetas;
+}
+
+// Whether the lobe has fallen to kTail of its height above its floor at lobe_extent widths (at 30° incidence, as
+// lobe_width measures): the disc mesh can take a light over only where the lobe's tail is flat. A Lafortune lobe
+// falls like a Gaussian (0.2 % at 3 widths); GGX's tail falls like θ⁻⁴ and at 3 widths of the urushi coat
+// (roughness 0.06) is still at 4.6 %, which a coarse disc mesh cannot carry (measured there: 5.6 % of peak in the
+// highlights shared, 3.6 % with one mesh per light).
+bool lobe_ends_within(const Brdf& brdf, float theta) {
+  const float psi = 30.0f * kPi / 180.0f;
+  const glm::vec3 wi(std::sin(psi), 0.0f, std::cos(psi));
+  const glm::vec3 s = mirror(wi);
+  auto value = [&](float t) { return luminance(brdf.eval(wi, std::cos(t) * s + std::sin(t) * glm::vec3(0, 1, 0))); };
+  const float peak = value(0.0f);
+  float floor = peak;
+  // The floor (the diffuse part) is taken short of the horizon, where f itself may drop to 0.
+  for (int i = 1; i <= 48; ++i) floor = std::min(floor, value(1.2f * static_cast<float>(i) / 48.0f));
+  return !(peak > floor) || value(theta) - floor <= kTail * (peak - floor);
+}
+
 }  // namespace
 
 float lobe_width(const Brdf& brdf) {
@@ -162,60 +216,90 @@ float lobe_width(const Brdf& brdf) {
   return std::clamp(0.5f * (lo + hi), 0.005f, 0.6f);
 }
 
-LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float width, int map_size,
-                           const SphereMapMeshOptions& options) {
+namespace {
+
+// Where a vertex near the rim is shaded and drawn. No pixel centre of a size×size map lies closer to the rim
+// than half a pixel, and within that last half pixel the view grazes the sphere and a lobe tilted towards
+// grazing (|Cxy| > Cz) soars: vertices on the rim are shaded at the outermost pixel centre's normal, not at the
+// rim itself, or their value would leak inwards across the whole last ring of triangles. Vertices within the
+// outermost pixel's reach of the rim are drawn on a circle just outside it (`push`: twice the sagitta of the
+// widest rim chord), so that the chords between them never cut pixels off the disc.
+struct RimRule {
+  float rim_radius, rim_nz, push;
+  RimRule(int map_size, float widest_chord_angle)
+      : rim_radius(1.0f - 1.0f / static_cast<float>(std::max(2, map_size))),
+        rim_nz(std::sqrt(1.0f - rim_radius * rim_radius)),
+        push(1.0f / std::cos(std::min(widest_chord_angle, 0.7f))) {}
+  glm::vec3 shade(const glm::vec3& n) const {
+    if (n.z >= rim_nz) return n;
+    const float r = glm::length(glm::vec2(n));
+    return r > 0.0f ? glm::vec3(glm::vec2(n) * (rim_radius / r), rim_nz) : glm::vec3(0, 0, 1);
+  }
+  glm::vec2 place(const glm::vec3& n) const {
+    glm::vec2 p(n.x, n.y);
+    const float r = glm::length(p);
+    return r > rim_radius ? p * (push / r) : p;
+  }
+};
+
+// Which rings one light's mesh has: θ from 0 to theta_last in `rings` steps, either the whole mesh of §3.3 out
+// to the terminator (ring_angles) or a lobe mesh that stops short of it (lobe_ring_angles, and as many segments
+// per ring as chord_segments asks for).
+struct RingPlan {
+  float theta_last;
+  int rings;
+  bool lobe;
+  int min_segments;
+  float chord_error;  // of a lobe mesh's rings, as a share of the peak
+};
+
+// Segments a ring θ needs so that its chords, cutting inside the ring by their sagitta, err by at most `error`
+// of the lobe's peak, for a lobe 2^−(θ/w)², half its peak at w: the chord of angle 2π/M strays inwards by
+// θ·π²/(2M²) in θ, where the lobe falls at |f′| = 2 ln 2 θ/w² f. Largest at θ = w/√ln 2 (27 segments at 0.5 %),
+// few near the peak, where the lobe is flat, and few in the tail, where it is small.
+int chord_segments(float theta, float width, float error) {
+  const float x2 = (theta / width) * (theta / width);
+  const float need = std::log(2.0f) * x2 * std::exp2(-x2) / error;
+  return static_cast<int>(std::ceil(kPi * std::sqrt(need)));
+}
+
+// The rings of `plan` around the light, shaded with the light alone; `outer` receives the index of the first
+// vertex of the last ring (the vertices from there on are that ring's).
+LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame& frame, const RingPlan& plan,
+                    float width, int map_size, const SphereMapMeshOptions& options, std::size_t* outer) {
   LightMesh mesh;
-  const glm::vec3 l = glm::normalize(light.kind == SphereLight::Kind::kDirectional ? light.direction : light.position);
-  const RingFrame frame = ring_frame(l);
-  // Stop a hair inside the terminator, where the radiance is zero anyway: on it R = −V has no one normal.
-  const float theta_last = frame.theta_t * (1.0f - 1e-4f);
-  if (theta_last <= 1e-4f) return mesh;
-  const int rings = std::max(1, options.rings);
   const std::span<const SphereLight> one(&light, 1);
-  const std::size_t expected = static_cast<std::size_t>(rings) * static_cast<std::size_t>(options.min_segments + 16);
+  const std::size_t expected = static_cast<std::size_t>(plan.rings) * static_cast<std::size_t>(plan.min_segments + 16);
   mesh.positions.reserve(expected);
   mesh.radiance.reserve(expected);
   mesh.triangles.reserve(2 * expected);
-
-  // No pixel centre of a size×size map lies closer to the rim than half a pixel, and within that last half
-  // pixel the view grazes the sphere and a lobe tilted towards grazing (|Cxy| > Cz) soars: vertices on the rim
-  // are shaded at the outermost pixel centre's normal, not at the rim itself, or their value would leak
-  // inwards across the whole last ring of triangles.
-  const float rim_radius = 1.0f - 1.0f / static_cast<float>(std::max(2, map_size));
-  const float rim_nz = std::sqrt(1.0f - rim_radius * rim_radius);
-  const float push = 1.0f / std::cos(std::min(options.edge, 0.7f));  // twice the sagitta of the widest rim chord
+  const RimRule rim(map_size, options.edge);
   auto add_vertex = [&](const glm::vec3& n) {
-    glm::vec3 shade = n;
-    if (n.z < rim_nz) {
-      const float r = glm::length(glm::vec2(n));
-      shade = r > 0.0f ? glm::vec3(glm::vec2(n) * (rim_radius / r), rim_nz) : glm::vec3(0, 0, 1);
-    }
-    mesh.radiance.push_back(sphere_radiance(brdf, one, shade));
-    // Vertices within the outermost pixel's reach of the rim move out onto a circle just outside it, so that
-    // the chords between them (at most options.edge apart) never cut pixels off the disc.
-    glm::vec2 p(n.x, n.y);
-    const float r = glm::length(p);
-    if (r > rim_radius) p *= push / r;
-    mesh.positions.push_back(p);
+    mesh.radiance.push_back(sphere_radiance(brdf, one, rim.shade(n)));
+    mesh.positions.push_back(rim.place(n));
   };
 
   glm::vec3 n;
   normal_at(Ring(frame, 0.0f), 1.0f, 0.0f, n);
   add_vertex(n);  // the highlight centre
+  if (outer) *outer = 0;
 
   // Each ring gets as many vertices as its length in the disc asks for (options.edge, at least options.min_segments),
   // so that triangles stay roughly as wide as they are long: tiny rings round the highlight need few.
   std::vector<RingSample> curve;
   std::vector<unsigned> previous{0u}, current;
-  const std::vector<float> thetas = ring_angles(theta_last, width, rings);
-  for (int k = 1; k <= rings; ++k) {
+  const std::vector<float> thetas = plan.lobe ? lobe_ring_angles(plan.theta_last, width, plan.rings)
+                                             : ring_angles(plan.theta_last, width, plan.rings);
+  for (int k = 1; k <= plan.rings; ++k) {
     const float theta = thetas[static_cast<std::size_t>(k)];
     const Ring ring(frame, theta);
     trace_ring(ring, options.edge, curve);
     const float total = curve.back().length;
-    const int segments = std::clamp(static_cast<int>(std::ceil(total / options.edge)), options.min_segments,
-                                    std::max(options.min_segments, options.max_segments));
+    int wanted = static_cast<int>(std::ceil(total / options.edge));
+    if (plan.lobe) wanted = std::max(wanted, chord_segments(theta, width, plan.chord_error));
+    const int segments = std::clamp(wanted, plan.min_segments, std::max(plan.min_segments, options.max_segments));
     current.clear();
+    if (outer) *outer = mesh.positions.size();
     std::size_t i = 0;
     for (int j = 0; j < segments; ++j) {
       const float target = total * static_cast<float>(j) / static_cast<float>(segments);
@@ -251,6 +335,100 @@ LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
   return mesh;
 }
 
+glm::vec3 light_direction(const SphereLight& light) {
+  return glm::normalize(light.kind == SphereLight::Kind::kDirectional ? light.direction : light.position);
+}
+
+// Stop a hair inside the terminator, where the radiance is zero anyway: on it R = −V has no one normal.
+float last_ring_angle(const RingFrame& frame) { return frame.theta_t * (1.0f - 1e-4f); }
+
+// The shared disc mesh: a polar grid in disc coordinates, `rings` circles at normals uniformly spaced in the
+// polar angle α of N (r = sin α, which crowds them in r towards the rim, where the view grazes the sphere and
+// the radiance changes within a few pixels), each with the same `sectors` vertices, quads split in two; the
+// outermost circle is the rim, shaded and drawn by RimRule. Being a regular grid, a point of the disc is located
+// in it in O(log rings), which is what the lobe meshes need to know what the disc mesh draws under them.
+struct DiscMesh {
+  int size = 0, rings = 0, sectors = 0;  // what it was built for
+  std::vector<float> radii;              // of each circle as drawn, the centre's 0 first
+  std::vector<glm::vec2> positions;
+  std::vector<glm::vec3> normals;        // where each vertex is shaded
+  std::vector<glm::uvec3> triangles;
+
+  unsigned vertex(int ring, int sector) const {
+    return ring == 0 ? 0u : static_cast<unsigned>(1 + (ring - 1) * sectors + (sector % sectors));
+  }
+
+  void build(int map_size, int ring_count, int sector_count) {
+    size = map_size;
+    rings = std::max(2, ring_count);
+    sectors = std::max(8, sector_count);
+    const RimRule rim(map_size, kPi / static_cast<float>(sectors));
+    positions.assign(1, glm::vec2(0.0f));
+    normals.assign(1, glm::vec3(0, 0, 1));
+    radii.assign(1, 0.0f);
+    triangles.clear();
+    // Circles 1 … rings − 1 uniformly in α up to the outermost pixel centre; circle `rings` on the rim.
+    const float alpha_rim = std::asin(rim.rim_radius);
+    for (int i = 1; i <= rings; ++i) {
+      const float alpha = i == rings ? 0.5f * kPi : alpha_rim * static_cast<float>(i) / static_cast<float>(rings - 1);
+      const float s = std::sin(alpha), c = std::cos(alpha);
+      for (int j = 0; j < sectors; ++j) {
+        const double phi = 2.0 * std::numbers::pi * j / sectors;
+        const glm::vec3 n(s * static_cast<float>(std::cos(phi)), s * static_cast<float>(std::sin(phi)), c);
+        normals.push_back(rim.shade(n));
+        positions.push_back(i == rings ? glm::vec2(n) * rim.push : glm::vec2(n));
+      }
+      radii.push_back(glm::length(positions.back()));
+    }
+    for (int j = 0; j < sectors; ++j) triangles.push_back({0u, vertex(1, j), vertex(1, j + 1)});
+    for (int i = 1; i < rings; ++i)
+      for (int j = 0; j < sectors; ++j) {
+        triangles.push_back({vertex(i, j), vertex(i, j + 1), vertex(i + 1, j + 1)});
+        triangles.push_back({vertex(i, j), vertex(i + 1, j + 1), vertex(i + 1, j)});
+      }
+  }
+
+  // What the disc mesh, shaded with `values`, draws at p: the barycentric blend of the triangle holding p
+  // (between a circle's chord and its arc, the plane of the triangle inside, extended by at most a sagitta).
+  Rgb interpolate(const std::vector<Rgb>& values, glm::vec2 p) const {
+    const float r = glm::length(p);
+    const int band = std::clamp(static_cast<int>(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin()) - 1,
+                                0, rings - 1);
+    float phi = std::atan2(p.y, p.x);
+    if (phi < 0.0f) phi += 2.0f * kPi;
+    const int j = std::min(static_cast<int>(phi * static_cast<float>(sectors) / (2.0f * kPi)), sectors - 1);
+    auto weights = [&](unsigned a, unsigned b, unsigned c) {
+      const glm::vec2 pa = positions[a], pb = positions[b], pc = positions[c];
+      auto cross = [](glm::vec2 u, glm::vec2 v) { return u.x * v.y - u.y * v.x; };
+      const float area = cross(pb - pa, pc - pa);
+      const float wb = cross(p - pa, pc - pa) / area, wc = cross(pb - pa, p - pa) / area;
+      return glm::vec3(1.0f - wb - wc, wb, wc);
+    };
+    auto blend = [&](unsigned a, unsigned b, unsigned c, const glm::vec3& w) {
+      return values[a] * w.x + values[b] * w.y + values[c] * w.z;
+    };
+    if (band == 0) {
+      const unsigned b = vertex(1, j), c = vertex(1, j + 1);
+      return blend(0u, b, c, weights(0u, b, c));
+    }
+    const unsigned a = vertex(band, j), b = vertex(band, j + 1), c = vertex(band + 1, j + 1), d = vertex(band + 1, j);
+    const glm::vec3 w1 = weights(a, b, c), w2 = weights(a, c, d);
+    const float m1 = std::min({w1.x, w1.y, w1.z}), m2 = std::min({w2.x, w2.y, w2.z});
+    return m1 >= m2 ? blend(a, b, c, w1) : blend(a, c, d, w2);
+  }
+};
+
+}  // namespace
+
+LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float width, int map_size,
+                           const SphereMapMeshOptions& options) {
+  const RingFrame frame = ring_frame(light_direction(light));
+  const float theta_last = last_ring_angle(frame);
+  if (theta_last <= 1e-4f) return {};
+  return ring_mesh(brdf, light, frame, {theta_last, std::max(1, options.rings), false, options.min_segments, 0.0f}, width, map_size,
+                   options, nullptr);
+}
+
 struct FastSphereMap::Impl {
   Impl(ThreadPool& p, SphereMapMeshOptions o) : pool(p), rasterizer(p), options(o) {}
   ThreadPool& pool;
@@ -258,10 +436,64 @@ struct FastSphereMap::Impl {
   SphereMapMeshOptions options;
   const Brdf* measured = nullptr;  // the BRDF whose lobe width is cached
   float width = 0.1f;
+  bool lobe_ends = true;  // lobe_ends_within(brdf, lobe_extent · width)
+  DiscMesh disc;
+  std::vector<std::vector<Rgb>> disc_values;  // each light's radiance at the disc mesh's vertices
   std::vector<LightMesh> meshes;
   std::vector<glm::vec3> positions;
   std::vector<glm::vec4> colours;
   std::vector<glm::uvec3> triangles;
+
+  void append(const LightMesh& mesh) {
+    const auto base = static_cast<unsigned>(positions.size());
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      positions.emplace_back(mesh.positions[v], 0.0f);
+      colours.emplace_back(mesh.radiance[v], 0.0f);  // alpha adds nothing: the clear's 1 stays
+    }
+    for (const glm::uvec3& t : mesh.triangles) triangles.push_back(t + glm::uvec3(base));
+  }
+
+  // One light's share of the shared path (§3.3's mesh kept round the highlight only). The light's radiance f is
+  // split as f = s + (f − s): the smooth part s = β(θ)·f, β rising smoothly from 0 at half the cap to 1 at the
+  // cap θc = lobe_extent · w, goes into the disc mesh's vertices (`values`); the lobe mesh, rings out to θc (to
+  // the terminator if that is nearer, and then s = 0), carries at its vertices f minus what the disc mesh draws
+  // for s there (located in the disc mesh, exactly the rasterizer's interpolation). Without the split the disc
+  // mesh would interpolate the peak itself and the lobe mesh could not undo the creases that leaves along the
+  // disc mesh's edges (measured: 4 % of peak in the highlights, against 2.5 % with one mesh per light). The lobe
+  // mesh's outer ring carries zero, so it adds nothing on its border: the map is continuous there by construction.
+  LightMesh light_share(const Brdf& brdf, const SphereLight& light, std::vector<Rgb>& values, int map_size) const {
+    const RingFrame frame = ring_frame(light_direction(light));
+    const float theta_t = last_ring_angle(frame);
+    values.assign(disc.normals.size(), Rgb(0.0f));
+    if (theta_t <= 1e-4f) return {};
+    const float cap = options.lobe_extent * width;
+    const bool whole = cap >= theta_t;
+    const std::span<const SphereLight> one(&light, 1);
+    if (!whole) {
+      const float cos_start = std::cos(kBlendStart * cap), cos_cap = std::cos(cap);
+      for (std::size_t v = 0; v < values.size(); ++v) {
+        const glm::vec3& n = disc.normals[v];
+        const glm::vec3 r = 2.0f * n.z * n - glm::vec3(0, 0, 1);  // the reflected view ray: θ is its angle to l
+        const float c = glm::dot(r, frame.l);
+        if (c >= cos_start || glm::dot(n, incidence(light, n).direction) <= 0.0f) continue;  // s = 0, or unlit
+        float beta = 1.0f;
+        if (c > cos_cap) {
+          const float t = (cap - std::acos(c)) / ((1.0f - kBlendStart) * cap);  // 1 at the start, 0 at the cap
+          beta = 1.0f - t * t * (3.0f - 2.0f * t);
+        }
+        values[v] = sphere_radiance(brdf, one, n) * beta;
+      }
+    }
+    const RingPlan plan = whole ? RingPlan{theta_t, std::max(1, options.rings), false, options.min_segments, 0.0f}
+                                : RingPlan{cap, std::max(1, options.lobe_rings), true, options.lobe_min_segments,
+                                           options.lobe_chord_error};
+    std::size_t outer = 0;
+    LightMesh mesh = ring_mesh(brdf, light, frame, plan, width, map_size, options, &outer);
+    if (whole) return mesh;
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+      mesh.radiance[v] = v >= outer ? Rgb(0.0f) : mesh.radiance[v] - disc.interpolate(values, mesh.positions[v]);
+    return mesh;
+  }
 };
 
 FastSphereMap::FastSphereMap(ThreadPool& pool, SphereMapMeshOptions options)
@@ -274,24 +506,38 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
   Impl& m = *impl_;
   if (m.measured != &brdf) {
     m.width = lobe_width(brdf);
+    m.lobe_ends = lobe_ends_within(brdf, m.options.lobe_extent * m.width);
     m.measured = &brdf;
   }
-  m.meshes.resize(lights.size());
-  m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
-    m.meshes[i] = build_light_mesh(brdf, lights[i], m.width, target.width(), m.options);
-  });
-
   m.positions.clear();
   m.colours.clear();
   m.triangles.clear();
-  for (const LightMesh& mesh : m.meshes) {
-    const auto base = static_cast<unsigned>(m.positions.size());
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-      m.positions.emplace_back(mesh.positions[v], 0.0f);
-      m.colours.emplace_back(mesh.radiance[v], 0.0f);  // alpha adds nothing: the clear's 1 stays
-    }
-    for (const glm::uvec3& t : mesh.triangles) m.triangles.push_back(t + glm::uvec3(base));
+  const int size = target.width();
+  using Path = SphereMapMeshOptions::Path;
+  const bool shared =
+      m.options.path == Path::kShared || (m.options.path == Path::kAuto && lights.size() >= 2 && m.lobe_ends);
+  if (shared) {
+    if (m.disc.size != size || m.disc.rings != m.options.disc_rings || m.disc.sectors != m.options.disc_sectors)
+      m.disc.build(size, m.options.disc_rings, m.options.disc_sectors);
+    // meshes()[0] is the disc mesh, then one lobe mesh per light.
+    m.meshes.resize(lights.size() + 1);
+    m.disc_values.resize(lights.size());
+    m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
+      m.meshes[i + 1] = m.light_share(brdf, lights[i], m.disc_values[i], size);
+    });
+    LightMesh& disc = m.meshes[0];
+    disc.positions = m.disc.positions;
+    disc.triangles = m.disc.triangles;
+    disc.radiance.assign(m.disc.positions.size(), Rgb(0.0f));
+    for (const std::vector<Rgb>& values : m.disc_values)  // in the lights' order: the same sums at any thread count
+      for (std::size_t v = 0; v < values.size(); ++v) disc.radiance[v] += values[v];
+  } else {
+    m.meshes.resize(lights.size());
+    m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
+      m.meshes[i] = build_light_mesh(brdf, lights[i], m.width, size, m.options);
+    });
   }
+  for (const LightMesh& mesh : m.meshes) m.append(mesh);
 
   const Rasterizer::ClearValues black{RgbaF{0, 0, 0, 1}, 1.0f};
   DrawState state;  // identity matrices: disc coordinates are normalised device coordinates
@@ -306,6 +552,9 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
 
 ImageRgbaF FastSphereMap::image(const Framebuffer& target) {
   ImageRgbaF map = target.to_image_f();
+  // The lobe meshes carry differences, and where the disc mesh's interpolation overshoots a light's terminator
+  // their sum can dip a hair below zero: radiance is never negative.
+  for (RgbaF& p : map.pixels()) p = {std::max(p.r, 0.0f), std::max(p.g, 0.0f), std::max(p.b, 0.0f), p.a};
   extend_rim(map);
   return map;
 }

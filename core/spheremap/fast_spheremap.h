@@ -22,6 +22,19 @@
 // - Vertices on the rim are shaded at the outermost pixel centre and pushed slightly outside the disc, so that
 //   the chords between them leave no pixel of the disc uncovered; pixels outside the disc are overwritten by
 //   extend_rim() afterwards.
+// - The shared path (SphereMapMeshOptions::path, the default from two lights on): one light's mesh covers the whole lit half of the
+//   disc, so ten lights drew every lit pixel about six times, in slivers. Instead one disc mesh — a polar grid in
+//   disc coordinates, circles uniform in the normal's polar angle (crowding towards the rim) — is drawn once for
+//   all lights, its vertices shaded with the sum of the lights' smooth parts, and each light adds a lobe mesh of
+//   the rings above out to θ = 3 lobe widths only. The split keeps the paper's idea (only vertices of rings and
+//   radials are shaded, Gouraud blending adds the rest): a light's radiance f is s + (f − s) with s = β(θ)·f, β a
+//   smoothstep from 0 at 1.5 lobe widths to 1 at 3, which the coarse disc mesh can carry; the lobe mesh's vertices
+//   carry f minus what the disc mesh draws for s there — the disc mesh is a regular grid, so that is located and
+//   interpolated exactly as the rasterizer does —, and its outer ring carries 0: no seam. Lobe rings are spaced
+//   for equal Gouraud error across rings (density ∝ √|f″| of a model lobe) and get the segments their chords'
+//   sagitta needs (many where the lobe falls steeply, few at the peak and in the tail). A light whose lobe would
+//   reach its terminator (behind the sphere, lighting a crescent) keeps its whole mesh and puts nothing into the
+//   disc mesh. Ten lights at 256²: 164 000 fragments instead of 314 000, 3 700 triangles instead of 10 900.
 // Known limits (tests/spheremap): a few pixels at the two corners where the terminator meets the rim stay
 // unlit (their radiance is ≈ 0), and for lights well behind the sphere, whose rings all pass close to R = −V
 // where the map onto the disc is singular, a few per cent of the lit crescent is covered twice.
@@ -42,6 +55,18 @@ struct SphereMapMeshOptions {
   float edge = 0.15f;      // target distance between neighbours on a ring, in disc units (the disc is 2 wide)
   int min_segments = 24;   // vertices on the shortest ring
   int max_segments = 96;   // vertices on the longest ring
+  // Which meshes (see above): one disc mesh for all lights plus a lobe mesh per light (kShared), or every light's
+  // whole mesh as §3.3 draws it (kPerLight; the rings, edge and segment counts above are the whole meshes'); kAuto
+  // shares from two lights on (for one light the disc mesh costs more than the half disc it saves) if the BRDF's
+  // lobe has ended (fallen to 1 % of its height) at lobe_extent widths: not for a long GGX tail like the coat's.
+  enum class Path { kAuto, kShared, kPerLight };
+  Path path = Path::kAuto;
+  int disc_rings = 12;       // circles of the disc mesh, the rim included
+  int disc_sectors = 32;     // vertices on each circle
+  float lobe_extent = 3.0f;  // lobe meshes reach θ = lobe_extent · the BRDF's lobe width
+  int lobe_rings = 8;        // rings of a lobe mesh that stops short of the terminator
+  int lobe_min_segments = 8;    // vertices on its shortest ring
+  float lobe_chord_error = 0.005f;  // chords along its rings err by at most this share of the peak
 };
 
 // One light's mesh in disc coordinates, with the radiance its vertices were shaded with.
@@ -73,6 +98,8 @@ class FastSphereMap {
   // The map of the last render() as an image (rows top-down, the rim extended outside the disc).
   static ImageRgbaF image(const Framebuffer& target);
 
+  // The meshes of the last render(): one per light, or on the shared path the disc mesh first (its radiance the sum
+  // over all lights) and then each light's lobe mesh (its radiance the difference it adds).
   const std::vector<LightMesh>& meshes() const;
 
  private:

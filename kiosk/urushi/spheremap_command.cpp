@@ -33,6 +33,9 @@ constexpr const char* kUsage =
     "  --spread N            instead of --lights: N directional lights spread over the sphere, intensity 3/N each\n"
     "  --size N              map size in pixels (default 256)\n"
     "  --fast                the fast path of section 3.3\n"
+    "  --path auto|shared|per-light   the fast path's meshes: one disc mesh for every light's smooth part plus a\n"
+    "                        small mesh round each highlight (shared), or every light's whole mesh (per-light);\n"
+    "                        auto shares from two lights on, for BRDFs whose lobe ends (default auto)\n"
     "  --rings N, --edge D, --min-segments N   the fast path's mesh: rings of constant angle to the highlight,\n"
     "                        target spacing along a ring (disc units) and the fewest vertices on one\n"
     "  --mesh-overlay FILE   with --fast: a PNG of the map with each light's mesh drawn over it\n"
@@ -113,7 +116,7 @@ int run_spheremap(const std::vector<std::string>& argv) {
     return 0;
   }
   auto args = Args::parse(command, argv,
-                          {"brdf", "lights", "spread", "size", "rings", "edge", "min-segments", "mesh-overlay",
+                          {"brdf", "lights", "spread", "size", "rings", "edge", "min-segments", "path", "mesh-overlay",
                            "exposure", "threads", "frames", "warmup", "out"},
                           {"fast", "compare"});
   if (!args) return fail(args.error());
@@ -156,6 +159,12 @@ int run_spheremap(const std::vector<std::string>& argv) {
   options.rings = *rings;
   options.edge = *edge;
   options.min_segments = *min_segments;
+  if (auto path = args->text("path")) {
+    if (*path == "auto") options.path = SphereMapMeshOptions::Path::kAuto;
+    else if (*path == "shared") options.path = SphereMapMeshOptions::Path::kShared;
+    else if (*path == "per-light") options.path = SphereMapMeshOptions::Path::kPerLight;
+    else return fail(args->error("path", "expects auto, shared or per-light, got '" + *path + "'"));
+  }
   FastSphereMap fast_map(pool, options);
   Framebuffer target(*size, *size, Framebuffer::Format::kRgbaF);
   ImageRgbaF map;

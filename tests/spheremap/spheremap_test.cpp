@@ -8,6 +8,7 @@
 
 #include "core/brdf/models.h"
 #include "core/brdf/presets.h"
+#include "core/brdf/specular_frame_table.h"
 #include "core/raster/rasterizer.h"
 #include "core/spheremap/fast_spheremap.h"
 #include "core/spheremap/reference.h"
@@ -17,9 +18,18 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-ImageRgbaF fast_map(const Brdf& brdf, const std::vector<SphereLight>& lights, int size, unsigned threads = 2) {
+// The two fast paths: one disc mesh shared by all lights plus per-light lobe meshes (the default from two lights on), and one whole
+// mesh per light (§3.3 as the paper draws it).
+SphereMapMeshOptions path_options(bool shared) {
+  SphereMapMeshOptions options;
+  options.path = shared ? SphereMapMeshOptions::Path::kShared : SphereMapMeshOptions::Path::kPerLight;
+  return options;
+}
+
+ImageRgbaF fast_map(const Brdf& brdf, const std::vector<SphereLight>& lights, int size, unsigned threads = 2,
+                    bool shared = true) {
   ThreadPool pool(threads);
-  FastSphereMap fast(pool);
+  FastSphereMap fast(pool, path_options(shared));
   Framebuffer target(size, size, Framebuffer::Format::kRgbaF);
   fast.render(brdf, lights, target);
   return FastSphereMap::image(target);
@@ -76,33 +86,157 @@ TEST(Reference, BitIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()));
 }
 
-// The accuracy goal: RMS error ≤ 1 % of the map's peak (measured: 0.16 %, 0.31 % and 0.60 % for 1, 3 and 10
-// lights with the default mesh).
+// The accuracy goal: RMS error ≤ 1 % of the map's peak, for both paths. Measured at 256² (RMS / largest in the
+// highlights, % of peak, 1 / 3 / 10 lights), shared: gold-metallic-paint 0.15 / 0.32 / 0.62 and 1.2 / 2.1 / 2.5,
+// silver 0.51 at ten lights, gold2 0.10; one mesh per light: 0.16 / 0.31 / 0.60 and 1.2 / 2.1 / 2.5.
 TEST(FastSphereMap, MatchesTheReferenceWithinOnePercentOfPeak) {
   ThreadPool pool(2);
   for (const char* name : {"gold-metallic-paint", "silver-metallic-paint", "gold-metallic-paint2"}) {
     const BrdfPtr brdf = *make_preset(name);
     for (int count : {1, 3, 10}) {
       const auto lights = spread_lights(count);
-      const SphereMapError e =
-          compare_sphere_maps(render_reference_sphere_map(*brdf, lights, 256, pool), fast_map(*brdf, lights, 256));
-      EXPECT_LT(e.rms, 0.01) << name << ", " << count << " lights";
-      EXPECT_LT(e.max_in_highlight, 0.1) << name << ", " << count << " lights";
-      EXPECT_GT(e.peak, 0.0);
+      const ImageRgbaF reference = render_reference_sphere_map(*brdf, lights, 256, pool);
+      for (bool shared : {true, false}) {
+        const SphereMapError e = compare_sphere_maps(reference, fast_map(*brdf, lights, 256, 2, shared));
+        EXPECT_LT(e.rms, 0.01) << name << ", " << count << " lights, shared " << shared;
+        EXPECT_LT(e.max_in_highlight, shared ? 0.04 : 0.1) << name << ", " << count << " lights, shared " << shared;
+        EXPECT_GT(e.peak, 0.0);
+      }
     }
+  }
+}
+
+// The kiosk's measured finishes are specular-frame tables: the shared path's split of the radiance must hold for
+// them too (their lobe is not the model lobe the lobe rings are spaced for).
+TEST(FastSphereMap, SharedPathMatchesTheReferenceForATable) {
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  const auto table = tabulate(*gold, 500);
+  ASSERT_TRUE(table.ok());
+  ThreadPool pool(2);
+  for (int count : {1, 10}) {
+    const auto lights = spread_lights(count);
+    const SphereMapError e =
+        compare_sphere_maps(render_reference_sphere_map(*table, lights, 128, pool), fast_map(*table, lights, 128));
+    EXPECT_LT(e.rms, 0.01) << count << " lights";
+    EXPECT_LT(e.max_in_highlight, 0.04) << count << " lights";
   }
 }
 
 TEST(FastSphereMap, GrazingAndBackLightsStayClose) {
   const BrdfPtr gold = *make_preset("gold-metallic-paint");
   ThreadPool pool(2);
-  for (glm::vec3 d : {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0.02f), glm::vec3(0.5f, 0.5f, -0.6f), glm::vec3(0, 0, 1)}) {
+  for (glm::vec3 d : {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0.02f), glm::vec3(0.5f, 0.5f, -0.6f), glm::vec3(0, 0, 1),
+                      glm::vec3(-0.3f, 0.2f, -0.3f)}) {
     SphereLight light;
     light.direction = d;
-    const SphereMapError e = compare_sphere_maps(render_reference_sphere_map(*gold, {&light, 1}, 128, pool),
-                                                 fast_map(*gold, {light}, 128));
-    EXPECT_LT(e.rms, 0.01) << d.x << "," << d.y << "," << d.z;
+    const ImageRgbaF reference = render_reference_sphere_map(*gold, {&light, 1}, 128, pool);
+    for (bool shared : {true, false}) {
+      const SphereMapError e = compare_sphere_maps(reference, fast_map(*gold, {light}, 128, 2, shared));
+      EXPECT_LT(e.rms, 0.01) << d.x << "," << d.y << "," << d.z << ", shared " << shared;
+    }
   }
+}
+
+// The lobe mesh ends in a ring of zeros, so the shared path is continuous where a light's lobe mesh stops and the
+// disc mesh alone takes over: across that border, neighbouring pixels of the fast map differ by what the
+// reference's differ, to within a small share of the peak (measured: 0.12–0.16 %; a border ring left carrying
+// just 5 % of the light's own radiance there reads 0.33 %).
+TEST(FastSphereMap, NoSeamWhereALobeMeshEnds) {
+  ThreadPool pool(2);
+  const int size = 256;
+  for (const char* name : {"gold-metallic-paint", "silver-metallic-paint"}) {
+    const BrdfPtr brdf = *make_preset(name);
+    const float cap = SphereMapMeshOptions{}.lobe_extent * lobe_width(*brdf);
+    for (glm::vec3 d : {glm::vec3(0.2f, 0.3f, 0.9f), glm::vec3(-0.8f, 0.1f, 0.4f)}) {
+      SphereLight light;
+      light.direction = d;
+      const glm::vec3 l = glm::normalize(d);
+      const ImageRgbaF reference = render_reference_sphere_map(*brdf, {&light, 1}, size, pool);
+      const ImageRgbaF fast = fast_map(*brdf, {light}, size);
+      const double peak = peak_luminance(reference);
+      auto theta = [&](int x, int y) {
+        const glm::vec2 p = disc_position(x, y, size);
+        const glm::vec3 n(p, std::sqrt(std::max(0.0f, 1.0f - glm::dot(p, p))));
+        return std::acos(std::clamp(glm::dot(2.0f * n.z * n - glm::vec3(0, 0, 1), l), -1.0f, 1.0f));
+      };
+      int pairs = 0;
+      double worst = 0.0;
+      for (int y = 0; y + 1 < size; ++y)
+        for (int x = 0; x + 1 < size; ++x) {
+          if (glm::length(disc_position(x + 1, y + 1, size)) >= 0.97f || glm::length(disc_position(x, y, size)) >= 0.97f)
+            continue;
+          const float t = theta(x, y);
+          for (glm::ivec2 o : {glm::ivec2(1, 0), glm::ivec2(0, 1)}) {
+            const float u = theta(x + o.x, y + o.y);
+            if ((t < cap) == (u < cap)) continue;  // the pair does not straddle the lobe mesh's border
+            ++pairs;
+            const double jump_fast = luminance(fast.at(x + o.x, y + o.y)) - luminance(fast.at(x, y));
+            const double jump_reference = luminance(reference.at(x + o.x, y + o.y)) - luminance(reference.at(x, y));
+            worst = std::max(worst, std::abs(jump_fast - jump_reference) / peak);
+          }
+        }
+      EXPECT_GT(pairs, 100) << name;
+      EXPECT_LT(worst, 0.0025) << name << ", light " << d.x << "," << d.y << "," << d.z;
+    }
+  }
+}
+
+// The disc mesh must cover the disc exactly once: drawn with radiance 1 at every vertex, every pixel reads 1.
+TEST(FastSphereMap, DiscMeshCoversTheDiscOnce) {
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  ThreadPool pool(2);
+  for (int size : {64, 256, 512}) {
+    FastSphereMap fast(pool);
+    Framebuffer target(size, size, Framebuffer::Format::kRgbaF);
+    fast.render(*gold, spread_lights(3), target);
+    ASSERT_EQ(fast.meshes().size(), 4u);  // the disc mesh, then one lobe mesh per light
+    const LightMesh& disc = fast.meshes()[0];
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec4> ones;
+    for (const glm::vec2& p : disc.positions) {
+      positions.emplace_back(p, 0.0f);
+      ones.emplace_back(1, 1, 1, 0);
+    }
+    VertexArrays arrays;
+    arrays.positions = positions;
+    arrays.colours = ones;
+    arrays.triangles = disc.triangles;
+    DrawState state;
+    state.blend = Blend::kAdditive;
+    state.clamp_vertex_colour = false;
+    Framebuffer fb(size, size, Framebuffer::Format::kRgbaF);
+    const Rasterizer::ClearValues black{RgbaF{0, 0, 0, 1}, 1.0f};
+    Rasterizer(pool).draw(arrays, state, fb, &black);
+    int wrong = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        if (glm::length(disc_position(x, y, size)) < 1.0f && std::abs(fb.colourf_row(y)[x].r - 1.0f) > 1e-4f) ++wrong;
+    EXPECT_EQ(wrong, 0) << size;
+  }
+}
+
+// kAuto shares from two lights on, but only for a lobe whose tail the disc mesh can carry: GGX's long tail (the
+// urushi coat, roughness 0.06: 4.6 % of its height still at three lobe widths) keeps one mesh per light; so does
+// a single light.
+TEST(FastSphereMap, AutoSharesOnlyWhereItPays) {
+  CookTorrance::Params p;
+  p.kd = Rgb(0.0f);
+  p.ks = Rgb(1.0f);
+  p.roughness = 0.06f;
+  p.distribution = CookTorrance::Distribution::kGgx;
+  p.shadowing = CookTorrance::Shadowing::kSmith;
+  const CookTorrance coat(p, "coat");
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  ThreadPool pool(2);
+  auto meshes = [&](const Brdf& brdf, int lights) {
+    FastSphereMap fast(pool);
+    Framebuffer target(64, 64, Framebuffer::Format::kRgbaF);
+    fast.render(brdf, spread_lights(lights), target);
+    return fast.meshes().size();
+  };
+  EXPECT_EQ(meshes(*gold, 3), 4u);  // the disc mesh and three lobe meshes
+  EXPECT_EQ(meshes(*gold, 1), 1u);
+  EXPECT_EQ(meshes(coat, 3), 3u);
 }
 
 TEST(FastSphereMap, LightBehindTheSphereLightsNothing) {
@@ -110,15 +244,19 @@ TEST(FastSphereMap, LightBehindTheSphereLightsNothing) {
   SphereLight light;
   light.direction = {0, 0, -1};
   EXPECT_TRUE(build_light_mesh(*gold, light, 0.3f, 128).triangles.empty());
-  const ImageRgbaF map = fast_map(*gold, {light}, 64);
-  for (const RgbaF& p : map.pixels()) EXPECT_EQ(p.r + p.g + p.b, 0.0f);
+  for (bool shared : {true, false}) {
+    const ImageRgbaF map = fast_map(*gold, {light}, 64, 2, shared);
+    for (const RgbaF& p : map.pixels()) EXPECT_EQ(p.r + p.g + p.b, 0.0f);
+  }
 }
 
 TEST(FastSphereMap, BitIdenticalWhateverTheThreadCount) {
   const BrdfPtr gold = *make_preset("gold-metallic-paint");
   const auto lights = spread_lights(5);
-  const ImageRgbaF a = fast_map(*gold, lights, 128, 1), b = fast_map(*gold, lights, 128, 3);
-  EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()));
+  for (bool shared : {true, false}) {
+    const ImageRgbaF a = fast_map(*gold, lights, 128, 1, shared), b = fast_map(*gold, lights, 128, 3, shared);
+    EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin())) << "shared " << shared;
+  }
 }
 
 // Each light's mesh must cover the lit part of the disc exactly once, or additive blending would count light
