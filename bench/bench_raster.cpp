@@ -9,6 +9,12 @@
 namespace urushi {
 namespace {
 
+// One timed frame, out of line so that a profiler can count it alone:
+//   valgrind --tool=callgrind --toggle-collect='*timed_frame*' bench_raster --benchmark_filter=...
+[[gnu::noinline]] void timed_frame(Rasterizer& rasterizer, const cli::Scene& scene, Framebuffer& framebuffer) {
+  cli::render_scene(rasterizer, scene, framebuffer);
+}
+
 void BM_MakieBowl(benchmark::State& state) {
   cli::RenderOptions options;
   options.width = static_cast<int>(state.range(0));
@@ -22,8 +28,10 @@ void BM_MakieBowl(benchmark::State& state) {
   ThreadPool pool(static_cast<unsigned>(state.range(2)));
   Rasterizer rasterizer(pool);
   Framebuffer framebuffer(scene.width, scene.height);
+  // The first frame grows the rasterizer's buffers to their working size; every later one reuses them.
+  cli::render_scene(rasterizer, scene, framebuffer);
   for (auto _ : state) {
-    cli::render_scene(rasterizer, scene, framebuffer);
+    timed_frame(rasterizer, scene, framebuffer);
     benchmark::DoNotOptimize(framebuffer.colour8_row(0));
   }
   state.counters["fragments"] = static_cast<double>(rasterizer.last_draw().fragments_shaded);

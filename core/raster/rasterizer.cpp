@@ -38,6 +38,7 @@ struct UnitProgram {
   const Texture* texture;
   sampling::SampleQuadFn sample;
   sampling::SampleQuad8Fn sample8;  // RGBA8 textures only
+  sampling::SamplePairFn sample_pair;  // samples this unit and the next one together, when set
   TexEnv env;
   int plane;  // of s/w; t/w follows
 };
@@ -185,12 +186,16 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
   if (!tri.small()) return cover_large<func, test, write>(tri, c, x0, y0, x1, y1, fb, ids, id);
   using simd::f32x4;
   using simd::i32x4;
-  const i32x4 lane{0, 1, 2, 3};
   const f32x4 lanef{0, 1, 2, 3};
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
   std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
                r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
-  const i32x4 step0 = lane * tri.a[0], step1 = lane * tri.a[1], step2 = lane * tri.a[2];
+  // {0, a, 2a, 3a} by adds: SSE2 has no 32-bit lane multiply.
+  auto steps = [](std::int32_t a) {
+    const std::int32_t a2 = a + a;
+    return i32x4{0, a, a2, a2 + a};
+  };
+  const i32x4 step0 = steps(tri.a[0]), step1 = steps(tri.a[1]), step2 = steps(tri.a[2]);
   const std::int32_t a4_0 = 4 * tri.a[0], a4_1 = 4 * tri.a[1], a4_2 = 4 * tri.a[2];
   const f32x4 zx = f32x4{} + tri.z.ax;
   for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
@@ -250,12 +255,23 @@ CoverFn select_cover(const DrawState& s) {
 struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target)
       : layout(state), cover(select_cover(state)) {
-    int plane = 1 + (layout.colour ? 4 : 0);
+    bool taken = false;  // the previous unit is sampled with the one before it
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
       units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
-                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t), unit.env, plane};
-      plane += 2;
+                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t), nullptr,
+                  unit.env, layout.coordinate_plane[k]};
+      // Two units reading the same coordinates with the same addressing find the same texels and weights:
+      // sample them together (the kiosk's metal and coat sphere maps).
+      const bool pairs = k > 0 && !taken && units[k - 1].plane == units[k].plane;
+      taken = false;
+      if (pairs) {
+        const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
+        if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
+          units[k - 1].sample_pair =
+              sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
+        taken = units[k - 1].sample_pair != nullptr;
+      }
     }
     // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
     // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
@@ -337,6 +353,15 @@ void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx,
   for (int u = 0; u < program.layout.unit_count; ++u) {
     const UnitProgram& unit = program.units[u];
     sampling::QuadTexels texel;
+    if (unit.sample_pair) {
+      const UnitProgram& next = program.units[u + 1];
+      sampling::QuadTexels next_texel;
+      unit.sample_pair(*unit.texture, *next.texture, planes.coords(unit.plane), texel, next_texel);
+      apply_env(unit.env, texel, out);
+      apply_env(next.env, next_texel, out);
+      ++u;
+      continue;
+    }
     unit.sample(*unit.texture, planes.coords(unit.plane), mask, texel);
     apply_env(unit.env, texel, out);
   }
@@ -587,12 +612,13 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
 
   // 1. Vertices.
   const VertexProgram vertex_program(state);
+  const AttributeLayout layout(state);
   m.vertices.resize(in.positions.size());
   const std::size_t vertex_count = in.positions.size();
   m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t batch, unsigned) {
     std::size_t begin = batch * kVertexBatch, end = std::min(vertex_count, begin + kVertexBatch);
     run_vertex_stage(vertex_program, in, begin, end, m.vertices.data());
-    for (std::size_t i = begin; i < end; ++i) project_vertex(m.vertices[i], target.width(), target.height());
+    for (std::size_t i = begin; i < end; ++i) project_vertex(m.vertices[i], target.width(), target.height(), layout);
   });
 
   // 2. Setup and binning, chunk by chunk.
@@ -606,7 +632,6 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
   bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
   SetupTarget setup_target{target.width(), target.height(),
                            state.cull != CullFace::kNone && culls_ccw, state.cull != CullFace::kNone && !culls_ccw};
-  const AttributeLayout layout(state);
   m.pool.parallel_for(chunk_count, [&](std::size_t c, unsigned) {
     Chunk& chunk = m.chunks[c];
     chunk.triangles.reset(layout.stride());

@@ -128,12 +128,16 @@ struct MipChoice {
 template <Filter filter, Wrap ws, Wrap wt>
 void sample_quad8(const Texture& texture, const QuadCoords& q, unsigned mask, u32x4& packed) {
   const Texture::Level& base = texture.level(0);
-  packed = u32x4{};
   if constexpr (filter == Filter::kNearest) {
-    i32x4 offsets = nearest_offsets<ws, wt>(base, q);
-    for (int k = 0; k < 4; ++k)
-      if (mask & (1u << k)) packed[k] = base.texels8[static_cast<std::size_t>(offsets[k])];
+    // Every lane's offset is wrapped or clamped into the level, so all four are read, without branches.
+    (void)mask;
+    alignas(16) std::int32_t offsets[4];
+    const i32x4 lanes = nearest_offsets<ws, wt>(base, q);
+    std::memcpy(offsets, &lanes, sizeof offsets);
+    const std::uint32_t* texels = base.texels8.data();
+    packed = u32x4{texels[offsets[0]], texels[offsets[1]], texels[offsets[2]], texels[offsets[3]]};
   } else {
+    packed = u32x4{};
     MipChoice mip;
     if constexpr (filter == Filter::kLinearMipmapLinear) mip = choose_levels(texture, q);
     const Texture::Level& l0 = texture.level(mip.lower);
@@ -188,6 +192,21 @@ void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, Qua
   }
 }
 
+template <Wrap ws, Wrap wt>
+void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords& q, QuadTexels& a, QuadTexels& b) {
+  const Texture::Level &la = ta.level(0), &lb = tb.level(0);
+  const BilinearTapsF<ws, wt> taps(la, q);  // the same for lb: same size, same coordinates
+  f32x4 pa[4], pb[4];
+  for (int k = 0; k < 4; ++k) {
+    pa[k] = taps.filter(la.texelsf.data(), k);
+    pb[k] = taps.filter(lb.texelsf.data(), k);
+  }
+  simd::transpose4(pa[0], pa[1], pa[2], pa[3]);
+  simd::transpose4(pb[0], pb[1], pb[2], pb[3]);
+  a = {pa[0], pa[1], pa[2], pa[3]};
+  b = {pb[0], pb[1], pb[2], pb[3]};
+}
+
 template <Filter f>
 SampleQuad8Fn by_wrap8(Wrap ws, Wrap wt) {
   if (ws == Wrap::kRepeat)
@@ -238,6 +257,19 @@ SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s
     case Filter::kLinearMipmapLinear: return by_wrap8<Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
   }
   return nullptr;
+}
+
+SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  const bool linear = filter == Filter::kLinear || (filter == Filter::kLinearMipmapLinear && a.level_count() == 1 &&
+                                                    b.level_count() == 1);
+  if (!linear || a.format() != Texture::Format::kRgbaF || b.format() != Texture::Format::kRgbaF ||
+      a.width() != b.width() || a.height() != b.height())
+    return nullptr;
+  if (wrap_s == Wrap::kRepeat)
+    return wrap_t == Wrap::kRepeat ? &sample_pair_bilinear<Wrap::kRepeat, Wrap::kRepeat>
+                                   : &sample_pair_bilinear<Wrap::kRepeat, Wrap::kClampToEdge>;
+  return wrap_t == Wrap::kRepeat ? &sample_pair_bilinear<Wrap::kClampToEdge, Wrap::kRepeat>
+                                 : &sample_pair_bilinear<Wrap::kClampToEdge, Wrap::kClampToEdge>;
 }
 
 SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {

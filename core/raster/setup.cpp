@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include "core/raster/simd.h"
 
 namespace urushi {
 namespace {
@@ -42,6 +45,23 @@ std::int32_t snap(float window) {
 std::int32_t floor_pixel(std::int32_t a) { return a >> kSubpixelBits; }
 std::int32_t ceil_pixel(std::int32_t a) { return -((-a) >> kSubpixelBits); }
 
+// WindowVertex::plane_values of `v` (its window z and 1/w set), zero beyond the layout's last vector.
+void set_plane_values(WindowVertex& w, const ClipVertex& v, const AttributeLayout& layout) {
+  float* f = w.plane_values;
+  const float oow = w.oow;
+  f[0] = w.z;
+  f[1] = oow;
+  int k = 2;
+  if (layout.colour)
+    for (int c = 0; c < 4; ++c) f[k++] = v.colour[c] * oow;
+  for (int u = 0; u < layout.coordinate_count; ++u) {
+    const glm::vec2& st = v.tex[layout.coordinate_units[u]];
+    f[k++] = st[0] * oow;
+    f[k++] = st[1] * oow;
+  }
+  for (const int end = 4 * layout.value_groups(); k < end; ++k) f[k] = 0.0f;
+}
+
 WindowVertex to_window(const glm::vec4& clip, int width, int height) {
   float oow = 1.0f / clip.w;
   float half_w = 0.5f * static_cast<float>(width), half_h = 0.5f * static_cast<float>(height);
@@ -55,20 +75,17 @@ WindowVertex to_window(const glm::vec4& clip, int width, int height) {
   return w;
 }
 
-// `projected`: the vertices' window coordinates are set (they came straight from the vertex stage).
-void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, const AttributeLayout& layout,
-          SetupOutput& out) {
-  WindowVertex w[3];
-  for (int i = 0; i < 3; ++i)
-    w[i] = projected ? v[i]->window : to_window(v[i]->clip, target.width, target.height);
-  std::int64_t area = std::int64_t{w[1].fx - w[0].fx} * (w[2].fy - w[0].fy) -
-                      std::int64_t{w[2].fx - w[0].fx} * (w[1].fy - w[0].fy);
+// Sets up the triangle of three vertices in window coordinates, plane values included.
+void emit_window(const WindowVertex* const w[3], const SetupTarget& target, const AttributeLayout& layout,
+                 SetupOutput& out) {
+  std::int64_t area = std::int64_t{w[1]->fx - w[0]->fx} * (w[2]->fy - w[0]->fy) -
+                      std::int64_t{w[2]->fx - w[0]->fx} * (w[1]->fy - w[0]->fy);
   if (area == 0) return;
   bool ccw = area > 0;
   if ((ccw && target.cull_ccw) || (!ccw && target.cull_cw)) return;
 
-  std::int32_t min_x = std::min({w[0].fx, w[1].fx, w[2].fx}), max_x = std::max({w[0].fx, w[1].fx, w[2].fx});
-  std::int32_t min_y = std::min({w[0].fy, w[1].fy, w[2].fy}), max_y = std::max({w[0].fy, w[1].fy, w[2].fy});
+  std::int32_t min_x = std::min({w[0]->fx, w[1]->fx, w[2]->fx}), max_x = std::max({w[0]->fx, w[1]->fx, w[2]->fx});
+  std::int32_t min_y = std::min({w[0]->fy, w[1]->fy, w[2]->fy}), max_y = std::max({w[0]->fy, w[1]->fy, w[2]->fy});
   const std::int32_t x0 = std::max(0, ceil_pixel(min_x));
   const std::int32_t y0 = std::max(0, ceil_pixel(min_y));
   const std::int32_t x1 = std::min(target.width - 1, floor_pixel(max_x));
@@ -87,8 +104,8 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
   if (!ccw) std::swap(order[1], order[2]);
   std::int64_t edge_c[3];
   for (int e = 0; e < 3; ++e) {
-    const WindowVertex& a = w[order[e]];
-    const WindowVertex& b = w[order[(e + 1) % 3]];
+    const WindowVertex& a = *w[order[e]];
+    const WindowVertex& b = *w[order[(e + 1) % 3]];
     std::int32_t ea = a.fy - b.fy, eb = b.fx - a.fx;
     std::int64_t c = -(std::int64_t{ea} * a.fx + std::int64_t{eb} * a.fy);
     bool inclusive = ea > 0 || (ea == 0 && eb > 0);
@@ -107,34 +124,50 @@ void emit(const ClipVertex* v[3], bool projected, const SetupTarget& target, con
   }
   tri.large = small ? kSmall : out.keep_edge_constants(edge_c);
 
-  attr[0] = w[0].x;
-  attr[1] = w[0].y;
-  float dx1 = w[1].x - w[0].x, dy1 = w[1].y - w[0].y, dx2 = w[2].x - w[0].x, dy2 = w[2].y - w[0].y;
-  float det = dx1 * dy2 - dx2 * dy1;
-  float inv_det = det != 0.0f ? 1.0f / det : 0.0f;
-  auto plane = [&](float f0, float f1, float f2) {
-    float d1 = f1 - f0, d2 = f2 - f0;
-    return Plane{f0, (d1 * dy2 - d2 * dy1) * inv_det, (d2 * dx1 - d1 * dx2) * inv_det};
-  };
-  float* next = attr + 2;
-  auto store = [&](const Plane& p) {
-    next[0] = p.a0;
-    next[1] = p.ax;
-    next[2] = p.ay;
-    next += 3;
-  };
-  tri.z = plane(w[0].z, w[1].z, w[2].z);
-  tri.z.a0 -= tri.z.ax * (w[0].x - 0.5f) + tri.z.ay * (w[0].y - 0.5f);  // depth planes start at pixel (0, 0)
-  store(plane(w[0].oow, w[1].oow, w[2].oow));
-  if (layout.colour) {
-    for (int c = 0; c < 4; ++c)
-      store(plane(v[0]->colour[c] * w[0].oow, v[1]->colour[c] * w[1].oow, v[2]->colour[c] * w[2].oow));
+  attr[0] = w[0]->x;
+  attr[1] = w[0]->y;
+  const float dx1 = w[1]->x - w[0]->x, dy1 = w[1]->y - w[0]->y, dx2 = w[2]->x - w[0]->x, dy2 = w[2]->y - w[0]->y;
+  const float det = dx1 * dy2 - dx2 * dy1;
+  const float inv_det = det != 0.0f ? 1.0f / det : 0.0f;
+  // Every plane is a0 = f0, ax = (d1·dy2 − d2·dy1)·inv_det, ay = (d2·dx1 − d1·dx2)·inv_det with d1 = f1 − f0,
+  // d2 = f2 − f0, for four planes per vector: each lane does exactly the scalar operations (there is no FMA
+  // to contract them into on the baseline targets), so the planes have the bits a scalar loop gives them.
+  // Lane 0 of the first vector is window z; plane p ≥ 1 is stored at attr + 2 + 3(p − 1) as {a0, ax, ay, ·},
+  // in increasing order, so that each store's fourth float is overwritten by the next (SetupOutput pads for
+  // the last ones).
+  using simd::f32x4;
+  const int groups = layout.value_groups();
+  float* dst = attr + 2 - 3;
+  for (int g = 0; g < groups; ++g, dst += 12) {
+    f32x4 f0, f1, f2;
+    std::memcpy(&f0, w[0]->plane_values + 4 * g, sizeof f0);
+    std::memcpy(&f1, w[1]->plane_values + 4 * g, sizeof f1);
+    std::memcpy(&f2, w[2]->plane_values + 4 * g, sizeof f2);
+    const f32x4 d1 = f1 - f0, d2 = f2 - f0;
+    f32x4 a0 = f0, ax = (d1 * dy2 - d2 * dy1) * inv_det, ay = (d2 * dx1 - d1 * dx2) * inv_det, rest = ay;
+    simd::transpose4(a0, ax, ay, rest);  // now one plane per vector
+    if (g == 0) {
+      tri.z = {a0[0], a0[1], a0[2]};
+      tri.z.a0 -= tri.z.ax * (w[0]->x - 0.5f) + tri.z.ay * (w[0]->y - 0.5f);  // depth planes start at pixel (0, 0)
+    } else {
+      std::memcpy(dst, &a0, sizeof a0);
+    }
+    std::memcpy(dst + 3, &ax, sizeof ax);
+    std::memcpy(dst + 6, &ay, sizeof ay);
+    std::memcpy(dst + 9, &rest, sizeof rest);
   }
-  for (int k = 0; k < layout.unit_count; ++k) {
-    int u = layout.units[k];
-    for (int c = 0; c < 2; ++c)
-      store(plane(v[0]->tex[u][c] * w[0].oow, v[1]->tex[u][c] * w[1].oow, v[2]->tex[u][c] * w[2].oow));
+}
+
+// A triangle of the clipped polygon: its vertices are new, so they are projected here.
+void emit_clipped(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout,
+                  SetupOutput& out) {
+  WindowVertex clipped[3];
+  for (int i = 0; i < 3; ++i) {
+    clipped[i] = to_window(v[i]->clip, target.width, target.height);
+    set_plane_values(clipped[i], *v[i], layout);
   }
+  const WindowVertex* w[3] = {&clipped[0], &clipped[1], &clipped[2]};
+  emit_window(w, target, layout, out);
 }
 
 }  // namespace
@@ -147,12 +180,15 @@ unsigned clip_codes(const glm::vec4& clip) {
   return code;
 }
 
-void project_vertex(ClipVertex& v, int width, int height) {
+void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout& layout) {
   v.clip_codes = clip_codes(v.clip);
-  if (v.clip_codes == 0) v.window = to_window(v.clip, width, height);
+  if (v.clip_codes != 0) return;
+  v.window = to_window(v.clip, width, height);
+  set_plane_values(v.window, v, layout);
 }
 
-AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{}, unit_count(0) {
+AttributeLayout::AttributeLayout(const DrawState& state)
+    : colour(false), units{}, unit_count(0), coordinate_plane{}, coordinate_units{}, coordinate_count(0) {
   bool any_texture = false;
   for (int u = 0; u < kMaxTextureUnits; ++u) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(u)];
@@ -164,7 +200,19 @@ AttributeLayout::AttributeLayout(const DrawState& state) : colour(false), units{
     units[unit_count++] = u;
   }
   if (!any_texture) colour = true;
-  plane_count = 1 + (colour ? 4 : 0) + 2 * unit_count;
+  const int first = 1 + (colour ? 4 : 0);
+  int sphere_map = -1;  // the coordinate pair of the first unit with sphere-map texgen
+  for (int k = 0; k < unit_count; ++k) {
+    const bool texgen = state.units[static_cast<std::size_t>(units[k])].texgen == TexGen::kSphereMap;
+    int pair = texgen ? sphere_map : -1;
+    if (pair < 0) {
+      pair = coordinate_count++;
+      coordinate_units[pair] = units[k];
+      if (texgen) sphere_map = pair;
+    }
+    coordinate_plane[k] = first + 2 * pair;
+  }
+  plane_count = first + 2 * coordinate_count;
 }
 
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
@@ -174,8 +222,8 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   // Trivially outside one side of the view volume: nothing to draw.
   if (v0.clip_codes & v1.clip_codes & v2.clip_codes) return;
   if (crossing == 0) {
-    const ClipVertex* v[3] = {&v0, &v1, &v2};
-    emit(v, true, target, layout, out);
+    const WindowVertex* w[3] = {&v0.window, &v1.window, &v2.window};
+    emit_window(w, target, layout, out);
     return;
   }
 
@@ -207,7 +255,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
   const ClipVertex* polygon = buffers[current];
   for (int i = 2; i < count; ++i) {
     const ClipVertex* v[3] = {&polygon[i - 1], &polygon[i], &polygon[0]};
-    emit(v, false, target, layout, out);
+    emit_clipped(v, target, layout, out);
   }
 }
 

@@ -68,9 +68,10 @@ inline bool covers(const TriangleCoverage& t, const std::int64_t* c, int x, int 
 
 // The interpolated attributes, read only for visible pixels: AttributeLayout::stride() floats per triangle, the
 // planes' origin (x0, y0) in window coordinates and then a0, ax, ay of each plane. Plane 0 is 1/w, planes 1–4
-// colour/w when the layout has colour, then s/w and t/w for each enabled texture unit in order. Only the
-// planes a draw reads are stored, to keep setup's memory traffic small.
+// colour/w when the layout has colour, then s/w and t/w for each distinct texture coordinate pair in order.
+// Only the planes a draw reads are stored, to keep setup's memory traffic small.
 inline constexpr int kMaxPlanes = 1 + 4 + 2 * kMaxTextureUnits;
+static_assert(kMaxPlaneValues >= 1 + kMaxPlanes && kMaxPlaneValues % 4 == 0);
 struct TriangleAttributes {
   const float* data;
   float x0() const { return data[0]; }
@@ -78,14 +79,20 @@ struct TriangleAttributes {
   Plane plane(int k) const { return {data[2 + 3 * k], data[3 + 3 * k], data[4 + 3 * k]}; }
 };
 
-// Which attributes the fragment stage reads; fixed per draw.
+// Which attributes the fragment stage reads; fixed per draw. Units with sphere-map texgen share one pair of
+// coordinate planes: the vertex stage gives them the same coordinates, and clipping and setup do the same
+// arithmetic on the same bits, so their planes would be equal (the kiosk's metal and coat maps).
 struct AttributeLayout {
   explicit AttributeLayout(const DrawState& state);
   bool colour;                     // the primary colour is read (MODULATE, DECAL, ADD, no texture…)
   int units[kMaxTextureUnits];     // enabled units in order
   int unit_count;
+  int coordinate_plane[kMaxTextureUnits];  // per enabled unit, the plane of its s/w (t/w follows)
+  int coordinate_units[kMaxTextureUnits];  // the unit whose coordinates each pair of planes interpolates
+  int coordinate_count;
   int plane_count;
   int stride() const { return 2 + 3 * plane_count; }
+  int value_groups() const { return (1 + plane_count + 3) / 4; }  // vectors of WindowVertex::plane_values
 };
 
 struct SetupTarget {
@@ -103,7 +110,7 @@ class SetupOutput {
     count_ = 0;
     large_count_ = 0;
     stride_ = static_cast<std::size_t>(stride);
-    attributes_.resize(coverage_.size() * stride_);
+    attributes_.resize(coverage_.size() * stride_ + kAttributePadding);
   }
   std::size_t size() const { return count_; }
   const TriangleCoverage& coverage(std::size_t i) const { return coverage_[i]; }
@@ -122,13 +129,16 @@ class SetupOutput {
   TriangleCoverage& append(float*& attributes) {
     if (count_ == coverage_.size()) {
       coverage_.resize(std::max<std::size_t>(256, 2 * coverage_.size()));
-      attributes_.resize(coverage_.size() * stride_);
+      attributes_.resize(coverage_.size() * stride_ + kAttributePadding);
     }
     attributes = attributes_.data() + count_ * stride_;
     return coverage_[count_++];
   }
 
  private:
+  // Setup stores planes four at a time, as four floats each, the lanes past the layout's last plane too; what
+  // lies beyond a record is overwritten by the next triangle, or lands here after the last one.
+  static constexpr std::size_t kAttributePadding = 16;
   std::vector<TriangleCoverage> coverage_;
   std::vector<float> attributes_;
   std::vector<std::array<std::int64_t, 3>> large_;
@@ -142,9 +152,9 @@ class SetupOutput {
 inline constexpr unsigned kNotFinite = 1u << 16;
 unsigned clip_codes(const glm::vec4& clip);
 
-// Sets clip_codes and, for a vertex inside the view volume, its window coordinates: each vertex is projected
-// once, not once per triangle that uses it.
-void project_vertex(ClipVertex& v, int width, int height);
+// Sets clip_codes and, for a vertex inside the view volume, its window coordinates and plane values: each
+// vertex is projected once, not once per triangle that uses it.
+void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout& layout);
 
 // Sets up one triangle, clipping it first if it leaves the view volume; appends zero to seven triangles. The vertices' clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,

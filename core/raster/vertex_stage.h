@@ -26,10 +26,14 @@ struct VertexArrays {
 };
 
 // A vertex in window coordinates: float position, window z, 1/w, and the position snapped to fixed point
-// (setup.h).
+// (setup.h); then the values whose planes setup makes — window z, 1/w and each attribute the draw reads times
+// 1/w — in AttributeLayout's order, so that setup finds them in vectors of four, worked out once per vertex
+// rather than once per triangle using it.
+inline constexpr int kMaxPlaneValues = 16;  // ≥ 1 + AttributeLayout's largest plane_count, a multiple of 4
 struct WindowVertex {
   float x, y, z, oow;
   std::int32_t fx, fy;
+  alignas(16) float plane_values[kMaxPlaneValues];
 };
 
 struct ClipVertex {
