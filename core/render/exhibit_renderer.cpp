@@ -3,7 +3,6 @@
 #include <map>
 #include <numbers>
 
-#include "core/brdf/models.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
 #include "core/spheremap/fast_spheremap.h"
@@ -36,22 +35,9 @@ glm::vec3 towards(const SphereLight& light) {
 
 }  // namespace
 
-BrdfPtr make_coat_brdf(const CoatLayer& coat) {
-  CookTorrance::Params p;
-  p.kd = Rgb(0.0f);
-  p.ks = Rgb(coat.strength);
-  p.roughness = coat.roughness;
-  p.distribution = CookTorrance::Distribution::kGgx;
-  p.shadowing = CookTorrance::Shadowing::kSmith;
-  const float r = (coat.ior - 1.0f) / (coat.ior + 1.0f);
-  p.fresnel.kind = CookTorrance::Fresnel::Kind::kSchlick;
-  p.fresnel.f0 = Rgb(r * r);
-  return std::make_shared<CookTorrance>(p, "urushi clear coat");
-}
-
 struct ExhibitRenderer::Impl {
-  Impl(ThreadPool& p, int size, CoatLayer c)
-      : pool(p), rasterizer(p), map_size(size), coat(c), coat_brdf(make_coat_brdf(c)) {}
+  Impl(ThreadPool& p, int size, ClearCoat c)
+      : pool(p), rasterizer(p), map_size(size), coat(c), coat_brdf(make_clear_coat_brdf(c)) {}
 
   // One BRDF's sphere map and the lights it was made for.
   struct Map {
@@ -65,7 +51,7 @@ struct ExhibitRenderer::Impl {
   ThreadPool& pool;
   Rasterizer rasterizer;
   int map_size;
-  CoatLayer coat;
+  ClearCoat coat;
   BrdfPtr coat_brdf;
   std::map<const Brdf*, Map> maps;
   Framebuffer frame;
@@ -94,7 +80,7 @@ struct ExhibitRenderer::Impl {
   }
 };
 
-ExhibitRenderer::ExhibitRenderer(ThreadPool& pool, int sphere_map_size, CoatLayer coat)
+ExhibitRenderer::ExhibitRenderer(ThreadPool& pool, int sphere_map_size, ClearCoat coat)
     : impl_(std::make_unique<Impl>(pool, sphere_map_size, coat)) {}
 ExhibitRenderer::~ExhibitRenderer() = default;
 

@@ -25,6 +25,7 @@
 
 #include "core/base/thread_pool.h"
 #include "core/brdf/brdf.h"
+#include "core/brdf/clear_coat.h"
 #include "core/geometry/mesh.h"
 #include "core/image/image.h"
 #include "core/raster/texture.h"
@@ -33,18 +34,8 @@
 
 namespace urushi {
 
-// The clear top coat of urushi (paper §2.3): a smooth dielectric whose mirror-like highlights sit on top of the
-// makie. `roughness` is a GGX α: polished urushi is nearly a mirror, but lights of a few centimetres seen from
-// a metre need a highlight of a few degrees to show at all in a 256² map.
-struct CoatLayer {
-  float ior = 1.5f;
-  float roughness = 0.06f;
-  float strength = 1.0f;  // 0: no coat
-  Rgb tint{1.0f};         // the coat's transmittance (a yellowish varnish): scales the urushi and metal below
-};
-
-// The coat as a BRDF: GGX with Smith shadowing and Schlick Fresnel from F0 = ((n − 1)/(n + 1))², no diffuse part.
-BrdfPtr make_coat_brdf(const CoatLayer& coat);
+// The clear coat (paper §2.3) is core/brdf's ClearCoat: its glossy reflection of the lights is the second sphere
+// map, its tint the transmittance applied to the urushi and the metal below.
 
 struct RenderPiece {
   const Mesh* mesh = nullptr;
@@ -69,7 +60,7 @@ struct RenderTimes {
 
 class ExhibitRenderer {
  public:
-  explicit ExhibitRenderer(ThreadPool& pool, int sphere_map_size = 256, CoatLayer coat = {});
+  explicit ExhibitRenderer(ThreadPool& pool, int sphere_map_size = 256, ClearCoat coat = {});
   ~ExhibitRenderer();
   ExhibitRenderer(const ExhibitRenderer&) = delete;
   ExhibitRenderer& operator=(const ExhibitRenderer&) = delete;

@@ -107,9 +107,9 @@ InteractionSettings KioskScene::interaction_settings() const {
   return s;
 }
 
-CoatLayer KioskScene::coat() const {
+ClearCoat KioskScene::coat() const {
   const Coat& c = loaded_.exhibit.coat;
-  CoatLayer layer;
+  ClearCoat layer;
   layer.ior = c.ior;
   layer.strength = c.strength;
   layer.tint = c.tint;
@@ -200,8 +200,7 @@ MakieScene KioskScene::trace_scene(const Pose& pose, const View& view) const {
     }
     scene.lights.push_back(t);
   }
-  const CoatLayer c = coat();
-  scene.coat = ClearCoat{c.ior, c.roughness, c.strength, c.tint};
+  scene.coat = coat();
   const RenderLook l = look();
   scene.ambient = l.ambient;
   scene.background = l.background;

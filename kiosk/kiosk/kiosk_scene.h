@@ -36,7 +36,7 @@ class KioskScene {
 
   const Exhibit& exhibit() const { return loaded_.exhibit; }
   InteractionSettings interaction_settings() const;
-  CoatLayer coat() const;
+  ClearCoat coat() const;
   RenderLook look() const;
 
   View view(const Pose& pose, int width, int height) const;

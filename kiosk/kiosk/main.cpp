@@ -322,7 +322,7 @@ int run(const std::vector<std::string>& argv) {
   };
   std::unique_ptr<KioskScene> current = scene ? std::move(*scene) : nullptr;
   auto interaction = fresh_interaction(current.get(), 0.0);
-  auto renderer = std::make_unique<ExhibitRenderer>(pool, 256, current ? current->coat() : CoatLayer{});
+  auto renderer = std::make_unique<ExhibitRenderer>(pool, 256, current ? current->coat() : ClearCoat{});
   std::optional<fs::file_time_type> stamp;
   if (!o.exhibit.empty() && fs::exists(o.exhibit)) stamp = fs::last_write_time(o.exhibit);
   double last_check = 0, last_log = -1e9;

@@ -70,7 +70,7 @@ struct SphereScene {
 };
 
 ImageRgba8 render_sphere(ThreadPool& pool, const SphereScene& s, const Texture& residual, const Brdf* metal,
-                         CoatLayer coat) {
+                         ClearCoat coat) {
   ExhibitRenderer renderer(pool, 256, coat);
   const RenderPiece piece{&s.mesh, &residual, metal, glm::mat4(1.0f)};
   ImageRgba8 out;
@@ -83,7 +83,7 @@ TEST(ExhibitRenderer, UrushiIsLambertianRadianceThroughTheResidual) {
   SphereScene s;
   const Rgb rho(0.8f, 0.4f, 0.1f);
   const Texture residual = *Texture::from_image(uniform(rho, 0.0f), true);
-  const ImageRgba8 picture = render_sphere(pool, s, residual, nullptr, CoatLayer{.strength = 0.0f});
+  const ImageRgba8 picture = render_sphere(pool, s, residual, nullptr, ClearCoat{.strength = 0.0f});
   // Facing the light and the viewer: L = ρ/π · I · cos 0.
   const Rgba8 centre = picture.at(64, 64);
   EXPECT_NEAR(centre.r, linear_to_srgb8(rho.r / kPi), 1);
@@ -108,8 +108,8 @@ TEST(ExhibitRenderer, LambertianMetalThroughTheSphereMapMatchesTheUrushiPath) {
   const Lambert lambert(rho);
   const Texture as_urushi = *Texture::from_image(uniform(rho, 0.0f), true);
   const Texture as_metal = *Texture::from_image(uniform(Rgb(0.0f), 1.0f), true);
-  const ImageRgba8 a = render_sphere(pool, s, as_urushi, &lambert, CoatLayer{.strength = 0.0f});
-  const ImageRgba8 b = render_sphere(pool, s, as_metal, &lambert, CoatLayer{.strength = 0.0f});
+  const ImageRgba8 a = render_sphere(pool, s, as_urushi, &lambert, ClearCoat{.strength = 0.0f});
+  const ImageRgba8 b = render_sphere(pool, s, as_metal, &lambert, ClearCoat{.strength = 0.0f});
   double total = 0;
   int covered = 0, far = 0;
   for (int y = 0; y < 128; ++y)
@@ -129,8 +129,8 @@ TEST(ExhibitRenderer, CoatAddsAHighlightAtTheMirrorDirection) {
   ThreadPool pool(2);
   SphereScene s;
   const Texture black = *Texture::from_image(uniform(Rgb(0.02f), 0.0f), true);
-  const ImageRgba8 bare = render_sphere(pool, s, black, nullptr, CoatLayer{.strength = 0.0f});
-  const ImageRgba8 coated = render_sphere(pool, s, black, nullptr, CoatLayer{});
+  const ImageRgba8 bare = render_sphere(pool, s, black, nullptr, ClearCoat{.strength = 0.0f});
+  const ImageRgba8 coated = render_sphere(pool, s, black, nullptr, ClearCoat{});
   // Light and viewer both on +z: the highlight sits at the sphere's centre on screen.
   int brightest = 0, bx = 0, by = 0;
   for (int y = 0; y < 128; ++y)
@@ -169,8 +169,8 @@ TEST(ExhibitRenderer, SameBitsAtOneAndTwoThreads) {
   const CookTorrance gold(params);
   const Texture residual = *Texture::from_image(uniform(Rgb(0.4f, 0.05f, 0.02f), 0.4f), true);
   ThreadPool one(1), two(2);
-  const ImageRgba8 a = render_sphere(one, s, residual, &gold, CoatLayer{});
-  const ImageRgba8 b = render_sphere(two, s, residual, &gold, CoatLayer{});
+  const ImageRgba8 a = render_sphere(one, s, residual, &gold, ClearCoat{});
+  const ImageRgba8 b = render_sphere(two, s, residual, &gold, ClearCoat{});
   ASSERT_EQ(a.pixels().size(), b.pixels().size());
   EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin(),
                          [](const Rgba8& p, const Rgba8& q) { return p.r == q.r && p.g == q.g && p.b == q.b; }));
