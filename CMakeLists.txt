@@ -32,3 +32,4 @@ if(URUSHI_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 add_subdirectory(tools/llvmpipe)  # the OSMesa parts only with URUSHI_WITH_LLVMPIPE
+add_subdirectory(tools/nashiji)   # nashiji_measure: the depth and platelet tables of docs/nashiji.md

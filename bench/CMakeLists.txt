@@ -24,3 +24,16 @@ if(embree_FOUND)
   target_link_libraries(bench_raytrace PRIVATE embree)
   target_compile_definitions(bench_raytrace PRIVATE URUSHI_HAVE_EMBREE)
 endif()
+
+# The ray–flake tests of nashiji (exact superellipsoid and platelet).
+add_executable(bench_nashiji bench_nashiji.cpp)
+target_link_libraries(bench_nashiji PRIVATE urushi::nashiji urushi::options benchmark::benchmark)
+
+# Issue 8's speed measurement: the nashiji tracer and its flake index against Embree 3's oriented discs on the
+# same flakes and the same refracted rays (Embree optional, as for bench_raytrace).
+add_executable(bench_nashiji_trace bench_nashiji_trace.cpp)
+target_link_libraries(bench_nashiji_trace PRIVATE urushi::nashiji urushi::options benchmark::benchmark)
+if(embree_FOUND)
+  target_link_libraries(bench_nashiji_trace PRIVATE embree)
+  target_compile_definitions(bench_nashiji_trace PRIVATE URUSHI_HAVE_EMBREE)
+endif()

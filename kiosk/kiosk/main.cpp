@@ -19,6 +19,7 @@
 #include "core/interaction/recording.h"
 #include "kiosk/kiosk/kiosk_scene.h"
 #include "kiosk/urushi/args.h"
+#include "kiosk/kiosk/nashiji_stage.h"
 #include "platform/present/presenter.h"
 
 namespace urushi::kiosk {
@@ -46,11 +47,15 @@ constexpr const char* kUsage =
     "                        light moving every frame, and print the medians\n"
     "  --soak N              no output: N frames on a fast clock (10 frames a second of kiosk time) with the\n"
     "                        --replay input looped, and the resident memory at the start and the end\n"
+    "  --nashiji             show the built-in nashiji lid instead (ray traced, its flakes explicit): a fast pass\n"
+    "                        while it moves, refined when it stands still\n"
+    "  --stereo side-by-side with --nashiji: the two eyes side by side, each squeezed to half the width, for 3D\n"
+    "                        displays\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n";
 
 struct Options {
   fs::path exhibit;
-  bool windowed = false, headless = false, overlay = false, benchmark = false;
+  bool windowed = false, headless = false, overlay = false, benchmark = false, nashiji = false, stereo = false;
   int soak = 0;
   fs::path out = "out/kiosk";
   int frames = 0;
@@ -66,20 +71,28 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
   for (const std::string& a : argv) {
     if (!a.starts_with("--") && o.exhibit.empty() && (rest.empty() || !rest.back().starts_with("--") ||
                                                       rest.back() == "--windowed" || rest.back() == "--headless" ||
-                                                      rest.back() == "--overlay" || rest.back() == "--benchmark")) {
+                                                      rest.back() == "--overlay" || rest.back() == "--benchmark" ||
+                                                      rest.back() == "--nashiji")) {
       o.exhibit = a;
       continue;
     }
     rest.push_back(a);
   }
   auto args = cli::Args::parse("urushi-kiosk", rest,
-                               {"out", "frames", "fps", "size", "record", "replay", "threads", "soak"},
-                               {"windowed", "headless", "overlay", "benchmark"});
+                               {"out", "frames", "fps", "size", "record", "replay", "threads", "soak", "stereo"},
+                               {"windowed", "headless", "overlay", "benchmark", "nashiji"});
   if (!args) return args.error();
   o.windowed = args->flag("windowed");
   o.headless = args->flag("headless");
   o.overlay = args->flag("overlay");
   o.benchmark = args->flag("benchmark");
+  o.nashiji = args->flag("nashiji");
+  if (auto stereo = args->text("stereo")) {
+    if (*stereo != "side-by-side") return args->error("stereo", "expects side-by-side, got '" + *stereo + "'");
+    if (!o.nashiji) return args->error("stereo", "needs --nashiji (the makie exhibit is drawn for one eye)");
+    o.stereo = true;
+  }
+  if (o.nashiji && !o.exhibit.empty()) return Error{"urushi-kiosk: --nashiji shows the built-in nashiji lid, not " + o.exhibit.string()};
   if (auto out = args->text("out")) o.out = *out;
   auto frames = args->integer("frames", 0, 0, 100000000);
   if (!frames) return frames.error();
@@ -252,6 +265,73 @@ int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
   return 0;
 }
 
+// --nashiji: the built-in nashiji lid, progressively ray traced (nashiji_stage.h), with the same interaction.
+int run_nashiji(const Options& options, ThreadPool& pool) {
+  Options o = options;
+  auto stage = NashijiStage::make(pool);
+  if (!stage) return cli::fail(stage.error());
+  glm::ivec2 size = o.size.value_or(glm::ivec2(1280, 720));
+  std::unique_ptr<Presenter> presenter;
+  bool headless = o.headless;
+  if (!headless) {
+    auto window = open_window_presenter({"urushi: nashiji", size, !o.windowed, true});
+    if (window) {
+      presenter = std::move(*window);
+    } else {
+      std::fprintf(stderr, "urushi-kiosk: %s; writing frames to %s instead\n", window.error().message.c_str(),
+                   o.out.string().c_str());
+      headless = true;
+    }
+  }
+  if (headless) {
+    auto h = open_headless_presenter(o.out, size);
+    if (!h) return cli::fail(h.error());
+    presenter = std::move(*h);
+    if (o.frames == 0) o.frames = 300;
+  }
+  size = presenter->size();
+  std::vector<InputEvent> replayed;
+  if (!o.replay.empty()) {
+    auto r = read_recording(o.replay);
+    if (!r) return cli::fail(r.error());
+    replayed = std::move(*r);
+  }
+  ReplaySource replay(replayed, 0.0);
+  InteractionSettings settings = (*stage)->interaction_settings();
+  settings.zoom_buttons = zoom_buttons(size);
+  Interaction interaction(settings, 0.0);
+  const auto start = std::chrono::steady_clock::now();
+  ImageRgba8 image;
+  double last_log = -1e9;
+  // About half a full frame's rays per refining frame at one sample: a refining frame costs about what a fast
+  // pass does, so the kiosk answers a touch within a frame or two.
+  const long samples_per_frame = static_cast<long>(size.x) * size.y / 2;
+  for (int frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
+    const double now =
+        headless ? frame / o.fps : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    try {
+      std::vector<InputEvent> events = presenter->poll(now);
+      for (const InputEvent& e : replay.take_until(now)) events.push_back(e);
+      for (const InputEvent& e : events)
+        if (e.kind == InputEvent::Kind::kResize) size = presenter->size();
+      const InteractionFrame& state = interaction.update(now, events);
+      if (state.quit_requested) break;
+      (*stage)->frame(state.pose, size, o.stereo, samples_per_frame, image);
+      if (Status s = presenter->present(image); !s && now - last_log > 1.0) {
+        std::fprintf(stderr, "urushi-kiosk: %s\n", s.error().message.c_str());
+        last_log = now;
+      }
+    } catch (const std::exception& e) {
+      if (now - last_log > 1.0) {
+        std::fprintf(stderr, "urushi-kiosk: frame %d: %s\n", frame, e.what());
+        last_log = now;
+      }
+    }
+  }
+  if (headless) std::fprintf(stderr, "urushi-kiosk: wrote %d frames to %s\n", o.frames, o.out.string().c_str());
+  return 0;
+}
+
 int run(const std::vector<std::string>& argv) {
   if (cli::asks_for_help(argv)) {
     std::fputs(kUsage, stdout);
@@ -261,6 +341,10 @@ int run(const std::vector<std::string>& argv) {
   if (!options) return cli::fail(options.error());
   Options o = *options;
   ThreadPool pool(static_cast<unsigned>(o.threads));
+  if (o.nashiji) {
+    if (o.benchmark || o.soak > 0) return cli::fail(Error{"urushi-kiosk: --nashiji has no --benchmark or --soak yet"});
+    return run_nashiji(o, pool);
+  }
 
   auto scene = load_scene(o.exhibit, pool);
   if (!scene && (o.headless || o.benchmark || o.soak > 0)) return cli::fail(scene.error());

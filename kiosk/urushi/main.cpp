@@ -14,6 +14,7 @@
 #include "kiosk/urushi/fidelity_command.h"
 #include "kiosk/urushi/hdr_command.h"
 #include "kiosk/urushi/makie_command.h"
+#include "kiosk/urushi/nashiji_command.h"
 #include "kiosk/urushi/render_job.h"
 #include "kiosk/urushi/spheremap_command.h"
 #include "kiosk/urushi/trace_command.h"
@@ -31,6 +32,7 @@ constexpr const char* kUsage =
     "  fidelity render an exhibit by the kiosk and by the ray tracer and measure the difference (CIEDE2000)\n"
     "  hdr      recover a camera's response and merge exposure brackets to radiance (section 4.1)\n"
     "  makie    decompose a makie photo into the RGBA texture: metal alpha and residual colour (section 4.2)\n"
+    "  nashiji  ray trace the built-in nashiji lid, its flakes explicit, mono or in stereo (sections 2.2, 5)\n"
     "  render   render a mesh with a residual texture and a sphere map to a PNG\n"
     "  spheremap  the sphere map of a BRDF under lights, per pixel or by the fast mesh (sections 3.2-3.3)\n"
     "  trace    ray trace makie per pixel: the ground truth of the kiosk's sphere maps (sections 4.1, 6)\n"
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
   if (command == "capture") return run_capture(args);
   if (command == "makie") return run_makie(args);
   if (command == "trace") return run_trace(args);
+  if (command == "nashiji") return run_nashiji(args);
   if (command == "fidelity") return run_fidelity(args);
   if (command == "render" || command == "demo") {
     if (help) {

@@ -99,6 +99,41 @@ TEST(KioskCli, ReplayedInputIsRecordedBackAndMovesThePiece) {
   EXPECT_LT(compare(*a, *b, 2).fraction_within, 0.95);
 }
 
+// The nashiji lid: a fast pass first, then the refinement band by band, then a picture that stands.
+TEST(KioskCli, NashijiRefinesWhileStillAndShowsStereoSideBySide) {
+  const fs::path d = scratch();
+  // 160x120: the fast pass is frame 0, one sample per pixel takes frames 1–2, 16 samples frames 3–42.
+  const auto r = kiosk("--nashiji --headless --frames 46 --size 160x120 --out " + (d / "mono").string(), d);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto fast = read_png(d / "mono" / "frame_000000.png"), half = read_png(d / "mono" / "frame_000020.png");
+  auto done = read_png(d / "mono" / "frame_000044.png"), last = read_png(d / "mono" / "frame_000045.png");
+  ASSERT_TRUE(fast.ok() && half.ok() && done.ok() && last.ok());
+  EXPECT_EQ(compare(*done, *last, 0).pixels_over, 0) << "a refined picture stands";
+  EXPECT_GT(compare(*fast, *done, 0).pixels_over, 1000) << "the fast pass is coarser than the refined picture";
+  // Half way through, the rows refined so far are final and the rest are not yet.
+  long final_rows = 0;
+  for (int y = 0; y < 120; ++y) {
+    bool same = true;
+    for (int x = 0; x < 160 && same; ++x) same = half->at(x, y) == done->at(x, y);
+    final_rows += same;
+  }
+  EXPECT_GT(final_rows, 30);
+  EXPECT_LT(final_rows, 110);
+
+  const auto stereo = kiosk("--nashiji --stereo side-by-side --headless --frames 3 --size 160x120 --out " +
+                                (d / "stereo").string(), d);
+  ASSERT_EQ(stereo.exit_code, 0) << stereo.err;
+  auto pair = read_png(d / "stereo" / "frame_000002.png");
+  ASSERT_TRUE(pair.ok());
+  long differ = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 80; ++x) differ += pair->at(x, y) != pair->at(80 + x, y);
+  EXPECT_GT(differ, 500) << "the two eyes see the flakes differently";
+  const auto bad = kiosk("--stereo side-by-side --headless --frames 1", d);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--stereo needs --nashiji"), std::string::npos) << bad.err;
+}
+
 TEST(KioskCli, BadExhibitIsOneLineAndNoFrames) {
   const fs::path d = scratch();
   const fs::path bad = fs::path(URUSHI_FIXTURES) / "exhibit" / "bad" / "syntax.json";

@@ -1,0 +1,16 @@
+# Nashiji (paper §2.2, §2.4, §5): flakes as superellipsoids in the coat, and the tests against them.
+urushi_module(nashiji
+  SOURCES
+    superellipsoid.cpp
+    coat.cpp distribution.cpp  # the coat and its flakes
+    flake_field.cpp nashiji_tracer.cpp builtin_nashiji.cpp  # the lead's: the flakes indexed for rays, the renderer, the built-in lid
+    coat_file.cpp  # issue 8: nashiji coat files (urushi-nashiji 1), docs/nashiji_file.md
+  DEPENDS
+    urushi::base
+    urushi::image
+    urushi::raytrace
+    urushi::brdf
+    glm::glm)
+target_link_libraries(urushi_nashiji PRIVATE nlohmann_json::nlohmann_json)  # coat_file.cpp
+# The flakes must come out bit-identical on x86-64 and ARM64 kiosks: no FMA contraction in their generation.
+set_source_files_properties(coat.cpp distribution.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

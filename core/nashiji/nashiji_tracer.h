@@ -1,0 +1,111 @@
+// Nashiji ray traced (paper §5, Fig. 7): a flat panel — a box lid — under a clear coat in which every flake is
+// explicit, seen through the coat's refracting top surface, so that each eye sees each flake where it really
+// lies: at depth d below the surface it appears at ≈ d/n (the refraction's apparent depth), not on the surface
+// as every surface glint model draws it. Rendered mono or as a stereo pair.
+//
+// Per primary ray:
+//  1. The top surface (z = coat thickness in the slab frame): Fresnel (exact, unpolarised, index n of the top
+//     varnish) splits the light; the coat's glossy reflection of the lights is added (the clear coat of
+//     core/brdf/clear_coat.h), and the ray refracts into the coat.
+//  2. Inside, the refracted ray walks the flake field (flake_field.h) down to the ground. A flake is a metal
+//     mirror with a slight roughness: Beckmann of RMS slope flake_roughness about the flake's normal with the
+//     alloy's Schlick Fresnel (gold, silver, electrum). The urushi ground (z = 0) is Lambertian of the coat's ground
+//     colour — or, where the panel's makie motif lies, the motif's metal.
+//  3. Each light reaches a point inside along its refracted direction, through the top (transmittance 1 − F),
+//     unless a flake above is in the way (shadow rays in the field: the flakes shadow each other and the
+//     ground), and is absorbed on the way by each layer it crosses (Beer–Lambert, per RGB, σ of the layer, the
+//     path's length inside the layer), as is the light on its way up to the viewer.
+//  4. Radiometry across the surface: a collimated light of irradiance E (normal to the beam) enters as
+//     T·E·cos θ/cos θ' (the beam narrows), radiance leaving the coat is T/n² of the radiance inside (Veach
+//     1997, §5.2): a Lambertian ground under a clear coat looks darker by about 1/n², as real coated lacquer.
+// Not modelled: light reflected between flakes, or back down by the top surface; flakes' edges (the platelet
+// test) unless `exact_flakes`.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/base/result.h"
+#include "core/base/thread_pool.h"
+#include "core/brdf/brdf.h"
+#include "core/image/image.h"
+#include "core/nashiji/coat.h"
+#include "core/nashiji/flake_field.h"
+#include "core/raytrace/makie_tracer.h"
+#include "core/raytrace/tiles.h"
+
+namespace urushi {
+
+// The panel in the room: slab frame → room by `placement` (x along the panel's width, y along its depth, z up
+// out of the coat), origin at a corner; the coat covers [0, size.x] × [0, size.y].
+struct NashijiPanel {
+  glm::mat4 placement{1.0f};  // rigid: a rotation and a translation
+  glm::dvec2 size_m{0.10, 0.06};
+  NashijiCoat coat = default_nashiji_coat();
+  // A makie motif on the ground (optional): alpha = the metal's coverage p across the panel (v = 0 at the
+  // image's bottom row, as textures), drawn with `motif_metal`. Give the coat's layers a density map that leaves
+  // the motif clear, or the flakes lie over it as in real pieces with nashiji ground around makie.
+  std::shared_ptr<const ImageRgbaF> motif;
+  BrdfPtr motif_metal;
+};
+
+struct NashijiOptions {
+  int spp = 1;
+  bool exact_flakes = false;     // superellipsoids instead of platelets
+  float flake_roughness = 0.08f;  // Beckmann RMS slope of a flake's face: beaten metal is nearly a mirror
+  Rgb ambient{0.02f};             // radiance of the room around, reflected by the flakes and the coat
+  RgbaF background{0.02f, 0.02f, 0.022f, 1.0f};
+};
+
+class NashijiTracer {
+ public:
+  // Generates the flakes (distribution.h: errors from validate come back here, before any rendering) and
+  // indexes them. Lights as the makie tracer takes them, in the room.
+  static Result<std::unique_ptr<NashijiTracer>> make(const NashijiPanel& panel, std::vector<TraceLight> lights,
+                                                     const NashijiOptions& options, ThreadPool& pool);
+  // The same with the flakes given (slab frame) instead of generated from the coat, whose layers then only set
+  // the optics (absorption, exponents, index): for measurements with flakes placed by hand.
+  static Result<std::unique_ptr<NashijiTracer>> make_with_flakes(const NashijiPanel& panel, std::vector<Flake> flakes,
+                                                                 std::vector<TraceLight> lights,
+                                                                 const NashijiOptions& options);
+  ~NashijiTracer();
+
+  // Linear radiance, top-down; alpha = share of samples that hit the panel.
+  ImageRgbaF render(const glm::mat4& view, const glm::mat4& projection, int width, int height, ThreadPool& pool,
+                    const TileProgress& progress = {}) const;
+
+  // New lights (room space), e.g. turned with the piece: cheap, the flakes stay.
+  void set_lights(std::vector<TraceLight> lights);
+
+  std::size_t flake_count() const;
+  std::size_t memory_bytes() const;  // flakes and their index
+  const NashijiOptions& options() const;
+  void set_samples_per_pixel(int spp);
+
+ private:
+  struct Impl;
+  explicit NashijiTracer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Two eyes (paper Fig. 7): parallel cameras `interocular_m` apart along the view's x axis, each with an off-axis
+// frustum so that the plane at `convergence_m` in front of the cyclopean eye has zero disparity (a stereo
+// display's screen plane). Returns {view, projection} for the left eye, then the right.
+struct EyeView {
+  glm::mat4 view, projection;
+};
+struct StereoRig {
+  float interocular_m = 0.064f;
+  float convergence_m = 0.5f;
+};
+std::pair<EyeView, EyeView> stereo_views(const glm::mat4& view, float fov_y_deg, float aspect, float near,
+                                         float far, const StereoRig& rig);
+
+// Pictures of a pair: side by side (left | right for parallel viewing, right | left for cross-eyed), and the
+// red–cyan anaglyph (Dubois' least-squares matrices for red–cyan glasses, in linear light).
+ImageRgba8 side_by_side(const ImageRgba8& left, const ImageRgba8& right, bool cross_eyed);
+ImageRgba8 anaglyph(const ImageRgba8& left, const ImageRgba8& right);
+
+}  // namespace urushi
