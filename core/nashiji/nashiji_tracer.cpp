@@ -276,6 +276,28 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
                                  ThreadPool& pool, const TileProgress& progress) const {
   const Impl& m = *impl_;
   const RayCamera camera(view, projection, width, height);
+  // Only the pixels the panel's top can cover are traced: the window box of its four corners, one pixel wider
+  // for the samples' spread (all of the picture when a corner lies behind the eye).
+  PixelRect active{0, 0, width, height};
+  const glm::mat4 to_clip = projection * view * m.panel.placement;
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  bool in_front = true;
+  for (const glm::vec2 c : {glm::vec2(0.0f), glm::vec2(m.panel.size_m.x, 0.0), glm::vec2(0.0, m.panel.size_m.y),
+                            glm::vec2(m.panel.size_m)}) {
+    const glm::vec4 clip = to_clip * glm::vec4(c.x, c.y, m.top, 1.0f);
+    if (!(clip.w > 1e-6f)) {
+      in_front = false;
+      break;
+    }
+    const glm::vec2 window((clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width),
+                           (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height));
+    lo = glm::min(lo, window);
+    hi = glm::max(hi, window);
+  }
+  if (in_front)
+    active = {std::clamp(static_cast<int>(std::floor(lo.x)) - 1, 0, width), std::clamp(static_cast<int>(std::floor(lo.y)) - 1, 0, height),
+              std::clamp(static_cast<int>(std::ceil(hi.x)) + 1, 0, width), std::clamp(static_cast<int>(std::ceil(hi.y)) + 1, 0, height)};
+  const RgbaF background{m.options.background.r, m.options.background.g, m.options.background.b, 0.0f};
   return render_tiles(pool, width, height, std::max(1, m.options.spp), [&](int, int, std::span<const glm::vec2> samples, unsigned) {
     Rgb sum(0.0f);
     int hits = 0;
@@ -290,7 +312,7 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
     }
     const float n = static_cast<float>(samples.size());
     return RgbaF{sum.r / n, sum.g / n, sum.b / n, static_cast<float>(hits) / n};
-  }, progress);
+  }, progress, active, background);
 }
 
 void NashijiTracer::set_lights(std::vector<TraceLight> lights) { impl_->set_lights(std::move(lights)); }

@@ -57,6 +57,11 @@ void pixel_samples(int x, int y, int spp, std::vector<glm::vec2>& out) {
 
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
                         const TileProgress& progress) {
+  return render_tiles(pool, width, height, spp, pixel, progress, PixelRect{0, 0, width, height}, RgbaF{});
+}
+
+ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
+                        const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
   assert(width >= 0 && height >= 0 && spp >= 1);
   ImageRgbaF image(width, height);
   const int tiles_x = (width + kRayTileSize - 1) / kRayTileSize;
@@ -71,6 +76,10 @@ ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const 
     std::vector<glm::vec2>& samples = scratch[worker];
     for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
       for (int x = x0; x < std::min(width, x0 + kRayTileSize); ++x) {
+        if (x < active.x0 || x >= active.x1 || y < active.y0 || y >= active.y1) {
+          image.at(x, height - 1 - y) = outside;
+          continue;
+        }
         pixel_samples(x, y, spp, samples);
         image.at(x, height - 1 - y) = pixel(x, y, samples, worker);
       }

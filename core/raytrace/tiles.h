@@ -36,4 +36,12 @@ void pixel_samples(int x, int y, int spp, std::vector<glm::vec2>& out);
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
                         const TileProgress& progress = {});
 
+// The same where only the window pixels [x0, x1) × [y0, y1) can show anything: the others are `outside`
+// without a call (a small object on a large background costs only its own pixels).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
+                        const TileProgress& progress, const PixelRect& active, const RgbaF& outside);
+
 }  // namespace urushi
