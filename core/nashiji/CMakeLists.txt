@@ -3,7 +3,7 @@ urushi_module(nashiji
   SOURCES
     superellipsoid.cpp
     coat.cpp distribution.cpp  # the coat and its flakes
-    flake_field.cpp nashiji_tracer.cpp builtin_nashiji.cpp  # the lead's: the flakes indexed for rays, the renderer, the built-in lid
+    flake_field.cpp nashiji_tracer.cpp builtin_nashiji.cpp  # the flakes indexed for rays, the renderer, the built-in lid
     coat_file.cpp  # issue 8: nashiji coat files (urushi-nashiji 1), docs/nashiji_file.md
   DEPENDS
     urushi::base

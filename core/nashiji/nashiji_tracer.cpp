@@ -119,15 +119,17 @@ struct NashijiTracer::Impl {
     return tau;
   }
 
+  // Where a light is seen from q, outside the coat, and its irradiance there (a point light's falloff applied).
+  static std::pair<glm::vec3, Rgb> seen_from(const TraceLight& light, const glm::vec3& q) {
+    if (light.kind != TraceLight::Kind::kPoint) return {light.direction, light.irradiance};
+    const glm::vec3 to = light.position - q;
+    const float distance = glm::length(to);
+    return {to / distance,
+            light.irradiance / (light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance)};
+  }
+
   LightIn light_at(const TraceLight& light, const glm::vec3& q) const {
-    glm::vec3 l = light.direction;
-    Rgb e = light.irradiance;
-    if (light.kind == TraceLight::Kind::kPoint) {
-      const glm::vec3 to = light.position - q;
-      const float distance = glm::length(to);
-      l = to / distance;
-      e /= light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance;
-    }
+    const auto [l, e] = seen_from(light, q);
     if (l.z <= 0.0f) return {l, glm::vec3(0.0f, 0.0f, -1.0f), Rgb(0.0f)};  // below the panel's horizon
     const glm::vec3 l_in = -glm::refract(-l, glm::vec3(0.0f, 0.0f, 1.0f), 1.0f / ior);
     return {l, l_in, e * ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z)};
@@ -160,14 +162,7 @@ struct NashijiTracer::Impl {
     // The varnish's own glossy reflection of the lights, on top of everything.
     if (coat_brdf)
       for (const TraceLight& light : lights) {
-        glm::vec3 l = light.direction;
-        Rgb e = light.irradiance;
-        if (light.kind == TraceLight::Kind::kPoint) {
-          const glm::vec3 to = light.position - p;
-          const float distance = glm::length(to);
-          l = to / distance;
-          e /= light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance;
-        }
+        const auto [l, e] = seen_from(light, p);
         if (l.z > 0.0f) radiance += coat_brdf->eval(l, v) * e * l.z;
       }
 

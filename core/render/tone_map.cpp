@@ -71,4 +71,12 @@ void ToneMapper::apply(const Framebuffer& frame, ImageRgba8& out, ThreadPool& po
   });
 }
 
+ImageRgba8 ToneMapper::apply(const ImageRgbaF& radiance) const {
+  ImageRgba8 out(radiance.width(), radiance.height());
+  const auto in = radiance.pixels();
+  const auto px = out.pixels();
+  for (std::size_t i = 0; i < in.size(); ++i) px[i] = {code(in[i].r), code(in[i].g), code(in[i].b), 255};
+  return out;
+}
+
 }  // namespace urushi

@@ -52,6 +52,8 @@ class ToneMapper {
   // The float framebuffer (rows bottom-up, as GL stores them) as a top-down opaque picture, in bands of rows on
   // the pool. `out` is resized if needed.
   void apply(const Framebuffer& frame, ImageRgba8& out, ThreadPool& pool) const;
+  // A top-down radiance picture (the ray tracers'), alpha dropped.
+  ImageRgba8 apply(const ImageRgbaF& radiance) const;
 
  private:
   static constexpr int kShift = 14;

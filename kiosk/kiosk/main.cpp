@@ -265,38 +265,44 @@ int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
   return 0;
 }
 
+// The window, or headless frames when asked for or when there is no display (then 300 frames unless --frames
+// says otherwise); `headless` tells which it became.
+Result<std::unique_ptr<Presenter>> open_presenter(Options& o, glm::ivec2 size, const std::string& title,
+                                                  bool fullscreen, bool& headless) {
+  headless = o.headless;
+  if (!headless) {
+    auto window = open_window_presenter({title, size, fullscreen && !o.windowed, true});
+    if (window) return std::move(*window);
+    std::fprintf(stderr, "urushi-kiosk: %s; writing %s frames to %s instead\n", window.error().message.c_str(),
+                 o.frames > 0 ? std::to_string(o.frames).c_str() : "300", o.out.string().c_str());
+    headless = true;
+  }
+  auto h = open_headless_presenter(o.out, size);
+  if (!h) return h.error();
+  if (o.frames == 0) o.frames = 300;
+  return std::move(*h);
+}
+
+// The recorded visitor to replay, or none.
+Result<std::vector<InputEvent>> replayed_input(const Options& o) {
+  if (o.replay.empty()) return std::vector<InputEvent>{};
+  return read_recording(o.replay);
+}
+
 // --nashiji: the built-in nashiji lid, progressively ray traced (nashiji_stage.h), with the same interaction.
 int run_nashiji(const Options& options, ThreadPool& pool) {
   Options o = options;
   auto stage = NashijiStage::make(pool);
   if (!stage) return cli::fail(stage.error());
   glm::ivec2 size = o.size.value_or(glm::ivec2(1280, 720));
-  std::unique_ptr<Presenter> presenter;
-  bool headless = o.headless;
-  if (!headless) {
-    auto window = open_window_presenter({"urushi: nashiji", size, !o.windowed, true});
-    if (window) {
-      presenter = std::move(*window);
-    } else {
-      std::fprintf(stderr, "urushi-kiosk: %s; writing frames to %s instead\n", window.error().message.c_str(),
-                   o.out.string().c_str());
-      headless = true;
-    }
-  }
-  if (headless) {
-    auto h = open_headless_presenter(o.out, size);
-    if (!h) return cli::fail(h.error());
-    presenter = std::move(*h);
-    if (o.frames == 0) o.frames = 300;
-  }
+  bool headless = false;
+  auto opened = open_presenter(o, size, "urushi: nashiji", true, headless);
+  if (!opened) return cli::fail(opened.error());
+  std::unique_ptr<Presenter> presenter = std::move(*opened);
   size = presenter->size();
-  std::vector<InputEvent> replayed;
-  if (!o.replay.empty()) {
-    auto r = read_recording(o.replay);
-    if (!r) return cli::fail(r.error());
-    replayed = std::move(*r);
-  }
-  ReplaySource replay(replayed, 0.0);
+  auto replayed = replayed_input(o);
+  if (!replayed) return cli::fail(replayed.error());
+  ReplaySource replay(*replayed, 0.0);
   InteractionSettings settings = (*stage)->interaction_settings();
   settings.zoom_buttons = zoom_buttons(size);
   Interaction interaction(settings, 0.0);
@@ -364,34 +370,15 @@ int run(const std::vector<std::string>& argv) {
   const Exhibit& shown = scene ? (*scene)->exhibit() : fallback;
 
   glm::ivec2 size = o.size.value_or(shown.kiosk.frame_size);
-  std::unique_ptr<Presenter> presenter;
-  bool headless = o.headless;
-  if (!headless) {
-    auto window = open_window_presenter({shown.title.empty() ? "urushi" : shown.title, size,
-                                         shown.kiosk.fullscreen && !o.windowed, true});
-    if (window) {
-      presenter = std::move(*window);
-    } else {
-      std::fprintf(stderr, "urushi-kiosk: %s; writing %s frames to %s instead\n", window.error().message.c_str(),
-                   o.frames > 0 ? std::to_string(o.frames).c_str() : "300", o.out.string().c_str());
-      headless = true;
-    }
-  }
-  if (headless) {
-    auto h = open_headless_presenter(o.out, size);
-    if (!h) return cli::fail(h.error());
-    presenter = std::move(*h);
-    if (o.frames == 0) o.frames = 300;
-  }
+  bool headless = false;
+  auto opened = open_presenter(o, size, shown.title.empty() ? "urushi" : shown.title, shown.kiosk.fullscreen, headless);
+  if (!opened) return cli::fail(opened.error());
+  std::unique_ptr<Presenter> presenter = std::move(*opened);
   size = presenter->size();
 
-  std::vector<InputEvent> replayed;
-  if (!o.replay.empty()) {
-    auto r = read_recording(o.replay);
-    if (!r) return cli::fail(r.error());
-    replayed = std::move(*r);
-  }
-  ReplaySource replay(replayed, 0.0);
+  auto replayed = replayed_input(o);
+  if (!replayed) return cli::fail(replayed.error());
+  ReplaySource replay(*replayed, 0.0);
   std::vector<InputEvent> recorded;
 
   auto fresh_interaction = [&](const KioskScene* s, double now) {

@@ -1,6 +1,7 @@
 #include "kiosk/kiosk/nashiji_stage.h"
 
 #include <algorithm>
+#include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -18,14 +19,6 @@ glm::mat4 band_projection(const glm::mat4& projection, int row0, int row1, int h
   s[1][1] = 2.0f / (y1 - y0);
   s[3][1] = -(y1 + y0) / (y1 - y0);
   return s * projection;
-}
-
-ImageRgba8 to_picture(const ImageRgbaF& radiance, const ToneMapper& tone) {
-  ImageRgba8 out(radiance.width(), radiance.height());
-  const auto in = radiance.pixels();
-  const auto px = out.pixels();
-  for (std::size_t i = 0; i < in.size(); ++i) px[i] = {tone.code(in[i].r), tone.code(in[i].g), tone.code(in[i].b), 255};
-  return out;
 }
 
 }  // namespace
@@ -116,7 +109,7 @@ void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long sa
     m.tracer->set_samples_per_pixel(1);
     for (const Impl::Eye& eye : m.eyes(pose)) {
       const int w = std::max(1, eye.width / 2), h = std::max(1, size.y / 2);
-      const ImageRgba8 small = to_picture(m.tracer->render(eye.view, eye.projection, w, h, pool), m.tone);
+      const ImageRgba8 small = m.tone.apply(m.tracer->render(eye.view, eye.projection, w, h, pool));
       for (int y = 0; y < size.y; ++y)
         for (int x = 0; x < eye.width; ++x) out.at(eye.x0 + x, y) = small.at(std::min(w - 1, x / 2), std::min(h - 1, y / 2));
     }
@@ -133,7 +126,7 @@ void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long sa
   const int row0 = m.next_row, row1 = std::min(size.y, row0 + rows);
   for (const Impl::Eye& eye : m.eyes(pose)) {
     const glm::mat4 band = band_projection(eye.projection, row0, row1, size.y);
-    const ImageRgba8 part = to_picture(m.tracer->render(eye.view, band, eye.width, row1 - row0, pool), m.tone);
+    const ImageRgba8 part = m.tone.apply(m.tracer->render(eye.view, band, eye.width, row1 - row0, pool));
     for (int y = 0; y < row1 - row0; ++y)
       for (int x = 0; x < eye.width; ++x) out.at(eye.x0 + x, size.y - row1 + y) = part.at(x, y);
   }

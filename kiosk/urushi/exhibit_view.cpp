@@ -113,12 +113,6 @@ std::string approximations_named(const TraceOptions& o) {
   return s;
 }
 
-ImageRgba8 tone_map(const ImageRgbaF& radiance, const ToneMapper& tone) {
-  ImageRgba8 out(radiance.width(), radiance.height());
-  const auto in = radiance.pixels();
-  const auto px = out.pixels();
-  for (std::size_t i = 0; i < in.size(); ++i) px[i] = {tone.code(in[i].r), tone.code(in[i].g), tone.code(in[i].b), 255};
-  return out;
-}
+ImageRgba8 tone_map(const ImageRgbaF& radiance, const ToneMapper& tone) { return tone.apply(radiance); }
 
 }  // namespace urushi::cli
