@@ -177,10 +177,9 @@ struct NashijiTracer::Impl {
     const glm::vec3 tau = optical_depth_up(q.z);
     const float up_v = 1.0f / std::max(v_in.z, 1e-4f);
     const float view_scale = t_v / (ior * ior);
-    const bool flake = on_flake;
-    const Rgb f0 = flake ? alloy_f0(hit.alloy) : Rgb(0.0f);
+    const Rgb f0 = on_flake ? alloy_f0(hit.alloy) : Rgb(0.0f);
     float p_metal = 0.0f;
-    if (!flake && panel.motif)
+    if (!on_flake && panel.motif)
       p_metal = std::clamp(sample_motif(*panel.motif, q.x / static_cast<float>(panel.size_m.x),
                                         q.y / static_cast<float>(panel.size_m.y)).a, 0.0f, 1.0f);
     const Rgb ground = panel.coat.ground_colour;
@@ -191,7 +190,7 @@ struct NashijiTracer::Impl {
       const float cos_n = glm::dot(n, in.l_in);
       if (cos_n <= 0.0f || in.e_in == Rgb(0.0f)) continue;
       Rgb f;
-      if (flake) {
+      if (on_flake) {
         f = flake_brdf(n, in.l_in, v_in, f0, options.flake_roughness);
         if (f == Rgb(0.0f)) continue;
       } else {
@@ -207,7 +206,7 @@ struct NashijiTracer::Impl {
     }
 
     // The room around, in the flake's mirror (if the mirrored ray gets out of the coat) or on the ground.
-    if (flake) {
+    if (on_flake) {
       const glm::vec3 r = glm::reflect(inside, n);
       const float cos_out_in = r.z;
       if (cos_out_in > std::sqrt(1.0f - 1.0f / (ior * ior))) {
