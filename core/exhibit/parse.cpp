@@ -16,6 +16,7 @@
 #include "core/brdf/presets.h"
 #include "core/exhibit/image_header.h"
 #include "core/image/colour.h"
+#include "core/json/json_text.h"
 
 namespace urushi {
 namespace {
@@ -23,51 +24,6 @@ namespace {
 using Json = nlohmann::json;
 
 // ---- messages ---------------------------------------------------------------------------------------------
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// The allowed word a typo most likely meant: within two edits, and fewer than half the word's letters.
-std::optional<std::string> nearest(std::string_view word, const std::vector<std::string>& allowed) {
-  std::optional<std::string> best;
-  std::size_t best_distance = 3;
-  for (const std::string& a : allowed) {
-    const std::size_t d = edit_distance(word, a);
-    if (d < best_distance && 2 * d < std::max(word.size(), a.size())) best = a, best_distance = d;
-  }
-  return best;
-}
-
-std::string joined(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-// A value as it appears in a message: short, one line.
-std::string shown(const Json& value) {
-  std::string text = value.dump(-1, ' ', true, Json::error_handler_t::replace);
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
-
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
 
 // What the file says, as nlohmann's parse errors put it, without its "[json.exception...] parse error at
 // line L, column C: " prefix: the position is given in the file:line:column form instead.
@@ -100,12 +56,12 @@ class Reader {
   const Json* object(const Json& value, const std::string& path, const std::vector<std::string>& allowed) {
     if (failed()) return nullptr;
     if (!value.is_object()) {
-      fail(path, "expected an object {...}, got " + describe(value));
+      fail(path, "expected an object {...}, got " + json_described(value));
       return nullptr;
     }
     for (const auto& [key, unused] : value.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      const auto guess = nearest(key, allowed);
+      const auto guess = nearest_word(key, allowed);
       fail(child(path, key), guess ? "unknown key '" + key + "' (did you mean '" + *guess + "'?)"
                                    : "unknown key '" + key + "' (allowed: " + joined(allowed) + ")");
       return nullptr;
@@ -127,10 +83,10 @@ class Reader {
 
   void number_value(const Json& v, const std::string& path, double min, double max, float& out) {
     if (failed()) return;
-    if (!v.is_number()) return fail(path, "expected a number, got " + describe(v));
+    if (!v.is_number()) return fail(path, "expected a number, got " + json_described(v));
     const double d = v.get<double>();
     if (!(d >= min && d <= max))
-      return fail(path, shown(v) + " is out of range [" + number_text(min) + ", " + number_text(max) + "]");
+      return fail(path, json_shown(v) + " is out of range [" + number_text(min) + ", " + number_text(max) + "]");
     out = static_cast<float>(d);
   }
 
@@ -143,19 +99,19 @@ class Reader {
 
   void integer_value(const Json& v, const std::string& path, long long min, long long max, int& out) {
     if (failed()) return;
-    if (!v.is_number_integer()) return fail(path, "expected a whole number, got " + describe(v));
+    if (!v.is_number_integer()) return fail(path, "expected a whole number, got " + json_described(v));
     // Unsigned values beyond long long are out of range either way.
     const bool too_big = v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(max);
     const long long n = too_big ? max : v.get<long long>();
     if (too_big || n < min || n > max)
-      return fail(path, shown(v) + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      return fail(path, json_shown(v) + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     out = static_cast<int>(n);
   }
 
   void boolean(const Json* object, const std::string& path, const std::string& key, bool& out) {
     const Json* v = member(object, key);
     if (!v || failed()) return;
-    if (!v->is_boolean()) return fail(child(path, key), "expected true or false, got " + describe(*v));
+    if (!v->is_boolean()) return fail(child(path, key), "expected true or false, got " + json_described(*v));
     out = v->get<bool>();
   }
 
@@ -164,7 +120,7 @@ class Reader {
     const Json* v = member(object, key);
     if (!v || failed()) return;
     const std::string where = child(path, key);
-    if (!v->is_string()) return fail(where, "expected a string, got " + describe(*v));
+    if (!v->is_string()) return fail(where, "expected a string, got " + json_described(*v));
     const std::string& s = v->get_ref<const std::string&>();
     if (s.size() > max_bytes)
       return fail(where, "too long: " + std::to_string(s.size()) + " bytes, at most " + std::to_string(max_bytes));
@@ -178,14 +134,14 @@ class Reader {
     const Json* v = member(object, key);
     if (!v || failed()) return;
     const std::string where = child(path, key);
-    if (!v->is_string()) return fail(where, "expected one of " + joined(names) + ", got " + describe(*v));
+    if (!v->is_string()) return fail(where, "expected one of " + joined(names) + ", got " + json_described(*v));
     const std::string& s = v->get_ref<const std::string&>();
     const auto it = std::find(names.begin(), names.end(), s);
     if (it != names.end()) {
       out = static_cast<int>(it - names.begin());
       return;
     }
-    const auto guess = nearest(s, names);
+    const auto guess = nearest_word(s, names);
     fail(where, "'" + s + "' is not one of " + joined(names) + (guess ? " (did you mean '" + *guess + "'?)" : ""));
   }
 
@@ -206,7 +162,7 @@ class Reader {
   void numbers(const Json& v, const std::string& path, std::size_t count, double min, double max, float* out) {
     if (!v.is_array() || v.size() != count) {
       return fail(path, "expected " + std::to_string(count) + " numbers [" + std::string(count == 2 ? "a, b" : "x, y, z") +
-                            "], got " + describe(v));
+                            "], got " + json_described(v));
     }
     std::array<float, 3> values{};
     for (std::size_t i = 0; i < count; ++i) number_value(v[i], path + "[" + std::to_string(i) + "]", min, max, values[i]);
@@ -219,18 +175,12 @@ class Reader {
     if (!v || failed()) return;
     const std::string where = child(path, key);
     if (v->is_string()) {
-      const std::string& s = v->get_ref<const std::string&>();
-      unsigned code = 0;
-      const auto [end, ec] = s.size() == 7 && s[0] == '#' ? std::from_chars(s.data() + 1, s.data() + 7, code, 16)
-                                                         : std::from_chars_result{s.data(), std::errc::invalid_argument};
-      if (ec != std::errc() || end != s.data() + 7)
-        return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + shown(*v));
-      out = glm::vec3(srgb8_to_linear(static_cast<std::uint8_t>(code >> 16)),
-                      srgb8_to_linear(static_cast<std::uint8_t>(code >> 8)),
-                      srgb8_to_linear(static_cast<std::uint8_t>(code)));
+      const auto c = parse_srgb_hex(v->get_ref<const std::string&>());
+      if (!c) return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + json_shown(*v));
+      out = *c;
       return;
     }
-    if (!v->is_array()) return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + describe(*v));
+    if (!v->is_array()) return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + json_described(*v));
     numbers(*v, where, 3, 0.0, 1.0, &out[0]);
   }
 
@@ -238,7 +188,7 @@ class Reader {
   void file(const Json& v, const std::string& path, const std::string& what, std::filesystem::path& out) {
     if (failed()) return;
     if (!v.is_string() || v.get_ref<const std::string&>().empty())
-      return fail(path, "expected " + what + " path, got " + describe(v));
+      return fail(path, "expected " + what + " path, got " + json_described(v));
     const std::filesystem::path given = v.get<std::string>();
     const std::filesystem::path resolved = (given.is_absolute() ? given : folder_ / given).lexically_normal();
     std::error_code ec;
@@ -249,15 +199,6 @@ class Reader {
     out = resolved;
   }
 
-  static std::string describe(const Json& v) {
-    std::string type = v.type_name();
-    if (v.is_boolean()) type = "a boolean";
-    else if (v.is_array()) type = "an array";
-    else if (v.is_object()) type = "an object";
-    else if (v.is_null()) type = "null";
-    else type = "a " + type;
-    return v.is_object() ? type : type + " " + shown(v);
-  }
 
  private:
   std::filesystem::path file_;
@@ -305,7 +246,7 @@ void read_brdf(Reader& r, const Json* o, const std::string& path, std::string& o
   if (!v || r.failed()) return;
   const std::string where = Reader::child(path, "brdf");
   if (!v->is_string() || v->get_ref<const std::string&>().empty())
-    return r.fail(where, "expected a BRDF preset name or file path, got " + Reader::describe(*v));
+    return r.fail(where, "expected a BRDF preset name or file path, got " + json_described(*v));
   const std::string& s = v->get_ref<const std::string&>();
   const std::vector<std::string> presets = preset_names();
   if (std::find(presets.begin(), presets.end(), s) != presets.end()) {
@@ -314,7 +255,7 @@ void read_brdf(Reader& r, const Json* o, const std::string& path, std::string& o
   }
   // load_brdf's own rule: a name with no '/' or '.' is meant as a preset, anything else as a file.
   if (s.find_first_of("/.") == std::string::npos) {
-    const auto guess = nearest(s, presets);
+    const auto guess = nearest_word(s, presets);
     return r.fail(where, "unknown BRDF preset '" + s + "'" +
                              (guess ? " (did you mean '" + *guess + "'?)" : " (presets: " + joined(presets) + ")"));
   }
@@ -345,7 +286,7 @@ void read_piece(Reader& r, const Json& value, const std::string& path, std::size
     const std::string where = Reader::child(path, "texture");
     if (t->is_string() && *t == "builtin") piece.texture = TextureKind::kBuiltin;
     else if (t->is_string() && *t == "none") piece.texture = TextureKind::kNone;
-    else if (!t->is_string()) r.fail(where, "expected \"builtin\", \"none\" or a PNG/JPEG path, got " + Reader::describe(*t));
+    else if (!t->is_string()) r.fail(where, "expected \"builtin\", \"none\" or a PNG/JPEG path, got " + json_described(*t));
     else {
       piece.texture = TextureKind::kFile;
       r.file(*t, where, "a texture", piece.texture_file);
@@ -441,7 +382,7 @@ void read_chord(Reader& r, const Json* o, const std::string& path, KeyChord& cho
   const Json* v = Reader::member(o, "quit_chord");
   if (!v || r.failed()) return;
   const std::string where = Reader::child(path, "quit_chord");
-  if (!v->is_string()) return r.fail(where, "expected a key chord such as \"ctrl+alt+shift+q\", got " + Reader::describe(*v));
+  if (!v->is_string()) return r.fail(where, "expected a key chord such as \"ctrl+alt+shift+q\", got " + json_described(*v));
   std::string text = v->get<std::string>();
   std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
   std::vector<std::string> parts;
@@ -473,7 +414,7 @@ void read_kiosk(Reader& r, const Json& value, const std::string& path, Kiosk& k)
   if (const Json* size = Reader::member(o, "frame_size"); size && !r.failed()) {
     const std::string where = Reader::child(path, "frame_size");
     if (!size->is_array() || size->size() != 2)
-      return r.fail(where, "expected [width, height] in pixels, got " + Reader::describe(*size));
+      return r.fail(where, "expected [width, height] in pixels, got " + json_described(*size));
     r.integer_value((*size)[0], where + "[0]", 64, 7680, k.frame_size.x);
     r.integer_value((*size)[1], where + "[1]", 64, 4320, k.frame_size.y);
   }
@@ -558,13 +499,13 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
   e.source = file;
   const Json* top = r.object(doc, "", kTopKeys);
   if (!top) {
-    if (!doc.is_object()) return Error{file.string() + ": an exhibit is a JSON object {...}, not " + Reader::describe(doc)};
+    if (!doc.is_object()) return Error{file.string() + ": an exhibit is a JSON object {...}, not " + json_described(doc)};
     return r.error();
   }
   const Json* format = Reader::member(top, "format");
   if (!format) return r.fail("format", std::string("missing: an exhibit starts with \"format\": \"") + kExhibitFormat + "\""), r.error();
   if (*format != kExhibitFormat)
-    return r.fail("format", shown(*format) + " is not a format this urushi reads (\"" + kExhibitFormat + "\")"), r.error();
+    return r.fail("format", json_shown(*format) + " is not a format this urushi reads (\"" + kExhibitFormat + "\")"), r.error();
 
   r.text(top, "", "title", kTitleBytes, true, e.title);
   r.text(top, "", "caption", kCaptionBytes, false, e.caption);
@@ -572,7 +513,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
   const Json* pieces = Reader::member(top, "pieces");
   if (!pieces) r.fail("pieces", "missing: an exhibit needs at least one piece");
   else if (!pieces->is_array() || pieces->empty() || pieces->size() > kMaxPieces)
-    r.fail("pieces", "expected an array of 1 to " + std::to_string(kMaxPieces) + " pieces, got " + Reader::describe(*pieces));
+    r.fail("pieces", "expected an array of 1 to " + std::to_string(kMaxPieces) + " pieces, got " + json_described(*pieces));
   else {
     e.pieces.resize(pieces->size());
     for (std::size_t i = 0; i < pieces->size(); ++i)
@@ -587,7 +528,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
 
   if (const Json* lights = Reader::member(top, "lights")) {
     if (!lights->is_array() || lights->empty() || lights->size() > static_cast<std::size_t>(kMaxLights))
-      r.fail("lights", "expected an array of 1 to " + std::to_string(kMaxLights) + " lights, got " + Reader::describe(*lights));
+      r.fail("lights", "expected an array of 1 to " + std::to_string(kMaxLights) + " lights, got " + json_described(*lights));
     else {
       e.lights.resize(lights->size());
       for (std::size_t i = 0; i < lights->size(); ++i)
@@ -656,15 +597,8 @@ Json numbers(const glm::vec3& v) { return numbers(&v[0], 3); }
 Json numbers(const glm::vec2& v) { return numbers(&v[0], 2); }
 
 Json colour(const glm::vec3& c) {
-  unsigned code = 0;
-  for (int i = 0; i < 3; ++i) {
-    const std::uint8_t s = linear_to_srgb8(c[i]);
-    if (srgb8_to_linear(s) != c[i]) return numbers(c);
-    code = code << 8 | s;
-  }
-  char buffer[8];
-  std::snprintf(buffer, sizeof buffer, "#%06x", code);
-  return buffer;
+  if (auto hex = exact_srgb_hex(c)) return *hex;
+  return numbers(c);
 }
 
 std::string path_from(const std::filesystem::path& path, const std::filesystem::path& folder) {
@@ -680,30 +614,6 @@ std::string chord_text(const KeyChord& k) {
   if (k.shift) s += "shift+";
   if (k.super) s += "super+";
   return s + k.key;
-}
-
-// nlohmann puts every array element on a line of its own; a short array with no objects or arrays inside
-// ([x, y, z], a colour, a size) reads better on one. Raw line breaks occur only between tokens in dump() output.
-std::string inline_short_arrays(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const std::size_t close = text[i] == '[' ? text.find(']', i) : std::string::npos;
-    if (close == std::string::npos || text.find_first_of("[{", i + 1) < close) {
-      out.push_back(text[i]);
-      continue;
-    }
-    for (std::size_t j = i; j <= close; ++j) {
-      if (text[j] == '\n') {
-        while (j + 1 <= close && text[j + 1] == ' ') ++j;
-        if (out.back() == ',') out.push_back(' ');
-      } else {
-        out.push_back(text[j]);
-      }
-    }
-    i = close;
-  }
-  return out;
 }
 
 }  // namespace

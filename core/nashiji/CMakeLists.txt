@@ -11,6 +11,6 @@ urushi_module(nashiji
     urushi::raytrace
     urushi::brdf
     glm::glm)
-target_link_libraries(urushi_nashiji PRIVATE nlohmann_json::nlohmann_json)  # coat_file.cpp
+target_link_libraries(urushi_nashiji PRIVATE urushi::json nlohmann_json::nlohmann_json)  # coat_file.cpp
 # The flakes must come out bit-identical on x86-64 and ARM64 kiosks: no FMA contraction in their generation.
 set_source_files_properties(coat.cpp distribution.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -22,6 +22,7 @@
 #include "core/image/colour.h"
 #include "core/image/image_io.h"
 #include "core/image/png.h"
+#include "core/json/json_text.h"
 #include "core/nashiji/builtin_nashiji.h"
 
 namespace urushi {
@@ -32,58 +33,10 @@ using Json = nlohmann::json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
-// A value as it appears in a message: short, one line.
-std::string shown(const Json& value) {
-  std::string text = value.dump(-1, ' ', true, Json::error_handler_t::replace);
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
-
-std::string describe(const Json& v) {
-  if (v.is_object()) return "an object";
-  if (v.is_array()) return "an array " + shown(v);
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean " + shown(v);
-  return std::string("a ") + v.type_name() + " " + shown(v);
-}
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string joined(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-// The allowed word a typo most likely meant, as exhibit files suggest it: within two edits, and fewer than half
-// the word's letters.
+// The allowed word a typo most likely meant, as exhibit files suggest it.
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& allowed) {
-  std::string best;
-  std::size_t best_distance = 3;
-  for (const std::string& a : allowed) {
-    const std::size_t d = edit_distance(word, a);
-    if (d < best_distance && 2 * d < std::max(word.size(), a.size())) best = a, best_distance = d;
-  }
-  return best.empty() ? " (allowed: " + joined(allowed) + ")" : " (did you mean '" + best + "'?)";
+  const auto best = nearest_word(word, allowed);
+  return best ? " (did you mean '" + *best + "'?)" : " (allowed: " + joined(allowed) + ")";
 }
 
 // coat.h's ranges, stated once per key so that the check and its message cannot disagree.
@@ -138,7 +91,7 @@ class Reader {
   const Json* object(const Json& value, const std::string& path, const std::vector<std::string>& allowed) {
     if (failed()) return nullptr;
     if (!value.is_object()) {
-      fail(path, "expected an object {...}, got " + describe(value));
+      fail(path, "expected an object {...}, got " + json_described(value));
       return nullptr;
     }
     for (const auto& [key, unused] : value.items()) {
@@ -159,9 +112,9 @@ class Reader {
   template <class T>
   void number_value(const Json& v, const std::string& path, Range range, T& out, double scale = 1.0) {
     if (failed()) return;
-    if (!v.is_number()) return fail(path, "expected a number, got " + describe(v));
+    if (!v.is_number()) return fail(path, "expected a number, got " + json_described(v));
     const double d = v.get<double>();
-    if (!range.holds(d)) return fail(path, "must be " + range.text() + ", got " + shown(v));
+    if (!range.holds(d)) return fail(path, "must be " + range.text() + ", got " + json_shown(v));
     out = static_cast<T>(d * scale);
   }
 
@@ -179,7 +132,7 @@ class Reader {
     const int n = Vec::length();
     if (!v->is_array() || v->size() != static_cast<std::size_t>(n))
       return fail(where, "expected " + std::to_string(n) + " numbers " + (n == 2 ? "[w, h]" : "[r, g, b]") +
-                             ", got " + describe(*v));
+                             ", got " + json_described(*v));
     Vec values = out;
     for (int i = 0; i < n; ++i)
       number_value((*v)[static_cast<std::size_t>(i)], where + "[" + std::to_string(i) + "]", range, values[i]);
@@ -193,19 +146,12 @@ class Reader {
     const std::string where = child(path, key);
     if (!v->is_string()) {
       if (!v->is_array())
-        return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + describe(*v));
+        return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + json_described(*v));
       return numbers(object, path, key, kFraction, out);
     }
-    const std::string& s = v->get_ref<const std::string&>();
-    unsigned code = 0;
-    const bool hex = s.size() == 7 && s[0] == '#';
-    const auto [end, ec] = hex ? std::from_chars(s.data() + 1, s.data() + 7, code, 16)
-                               : std::from_chars_result{s.data(), std::errc::invalid_argument};
-    if (ec != std::errc() || end != s.data() + 7)
-      return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + shown(*v));
-    out = glm::vec3(srgb8_to_linear(static_cast<std::uint8_t>(code >> 16)),
-                    srgb8_to_linear(static_cast<std::uint8_t>(code >> 8)),
-                    srgb8_to_linear(static_cast<std::uint8_t>(code)));
+    const auto c = parse_srgb_hex(v->get_ref<const std::string&>());
+    if (!c) return fail(where, "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got " + json_shown(*v));
+    out = *c;
   }
 
   // One of `names`, returning its index.
@@ -214,7 +160,7 @@ class Reader {
     const Json* v = member(object, key);
     if (!v || failed()) return;
     const std::string where = child(path, key);
-    if (!v->is_string()) return fail(where, "expected one of " + joined(names) + ", got " + describe(*v));
+    if (!v->is_string()) return fail(where, "expected one of " + joined(names) + ", got " + json_described(*v));
     const std::string& s = v->get_ref<const std::string&>();
     const auto it = std::find(names.begin(), names.end(), s);
     if (it == names.end()) {
@@ -232,7 +178,7 @@ class Reader {
     if (!v || failed()) return;
     const std::string where = child(path, key);
     if (!v->is_string() || v->get_ref<const std::string&>().empty())
-      return fail(where, "expected " + what + " path, got " + describe(*v));
+      return fail(where, "expected " + what + " path, got " + json_described(*v));
     const fs::path given = v->get<std::string>();
     const fs::path resolved = (given.is_absolute() ? given : folder_ / given).lexically_normal();
     std::error_code ec;
@@ -363,38 +309,8 @@ Out decimal(float v) {
 Out triple(glm::vec3 v) { return Out::array({decimal(v.x), decimal(v.y), decimal(v.z)}); }
 
 Out colour(glm::vec3 c) {
-  unsigned code = 0;
-  for (int i = 0; i < 3; ++i) {
-    const std::uint8_t s = linear_to_srgb8(c[i]);
-    if (srgb8_to_linear(s) != c[i]) return triple(c);
-    code = code << 8 | s;
-  }
-  char buffer[8];
-  std::snprintf(buffer, sizeof buffer, "#%06x", code);
-  return buffer;
-}
-
-// nlohmann puts every array element on a line of its own; [w, h] and [r, g, b] read better on one.
-std::string inline_short_arrays(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const std::size_t close = text[i] == '[' ? text.find(']', i) : std::string::npos;
-    if (close == std::string::npos || text.find_first_of("[{", i + 1) < close) {
-      out.push_back(text[i]);
-      continue;
-    }
-    for (std::size_t j = i; j <= close; ++j) {
-      if (text[j] == '\n') {
-        while (j + 1 <= close && text[j + 1] == ' ') ++j;
-        if (out.back() == ',') out.push_back(' ');
-      } else {
-        out.push_back(text[j]);
-      }
-    }
-    i = close;
-  }
-  return out;
+  if (auto hex = exact_srgb_hex(c)) return *hex;
+  return triple(c);
 }
 
 // 16 bits, so that an anti-aliased edge or a gentle gradient of density survives the file.
@@ -435,7 +351,7 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
 
   Reader r(file);
   NashijiDescription d;
-  if (!doc.is_object()) return error_at(file.string(), "a nashiji description is a JSON object {...}, not " + describe(doc));
+  if (!doc.is_object()) return error_at(file.string(), "a nashiji description is a JSON object {...}, not " + json_described(doc));
   const Json* top = r.object(doc, "", kTopKeys);
   if (!top) return r.error();
   const Json* format = Reader::member(top, "format");
@@ -443,7 +359,7 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
     return error_at(file.string(), std::string("format: missing: a nashiji description starts with \"format\": \"") +
                                        kNashijiFormat + "\"");
   if (*format != kNashijiFormat)
-    return error_at(file.string(), "format: " + shown(*format) + " is not a format this urushi reads (\"" +
+    return error_at(file.string(), "format: " + json_shown(*format) + " is not a format this urushi reads (\"" +
                                        kNashijiFormat + "\")");
 
   if (const Json* panel = r.sub_object(top, "", "panel", kPanelKeys)) {
@@ -461,7 +377,7 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
     r.choice(panel, "panel", "motif_brdf", presets, preset);
     if (!r.failed()) d.motif_brdf = presets.at(static_cast<std::size_t>(preset));
     if (const Json* seed = Reader::member(panel, "seed"); seed && !r.failed()) {
-      if (!seed->is_number_unsigned()) r.fail("panel.seed", "expected a whole number >= 0, got " + describe(*seed));
+      if (!seed->is_number_unsigned()) r.fail("panel.seed", "expected a whole number >= 0, got " + json_described(*seed));
       else d.coat.seed = seed->get<std::uint64_t>();
     }
     r.number(panel, "panel", "patch_side", kPatchSide, d.coat.patch_side_m);
@@ -475,7 +391,7 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
   if (const Json* layers = Reader::member(top, "layers"); layers && !r.failed()) {
     if (!layers->is_array() || layers->empty() || layers->size() > kMaxNashijiLayers)
       r.fail("layers", "expected an array of 1 to " + std::to_string(kMaxNashijiLayers) + " layers, got " +
-                           describe(*layers));
+                           json_described(*layers));
     else {
       // Given layers start from NashijiLayer{}, not from the default coat's layer of the same index: a layer
       // reads the same wherever it stands in the list.
