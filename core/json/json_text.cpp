@@ -68,7 +68,8 @@ std::optional<glm::vec3> parse_srgb_hex(std::string_view s) {
   const auto [end, ec] = std::from_chars(s.data() + 1, s.data() + 7, code, 16);
   if (ec != std::errc() || end != s.data() + 7) return std::nullopt;
   return glm::vec3(srgb8_to_linear(static_cast<std::uint8_t>(code >> 16)),
-                   srgb8_to_linear(static_cast<std::uint8_t>(code >> 8)), srgb8_to_linear(static_cast<std::uint8_t>(code)));
+                   srgb8_to_linear(static_cast<std::uint8_t>(code >> 8)),
+                   srgb8_to_linear(static_cast<std::uint8_t>(code)));
 }
 
 std::optional<std::string> exact_srgb_hex(const glm::vec3& linear) {

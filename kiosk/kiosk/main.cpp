@@ -92,7 +92,8 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
     if (!o.nashiji) return args->error("stereo", "needs --nashiji (the makie exhibit is drawn for one eye)");
     o.stereo = true;
   }
-  if (o.nashiji && !o.exhibit.empty()) return Error{"urushi-kiosk: --nashiji shows the built-in nashiji lid, not " + o.exhibit.string()};
+  if (o.nashiji && !o.exhibit.empty())
+    return Error{"urushi-kiosk: --nashiji shows the built-in nashiji lid, not " + o.exhibit.string()};
   if (auto out = args->text("out")) o.out = *out;
   auto frames = args->integer("frames", 0, 0, 100000000);
   if (!frames) return frames.error();
