@@ -254,7 +254,7 @@ CoverFn select_cover(const DrawState& s) {
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target)
-      : layout(state), cover(select_cover(state)) {
+      : layout(state), cover(select_cover(state)), clamp_fragments(target == Framebuffer::Format::kRgba8) {
     bool taken = false;  // the previous unit is sampled with the one before it
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
@@ -283,6 +283,7 @@ struct FragmentProgram {
   CoverFn cover;
   UnitProgram units[kMaxTextureUnits]{};
   bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
+  bool clamp_fragments;    // the texture environment clamps (FIXED_ONLY: 8-bit targets)
   bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
 };
 
@@ -293,7 +294,9 @@ struct QuadColour {
   f32x4 r, g, b, a;
 };
 
-inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p) {
+// `clamp`: GL_CLAMP_FRAGMENT_COLOR's default, FIXED_ONLY (ARB_color_buffer_float), clamps the texture
+// environment's results for 8-bit targets only; into a float target ADD's highlights keep their radiance.
+inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p, bool clamp) {
   const f32x4 one = f32x4{} + 1.0f;
   switch (env) {
     case TexEnv::kReplace:
@@ -308,9 +311,14 @@ inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p) 
       p.b = p.b * (one - t.a) + t.b * t.a;
       break;
     case TexEnv::kAdd:
-      p.r = simd::clamp(p.r + t.r, -1e30f, 1.0f);
-      p.g = simd::clamp(p.g + t.g, -1e30f, 1.0f);
-      p.b = simd::clamp(p.b + t.b, -1e30f, 1.0f);
+      p.r += t.r;
+      p.g += t.g;
+      p.b += t.b;
+      if (clamp) {
+        p.r = simd::clamp(p.r, -1e30f, 1.0f);
+        p.g = simd::clamp(p.g, -1e30f, 1.0f);
+        p.b = simd::clamp(p.b, -1e30f, 1.0f);
+      }
       p.a = p.a * t.a;
       break;
     case TexEnv::kCombineInterpolate:  // Arg0·Arg2 + Arg1·(1 − Arg2): texture, PREVIOUS, PREVIOUS alpha
@@ -357,13 +365,13 @@ void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx,
       const UnitProgram& next = program.units[u + 1];
       sampling::QuadTexels next_texel;
       unit.sample_pair(*unit.texture, *next.texture, planes.coords(unit.plane), texel, next_texel);
-      apply_env(unit.env, texel, out);
-      apply_env(next.env, next_texel, out);
+      apply_env(unit.env, texel, out, program.clamp_fragments);
+      apply_env(next.env, next_texel, out, program.clamp_fragments);
       ++u;
       continue;
     }
     unit.sample(*unit.texture, planes.coords(unit.plane), mask, texel);
-    apply_env(unit.env, texel, out);
+    apply_env(unit.env, texel, out, program.clamp_fragments);
   }
 }
 
@@ -786,12 +794,11 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
               for (int j = 0; j < 4; ++j)
                 if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
             } else {
-              for (int j = 0; j < 4; ++j) {
-                if (!(mask & (1u << j))) continue;
-                float c[4];
-                lane(colour, j, c);
-                write_pixel(fb, Blend::kOff, qx + (j & 1), qy + (j >> 1), c);
-              }
+              f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
+              simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+              for (int j = 0; j < 4; ++j)
+                if (mask & (1u << j))
+                  std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
             }
           }
           shaded_here += kLanes[mask];

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/image/colour.h"
 #include "core/raster/framebuffer.h"
+#include "core/raster/simd.h"
 
 namespace urushi {
 
@@ -42,10 +44,10 @@ double apply_tone_curve(ToneCurve curve, double x) {
 }
 
 ToneMapper::ToneMapper(float exposure_ev, ToneCurve curve)
-    : exposure_ev_(exposure_ev), curve_(curve), table_(std::size_t{1} << (31 - kShift)) {
+    : exposure_ev_(exposure_ev), curve_(curve), table_(std::size_t{kKeys} + 1, 0) {
   const double scale = std::exp2(static_cast<double>(exposure_ev));
   const std::uint32_t infinity = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity()) >> kShift;
-  for (std::uint32_t key = 0; key < table_.size(); ++key) {
+  for (std::uint32_t key = 0; key < kKeys; ++key) {
     if (key >= infinity) {  // +∞ (NaN never gets here: code() returns 0 for it)
       table_[key] = linear_to_srgb8(static_cast<float>(apply_tone_curve(curve, std::numeric_limits<double>::max())));
       continue;
@@ -57,25 +59,32 @@ ToneMapper::ToneMapper(float exposure_ev, ToneCurve curve)
   }
 }
 
+void ToneMapper::map_row(const RgbaF* in, Rgba8* out, int width) const {
+  using simd::u32x4;
+  // A pixel's three keys in one vector: the float's bits shifted, or kKeys (a 0) where code() returns 0.
+  const u32x4 zero_key = u32x4{} + kKeys;
+  for (int x = 0; x < width; ++x) {
+    simd::f32x4 v;
+    std::memcpy(&v, &in[x].r, sizeof v);  // four packed floats
+    const u32x4 positive = reinterpret_cast<u32x4>(v > 0.0f);  // false for NaN
+    const u32x4 keys = ((reinterpret_cast<u32x4>(v) >> kShift) & positive) | (zero_key & ~positive);
+    out[x] = {table_[keys[0]], table_[keys[1]], table_[keys[2]], 255};
+  }
+}
+
 void ToneMapper::apply(const Framebuffer& frame, ImageRgba8& out, ThreadPool& pool) const {
   const int width = frame.width(), height = frame.height();
   if (out.width() != width || out.height() != height) out = ImageRgba8(width, height);
   constexpr int kBand = 16;
   pool.parallel_for(static_cast<std::size_t>((height + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
     const int y0 = static_cast<int>(band) * kBand, y1 = std::min(height, y0 + kBand);
-    for (int y = y0; y < y1; ++y) {
-      const RgbaF* in = frame.colourf_row(height - 1 - y);
-      Rgba8* dst = &out.at(0, y);
-      for (int x = 0; x < width; ++x) dst[x] = {code(in[x].r), code(in[x].g), code(in[x].b), 255};
-    }
+    for (int y = y0; y < y1; ++y) map_row(frame.colourf_row(height - 1 - y), &out.at(0, y), width);
   });
 }
 
 ImageRgba8 ToneMapper::apply(const ImageRgbaF& radiance) const {
   ImageRgba8 out(radiance.width(), radiance.height());
-  const auto in = radiance.pixels();
-  const auto px = out.pixels();
-  for (std::size_t i = 0; i < in.size(); ++i) px[i] = {code(in[i].r), code(in[i].g), code(in[i].b), 255};
+  for (int y = 0; y < radiance.height(); ++y) map_row(&radiance.at(0, y), &out.at(0, y), radiance.width());
   return out;
 }
 

@@ -48,6 +48,8 @@ class ToneMapper {
     if (!(linear > 0.0f)) return 0;  // also NaN
     return table_[std::bit_cast<std::uint32_t>(linear) >> kShift];
   }
+  // code() of the red, green and blue of `width` pixels; alpha 255.
+  void map_row(const RgbaF* in, Rgba8* out, int width) const;
 
   // The float framebuffer (rows bottom-up, as GL stores them) as a top-down opaque picture, in bands of rows on
   // the pool. `out` is resized if needed.
@@ -59,7 +61,8 @@ class ToneMapper {
   static constexpr int kShift = 14;
   float exposure_ev_;
   ToneCurve curve_;
-  std::vector<std::uint8_t> table_;  // every positive key; negative ones never reach it
+  static constexpr std::uint32_t kKeys = std::uint32_t{1} << (31 - kShift);  // every positive float's key
+  std::vector<std::uint8_t> table_;  // kKeys codes, then a 0 that map_row reads for values code() maps to 0
 };
 
 }  // namespace urushi

@@ -234,6 +234,33 @@ TEST(Interpolation, IsPerspectiveCorrect) {
   EXPECT_GT(checked, 10);
 }
 
+// GL_CLAMP_FRAGMENT_COLOR's default, FIXED_ONLY: ADD clamps at 1 into an 8-bit target and keeps the sum in a
+// float one (the kiosk's coat highlights above the lacquer's radiance).
+TEST(TextureEnvironment, AddClampsOnlyForEightBitTargets) {
+  ImageRgbaF texel(1, 1, RgbaF{0.75f, 0.5f, 0.25f, 1.0f});
+  const Texture t = std::move(Texture::from_image(texel, false).value());
+  Geometry g;
+  g.positions = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};  // the whole target
+  g.triangles = {{0, 1, 2}};
+  const std::vector<glm::vec2> uvs(3, glm::vec2(0.5f));
+  VertexArrays arrays = g.arrays();
+  arrays.uvs = uvs;
+  DrawState s;
+  s.colour = {0.5f, 0.75f, 0.5f, 1.0f};
+  s.units[0].texture = &t;
+  s.units[0].env = TexEnv::kAdd;
+  ThreadPool pool(1);
+  Rasterizer rasterizer(pool);
+  Framebuffer hdr(4, 4, Framebuffer::Format::kRgbaF), ldr(4, 4);
+  rasterizer.draw(arrays, s, hdr);
+  rasterizer.draw(arrays, s, ldr);
+  const RgbaF sum = hdr.colourf_row(1)[1];
+  EXPECT_FLOAT_EQ(sum.r, 1.25f);
+  EXPECT_FLOAT_EQ(sum.g, 1.25f);
+  EXPECT_FLOAT_EQ(sum.b, 0.75f);
+  EXPECT_EQ(ldr.colour8_row(1)[1] & 0xFFFFFFu, 0xBFFFFFu);  // 255, 255, round(0.75·255) = 191
+}
+
 TEST(VertexStage, SphereMapTexgenFollowsTheFormula) {
   DrawState s;
   Texture t = std::move(Texture::from_image(ImageRgba8(1, 1), false).value());

@@ -52,6 +52,28 @@ TEST(ToneMap, CodesRiseWithRadiance) {
   EXPECT_EQ(previous, 255);
 }
 
+TEST(ToneMap, RowsGiveTheCodesOfEachChannel) {
+  // The vectorised row against code() channel by channel, special values included, in every channel position.
+  const ToneMapper tone(0.5f, ToneCurve::kAces);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> values = {0.0f, -0.0f, -1.0f, -inf, inf, std::nanf(""), -std::nanf(""), 1e-45f, 3e38f};
+  for (float x = 1e-6f; x < 1e4f; x *= 1.37f) values.push_back(x);
+  ImageRgbaF picture(static_cast<int>(values.size()), 3, RgbaF{});
+  for (int y = 0; y < 3; ++y)
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      RgbaF& px = picture.at(static_cast<int>(i), y);
+      px = {0.25f, 0.5f, 2.0f, values[(i + 5) % values.size()]};  // alpha is ignored
+      (&px.r)[y] = values[i];
+    }
+  const ImageRgba8 codes = tone.apply(picture);
+  for (int y = 0; y < 3; ++y)
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const RgbaF& in = picture.at(static_cast<int>(i), y);
+      const Rgba8 want{tone.code(in.r), tone.code(in.g), tone.code(in.b), 255};
+      EXPECT_EQ(codes.at(static_cast<int>(i), y), want) << "value " << values[i] << " in channel " << y;
+    }
+}
+
 ImageRgbaF uniform(Rgb rho, float p) {
   return ImageRgbaF(64, 64, RgbaF{rho.r, rho.g, rho.b, p});
 }
