@@ -1,6 +1,7 @@
 #include "core/raster/rasterizer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,10 @@
 #include "core/image/colour.h"
 #include "core/raster/sampler.h"
 #include "core/raster/setup.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace urushi {
 namespace {
@@ -233,11 +238,76 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
   }
 }
 
+#if defined(__x86_64__)
+// cover() eight pixels at a time, for x86-64 processors with AVX2 (chosen at run time, select_cover): the
+// bowl's and the kiosk's triangles are a few pixels wide, so most rows take one step instead of two. Lane for
+// lane the same integer edge tests and the same float depth arithmetic (AVX2 implies no FMA, so nothing is
+// contracted): the same bits.
+template <DepthFunc func, bool test, bool write>
+[[gnu::target("avx2")]] void cover_avx2(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1,
+                                        int y1, int tile_x1, Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {
+  if (!tri.small()) return cover_large<func, test, write>(tri, c, x0, y0, x1, y1, fb, ids, id);
+  using f32x8 = float __attribute__((vector_size(32)));
+  using i32x8 = std::int32_t __attribute__((vector_size(32)));
+  const f32x8 lanef{0, 1, 2, 3, 4, 5, 6, 7};
+  const i32x8 lane{0, 1, 2, 3, 4, 5, 6, 7};
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
+               r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
+  const i32x8 step0 = lane * tri.a[0], step1 = lane * tri.a[1], step2 = lane * tri.a[2];
+  const std::int32_t a8_0 = 8 * tri.a[0], a8_1 = 8 * tri.a[1], a8_2 = 8 * tri.a[2];
+  const f32x8 zx = f32x8{} + tri.z.ax, zero = f32x8{}, one = zero + 1.0f;
+  for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
+    i32x8 e0 = r0 + step0, e1 = r1 + step1, e2 = r2 + step2;
+    float* depth = fb.depth_row(y) + x0;
+    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
+    const float z_row = tri.z.a0 + tri.z.ay * static_cast<float>(y);
+    for (int x = x0, i = 0; x <= x1; x += 8, i += 8, e0 += a8_0, e1 += a8_1, e2 += a8_2) {
+      // As in cover(): lanes right of x1 lie outside the bounding box, so the edge test rejects them.
+      const i32x8 inside = (e0 | e1 | e2) >= 0;
+      if (_mm256_testz_si256(reinterpret_cast<__m256i>(inside), reinterpret_cast<__m256i>(inside))) continue;
+      f32x8 z = z_row + zx * (lanef + static_cast<float>(x));
+      z = z > zero ? z : zero;  // simd::clamp's order: NaN becomes 0
+      z = z < one ? z : one;
+      if (x + 7 <= tile_x1) {
+        f32x8 d;
+        std::memcpy(&d, depth + i, sizeof d);
+        i32x8 pass = inside;
+        if constexpr (test) {
+          if constexpr (func == DepthFunc::kLess) pass &= z < d;
+          if constexpr (func == DepthFunc::kLequal) pass &= z <= d;
+        }
+        if constexpr (write) {
+          d = pass ? z : d;
+          std::memcpy(depth + i, &d, sizeof d);
+        }
+        i32x8 old;
+        std::memcpy(&old, id_row + i, sizeof old);
+        old = pass ? static_cast<std::int32_t>(id) : old;
+        std::memcpy(id_row + i, &old, sizeof old);
+      } else {
+        for (int k = 0; k < 8 && x + k <= x1; ++k)
+          if (inside[k]) cover_pixel<func, test, write>(z[k], depth[i + k], id_row[i + k], id);
+      }
+    }
+  }
+}
+#endif
+
 using CoverFn = void (*)(const TriangleCoverage&, const std::int64_t*, int, int, int, int, int, Framebuffer&,
                          std::uint32_t*, std::uint32_t);
 
+std::atomic<bool> wide_vectors_allowed{true};
+
 template <DepthFunc func>
 CoverFn select_cover(bool test, bool write) {
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && wide_vectors_allowed.load(std::memory_order_relaxed)) {
+    if (!test) return &cover_avx2<func, false, false>;
+    return write ? &cover_avx2<func, true, true> : &cover_avx2<func, true, false>;
+  }
+#endif
   if (!test) return &cover<func, false, false>;
   return write ? &cover<func, true, true> : &cover<func, true, false>;
 }
@@ -579,6 +649,8 @@ struct Rasterizer::Impl {
   void raster_tile(int tile, int tiles_x, unsigned worker, const DrawState& state, const FragmentProgram& program,
                    const ClearValues* clear_first, Framebuffer& fb);
 };
+
+void allow_wide_vectors(bool allowed) { wide_vectors_allowed.store(allowed, std::memory_order_relaxed); }
 
 Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {}
 Rasterizer::~Rasterizer() = default;

@@ -26,6 +26,10 @@ namespace urushi {
 
 inline constexpr int kTileSize = 64;
 
+// Whether draws may use the processor's wider vectors where it has them (AVX2 on x86-64, found at run time): on
+// by default; the pictures are the same bits either way, which the tests check by turning it off.
+void allow_wide_vectors(bool allowed);
+
 class Rasterizer {
  public:
   explicit Rasterizer(ThreadPool& pool);

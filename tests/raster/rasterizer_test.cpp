@@ -330,6 +330,16 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 
+// The coverage pass in AVX2 (where the processor has it) and in the baseline four lanes give the same bits.
+TEST(Determinism, WideVectorsGiveTheSamePicture) {
+  const ImageRgba8 wide = render_bowl(2);
+  allow_wide_vectors(false);
+  const ImageRgba8 baseline = render_bowl(2);
+  allow_wide_vectors(true);
+  ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
+  EXPECT_TRUE(std::equal(wide.pixels().begin(), wide.pixels().end(), baseline.pixels().begin()));
+}
+
 // The unlit makie pass runs in 8-bit integers into an RGBA8 target; into a float target it takes the float
 // pipeline. Both must give the same picture, for every filter.
 TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
