@@ -63,8 +63,38 @@ Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpo
   t.weight[1] = 0.5f * (3.0f * u3 - 5.0f * u2 + 2.0f);
   t.weight[2] = 0.5f * (-3.0f * u3 + 4.0f * u2 + u);
   t.weight[3] = 0.5f * (u3 - u2);
+  if (i >= 1 && i + 2 <= n - 1) {  // all four nodes inside the axis: nothing to resolve
+    for (int m = 0; m < 4; ++m) t.index[m] = i - 1 + m;
+    return t;
+  }
   for (int m = 0; m < 4; ++m) t.index[m] = resolve(i - 1 + m, n, axis.centred, lower, upper, t.pole[m]);
   return t;
+}
+
+using Lanes = float __attribute__((vector_size(16)));
+
+// The lookup's sum Σa Σb (w0a·w1b)·(Σc w2c·row_ab[k_c]) over the taps of the three axes, always in this order
+// of operations. An N > 0 fixes that axis's tap count at compile time (4 on every axis: Catmull–Rom, the
+// common case), so that the loops unroll and the weights stay in registers; N = 0 takes the count from the
+// taps. Either way the same operations in the same order: the same bits.
+template <int N0, int N1, int N2>
+Lanes sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const Lanes* stored, int n1, int n2) {
+  const int count0 = N0 > 0 ? N0 : t0.count, count1 = N1 > 0 ? N1 : t1.count, count2 = N2 > 0 ? N2 : t2.count;
+  int flipped[4];  // axis 2's taps seen across one pole, where the azimuth turns by π
+  for (int c = 0; c < count2; ++c) flipped[c] = n2 - 1 - t2.index[c];
+  Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
+  for (int a = 0; a < count0; ++a) {
+    for (int b = 0; b < count1; ++b) {
+      const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
+      const Lanes* row = &stored[(static_cast<std::size_t>(t0.index[a]) * static_cast<std::size_t>(n1) +
+                                  static_cast<std::size_t>(t1.index[b])) * static_cast<std::size_t>(n2)];
+      const int* k = flip ? flipped : t2.index;
+      Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
+      for (int c = 0; c < count2; ++c) along += t2.weight[c] * row[k[c]];
+      sum += (t0.weight[a] * t1.weight[b]) * along;
+    }
+  }
+  return sum;
 }
 
 // The direction just above the horizon nearest to ω (ω itself when it is above): what a node below the
@@ -162,21 +192,10 @@ Rgb TableGrid::lookup(float x0, float x1, float x2) const {
   const Taps t0 = taps(shape_.axes[0], shape_.lower[0], shape_.upper[0], x0, options_.interpolation);
   const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
   const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
-  const int n2 = shape_.axes[2].count;
-  int flipped[4];  // axis 2's taps seen across one pole, where the azimuth turns by π
-  for (int c = 0; c < t2.count; ++c) flipped[c] = n2 - 1 - t2.index[c];
-  Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
-  for (int a = 0; a < t0.count; ++a) {
-    for (int b = 0; b < t1.count; ++b) {
-      const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
-      const Lanes* row =
-          &stored_[(static_cast<std::size_t>(t0.index[a]) * shape_.axes[1].count + t1.index[b]) * n2];
-      const int* k = flip ? flipped : t2.index;
-      Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
-      for (int c = 0; c < t2.count; ++c) along += t2.weight[c] * row[k[c]];
-      sum += (t0.weight[a] * t1.weight[b]) * along;
-    }
-  }
+  const int n1 = shape_.axes[1].count, n2 = shape_.axes[2].count;
+  const Lanes sum = t0.count == 4 && t1.count == 4 && t2.count == 4
+                        ? sum_taps<4, 4, 4>(t0, t1, t2, stored_.data(), n1, n2)
+                        : sum_taps<0, 0, 0>(t0, t1, t2, stored_.data(), n1, n2);
   Rgb v(sum[0], sum[1], sum[2]);
   if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
   return sanitize(v);

@@ -264,24 +264,24 @@ int chord_segments(float theta, float width, float error) {
 }
 
 // The rings of `plan` around the light, shaded with the light alone; `outer` receives the index of the first
-// vertex of the last ring (the vertices from there on are that ring's).
+// vertex of the last ring (the vertices from there on are that ring's). A lobe mesh's last ring carries zero
+// (FastSphereMap's shared path) and is not shaded.
 LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame& frame, const RingPlan& plan,
                     float width, int map_size, const SphereMapMeshOptions& options, std::size_t* outer) {
   LightMesh mesh;
-  const std::span<const SphereLight> one(&light, 1);
   const std::size_t expected = static_cast<std::size_t>(plan.rings) * static_cast<std::size_t>(plan.min_segments + 16);
   mesh.positions.reserve(expected);
   mesh.radiance.reserve(expected);
   mesh.triangles.reserve(2 * expected);
   const RimRule rim(map_size, options.edge);
-  auto add_vertex = [&](const glm::vec3& n) {
-    mesh.radiance.push_back(sphere_radiance(brdf, one, rim.shade(n)));
+  auto add_vertex = [&](const glm::vec3& n, bool shade) {
+    mesh.radiance.push_back(shade ? sphere_radiance(brdf, light, SpherePoint(rim.shade(n))) : Rgb(0.0f));
     mesh.positions.push_back(rim.place(n));
   };
 
   glm::vec3 n;
   normal_at(Ring(frame, 0.0f), 1.0f, 0.0f, n);
-  add_vertex(n);  // the highlight centre
+  add_vertex(n, true);  // the highlight centre
   if (outer) *outer = 0;
 
   // Each ring gets as many vertices as its length in the disc asks for (options.edge, at least options.min_segments),
@@ -293,6 +293,7 @@ LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame&
   for (int k = 1; k <= plan.rings; ++k) {
     const float theta = thetas[static_cast<std::size_t>(k)];
     const Ring ring(frame, theta);
+    const bool shade = !(plan.lobe && k == plan.rings);
     trace_ring(ring, options.edge, curve);
     const float total = curve.back().length;
     int wanted = static_cast<int>(std::ceil(total / options.edge));
@@ -312,7 +313,7 @@ LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame&
                                                    glm::vec2(curve[i + 1].cos_phi, curve[i + 1].sin_phi), a));
       if (!normal_at(ring, cs.x, cs.y, n)) n = glm::vec3(0, 0, 1);
       current.push_back(static_cast<unsigned>(mesh.positions.size()));
-      add_vertex(n);
+      add_vertex(n, shade);
     }
     // Stitch to the ring inside: both start on the radial curve φ = 0 and run the same way, so advancing on
     // whichever ring's next vertex comes first in relative arc length zips the two together. (Merging by φ, or
@@ -351,7 +352,8 @@ struct DiscMesh {
   int size = 0, rings = 0, sectors = 0;  // what it was built for
   std::vector<float> radii;              // of each circle as drawn, the centre's 0 first
   std::vector<glm::vec2> positions;
-  std::vector<glm::vec3> normals;        // where each vertex is shaded
+  std::vector<SpherePoint> points;       // where each vertex is shaded, with its shading frame
+  std::vector<glm::vec3> reflections;    // the view ray reflected there: θ of a light is its angle to the light
   std::vector<glm::uvec3> triangles;
 
   unsigned vertex(int ring, int sector) const {
@@ -364,7 +366,8 @@ struct DiscMesh {
     sectors = std::max(8, sector_count);
     const RimRule rim(map_size, kPi / static_cast<float>(sectors));
     positions.assign(1, glm::vec2(0.0f));
-    normals.assign(1, glm::vec3(0, 0, 1));
+    points.assign(1, SpherePoint(glm::vec3(0, 0, 1)));
+    reflections.assign(1, glm::vec3(0, 0, 1));
     radii.assign(1, 0.0f);
     triangles.clear();
     // Circles 1 … rings − 1 uniformly in α up to the outermost pixel centre; circle `rings` on the rim.
@@ -375,7 +378,9 @@ struct DiscMesh {
       for (int j = 0; j < sectors; ++j) {
         const double phi = 2.0 * std::numbers::pi * j / sectors;
         const glm::vec3 n(s * static_cast<float>(std::cos(phi)), s * static_cast<float>(std::sin(phi)), c);
-        normals.push_back(rim.shade(n));
+        points.emplace_back(rim.shade(n));
+        const glm::vec3& shaded = points.back().n;
+        reflections.push_back(2.0f * shaded.z * shaded - glm::vec3(0, 0, 1));
         positions.push_back(i == rings ? glm::vec2(n) * rim.push : glm::vec2(n));
       }
       radii.push_back(glm::length(positions.back()));
@@ -464,24 +469,22 @@ struct FastSphereMap::Impl {
   LightMesh light_share(const Brdf& brdf, const SphereLight& light, std::vector<Rgb>& values, int map_size) const {
     const RingFrame frame = ring_frame(light_direction(light));
     const float theta_t = last_ring_angle(frame);
-    values.assign(disc.normals.size(), Rgb(0.0f));
+    values.assign(disc.points.size(), Rgb(0.0f));
     if (theta_t <= 1e-4f) return {};
     const float cap = options.lobe_extent * width;
     const bool whole = cap >= theta_t;
-    const std::span<const SphereLight> one(&light, 1);
     if (!whole) {
       const float cos_start = std::cos(kBlendStart * cap), cos_cap = std::cos(cap);
       for (std::size_t v = 0; v < values.size(); ++v) {
-        const glm::vec3& n = disc.normals[v];
-        const glm::vec3 r = 2.0f * n.z * n - glm::vec3(0, 0, 1);  // the reflected view ray: θ is its angle to l
-        const float c = glm::dot(r, frame.l);
-        if (c >= cos_start || glm::dot(n, incidence(light, n).direction) <= 0.0f) continue;  // s = 0, or unlit
+        const float c = glm::dot(disc.reflections[v], frame.l);  // cos θ
+        if (c >= cos_start) continue;  // s = 0
+        const Rgb f = sphere_radiance(brdf, light, disc.points[v]);  // 0 where unlit
         float beta = 1.0f;
         if (c > cos_cap) {
           const float t = (cap - std::acos(c)) / ((1.0f - kBlendStart) * cap);  // 1 at the start, 0 at the cap
           beta = 1.0f - t * t * (3.0f - 2.0f * t);
         }
-        values[v] = sphere_radiance(brdf, one, n) * beta;
+        values[v] = f * beta;
       }
     }
     const RingPlan plan = whole ? RingPlan{theta_t, std::max(1, options.rings), false, options.min_segments, 0.0f}
@@ -490,8 +493,7 @@ struct FastSphereMap::Impl {
     std::size_t outer = 0;
     LightMesh mesh = ring_mesh(brdf, light, frame, plan, width, map_size, options, &outer);
     if (whole) return mesh;
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
-      mesh.radiance[v] = v >= outer ? Rgb(0.0f) : mesh.radiance[v] - disc.interpolate(values, mesh.positions[v]);
+    for (std::size_t v = 0; v < outer; ++v) mesh.radiance[v] -= disc.interpolate(values, mesh.positions[v]);
     return mesh;
   }
 };

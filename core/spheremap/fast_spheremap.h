@@ -34,7 +34,7 @@
 //   for equal Gouraud error across rings (density ∝ √|f″| of a model lobe) and get the segments their chords'
 //   sagitta needs (many where the lobe falls steeply, few at the peak and in the tail). A light whose lobe would
 //   reach its terminator (behind the sphere, lighting a crescent) keeps its whole mesh and puts nothing into the
-//   disc mesh. Ten lights at 256²: 164 000 fragments instead of 314 000, 3 700 triangles instead of 10 900.
+//   disc mesh. Ten lights at 256²: 164 000 fragments instead of 314 000, 3 600 triangles instead of 10 900.
 // Known limits (tests/spheremap): a few pixels at the two corners where the terminator meets the rim stay
 // unlit (their radiance is ≈ 0), and for lights well behind the sphere, whose rings all pass close to R = −V
 // where the map onto the disc is singular, a few per cent of the lit crescent is covered twice.
@@ -61,12 +61,12 @@ struct SphereMapMeshOptions {
   // lobe has ended (fallen to 1 % of its height) at lobe_extent widths: not for a long GGX tail like the coat's.
   enum class Path { kAuto, kShared, kPerLight };
   Path path = Path::kAuto;
-  int disc_rings = 12;       // circles of the disc mesh, the rim included
-  int disc_sectors = 32;     // vertices on each circle
+  int disc_rings = 10;       // circles of the disc mesh, the rim included
+  int disc_sectors = 24;     // vertices on each circle
   float lobe_extent = 3.0f;  // lobe meshes reach θ = lobe_extent · the BRDF's lobe width
   int lobe_rings = 8;        // rings of a lobe mesh that stops short of the terminator
   int lobe_min_segments = 8;    // vertices on its shortest ring
-  float lobe_chord_error = 0.005f;  // chords along its rings err by at most this share of the peak
+  float lobe_chord_error = 0.0045f;  // chords along its rings err by at most this share of the peak
 };
 
 // One light's mesh in disc coordinates, with the radiance its vertices were shaded with.

@@ -62,19 +62,24 @@ Incidence incidence(const SphereLight& light, const glm::vec3& n) {
   return {to_light / d, light.colour * (light.intensity / attenuation)};
 }
 
-Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const glm::vec3& n) {
-  glm::vec3 t, b;
+SpherePoint::SpherePoint(const glm::vec3& normal) : n(normal) {
   tangent_frame(n, t, b);
   const glm::vec3 view(0, 0, 1);
-  const glm::vec3 wo(glm::dot(view, t), glm::dot(view, b), glm::dot(view, n));
+  wo = glm::vec3(glm::dot(view, t), glm::dot(view, b), glm::dot(view, n));
+}
+
+Rgb sphere_radiance(const Brdf& brdf, const SphereLight& light, const SpherePoint& p) {
+  const Incidence in = incidence(light, p.n);
+  const float cosine = glm::dot(p.n, in.direction);
+  if (cosine <= 0.0f) return Rgb(0.0f);
+  const glm::vec3 wi(glm::dot(in.direction, p.t), glm::dot(in.direction, p.b), cosine);
+  return brdf.eval(wi, p.wo) * in.irradiance * cosine;
+}
+
+Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const glm::vec3& n) {
+  const SpherePoint point(n);
   Rgb sum(0.0f);
-  for (const SphereLight& light : lights) {
-    const Incidence in = incidence(light, n);
-    const float cosine = glm::dot(n, in.direction);
-    if (cosine <= 0.0f) continue;
-    const glm::vec3 wi(glm::dot(in.direction, t), glm::dot(in.direction, b), cosine);
-    sum += brdf.eval(wi, wo) * in.irradiance * cosine;
-  }
+  for (const SphereLight& light : lights) sum += sphere_radiance(brdf, light, point);
   return sum;
 }
 

@@ -57,6 +57,15 @@ Incidence incidence(const SphereLight& light, const glm::vec3& n);
 // L(V) of §3.2 at the sphere point with normal n (eye space).
 Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const glm::vec3& n);
 
+// A sphere point with the local shading frame in which sphere_radiance evaluates the BRDF (tangent t, bitangent
+// b, the view direction wo in that frame): worked out once, it serves every light.
+struct SpherePoint {
+  glm::vec3 n, t, b, wo;
+  explicit SpherePoint(const glm::vec3& normal);
+};
+// One light's term of L(V) at the point: sphere_radiance's, bit for bit.
+Rgb sphere_radiance(const Brdf& brdf, const SphereLight& light, const SpherePoint& point);
+
 // Disc position (x, y) of a pixel centre, for a size×size map with rows top-down.
 inline glm::vec2 disc_position(int x, int y, int size) {
   const float s = static_cast<float>(size);
