@@ -1,6 +1,7 @@
 #include "core/nashiji/flake_field.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -19,6 +20,21 @@ glm::vec2 footprint_half_extent(const Flake& f) {
   const glm::vec3 e = f.half_axes;
   return {std::abs(axes[0].x) * e.x + std::abs(axes[1].x) * e.y + std::abs(axes[2].x) * e.z,
           std::abs(axes[0].y) * e.x + std::abs(axes[1].y) * e.y + std::abs(axes[2].y) * e.z};
+}
+
+simd::f32x4 load(const float* p) {
+  simd::f32x4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Bit k set where lane k of a comparison result is set.
+unsigned lane_bits(simd::i32x4 mask) {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(_mm_movemask_ps(reinterpret_cast<__m128>(mask)));
+#else
+  return (mask[0] ? 1u : 0u) | (mask[1] ? 2u : 0u) | (mask[2] ? 4u : 0u) | (mask[3] ? 8u : 0u);
+#endif
 }
 
 }  // namespace
@@ -46,6 +62,7 @@ FlakeField::FlakeField(std::vector<Flake> flakes, std::span<const FlakeShape> sh
   origin_ = lo;
   nx_ = std::max(1, static_cast<int>(std::ceil(span.x * inv_cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(span.y * inv_cell_)));
+  corner_ = origin_ + glm::vec2(static_cast<float>(nx_), static_cast<float>(ny_)) * cell_;
 
   auto cells_of = [&](const Flake& f, auto&& visit) {
     const glm::vec2 half = footprint_half_extent(f);
@@ -102,6 +119,15 @@ FlakeField::FlakeField(std::vector<Flake> flakes, std::span<const FlakeShape> sh
       b.z_high = std::max(b.z_high, f.centre.z + height[i]);
     }
   }
+  // A little wider than the flakes' boxes, so that a hit found at the slab's edge by another float rounding
+  // of the same point is never outside the walk.
+  const float pad = 1e-3f * cell_;
+  z_low_ = std::numeric_limits<float>::max();
+  z_high_ = std::numeric_limits<float>::lowest();
+  for (std::size_t i = 0; i < flakes_.size(); ++i) {
+    z_low_ = std::min(z_low_, flakes_[i].centre.z - height[i] - pad);
+    z_high_ = std::max(z_high_, flakes_[i].centre.z + height[i] + pad);
+  }
 }
 
 std::size_t FlakeField::memory_bytes() const {
@@ -123,40 +149,43 @@ bool FlakeField::test_exact(std::uint32_t index, const glm::vec3& origin, const 
   return true;
 }
 
+struct FlakeField::RayLanes {
+  simd::f32x4 ox, oy, oz, dx, dy, dz;
+  explicit RayLanes(const glm::vec3& o, const glm::vec3& d)
+      : ox{o.x, o.x, o.x, o.x}, oy{o.y, o.y, o.y, o.y}, oz{o.z, o.z, o.z, o.z}, dx{d.x, d.x, d.x, d.x},
+        dy{d.y, d.y, d.y, d.y}, dz{d.z, d.z, d.z, d.z} {}
+};
+
 template <bool kAny>
-bool FlakeField::test_block(const Block& b, const glm::vec3& origin, const glm::vec3& direction, float t_min,
-                            float& best, FlakeFieldHit& hit) const {
+bool FlakeField::test_block_exact(const Block& b, const glm::vec3& origin, const glm::vec3& direction, float t_min,
+                                  float& best, FlakeFieldHit& hit) const {
+  bool found = false;
+  for (int k = 0; k < 4; ++k) {
+    FlakeFieldHit h;
+    if (b.index[k] == std::numeric_limits<std::uint32_t>::max()) continue;
+    if (test_exact(b.index[k], origin, direction, t_min, best, h) &&
+        (h.t < best || (h.t == best && h.flake < hit.flake) || !found)) {
+      if constexpr (kAny) return true;
+      best = h.t;
+      hit = h;
+      found = true;
+    }
+  }
+  return found;
+}
+
+template <bool kAny>
+inline bool FlakeField::test_block(const Block& b, const RayLanes& ray, float t_min, float& best,
+                                   FlakeFieldHit& hit) const {
   using simd::f32x4;
   using simd::i32x4;
-  if (exact_) {
-    bool found = false;
-    for (int k = 0; k < 4; ++k) {
-      FlakeFieldHit h;
-      if (b.index[k] == std::numeric_limits<std::uint32_t>::max()) continue;
-      if (test_exact(b.index[k], origin, direction, t_min, best, h) &&
-          (h.t < best || (h.t == best && h.flake < hit.flake) || !found)) {
-        if constexpr (kAny) return true;
-        best = h.t;
-        hit = h;
-        found = true;
-      }
-    }
-    return found;
-  }
-  auto load = [](const float* p) {
-    f32x4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  };
-  const f32x4 ox = f32x4{} + origin.x, oy = f32x4{} + origin.y, oz = f32x4{} + origin.z;
-  const f32x4 dx = f32x4{} + direction.x, dy = f32x4{} + direction.y, dz = f32x4{} + direction.z;
   const f32x4 nx = load(b.nx), ny = load(b.ny), nz = load(b.nz);
-  const f32x4 cx = load(b.cx) - ox, cy = load(b.cy) - oy, cz = load(b.cz) - oz;
-  const f32x4 denominator = dx * nx + dy * ny + dz * nz;
+  const f32x4 cx = load(b.cx) - ray.ox, cy = load(b.cy) - ray.oy, cz = load(b.cz) - ray.oz;
+  const f32x4 denominator = ray.dx * nx + ray.dy * ny + ray.dz * nz;
   const f32x4 t = (cx * nx + cy * ny + cz * nz) / denominator;  // empty lanes: 0/0, NaN, never valid
   const i32x4 valid = (t > t_min) & (t <= best);
   if (!simd::any(valid)) return false;
-  const f32x4 px = t * dx - cx, py = t * dy - cy, pz = t * dz - cz;
+  const f32x4 px = t * ray.dx - cx, py = t * ray.dy - cy, pz = t * ray.dz - cz;
   const f32x4 x = px * load(b.ux) + py * load(b.uy) + pz * load(b.uz);
   const f32x4 y = px * load(b.vx) + py * load(b.vy) + pz * load(b.vz);
   const f32x4 x2 = x * x, y2 = y * y, r2 = x2 + y2;
@@ -167,10 +196,14 @@ bool FlakeField::test_block(const Block& b, const glm::vec3& origin, const glm::
   const i32x4 square_like = exponent >= 2.0f;
   const i32x4 sure = valid & in_square & square_like & (r2 <= 1.0f);
   const i32x4 unsure = valid & in_square & ((square_like & (r2 > 1.0f)) | (~square_like & (r2 <= 1.0f)));
+  const unsigned unsure_lanes = lane_bits(unsure);
   bool found = false;
-  for (int k = 0; k < 4; ++k) {
-    if (!(sure[k] || unsure[k])) continue;
-    if (unsure[k] && std::pow(std::abs(x[k]), exponent[k]) + std::pow(std::abs(y[k]), exponent[k]) > 1.0f) continue;
+  // Only the lanes that may be hits, in lane order (the tie rule below depends on it).
+  for (unsigned lanes = lane_bits(sure | unsure); lanes != 0; lanes &= lanes - 1) {
+    const int k = std::countr_zero(lanes);
+    if ((unsure_lanes >> k & 1u) &&
+        std::pow(std::abs(x[k]), exponent[k]) + std::pow(std::abs(y[k]), exponent[k]) > 1.0f)
+      continue;
     if constexpr (kAny) return true;
     // The same t from two flakes: the one given first wins, whatever block or cell it is found in.
     if (t[k] < best || (t[k] == best && (!found || b.index[k] < hit.flake))) {
@@ -187,56 +220,73 @@ template <bool kAny>
 bool FlakeField::walk(const glm::vec3& origin, const glm::vec3& direction, float t_min, float t_max,
                       FlakeFieldHit* hit) const {
   if (blocks_.empty() || !(t_max > t_min)) return false;
-  // Clip the segment to the grid's rectangle.
+  const float inf = std::numeric_limits<float>::infinity();
+  const glm::vec3 inverse(direction.x != 0.0f ? 1.0f / direction.x : inf,
+                          direction.y != 0.0f ? 1.0f / direction.y : inf,
+                          direction.z != 0.0f ? 1.0f / direction.z : inf);
+  // Clip the segment to the grid's box: its rectangle on the surface and the heights the flakes span. Hits
+  // are accepted up to the rectangle's exit (t1), but the walk only visits the cells where the ray is at the
+  // flakes' heights (w0 to w1): the varnish above the flakes and the clear lacquer under the lowest hold none.
   float t0 = t_min, t1 = t_max;
-  const float bounds[2][2] = {{origin_.x, origin_.x + static_cast<float>(nx_) * cell_},
-                              {origin_.y, origin_.y + static_cast<float>(ny_) * cell_}};
+  const float bounds[2][2] = {{origin_.x, corner_.x}, {origin_.y, corner_.y}};
   for (int axis = 0; axis < 2; ++axis) {
-    const float o = origin[axis], d = direction[axis];
-    if (d == 0.0f) {
+    const float o = origin[axis];
+    if (direction[axis] == 0.0f) {
       if (o < bounds[axis][0] || o > bounds[axis][1]) return false;
       continue;
     }
-    float a = (bounds[axis][0] - o) / d, b = (bounds[axis][1] - o) / d;
+    float a = (bounds[axis][0] - o) * inverse[axis], b = (bounds[axis][1] - o) * inverse[axis];
     if (a > b) std::swap(a, b);
     t0 = std::max(t0, a);
     t1 = std::min(t1, b);
   }
   if (t0 > t1) return false;
-  // Amanatides & Woo's walk over the cells the segment's shadow on the surface crosses.
-  const glm::vec2 start = (glm::vec2(origin + t0 * direction) - origin_) * inv_cell_;
-  int ix = std::clamp(static_cast<int>(std::floor(start.x)), 0, nx_ - 1);
-  int iy = std::clamp(static_cast<int>(std::floor(start.y)), 0, ny_ - 1);
+  float w0 = t0, w1 = t1;
+  if (direction.z == 0.0f) {
+    if (origin.z < z_low_ || origin.z > z_high_) return false;
+  } else {
+    float a = (z_low_ - origin.z) * inverse.z, b = (z_high_ - origin.z) * inverse.z;
+    if (a > b) std::swap(a, b);
+    w0 = std::max(w0, a);
+    w1 = std::min(w1, b);
+    if (w0 > w1) return false;
+  }
+  // Amanatides & Woo's walk over the cells the segment's shadow on the surface crosses. The start lies in the
+  // grid's rectangle (but for rounding), so truncation clamped to the grid is its floor.
+  const glm::vec2 start = (glm::vec2(origin + w0 * direction) - origin_) * inv_cell_;
+  int ix = std::clamp(static_cast<int>(start.x), 0, nx_ - 1);
+  int iy = std::clamp(static_cast<int>(start.y), 0, ny_ - 1);
   const int step_x = direction.x > 0.0f ? 1 : -1, step_y = direction.y > 0.0f ? 1 : -1;
-  const float inf = std::numeric_limits<float>::infinity();
-  const float delta_x = direction.x != 0.0f ? cell_ / std::abs(direction.x) : inf;
-  const float delta_y = direction.y != 0.0f ? cell_ / std::abs(direction.y) : inf;
+  const float delta_x = cell_ * std::abs(inverse.x), delta_y = cell_ * std::abs(inverse.y);
   auto boundary = [&](int axis, int i, int step) {
     const float edge = (axis == 0 ? origin_.x : origin_.y) + static_cast<float>(i + (step > 0 ? 1 : 0)) * cell_;
-    return direction[axis] != 0.0f ? (edge - origin[axis]) / direction[axis] : inf;
+    return direction[axis] != 0.0f ? (edge - origin[axis]) * inverse[axis] : inf;
   };
   float next_x = boundary(0, ix, step_x), next_y = boundary(1, iy, step_y);
+  const RayLanes lanes(origin, direction);
   float best = t1;
   bool found = false;
   FlakeFieldHit scratch;
   FlakeFieldHit& out = hit ? *hit : scratch;
-  float entry = t0;
+  float entry = w0;
   for (;;) {
     const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
     const float exit = std::min(next_x, next_y);
-    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+    // The heights the ray passes at inside this cell, up to the nearest hit so far.
+    const float za = origin.z + entry * direction.z;
+    float zb = origin.z + std::min(exit, best) * direction.z;
+    for (std::uint32_t k = cell_start_[c], end = cell_start_[c + 1]; k < end; ++k) {
       const Block& b = blocks_[k];
-      // The heights the ray passes at inside this cell, up to the nearest hit so far.
-      const float za = origin.z + entry * direction.z, zb = origin.z + std::min(exit, best) * direction.z;
-      const float z_low = std::min(za, zb), z_high = std::max(za, zb);
-      if (b.z_high < z_low) break;  // every later block lies lower still
-      if (b.z_low > z_high) continue;
-      if (test_block<kAny>(b, origin, direction, t_min, best, out)) {
+      if (b.z_high < std::min(za, zb)) break;  // every later block lies lower still
+      if (b.z_low > std::max(za, zb)) continue;
+      if (exact_ ? test_block_exact<kAny>(b, origin, direction, t_min, best, out)
+                 : test_block<kAny>(b, lanes, t_min, best, out)) {
         if constexpr (kAny) return true;
         found = true;
+        zb = origin.z + std::min(exit, best) * direction.z;
       }
     }
-    if (exit >= best || exit >= t1) break;  // a later cell's hits lie beyond this cell's exit
+    if (exit >= best || exit >= w1) break;  // a later cell's hits lie beyond this cell's exit
     entry = exit;
     if (next_x < next_y) {
       ix += step_x;

@@ -5,8 +5,9 @@
 // it travels at most ~0.9 × the slab's thickness sideways: it meets the flakes of a handful of neighbouring
 // places on the surface, never a tree's worth of boxes. So the index is a uniform grid over the surface (x, y of
 // the slab frame, flake.h) whose cells are about a flake wide; each cell lists every flake whose footprint
-// overlaps it, and a ray walks the cells under its path (a 2-D DDA) from where it enters the slab to where it
-// leaves, testing the cells' flakes and stopping as soon as the next cell starts beyond the nearest hit.
+// overlaps it, and a ray walks the cells under its path (a 2-D DDA) from where it comes down (or up) to the
+// heights the flakes span to where it leaves them — not through the clear varnish above the flakes — testing the
+// cells' flakes and stopping as soon as the next cell starts beyond the nearest hit.
 //
 // Flakes are tested as thin platelets (superellipsoid.h's intersect_platelet: one plane and one inside test),
 // four at a time — each cell keeps its flakes in blocks of four lanes, every quantity of the test precomputed,
@@ -63,12 +64,16 @@ class FlakeField {
     Alloy alloy[4];
     float pad;
   };
+  struct RayLanes;  // a ray's origin and direction, each coordinate in all four lanes (flake_field.cpp)
   template <bool kAny>
   bool walk(const glm::vec3& origin, const glm::vec3& direction, float t_min, float t_max, FlakeFieldHit* hit) const;
-  // The nearest hit among a block's flakes in (t_min, best]; updates best and hit.
+  // The nearest hit among a block's flakes in (t_min, best]; updates best and hit: platelets four at a time,
+  // or the exact superellipsoids one by one.
   template <bool kAny>
-  bool test_block(const Block& b, const glm::vec3& origin, const glm::vec3& direction, float t_min, float& best,
-                  FlakeFieldHit& hit) const;
+  bool test_block(const Block& b, const RayLanes& ray, float t_min, float& best, FlakeFieldHit& hit) const;
+  template <bool kAny>
+  bool test_block_exact(const Block& b, const glm::vec3& origin, const glm::vec3& direction, float t_min, float& best,
+                        FlakeFieldHit& hit) const;
   bool test_exact(std::uint32_t index, const glm::vec3& origin, const glm::vec3& direction, float t_min, float t_max,
                   FlakeFieldHit& hit) const;
 
@@ -76,8 +81,9 @@ class FlakeField {
   std::vector<FlakeShape> shapes_;
   std::vector<Block> blocks_;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c's blocks are blocks_[cell_start_[c] … [c + 1])
-  glm::vec2 origin_{0.0f};  // the grid's lower corner
+  glm::vec2 origin_{0.0f}, corner_{0.0f};  // the grid's lower and upper corners
   float cell_ = 1.0f, inv_cell_ = 1.0f;
+  float z_low_ = 0.0f, z_high_ = 0.0f;  // the heights all flakes span: a walk goes only where the ray is in them
   int nx_ = 0, ny_ = 0;
   bool exact_ = false;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -9,6 +10,7 @@
 #include "core/brdf/clear_coat.h"
 #include "core/image/colour.h"
 #include "core/nashiji/distribution.h"
+#include "core/raster/simd.h"
 #include "core/raytrace/camera.h"
 
 namespace urushi {
@@ -71,6 +73,60 @@ Rgb flake_brdf(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v, const
   return f * (d * beckmann_g1(nl, roughness) * beckmann_g1(nv, roughness) / (4.0f * nl * nv));
 }
 
+// e^x per lane for −87 ≤ x ≤ 0 (Beer–Lambert: x = −optical depth), Cephes' expf: x = n ln 2 + r with
+// |r| ≤ ln 2 / 2, e^r ≈ 1 + r + r²·P(r) with P its degree-5 minimax polynomial, 2^n put into the exponent's
+// bits. Within 1 ulp of glibc's expf at every float of [−87, 0], four lanes (a path's R, G, B) for the price
+// of one call; below −87 it gives e^−87 ≈ 1.6e-38, not 0 — black either way.
+simd::f32x4 exp_lanes(simd::f32x4 x) {
+  using simd::f32x4;
+  x = x > -87.0f ? x : f32x4{} - 87.0f;
+  const simd::i32x4 n = simd::floor_to_int(x * std::numbers::log2e_v<float> + 0.5f);
+  const f32x4 fn = __builtin_convertvector(n, f32x4);
+  const f32x4 r = x - fn * 0.693359375f + fn * 2.12194440e-4f;  // ln 2 in two parts: n ln 2 exact
+  f32x4 y = r * 1.9875691500e-4f + 1.3981999507e-3f;
+  y = y * r + 8.3334519073e-3f;
+  y = y * r + 4.1665795894e-2f;
+  y = y * r + 1.6666665459e-1f;
+  y = y * r + 5.0000001201e-1f;
+  y = y * (r * r) + r + 1.0f;
+  const simd::i32x4 two_n = (n + 127) << 23;
+  f32x4 scale;
+  std::memcpy(&scale, &two_n, sizeof scale);
+  return y * scale;
+}
+
+// The varnish's glossy reflection of a light: core/brdf/clear_coat.h's BRDF — GGX with Smith shadowing and
+// Schlick's Fresnel (Walter et al. 2007, eqs. 33 and 34) — written out here, where it is evaluated for every
+// light at every pixel, instead of through the general Cook–Torrance's virtual call and switches.
+struct VarnishGloss {
+  float alpha2 = 0.0f, f0 = 0.0f, strength = 0.0f;
+
+  explicit VarnishGloss(const ClearCoat& coat) : alpha2(coat.roughness * coat.roughness), strength(coat.strength) {
+    const float r = (coat.ior - 1.0f) / (coat.ior + 1.0f);
+    f0 = r * r;
+  }
+  // Smith's masking for GGX at cos θ > 0: G1 = 2 / (1 + √(1 + α² tan² θ)).
+  float g1(float cos_theta) const {
+    const float c2 = cos_theta * cos_theta;
+    return 2.0f / (1.0f + std::sqrt(1.0f + alpha2 * std::max(0.0f, 1.0f - c2) / c2));
+  }
+  // f_r(l, v)·cos θ_l for l and v above the surface, with G1(l) and G1(v) given (a directional light's and the
+  // view's are shared by many evaluations): F(l·h) D(h) G1(l) G1(v) / (4 cos θ_v).
+  float reflected(const glm::vec3& l, const glm::vec3& v, float g1_l, float g1_v) const {
+    const glm::vec3 sum = l + v;
+    const float length = glm::length(sum);
+    if (length <= 1e-7f) return 0.0f;
+    // D(h) = α² / (π (cos² θ_h (α² − 1) + 1)²) is ill-conditioned at its peak, where the bracket nears α²: cos θ_h
+    // is rounded as the general BRDF rounds it, so that the two agree.
+    const float cos_h = sum.z / length, cos_lh = std::clamp(glm::dot(l, sum) / length, 0.0f, 1.0f);
+    const float m = 1.0f - cos_lh, fresnel = f0 + (1.0f - f0) * (m * m * m * m * m);
+    const float k = cos_h * cos_h * (alpha2 - 1.0f) + 1.0f, d = alpha2 * std::numbers::inv_pi_v<float> / (k * k);
+    return strength * fresnel * d * g1_l * g1_v / (4.0f * v.z);
+  }
+};
+
+simd::f32x4 lanes(const glm::vec3& v) { return simd::f32x4{v.x, v.y, v.z, 0.0f}; }
+
 RgbaF sample_motif(const ImageRgbaF& image, float u, float v) {
   const float x = std::clamp(u, 0.0f, 1.0f) * static_cast<float>(image.width()) - 0.5f;
   const float y = (1.0f - std::clamp(v, 0.0f, 1.0f)) * static_cast<float>(image.height()) - 0.5f;
@@ -94,29 +150,41 @@ struct NashijiTracer::Impl {
   std::unique_ptr<FlakeField> field;
   glm::mat4 room_to_slab{1.0f};
   float top = 0.0f;  // the coat's surface height
-  float ior = 1.5f;
-  BrdfPtr coat_brdf;
+  float ior = 1.5f, inv_ior = 1.0f / 1.5f;
+  float cos_critical = 0.0f;  // inside the coat, of the steepest ray that gets out: √(1 − 1/n²)
+  VarnishGloss gloss{ClearCoat{}};
   struct Band {
     float z0, z1;
-    glm::vec3 sigma;
+    simd::f32x4 sigma;  // R, G, B, 0
   };
   std::vector<Band> bands;  // every layer and the varnish, bottom up
   float hemispherical_transmittance = 1.0f;
 
-  // What a directional light gives every point (point lights are worked out per point): its direction outside
-  // and inside the coat, and its irradiance inside normal to the refracted beam, T·E·cos θ / cos θ'.
+  // What a light gives a point inside the coat: its direction outside and inside, and its irradiance inside
+  // normal to the refracted beam, T·E·cos θ / cos θ'.
   struct LightIn {
     glm::vec3 l, l_in;
     Rgb e_in;
   };
-  std::vector<LightIn> directional;
+  // A directional light is the same at every point (point lights are worked out per point): inside the coat,
+  // and on its surface, where the varnish's gloss takes the light's G1.
+  struct Directional {
+    LightIn in;
+    float g1 = 0.0f;
+  };
+  std::vector<Directional> directional;  // one per light, used for the directional ones
 
   // Σ σ·(height of each band between z and the surface): the optical depth of a vertical path from z up; a
   // path at cos θ to the normal has τ / cos θ.
-  glm::vec3 optical_depth_up(float z) const {
-    glm::vec3 tau(0.0f);
+  simd::f32x4 optical_depth_up(float z) const {
+    simd::f32x4 tau{};
     for (const Band& b : bands) tau += b.sigma * std::max(0.0f, b.z1 - std::max(b.z0, z));
     return tau;
+  }
+  // Beer–Lambert: what is left of light after a path `length` times as long as the vertical one of depth τ.
+  static Rgb transmittance(simd::f32x4 tau, float length) {
+    const simd::f32x4 t = exp_lanes(-(tau * length));
+    return {t[0], t[1], t[2]};
   }
 
   // Where a light is seen from q, outside the coat, and its irradiance there (a point light's falloff applied).
@@ -131,7 +199,7 @@ struct NashijiTracer::Impl {
   LightIn light_at(const TraceLight& light, const glm::vec3& q) const {
     const auto [l, e] = seen_from(light, q);
     if (l.z <= 0.0f) return {l, glm::vec3(0.0f, 0.0f, -1.0f), Rgb(0.0f)};  // below the panel's horizon
-    const glm::vec3 l_in = -glm::refract(-l, glm::vec3(0.0f, 0.0f, 1.0f), 1.0f / ior);
+    const glm::vec3 l_in = -glm::refract(-l, glm::vec3(0.0f, 0.0f, 1.0f), inv_ior);
     return {l, l_in, e * ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z)};
   }
 
@@ -143,14 +211,40 @@ struct NashijiTracer::Impl {
       if (l.kind == TraceLight::Kind::kPoint) l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
       else l.direction = glm::normalize(to_slab * l.direction);
       lights.push_back(l);
-      directional.push_back(l.kind == TraceLight::Kind::kPoint ? LightIn{} : light_at(l, glm::vec3(0.0f)));
+      if (l.kind == TraceLight::Kind::kPoint) directional.push_back({});
+      else directional.push_back({light_at(l, glm::vec3(0.0f)), l.direction.z > 0.0f ? gloss.g1(l.direction.z) : 0.0f});
     }
   }
 
-  Rgb shade(const Ray& room_ray) const {
-    const glm::vec3 o = glm::vec3(room_to_slab * glm::vec4(room_ray.origin, 1.0f));
-    // The camera's rays are unit length and the placement is rigid: the direction needs no normalising.
-    const glm::vec3 d = glm::mat3(room_to_slab) * room_ray.direction;
+  // The varnish's own glossy reflection of light i at the surface point p, seen from v (with its G1).
+  Rgb varnish_reflection(std::size_t i, const glm::vec3& p, const glm::vec3& v, float g1_v) const {
+    const TraceLight& light = lights[i];
+    const auto [l, e] = seen_from(light, p);
+    if (!(l.z > 0.0f)) return Rgb(0.0f);
+    const float g1_l = light.kind == TraceLight::Kind::kPoint ? gloss.g1(l.z) : directional[i].g1;
+    return gloss.reflected(l, v, g1_l, g1_v) * e;
+  }
+
+  // Only the pixels the panel's top can cover are traced: the window box of its four corners, one pixel wider
+  // for the samples' spread (all of the picture when a corner lies behind the eye).
+  PixelRect window_box(const glm::mat4& view, const glm::mat4& projection, int width, int height) const {
+    const glm::mat4 to_clip = projection * view * panel.placement;
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (const glm::vec2 c : {glm::vec2(0.0f), glm::vec2(panel.size_m.x, 0.0), glm::vec2(0.0, panel.size_m.y),
+                              glm::vec2(panel.size_m)}) {
+      const glm::vec4 clip = to_clip * glm::vec4(c.x, c.y, top, 1.0f);
+      if (!(clip.w > 1e-6f)) return {0, 0, width, height};
+      const glm::vec2 window((clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width),
+                             (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height));
+      lo = glm::min(lo, window);
+      hi = glm::max(hi, window);
+    }
+    return {std::clamp(static_cast<int>(std::floor(lo.x)) - 1, 0, width), std::clamp(static_cast<int>(std::floor(lo.y)) - 1, 0, height),
+            std::clamp(static_cast<int>(std::ceil(hi.x)) + 1, 0, width), std::clamp(static_cast<int>(std::ceil(hi.y)) + 1, 0, height)};
+  }
+
+  // The radiance along the camera ray o + t·d (slab frame, d unit), or −1 where it misses the panel.
+  Rgb shade(const glm::vec3& o, const glm::vec3& d) const {
     if (!(d.z < 0.0f) || o.z < top) return Rgb(-1.0f);  // seen from below or from inside: not the panel
     const float t_top = (top - o.z) / d.z;
     const glm::vec3 p = o + t_top * d;
@@ -160,21 +254,18 @@ struct NashijiTracer::Impl {
     const float f_v = dielectric_fresnel(v.z, ior), t_v = 1.0f - f_v;
     Rgb radiance = f_v * options.ambient;
     // The varnish's own glossy reflection of the lights, on top of everything.
-    if (coat_brdf)
-      for (const TraceLight& light : lights) {
-        const auto [l, e] = seen_from(light, p);
-        if (l.z > 0.0f) radiance += coat_brdf->eval(l, v) * e * l.z;
-      }
+    const float g1_v = gloss.g1(v.z);
+    for (std::size_t i = 0; i < lights.size(); ++i) radiance += varnish_reflection(i, p, v, g1_v);
 
     // Into the coat.
-    const glm::vec3 inside = glm::refract(d, glm::vec3(0.0f, 0.0f, 1.0f), 1.0f / ior);
+    const glm::vec3 inside = glm::refract(d, glm::vec3(0.0f, 0.0f, 1.0f), inv_ior);
     const glm::vec3 v_in = -inside;
     const float t_ground = top / -inside.z;
     FlakeFieldHit hit;
     const bool on_flake = field->intersect(p, inside, 0.0f, t_ground, hit);
     const glm::vec3 q = p + (on_flake ? hit.t : t_ground) * inside;
     const glm::vec3 n = on_flake ? hit.normal : glm::vec3(0.0f, 0.0f, 1.0f);
-    const glm::vec3 tau = optical_depth_up(q.z);
+    const simd::f32x4 tau = optical_depth_up(q.z);
     const float up_v = 1.0f / std::max(v_in.z, 1e-4f);
     const float view_scale = t_v / (ior * ior);
     const Rgb f0 = on_flake ? alloy_f0(hit.alloy) : Rgb(0.0f);
@@ -184,9 +275,10 @@ struct NashijiTracer::Impl {
                                         q.y / static_cast<float>(panel.size_m.y)).a, 0.0f, 1.0f);
     const Rgb ground = panel.coat.ground_colour;
     const float offset = 1e-3f * field->cell_size();
+    auto visible = [](const Rgb& c) { return std::max({c.r, c.g, c.b}) >= kInvisibleRadiance; };
 
     for (std::size_t i = 0; i < lights.size(); ++i) {
-      const LightIn in = lights[i].kind == TraceLight::Kind::kPoint ? light_at(lights[i], q) : directional[i];
+      const LightIn in = lights[i].kind == TraceLight::Kind::kPoint ? light_at(lights[i], q) : directional[i].in;
       const float cos_n = glm::dot(n, in.l_in);
       if (cos_n <= 0.0f || in.e_in == Rgb(0.0f)) continue;
       Rgb f;
@@ -197,10 +289,13 @@ struct NashijiTracer::Impl {
         f = (1.0f - p_metal) * ground / kPi;
         if (p_metal > 0.0f && panel.motif_metal) f += p_metal * panel.motif_metal->eval(in.l_in, v_in);
       }
-      const Rgb contribution = view_scale * glm::exp(-tau * (up_v + 1.0f / in.l_in.z)) * f * in.e_in * cos_n;
       // A flake turned away from this light's mirror direction sends back nothing the screen could show: no
-      // need to ask whether another flake shades it (most flakes, for most lights: this is most shadow rays).
-      if (std::max({contribution.r, contribution.g, contribution.b}) < kInvisibleRadiance) continue;
+      // need to ask whether another flake shades it (most flakes, for most lights: this is most shadow rays),
+      // nor, if that is so before the coat's absorption (e^−τ ≤ 1), to work the absorption out.
+      const Rgb unabsorbed = view_scale * f * in.e_in * cos_n;
+      if (!visible(unabsorbed)) continue;
+      const Rgb contribution = unabsorbed * transmittance(tau, up_v + 1.0f / in.l_in.z);
+      if (!visible(contribution)) continue;
       if (field->occluded(q + offset * n, in.l_in, 0.0f, (top - q.z) / in.l_in.z)) continue;  // a flake in the way
       radiance += contribution;
     }
@@ -209,15 +304,15 @@ struct NashijiTracer::Impl {
     if (on_flake) {
       const glm::vec3 r = glm::reflect(inside, n);
       const float cos_out_in = r.z;
-      if (cos_out_in > std::sqrt(1.0f - 1.0f / (ior * ior))) {
+      if (cos_out_in > cos_critical) {
         const float cos_out = std::sqrt(std::max(0.0f, 1.0f - ior * ior * (1.0f - cos_out_in * cos_out_in)));
         const float m = 1.0f - std::clamp(glm::dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
         const Rgb f = f0 + (Rgb(1.0f) - f0) * m5;
-        radiance += (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * glm::exp(-tau * (up_v + 1.0f / cos_out_in)) *
+        radiance += (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * transmittance(tau, up_v + 1.0f / cos_out_in) *
                     f * options.ambient;
       }
     } else {
-      radiance += (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * glm::exp(-tau * up_v) * ground *
+      radiance += (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(tau, up_v) * ground *
                   options.ambient;
     }
     return radiance;
@@ -251,16 +346,18 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make_with_flakes(const Nas
   impl->room_to_slab = glm::inverse(panel.placement);
   impl->top = static_cast<float>(coat_thickness_m(panel.coat));
   impl->ior = static_cast<float>(panel.coat.varnish.index_of_refraction);
+  impl->inv_ior = 1.0f / impl->ior;
+  impl->cos_critical = std::sqrt(1.0f - 1.0f / (impl->ior * impl->ior));
   for (std::size_t k = 0; k < panel.coat.layers.size(); ++k) {
     const float z0 = static_cast<float>(layer_bottom_m(panel.coat, k));
-    impl->bands.push_back({z0, z0 + static_cast<float>(panel.coat.layers[k].thickness_m), panel.coat.layers[k].absorption_per_m});
+    impl->bands.push_back({z0, z0 + static_cast<float>(panel.coat.layers[k].thickness_m), lanes(panel.coat.layers[k].absorption_per_m)});
   }
   impl->bands.push_back({static_cast<float>(layer_bottom_m(panel.coat, panel.coat.layers.size())), impl->top,
-                         panel.coat.varnish.absorption_per_m});
-  impl->set_lights(std::move(lights));
+                         lanes(panel.coat.varnish.absorption_per_m)});
   ClearCoat coat;
   coat.ior = impl->ior;
-  impl->coat_brdf = make_clear_coat_brdf(coat);
+  impl->gloss = VarnishGloss(coat);
+  impl->set_lights(std::move(lights));
   const float r = (impl->ior - 1.0f) / (impl->ior + 1.0f), f0 = r * r;
   impl->hemispherical_transmittance = 1.0f - f0 - (1.0f - f0) / 21.0f;
   return std::unique_ptr<NashijiTracer>(new NashijiTracer(std::move(impl)));
@@ -270,35 +367,19 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
                                  ThreadPool& pool, const TileProgress& progress) const {
   const Impl& m = *impl_;
   const RayCamera camera(view, projection, width, height);
-  // Only the pixels the panel's top can cover are traced: the window box of its four corners, one pixel wider
-  // for the samples' spread (all of the picture when a corner lies behind the eye).
-  PixelRect active{0, 0, width, height};
-  const glm::mat4 to_clip = projection * view * m.panel.placement;
-  glm::vec2 lo(1e30f), hi(-1e30f);
-  bool in_front = true;
-  for (const glm::vec2 c : {glm::vec2(0.0f), glm::vec2(m.panel.size_m.x, 0.0), glm::vec2(0.0, m.panel.size_m.y),
-                            glm::vec2(m.panel.size_m)}) {
-    const glm::vec4 clip = to_clip * glm::vec4(c.x, c.y, m.top, 1.0f);
-    if (!(clip.w > 1e-6f)) {
-      in_front = false;
-      break;
-    }
-    const glm::vec2 window((clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width),
-                           (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height));
-    lo = glm::min(lo, window);
-    hi = glm::max(hi, window);
-  }
-  if (in_front)
-    active = {std::clamp(static_cast<int>(std::floor(lo.x)) - 1, 0, width), std::clamp(static_cast<int>(std::floor(lo.y)) - 1, 0, height),
-              std::clamp(static_cast<int>(std::ceil(hi.x)) + 1, 0, width), std::clamp(static_cast<int>(std::ceil(hi.y)) + 1, 0, height)};
-  const RgbaF background{m.options.background.r, m.options.background.g, m.options.background.b, 0.0f};
-  return render_tiles(pool, width, height, std::max(1, m.options.spp), [&](int, int, std::span<const glm::vec2> samples, unsigned) {
+  const PixelRect active = m.window_box(view, projection, width, height);
+  const RgbaF outside{m.options.background.r, m.options.background.g, m.options.background.b, 0.0f};
+  const Rgb background(m.options.background.r, m.options.background.g, m.options.background.b);
+  const glm::vec3 eye(m.room_to_slab * glm::vec4(camera.eye(), 1.0f));
+  const glm::mat3 to_slab(m.room_to_slab);
+  auto pixel = [&](int, int, std::span<const glm::vec2> samples, unsigned) {
     Rgb sum(0.0f);
     int hits = 0;
     for (const glm::vec2& s : samples) {
-      const Rgb c = m.shade(camera.primary(s.x, s.y));
+      // The camera's rays are unit length and the placement is rigid: the direction needs no normalising.
+      const Rgb c = m.shade(eye, to_slab * camera.primary(s.x, s.y).direction);
       if (c.r < 0.0f) {
-        sum += Rgb(m.options.background.r, m.options.background.g, m.options.background.b);
+        sum += background;
       } else {
         sum += c;
         ++hits;
@@ -306,7 +387,8 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
     }
     const float n = static_cast<float>(samples.size());
     return RgbaF{sum.r / n, sum.g / n, sum.b / n, static_cast<float>(hits) / n};
-  }, progress, active, background);
+  };
+  return render_tiles_inline(pool, width, height, std::max(1, m.options.spp), pixel, progress, active, outside);
 }
 
 void NashijiTracer::set_lights(std::vector<TraceLight> lights) { impl_->set_lights(std::move(lights)); }

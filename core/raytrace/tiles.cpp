@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <mutex>
 #include <utility>
 
 #include "core/base/hash.h"
@@ -63,33 +62,7 @@ ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const 
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
                         const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
   assert(width >= 0 && height >= 0 && spp >= 1);
-  ImageRgbaF image(width, height);
-  const int tiles_x = (width + kRayTileSize - 1) / kRayTileSize;
-  const int tiles_y = (height + kRayTileSize - 1) / kRayTileSize;
-  const auto total = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
-  std::vector<std::vector<glm::vec2>> scratch(pool.size());
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  pool.parallel_for(total, [&](std::size_t tile, unsigned worker) {
-    const int x0 = static_cast<int>(tile % static_cast<std::size_t>(tiles_x)) * kRayTileSize;
-    const int y0 = static_cast<int>(tile / static_cast<std::size_t>(tiles_x)) * kRayTileSize;
-    std::vector<glm::vec2>& samples = scratch[worker];
-    for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
-      for (int x = x0; x < std::min(width, x0 + kRayTileSize); ++x) {
-        if (x < active.x0 || x >= active.x1 || y < active.y0 || y >= active.y1) {
-          image.at(x, height - 1 - y) = outside;
-          continue;
-        }
-        pixel_samples(x, y, spp, samples);
-        image.at(x, height - 1 - y) = pixel(x, y, samples, worker);
-      }
-    }
-    if (progress) {
-      const std::lock_guard lock(progress_mutex);
-      progress(++done, total);
-    }
-  });
-  return image;
+  return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
 }
 
 }  // namespace urushi

@@ -8,9 +8,11 @@
 // sampling, one sample in each of spp columns and each of spp rows, the rows shuffled per pixel by the hash.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <glm/glm.hpp>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -31,6 +33,10 @@ using TileProgress = std::function<void(std::size_t done, std::size_t total)>;
 // The sample positions of pixel (x, y), as render_tiles hands them over; spp ≥ 1.
 void pixel_samples(int x, int y, int spp, std::vector<glm::vec2>& out);
 
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 // The picture top-down as ImageRgbaF stores it: window pixel (x, y) lands at image.at(x, height − 1 − y), so
 // the result compares directly with Framebuffer::to_image_f().
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
@@ -38,10 +44,49 @@ ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const 
 
 // The same where only the window pixels [x0, x1) × [y0, y1) can show anything: the others are `outside`
 // without a call (a small object on a large background costs only its own pixels).
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
                         const TileProgress& progress, const PixelRect& active, const RgbaF& outside);
+
+// The same loop for any callable with PixelFunction's signature, compiled into it: for tracers whose pixels
+// cost so little that a call through std::function per pixel shows (the nashiji kiosk's 1-spp pairs).
+template <typename Pixel>
+ImageRgbaF render_tiles_inline(ThreadPool& pool, int width, int height, int spp, Pixel&& pixel,
+                               const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
+  ImageRgbaF image(width, height);
+  const int tiles_x = (width + kRayTileSize - 1) / kRayTileSize;
+  const int tiles_y = (height + kRayTileSize - 1) / kRayTileSize;
+  const auto total = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
+  std::vector<std::vector<glm::vec2>> scratch(pool.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  pool.parallel_for(total, [&](std::size_t tile, unsigned worker) {
+    const int x0 = static_cast<int>(tile % static_cast<std::size_t>(tiles_x)) * kRayTileSize;
+    const int y0 = static_cast<int>(tile / static_cast<std::size_t>(tiles_x)) * kRayTileSize;
+    const int x1 = std::min(width, x0 + kRayTileSize);
+    std::vector<glm::vec2>& samples = scratch[worker];
+    for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
+      RgbaF* row = &image.at(0, height - 1 - y);
+      // The row's pixels inside `active`, [a0, a1); the others show `outside`.
+      const bool inside = y >= active.y0 && y < active.y1;
+      const int a0 = inside ? std::clamp(active.x0, x0, x1) : x1, a1 = inside ? std::clamp(active.x1, a0, x1) : x1;
+      std::fill(row + x0, row + a0, outside);
+      for (int x = a0; x < a1; ++x) {
+        if (spp == 1) {  // pixel_samples' one sample, without the call
+          const glm::vec2 centre(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+          row[x] = pixel(x, y, std::span<const glm::vec2>(&centre, 1), worker);
+        } else {
+          pixel_samples(x, y, spp, samples);
+          row[x] = pixel(x, y, std::span<const glm::vec2>(samples), worker);
+        }
+      }
+      std::fill(row + a1, row + x1, outside);
+    }
+    if (progress) {
+      const std::lock_guard lock(progress_mutex);
+      progress(++done, total);
+    }
+  });
+  return image;
+}
 
 }  // namespace urushi
