@@ -1,8 +1,40 @@
 #include "core/base/thread_pool.h"
 
 #include <algorithm>
+#include <chrono>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace urushi {
+namespace {
+
+// Longer than the gap between the loops of one frame, far shorter than the gap between frames.
+constexpr std::chrono::microseconds kSpinTime{100};
+
+inline void relax() {
+#if defined(__SSE2__)
+  _mm_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+// Polls `ready` for up to kSpinTime; whether it became true.
+template <typename Ready>
+bool spin_until(Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpinTime;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+      relax();
+    }
+    if (std::chrono::steady_clock::now() > until) return ready();
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(unsigned threads) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -12,7 +44,7 @@ ThreadPool::ThreadPool(unsigned threads) {
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard lock(mutex_);
-    stopping_ = true;
+    stopping_.store(true);
   }
   wake_.notify_all();
   for (auto& worker : workers_) worker.join();
@@ -24,45 +56,46 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
     for (std::size_t i = 0; i < count; ++i) body(i, 0);
     return;
   }
-  {
+  body_ = &body;
+  finished_.store(0, std::memory_order_relaxed);
+  ticket_.store(ticket(0, static_cast<std::uint32_t>(count)));  // publishes body_ (seq_cst)
+  // A worker that is falling asleep either sees the ticket or is counted here and woken (both seq_cst).
+  if (sleepers_.load() > 0) {
     std::lock_guard lock(mutex_);
-    body_ = &body;
-    count_ = count;
-    next_ = 0;
-    finished_ = 0;
-    ++generation_;
+    wake_.notify_all();
   }
-  wake_.notify_all();
   drain(0);
-  std::unique_lock lock(mutex_);
-  done_.wait(lock, [this] { return finished_ == count_ && busy_ == 0; });
-  body_ = nullptr;
+  if (!spin_until([&] { return finished_.load(std::memory_order_acquire) == count; })) {
+    std::unique_lock lock(mutex_);
+    caller_asleep_.store(true);
+    done_.wait(lock, [&] { return finished_.load() == count; });
+    caller_asleep_.store(false);
+  }
 }
 
 void ThreadPool::drain(unsigned worker) {
-  std::unique_lock lock(mutex_);
-  ++busy_;
-  while (next_ < count_) {
-    std::size_t item = next_++;
-    const auto* body = body_;
-    lock.unlock();
-    (*body)(item, worker);
-    lock.lock();
-    ++finished_;
+  std::uint64_t t = ticket_.load(std::memory_order_acquire);
+  while (has_work(t)) {
+    if (!ticket_.compare_exchange_weak(t, t + (std::uint64_t{1} << 32), std::memory_order_acquire)) continue;
+    (*body_)(static_cast<std::size_t>(t >> 32), worker);
+    const std::size_t done = finished_.fetch_add(1) + 1;  // seq_cst: ordered before the load below
+    if (done == (t & 0xFFFFFFFFu) && caller_asleep_.load()) {
+      std::lock_guard lock(mutex_);
+      done_.notify_all();
+    }
+    t = ticket_.load(std::memory_order_acquire);
   }
-  --busy_;
-  if (finished_ == count_ && busy_ == 0) done_.notify_all();
 }
 
 void ThreadPool::work(unsigned worker) {
-  unsigned seen = 0;
   for (;;) {
-    {
+    if (!spin_until([&] { return has_work(ticket_.load(std::memory_order_relaxed)); })) {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
+      sleepers_.fetch_add(1);
+      wake_.wait(lock, [&] { return stopping_.load() || has_work(ticket_.load()); });
+      sleepers_.fetch_sub(1);
     }
+    if (stopping_.load()) return;
     drain(worker);
   }
 }

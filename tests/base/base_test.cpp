@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <vector>
 
 #include "core/base/atomic_file.h"
@@ -41,6 +43,23 @@ TEST(ThreadPool, CanBeReusedManyTimes) {
   std::atomic<long> sum{0};
   for (int round = 0; round < 500; ++round) pool.parallel_for(10, [&](std::size_t i, unsigned) { sum += static_cast<long>(i); });
   EXPECT_EQ(sum.load(), 500L * 45);
+}
+
+// Loops back to back (workers awake and polling), after pauses longer than the polling (workers asleep, to be
+// woken), and with slow items (the caller asleep until the last one ends): every item of every loop runs once,
+// and only in its own loop.
+TEST(ThreadPool, EveryLoopRunsItsOwnItemsOnceWhetherThreadsPollOrSleep) {
+  ThreadPool pool(3);
+  for (int round = 0; round < 300; ++round) {
+    const std::size_t count = 1 + static_cast<std::size_t>(round * 7919 % 23);
+    std::vector<std::atomic<int>> hits(count);
+    pool.parallel_for(count, [&](std::size_t i, unsigned) {
+      if (round % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      hits[i].fetch_add(1);
+    });
+    for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << "round " << round << " item " << i;
+    if (round % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
 }
 
 TEST(AtomicFile, WritesAndReplaces) {
