@@ -1,6 +1,7 @@
 #include "core/base/thread_pool.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 
 #if defined(__SSE2__)
@@ -56,6 +57,7 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
     for (std::size_t i = 0; i < count; ++i) body(i, 0);
     return;
   }
+  assert(!running_.exchange(true) && "parallel_for is not reentrant");
   body_ = &body;
   finished_.store(0, std::memory_order_relaxed);
   ticket_.store(ticket(0, static_cast<std::uint32_t>(count)));  // publishes body_ (seq_cst)
@@ -71,6 +73,7 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
     done_.wait(lock, [&] { return finished_.load() == count; });
     caller_asleep_.store(false);
   }
+  assert(running_.exchange(false));
 }
 
 void ThreadPool::drain(unsigned worker) {

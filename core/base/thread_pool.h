@@ -53,6 +53,7 @@ class ThreadPool {
   std::atomic<unsigned> sleepers_{0};     // workers asleep or about to be, on wake_
   std::atomic<bool> caller_asleep_{false};
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> running_{false};  // a loop is in progress (checked in debug builds: not reentrant)
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
