@@ -57,7 +57,7 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
     for (std::size_t i = 0; i < count; ++i) body(i, 0);
     return;
   }
-  assert(!running_.exchange(true) && "parallel_for is not reentrant");
+  assert(count < (std::size_t{1} << 32) && !running_.exchange(true) && "parallel_for is not reentrant");
   body_ = &body;
   finished_.store(0, std::memory_order_relaxed);
   ticket_.store(ticket(0, static_cast<std::uint32_t>(count)));  // publishes body_ (seq_cst)
