@@ -242,7 +242,9 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
 // cover() eight pixels at a time, for x86-64 processors with AVX2 (chosen at run time, select_cover): the
 // bowl's and the kiosk's triangles are a few pixels wide, so most rows take one step instead of two. Lane for
 // lane the same integer edge tests and the same float depth arithmetic (AVX2 implies no FMA, so nothing is
-// contracted): the same bits.
+// contracted): the same bits. A copy of cover() rather than one template for both widths: GCC will not inline
+// the AVX2 intrinsic of the any-lane test into code compiled for the baseline, and the portable test (the two
+// halves folded) costs 1.3 % more instructions per 1080p frame.
 template <DepthFunc func, bool test, bool write>
 [[gnu::target("avx2")]] void cover_avx2(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1,
                                         int y1, int tile_x1, Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {
