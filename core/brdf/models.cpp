@@ -60,27 +60,21 @@ Rgb CoatedUrushi::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 
 float CookTorrance::distribution(float cos_theta_h) const {
   if (cos_theta_h <= 0.0f) return 0.0f;
+  if (p_.distribution == Distribution::kGgx) return ggx_distribution(p_.roughness, cos_theta_h);
   const float c2 = cos_theta_h * cos_theta_h;
   const float r2 = p_.roughness * p_.roughness;
-  if (p_.distribution == Distribution::kBeckmann) {
-    const float tan2 = (1.0f - c2) / c2;
-    return std::exp(-tan2 / r2) * kInvPi / (r2 * c2 * c2);
-  }
-  const float d = c2 * (r2 - 1.0f) + 1.0f;
-  return r2 * kInvPi / (d * d);
+  const float tan2 = (1.0f - c2) / c2;
+  return std::exp(-tan2 / r2) * kInvPi / (r2 * c2 * c2);
 }
 
 namespace {
 
 // Smith's masking G1 for the distribution (Walter et al. 2007): Beckmann by its rational fit, GGX exactly.
 float smith_g1(CookTorrance::Distribution d, float roughness, float cos_theta) {
+  if (d == CookTorrance::Distribution::kGgx) return ggx_smith_g1(roughness, cos_theta);
   if (cos_theta <= 0.0f) return 0.0f;
   const float tan_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta)) / cos_theta;
   if (tan_theta == 0.0f) return 1.0f;
-  if (d == CookTorrance::Distribution::kGgx) {
-    const float a2t2 = roughness * roughness * tan_theta * tan_theta;
-    return 2.0f / (1.0f + std::sqrt(1.0f + a2t2));
-  }
   const float a = 1.0f / (roughness * tan_theta);
   if (a >= 1.6f) return 1.0f;
   return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);

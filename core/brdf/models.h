@@ -3,6 +3,9 @@
 // with each model and checked by the white-furnace test (directional albedo, furnace.h).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include "core/brdf/brdf.h"
@@ -50,6 +53,24 @@ class CoatedUrushi final : public Brdf {
   Rgb albedo_;
   float eta_;
 };
+
+// GGX (Trowbridge–Reitz) with roughness α: D(h) = α² / (π (cos²θh (α² − 1) + 1)²), normalised as below, and
+// Smith's masking G1 = 2 / (1 + √(1 + α² tan²θ)) (Walter et al. 2007, eqs. 33 and 34); 0 below the horizon.
+// Inline, for tracers that evaluate a fixed GGX lobe at every pixel (the nashiji varnish) without CookTorrance's
+// virtual call; CookTorrance's GGX is these, so the two give the same bits.
+inline float ggx_distribution(float alpha, float cos_theta_h) {
+  if (cos_theta_h <= 0.0f) return 0.0f;
+  const float c2 = cos_theta_h * cos_theta_h, r2 = alpha * alpha;
+  const float d = c2 * (r2 - 1.0f) + 1.0f;
+  return r2 * std::numbers::inv_pi_v<float> / (d * d);
+}
+inline float ggx_smith_g1(float alpha, float cos_theta) {
+  if (cos_theta <= 0.0f) return 0.0f;
+  const float tan_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta)) / cos_theta;
+  if (tan_theta == 0.0f) return 1.0f;
+  const float a2t2 = alpha * alpha * tan_theta * tan_theta;
+  return 2.0f / (1.0f + std::sqrt(1.0f + a2t2));
+}
 
 // A microfacet BRDF, Cook & Torrance 1982 in today's normalisation:
 //   f = kd/π + ks · F(ωi·h) · D(h) · G(ωi, ωo) / (4 cos θi cos θo),

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/brdf/clear_coat.h"
+#include "core/brdf/models.h"
 #include "core/image/colour.h"
 #include "core/nashiji/distribution.h"
 #include "core/raster/simd.h"
@@ -96,32 +97,27 @@ simd::f32x4 exp_lanes(simd::f32x4 x) {
 }
 
 // The varnish's glossy reflection of a light: core/brdf/clear_coat.h's BRDF — GGX with Smith shadowing and
-// Schlick's Fresnel (Walter et al. 2007, eqs. 33 and 34) — written out here, where it is evaluated for every
-// light at every pixel, instead of through the general Cook–Torrance's virtual call and switches.
+// Schlick's Fresnel — written out here, where it is evaluated for every light at every pixel, from the GGX terms
+// the general Cook–Torrance uses (models.h) but without its virtual call and switches.
 struct VarnishGloss {
-  float alpha2 = 0.0f, f0 = 0.0f, strength = 0.0f;
+  float alpha = 0.0f, f0 = 0.0f, strength = 0.0f;
 
-  explicit VarnishGloss(const ClearCoat& coat) : alpha2(coat.roughness * coat.roughness), strength(coat.strength) {
+  explicit VarnishGloss(const ClearCoat& coat) : alpha(coat.roughness), strength(coat.strength) {
     const float r = (coat.ior - 1.0f) / (coat.ior + 1.0f);
     f0 = r * r;
   }
-  // Smith's masking for GGX at cos θ > 0: G1 = 2 / (1 + √(1 + α² tan² θ)).
-  float g1(float cos_theta) const {
-    const float c2 = cos_theta * cos_theta;
-    return 2.0f / (1.0f + std::sqrt(1.0f + alpha2 * std::max(0.0f, 1.0f - c2) / c2));
-  }
+  float g1(float cos_theta) const { return ggx_smith_g1(alpha, cos_theta); }
   // f_r(l, v)·cos θ_l for l and v above the surface, with G1(l) and G1(v) given (a directional light's and the
   // view's are shared by many evaluations): F(l·h) D(h) G1(l) G1(v) / (4 cos θ_v).
   float reflected(const glm::vec3& l, const glm::vec3& v, float g1_l, float g1_v) const {
     const glm::vec3 sum = l + v;
     const float length = glm::length(sum);
     if (length <= 1e-7f) return 0.0f;
-    // D(h) = α² / (π (cos² θ_h (α² − 1) + 1)²) is ill-conditioned at its peak, where the bracket nears α²: cos θ_h
-    // is rounded as the general BRDF rounds it, so that the two agree.
-    const float cos_h = sum.z / length, cos_lh = std::clamp(glm::dot(l, sum) / length, 0.0f, 1.0f);
-    const float m = 1.0f - cos_lh, fresnel = f0 + (1.0f - f0) * (m * m * m * m * m);
-    const float k = cos_h * cos_h * (alpha2 - 1.0f) + 1.0f, d = alpha2 * std::numbers::inv_pi_v<float> / (k * k);
-    return strength * fresnel * d * g1_l * g1_v / (4.0f * v.z);
+    // D is ill-conditioned at its peak: h is rounded as the general BRDF rounds it, so that the two agree.
+    const glm::vec3 h = sum / length;
+    const float m = 1.0f - std::clamp(glm::dot(l, h), 0.0f, 1.0f), m2 = m * m;  // fresnel_schlick's, in one channel
+    const float fresnel = f0 + (1.0f - f0) * (m2 * m2 * m);
+    return strength * fresnel * ggx_distribution(alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
   }
 };
 
