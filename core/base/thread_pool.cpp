@@ -37,8 +37,9 @@ bool spin_until(Ready ready) {
 
 }  // namespace
 
-ThreadPool::ThreadPool(unsigned threads) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+ThreadPool::ThreadPool(unsigned threads)
+    : shares_(threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads) {
+  threads = static_cast<unsigned>(shares_.size());
   for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { work(i); });
 }
 
@@ -60,8 +61,12 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
   assert(count < (std::size_t{1} << 32) && !running_.exchange(true) && "parallel_for is not reentrant");
   body_ = &body;
   finished_.store(0, std::memory_order_relaxed);
-  ticket_.store(ticket(0, static_cast<std::uint32_t>(count)));  // publishes body_ (seq_cst)
-  // A worker that is falling asleep either sees the ticket or is counted here and woken (both seq_cst).
+  loop_count_.store(count, std::memory_order_relaxed);
+  const std::size_t threads = shares_.size();
+  for (std::size_t w = 0; w < threads; ++w)  // each store publishes body_ (seq_cst)
+    shares_[w].range.store(range(static_cast<std::uint32_t>(count * w / threads),
+                                 static_cast<std::uint32_t>(count * (w + 1) / threads)));
+  // A worker that is falling asleep either sees a share's work or is counted here and woken (both seq_cst).
   if (sleepers_.load() > 0) {
     std::lock_guard lock(mutex_);
     wake_.notify_all();
@@ -76,26 +81,52 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
   assert(running_.exchange(false));
 }
 
+bool ThreadPool::any_work(std::memory_order order) const {
+  for (const Share& share : shares_)
+    if (has_work(share.range.load(order))) return true;
+  return false;
+}
+
+bool ThreadPool::claim(unsigned worker, std::size_t& item) {
+  std::atomic<std::uint64_t>& own = shares_[worker].range;
+  for (std::uint64_t r = own.load(std::memory_order_acquire); has_work(r);) {
+    if (own.compare_exchange_weak(r, r + (std::uint64_t{1} << 32), std::memory_order_acquire)) {
+      item = static_cast<std::size_t>(r >> 32);
+      return true;
+    }
+  }
+  const std::size_t threads = shares_.size();
+  for (std::size_t k = 1; k < threads; ++k) {
+    std::atomic<std::uint64_t>& other = shares_[(worker + k) % threads].range;
+    for (std::uint64_t r = other.load(std::memory_order_acquire); has_work(r);) {
+      if (other.compare_exchange_weak(r, r - 1, std::memory_order_acquire)) {
+        item = static_cast<std::size_t>((r & 0xFFFFFFFFu) - 1);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 void ThreadPool::drain(unsigned worker) {
-  std::uint64_t t = ticket_.load(std::memory_order_acquire);
-  while (has_work(t)) {
-    if (!ticket_.compare_exchange_weak(t, t + (std::uint64_t{1} << 32), std::memory_order_acquire)) continue;
-    (*body_)(static_cast<std::size_t>(t >> 32), worker);
+  // A claim on a share that holds work is a claim on the current loop: the shares of a loop that has returned
+  // are all empty, and body_ is written before the shares of the next.
+  for (std::size_t item; claim(worker, item);) {
+    (*body_)(item, worker);
     const std::size_t done = finished_.fetch_add(1) + 1;  // seq_cst: ordered before the load below
-    if (done == (t & 0xFFFFFFFFu) && caller_asleep_.load()) {
+    if (caller_asleep_.load() && done == loop_count_.load(std::memory_order_relaxed)) {
       std::lock_guard lock(mutex_);
       done_.notify_all();
     }
-    t = ticket_.load(std::memory_order_acquire);
   }
 }
 
 void ThreadPool::work(unsigned worker) {
   for (;;) {
-    if (!spin_until([&] { return has_work(ticket_.load(std::memory_order_relaxed)); })) {
+    if (!spin_until([&] { return any_work(std::memory_order_relaxed); })) {
       std::unique_lock lock(mutex_);
       sleepers_.fetch_add(1);
-      wake_.wait(lock, [&] { return stopping_.load() || has_work(ticket_.load()); });
+      wake_.wait(lock, [&] { return stopping_.load() || any_work(std::memory_order_seq_cst); });
       sleepers_.fetch_sub(1);
     }
     if (stopping_.load()) return;

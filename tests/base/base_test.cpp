@@ -41,13 +41,14 @@ TEST(ThreadPool, RunsEveryItemExactlyOnce) {
 TEST(ThreadPool, CanBeReusedManyTimes) {
   ThreadPool pool(3);
   std::atomic<long> sum{0};
-  for (int round = 0; round < 500; ++round) pool.parallel_for(10, [&](std::size_t i, unsigned) { sum += static_cast<long>(i); });
+  for (int round = 0; round < 500; ++round)
+    pool.parallel_for(10, [&](std::size_t i, unsigned) { sum += static_cast<long>(i); });
   EXPECT_EQ(sum.load(), 500L * 45);
 }
 
 // Loops back to back (workers awake and polling), after pauses longer than the polling (workers asleep, to be
-// woken), and with slow items (the caller asleep until the last one ends): every item of every loop runs once,
-// and only in its own loop.
+// woken), and with slow items (the caller asleep until the last one ends): every item of every loop runs
+// once, and only in its own loop.
 TEST(ThreadPool, EveryLoopRunsItsOwnItemsOnceWhetherThreadsPollOrSleep) {
   ThreadPool pool(3);
   for (int round = 0; round < 300; ++round) {
@@ -57,11 +58,35 @@ TEST(ThreadPool, EveryLoopRunsItsOwnItemsOnceWhetherThreadsPollOrSleep) {
       if (round % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
       hits[i].fetch_add(1);
     });
-    for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << "round " << round << " item " << i;
+    for (std::size_t i = 0; i < count; ++i)
+      ASSERT_EQ(hits[i].load(), 1) << "round " << round << " item " << i;
     if (round % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
   }
 }
 
+// A worker that holds on to an item must not hold up the rest of its share: the other threads steal it. Here
+// the first item any worker takes waits until every other item has run, which only stealing lets happen.
+TEST(ThreadPool, ThreadsStealTheShareOfAThreadThatIsHeldUp) {
+  for (unsigned threads : {2u, 4u}) {
+    ThreadPool pool(threads);
+    const std::size_t count = 64;
+    std::atomic<std::size_t> done{0};
+    std::atomic<bool> held{false}, timed_out{false};
+    pool.parallel_for(count, [&](std::size_t, unsigned worker) {
+      if (worker != 0 && !held.exchange(true)) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (done.load() < count - 1)
+          if (std::chrono::steady_clock::now() > until) {
+            timed_out = true;
+            break;
+          }
+      }
+      done.fetch_add(1);
+    });
+    EXPECT_EQ(done.load(), count);
+    EXPECT_FALSE(timed_out.load()) << threads << " threads: a held-up worker's share was not stolen";
+  }
+}
 TEST(AtomicFile, WritesAndReplaces) {
   fs::path dir = scratch("writes");
   std::vector<std::byte> a(10, std::byte{1}), b(3, std::byte{2});
