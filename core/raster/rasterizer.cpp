@@ -536,8 +536,12 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
 
 // blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target, no
 // depth. Their triangles are long and thin — a row crosses two or three pixels — so instead of four pixels per
-// vector (mostly empty lanes), each row's exact span is found once and every pixel in it is one vector of its
-// four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits.
+// vector (mostly empty lanes), each line's exact span is found once and every pixel in it is one vector of its
+// four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits. Both terms depend on one
+// coordinate each: the one along the lines is tabulated once per triangle and tile, the other found once per
+// line, and a pixel costs two adds. A triangle taller than it is wide is walked column by column (row_spans on the
+// transposed edges: the same pixels, by the same integer tie rule), which walks fewer lines: the lobe meshes'
+// slivers run along rings around the highlight, upright beside it.
 std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
                              Framebuffer& fb) {
   f32x4 a0, ax, ay;
@@ -548,21 +552,35 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
     ay[c] = p.ay;
   }
   const float vx = attr.x0(), vy = attr.y0();
-  RgbaF* const rows = fb.colourf_row(0);
+  auto column_term = [&](int x) { return a0 + ax * (static_cast<float>(x) + 0.5f - vx); };
+  auto row_term = [&](int y) { return ay * (static_cast<float>(y) + 0.5f - vy); };
+  RgbaF* const pixels = fb.colourf_row(0);
   const std::size_t stride = static_cast<std::size_t>(fb.width());
-  auto shade = [&](int y, int i0, int i1) {
-    const float fy = static_cast<float>(y) + 0.5f - vy;
-    const f32x4 row_base = ay * fy;
-    float* dst = &rows[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x0 + i0)].r;  // 4 floats
-    for (int x = x0 + i0; x <= x0 + i1; ++x, dst += 4) {
-      const float fx = static_cast<float>(x) + 0.5f - vx;
-      f32x4 d;
-      std::memcpy(&d, dst, sizeof d);
-      d += (a0 + ax * fx) + row_base;
-      std::memcpy(dst, &d, sizeof d);
-    }
+  auto add = [](RgbaF* pixel, const f32x4& value) {
+    f32x4 d;
+    std::memcpy(&d, &pixel->r, sizeof d);  // 4 floats
+    d += value;
+    std::memcpy(&pixel->r, &d, sizeof d);
   };
-  return row_spans::for_each(tri, x0, y0, x1, y1, shade);
+  f32x4 inner[kTileSize];  // the term of the coordinate along the lines, at x0 + i (or y0 + j)
+  if (y1 - y0 <= x1 - x0) {
+    for (int i = 0; i <= x1 - x0; ++i) inner[i] = column_term(x0 + i);
+    return row_spans::for_each(tri, x0, y0, x1, y1, [&](int y, int i0, int i1) {
+      const f32x4 term = row_term(y);
+      RgbaF* row = pixels + static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x0);
+      for (int i = i0; i <= i1; ++i) add(row + i, inner[i] + term);
+    });
+  }
+  for (int j = 0; j <= y1 - y0; ++j) inner[j] = row_term(y0 + j);
+  TriangleCoverage transposed = tri;
+  for (int e = 0; e < 3; ++e) std::swap(transposed.a[e], transposed.b[e]);
+  std::swap(transposed.x0, transposed.y0);
+  std::swap(transposed.x1, transposed.y1);
+  return row_spans::for_each(transposed, y0, x0, y1, x1, [&](int x, int j0, int j1) {
+    const f32x4 term = column_term(x);
+    RgbaF* column = pixels + static_cast<std::size_t>(y0) * stride + static_cast<std::size_t>(x);
+    for (int j = j0; j <= j1; ++j) add(column + static_cast<std::size_t>(j) * stride, term + inner[j]);
+  });
 }
 
 // Blended fragments of an untextured triangle (Gouraud colour only, like the sphere-map meshes of §3.3, which
