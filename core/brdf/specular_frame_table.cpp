@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "core/base/atomic_file.h"
+#include "core/base/fast_math.h"
 
 namespace urushi {
 namespace {
@@ -274,7 +275,8 @@ SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const g
   const float cs = -wi.x * wo.x - wi.y * wo.y + wi.z * wo.z;
   const float ct = wi.z * (ux * wo.x + uy * wo.y) + r * wo.z;
   const float cb = std::abs(-uy * wo.x + ux * wo.y);
-  return {std::atan2(r, wi.z), std::atan2(std::sqrt(ct * ct + cb * cb), cs), std::atan2(cb, ct)};
+  // atan2_poly rather than libm's: three per table lookup, and libm's cost as much as the rest of it.
+  return {atan2_poly(r, wi.z), atan2_poly(std::sqrt(ct * ct + cb * cb), cs), atan2_poly(cb, ct)};
 }
 
 DirectionPair specular_frame_directions(float psi, float theta, float phi) {

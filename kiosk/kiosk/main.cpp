@@ -246,7 +246,7 @@ int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
   ImageRgba8 image;
   Pose pose = scene.interaction_settings().home;
   for (int moving = 0; moving < 2; ++moving) {
-    std::vector<double> ms, maps;
+    std::vector<double> ms, maps, raster, tone;
     for (int i = 0; i < frames + 10; ++i) {
       pose.yaw = 5.6 * i / 60.0;
       if (moving) pose.light_yaw = 30.0 * std::sin(i * 0.05);
@@ -257,11 +257,14 @@ int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
       if (i >= 10) {  // after a warm-up
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         maps.push_back(renderer.last_times().sphere_maps_ms);
+        raster.push_back(renderer.last_times().raster_ms);
+        tone.push_back(renderer.last_times().tone_ms);
       }
     }
-    std::printf("%s: %dx%d, %d frames, median %.2f ms (%.1f fps), sphere maps %.2f ms, %u threads\n",
+    std::printf("%s: %dx%d, %d frames, median %.2f ms (%.1f fps), sphere maps %.2f ms, raster %.2f ms, tone %.2f ms, "
+                "%u threads\n",
                 moving ? "light moving" : "lights still", size.x, size.y, frames, median(ms), 1000.0 / median(ms),
-                median(maps), pool.size());
+                median(maps), median(raster), median(tone), pool.size());
   }
   return 0;
 }

@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <random>
 #include <chrono>
 #include <filesystem>
 #include <thread>
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "core/base/fast_math.h"
 #include "core/base/thread_pool.h"
 
 namespace urushi {
@@ -87,6 +90,26 @@ TEST(ThreadPool, ThreadsStealTheShareOfAThreadThatIsHeldUp) {
     EXPECT_FALSE(timed_out.load()) << threads << " threads: a held-up worker's share was not stolen";
   }
 }
+// Within 3e-7 radians of the double-precision atan2 over all four quadrants, small ratios included, and the
+// signed zeros' quadrants exactly as std::atan2 has them.
+TEST(FastMath, Atan2PolyIsWithinAnUlpOfPi) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const float y = unit(rng) * (i % 3 == 0 ? 1e-4f : 1.0f), x = unit(rng);
+    worst = std::max(worst, std::abs(double{atan2_poly(y, x)} - std::atan2(double{y}, double{x})));
+  }
+  EXPECT_LT(worst, 3e-7);
+  for (float y : {0.0f, -0.0f, 1.0f, -1.0f})
+    for (float x : {0.0f, -0.0f, 1.0f, -1.0f, 1e-30f}) {
+      EXPECT_FLOAT_EQ(atan2_poly(y, x), std::atan2(y, x)) << y << ", " << x;
+      EXPECT_EQ(std::signbit(atan2_poly(y, x)), std::signbit(std::atan2(y, x))) << y << ", " << x;
+    }
+  EXPECT_TRUE(std::isnan(atan2_poly(NAN, 1.0f)));
+  EXPECT_TRUE(std::isnan(atan2_poly(1.0f, NAN)));
+}
+
 TEST(AtomicFile, WritesAndReplaces) {
   fs::path dir = scratch("writes");
   std::vector<std::byte> a(10, std::byte{1}), b(3, std::byte{2});
