@@ -685,13 +685,14 @@ void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
   });
 }
 
-void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target) {
+void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target,
+                      const ClearValues* clear_first) {
   VertexArrays arrays;
   arrays.positions = mesh.positions;
   arrays.normals = mesh.normals;
   arrays.uvs = mesh.uvs;
   arrays.triangles = mesh.triangles;
-  draw(arrays, state, target);
+  draw(arrays, state, target, clear_first);
 }
 
 void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target,

@@ -106,7 +106,6 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   start = std::chrono::steady_clock::now();
   if (m.frame.width() != width || m.frame.height() != height)
     m.frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF);
-  m.rasterizer.clear(m.frame, look.background, 1.0f);
 
   DrawState state;
   state.projection = projection;
@@ -138,14 +137,19 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   coat.texgen = TexGen::kSphereMap;
   coat.filter = Filter::kLinear;
   coat.wrap_s = coat.wrap_t = Wrap::kClampToEdge;
+  // The first draw clears each tile just before drawing into it, while the tile is in the cache.
+  const Rasterizer::ClearValues clear{look.background, 1.0f};
+  const Rasterizer::ClearValues* clear_first = &clear;
   for (const RenderPiece& piece : pieces) {
     if (!piece.mesh || !piece.residual) continue;
     state.model_view = view * piece.model;
     urushi.texture = piece.residual;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
-    m.rasterizer.draw(*piece.mesh, state, m.frame);
+    m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
+    clear_first = nullptr;
   }
+  if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();

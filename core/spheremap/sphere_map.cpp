@@ -3,6 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "core/image/colour.h"
 
@@ -83,8 +90,16 @@ Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const
   return sum;
 }
 
-void extend_rim(ImageRgbaF& map) {
-  const int size = map.width();
+namespace {
+
+// For each pixel of a size² map whose centre lies outside the disc, the disc pixel it copies (row-major
+// offsets, rows top-down). The walk in along the radius takes up to size/2 steps a pixel, thousands of
+// operations for a corner one, and depends on the size alone: done once per size, not once per map (the kiosk
+// remakes two maps a frame while a light moves).
+using RimSources = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+RimSources make_rim_sources(int size) {
+  RimSources sources;
   const float half = 0.5f * static_cast<float>(size);
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
@@ -99,9 +114,29 @@ void extend_rim(ImageRgbaF& map) {
         sy = std::clamp(static_cast<int>(std::floor((1.0f - q.y * k) * half)), 0, size - 1);
         if (glm::length(disc_position(sx, sy, size)) < 1.0f) break;
       }
-      map.at(x, y) = map.at(sx, sy);
+      auto offset = [size](int px, int py) { return static_cast<std::uint32_t>(py * size + px); };
+      sources.emplace_back(offset(x, y), offset(sx, sy));
     }
   }
+  return sources;
+}
+
+std::shared_ptr<const RimSources> rim_sources(int size) {
+  static std::mutex mutex;
+  static std::map<int, std::shared_ptr<const RimSources>> cache;  // a handful of sizes in a process
+  std::lock_guard lock(mutex);
+  std::shared_ptr<const RimSources>& entry = cache[size];
+  if (!entry) entry = std::make_shared<const RimSources>(make_rim_sources(size));
+  return entry;
+}
+
+}  // namespace
+
+void extend_rim(ImageRgbaF& map) {
+  const auto sources = rim_sources(map.width());
+  std::span<RgbaF> pixels = map.pixels();
+  // The sources lie inside the disc, which no pair writes: the order of the copies does not matter.
+  for (const auto& [to, from] : *sources) pixels[to] = pixels[from];
 }
 
 float peak_luminance(const ImageRgbaF& map) {
