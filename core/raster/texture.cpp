@@ -102,4 +102,21 @@ Result<Texture> Texture::from_image(const ImageRgbaF& image, bool mipmapped, con
   return texture;
 }
 
+Result<Texture> Texture::from_texels(int width, int height, std::vector<RgbaF> texels, bool mipmapped,
+                                     const std::string& where) {
+  if (Status s = check_size(width, height, where); !s) return s.error();
+  if (texels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    return error_at(where, "has " + std::to_string(texels.size()) + " texels for " + std::to_string(width) + "x" +
+                               std::to_string(height));
+  Texture texture;
+  texture.format_ = Format::kRgbaF;
+  Level base;
+  base.width = width;
+  base.height = height;
+  base.texelsf = std::move(texels);
+  texture.levels_.push_back(std::move(base));
+  build_chain(texture.levels_, &Level::texelsf, mipmapped);
+  return texture;
+}
+
 }  // namespace urushi

@@ -29,6 +29,10 @@ class Texture {
   // larger than kMaxSize on a side are refused.
   static Result<Texture> from_image(const ImageRgba8& image, bool mipmapped, const std::string& where = "");
   static Result<Texture> from_image(const ImageRgbaF& image, bool mipmapped, const std::string& where = "");
+  // Float texels already in the texture's row order (row 0 at t = 0, as a Framebuffer holds them), taken over
+  // without a copy: for maps remade every frame.
+  static Result<Texture> from_texels(int width, int height, std::vector<RgbaF> texels, bool mipmapped,
+                                     const std::string& where = "");
 
   static constexpr int kMaxSize = 16384;  // 2^14: keeps s·W·256 exact in the 8.8 fixed-point filter (2^22)
 

@@ -66,13 +66,9 @@ struct ExhibitRenderer::Impl {
       m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
     }
     m.maker->render(brdf, lights, m.target);
-    ImageRgbaF picture = FastSphereMap::image(m.target);
     // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
     // own map does not: it reflects at the surface).
-    if (&brdf != coat_brdf.get() && coat.tint != Rgb(1.0f))
-      for (RgbaF& p : picture.pixels()) p = {p.r * coat.tint.r, p.g * coat.tint.g, p.b * coat.tint.b, p.a};
-    // A sphere map made from valid lights and a finite BRDF is a valid picture of map_size².
-    m.texture = *Texture::from_image(picture, false, "sphere map");
+    m.texture = FastSphereMap::texture(m.target, pool, &brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
     m.lights.assign(lights.begin(), lights.end());
     m.made = true;
     ++times.sphere_maps_made;

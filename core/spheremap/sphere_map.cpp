@@ -132,12 +132,23 @@ std::shared_ptr<const RimSources> rim_sources(int size) {
 
 }  // namespace
 
-void extend_rim(ImageRgbaF& map) {
-  const auto sources = rim_sources(map.width());
-  std::span<RgbaF> pixels = map.pixels();
+void extend_rim(std::span<RgbaF> pixels, int size, bool bottom_up) {
+  const auto sources = rim_sources(size);
+  const std::uint32_t last_row = static_cast<std::uint32_t>(size - 1) * static_cast<std::uint32_t>(size);
+  const std::uint32_t n = static_cast<std::uint32_t>(size);
+  // Row y top-down is row size−1−y bottom-up: offset y·n + x becomes (n−1−y)·n + x.
+  auto flip = [&](std::uint32_t offset) { return last_row - (offset - offset % n) + offset % n; };
   // The sources lie inside the disc, which no pair writes: the order of the copies does not matter.
-  for (const auto& [to, from] : *sources) pixels[to] = pixels[from];
+  for (const auto& [to, from] : *sources) {
+    if (bottom_up) {
+      pixels[flip(to)] = pixels[flip(from)];
+    } else {
+      pixels[to] = pixels[from];
+    }
+  }
 }
+
+void extend_rim(ImageRgbaF& map) { extend_rim(map.pixels(), map.width(), false); }
 
 float peak_luminance(const ImageRgbaF& map) {
   float peak = 0.0f;

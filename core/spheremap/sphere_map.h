@@ -73,8 +73,10 @@ inline glm::vec2 disc_position(int x, int y, int size) {
 }
 
 // Copies, into every pixel whose centre lies outside the disc, the value of the disc pixel nearest to where
-// its radius crosses the rim.
+// its radius crosses the rim. The span form takes a size² map with rows top-down, or bottom-up as a
+// Framebuffer and a Texture hold them.
 void extend_rim(ImageRgbaF& map);
+void extend_rim(std::span<RgbaF> pixels, int size, bool bottom_up);
 
 // Rec. 709 luminance of linear RGB: what the error measures and the picture's exposure are taken on.
 inline float luminance(const Rgb& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }

@@ -259,6 +259,32 @@ TEST(FastSphereMap, BitIdenticalWhateverTheThreadCount) {
   }
 }
 
+// The kiosk's texture of a map, made straight from the framebuffer on the pool, holds the texels of image()'s
+// picture as Texture::from_image lays them out, each RGB scaled by the tint: rim extension included.
+TEST(FastSphereMap, TextureIsTheImageAsATexture) {
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  const auto lights = spread_lights(4);
+  ThreadPool pool(2);
+  FastSphereMap maker(pool);
+  Framebuffer target(96, 96, Framebuffer::Format::kRgbaF);
+  maker.render(*gold, lights, target);
+  const Rgb tint(0.9f, 0.75f, 0.5f);
+  ImageRgbaF picture = FastSphereMap::image(target);
+  for (RgbaF& p : picture.pixels()) p = {p.r * tint.r, p.g * tint.g, p.b * tint.b, p.a};
+  const Texture expected = *Texture::from_image(picture, false);
+  const Texture made = FastSphereMap::texture(target, pool, tint);
+  ASSERT_EQ(made.width(), 96);
+  ASSERT_EQ(made.height(), 96);
+  const auto& a = made.level(0).texelsf;
+  const auto& b = expected.level(0).texelsf;
+  ASSERT_EQ(a.size(), b.size());
+  int differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += a[i].r != b[i].r || a[i].g != b[i].g || a[i].b != b[i].b || a[i].a != b[i].a;
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(b[0].r, 0.0f) << "the corner texel should hold the extended rim";
+}
+
 // Each light's mesh must cover the lit part of the disc exactly once, or additive blending would count light
 // twice or drop it: with radiance 1 at every vertex, every lit pixel must read 1. Tolerated: a few pixels at the
 // two corners where the terminator meets the rim (the ring there turns sharply and a chord cuts the corner),
