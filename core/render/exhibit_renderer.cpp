@@ -1,6 +1,10 @@
 #include "core/render/exhibit_renderer.h"
 
+#include <algorithm>
 #include <map>
+#include <memory>
+#include <utility>
+#include <vector>
 #include <numbers>
 
 #include "core/raster/framebuffer.h"
@@ -41,7 +45,9 @@ struct ExhibitRenderer::Impl {
 
   // One BRDF's sphere map and the lights it was made for.
   struct Map {
-    std::unique_ptr<FastSphereMap> maker;
+    std::unique_ptr<FastSphereMap> maker;  // on the renderer's pool
+    std::unique_ptr<ThreadPool> alone;     // a pool of one: this map made by one thread beside the others
+    std::unique_ptr<FastSphereMap> maker_alone;
     Framebuffer target;
     Texture texture;
     std::vector<SphereLight> lights;
@@ -57,22 +63,43 @@ struct ExhibitRenderer::Impl {
   Framebuffer frame;
   RenderTimes times;
 
-  // The map of `brdf` under `lights`, remade only if the lights changed since it was made.
-  const Texture& map_for(const Brdf& brdf, std::span<const SphereLight> lights) {
-    Map& m = maps[&brdf];
-    if (m.made && same_lights(lights, m.lights)) return m.texture;
-    if (!m.maker) {
-      m.maker = std::make_unique<FastSphereMap>(pool);
-      m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+  // Remakes the maps of `brdfs` whose lights changed. One stale map is made on the whole pool; several are made
+  // side by side, each by one thread alone (a map's loops are small and stop at every phase for the slowest
+  // thread, while whole maps share no data): the same texels either way, as a map is bit-identical whatever
+  // its thread count.
+  void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights) {
+    std::vector<std::pair<const Brdf*, Map*>> stale;
+    for (const Brdf* brdf : brdfs) {
+      Map& m = maps[brdf];
+      if (!m.made || !same_lights(lights, m.lights)) stale.emplace_back(brdf, &m);
     }
-    m.maker->render(brdf, lights, m.target);
-    // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
-    // own map does not: it reflects at the surface).
-    m.texture = FastSphereMap::texture(m.target, pool, &brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
-    m.lights.assign(lights.begin(), lights.end());
-    m.made = true;
-    ++times.sphere_maps_made;
-    return m.texture;
+    if (stale.empty()) return;
+    auto make = [&](const Brdf& brdf, Map& m, bool alone) {
+      if (m.target.width() != map_size) m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+      ThreadPool* on = &pool;
+      FastSphereMap* maker = nullptr;
+      if (alone) {
+        if (!m.alone) m.alone = std::make_unique<ThreadPool>(1);
+        if (!m.maker_alone) m.maker_alone = std::make_unique<FastSphereMap>(*m.alone);
+        on = m.alone.get();
+        maker = m.maker_alone.get();
+      } else {
+        if (!m.maker) m.maker = std::make_unique<FastSphereMap>(pool);
+        maker = m.maker.get();
+      }
+      maker->render(brdf, lights, m.target);
+      // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
+      // own map does not: it reflects at the surface).
+      m.texture = FastSphereMap::texture(m.target, *on, &brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
+      m.lights.assign(lights.begin(), lights.end());
+      m.made = true;
+    };
+    if (stale.size() == 1 || pool.size() == 1) {
+      for (auto& [brdf, m] : stale) make(*brdf, *m, false);
+    } else {
+      pool.parallel_for(stale.size(), [&](std::size_t i, unsigned) { make(*stale[i].first, *stale[i].second, true); });
+    }
+    times.sphere_maps_made += static_cast<int>(stale.size());
   }
 };
 
@@ -93,10 +120,15 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   Impl& m = *impl_;
   m.times = {};
   auto start = std::chrono::steady_clock::now();
-  const Texture* coat_map = m.coat.strength > 0.0f ? &m.map_for(*m.coat_brdf, lights) : nullptr;
+  std::vector<const Brdf*> brdfs;
+  if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
+  for (const RenderPiece& piece : pieces)
+    if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
+  m.update_maps(brdfs, lights);
+  const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
   for (const RenderPiece& piece : pieces)
-    if (piece.metal && !metal_maps.count(piece.metal)) metal_maps[piece.metal] = &m.map_for(*piece.metal, lights);
+    if (piece.metal) metal_maps[piece.metal] = &m.maps[piece.metal].texture;
   m.times.sphere_maps_ms = m.times.sphere_maps_made > 0 ? ms_since(start) : 0.0;
 
   start = std::chrono::steady_clock::now();
