@@ -328,10 +328,11 @@ struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target)
       : layout(state), cover(select_cover(state)), clamp_fragments(target == Framebuffer::Format::kRgba8) {
     bool taken = false;  // the previous unit is sampled with the one before it
+    const bool wide = wide_vectors_allowed.load(std::memory_order_relaxed);
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
-      units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
-                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t), nullptr,
+      units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide), nullptr,
                   unit.env, layout.coordinate_plane[k]};
       // Two units reading the same coordinates with the same addressing find the same texels and weights:
       // sample them together (the kiosk's metal and coat sphere maps).
@@ -341,7 +342,8 @@ struct FragmentProgram {
         const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
         if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
           units[k - 1].sample_pair =
-              sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
+              sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t,
+                                            wide);
         taken = units[k - 1].sample_pair != nullptr;
       }
     }

@@ -126,7 +126,8 @@ struct MipChoice {
 
 // RGBA8 textures: the filtered texels of the lanes of `mask`, packed.
 template <Filter filter, Wrap ws, Wrap wt>
-void sample_quad8(const Texture& texture, const QuadCoords& q, unsigned mask, u32x4& packed) {
+[[gnu::always_inline]] inline void sample_quad8(const Texture& texture, const QuadCoords& q, unsigned mask,
+                                                u32x4& packed) {
   const Texture::Level& base = texture.level(0);
   if constexpr (filter == Filter::kNearest) {
     // Every lane's offset is wrapped or clamped into the level, so all four are read, without branches.
@@ -158,7 +159,8 @@ void sample_quad8(const Texture& texture, const QuadCoords& q, unsigned mask, u3
 }
 
 template <Filter filter, Wrap ws, Wrap wt, Texture::Format format>
-void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, QuadTexels& out) {
+[[gnu::always_inline]] inline void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask,
+                                               QuadTexels& out) {
   const Texture::Level& base = texture.level(0);
   if constexpr (format == Texture::Format::kRgba8) {
     u32x4 packed;
@@ -193,7 +195,8 @@ void sample_quad(const Texture& texture, const QuadCoords& q, unsigned mask, Qua
 }
 
 template <Wrap ws, Wrap wt>
-void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords& q, QuadTexels& a, QuadTexels& b) {
+[[gnu::always_inline]] inline void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords& q,
+                                                        QuadTexels& a, QuadTexels& b) {
   const Texture::Level &la = ta.level(0), &lb = tb.level(0);
   const BilinearTapsF<ws, wt> taps(la, q);  // the same for lb: same size, same coordinates
   f32x4 pa[4], pb[4];
@@ -207,29 +210,104 @@ void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords
   b = {pb[0], pb[1], pb[2], pb[3]};
 }
 
-template <Filter f>
+// The samplers as the baseline build compiles them (SSE2 on x86-64, NEON on ARM64)…
+struct Baseline {
+  template <Filter f, Wrap ws, Wrap wt>
+  static void quad8(const Texture& t, const QuadCoords& q, unsigned mask, u32x4& out) {
+    sample_quad8<f, ws, wt>(t, q, mask, out);
+  }
+  template <Filter f, Wrap ws, Wrap wt, Texture::Format format>
+  static void quad(const Texture& t, const QuadCoords& q, unsigned mask, QuadTexels& out) {
+    sample_quad<f, ws, wt, format>(t, q, mask, out);
+  }
+  template <Wrap ws, Wrap wt>
+  static void pair(const Texture& ta, const Texture& tb, const QuadCoords& q, QuadTexels& a, QuadTexels& b) {
+    sample_pair_bilinear<ws, wt>(ta, tb, q, a, b);
+  }
+};
+
+#if defined(__x86_64__)
+// …and the same source compiled for AVX2, chosen at run time where the processor has it: three-operand VEX forms,
+// a 32-bit lane multiply for the row offsets, in-register lane extraction. The same integer and float operations
+// in the same order (AVX2 implies no FMA, and nothing is contracted): the same bits, which
+// Determinism.WideVectorsGiveTheSamePicture checks.
+struct Avx2 {
+  template <Filter f, Wrap ws, Wrap wt>
+  [[gnu::target("avx2")]] static void quad8(const Texture& t, const QuadCoords& q, unsigned mask, u32x4& out) {
+    sample_quad8<f, ws, wt>(t, q, mask, out);
+  }
+  template <Filter f, Wrap ws, Wrap wt, Texture::Format format>
+  [[gnu::target("avx2")]] static void quad(const Texture& t, const QuadCoords& q, unsigned mask, QuadTexels& out) {
+    sample_quad<f, ws, wt, format>(t, q, mask, out);
+  }
+  template <Wrap ws, Wrap wt>
+  [[gnu::target("avx2")]] static void pair(const Texture& ta, const Texture& tb, const QuadCoords& q, QuadTexels& a,
+                                           QuadTexels& b) {
+    sample_pair_bilinear<ws, wt>(ta, tb, q, a, b);
+  }
+};
+
+bool use_avx2(bool allow_wide) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return allow_wide && avx2;
+}
+#else
+using Avx2 = Baseline;
+bool use_avx2(bool) { return false; }
+#endif
+
+template <class Family, Filter f>
 SampleQuad8Fn by_wrap8(Wrap ws, Wrap wt) {
   if (ws == Wrap::kRepeat)
-    return wt == Wrap::kRepeat ? &sample_quad8<f, Wrap::kRepeat, Wrap::kRepeat>
-                               : &sample_quad8<f, Wrap::kRepeat, Wrap::kClampToEdge>;
-  return wt == Wrap::kRepeat ? &sample_quad8<f, Wrap::kClampToEdge, Wrap::kRepeat>
-                             : &sample_quad8<f, Wrap::kClampToEdge, Wrap::kClampToEdge>;
+    return wt == Wrap::kRepeat ? &Family::template quad8<f, Wrap::kRepeat, Wrap::kRepeat>
+                               : &Family::template quad8<f, Wrap::kRepeat, Wrap::kClampToEdge>;
+  return wt == Wrap::kRepeat ? &Family::template quad8<f, Wrap::kClampToEdge, Wrap::kRepeat>
+                             : &Family::template quad8<f, Wrap::kClampToEdge, Wrap::kClampToEdge>;
 }
 
-template <Filter f, Wrap ws, Wrap wt>
+template <class Family, Filter f, Wrap ws, Wrap wt>
 SampleQuadFn by_format(Texture::Format format) {
-  return format == Texture::Format::kRgba8 ? &sample_quad<f, ws, wt, Texture::Format::kRgba8>
-                                           : &sample_quad<f, ws, wt, Texture::Format::kRgbaF>;
+  return format == Texture::Format::kRgba8 ? &Family::template quad<f, ws, wt, Texture::Format::kRgba8>
+                                           : &Family::template quad<f, ws, wt, Texture::Format::kRgbaF>;
 }
 
-template <Filter f>
+template <class Family, Filter f>
 SampleQuadFn by_wrap(Texture::Format format, Wrap ws, Wrap wt) {
   if (ws == Wrap::kRepeat) {
-    return wt == Wrap::kRepeat ? by_format<f, Wrap::kRepeat, Wrap::kRepeat>(format)
-                               : by_format<f, Wrap::kRepeat, Wrap::kClampToEdge>(format);
+    return wt == Wrap::kRepeat ? by_format<Family, f, Wrap::kRepeat, Wrap::kRepeat>(format)
+                               : by_format<Family, f, Wrap::kRepeat, Wrap::kClampToEdge>(format);
   }
-  return wt == Wrap::kRepeat ? by_format<f, Wrap::kClampToEdge, Wrap::kRepeat>(format)
-                             : by_format<f, Wrap::kClampToEdge, Wrap::kClampToEdge>(format);
+  return wt == Wrap::kRepeat ? by_format<Family, f, Wrap::kClampToEdge, Wrap::kRepeat>(format)
+                             : by_format<Family, f, Wrap::kClampToEdge, Wrap::kClampToEdge>(format);
+}
+
+template <class Family>
+SampleQuad8Fn sampler8(Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  switch (filter) {
+    case Filter::kNearest: return by_wrap8<Family, Filter::kNearest>(wrap_s, wrap_t);
+    case Filter::kLinear: return by_wrap8<Family, Filter::kLinear>(wrap_s, wrap_t);
+    case Filter::kLinearMipmapLinear: return by_wrap8<Family, Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
+  }
+  return nullptr;
+}
+
+template <class Family>
+SampleQuadFn sampler(Texture::Format format, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  switch (filter) {
+    case Filter::kNearest: return by_wrap<Family, Filter::kNearest>(format, wrap_s, wrap_t);
+    case Filter::kLinear: return by_wrap<Family, Filter::kLinear>(format, wrap_s, wrap_t);
+    case Filter::kLinearMipmapLinear: return by_wrap<Family, Filter::kLinearMipmapLinear>(format, wrap_s, wrap_t);
+  }
+  return nullptr;
+}
+
+template <class Family>
+SamplePairFn pair_sampler(Wrap wrap_s, Wrap wrap_t) {
+  if (wrap_s == Wrap::kRepeat)
+    return wrap_t == Wrap::kRepeat ? &Family::template pair<Wrap::kRepeat, Wrap::kRepeat>
+                                   : &Family::template pair<Wrap::kRepeat, Wrap::kClampToEdge>;
+  return wrap_t == Wrap::kRepeat ? &Family::template pair<Wrap::kClampToEdge, Wrap::kRepeat>
+                                 : &Family::template pair<Wrap::kClampToEdge, Wrap::kClampToEdge>;
 }
 
 }  // namespace
@@ -248,42 +326,27 @@ float level_of_detail(const QuadCoords& q, int width, int height) {
   return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
 }
 
-SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t, bool allow_wide) {
   if (texture.format() != Texture::Format::kRgba8) return nullptr;
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
-  switch (filter) {
-    case Filter::kNearest: return by_wrap8<Filter::kNearest>(wrap_s, wrap_t);
-    case Filter::kLinear: return by_wrap8<Filter::kLinear>(wrap_s, wrap_t);
-    case Filter::kLinearMipmapLinear: return by_wrap8<Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
-  }
-  return nullptr;
+  return use_avx2(allow_wide) ? sampler8<Avx2>(filter, wrap_s, wrap_t) : sampler8<Baseline>(filter, wrap_s, wrap_t);
 }
 
-SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t,
+                                 bool allow_wide) {
   const bool linear = filter == Filter::kLinear || (filter == Filter::kLinearMipmapLinear && a.level_count() == 1 &&
                                                     b.level_count() == 1);
   if (!linear || a.format() != Texture::Format::kRgbaF || b.format() != Texture::Format::kRgbaF ||
       a.width() != b.width() || a.height() != b.height())
     return nullptr;
-  if (wrap_s == Wrap::kRepeat)
-    return wrap_t == Wrap::kRepeat ? &sample_pair_bilinear<Wrap::kRepeat, Wrap::kRepeat>
-                                   : &sample_pair_bilinear<Wrap::kRepeat, Wrap::kClampToEdge>;
-  return wrap_t == Wrap::kRepeat ? &sample_pair_bilinear<Wrap::kClampToEdge, Wrap::kRepeat>
-                                 : &sample_pair_bilinear<Wrap::kClampToEdge, Wrap::kClampToEdge>;
+  return use_avx2(allow_wide) ? pair_sampler<Avx2>(wrap_s, wrap_t) : pair_sampler<Baseline>(wrap_s, wrap_t);
 }
 
-SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t, bool allow_wide) {
   // Without a mip chain, trilinear filtering is bilinear (GL would call the texture incomplete; we are kinder).
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
-  switch (filter) {
-    case Filter::kNearest:
-      return by_wrap<Filter::kNearest>(texture.format(), wrap_s, wrap_t);
-    case Filter::kLinear:
-      return by_wrap<Filter::kLinear>(texture.format(), wrap_s, wrap_t);
-    case Filter::kLinearMipmapLinear:
-      return by_wrap<Filter::kLinearMipmapLinear>(texture.format(), wrap_s, wrap_t);
-  }
-  return nullptr;
+  return use_avx2(allow_wide) ? sampler<Avx2>(texture.format(), filter, wrap_s, wrap_t)
+                              : sampler<Baseline>(texture.format(), filter, wrap_s, wrap_t);
 }
 
 }  // namespace urushi::sampling

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -330,14 +332,52 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 
-// The coverage pass in AVX2 (where the processor has it) and in the baseline four lanes give the same bits.
+// The coverage pass and the samplers in AVX2 (where the processor has it) and in the baseline four lanes give the
+// same bits: every filter, lit and unlit (the float and the 8-bit pipelines), into 8-bit and float targets, and two
+// float sphere maps sampled together as the kiosk's metal and coat are.
 TEST(Determinism, WideVectorsGiveTheSamePicture) {
-  const ImageRgba8 wide = render_bowl(2);
-  allow_wide_vectors(false);
-  const ImageRgba8 baseline = render_bowl(2);
-  allow_wide_vectors(true);
-  ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
-  EXPECT_TRUE(std::equal(wide.pixels().begin(), wide.pixels().end(), baseline.pixels().begin()));
+  for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
+    for (bool light : {false, true}) {
+      for (bool float_maps : {false, true}) {
+        cli::RenderOptions options = small_bowl();
+        options.filter = filter;
+        options.light = light;
+        cli::Scene scene;
+        ASSERT_TRUE(cli::prepare_scene(options, scene).ok());
+        Texture map_f;
+        if (float_maps) {
+          // The sphere map as float texels, on units 1 and 2 with the same coordinates: the paired sampler.
+          const Texture::Level& l = scene.spheremap.level(0);
+          std::vector<RgbaF> texels;
+          for (std::uint32_t p : l.texels8)
+            texels.push_back({static_cast<float>(p & 255u) / 255.0f, static_cast<float>((p >> 8) & 255u) / 255.0f,
+                              static_cast<float>((p >> 16) & 255u) / 255.0f, 1.0f});
+          map_f = *Texture::from_texels(l.width, l.height, std::move(texels), false);
+          scene.state.units[1].texture = &map_f;
+          scene.state.units[2] = scene.state.units[1];
+          scene.state.units[2].texture = &map_f;
+          scene.state.units[2].env = TexEnv::kAdd;
+        }
+        for (Framebuffer::Format format : {Framebuffer::Format::kRgba8, Framebuffer::Format::kRgbaF}) {
+          auto render = [&] {
+            ThreadPool pool(2);
+            Rasterizer rasterizer(pool);
+            Framebuffer fb(scene.width, scene.height, format);
+            cli::render_scene(rasterizer, scene, fb);
+            return fb.to_image_f();
+          };
+          const ImageRgbaF wide = render();
+          allow_wide_vectors(false);
+          const ImageRgbaF baseline = render();
+          allow_wide_vectors(true);
+          ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
+          EXPECT_TRUE(std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
+              << "filter " << static_cast<int>(filter) << ", light " << light << ", float maps " << float_maps
+              << ", float target " << (format == Framebuffer::Format::kRgbaF);
+        }
+      }
+    }
+  }
 }
 
 // The unlit makie pass runs in 8-bit integers into an RGBA8 target; into a float target it takes the float
