@@ -331,9 +331,12 @@ struct FragmentProgram {
     const bool wide = wide_vectors_allowed.load(std::memory_order_relaxed);
     for (int k = 0; k < layout.unit_count; ++k) {
       const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
-      units[k] = {unit.texture, sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
-                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide), nullptr,
-                  unit.env, layout.coordinate_plane[k]};
+      units[k] = {unit.texture,
+                  sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                  sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                  nullptr,
+                  unit.env,
+                  layout.coordinate_plane[k]};
       // Two units reading the same coordinates with the same addressing find the same texels and weights:
       // sample them together (the kiosk's metal and coat sphere maps).
       const bool pairs = k > 0 && !taken && units[k - 1].plane == units[k].plane;
@@ -341,9 +344,8 @@ struct FragmentProgram {
       if (pairs) {
         const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
         if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
-          units[k - 1].sample_pair =
-              sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t,
-                                            wide);
+          units[k - 1].sample_pair = sampling::select_pair_sampler(
+              *previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide);
         taken = units[k - 1].sample_pair != nullptr;
       }
     }
@@ -536,14 +538,14 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]) {
   }
 }
 
-// blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target, no
-// depth. Their triangles are long and thin — a row crosses two or three pixels — so instead of four pixels per
-// vector (mostly empty lanes), each line's exact span is found once and every pixel in it is one vector of its
-// four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits. Both terms depend on one
-// coordinate each: the one along the lines is tabulated once per triangle and tile, the other found once per
-// line, and a pixel costs two adds. A triangle taller than it is wide is walked column by column (row_spans on the
-// transposed edges: the same pixels, by the same integer tie rule), which walks fewer lines: the lobe meshes'
-// slivers run along rings around the highlight, upright beside it.
+// blend_gouraud's common case, the sphere-map meshes: orthographic (1/w ≡ 1), additive into a float target,
+// no depth. Their triangles are long and thin — a row crosses two or three pixels — so instead of four pixels
+// per vector (mostly empty lanes), each line's exact span is found once and every pixel in it is one vector
+// of its four channels: (a0 + ax·fx) + ay·fy per channel, blend_gouraud's arithmetic, same bits. Both terms
+// depend on one coordinate each: the one along the lines is tabulated once per triangle and tile, the other
+// found once per line, and a pixel costs two adds. A triangle taller than it is wide is walked column by
+// column (row_spans on the transposed edges: the same pixels, by the same integer tie rule), which walks
+// fewer lines: the lobe meshes' slivers run along rings around the highlight, upright beside it.
 std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0, int x1, int y1,
                              Framebuffer& fb) {
   f32x4 a0, ax, ay;

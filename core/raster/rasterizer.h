@@ -49,7 +49,8 @@ class Rasterizer {
   // extra pass over memory.
   void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target,
             const ClearValues* clear_first = nullptr);
-  void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target, const ClearValues* clear_first = nullptr);
+  void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target,
+            const ClearValues* clear_first = nullptr);
 
   // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
   void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);

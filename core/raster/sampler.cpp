@@ -195,8 +195,8 @@ template <Filter filter, Wrap ws, Wrap wt, Texture::Format format>
 }
 
 template <Wrap ws, Wrap wt>
-[[gnu::always_inline]] inline void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords& q,
-                                                        QuadTexels& a, QuadTexels& b) {
+[[gnu::always_inline]] inline void sample_pair_bilinear(const Texture& ta, const Texture& tb,
+                                                        const QuadCoords& q, QuadTexels& a, QuadTexels& b) {
   const Texture::Level &la = ta.level(0), &lb = tb.level(0);
   const BilinearTapsF<ws, wt> taps(la, q);  // the same for lb: same size, same coordinates
   f32x4 pa[4], pb[4];
@@ -227,22 +227,24 @@ struct Baseline {
 };
 
 #if defined(__x86_64__)
-// …and the same source compiled for AVX2, chosen at run time where the processor has it: three-operand VEX forms,
-// a 32-bit lane multiply for the row offsets, in-register lane extraction. The same integer and float operations
-// in the same order (AVX2 implies no FMA, and nothing is contracted): the same bits, which
+// …and the same source compiled for AVX2, chosen at run time where the processor has it: three-operand VEX
+// forms, a 32-bit lane multiply for the row offsets, in-register lane extraction. The same integer and float
+// operations in the same order (AVX2 implies no FMA, and nothing is contracted): the same bits, which
 // Determinism.WideVectorsGiveTheSamePicture checks.
 struct Avx2 {
   template <Filter f, Wrap ws, Wrap wt>
-  [[gnu::target("avx2")]] static void quad8(const Texture& t, const QuadCoords& q, unsigned mask, u32x4& out) {
+  [[gnu::target("avx2")]] static void quad8(const Texture& t, const QuadCoords& q, unsigned mask,
+                                            u32x4& out) {
     sample_quad8<f, ws, wt>(t, q, mask, out);
   }
   template <Filter f, Wrap ws, Wrap wt, Texture::Format format>
-  [[gnu::target("avx2")]] static void quad(const Texture& t, const QuadCoords& q, unsigned mask, QuadTexels& out) {
+  [[gnu::target("avx2")]] static void quad(const Texture& t, const QuadCoords& q, unsigned mask,
+                                           QuadTexels& out) {
     sample_quad<f, ws, wt, format>(t, q, mask, out);
   }
   template <Wrap ws, Wrap wt>
-  [[gnu::target("avx2")]] static void pair(const Texture& ta, const Texture& tb, const QuadCoords& q, QuadTexels& a,
-                                           QuadTexels& b) {
+  [[gnu::target("avx2")]] static void pair(const Texture& ta, const Texture& tb, const QuadCoords& q,
+                                           QuadTexels& a, QuadTexels& b) {
     sample_pair_bilinear<ws, wt>(ta, tb, q, a, b);
   }
 };
@@ -253,7 +255,9 @@ bool use_avx2(bool allow_wide) {
 }
 #else
 using Avx2 = Baseline;
-bool use_avx2(bool) { return false; }
+bool use_avx2(bool) {
+  return false;
+}
 #endif
 
 template <class Family, Filter f>
@@ -284,9 +288,12 @@ SampleQuadFn by_wrap(Texture::Format format, Wrap ws, Wrap wt) {
 template <class Family>
 SampleQuad8Fn sampler8(Filter filter, Wrap wrap_s, Wrap wrap_t) {
   switch (filter) {
-    case Filter::kNearest: return by_wrap8<Family, Filter::kNearest>(wrap_s, wrap_t);
-    case Filter::kLinear: return by_wrap8<Family, Filter::kLinear>(wrap_s, wrap_t);
-    case Filter::kLinearMipmapLinear: return by_wrap8<Family, Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
+    case Filter::kNearest:
+      return by_wrap8<Family, Filter::kNearest>(wrap_s, wrap_t);
+    case Filter::kLinear:
+      return by_wrap8<Family, Filter::kLinear>(wrap_s, wrap_t);
+    case Filter::kLinearMipmapLinear:
+      return by_wrap8<Family, Filter::kLinearMipmapLinear>(wrap_s, wrap_t);
   }
   return nullptr;
 }
@@ -294,9 +301,12 @@ SampleQuad8Fn sampler8(Filter filter, Wrap wrap_s, Wrap wrap_t) {
 template <class Family>
 SampleQuadFn sampler(Texture::Format format, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   switch (filter) {
-    case Filter::kNearest: return by_wrap<Family, Filter::kNearest>(format, wrap_s, wrap_t);
-    case Filter::kLinear: return by_wrap<Family, Filter::kLinear>(format, wrap_s, wrap_t);
-    case Filter::kLinearMipmapLinear: return by_wrap<Family, Filter::kLinearMipmapLinear>(format, wrap_s, wrap_t);
+    case Filter::kNearest:
+      return by_wrap<Family, Filter::kNearest>(format, wrap_s, wrap_t);
+    case Filter::kLinear:
+      return by_wrap<Family, Filter::kLinear>(format, wrap_s, wrap_t);
+    case Filter::kLinearMipmapLinear:
+      return by_wrap<Family, Filter::kLinearMipmapLinear>(format, wrap_s, wrap_t);
   }
   return nullptr;
 }
@@ -326,10 +336,12 @@ float level_of_detail(const QuadCoords& q, int width, int height) {
   return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
 }
 
-SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t, bool allow_wide) {
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
+                              bool allow_wide) {
   if (texture.format() != Texture::Format::kRgba8) return nullptr;
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
-  return use_avx2(allow_wide) ? sampler8<Avx2>(filter, wrap_s, wrap_t) : sampler8<Baseline>(filter, wrap_s, wrap_t);
+  return use_avx2(allow_wide) ? sampler8<Avx2>(filter, wrap_s, wrap_t)
+                              : sampler8<Baseline>(filter, wrap_s, wrap_t);
 }
 
 SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t,
@@ -342,7 +354,8 @@ SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filt
   return use_avx2(allow_wide) ? pair_sampler<Avx2>(wrap_s, wrap_t) : pair_sampler<Baseline>(wrap_s, wrap_t);
 }
 
-SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t, bool allow_wide) {
+SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
+                            bool allow_wide) {
   // Without a mip chain, trilinear filtering is bilinear (GL would call the texture incomplete; we are kinder).
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
   return use_avx2(allow_wide) ? sampler<Avx2>(texture.format(), filter, wrap_s, wrap_t)

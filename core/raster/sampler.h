@@ -65,7 +65,8 @@ using SampleQuadFn = void (*)(const Texture&, const QuadCoords&, unsigned mask, 
 // The specialised sampler for a unit's texture format, filter and wrap modes.
 // With `allow_wide`, on x86-64 processors that have AVX2, the same code compiled for AVX2 (the same bits; see
 // sampler.cpp); the other selectors below take it too.
-SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t, bool allow_wide = false);
+SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
+                            bool allow_wide = false);
 
 // Two float textures of the same size sampled at the same coordinates with the same filter and wrap modes
 // share their texel offsets and weights: both at once, every lane (as the float samplers do anyway). nullptr

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <utility>
 #include <vector>
-#include <numbers>
 
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
@@ -63,10 +63,10 @@ struct ExhibitRenderer::Impl {
   Framebuffer frame;
   RenderTimes times;
 
-  // Remakes the maps of `brdfs` whose lights changed. One stale map is made on the whole pool; several are made
-  // side by side, each by one thread alone (a map's loops are small and stop at every phase for the slowest
-  // thread, while whole maps share no data): the same texels either way, as a map is bit-identical whatever
-  // its thread count.
+  // Remakes the maps of `brdfs` whose lights changed. One stale map is made on the whole pool; several are
+  // made side by side, each by one thread alone (a map's loops are small and stop at every phase for the
+  // slowest thread, while whole maps share no data): the same texels either way, as a map is bit-identical
+  // whatever its thread count.
   void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights) {
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
@@ -75,7 +75,8 @@ struct ExhibitRenderer::Impl {
     }
     if (stale.empty()) return;
     auto make = [&](const Brdf& brdf, Map& m, bool alone) {
-      if (m.target.width() != map_size) m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+      if (m.target.width() != map_size)
+        m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
       ThreadPool* on = &pool;
       FastSphereMap* maker = nullptr;
       if (alone) {
@@ -97,7 +98,8 @@ struct ExhibitRenderer::Impl {
     if (stale.size() == 1 || pool.size() == 1) {
       for (auto& [brdf, m] : stale) make(*brdf, *m, false);
     } else {
-      pool.parallel_for(stale.size(), [&](std::size_t i, unsigned) { make(*stale[i].first, *stale[i].second, true); });
+      pool.parallel_for(stale.size(),
+                        [&](std::size_t i, unsigned) { make(*stale[i].first, *stale[i].second, true); });
     }
     times.sphere_maps_made += static_cast<int>(stale.size());
   }
@@ -123,7 +125,8 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   std::vector<const Brdf*> brdfs;
   if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
   for (const RenderPiece& piece : pieces)
-    if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
+    if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end())
+      brdfs.push_back(piece.metal);
   m.update_maps(brdfs, lights);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;

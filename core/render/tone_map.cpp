@@ -76,9 +76,9 @@ void ToneMapper::apply(const Framebuffer& frame, ImageRgba8& out, ThreadPool& po
   const int width = frame.width(), height = frame.height();
   if (out.width() != width || out.height() != height) out = ImageRgba8(width, height);
   constexpr int kBand = 16;
-  // Bands in the framebuffer's row order (bottom-up), as the rasterizer's clear and tiles run: the thread pool
-  // gives each thread the same share of every loop, so a thread tone-maps the rows it drew and finds them in
-  // its own cache.
+  // Bands in the framebuffer's row order (bottom-up), as the rasterizer's clear and tiles run: the thread
+  // pool gives each thread the same share of every loop, so a thread tone-maps the rows it drew and finds
+  // them in its own cache.
   pool.parallel_for(static_cast<std::size_t>((height + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
     const int y0 = static_cast<int>(band) * kBand, y1 = std::min(height, y0 + kBand);
     for (int y = y0; y < y1; ++y) map_row(frame.colourf_row(y), &out.at(0, height - 1 - y), width);

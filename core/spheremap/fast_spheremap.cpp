@@ -565,17 +565,18 @@ Texture FastSphereMap::texture(const Framebuffer& target, ThreadPool& pool, cons
   const int size = target.width();
   std::vector<RgbaF> texels(static_cast<std::size_t>(size) * static_cast<std::size_t>(target.height()));
   constexpr int kBand = 32;
-  pool.parallel_for(static_cast<std::size_t>((target.height() + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
-    const int y0 = static_cast<int>(band) * kBand, y1 = std::min(target.height(), y0 + kBand);
-    for (int y = y0; y < y1; ++y) {
-      const RgbaF* in = target.colourf_row(y);
-      RgbaF* out = &texels[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)];
-      // As image(): radiance is never negative.
-      for (int x = 0; x < size; ++x)
-        out[x] = {std::max(in[x].r, 0.0f) * tint.r, std::max(in[x].g, 0.0f) * tint.g,
-                  std::max(in[x].b, 0.0f) * tint.b, in[x].a};
-    }
-  });
+  pool.parallel_for(
+      static_cast<std::size_t>((target.height() + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
+        const int y0 = static_cast<int>(band) * kBand, y1 = std::min(target.height(), y0 + kBand);
+        for (int y = y0; y < y1; ++y) {
+          const RgbaF* in = target.colourf_row(y);
+          RgbaF* out = &texels[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)];
+          // As image(): radiance is never negative.
+          for (int x = 0; x < size; ++x)
+            out[x] = {std::max(in[x].r, 0.0f) * tint.r, std::max(in[x].g, 0.0f) * tint.g,
+                      std::max(in[x].b, 0.0f) * tint.b, in[x].a};
+        }
+      });
   extend_rim(texels, size, true);
   // A map made from valid lights and a finite BRDF is a valid texture of its size.
   return *Texture::from_texels(size, target.height(), std::move(texels), false, "sphere map");

@@ -98,8 +98,8 @@ class FastSphereMap {
 
   // The map of the last render() as an image (rows top-down, the rim extended outside the disc).
   static ImageRgbaF image(const Framebuffer& target);
-  // The same map as a texture for sphere-map texgen, each texel's RGB scaled by `tint`: no image in between, and
-  // the rows shared out on the pool (a map remade every frame costs these passes every frame).
+  // The same map as a texture for sphere-map texgen, each texel's RGB scaled by `tint`: no image in between,
+  // and the rows shared out on the pool (a map remade every frame costs these passes every frame).
   static Texture texture(const Framebuffer& target, ThreadPool& pool, const Rgb& tint = Rgb(1.0f));
 
   // The meshes of the last render(): one per light, or on the shared path the disc mesh first (its radiance the sum

@@ -148,7 +148,9 @@ void extend_rim(std::span<RgbaF> pixels, int size, bool bottom_up) {
   }
 }
 
-void extend_rim(ImageRgbaF& map) { extend_rim(map.pixels(), map.width(), false); }
+void extend_rim(ImageRgbaF& map) {
+  extend_rim(map.pixels(), map.width(), false);
+}
 
 float peak_luminance(const ImageRgbaF& map) {
   float peak = 0.0f;

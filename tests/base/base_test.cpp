@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cmath>
-#include <random>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <random>
 #include <thread>
 #include <vector>
 

@@ -5,13 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include <cmath>
+#include <cstring>
+#include <glm/gtc/matrix_transform.hpp>
 #include <limits>
 #include <random>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/demo/demo_assets.h"
 #include "kiosk/urushi/render_job.h"
@@ -332,9 +330,9 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 
-// The coverage pass and the samplers in AVX2 (where the processor has it) and in the baseline four lanes give the
-// same bits: every filter, lit and unlit (the float and the 8-bit pipelines), into 8-bit and float targets, and two
-// float sphere maps sampled together as the kiosk's metal and coat are.
+// The coverage pass and the samplers in AVX2 (where the processor has it) and in the baseline four lanes give
+// the same bits: every filter, lit and unlit (the float and the 8-bit pipelines), into 8-bit and float
+// targets, and two float sphere maps sampled together as the kiosk's metal and coat are.
 TEST(Determinism, WideVectorsGiveTheSamePicture) {
   for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
     for (bool light : {false, true}) {
@@ -350,7 +348,8 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
           const Texture::Level& l = scene.spheremap.level(0);
           std::vector<RgbaF> texels;
           for (std::uint32_t p : l.texels8)
-            texels.push_back({static_cast<float>(p & 255u) / 255.0f, static_cast<float>((p >> 8) & 255u) / 255.0f,
+            texels.push_back({static_cast<float>(p & 255u) / 255.0f,
+                              static_cast<float>((p >> 8) & 255u) / 255.0f,
                               static_cast<float>((p >> 16) & 255u) / 255.0f, 1.0f});
           map_f = *Texture::from_texels(l.width, l.height, std::move(texels), false);
           scene.state.units[1].texture = &map_f;
@@ -371,7 +370,8 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
           const ImageRgbaF baseline = render();
           allow_wide_vectors(true);
           ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
-          EXPECT_TRUE(std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
+          EXPECT_TRUE(
+              std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
               << "filter " << static_cast<int>(filter) << ", light " << light << ", float maps " << float_maps
               << ", float target " << (format == Framebuffer::Format::kRgbaF);
         }
