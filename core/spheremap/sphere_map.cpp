@@ -93,12 +93,12 @@ Rgb sphere_radiance(const Brdf& brdf, std::span<const SphereLight> lights, const
 namespace {
 
 // For each pixel of a size² map whose centre lies outside the disc, the disc pixel it copies (row-major
-// offsets, rows top-down). The walk in along the radius takes up to size/2 steps a pixel, thousands of
-// operations for a corner one, and depends on the size alone: done once per size, not once per map (the kiosk
-// remakes two maps a frame while a light moves).
+// offsets, rows top-down or, as a Framebuffer and a Texture hold them, bottom-up). The walk in along the radius
+// takes up to size/2 steps a pixel, thousands of operations for a corner one, and depends on the size alone:
+// done once per size and row order, not once per map (the kiosk remakes two maps a frame while a light moves).
 using RimSources = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
-RimSources make_rim_sources(int size) {
+RimSources make_rim_sources(int size, bool bottom_up) {
   RimSources sources;
   const float half = 0.5f * static_cast<float>(size);
   for (int y = 0; y < size; ++y) {
@@ -114,38 +114,30 @@ RimSources make_rim_sources(int size) {
         sy = std::clamp(static_cast<int>(std::floor((1.0f - q.y * k) * half)), 0, size - 1);
         if (glm::length(disc_position(sx, sy, size)) < 1.0f) break;
       }
-      auto offset = [size](int px, int py) { return static_cast<std::uint32_t>(py * size + px); };
+      auto offset = [&](int px, int py) {
+        return static_cast<std::uint32_t>((bottom_up ? size - 1 - py : py) * size + px);
+      };
       sources.emplace_back(offset(x, y), offset(sx, sy));
     }
   }
   return sources;
 }
 
-std::shared_ptr<const RimSources> rim_sources(int size) {
+std::shared_ptr<const RimSources> rim_sources(int size, bool bottom_up) {
   static std::mutex mutex;
-  static std::map<int, std::shared_ptr<const RimSources>> cache;  // a handful of sizes in a process
+  static std::map<std::pair<int, bool>, std::shared_ptr<const RimSources>> cache;  // a handful in a process
   std::lock_guard lock(mutex);
-  std::shared_ptr<const RimSources>& entry = cache[size];
-  if (!entry) entry = std::make_shared<const RimSources>(make_rim_sources(size));
+  std::shared_ptr<const RimSources>& entry = cache[{size, bottom_up}];
+  if (!entry) entry = std::make_shared<const RimSources>(make_rim_sources(size, bottom_up));
   return entry;
 }
 
 }  // namespace
 
 void extend_rim(std::span<RgbaF> pixels, int size, bool bottom_up) {
-  const auto sources = rim_sources(size);
-  const std::uint32_t last_row = static_cast<std::uint32_t>(size - 1) * static_cast<std::uint32_t>(size);
-  const std::uint32_t n = static_cast<std::uint32_t>(size);
-  // Row y top-down is row size−1−y bottom-up: offset y·n + x becomes (n−1−y)·n + x.
-  auto flip = [&](std::uint32_t offset) { return last_row - (offset - offset % n) + offset % n; };
+  const auto sources = rim_sources(size, bottom_up);
   // The sources lie inside the disc, which no pair writes: the order of the copies does not matter.
-  for (const auto& [to, from] : *sources) {
-    if (bottom_up) {
-      pixels[flip(to)] = pixels[flip(from)];
-    } else {
-      pixels[to] = pixels[from];
-    }
-  }
+  for (const auto& [to, from] : *sources) pixels[to] = pixels[from];
 }
 
 void extend_rim(ImageRgbaF& map) {
