@@ -46,11 +46,7 @@ Rgb fresnel_conductor(float cos_theta, const Rgb& eta, const Rgb& k) {
   return out;
 }
 
-Rgb fresnel_schlick(float cos_theta, const Rgb& f0) {
-  const float m = 1.0f - std::clamp(cos_theta, 0.0f, 1.0f);
-  const float m2 = m * m;
-  return f0 + (Rgb(1.0f) - f0) * (m2 * m2 * m);
-}
+Rgb fresnel_schlick(float cos_theta, const Rgb& f0) { return f0 + (Rgb(1.0f) - f0) * schlick_weight(cos_theta); }
 
 Rgb CoatedUrushi::eval(const glm::vec3& wi, const glm::vec3& wo) const {
   if (!above(wi, wo)) return Rgb(0.0f);

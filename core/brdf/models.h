@@ -32,6 +32,12 @@ Rgb fresnel_conductor(float cos_theta, const Rgb& eta, const Rgb& k);
 
 // Schlick's approximation F0 + (1 − F0)(1 − cos θ)^5.
 Rgb fresnel_schlick(float cos_theta, const Rgb& f0);
+// Its weight (1 − cos θ)⁵, cos θ clamped to [0, 1]: F = f0 + (1 − f0)·w, for callers with a scalar f0.
+inline float schlick_weight(float cos_theta) {
+  const float m = 1.0f - std::clamp(cos_theta, 0.0f, 1.0f);
+  const float m2 = m * m;
+  return m2 * m2 * m;
+}
 
 // Coloured urushi: a Lambertian pigmented layer under a smooth, clear coat of index eta (≈ 1.5 for cured
 // urushi). Light refracts in, scatters diffusely and refracts out, each crossing weighted by the coat's

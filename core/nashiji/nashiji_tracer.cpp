@@ -115,8 +115,7 @@ struct VarnishGloss {
     if (length <= 1e-7f) return 0.0f;
     // D is ill-conditioned at its peak: h is rounded as the general BRDF rounds it, so that the two agree.
     const glm::vec3 h = sum / length;
-    const float m = 1.0f - std::clamp(glm::dot(l, h), 0.0f, 1.0f), m2 = m * m;  // fresnel_schlick's, in one channel
-    const float fresnel = f0 + (1.0f - f0) * (m2 * m2 * m);
+    const float fresnel = f0 + (1.0f - f0) * schlick_weight(glm::dot(l, h));  // fresnel_schlick in one channel
     return strength * fresnel * ggx_distribution(alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
   }
 };
