@@ -134,6 +134,20 @@ TEST(Texture, RefusesZeroSizeAndHugeImages) {
   EXPECT_NE(empty.error().message.find("empty.png"), std::string::npos);
 }
 
+// Texels handed over in the texture's own row order must be exactly width × height of them, and a valid size.
+TEST(Texture, FromTexelsRefusesAWrongCountOrSize) {
+  auto short_by_one = Texture::from_texels(4, 4, std::vector<RgbaF>(15), false, "sphere map");
+  ASSERT_FALSE(short_by_one.ok());
+  EXPECT_NE(short_by_one.error().message.find("sphere map"), std::string::npos) << short_by_one.error().message;
+  EXPECT_NE(short_by_one.error().message.find("15 texels for 4x4"), std::string::npos)
+      << short_by_one.error().message;
+  EXPECT_FALSE(Texture::from_texels(0, 4, {}, false, "sphere map").ok());
+  auto fine = Texture::from_texels(2, 1, {RgbaF{1, 0, 0, 1}, RgbaF{0, 1, 0, 1}}, true);
+  ASSERT_TRUE(fine.ok());
+  EXPECT_EQ(fine->level(0).texelsf[1].g, 1.0f);  // taken over as given: row 0 stays row 0
+  EXPECT_EQ(fine->level_count(), 2);             // and mipmapped on request
+}
+
 TEST(Texture, RowZeroIsTheBottomOfThePicture) {
   ImageRgba8 image(1, 2);
   image.at(0, 0) = {255, 0, 0, 255};  // top row of the file
