@@ -72,15 +72,33 @@ Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpo
   return t;
 }
 
+// Catmull–Rom on an axis of at least two nodes, as taps() weighs it, the four nodes as the first one's index in
+// an axis padded with `ghosts` nodes before its first (TableGrid::padded_).
+struct CubicTaps {
+  int first = 0;
+  float weight[4] = {0, 0, 0, 0};
+};
+
+CubicTaps cubic_taps(const GradedAxis& axis, float x, int ghosts) {
+  const float p = axis.position(x);
+  const int i = std::min(static_cast<int>(std::floor(p)), axis.count - 2);
+  const float u = p - static_cast<float>(i);
+  const float u2 = u * u, u3 = u2 * u;
+  CubicTaps t;
+  t.first = i - 1 + ghosts;
+  t.weight[0] = 0.5f * (-u3 + 2.0f * u2 - u);
+  t.weight[1] = 0.5f * (3.0f * u3 - 5.0f * u2 + 2.0f);
+  t.weight[2] = 0.5f * (-3.0f * u3 + 4.0f * u2 + u);
+  t.weight[3] = 0.5f * (u3 - u2);
+  return t;
+}
+
 using Lanes = float __attribute__((vector_size(16)));
 
 // The lookup's sum Σa Σb (w0a·w1b)·(Σc w2c·row_ab[k_c]) over the taps of the three axes, always in this order
-// of operations. An N > 0 fixes that axis's tap count at compile time (4 on every axis: Catmull–Rom, the
-// common case), so that the loops unroll and the weights stay in registers; N = 0 takes the count from the
-// taps. Either way the same operations in the same order: the same bits.
-template <int N0, int N1, int N2>
+// of operations (TableGrid::lookup sums its padded block in the same order).
 Lanes sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const Lanes* stored, int n1, int n2) {
-  const int count0 = N0 > 0 ? N0 : t0.count, count1 = N1 > 0 ? N1 : t1.count, count2 = N2 > 0 ? N2 : t2.count;
+  const int count0 = t0.count, count1 = t1.count, count2 = t2.count;
   int flipped[4];  // axis 2's taps seen across one pole, where the azimuth turns by π
   for (int c = 0; c < count2; ++c) flipped[c] = n2 - 1 - t2.index[c];
   Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
@@ -187,16 +205,58 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
     const Rgb v = options_.values == ValueSpace::kLog ? glm::log(e + epsilon_) : e;
     stored_.push_back(Lanes{v.r, v.g, v.b, 0.0f});
   }
+  const auto& axes = shape_.axes;
+  if (options_.interpolation != Interpolation::kCubic ||
+      std::any_of(axes.begin(), axes.end(), [](const GradedAxis& a) { return a.count < 2; }))
+    return;
+  // Every node index a cubic lookup can ask for: from −2 (a centred axis's lower half cell) to count.
+  std::array<std::vector<std::pair<int, bool>>, 3> resolved;  // (node, reached across a pole)
+  for (int a = 0; a < 3; ++a) {
+    for (int r = -kGhosts; r < axes[a].count + kGhosts; ++r) {
+      bool pole = false;
+      const int node = resolve(r, axes[a].count, axes[a].centred, shape_.lower[a], shape_.upper[a], pole);
+      resolved[a].emplace_back(node, pole);
+    }
+  }
+  padded1_ = static_cast<int>(resolved[1].size());
+  padded2_ = static_cast<int>(resolved[2].size());
+  padded_.reserve(resolved[0].size() * resolved[1].size() * resolved[2].size());
+  const int n2 = axes[2].count;
+  for (const auto& [i0, pole0] : resolved[0])
+    for (const auto& [i1, pole1] : resolved[1])
+      for (const auto& node2 : resolved[2]) {  // as sum_taps(): crossing one pole turns the azimuth by π
+        const int i2 = node2.first;
+        padded_.push_back(stored_[index(i0, i1, pole0 != pole1 ? n2 - 1 - i2 : i2)]);
+      }
 }
 
 Rgb TableGrid::lookup(float x0, float x1, float x2) const {
+  if (!padded_.empty()) {  // the common case, summed as sum_taps<4, 4, 4>() sums it
+    const CubicTaps t0 = cubic_taps(shape_.axes[0], x0, kGhosts);
+    const CubicTaps t1 = cubic_taps(shape_.axes[1], x1, kGhosts);
+    const CubicTaps t2 = cubic_taps(shape_.axes[2], x2, kGhosts);
+    const std::size_t stride0 = static_cast<std::size_t>(padded1_) * static_cast<std::size_t>(padded2_);
+    const std::size_t stride1 = static_cast<std::size_t>(padded2_);
+    const Lanes* block = &padded_[static_cast<std::size_t>(t0.first) * stride0 +
+                                  static_cast<std::size_t>(t1.first) * stride1 + static_cast<std::size_t>(t2.first)];
+    Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) {
+        const Lanes* row = block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
+        Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
+        for (int c = 0; c < 4; ++c) along += t2.weight[c] * row[c];
+        sum += (t0.weight[a] * t1.weight[b]) * along;
+      }
+    }
+    Rgb v(sum[0], sum[1], sum[2]);
+    if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
+    return sanitize(v);
+  }
   const Taps t0 = taps(shape_.axes[0], shape_.lower[0], shape_.upper[0], x0, options_.interpolation);
   const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
   const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
   const int n1 = shape_.axes[1].count, n2 = shape_.axes[2].count;
-  const Lanes sum = t0.count == 4 && t1.count == 4 && t2.count == 4
-                        ? sum_taps<4, 4, 4>(t0, t1, t2, stored_.data(), n1, n2)
-                        : sum_taps<0, 0, 0>(t0, t1, t2, stored_.data(), n1, n2);
+  const Lanes sum = sum_taps(t0, t1, t2, stored_.data(), n1, n2);
   Rgb v(sum[0], sum[1], sum[2]);
   if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
   return sanitize(v);

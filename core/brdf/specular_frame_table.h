@@ -114,6 +114,13 @@ class TableGrid {
   // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline).
   using Lanes = float __attribute__((vector_size(16)));
   std::vector<Lanes> stored_;
+  // The same nodes with kGhosts more before and after each axis, holding the nodes that the axes' ends
+  // (AxisEnd, across the pole with the azimuth turned) make of them: a cubic lookup then reads a 4×4×4 block
+  // at fixed strides, nothing to resolve per tap — the same values summed in the same order as from stored_.
+  // Empty unless the lookup is cubic with at least two nodes on every axis.
+  static constexpr int kGhosts = 2;
+  std::vector<Lanes> padded_;
+  int padded1_ = 0, padded2_ = 0;  // padded node counts of axes 1 and 2
   Rgb epsilon_{0.0f};
 };
 
