@@ -79,7 +79,7 @@ struct CubicTaps {
   float weight[4] = {0, 0, 0, 0};
 };
 
-CubicTaps cubic_taps(const GradedAxis& axis, float x, int ghosts) {
+[[gnu::always_inline]] inline CubicTaps cubic_taps(const GradedAxis& axis, float x, int ghosts) {
   const float p = axis.position(x);
   const int i = std::min(static_cast<int>(std::floor(p)), axis.count - 2);
   const float u = p - static_cast<float>(i);

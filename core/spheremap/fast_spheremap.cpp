@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/base/fast_math.h"
 #include "core/image/text.h"
 #include "core/raster/rasterizer.h"
 
@@ -399,7 +400,7 @@ struct DiscMesh {
     const float r = glm::length(p);
     const int band = std::clamp(static_cast<int>(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin()) - 1,
                                 0, rings - 1);
-    float phi = std::atan2(p.y, p.x);
+    float phi = atan2_poly(p.y, p.x);
     if (phi < 0.0f) phi += 2.0f * kPi;
     const int j = std::min(static_cast<int>(phi * static_cast<float>(sectors) / (2.0f * kPi)), sectors - 1);
     auto weights = [&](unsigned a, unsigned b, unsigned c) {

@@ -63,7 +63,7 @@ struct SphereMapMeshOptions {
   enum class Path { kAuto, kShared, kPerLight };
   Path path = Path::kAuto;
   int disc_rings = 10;       // circles of the disc mesh, the rim included
-  int disc_sectors = 24;     // vertices on each circle
+  int disc_sectors = 16;     // vertices on each circle
   float lobe_extent = 3.0f;  // lobe meshes reach θ = lobe_extent · the BRDF's lobe width
   int lobe_rings = 8;        // rings of a lobe mesh that stops short of the terminator
   int lobe_min_segments = 8;    // vertices on its shortest ring
