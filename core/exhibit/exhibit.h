@@ -59,6 +59,13 @@ struct Piece {
   glm::vec3 urushi{0.010f, 0.009f, 0.008f};  // linear RGB in [0, 1]; the colour of a kNone piece (roiro black)
   // Handed to load_brdf (core/brdf): a preset name as is, or a table or MERL file (path resolved).
   std::string brdf = "gold-metallic-paint";
+  // A nashiji coat over the piece's UV map (paper §2.2, §5; docs/nashiji_file.md), besides or instead of the
+  // makie texture: a coat file (path resolved), or the description written inline in the exhibit, kept as its
+  // JSON text. Neither: no nashiji. core/nashiji (exhibit_nashiji.h) reads the coat and traces the piece; the
+  // rasterized kiosk draws the piece with its makie texture as before.
+  std::filesystem::path nashiji_file;
+  std::string nashiji_inline;
+  bool has_nashiji() const { return !nashiji_file.empty() || !nashiji_inline.empty(); }
   bool operator==(const Piece&) const = default;
 };
 

@@ -212,7 +212,7 @@ const std::vector<std::string> kTopKeys = {"format",   "title",   "caption",    
                                            "lights",   "camera",  "background", "exposure",     "tone_mapping",
                                            "attract",  "kiosk"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
-                                             "scale", "texture", "urushi", "brdf"};
+                                             "scale", "texture", "urushi", "brdf", "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
 const std::vector<std::string> kLightKeys = {"type",      "fixed_to", "direction", "position",
                                              "colour",    "intensity", "falloff"};
@@ -294,6 +294,14 @@ void read_piece(Reader& r, const Json& value, const std::string& path, std::size
   }
   r.colour(o, path, "urushi", piece.urushi);
   read_brdf(r, o, path, piece.brdf);
+  // The coat itself is read by core/nashiji, which the exhibit does not link: here only that it is a file
+  // that exists or an object.
+  if (const Json* n = Reader::member(o, "nashiji"); n && !r.failed()) {
+    const std::string where = Reader::child(path, "nashiji");
+    if (n->is_object()) piece.nashiji_inline = n->dump();
+    else if (n->is_string()) r.file(*n, where, "a nashiji coat", piece.nashiji_file);
+    else r.fail(where, "expected a nashiji coat file (docs/nashiji_file.md) or a coat object {...}, got " + json_described(*n));
+  }
 }
 
 void read_light(Reader& r, const Json& value, const std::string& path, ExhibitLight& light) {
@@ -641,6 +649,8 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
     o["urushi"] = colour(p.urushi);
     const bool is_file = p.brdf.find_first_of("/.") != std::string::npos;
     o["brdf"] = is_file ? path_from(p.brdf, folder) : p.brdf;
+    if (!p.nashiji_file.empty()) o["nashiji"] = path_from(p.nashiji_file, folder);
+    else if (!p.nashiji_inline.empty()) o["nashiji"] = Out::parse(p.nashiji_inline);
     pieces.push_back(o);
   }
   doc["pieces"] = pieces;

@@ -284,6 +284,31 @@ BoxMeshes make_box(const BoxShape& s) {
   return out;
 }
 
+Mesh make_natsume(const NatsumeShape& s) {
+  const NatsumeShape defaults;
+  const double r = sane(s.radius, defaults.radius, 0.005, 1.0);
+  const double h = sane(s.height, defaults.height, 0.005, 2.0);
+  const double foot = sane(s.foot_radius, defaults.foot_radius, 0.0002, 0.3 * std::min(r, h));
+  const double shoulder = sane(s.shoulder_radius, defaults.shoulder_radius, 0.0002, 0.45 * std::min(r, h));
+  const double bulge = sane(s.bulge, defaults.bulge, 0.0, 0.2 * r);
+  const double spacing = sane(s.spacing, defaults.spacing, 1e-4, 0.1);
+  const double y0 = foot, y1 = h - shoulder;  // the wall's straight span, before the bulge
+  Profile p({0.0, 0.0});
+  p.line_to({r - foot, 0.0}, ProfileJoin::kSmooth);  // underside
+  p.arc({r - foot, foot}, 0.5 * kPi, ProfileJoin::kSmooth);
+  // The wall: rho = r + bulge·sin(pi·t), so that it leaves the foot and meets the shoulder vertically, tangent
+  // to both arcs.
+  p.curve([=](double t) { return glm::dvec2(r + bulge * std::sin(kPi * t), y0 + (y1 - y0) * t); },
+          [=](double t) { return glm::dvec2(bulge * kPi * std::cos(kPi * t), y1 - y0); }, ProfileJoin::kSmooth);
+  p.arc({r - shoulder, y1}, 0.5 * kPi, ProfileJoin::kSmooth);
+  p.line_to({0.0, h}, ProfileJoin::kSmooth);  // top
+  std::vector<int> intervals(p.piece_count());
+  for (std::size_t i = 0; i < intervals.size(); ++i)
+    intervals[i] = std::max(4, static_cast<int>(std::ceil(p.length(i) / spacing)));
+  const std::vector<ProfileStrip> strips = p.sample(intervals);
+  return revolve(strips, std::clamp(s.segments, 8, 4096), p.total_length());
+}
+
 Mesh make_tray(const TrayShape& s) {
   const TrayShape defaults;
   const double width = sane(s.width, defaults.width, 0.02, 10.0);

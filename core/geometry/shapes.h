@@ -104,6 +104,24 @@ struct TrayShape {
 
 Mesh make_tray(const TrayShape& shape = {});
 
+// A natsume, the lathe-turned tea caddy nashiji is classically sprinkled over: a squat cylinder with a gently
+// bulging wall, rounded foot and shoulder, and a flat top (its lid, seamless here: the lid line is not
+// modelled). A closed solid standing on y = 0, revolved as the bowl is (u = angle / 2pi from +z towards +x,
+// seam duplicated; v = arc length from the centre of the underside, v = 0, over the foot, up the wall and
+// over the shoulder to the centre of the top, v = 1), so |dP/dv| is the profile's length everywhere and
+// |dP/du| = 2pi times the radius.
+struct NatsumeShape {
+  float radius = 0.034f;          // at the foot and the shoulder
+  float height = 0.072f;
+  float bulge = 0.0025f;          // how far the wall's middle stands out beyond radius
+  float foot_radius = 0.004f;     // the rounding of the foot's edge
+  float shoulder_radius = 0.009f; // the rounding from the wall into the top
+  int segments = 256;             // around the axis
+  float spacing = 0.0012f;        // target edge length along the profile
+};
+
+Mesh make_natsume(const NatsumeShape& shape = {});
+
 // A UV sphere centred on the origin, poles on the y axis: `segments` around, `rings` from pole to pole;
 // segments * (2 * rings - 2) triangles.
 Mesh make_sphere(float radius = 1.0f, int segments = 64, int rings = 32);

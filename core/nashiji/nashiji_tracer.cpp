@@ -1,6 +1,8 @@
 #include "core/nashiji/nashiji_tracer.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -12,6 +14,7 @@
 #include "core/image/colour.h"
 #include "core/nashiji/distribution.h"
 #include "core/raster/simd.h"
+#include "core/raytrace/bvh.h"
 #include "core/raytrace/camera.h"
 
 namespace urushi {
@@ -21,6 +24,12 @@ constexpr float kPi = std::numbers::pi_v<float>;
 // Radiance below this is black on the screen at any exposure the kiosk uses (the 8-bit code of 1e-5 after ACES
 // at +5 EV is 0).
 constexpr float kInvisibleRadiance = 1e-5f;
+// A curved piece's shading normal is bent to face the eye at least this much (shade_piece): below it the
+// interpolated normal of a silhouette triangle would see the coat from behind.
+constexpr float kGrazingCos = 0.02f;
+// Shadow rays towards the lights start this far off a curved piece (times its size), along the face's normal:
+// well above float's rounding of a hit on a piece centimetres wide, well below the coat's thickness.
+constexpr float kShadowOffset = 1e-5f;
 
 // Normal-incidence reflectance of the three metals, linear RGB (gold and silver from their complex indices at
 // the sRGB primaries' wavelengths, as PBR tables give them; electrum between them with the green kept high:
@@ -136,14 +145,39 @@ RgbaF sample_motif(const ImageRgbaF& image, float u, float v) {
   return {c.r, c.g, c.b, c.a};
 }
 
-}  // namespace
+// The lights a point of a coat sees, in the frame of its slab (z along the normal): the flat panel's are its
+// own lights moved into the slab frame once; a curved piece's are made per hit (directional, at most
+// kMaxNashijiLights).
+struct LightIn {
+  glm::vec3 l, l_in;  // towards the light outside the coat, and inside it after refraction
+  Rgb e_in;           // irradiance inside, normal to the refracted beam: T·E·cos θ / cos θ'
+};
+struct Directional {
+  LightIn in;
+  float g1 = 0.0f;  // the varnish's Smith G1 of the light
+};
 
-struct NashijiTracer::Impl {
-  NashijiPanel panel;
-  std::vector<TraceLight> lights;  // slab frame
-  NashijiOptions options;
+glm::vec3 into_field(const glm::mat2& k, const glm::vec3& d) {
+  const glm::vec2 xy = k * glm::vec2(d);
+  return {xy.x, xy.y, d.z};
+}
+// A normal of the field back in the slab's orthonormal frame: normals go by the transpose of the map (a
+// tangent x of the slab is k·x in the field, and n_f · (k x) = (kᵀ n_f) · x).
+glm::vec3 out_of_field(const glm::mat2& k, const glm::vec3& n) {
+  const glm::vec2 xy = glm::transpose(k) * glm::vec2(n);
+  return glm::normalize(glm::vec3(xy.x, xy.y, n.z));
+}
+
+// One coat of nashiji over the points of its surface — the slab of §5: the field of its flakes, its layers'
+// absorption, its varnish. The flat panel has one, in its slab frame; each curved piece has one, whose slab at a
+// hit is the tangent plane there (surface_chart.h). `shade` is the one place the light's path through a coat is
+// worked out, for both.
+struct CoatSlab {
   std::unique_ptr<FlakeField> field;
-  glm::mat4 room_to_slab{1.0f};
+  glm::dvec2 size_m{0.1, 0.06};  // the field's rectangle: the panel, or a chart's Lu × Lv (the motif spans it)
+  Rgb ground{0.0f};
+  std::shared_ptr<const ImageRgbaF> motif;
+  BrdfPtr motif_metal;
   float top = 0.0f;  // the coat's surface height
   float ior = 1.5f, inv_ior = 1.0f / 1.5f;
   float cos_critical = 0.0f;  // inside the coat, of the steepest ray that gets out: √(1 − 1/n²)
@@ -155,19 +189,26 @@ struct NashijiTracer::Impl {
   std::vector<Band> bands;  // every layer and the varnish, bottom up
   float hemispherical_transmittance = 1.0f;
 
-  // What a light gives a point inside the coat: its direction outside and inside, and its irradiance inside
-  // normal to the refracted beam, T·E·cos θ / cos θ'.
-  struct LightIn {
-    glm::vec3 l, l_in;
-    Rgb e_in;
-  };
-  // A directional light is the same at every point (point lights are worked out per point): inside the coat,
-  // and on its surface, where the varnish's gloss takes the light's G1.
-  struct Directional {
-    LightIn in;
-    float g1 = 0.0f;
-  };
-  std::vector<Directional> directional;  // one per light, used for the directional ones
+  CoatSlab(const NashijiCoat& coat, std::vector<Flake> flakes, bool exact) {
+    std::vector<FlakeShape> shapes;
+    for (const NashijiLayer& layer : coat.layers) shapes.push_back(layer.shape);
+    field = std::make_unique<FlakeField>(std::move(flakes), shapes, exact);
+    ground = coat.ground_colour;
+    top = static_cast<float>(coat_thickness_m(coat));
+    ior = static_cast<float>(coat.varnish.index_of_refraction);
+    inv_ior = 1.0f / ior;
+    cos_critical = std::sqrt(1.0f - 1.0f / (ior * ior));
+    for (std::size_t k = 0; k < coat.layers.size(); ++k) {
+      const float z0 = static_cast<float>(layer_bottom_m(coat, k));
+      bands.push_back({z0, z0 + static_cast<float>(coat.layers[k].thickness_m), lanes(coat.layers[k].absorption_per_m)});
+    }
+    bands.push_back({static_cast<float>(layer_bottom_m(coat, coat.layers.size())), top, lanes(coat.varnish.absorption_per_m)});
+    ClearCoat clear;
+    clear.ior = ior;
+    gloss = VarnishGloss(clear);
+    const float r = (ior - 1.0f) / (ior + 1.0f), f0 = r * r;
+    hemispherical_transmittance = 1.0f - f0 - (1.0f - f0) / 21.0f;
+  }
 
   // Σ σ·(height of each band between z and the surface): the optical depth of a vertical path from z up; a
   // path at cos θ to the normal has τ / cos θ.
@@ -193,83 +234,60 @@ struct NashijiTracer::Impl {
 
   LightIn light_at(const TraceLight& light, const glm::vec3& q) const {
     const auto [l, e] = seen_from(light, q);
-    if (l.z <= 0.0f) return {l, glm::vec3(0.0f, 0.0f, -1.0f), Rgb(0.0f)};  // below the panel's horizon
+    if (l.z <= 0.0f) return {l, glm::vec3(0.0f, 0.0f, -1.0f), Rgb(0.0f)};  // below the slab's horizon
     const glm::vec3 l_in = -glm::refract(-l, glm::vec3(0.0f, 0.0f, 1.0f), inv_ior);
     return {l, l_in, e * ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z)};
   }
-
-  void set_lights(std::vector<TraceLight> room_lights) {
-    const glm::mat3 to_slab(room_to_slab);
-    lights.clear();
-    directional.clear();
-    for (TraceLight l : room_lights) {
-      if (l.kind == TraceLight::Kind::kPoint) l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
-      else l.direction = glm::normalize(to_slab * l.direction);
-      lights.push_back(l);
-      if (l.kind == TraceLight::Kind::kPoint) directional.push_back({});
-      else directional.push_back({light_at(l, glm::vec3(0.0f)), l.direction.z > 0.0f ? gloss.g1(l.direction.z) : 0.0f});
-    }
+  // A directional light (a point light is worked out per point): the same at every point of the slab.
+  Directional directional(const TraceLight& light) const {
+    return {light_at(light, glm::vec3(0.0f)), light.direction.z > 0.0f ? gloss.g1(light.direction.z) : 0.0f};
   }
 
-  // The varnish's own glossy reflection of light i at the surface point p, seen from v (with its G1).
-  Rgb varnish_reflection(std::size_t i, const glm::vec3& p, const glm::vec3& v, float g1_v) const {
-    const TraceLight& light = lights[i];
+  // The varnish's own glossy reflection of the light at the surface point p, seen from v (with its G1).
+  Rgb varnish_reflection(const TraceLight& light, const Directional& pre, const glm::vec3& p, const glm::vec3& v,
+                         float g1_v) const {
     const auto [l, e] = seen_from(light, p);
     if (!(l.z > 0.0f)) return Rgb(0.0f);
-    const float g1_l = light.kind == TraceLight::Kind::kPoint ? gloss.g1(l.z) : directional[i].g1;
+    const float g1_l = light.kind == TraceLight::Kind::kPoint ? gloss.g1(l.z) : pre.g1;
     return gloss.reflected(l, v, g1_l, g1_v) * e;
   }
 
-  // Only the pixels the panel's top can cover are traced: the window box of its four corners, one pixel wider
-  // for the samples' spread (all of the picture when a corner lies behind the eye).
-  PixelRect window_box(const glm::mat4& view, const glm::mat4& projection, int width, int height) const {
-    const glm::mat4 to_clip = projection * view * panel.placement;
-    glm::vec2 lo(1e30f), hi(-1e30f);
-    for (const glm::vec2 c : {glm::vec2(0.0f), glm::vec2(panel.size_m.x, 0.0), glm::vec2(0.0, panel.size_m.y),
-                              glm::vec2(panel.size_m)}) {
-      const glm::vec4 clip = to_clip * glm::vec4(c.x, c.y, top, 1.0f);
-      if (!(clip.w > 1e-6f)) return {0, 0, width, height};
-      const glm::vec2 window((clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width),
-                             (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height));
-      lo = glm::min(lo, window);
-      hi = glm::max(hi, window);
-    }
-    return {std::clamp(static_cast<int>(std::floor(lo.x)) - 1, 0, width), std::clamp(static_cast<int>(std::floor(lo.y)) - 1, 0, height),
-            std::clamp(static_cast<int>(std::ceil(hi.x)) + 1, 0, width), std::clamp(static_cast<int>(std::ceil(hi.y)) + 1, 0, height)};
-  }
-
-  // The radiance along the camera ray o + t·d (slab frame, d unit), or −1 where it misses the panel.
-  Rgb shade(const glm::vec3& o, const glm::vec3& d) const {
-    if (!(d.z < 0.0f) || o.z < top) return Rgb(-1.0f);  // seen from below or from inside: not the panel
-    const float t_top = (top - o.z) / d.z;
-    const glm::vec3 p = o + t_top * d;
-    if (p.x < 0.0f || p.y < 0.0f || p.x > static_cast<float>(panel.size_m.x) || p.y > static_cast<float>(panel.size_m.y))
-      return Rgb(-1.0f);
+  // The radiance towards the viewer from the top-surface point p, for the view ray's unit direction d (d.z < 0).
+  // Directions are in the slab's orthonormal frame (z along the normal); p and the flakes are in the field,
+  // which `to_field` maps the slab's tangent plane into — the identity for the flat panel (kFlat: no map at all,
+  // the panel's bits), a chart's local Jacobian for a curved piece. `lights` are in the slab frame, with
+  // `directional[i]` worked out for each directional one. Without `flakes` the coat is clear (a degenerate
+  // part of a chart).
+  template <bool kFlat>
+  Rgb shade(const glm::vec3& p, const glm::vec3& d, const glm::mat2& to_field, bool flakes,
+            std::span<const TraceLight> lights, std::span<const Directional> directional,
+            const NashijiOptions& options) const {
+    auto field_direction = [&](const glm::vec3& w) { return kFlat ? w : into_field(to_field, w); };
     const glm::vec3 v = -d;
     const float f_v = dielectric_fresnel(v.z, ior), t_v = 1.0f - f_v;
     Rgb radiance = f_v * options.ambient;
     // The varnish's own glossy reflection of the lights, on top of everything.
     const float g1_v = gloss.g1(v.z);
-    for (std::size_t i = 0; i < lights.size(); ++i) radiance += varnish_reflection(i, p, v, g1_v);
+    for (std::size_t i = 0; i < lights.size(); ++i) radiance += varnish_reflection(lights[i], directional[i], p, v, g1_v);
 
     // Into the coat.
     const glm::vec3 inside = glm::refract(d, glm::vec3(0.0f, 0.0f, 1.0f), inv_ior);
     const glm::vec3 v_in = -inside;
     const float t_ground = top / -inside.z;
     FlakeFieldHit hit;
-    const bool on_flake = field->intersect(p, inside, 0.0f, t_ground, hit);
-    const glm::vec3 q = p + (on_flake ? hit.t : t_ground) * inside;
-    const glm::vec3 n = on_flake ? hit.normal : glm::vec3(0.0f, 0.0f, 1.0f);
+    const bool on_flake = flakes && field->intersect(p, field_direction(inside), 0.0f, t_ground, hit);
+    const glm::vec3 q = p + (on_flake ? hit.t : t_ground) * field_direction(inside);  // in the field
+    const glm::vec3 n = !on_flake ? glm::vec3(0.0f, 0.0f, 1.0f) : kFlat ? hit.normal : out_of_field(to_field, hit.normal);
     const simd::f32x4 tau = optical_depth_up(q.z);
     const float up_v = 1.0f / std::max(v_in.z, 1e-4f);
     const float view_scale = t_v / (ior * ior);
     const Rgb f0 = on_flake ? alloy_f0(hit.alloy) : Rgb(0.0f);
     float p_metal = 0.0f;
-    if (!on_flake && panel.motif)
-      p_metal = std::clamp(sample_motif(*panel.motif, q.x / static_cast<float>(panel.size_m.x),
-                                        q.y / static_cast<float>(panel.size_m.y)).a, 0.0f, 1.0f);
-    const Rgb ground = panel.coat.ground_colour;
+    if (!on_flake && motif)
+      p_metal = std::clamp(sample_motif(*motif, q.x / static_cast<float>(size_m.x), q.y / static_cast<float>(size_m.y)).a,
+                           0.0f, 1.0f);
     const float offset = 1e-3f * field->cell_size();
+    const glm::vec3 lift = offset * (on_flake ? hit.normal : glm::vec3(0.0f, 0.0f, 1.0f));  // off the flake, in the field
     auto visible = [](const Rgb& c) { return std::max({c.r, c.g, c.b}) >= kInvisibleRadiance; };
 
     for (std::size_t i = 0; i < lights.size(); ++i) {
@@ -282,7 +300,7 @@ struct NashijiTracer::Impl {
         if (f == Rgb(0.0f)) continue;
       } else {
         f = (1.0f - p_metal) * ground / kPi;
-        if (p_metal > 0.0f && panel.motif_metal) f += p_metal * panel.motif_metal->eval(in.l_in, v_in);
+        if (p_metal > 0.0f && motif_metal) f += p_metal * motif_metal->eval(in.l_in, v_in);
       }
       // A flake turned away from this light's mirror direction sends back nothing the screen could show: no
       // need to ask whether another flake shades it (most flakes, for most lights: this is most shadow rays),
@@ -291,7 +309,8 @@ struct NashijiTracer::Impl {
       if (!visible(unabsorbed)) continue;
       const Rgb contribution = unabsorbed * transmittance(tau, up_v + 1.0f / in.l_in.z);
       if (!visible(contribution)) continue;
-      if (field->occluded(q + offset * n, in.l_in, 0.0f, (top - q.z) / in.l_in.z)) continue;  // a flake in the way
+      if (flakes && field->occluded(q + lift, field_direction(in.l_in), 0.0f, (top - q.z) / in.l_in.z))
+        continue;  // a flake in the way
       radiance += contribution;
     }
 
@@ -314,6 +333,135 @@ struct NashijiTracer::Impl {
   }
 };
 
+// A curved piece: its mesh in the room, its chart, and its coat.
+struct CoatedPiece {
+  std::shared_ptr<const Mesh> mesh;
+  glm::mat3 normal_matrix{1.0f};
+  std::unique_ptr<SurfaceChart> chart;
+  std::unique_ptr<CoatSlab> coat;
+};
+
+// The window box of room-space points: the pixels they can cover, one pixel wider for the samples' spread (all
+// of the picture when a point lies behind the eye).
+PixelRect window_box_of(std::span<const glm::vec3> points, const glm::mat4& to_clip, int width, int height) {
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& p : points) {
+    const glm::vec4 clip = to_clip * glm::vec4(p, 1.0f);
+    if (!(clip.w > 1e-6f)) return {0, 0, width, height};
+    const glm::vec2 window((clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width),
+                           (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height));
+    lo = glm::min(lo, window);
+    hi = glm::max(hi, window);
+  }
+  return {std::clamp(static_cast<int>(std::floor(lo.x)) - 1, 0, width), std::clamp(static_cast<int>(std::floor(lo.y)) - 1, 0, height),
+          std::clamp(static_cast<int>(std::ceil(hi.x)) + 1, 0, width), std::clamp(static_cast<int>(std::ceil(hi.y)) + 1, 0, height)};
+}
+
+}  // namespace
+
+struct NashijiTracer::Impl {
+  NashijiOptions options;
+  std::vector<TraceLight> room_lights;
+  // The flat panel: its coat in the slab frame, its lights moved there.
+  bool flat = true;
+  glm::mat4 placement{1.0f}, room_to_slab{1.0f};
+  std::vector<std::unique_ptr<CoatSlab>> panel;  // one, for the flat panel
+  std::vector<TraceLight> lights;                // slab frame
+  std::vector<Directional> directional;          // beside lights, for the directional ones
+  // The curved pieces.
+  std::vector<CoatedPiece> pieces;
+  TriangleScene scene;
+  std::vector<glm::vec3> corners;  // of the pieces' room bounds: the window box
+  float scene_scale = 1.0f;        // the pieces' size, for offsetting shadow rays
+
+  void set_lights(std::vector<TraceLight> room) {
+    room_lights = std::move(room);
+    if (!flat) return;
+    const glm::mat3 to_slab(room_to_slab);
+    lights.clear();
+    directional.clear();
+    for (TraceLight l : room_lights) {
+      if (l.kind == TraceLight::Kind::kPoint) l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
+      else l.direction = glm::normalize(to_slab * l.direction);
+      lights.push_back(l);
+      directional.push_back(l.kind == TraceLight::Kind::kPoint ? Directional{} : panel[0]->directional(l));
+    }
+  }
+
+  // The flat panel along the camera ray o + t·d (slab frame, d unit), or −1 where it misses the panel.
+  Rgb shade_panel(const glm::vec3& o, const glm::vec3& d) const {
+    const CoatSlab& coat = *panel[0];
+    if (!(d.z < 0.0f) || o.z < coat.top) return Rgb(-1.0f);  // seen from below or from inside: not the panel
+    const float t_top = (coat.top - o.z) / d.z;
+    const glm::vec3 p = o + t_top * d;
+    if (p.x < 0.0f || p.y < 0.0f || p.x > static_cast<float>(coat.size_m.x) || p.y > static_cast<float>(coat.size_m.y))
+      return Rgb(-1.0f);
+    return coat.shade<true>(p, d, glm::mat2(1.0f), true, lights, directional, options);
+  }
+
+  // A curved piece along the room ray, or −1 where it misses them all. The locally flat shell
+  // (surface_chart.h): the hit's shading normal, position in the chart and Jacobian set up the slab of its
+  // tangent plane, and CoatSlab::shade does the rest there.
+  Rgb shade_piece(const Ray& ray) const {
+    Hit hit;
+    if (!scene.intersect(ray, hit)) return Rgb(-1.0f);
+    const CoatedPiece& piece = pieces[hit.instance];
+    const Mesh& mesh = *piece.mesh;
+    const glm::uvec3 tri = mesh.triangles[hit.triangle];
+    const float b0 = 1.0f - hit.b1 - hit.b2;
+    const glm::vec3 d = ray.direction;
+    const glm::vec3 at = ray.origin + hit.t * d;
+    const glm::vec3 pu = piece.chart->dp_du(hit.triangle), pv = piece.chart->dp_dv(hit.triangle);
+    glm::vec3 geometric = glm::cross(pu, pv);
+    if (!(glm::dot(geometric, geometric) > 0.0f)) geometric = -d;  // a degenerate chart: only its facing matters
+    glm::vec3 n = piece.normal_matrix * (b0 * mesh.normals[tri.x] + hit.b1 * mesh.normals[tri.y] + hit.b2 * mesh.normals[tri.z]);
+    n = glm::normalize(n);
+    if (glm::dot(n, d) > 0.0f && glm::dot(geometric, d) > 0.0f) n = -n;  // a shell seen from its back
+    // Near a silhouette the interpolated normal can turn away from the eye though the face does not: it is
+    // bent towards the eye until it faces it at kGrazingCos, so that the coat there is seen at grazing
+    // incidence (its Fresnel mirror), never as a black hole.
+    if (const float c = glm::dot(n, -d); c < kGrazingCos) n = glm::normalize(n + (kGrazingCos - c) * -d);
+    glm::vec3 tangent = pu - n * glm::dot(n, pu);
+    if (!(glm::dot(tangent, tangent) > 1e-20f)) tangent = glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
+    tangent = glm::normalize(tangent);
+    const glm::vec3 bitangent = glm::cross(n, tangent);
+    // The chart's Jacobian in the tangent frame, M = [∂P/∂u ∂P/∂v] as seen in (T, B), and the map from the
+    // tangent plane into the field: K = diag(Lu, Lv)·M⁻¹.
+    const glm::mat2 m(glm::dot(pu, tangent), glm::dot(pu, bitangent), glm::dot(pv, tangent), glm::dot(pv, bitangent));
+    const glm::dvec2 lengths = piece.chart->lengths();
+    const float det = glm::determinant(m);
+    const glm::vec2 uv = b0 * mesh.uvs[tri.x] + hit.b1 * mesh.uvs[tri.y] + hit.b2 * mesh.uvs[tri.z];
+    const double j = piece.chart->area_ratio(uv.x * lengths.x, uv.y * lengths.y);
+    const bool flakes = j > 0.0 && std::abs(det) > 0.0f;
+    const glm::mat2 k = flakes ? glm::mat2(static_cast<float>(lengths.x), 0.0f, 0.0f, static_cast<float>(lengths.y)) * glm::inverse(m)
+                               : glm::mat2(1.0f);
+    auto local = [&](const glm::vec3& w) { return glm::vec3(glm::dot(w, tangent), glm::dot(w, bitangent), glm::dot(w, n)); };
+
+    // The lights as this point sees them, in its slab: directional (a point light's direction and falloff at
+    // the hit; the coat is thinner than the light is near by orders of magnitude), and none that the piece
+    // itself hides (a shadow ray from just off the surface).
+    const CoatSlab& coat = *piece.coat;
+    std::array<TraceLight, kMaxNashijiLights> seen;
+    std::array<Directional, kMaxNashijiLights> pre;
+    const glm::vec3 face = glm::dot(geometric, d) > 0.0f ? -glm::normalize(geometric) : glm::normalize(geometric);
+    const glm::vec3 origin = at + face * (kShadowOffset * scene_scale);
+    for (std::size_t i = 0; i < room_lights.size(); ++i) {
+      const TraceLight& light = room_lights[i];
+      const auto [l, e] = CoatSlab::seen_from(light, at);
+      Ray shadow{origin, l, 0.0f, std::numeric_limits<float>::infinity()};
+      if (light.kind == TraceLight::Kind::kPoint) shadow.t_max = glm::length(light.position - origin);
+      TraceLight s;
+      s.direction = local(l);
+      s.irradiance = glm::dot(l, face) > 0.0f && !scene.occluded(shadow) ? e : Rgb(0.0f);
+      seen[i] = s;
+      pre[i] = coat.directional(s);
+    }
+    const glm::vec3 p(static_cast<float>(uv.x * lengths.x), static_cast<float>(uv.y * lengths.y), coat.top);
+    return coat.shade<false>(p, local(d), k, flakes, std::span(seen.data(), room_lights.size()),
+                             std::span(pre.data(), room_lights.size()), options);
+  }
+};
+
 NashijiTracer::NashijiTracer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 NashijiTracer::~NashijiTracer() = default;
 
@@ -333,28 +481,61 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make_with_flakes(const Nas
   if (lights.empty()) return Error{"nashiji: the scene has no lights (nothing would sparkle)"};
   if (!(panel.size_m.x > 0.0 && panel.size_m.y > 0.0)) return Error{"nashiji: the panel's size must be positive"};
   auto impl = std::make_unique<Impl>();
-  impl->panel = panel;
   impl->options = options;
-  std::vector<FlakeShape> shapes;
-  for (const NashijiLayer& layer : panel.coat.layers) shapes.push_back(layer.shape);
-  impl->field = std::make_unique<FlakeField>(std::move(flakes), shapes, options.exact_flakes);
+  impl->flat = true;
+  impl->placement = panel.placement;
   impl->room_to_slab = glm::inverse(panel.placement);
-  impl->top = static_cast<float>(coat_thickness_m(panel.coat));
-  impl->ior = static_cast<float>(panel.coat.varnish.index_of_refraction);
-  impl->inv_ior = 1.0f / impl->ior;
-  impl->cos_critical = std::sqrt(1.0f - 1.0f / (impl->ior * impl->ior));
-  for (std::size_t k = 0; k < panel.coat.layers.size(); ++k) {
-    const float z0 = static_cast<float>(layer_bottom_m(panel.coat, k));
-    impl->bands.push_back({z0, z0 + static_cast<float>(panel.coat.layers[k].thickness_m), lanes(panel.coat.layers[k].absorption_per_m)});
-  }
-  impl->bands.push_back({static_cast<float>(layer_bottom_m(panel.coat, panel.coat.layers.size())), impl->top,
-                         lanes(panel.coat.varnish.absorption_per_m)});
-  ClearCoat coat;
-  coat.ior = impl->ior;
-  impl->gloss = VarnishGloss(coat);
+  auto coat = std::make_unique<CoatSlab>(panel.coat, std::move(flakes), options.exact_flakes);
+  coat->size_m = panel.size_m;
+  coat->motif = panel.motif;
+  coat->motif_metal = panel.motif_metal;
+  impl->panel.push_back(std::move(coat));
   impl->set_lights(std::move(lights));
-  const float r = (impl->ior - 1.0f) / (impl->ior + 1.0f), f0 = r * r;
-  impl->hemispherical_transmittance = 1.0f - f0 - (1.0f - f0) / 21.0f;
+  return std::unique_ptr<NashijiTracer>(new NashijiTracer(std::move(impl)));
+}
+
+Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make(std::span<const NashijiSurface> surfaces,
+                                                           std::vector<TraceLight> lights,
+                                                           const NashijiOptions& options, ThreadPool& pool) {
+  if (lights.empty()) return Error{"nashiji: the scene has no lights (nothing would sparkle)"};
+  if (lights.size() > kMaxNashijiLights)
+    return Error{"nashiji: " + std::to_string(lights.size()) + " lights, at most " + std::to_string(kMaxNashijiLights)};
+  if (surfaces.empty()) return Error{"nashiji: no nashiji piece to trace"};
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->flat = false;
+  Bounds box{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(std::numeric_limits<float>::lowest())};
+  for (const NashijiSurface& surface : surfaces) {
+    if (!surface.mesh || surface.mesh->triangles.empty()) return error_at(surface.name, "the piece has no triangles");
+    auto chart = SurfaceChart::make(*surface.mesh, surface.model, surface.name);
+    if (!chart) return chart.error();
+    // Density maps span the UV map, as the motif does: their slab is the chart's field.
+    NashijiCoat coat = surface.coat;
+    for (NashijiLayer& layer : coat.layers)
+      if (layer.density_map) layer.density_map->extent_m = chart->lengths();
+    auto flakes = flakes_of_chart(coat, *chart, kDefaultFlakeBudget, &pool);
+    if (!flakes) return error_at(surface.name, flakes.error().message);
+    CoatedPiece piece;
+    piece.mesh = surface.mesh;
+    piece.normal_matrix = glm::transpose(glm::inverse(glm::mat3(surface.model)));
+    piece.coat = std::make_unique<CoatSlab>(coat, std::move(flakes->flakes), options.exact_flakes);
+    piece.coat->size_m = chart->lengths();
+    piece.coat->motif = surface.motif;
+    piece.coat->motif_metal = surface.motif_metal;
+    piece.chart = std::make_unique<SurfaceChart>(std::move(*chart));
+    impl->scene.add(*surface.mesh, surface.model);
+    for (const glm::vec3& p : surface.mesh->positions) {
+      const glm::vec3 room(surface.model * glm::vec4(p, 1.0f));
+      box.min = glm::min(box.min, room);
+      box.max = glm::max(box.max, room);
+    }
+    impl->pieces.push_back(std::move(piece));
+  }
+  impl->scene.build(pool);
+  for (int c = 0; c < 8; ++c)
+    impl->corners.push_back({c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z});
+  impl->scene_scale = std::max(1e-3f, glm::length(box.max - box.min));
+  impl->set_lights(std::move(lights));
   return std::unique_ptr<NashijiTracer>(new NashijiTracer(std::move(impl)));
 }
 
@@ -362,34 +543,59 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
                                  ThreadPool& pool, const TileProgress& progress) const {
   const Impl& m = *impl_;
   const RayCamera camera(view, projection, width, height);
-  const PixelRect active = m.window_box(view, projection, width, height);
   const RgbaF outside{m.options.background.r, m.options.background.g, m.options.background.b, 0.0f};
   const Rgb background(m.options.background.r, m.options.background.g, m.options.background.b);
-  const glm::vec3 eye(m.room_to_slab * glm::vec4(camera.eye(), 1.0f));
-  const glm::mat3 to_slab(m.room_to_slab);
-  auto pixel = [&](int, int, std::span<const glm::vec2> samples, unsigned) {
-    Rgb sum(0.0f);
-    int hits = 0;
-    for (const glm::vec2& s : samples) {
-      // The camera's rays are unit length and the placement is rigid: the direction needs no normalising.
-      const Rgb c = m.shade(eye, to_slab * camera.primary(s.x, s.y).direction);
-      if (c.r < 0.0f) {
-        sum += background;
-      } else {
-        sum += c;
-        ++hits;
+  auto pixel_of = [&](auto&& shade) {
+    return [&, shade](int, int, std::span<const glm::vec2> samples, unsigned) {
+      Rgb sum(0.0f);
+      int hits = 0;
+      for (const glm::vec2& s : samples) {
+        const Rgb c = shade(camera.primary(s.x, s.y));
+        if (c.r < 0.0f) {
+          sum += background;
+        } else {
+          sum += c;
+          ++hits;
+        }
       }
-    }
-    const float n = static_cast<float>(samples.size());
-    return RgbaF{sum.r / n, sum.g / n, sum.b / n, static_cast<float>(hits) / n};
+      const float n = static_cast<float>(samples.size());
+      return RgbaF{sum.r / n, sum.g / n, sum.b / n, static_cast<float>(hits) / n};
+    };
   };
-  return render_tiles_inline(pool, width, height, std::max(1, m.options.spp), pixel, progress, active, outside);
+  const int spp = std::max(1, m.options.spp);
+  if (m.flat) {
+    const CoatSlab& coat = *m.panel[0];
+    const glm::vec2 size(coat.size_m);
+    const glm::vec3 corners[4] = {glm::vec3(m.placement * glm::vec4(0.0f, 0.0f, coat.top, 1.0f)),
+                                  glm::vec3(m.placement * glm::vec4(size.x, 0.0f, coat.top, 1.0f)),
+                                  glm::vec3(m.placement * glm::vec4(0.0f, size.y, coat.top, 1.0f)),
+                                  glm::vec3(m.placement * glm::vec4(size.x, size.y, coat.top, 1.0f))};
+    const PixelRect active = window_box_of(corners, projection * view, width, height);
+    const glm::vec3 eye(m.room_to_slab * glm::vec4(camera.eye(), 1.0f));
+    const glm::mat3 to_slab(m.room_to_slab);
+    // The camera's rays are unit length and the placement is rigid: the direction needs no normalising.
+    auto pixel = pixel_of([&](const Ray& ray) { return m.shade_panel(eye, to_slab * ray.direction); });
+    return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
+  }
+  const PixelRect active = window_box_of(m.corners, projection * view, width, height);
+  auto pixel = pixel_of([&](const Ray& ray) { return m.shade_piece(ray); });
+  return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
 }
 
 void NashijiTracer::set_lights(std::vector<TraceLight> lights) { impl_->set_lights(std::move(lights)); }
 
-std::size_t NashijiTracer::flake_count() const { return impl_->field->flakes().size(); }
-std::size_t NashijiTracer::memory_bytes() const { return impl_->field->memory_bytes(); }
+std::size_t NashijiTracer::flake_count() const {
+  std::size_t n = 0;
+  for (const auto& coat : impl_->panel) n += coat->field->flakes().size();
+  for (const CoatedPiece& piece : impl_->pieces) n += piece.coat->field->flakes().size();
+  return n;
+}
+std::size_t NashijiTracer::memory_bytes() const {
+  std::size_t n = impl_->scene.built() ? impl_->scene.memory_bytes() : 0;
+  for (const auto& coat : impl_->panel) n += coat->field->memory_bytes();
+  for (const CoatedPiece& piece : impl_->pieces) n += piece.coat->field->memory_bytes();
+  return n;
+}
 const NashijiOptions& NashijiTracer::options() const { return impl_->options; }
 void NashijiTracer::set_samples_per_pixel(int spp) { impl_->options.spp = std::max(1, spp); }
 

@@ -1,4 +1,5 @@
-// Nashiji ray traced (paper §5, Fig. 7): a flat panel — a box lid — under a clear coat in which every flake is
+// Nashiji ray traced (paper §5, Fig. 7): a flat panel — a box lid — or curved pieces — meshes with a UV map,
+// the coat laid over it as a locally flat shell (surface_chart.h) — under a clear coat in which every flake is
 // explicit, seen through the coat's refracting top surface, so that each eye sees each flake where it really
 // lies: at depth d below the surface it appears at ≈ d/n (the refraction's apparent depth), not on the surface
 // as every surface glint model draws it. Rendered mono or as a stereo pair.
@@ -18,11 +19,17 @@
 //  4. Radiometry across the surface: a collimated light of irradiance E (normal to the beam) enters as
 //     T·E·cos θ/cos θ' (the beam narrows), radiance leaving the coat is T/n² of the radiance inside (Veach
 //     1997, §5.2): a Lambertian ground under a clear coat looks darker by about 1/n², as real coated lacquer.
+// A curved piece's primary ray finds its top surface in a BVH (core/raytrace), and at the hit the coat is the flat
+// slab of the tangent plane: the same steps 1–4 run there, in the frame of the interpolated shading normal, the
+// flakes found in the chart's field through its local Jacobian (surface_chart.h); the lights are those the point
+// sees (the piece's own shadow by a BVH shadow ray), taken as directional at the hit.
 // Not modelled: light reflected between flakes, or back down by the top surface; flakes' edges (the platelet
 // test) unless `exact_flakes`.
 #pragma once
 
 #include <memory>
+#include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -33,6 +40,7 @@
 #include "core/image/image.h"
 #include "core/nashiji/coat.h"
 #include "core/nashiji/flake_field.h"
+#include "core/nashiji/surface_chart.h"
 #include "core/raytrace/makie_tracer.h"
 #include "core/raytrace/tiles.h"
 
@@ -50,6 +58,22 @@ struct NashijiPanel {
   std::shared_ptr<const ImageRgbaF> motif;
   BrdfPtr motif_metal;
 };
+
+// A curved nashiji piece: a mesh whose UV map carries the coat (surface_chart.h), placed in the room.
+struct NashijiSurface {
+  std::string name = "nashiji piece";  // starts its errors: a file, or an exhibit's key
+  std::shared_ptr<const Mesh> mesh;    // with UVs; in its own space
+  glm::mat4 model{1.0f};               // the piece's space to the room
+  NashijiCoat coat = default_nashiji_coat();
+  // A makie motif on the ground (optional), alpha = the metal's coverage p over the UV map (v = 0 at the image's
+  // bottom row), drawn with `motif_metal`; density maps span the UV map too (their extent is ignored: the
+  // chart's Lu × Lv is the field's).
+  std::shared_ptr<const ImageRgbaF> motif;
+  BrdfPtr motif_metal;
+};
+
+// A curved piece's lights are made per hit, on the stack.
+inline constexpr std::size_t kMaxNashijiLights = 16;
 
 struct NashijiOptions {
   int spp = 1;
@@ -70,6 +94,11 @@ class NashijiTracer {
   static Result<std::unique_ptr<NashijiTracer>> make_with_flakes(const NashijiPanel& panel, std::vector<Flake> flakes,
                                                                  std::vector<TraceLight> lights,
                                                                  const NashijiOptions& options);
+  // Curved pieces, each with its own coat and chart; the flakes of each are generated over its chart
+  // (flakes_of_chart). Errors: a mesh without UVs (named by NashijiSurface::name), a bad coat, no lights.
+  static Result<std::unique_ptr<NashijiTracer>> make(std::span<const NashijiSurface> surfaces,
+                                                     std::vector<TraceLight> lights, const NashijiOptions& options,
+                                                     ThreadPool& pool);
   ~NashijiTracer();
 
   // Linear radiance, top-down; alpha = share of samples that hit the panel.
@@ -80,7 +109,7 @@ class NashijiTracer {
   void set_lights(std::vector<TraceLight> lights);
 
   std::size_t flake_count() const;
-  std::size_t memory_bytes() const;  // flakes and their index
+  std::size_t memory_bytes() const;  // flakes and their index (and the pieces' BVH)
   const NashijiOptions& options() const;
   void set_samples_per_pixel(int spp);
 

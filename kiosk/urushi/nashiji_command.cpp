@@ -10,6 +10,7 @@
 #include "core/image/png.h"
 #include "core/nashiji/builtin_nashiji.h"
 #include "core/nashiji/coat_file.h"
+#include "core/nashiji/exhibit_nashiji.h"
 #include "core/render/tone_map.h"
 #include "kiosk/urushi/args.h"
 #include "kiosk/urushi/exhibit_view.h"
@@ -29,12 +30,17 @@ constexpr const char* kUsage =
     "--stereo the two eyes see each flake at its own depth (Fig. 7). With --coat, a panel of your own: its size,\n"
     "motif, varnish, ground and every layer's flake distributions come from the file.\n"
     "\n"
+    "  --piece NAME          a built-in piece: lid (the flat lid, default) or natsume (a lathe-turned tea caddy,\n"
+    "                        its coat laid over its UV map)\n"
+    "  --exhibit FILE.json   trace the nashiji pieces of an exhibit file (docs/exhibit.md: pieces with a\n"
+    "                        \"nashiji\" coat), under its lights and from its home camera; other pieces are not drawn\n"
     "  --coat FILE.json      trace the panel this nashiji description gives (docs/nashiji_file.md) instead of\n"
     "                        the built-in lid, under the same lights and camera\n"
     "  --write-coat FILE     write the built-in lid's description (and its pictures beside it) and exit\n"
     "  --size WxH            one eye's picture (default 640x480)\n"
     "  --spp N               samples per pixel, 1 to 4096 (default 4)\n"
-    "  --yaw DEG, --pitch DEG, --distance M   the camera's orbit about the lid (default 0, 55, 0.22)\n"
+    "  --yaw DEG, --pitch DEG, --distance M   the camera's orbit about the piece (default: the piece's home,\n"
+    "                        for the lid 0, 55, 0.22)\n"
     "  --stereo none|pair|cross|anaglyph|all  mono (default), or the pair side by side for parallel viewing,\n"
     "                        for cross-eyed viewing, as a red-cyan anaglyph, or all three (FILE-parallel.png, …)\n"
     "  --interocular M       the eyes' distance (default 0.064); the pair converges at the lid's centre\n"
@@ -53,7 +59,7 @@ int run_nashiji(const std::vector<std::string>& argv) {
     return 0;
   }
   auto args = Args::parse("urushi nashiji", argv,
-                          {"coat", "write-coat", "size", "spp", "yaw", "pitch", "distance", "stereo", "interocular", "seed", "density-scale",
+                          {"coat", "piece", "exhibit", "write-coat", "size", "spp", "yaw", "pitch", "distance", "stereo", "interocular", "seed", "density-scale",
                            "exposure", "threads", "out"},
                           {"exact-flakes"});
   if (!args) return fail(args.error());
@@ -70,10 +76,26 @@ int run_nashiji(const std::vector<std::string>& argv) {
   const bool exr = out->ends_with(".exr") || out->ends_with(".EXR");
   if (!exr && !out->ends_with(".png") && !out->ends_with(".PNG"))
     return fail(args->error("out", "must end in .png or .exr, got '" + *out + "'"));
+  const int sources = (args->text("coat") ? 1 : 0) + (args->text("piece") ? 1 : 0) + (args->text("exhibit") ? 1 : 0);
+  if (sources > 1) return fail(Error{"urushi nashiji: give one of --coat, --piece and --exhibit"});
+  // The scene is read, and its coats validated, before any flake is made: a bad file fails in one line with
+  // nothing written.
   NashijiScene scene = builtin_nashiji_scene();
+  float home_yaw = 0.0f;
+  if (const auto piece = args->text("piece")) {
+    auto named = builtin_nashiji_piece(*piece);
+    if (!named) return fail(args->error("piece", named.error().message));
+    scene = std::move(named).value();
+  }
+  if (const auto exhibit = args->text("exhibit")) {
+    auto read = read_nashiji_exhibit(*exhibit);
+    if (!read) return fail(read.error());
+    scene = std::move(read->scene);
+    home_yaw = read->home_yaw_deg;
+  }
   auto size = args->size("size", {640, 480}, 8192);
   auto spp = args->integer("spp", 4, 1, kMaxSamplesPerPixel);
-  auto yaw = args->number("yaw", 0.0f, -180.0f, 180.0f);
+  auto yaw = args->number("yaw", home_yaw, -180.0f, 180.0f);
   auto pitch = args->number("pitch", scene.pitch_deg, 5.0f, 89.0f);
   auto distance = args->number("distance", scene.distance, 0.02f, 10.0f);
   auto iod = args->number("interocular", 0.064f, 0.0f, 1.0f);
@@ -92,8 +114,6 @@ int run_nashiji(const std::vector<std::string>& argv) {
   if (stereo != "none" && stereo != "pair" && stereo != "cross" && stereo != "anaglyph" && stereo != "all")
     return fail(args->error("stereo", "expects none, pair, cross, anaglyph or all, got '" + stereo + "'"));
 
-  // The description is read, and its coat validated, before the flakes are made: a bad file fails in one line
-  // with nothing written.
   if (const auto coat = args->text("coat")) {
     auto description = read_nashiji(*coat);
     if (!description) return fail(description.error());
@@ -101,14 +121,21 @@ int run_nashiji(const std::vector<std::string>& argv) {
     if (!panel) return fail(Error{*coat + ": panel.motif_brdf: " + panel.error().message});
     scene.panel = std::move(panel).value();
   }
-  if (!args->text("coat") || args->text("seed")) scene.panel.coat.seed = static_cast<std::uint64_t>(*seed);
+  // --seed overrides a coat read from a file only when given; the built-in pieces take it (default 1) always.
+  const bool from_file = args->text("coat") || args->text("exhibit");
+  if (!from_file || args->text("seed")) {
+    scene.panel.coat.seed = static_cast<std::uint64_t>(*seed);
+    for (NashijiSurface& s : scene.surfaces) s.coat.seed = static_cast<std::uint64_t>(*seed);
+  }
   for (NashijiLayer& layer : scene.panel.coat.layers) layer.density_per_m2 *= *density;
+  for (NashijiSurface& s : scene.surfaces)
+    for (NashijiLayer& layer : s.coat.layers) layer.density_per_m2 *= *density;
   NashijiOptions options;
   options.spp = *spp;
   options.exact_flakes = args->flag("exact-flakes");
   ThreadPool pool(static_cast<unsigned>(*threads));
   const auto start = std::chrono::steady_clock::now();
-  auto tracer = NashijiTracer::make(scene.panel, scene.lights, options, pool);
+  auto tracer = make_nashiji_tracer(scene, options, pool);
   if (!tracer) return fail(Error{"urushi nashiji: " + tracer.error().message});
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
