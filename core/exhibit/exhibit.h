@@ -159,7 +159,8 @@ struct Exhibit {
 std::vector<ExhibitLight> default_lights();
 
 // Built-in shape names: core/geometry's ("bowl", "box", "tray", "sphere", "quad") and, for exhibits, the
-// box's two parts "box-body" and "box-lid" and a tea "cup".
+// box's two parts "box-body" and "box-lid", a tea "cup" and a "natsume" (the lathe-turned tea caddy nashiji
+// is classically sprinkled over).
 const std::vector<std::string>& exhibit_shape_names();
 
 }  // namespace urushi

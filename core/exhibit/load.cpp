@@ -26,6 +26,7 @@ Result<Mesh> make_exhibit_shape(std::string_view name) {
     cup.profile_segments = 80;
     return make_bowl(cup);
   }
+  if (name == "natsume") return make_natsume();  // the nashiji tea caddy (core/nashiji's built-in piece)
   return make_builtin_shape(name);
 }
 

@@ -17,6 +17,7 @@
 #include "core/image/text.h"
 #include "core/interaction/interaction.h"
 #include "core/interaction/recording.h"
+#include "core/nashiji/exhibit_nashiji.h"
 #include "kiosk/kiosk/kiosk_scene.h"
 #include "kiosk/urushi/args.h"
 #include "kiosk/kiosk/nashiji_stage.h"
@@ -48,7 +49,8 @@ constexpr const char* kUsage =
     "  --soak N              no output: N frames on a fast clock (10 frames a second of kiosk time) with the\n"
     "                        --replay input looped, and the resident memory at the start and the end\n"
     "  --nashiji             show the built-in nashiji lid instead (ray traced, its flakes explicit): a fast pass\n"
-    "                        while it moves, refined when it stands still\n"
+    "                        while it moves, refined when it stands still; with an exhibit file, its pieces\n"
+    "                        that carry a nashiji coat (the others are not drawn)\n"
     "  --stereo side-by-side with --nashiji: the two eyes side by side, each squeezed to half the width, for 3D\n"
     "                        displays\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n";
@@ -92,8 +94,6 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
     if (!o.nashiji) return args->error("stereo", "needs --nashiji (the makie exhibit is drawn for one eye)");
     o.stereo = true;
   }
-  if (o.nashiji && !o.exhibit.empty())
-    return Error{"urushi-kiosk: --nashiji shows the built-in nashiji lid, not " + o.exhibit.string()};
   if (auto out = args->text("out")) o.out = *out;
   auto frames = args->integer("frames", 0, 0, 100000000);
   if (!frames) return frames.error();
@@ -294,12 +294,22 @@ Result<std::vector<InputEvent>> replayed_input(const Options& o) {
   return read_recording(o.replay);
 }
 
-// --nashiji: the built-in nashiji lid, progressively ray traced (nashiji_stage.h), with the same interaction.
+// --nashiji: the built-in nashiji lid, or an exhibit's nashiji pieces, progressively ray traced
+// (nashiji_stage.h), with the same interaction. A bad exhibit or coat fails in one line before the window opens.
 int run_nashiji(const Options& options, ThreadPool& pool) {
   Options o = options;
-  auto stage = NashijiStage::make(pool);
+  glm::ivec2 default_size(1280, 720);
+  Result<std::unique_ptr<NashijiStage>> stage = Error{""};
+  if (o.exhibit.empty()) {
+    stage = NashijiStage::make(pool);
+  } else {
+    auto exhibit = read_nashiji_exhibit(o.exhibit);
+    if (!exhibit) return cli::fail(exhibit.error());
+    default_size = exhibit->exhibit.kiosk.frame_size;
+    stage = NashijiStage::make(pool, std::move(exhibit->scene), exhibit->home_yaw_deg);
+  }
   if (!stage) return cli::fail(stage.error());
-  glm::ivec2 size = o.size.value_or(glm::ivec2(1280, 720));
+  glm::ivec2 size = o.size.value_or(default_size);
   bool headless = false;
   auto opened = open_presenter(o, size, "urushi: nashiji", true, headless);
   if (!opened) return cli::fail(opened.error());

@@ -32,13 +32,14 @@ struct NashijiStage::Impl {
   glm::ivec2 size{0};
   bool stereo = false;
   int level = 0, next_row = 0;
+  float home_yaw = 0.0f;  // the scene's yaw at the visitor's pose 0 (an exhibit's home yaw)
 
   struct Eye {
     glm::mat4 view, projection;
     int x0, width;  // where in the frame
   };
   std::vector<Eye> eyes(const Pose& pose) const {
-    const glm::mat4 view = nashiji_view(scene, static_cast<float>(-pose.yaw), static_cast<float>(pose.pitch),
+    const glm::mat4 view = nashiji_view(scene, home_yaw - static_cast<float>(pose.yaw), static_cast<float>(pose.pitch),
                                         static_cast<float>(pose.distance));
     const float d = static_cast<float>(pose.distance);
     const float near = std::max(0.005f, d * 0.2f), far = d * 4.0f + 1.0f;
@@ -65,13 +66,18 @@ struct NashijiStage::Impl {
 };
 
 Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool) {
+  return make(pool, builtin_nashiji_scene());
+}
+
+Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, NashijiScene scene, float home_yaw_deg) {
   std::unique_ptr<NashijiStage> stage(new NashijiStage);
   stage->impl_ = std::make_unique<Impl>();
   Impl& m = *stage->impl_;
   m.pool = &pool;
-  m.scene = builtin_nashiji_scene();
+  m.scene = std::move(scene);
+  m.home_yaw = home_yaw_deg;
   NashijiOptions options;
-  auto tracer = NashijiTracer::make(m.scene.panel, m.scene.lights, options, pool);
+  auto tracer = make_nashiji_tracer(m.scene, options, pool);
   if (!tracer) return tracer.error();
   m.tracer = std::move(*tracer);
   return stage;
@@ -82,10 +88,18 @@ NashijiStage::~NashijiStage() = default;
 InteractionSettings NashijiStage::interaction_settings() const {
   InteractionSettings s;
   s.home = Pose{0.0, impl_->scene.pitch_deg, impl_->scene.distance, 0.0, 0.0};
-  s.limits.min_pitch = 15.0;
-  s.limits.max_pitch = 85.0;
-  s.limits.min_distance = 0.08;
-  s.limits.max_distance = 0.5;
+  if (impl_->scene.surfaces.empty()) {
+    s.limits.min_pitch = 15.0;
+    s.limits.max_pitch = 85.0;
+    s.limits.min_distance = 0.08;
+    s.limits.max_distance = 0.5;
+  } else {
+    // A curved piece is seen from the side too; zoom from 0.4 to 2.5 times its home distance.
+    s.limits.min_pitch = -10.0;
+    s.limits.max_pitch = 85.0;
+    s.limits.min_distance = 0.4 * impl_->scene.distance;
+    s.limits.max_distance = 2.5 * impl_->scene.distance;
+  }
   // No turntable: the lid stands still until touched, so that it refines to its full quality; its sparkle
   // changes as the visitor turns it.
   s.attract_speed_deg_s = 0.0;

@@ -1,4 +1,5 @@
-// The kiosk's nashiji piece (issue 8): the built-in nashiji lid ray traced with its explicit flakes, rendered
+// The kiosk's nashiji piece (issue 8): the built-in nashiji lid — or an exhibit's nashiji pieces (exhibit_nashiji.h)
+// — ray traced with its explicit flakes, rendered
 // progressively so that the kiosk stays responsive — a fast pass (half resolution, one sample per pixel) in the
 // frame the visitor moves the piece, then, while it stands still, the full-resolution picture in bands of rows
 // frame after frame, first with one sample per pixel and then with kRefinedSamples, each band replacing what was
@@ -21,7 +22,9 @@ inline constexpr int kRefinedSamples = 16;
 
 class NashijiStage {
  public:
+  // The built-in lid, or `scene` (the curved pieces of an exhibit: orbit limits then about its home distance).
   static Result<std::unique_ptr<NashijiStage>> make(ThreadPool& pool);
+  static Result<std::unique_ptr<NashijiStage>> make(ThreadPool& pool, NashijiScene scene, float home_yaw_deg = 0.0f);
   ~NashijiStage();
 
   InteractionSettings interaction_settings() const;
