@@ -6,6 +6,8 @@ urushi_test(nashiji
     depth_test.cpp  # issue 8: stereo depth of flakes (tools/nashiji/depth_rig.h)
     zoom_test.cpp  # issue 8: a 4x zoom shows the same flakes in the same places
     coat_file_test.cpp  # issue 8: nashiji coat files (core/nashiji/coat_file.h)
+    curved_test.cpp  # issue 8: nashiji over curved pieces' UV charts, and in exhibit files
   DEPENDS
     urushi::nashiji
     urushi::brdf)
+target_compile_definitions(test_nashiji PRIVATE URUSHI_EXHIBITS="${PROJECT_SOURCE_DIR}/exhibits")
