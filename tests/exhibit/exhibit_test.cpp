@@ -320,6 +320,29 @@ TEST(Builtin, IsTheBoxAndCupOnATrayInBlackRedAndGold) {
   EXPECT_LT(placed[1].max.x, placed[2].min.x);
 }
 
+// A piece's nashiji coat (issue 8): a file resolved against the exhibit's folder, or an inline object kept as
+// its JSON; both written back as given; a wrong type or a missing file refused in one line.
+TEST(Parse, NashijiCoatsAreAFileOrAnInlineObject) {
+  auto e = read_exhibit(kExhibits / "nashiji_cup.json");
+  ASSERT_TRUE(e.ok()) << e.error().message;
+  ASSERT_EQ(e->pieces.size(), 2u);
+  EXPECT_EQ(e->pieces[0].shape, "natsume");
+  EXPECT_EQ(e->pieces[0].nashiji_file, (kExhibits / "assets" / "nashiji_coat.json").lexically_normal());
+  EXPECT_TRUE(e->pieces[0].nashiji_inline.empty());
+  EXPECT_TRUE(e->pieces[1].nashiji_file.empty());
+  EXPECT_NE(e->pieces[1].nashiji_inline.find("\"urushi-nashiji 1\""), std::string::npos);
+  auto back = parse_exhibit(exhibit_to_json(*e, kExhibits), kExhibits / "nashiji_cup.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->pieces, e->pieces);
+  const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "natsume", "nashiji": )";
+  auto wrong = parse_exhibit(head + "true}]}", kFixtures / "x.json");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.error().message.find("pieces[0].nashiji: expected a nashiji coat file"), std::string::npos);
+  auto missing = parse_exhibit(head + R"("no_coat.json"}]})", kFixtures / "x.json");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("pieces[0].nashiji: no such file 'no_coat.json'"), std::string::npos);
+}
+
 TEST(Exhibits, EveryExampleReadsAndLoads) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kExhibits)) {

@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "core/exhibit/builtin.h"
 #include "core/image/compare.h"
@@ -132,6 +134,23 @@ TEST(KioskCli, NashijiRefinesWhileStillAndShowsStereoSideBySide) {
   const auto bad = kiosk("--stereo side-by-side --headless --frames 1", d);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--stereo needs --nashiji"), std::string::npos) << bad.err;
+}
+
+// --nashiji with an exhibit: its coated pieces, progressively refined; a bad coat is one line and no frames.
+TEST(KioskCli, NashijiShowsAnExhibitsNashijiPieces) {
+  const fs::path d = scratch();
+  const fs::path exhibit = fs::path(URUSHI_FIXTURES).parent_path() / "exhibits" / "nashiji_cup.json";
+  const auto r = kiosk(exhibit.string() + " --nashiji --headless --frames 3 --size 96x64 --out " + (d / "frames").string(), d);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto fast = read_png(d / "frames" / "frame_000000.png"), next = read_png(d / "frames" / "frame_000002.png");
+  ASSERT_TRUE(fast.ok() && next.ok());
+  EXPECT_GT(compare(*fast, *next, 0).pixels_over, 50) << "refined after the fast pass";
+  std::ofstream(d / "bad.json") << R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "natsume", "nashiji": {"format": "urushi-nashiji 1", "layers": [{"thickness": -1}]}}]})";
+  const auto bad = kiosk((d / "bad.json").string() + " --nashiji --headless --frames 2 --out " + (d / "bad").string(), d);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("pieces[0].nashiji.layers[0].thickness"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(d / "bad" / "frame_000000.png"));
 }
 
 TEST(KioskCli, BadExhibitIsOneLineAndNoFrames) {
