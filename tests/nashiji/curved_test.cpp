@@ -204,8 +204,9 @@ TEST(NashijiCurved, TheBuiltInNatsumeMatchesItsGoldenImage) {
   const glm::mat4 view = nashiji_view(scene, 0.0f, scene.pitch_deg, scene.distance);
   const ImageRgba8 picture = encoded((*tracer)->render(view, projection_of(scene, 96, 72), 96, 72, pool));
   const fs::path golden = fs::path(URUSHI_FIXTURES) / "nashiji" / "natsume-96x72.png";
-  if (const char* update = std::getenv("URUSHI_UPDATE_GOLDEN"); update && std::string(update) == "1")
+  if (const char* update = std::getenv("URUSHI_UPDATE_GOLDEN"); update && std::string(update) == "1") {
     ASSERT_TRUE(write_png(golden, picture).ok());
+  }
   auto expected = read_png(golden);
   ASSERT_TRUE(expected.ok()) << expected.error().message;
   ASSERT_EQ(expected->width(), 96);
