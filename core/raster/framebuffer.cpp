@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include "core/raster/simd.h"
 
 namespace urushi {
 namespace {
@@ -11,6 +14,14 @@ namespace {
 std::uint32_t pack(const RgbaF& c) {
   return std::uint32_t{float_to_unorm8(c.r)} | (std::uint32_t{float_to_unorm8(c.g)} << 8) |
          (std::uint32_t{float_to_unorm8(c.b)} << 16) | (std::uint32_t{float_to_unorm8(c.a)} << 24);
+}
+
+// std::fill of RgbaF stores its four floats one by one; one 16-byte store a pixel (a float target is cleared every
+// time a sphere map is remade).
+void fill_rgbaf(RgbaF* first, RgbaF* last, const RgbaF& c) {
+  static_assert(sizeof(RgbaF) == sizeof(simd::f32x4));
+  const simd::f32x4 v{c.r, c.g, c.b, c.a};
+  for (; first != last; ++first) std::memcpy(&first->r, &v, sizeof v);  // RgbaF is four packed floats
 }
 
 }  // namespace
@@ -53,7 +64,7 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, flo
     if (format_ == Format::kRgba8)
       std::fill(colour8_row(y) + x0, colour8_row(y) + x1 + 1, packed);
     else
-      std::fill(colourf_row(y) + x0, colourf_row(y) + x1 + 1, c);
+      fill_rgbaf(colourf_row(y) + x0, colourf_row(y) + x1 + 1, c);
     std::fill(depth_row(y) + x0, depth_row(y) + x1 + 1, depth);
   }
 }
