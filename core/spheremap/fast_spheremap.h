@@ -34,7 +34,7 @@
 //   for equal Gouraud error across rings (density ∝ √|f″| of a model lobe) and get the segments their chords'
 //   sagitta needs (many where the lobe falls steeply, few at the peak and in the tail). A light whose lobe would
 //   reach its terminator (behind the sphere, lighting a crescent) keeps its whole mesh and puts nothing into the
-//   disc mesh. Ten lights at 256²: 164 000 fragments instead of 314 000, 3 600 triangles instead of 10 900.
+//   disc mesh. Ten lights at 256²: 164 000 fragments instead of 314 000, 3 450 triangles instead of 10 900.
 // Known limits (tests/spheremap): a few pixels at the two corners where the terminator meets the rim stay
 // unlit (their radiance is ≈ 0), and for lights well behind the sphere, whose rings all pass close to R = −V
 // where the map onto the disc is singular, a few per cent of the lit crescent is covered twice.
