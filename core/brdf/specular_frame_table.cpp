@@ -72,28 +72,53 @@ Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpo
   return t;
 }
 
-// Catmull–Rom on an axis of at least two nodes, as taps() weighs it, the four nodes as the first one's index in
-// an axis padded with `ghosts` nodes before its first (TableGrid::padded_).
-struct CubicTaps {
-  int first = 0;
-  float weight[4] = {0, 0, 0, 0};
+using Lanes = float __attribute__((vector_size(16)));
+using IntLanes = std::int32_t __attribute__((vector_size(16)));
+
+template <typename V, typename T>
+V load_lanes(const T (&a)[4]) {
+  V v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
+}
+
+// The Catmull–Rom taps of the three axes of a padded table at once (lane a: axis a), each as taps() finds and
+// weighs them — GradedAxis::position, the cell, the cubic's weights, the same operations lane by lane, so the
+// same bits — with the four nodes given as the first one's index in the axis padded with `ghosts` nodes.
+struct CubicTapLanes {
+  IntLanes first;
+  Lanes weight[4];  // weight[m], lane a: that of axis a's node first + m
 };
 
-[[gnu::always_inline]] inline CubicTaps cubic_taps(const GradedAxis& axis, float x, int ghosts) {
-  const float p = axis.position(x);
-  const int i = std::min(static_cast<int>(std::floor(p)), axis.count - 2);
-  const float u = p - static_cast<float>(i);
-  const float u2 = u * u, u3 = u2 * u;
-  CubicTaps t;
+template <typename Axes>
+[[gnu::always_inline]] inline CubicTapLanes cubic_taps(const Axes& axes, Lanes x, int ghosts) {
+  const Lanes zero{}, one = zero + 1.0f;
+  Lanes u = (x - load_lanes<Lanes>(axes.lo)) / load_lanes<Lanes>(axes.span);
+  u = u > zero ? (u < one ? u : one) : zero;  // NaN → 0
+  Lanes g = u;
+  if (axes.any_graded)
+    for (int a = 0; a < 3; ++a)
+      if (axes.graded[a]) g[a] = std::pow(u[a], axes.inverse_grading[a]);
+  const Lanes last = load_lanes<Lanes>(axes.last);
+  // Centred: half a cell at each end lies outside the nodes (GradedAxis::position).
+  Lanes centred = g * load_lanes<Lanes>(axes.count) - 0.5f;
+  centred = centred < zero - 0.5f ? zero - 0.5f : (last < centred ? last : centred);
+  const Lanes p = load_lanes<IntLanes>(axes.centred) ? centred : g * last;
+  IntLanes i = __builtin_convertvector(p, IntLanes);  // toward zero; p ≥ −½, so the floor is one less below 0
+  i += __builtin_convertvector(i, Lanes) > p;        // a true comparison is −1
+  const IntLanes last_cell = load_lanes<IntLanes>(axes.last_cell);
+  i = i < last_cell ? i : last_cell;
+  const Lanes f = p - __builtin_convertvector(i, Lanes);
+  const Lanes f2 = f * f, f3 = f2 * f;
+  CubicTapLanes t;
   t.first = i - 1 + ghosts;
-  t.weight[0] = 0.5f * (-u3 + 2.0f * u2 - u);
-  t.weight[1] = 0.5f * (3.0f * u3 - 5.0f * u2 + 2.0f);
-  t.weight[2] = 0.5f * (-3.0f * u3 + 4.0f * u2 + u);
-  t.weight[3] = 0.5f * (u3 - u2);
+  t.weight[0] = 0.5f * (-f3 + 2.0f * f2 - f);
+  t.weight[1] = 0.5f * (3.0f * f3 - 5.0f * f2 + 2.0f);
+  t.weight[2] = 0.5f * (-3.0f * f3 + 4.0f * f2 + f);
+  t.weight[3] = 0.5f * (f3 - f2);
   return t;
 }
 
-using Lanes = float __attribute__((vector_size(16)));
 
 // The lookup's sum Σa Σb (w0a·w1b)·(Σc w2c·row_ab[k_c]) over the taps of the three axes, always in this order
 // of operations (TableGrid::lookup sums its padded block in the same order).
@@ -218,6 +243,18 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
       resolved[a].emplace_back(node, pole);
     }
   }
+  for (int a = 0; a < 4; ++a) {
+    const GradedAxis& axis = axes[std::min(a, 2)];
+    cubic_.lo[a] = axis.lo;
+    cubic_.span[a] = axis.hi - axis.lo;
+    cubic_.count[a] = static_cast<float>(axis.count);
+    cubic_.last[a] = static_cast<float>(axis.count - 1);
+    cubic_.inverse_grading[a] = 1.0f / axis.grading;
+    cubic_.last_cell[a] = axis.count - 2;
+    cubic_.centred[a] = axis.centred ? -1 : 0;
+    cubic_.graded[a] = axis.grading == 1.0f ? 0 : -1;
+    cubic_.any_graded = cubic_.any_graded || axis.grading != 1.0f;
+  }
   padded1_ = static_cast<int>(resolved[1].size());
   padded2_ = static_cast<int>(resolved[2].size());
   padded_.reserve(resolved[0].size() * resolved[1].size() * resolved[2].size());
@@ -232,34 +269,38 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
 
 Rgb TableGrid::lookup(float x0, float x1, float x2) const {
   if (!padded_.empty()) {  // the common case, summed as sum_taps<4, 4, 4>() sums it
-    const CubicTaps t0 = cubic_taps(shape_.axes[0], x0, kGhosts);
-    const CubicTaps t1 = cubic_taps(shape_.axes[1], x1, kGhosts);
-    const CubicTaps t2 = cubic_taps(shape_.axes[2], x2, kGhosts);
+    const CubicTapLanes t = cubic_taps(cubic_, Lanes{x0, x1, x2, x2}, kGhosts);
     const std::size_t stride0 = static_cast<std::size_t>(padded1_) * static_cast<std::size_t>(padded2_);
     const std::size_t stride1 = static_cast<std::size_t>(padded2_);
-    const Lanes* block = &padded_[static_cast<std::size_t>(t0.first) * stride0 +
-                                  static_cast<std::size_t>(t1.first) * stride1 + static_cast<std::size_t>(t2.first)];
+    const Lanes* block = &padded_[static_cast<std::size_t>(t.first[0]) * stride0 +
+                                  static_cast<std::size_t>(t.first[1]) * stride1 + static_cast<std::size_t>(t.first[2])];
     Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
         const Lanes* row = block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
         Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
-        for (int c = 0; c < 4; ++c) along += t2.weight[c] * row[c];
-        sum += (t0.weight[a] * t1.weight[b]) * along;
+        for (int c = 0; c < 4; ++c) along += t.weight[c][2] * row[c];
+        sum += (t.weight[a][0] * t.weight[b][1]) * along;
       }
     }
-    Rgb v(sum[0], sum[1], sum[2]);
-    if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
-    return sanitize(v);
+    return value_of(sum);
   }
   const Taps t0 = taps(shape_.axes[0], shape_.lower[0], shape_.upper[0], x0, options_.interpolation);
   const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
   const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
   const int n1 = shape_.axes[1].count, n2 = shape_.axes[2].count;
   const Lanes sum = sum_taps(t0, t1, t2, stored_.data(), n1, n2);
-  Rgb v(sum[0], sum[1], sum[2]);
-  if (options_.values == ValueSpace::kLog) v = glm::exp(v) - epsilon_;
-  return sanitize(v);
+  return value_of(sum);
+}
+
+// f from the interpolated sum: log(f + ε) back to f by a four-lane exp (within 2 ulp of expf, fast_math.h),
+// clamped to ≥ 0 and finite.
+Rgb TableGrid::value_of(Lanes sum) const {
+  if (options_.values == ValueSpace::kLog) {
+    const Lanes e = exp_lanes(sum);
+    return sanitize(Rgb(e[0], e[1], e[2]) - epsilon_);
+  }
+  return sanitize(Rgb(sum[0], sum[1], sum[2]));
 }
 
 std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
@@ -335,8 +376,10 @@ SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const g
   const float cs = -wi.x * wo.x - wi.y * wo.y + wi.z * wo.z;
   const float ct = wi.z * (ux * wo.x + uy * wo.y) + r * wo.z;
   const float cb = std::abs(-uy * wo.x + ux * wo.y);
-  // atan2_poly rather than libm's: three per table lookup, and libm's cost as much as the rest of it.
-  return {atan2_poly(r, wi.z), atan2_poly(std::sqrt(ct * ct + cb * cb), cs), atan2_poly(cb, ct)};
+  // atan2_poly rather than libm's (libm's three cost as much as the rest of a lookup), the three in one vector.
+  const FloatLanes angles =
+      atan2_lanes(FloatLanes{r, std::sqrt(ct * ct + cb * cb), cb, 0.0f}, FloatLanes{wi.z, cs, ct, 1.0f});
+  return {angles[0], angles[1], angles[2]};
 }
 
 DirectionPair specular_frame_directions(float psi, float theta, float phi) {

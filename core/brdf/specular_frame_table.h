@@ -38,6 +38,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -113,6 +114,7 @@ class TableGrid {
   // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
   // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline).
   using Lanes = float __attribute__((vector_size(16)));
+  Rgb value_of(Lanes sum) const;
   std::vector<Lanes> stored_;
   // The same nodes with kGhosts more before and after each axis, holding the nodes that the axes' ends
   // (AxisEnd, across the pole with the azimuth turned) make of them: a cubic lookup then reads a 4×4×4 block
@@ -121,6 +123,14 @@ class TableGrid {
   static constexpr int kGhosts = 2;
   std::vector<Lanes> padded_;
   int padded1_ = 0, padded2_ = 0;  // padded node counts of axes 1 and 2
+  // The axes as the padded lookup finds its taps, all three at once in the lanes of a vector (lane a: axis a, lane
+  // 3 a copy of axis 2): GradedAxis::position's arithmetic lane by lane.
+  struct CubicAxes {
+    float lo[4], span[4], count[4], last[4], inverse_grading[4];  // span = hi − lo, last = count − 1
+    std::int32_t last_cell[4], centred[4], graded[4];  // count − 2; −1 (true) or 0
+    bool any_graded = false;
+  };
+  CubicAxes cubic_{};
   Rgb epsilon_{0.0f};
 };
 

@@ -9,6 +9,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/base/fast_math.h"
 #include "core/brdf/clear_coat.h"
 #include "core/brdf/models.h"
 #include "core/image/colour.h"
@@ -81,28 +82,6 @@ Rgb flake_brdf(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v, const
   const float m = 1.0f - std::clamp(glm::dot(h, v), 0.0f, 1.0f), m5 = m * m * m * m * m;
   const Rgb f = f0 + (Rgb(1.0f) - f0) * m5;
   return f * (d * beckmann_g1(nl, roughness) * beckmann_g1(nv, roughness) / (4.0f * nl * nv));
-}
-
-// e^x per lane for −87 ≤ x ≤ 0 (Beer–Lambert: x = −optical depth), Cephes' expf: x = n ln 2 + r with
-// |r| ≤ ln 2 / 2, e^r ≈ 1 + r + r²·P(r) with P its degree-5 minimax polynomial, 2^n put into the exponent's
-// bits. Within 1 ulp of glibc's expf at every float of [−87, 0], four lanes (a path's R, G, B) for the price
-// of one call; below −87 it gives e^−87 ≈ 1.6e-38, not 0 — black either way.
-simd::f32x4 exp_lanes(simd::f32x4 x) {
-  using simd::f32x4;
-  x = x > -87.0f ? x : f32x4{} - 87.0f;
-  const simd::i32x4 n = simd::floor_to_int(x * std::numbers::log2e_v<float> + 0.5f);
-  const f32x4 fn = __builtin_convertvector(n, f32x4);
-  const f32x4 r = x - fn * 0.693359375f + fn * 2.12194440e-4f;  // ln 2 in two parts: n ln 2 exact
-  f32x4 y = r * 1.9875691500e-4f + 1.3981999507e-3f;
-  y = y * r + 8.3334519073e-3f;
-  y = y * r + 4.1665795894e-2f;
-  y = y * r + 1.6666665459e-1f;
-  y = y * r + 5.0000001201e-1f;
-  y = y * (r * r) + r + 1.0f;
-  const simd::i32x4 two_n = (n + 127) << 23;
-  f32x4 scale;
-  std::memcpy(&scale, &two_n, sizeof scale);
-  return y * scale;
 }
 
 // The varnish's glossy reflection of a light: core/brdf/clear_coat.h's BRDF — GGX with Smith shadowing and

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -108,6 +109,66 @@ TEST(FastMath, Atan2PolyIsWithinAnUlpOfPi) {
     }
   EXPECT_TRUE(std::isnan(atan2_poly(NAN, 1.0f)));
   EXPECT_TRUE(std::isnan(atan2_poly(1.0f, NAN)));
+}
+
+// The four-lane atan2 is the scalar one lane by lane, to the bit: the BRDF table's coordinates take it, and
+// must not change with it.
+TEST(FastMath, Atan2LanesIsAtan2PolyBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::vector<float> values = {0.0f, -0.0f, 1.0f, -1.0f, 1e-30f, -1e-30f, 0.41421356f, 1e30f, INFINITY, -INFINITY, NAN};
+  for (int i = 0; i < 4000; ++i) values.push_back(unit(rng) * (i % 3 == 0 ? 1e-4f : 1.0f));
+  auto bits = [](float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+  };
+  int checked = 0;
+  for (std::size_t i = 0; i + 3 < values.size(); i += 3) {
+    const float y[4] = {values[i], values[i + 1], values[i + 2], values[i + 3]};
+    const float x[4] = {values[i + 3], values[i], values[(i * 7) % values.size()], values[i + 1]};
+    const FloatLanes a = atan2_lanes(FloatLanes{y[0], y[1], y[2], y[3]}, FloatLanes{x[0], x[1], x[2], x[3]});
+    for (int k = 0; k < 4; ++k) {
+      const float scalar = atan2_poly(y[k], x[k]);
+      if (std::isnan(scalar)) {
+        EXPECT_TRUE(std::isnan(a[k])) << y[k] << ", " << x[k];
+      } else {
+        EXPECT_EQ(bits(a[k]), bits(scalar)) << y[k] << ", " << x[k];
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 4000);
+}
+
+// Within 1 ulp of expf on [−87, 0] (absorption), within 2 on (0, 88] (a BRDF table's log values), and the ends
+// clamped; 2^16 floats spread over the range, each end and 0 included.
+TEST(FastMath, ExpLanesIsWithinAnUlpOrTwoOfExpf) {
+  auto ulps = [](float a, float b) {
+    std::int32_t ia, ib;
+    std::memcpy(&ia, &a, sizeof ia);
+    std::memcpy(&ib, &b, sizeof ib);
+    return std::abs(ia - ib);  // both positive
+  };
+  int worst_negative = 0, worst_positive = 0;
+  for (int i = 0; i <= 65536; i += 4) {
+    float x[4];
+    for (int k = 0; k < 4; ++k) x[k] = -87.0f + 175.0f * static_cast<float>(i + k) / 65536.0f;
+    x[0] = i == 0 ? 0.0f : x[0];
+    const FloatLanes e = exp_lanes(FloatLanes{x[0], x[1], x[2], x[3]});
+    for (int k = 0; k < 4; ++k) {
+      if (x[k] > 88.0f) continue;
+      int& worst = x[k] <= 0.0f ? worst_negative : worst_positive;
+      worst = std::max(worst, ulps(e[k], std::exp(x[k])));
+    }
+  }
+  EXPECT_LE(worst_negative, 1);
+  EXPECT_LE(worst_positive, 2);
+  const FloatLanes ends = exp_lanes(FloatLanes{-1000.0f, 1000.0f, NAN, 0.0f});
+  EXPECT_FLOAT_EQ(ends[0], std::exp(-87.0f));
+  EXPECT_FLOAT_EQ(ends[1], std::exp(88.0f));
+  EXPECT_FLOAT_EQ(ends[2], std::exp(-87.0f));
+  EXPECT_EQ(ends[3], 1.0f);
 }
 
 TEST(AtomicFile, WritesAndReplaces) {
