@@ -119,7 +119,6 @@ template <typename Axes>
   return t;
 }
 
-
 // The lookup's sum Σa Σb (w0a·w1b)·(Σc w2c·row_ab[k_c]) over the taps of the three axes, always in this order
 // of operations (TableGrid::lookup sums its padded block in the same order).
 Lanes sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const Lanes* stored, int n1, int n2) {
@@ -265,10 +264,11 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
         const int i2 = node2.first;
         padded_.push_back(stored_[index(i0, i1, pole0 != pole1 ? n2 - 1 - i2 : i2)]);
       }
+  stored_ = {};  // the padded copy holds every value a lookup reads
 }
 
 Rgb TableGrid::lookup(float x0, float x1, float x2) const {
-  if (!padded_.empty()) {  // the common case, summed as sum_taps<4, 4, 4>() sums it
+  if (!padded_.empty()) {  // the common case, summed in sum_taps()'s order
     const CubicTapLanes t = cubic_taps(cubic_, Lanes{x0, x1, x2, x2}, kGhosts);
     const std::size_t stride0 = static_cast<std::size_t>(padded1_) * static_cast<std::size_t>(padded2_);
     const std::size_t stride1 = static_cast<std::size_t>(padded2_);

@@ -111,10 +111,11 @@ class TableGrid {
   GridShape shape_;
   TableOptions options_;
   std::vector<Rgb> entries_;  // f at the nodes, as tabulated and stored in files
-  // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
-  // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline).
   using Lanes = float __attribute__((vector_size(16)));
-  Rgb value_of(Lanes sum) const;
+  Rgb value_of(Lanes sum) const;  // f from an interpolated sum of stored values
+  // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
+  // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline). Released
+  // once padded_ below holds the values.
   std::vector<Lanes> stored_;
   // The same nodes with kGhosts more before and after each axis, holding the nodes that the axes' ends
   // (AxisEnd, across the pole with the azimuth turned) make of them: a cubic lookup then reads a 4×4×4 block
