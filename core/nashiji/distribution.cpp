@@ -6,21 +6,13 @@
 #include <glm/gtc/quaternion.hpp>
 #include <numbers>
 
+#include "core/base/hash.h"
+
 namespace urushi {
 namespace {
 
-// The 64-bit cousin of hash.h's hash2: MurmurHash3's fmix64 finaliser (Appleby), every input bit reaching
-// every output bit. 64 bits because a flake is keyed by six integers (two of them signed 64-bit patch
-// indices) and its uniforms want 53 bits; core/base/hash.h has only the 32-bit 2-D hash.
-std::uint64_t mix64(std::uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
-}
-
+// Keys are mixed by hash.h's mix64, MurmurHash3's 64-bit finaliser: 64 bits because a flake is keyed by six
+// integers (two of them signed 64-bit patch indices) and its uniforms want 53 bits.
 // Chaining keys through the finaliser, each offset by the golden-ratio constant so that 0 keys are not fixed
 // points; order matters, so (i, j) and (j, i) differ.
 std::uint64_t combine(std::uint64_t h, std::uint64_t key) {

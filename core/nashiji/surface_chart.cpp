@@ -6,19 +6,10 @@
 #include <map>
 #include <tuple>
 
+#include "core/base/hash.h"
+
 namespace urushi {
 namespace {
-
-// MurmurHash3's fmix64, as distribution.cpp mixes its keys: the thinning's uniform must not correlate with the
-// generator's own streams, so it hashes the flake's stored centre (its float bits) rather than its indices.
-std::uint64_t mix64(std::uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
-}
 
 // The q-quantile of `values` weighted by `weights` (both per triangle).
 double weighted_quantile(std::vector<std::pair<double, double>> values, double q) {
@@ -119,6 +110,8 @@ double SurfaceChart::area_ratio(double s, double t) const {
 bool kept_by_chart(const SurfaceChart& chart, std::uint64_t seed, std::size_t layer, const glm::vec3& centre) {
   const std::uint64_t key = (std::uint64_t{std::bit_cast<std::uint32_t>(centre.x)} << 32) |
                             std::bit_cast<std::uint32_t>(centre.y);
+  // The flake's stored centre (its float bits) is hashed rather than its indices, so that the thinning's uniform
+  // does not correlate with the generator's own streams.
   const std::uint64_t h = mix64(mix64(seed ^ 0x6e6173686a69ull) ^ mix64(key + 0x9e3779b97f4a7c15ull * (layer + 1)));
   const double uniform = static_cast<double>(h >> 11) * 0x1.0p-53;
   return uniform * chart.max_area_ratio() < chart.area_ratio(centre.x, centre.y);
