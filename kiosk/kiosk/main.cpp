@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/base/thread_pool.h"
@@ -295,25 +296,63 @@ Result<std::vector<InputEvent>> replayed_input(const Options& o) {
 }
 
 // --nashiji: the built-in nashiji lid, or an exhibit's nashiji pieces, progressively ray traced
-// (nashiji_stage.h), with the same interaction. A bad exhibit or coat fails in one line before the window opens.
+// (nashiji_stage.h), with the same interaction. A bad exhibit or coat is one line and a non-zero exit when
+// headless; in the window, as for a makie exhibit, the error card stays up until the file, fixed, loads.
 int run_nashiji(const Options& options, ThreadPool& pool) {
   Options o = options;
   glm::ivec2 default_size(1280, 720);
-  Result<std::unique_ptr<NashijiStage>> stage = Error{""};
-  if (o.exhibit.empty()) {
-    stage = NashijiStage::make(pool);
-  } else {
+  auto load = [&]() -> Result<std::unique_ptr<NashijiStage>> {
+    if (o.exhibit.empty()) return NashijiStage::make(pool);
     auto exhibit = read_nashiji_exhibit(o.exhibit);
-    if (!exhibit) return cli::fail(exhibit.error());
+    if (!exhibit) return exhibit.error();
     default_size = exhibit->exhibit.kiosk.frame_size;
-    stage = NashijiStage::make(pool, std::move(exhibit->scene), exhibit->home_yaw_deg);
-  }
-  if (!stage) return cli::fail(stage.error());
+    return NashijiStage::make(pool, std::move(exhibit->scene), exhibit->home_yaw_deg);
+  };
+  Result<std::unique_ptr<NashijiStage>> stage = load();
+  if (!stage && o.headless) return cli::fail(stage.error());
   glm::ivec2 size = o.size.value_or(default_size);
   bool headless = false;
   auto opened = open_presenter(o, size, "urushi: nashiji", true, headless);
   if (!opened) return cli::fail(opened.error());
   std::unique_ptr<Presenter> presenter = std::move(*opened);
+  if (!stage && headless) return cli::fail(stage.error());  // no display after all
+  if (!stage) {
+    std::string message = stage.error().message;
+    std::fprintf(stderr, "urushi-kiosk: %s\n", message.c_str());
+    InteractionSettings settings;
+    settings.zoom_buttons = zoom_buttons(presenter->size());
+    Interaction waiting(settings, 0.0);
+    std::error_code ec;
+    std::optional<fs::file_time_type> stamp;
+    if (const auto t = fs::last_write_time(o.exhibit, ec); !ec) stamp = t;
+    ImageRgba8 card;
+    const auto since = std::chrono::steady_clock::now();
+    for (double last_check = 0.0;;) {
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+      if (waiting.update(now, presenter->poll(now)).quit_requested) return 0;
+      if (now - last_check >= 1.0) {
+        last_check = now;
+        const auto t = fs::last_write_time(o.exhibit, ec);
+        if (!ec && (!stamp || t != *stamp)) {
+          stamp = t;
+          stage = load();
+          if (stage) {
+            std::fprintf(stderr, "urushi-kiosk: %s: loaded\n", o.exhibit.string().c_str());
+            break;
+          }
+          if (stage.error().message != message) {
+            message = stage.error().message;
+            std::fprintf(stderr, "urushi-kiosk: %s\n", message.c_str());
+          }
+        }
+      }
+      const glm::ivec2 shown = presenter->size();
+      if (card.width() != shown.x || card.height() != shown.y) card = ImageRgba8(shown.x, shown.y);
+      draw_error_card(card, message);
+      (void)presenter->present(card);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a card, not an animation
+    }
+  }
   size = presenter->size();
   auto replayed = replayed_input(o);
   if (!replayed) return cli::fail(replayed.error());

@@ -7,11 +7,18 @@
 // runs each test in its own process) and skips when the binary is missing.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/image/png.h"
 #include "platform/present/presenter.h"
@@ -315,6 +322,53 @@ TEST_F(Window, MouseWheelAndKeysBecomeInputEvents) {
   EXPECT_EQ(events[6].key, Key::kQ);
   EXPECT_EQ(events[6].modifiers, kControl);
   for (const InputEvent& e : events) EXPECT_EQ(e.time_s, 7.0);
+}
+
+// The kiosk in its window, given a broken nashiji exhibit: one line, the error card instead of an exit to the
+// desktop, and the exhibit loaded once the file is fixed (issue 5's lock-down, for --nashiji too).
+TEST_F(Window, KioskKeepsAnErrorCardUpForABrokenNashijiExhibitUntilItIsFixed) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(URUSHI_TEST_OUTPUT) / "platform" / "nashiji_error_card";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  fs::copy(fs::path(URUSHI_EXHIBITS) / "assets", folder / "assets", fs::copy_options::recursive);
+  std::ifstream in(fs::path(URUSHI_EXHIBITS) / "nashiji_cup.json");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bad = good;
+  const std::string key = "\"nashiji\": \"assets";
+  ASSERT_NE(bad.find(key), std::string::npos);
+  bad.replace(bad.find(key), key.size(), "\"nashiji_x\": \"assets");
+  const fs::path exhibit = folder / "cup.json", log = folder / "stderr.txt";
+  auto write = [](const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; };
+  write(exhibit, bad);
+
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (std::freopen(log.c_str(), "w", stderr) == nullptr) ::_exit(126);
+    ::execl(URUSHI_KIOSK_BINARY, "urushi-kiosk", "--nashiji", exhibit.c_str(), "--windowed", "--size", "320x240",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Whether the kiosk's log shows `text` within 20 s while the kiosk keeps running.
+  auto shows = [&](const std::string& text) {
+    for (int i = 0; i < 200; ++i) {
+      std::ifstream f(log);
+      const std::string seen((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      if (seen.find(text) != std::string::npos) return true;
+      int status = 0;
+      if (::waitpid(pid, &status, WNOHANG) != 0) return false;  // it left
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  };
+  EXPECT_TRUE(shows("pieces[0].nashiji_x: unknown key 'nashiji_x'"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a new modification time, whatever the clock
+  write(exhibit, good);
+  EXPECT_TRUE(shows("cup.json: loaded"));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
 }
 
 }  // namespace
