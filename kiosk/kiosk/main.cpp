@@ -327,7 +327,8 @@ int run_nashiji(const Options& options, ThreadPool& pool) {
     if (const auto t = fs::last_write_time(o.exhibit, ec); !ec) stamp = t;
     ImageRgba8 card;
     const auto since = std::chrono::steady_clock::now();
-    for (double last_check = 0.0;;) {
+    double last_check = 0.0;
+    for (int frame = 0; !stage && (o.frames == 0 || frame < o.frames); ++frame) {
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
       if (waiting.update(now, presenter->poll(now)).quit_requested) return 0;
       if (now - last_check >= 1.0) {
@@ -352,6 +353,7 @@ int run_nashiji(const Options& options, ThreadPool& pool) {
       (void)presenter->present(card);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a card, not an animation
     }
+    if (!stage) return 0;  // --frames ran out with the card up, as for a makie exhibit
   }
   size = presenter->size();
   auto replayed = replayed_input(o);
