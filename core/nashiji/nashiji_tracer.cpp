@@ -341,12 +341,11 @@ PixelRect window_box_of(std::span<const glm::vec3> points, const glm::mat4& to_c
 struct NashijiTracer::Impl {
   NashijiOptions options;
   std::vector<TraceLight> room_lights;
-  // The flat panel: its coat in the slab frame, its lights moved there.
-  bool flat = true;
+  // The flat panel: its coat in the slab frame (none when the tracer draws curved pieces), its lights moved there.
+  std::unique_ptr<CoatSlab> panel;
   glm::mat4 placement{1.0f}, room_to_slab{1.0f};
-  std::vector<std::unique_ptr<CoatSlab>> panel;  // one, for the flat panel
-  std::vector<TraceLight> lights;                // slab frame
-  std::vector<Directional> directional;          // beside lights, for the directional ones
+  std::vector<TraceLight> lights;        // slab frame
+  std::vector<Directional> directional;  // beside lights, for the directional ones
   // The curved pieces.
   std::vector<CoatedPiece> pieces;
   TriangleScene scene;
@@ -355,7 +354,7 @@ struct NashijiTracer::Impl {
 
   void set_lights(std::vector<TraceLight> room) {
     room_lights = std::move(room);
-    if (!flat) return;
+    if (!panel) return;
     const glm::mat3 to_slab(room_to_slab);
     lights.clear();
     directional.clear();
@@ -363,13 +362,13 @@ struct NashijiTracer::Impl {
       if (l.kind == TraceLight::Kind::kPoint) l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
       else l.direction = glm::normalize(to_slab * l.direction);
       lights.push_back(l);
-      directional.push_back(l.kind == TraceLight::Kind::kPoint ? Directional{} : panel[0]->directional(l));
+      directional.push_back(l.kind == TraceLight::Kind::kPoint ? Directional{} : panel->directional(l));
     }
   }
 
   // The flat panel along the camera ray o + t·d (slab frame, d unit), or −1 where it misses the panel.
   Rgb shade_panel(const glm::vec3& o, const glm::vec3& d) const {
-    const CoatSlab& coat = *panel[0];
+    const CoatSlab& coat = *panel;
     if (!(d.z < 0.0f) || o.z < coat.top) return Rgb(-1.0f);  // seen from below or from inside: not the panel
     const float t_top = (coat.top - o.z) / d.z;
     const glm::vec3 p = o + t_top * d;
@@ -461,14 +460,13 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make_with_flakes(const Nas
   if (!(panel.size_m.x > 0.0 && panel.size_m.y > 0.0)) return Error{"nashiji: the panel's size must be positive"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->flat = true;
   impl->placement = panel.placement;
   impl->room_to_slab = glm::inverse(panel.placement);
   auto coat = std::make_unique<CoatSlab>(panel.coat, std::move(flakes), options.exact_flakes);
   coat->size_m = panel.size_m;
   coat->motif = panel.motif;
   coat->motif_metal = panel.motif_metal;
-  impl->panel.push_back(std::move(coat));
+  impl->panel = std::move(coat);
   impl->set_lights(std::move(lights));
   return std::unique_ptr<NashijiTracer>(new NashijiTracer(std::move(impl)));
 }
@@ -482,7 +480,6 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make(std::span<const Nashi
   if (surfaces.empty()) return Error{"nashiji: no nashiji piece to trace"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->flat = false;
   Bounds box{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(std::numeric_limits<float>::lowest())};
   for (const NashijiSurface& surface : surfaces) {
     if (!surface.mesh || surface.mesh->triangles.empty()) return error_at(surface.name, "the piece has no triangles");
@@ -542,8 +539,8 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
     };
   };
   const int spp = std::max(1, m.options.spp);
-  if (m.flat) {
-    const CoatSlab& coat = *m.panel[0];
+  if (m.panel) {
+    const CoatSlab& coat = *m.panel;
     const glm::vec2 size(coat.size_m);
     const glm::vec3 corners[4] = {glm::vec3(m.placement * glm::vec4(0.0f, 0.0f, coat.top, 1.0f)),
                                   glm::vec3(m.placement * glm::vec4(size.x, 0.0f, coat.top, 1.0f)),
@@ -565,13 +562,13 @@ void NashijiTracer::set_lights(std::vector<TraceLight> lights) { impl_->set_ligh
 
 std::size_t NashijiTracer::flake_count() const {
   std::size_t n = 0;
-  for (const auto& coat : impl_->panel) n += coat->field->flakes().size();
+  if (impl_->panel) n += impl_->panel->field->flakes().size();
   for (const CoatedPiece& piece : impl_->pieces) n += piece.coat->field->flakes().size();
   return n;
 }
 std::size_t NashijiTracer::memory_bytes() const {
   std::size_t n = impl_->scene.built() ? impl_->scene.memory_bytes() : 0;
-  for (const auto& coat : impl_->panel) n += coat->field->memory_bytes();
+  if (impl_->panel) n += impl_->panel->field->memory_bytes();
   for (const CoatedPiece& piece : impl_->pieces) n += piece.coat->field->memory_bytes();
   return n;
 }
