@@ -131,7 +131,9 @@ Result<NashijiScene> builtin_nashiji_piece(std::string_view name) {
   if (name == "natsume") return natsume_scene();
   std::string shown;
   for (char c : name.substr(0, 40)) shown.push_back(static_cast<unsigned char>(c) < 0x20 ? '?' : c);
-  return Error{"unknown nashiji piece '" + shown + "' (built-in pieces: lid, natsume)"};
+  std::string names;
+  for (std::string_view n : kPieceNames) names += (names.empty() ? "" : ", ") + std::string(n);
+  return Error{"unknown nashiji piece '" + shown + "' (built-in pieces: " + names + ")"};
 }
 
 Result<std::unique_ptr<NashijiTracer>> make_nashiji_tracer(const NashijiScene& scene, const NashijiOptions& options,
