@@ -664,6 +664,7 @@ struct Rasterizer::Impl {
   explicit Impl(ThreadPool& p) : pool(p) {}
   ThreadPool& pool;
   std::vector<ClipVertex> vertices;
+  std::vector<std::size_t> vertex_base, chunk_base;  // per batch of a draw, and one past the last
   std::vector<Chunk> chunks;  // kept between draws to reuse their memory
   std::size_t active_chunks = 0;
   std::vector<std::vector<std::uint32_t>> tile_ids;  // per worker
@@ -701,51 +702,72 @@ void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& tar
 
 void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target,
                       const ClearValues* clear_first) {
+  draw_batches({&in, 1}, false, state, target, clear_first);
+}
+
+void Rasterizer::draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
+                      const ClearValues* clear_first) {
+  draw_batches(batches, true, state, target, clear_first);
+}
+
+void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_per_item, const DrawState& state,
+                              Framebuffer& target, const ClearValues* clear_first) {
   Impl& m = *impl_;
   m.statistics = {};
-  m.statistics.triangles_in = in.triangles.size();
+  for (const VertexArrays& in : batches) m.statistics.triangles_in += in.triangles.size();
   if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport ||
       target.height() > kMaxViewport)
     return;
-  if (in.triangles.empty()) {
+  if (m.statistics.triangles_in == 0) {
     if (clear_first) clear(target, clear_first->colour, clear_first->depth);
     return;
   }
-  assert(in.normals.empty() || in.normals.size() == in.positions.size());
-  assert(in.uvs.empty() || in.uvs.size() == in.positions.size());
-  assert(in.colours.empty() || in.colours.size() == in.positions.size());
 
-  // 1. Vertices.
+  // Each batch's vertices from vertex_base[b] on, its triangles in chunks from chunk_base[b] on.
+  const std::size_t batch_count = batches.size();
+  m.vertex_base.assign(batch_count + 1, 0);
+  m.chunk_base.assign(batch_count + 1, 0);
+  for (std::size_t b = 0; b < batch_count; ++b) {
+    const VertexArrays& in = batches[b];
+    assert(in.normals.empty() || in.normals.size() == in.positions.size());
+    assert(in.uvs.empty() || in.uvs.size() == in.positions.size());
+    assert(in.colours.empty() || in.colours.size() == in.positions.size());
+    m.vertex_base[b + 1] = m.vertex_base[b] + in.positions.size();
+    m.chunk_base[b + 1] = m.chunk_base[b] + (in.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+  }
   const VertexProgram vertex_program(state);
   const AttributeLayout layout(state);
-  m.vertices.resize(in.positions.size());
-  const std::size_t vertex_count = in.positions.size();
-  m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t batch, unsigned) {
-    std::size_t begin = batch * kVertexBatch, end = std::min(vertex_count, begin + kVertexBatch);
-    run_vertex_stage(vertex_program, in, begin, end, m.vertices.data());
-    for (std::size_t i = begin; i < end; ++i) project_vertex(m.vertices[i], target.width(), target.height(), layout);
-  });
-
-  // 2. Setup and binning, chunk by chunk.
+  m.vertices.resize(m.vertex_base[batch_count]);
   const int tiles_x = (target.width() + kTileSize - 1) / kTileSize;
   const int tiles_y = (target.height() + kTileSize - 1) / kTileSize;
   const std::size_t tile_count = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
-  const std::size_t chunk_count = (in.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+  const std::size_t chunk_count = m.chunk_base[batch_count];
   assert(chunk_count <= 0x10000);  // a chunk index must fit the upper half of a triangle id
   if (m.chunks.size() < chunk_count) m.chunks.resize(chunk_count);
   m.active_chunks = chunk_count;
-  bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
-  SetupTarget setup_target{target.width(), target.height(),
-                           state.cull != CullFace::kNone && culls_ccw, state.cull != CullFace::kNone && !culls_ccw};
-  m.pool.parallel_for(chunk_count, [&](std::size_t c, unsigned) {
+  const bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
+  const SetupTarget setup_target{target.width(), target.height(), state.cull != CullFace::kNone && culls_ccw,
+                                 state.cull != CullFace::kNone && !culls_ccw};
+
+  // 1. Vertices.
+  auto run_vertices = [&](std::size_t b, std::size_t begin, std::size_t end) {
+    ClipVertex* out = m.vertices.data() + m.vertex_base[b];
+    run_vertex_stage(vertex_program, batches[b], begin, end, out);
+    for (std::size_t i = begin; i < end; ++i) project_vertex(out[i], target.width(), target.height(), layout);
+  };
+  // 2. Setup and binning, chunk by chunk.
+  auto set_up = [&](std::size_t b, std::size_t c) {
+    const VertexArrays& in = batches[b];
+    const ClipVertex* vertices = m.vertices.data() + m.vertex_base[b];
+    const std::size_t vertex_count = in.positions.size();
     Chunk& chunk = m.chunks[c];
     chunk.triangles.reset(layout.stride());
-    std::size_t begin = c * kChunkTriangles, end = std::min(in.triangles.size(), begin + kChunkTriangles);
+    const std::size_t begin = (c - m.chunk_base[b]) * kChunkTriangles;
+    const std::size_t end = std::min(in.triangles.size(), begin + kChunkTriangles);
     for (std::size_t t = begin; t < end; ++t) {
       const glm::uvec3& tri = in.triangles[t];
       if (tri.x >= vertex_count || tri.y >= vertex_count || tri.z >= vertex_count) continue;
-      setup_triangle(m.vertices[tri.x], m.vertices[tri.y], m.vertices[tri.z], setup_target, layout,
-                     chunk.triangles);
+      setup_triangle(vertices[tri.x], vertices[tri.y], vertices[tri.z], setup_target, layout, chunk.triangles);
     }
     chunk.offsets.assign(tile_count + 1, 0);
     auto for_each_tile = [&](const TriangleCoverage& tri, auto&& visit) {
@@ -755,16 +777,34 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
       for (unsigned ty = ty0; ty <= ty1; ++ty)
         for (unsigned tx = tx0; tx <= tx1; ++tx) visit(std::size_t{ty} * static_cast<std::size_t>(tiles_x) + tx);
     };
-    const std::size_t set_up = chunk.triangles.size();
-    for (std::size_t i = 0; i < set_up; ++i)
+    const std::size_t kept = chunk.triangles.size();
+    for (std::size_t i = 0; i < kept; ++i)
       for_each_tile(chunk.triangles.coverage(i), [&](std::size_t t) { ++chunk.offsets[t + 1]; });
     for (std::size_t t = 0; t < tile_count; ++t) chunk.offsets[t + 1] += chunk.offsets[t];
     chunk.entries.resize(chunk.offsets[tile_count]);
     std::vector<std::uint32_t> fill(chunk.offsets.begin(), chunk.offsets.end() - 1);
-    for (std::size_t i = 0; i < set_up; ++i)
+    for (std::size_t i = 0; i < kept; ++i)
       for_each_tile(chunk.triangles.coverage(i),
                     [&](std::size_t t) { chunk.entries[fill[t]++] = static_cast<std::uint16_t>(i); });
-  });
+  };
+  if (batch_per_item) {
+    // Both stages of a batch on one thread: a batch made on that thread is read from its cache, and so are
+    // the vertices its setup reads.
+    m.pool.parallel_for(batch_count, [&](std::size_t b, unsigned) {
+      run_vertices(b, 0, batches[b].positions.size());
+      for (std::size_t c = m.chunk_base[b]; c < m.chunk_base[b + 1]; ++c) set_up(b, c);
+    });
+  } else {
+    for (std::size_t b = 0; b < batch_count; ++b) {
+      const std::size_t vertex_count = batches[b].positions.size();
+      m.pool.parallel_for((vertex_count + kVertexBatch - 1) / kVertexBatch, [&](std::size_t item, unsigned) {
+        const std::size_t begin = item * kVertexBatch;
+        run_vertices(b, begin, std::min(vertex_count, begin + kVertexBatch));
+      });
+      m.pool.parallel_for(m.chunk_base[b + 1] - m.chunk_base[b],
+                          [&](std::size_t item, unsigned) { set_up(b, m.chunk_base[b] + item); });
+    }
+  }
   for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].triangles.size();
 
   // 3. Tiles.

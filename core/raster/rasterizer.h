@@ -15,6 +15,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 
 #include "core/base/thread_pool.h"
 #include "core/geometry/mesh.h"
@@ -51,6 +52,12 @@ class Rasterizer {
             const ClearValues* clear_first = nullptr);
   void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target,
             const ClearValues* clear_first = nullptr);
+  // Several small vertex arrays drawn with one state as one draw: the same pixels, blended in the same order,
+  // as one draw of their concatenation. Each array's vertex stage and setup run on one thread, one array per
+  // work item, so that arrays built on the pool (a sphere map's light meshes, §3.3) are set up by the thread
+  // that built them while they sit in its cache. Arrays of more than a few thousand triangles gain nothing.
+  void draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
+            const ClearValues* clear_first = nullptr);
 
   // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
   void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);
@@ -63,6 +70,8 @@ class Rasterizer {
   const Statistics& last_draw() const;
 
  private:
+  void draw_batches(std::span<const VertexArrays> batches, bool batch_per_item, const DrawState& state,
+                    Framebuffer& target, const ClearValues* clear_first);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

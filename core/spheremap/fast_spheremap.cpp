@@ -446,17 +446,23 @@ struct FastSphereMap::Impl {
   DiscMesh disc;
   std::vector<std::vector<Rgb>> disc_values;  // each light's radiance at the disc mesh's vertices
   std::vector<LightMesh> meshes;
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec4> colours;
-  std::vector<glm::uvec3> triangles;
+  // What each mesh draws, in the rasterizer's vertex formats; filled on the thread that built the mesh.
+  struct DrawArrays {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec4> colours;
+  };
+  std::vector<DrawArrays> draws;
+  std::vector<VertexArrays> batches;
 
-  void append(const LightMesh& mesh) {
-    const auto base = static_cast<unsigned>(positions.size());
+  void prepare(std::size_t i) {
+    const LightMesh& mesh = meshes[i];
+    DrawArrays& d = draws[i];
+    d.positions.resize(mesh.positions.size());
+    d.colours.resize(mesh.positions.size());
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-      positions.emplace_back(mesh.positions[v], 0.0f);
-      colours.emplace_back(mesh.radiance[v], 0.0f);  // alpha adds nothing: the clear's 1 stays
+      d.positions[v] = glm::vec3(mesh.positions[v], 0.0f);
+      d.colours[v] = glm::vec4(mesh.radiance[v], 0.0f);  // alpha adds nothing: the clear's 1 stays
     }
-    for (const glm::uvec3& t : mesh.triangles) triangles.push_back(t + glm::uvec3(base));
   }
 
   // One light's share of the shared path (§3.3's mesh kept round the highlight only). The light's radiance f is
@@ -512,21 +518,25 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
     m.lobe_ends = lobe_ends_within(brdf, m.options.lobe_extent * m.width);
     m.measured = &brdf;
   }
-  m.positions.clear();
-  m.colours.clear();
-  m.triangles.clear();
   const int size = target.width();
   using Path = SphereMapMeshOptions::Path;
   const bool shared =
       m.options.path == Path::kShared || (m.options.path == Path::kAuto && lights.size() >= 2 && m.lobe_ends);
+  // Each light's mesh is built, shaded and converted for drawing in one work item, and drawn as one batch of
+  // the draw below, whose setup then runs on the same thread as long as the pool's shares fall alike (one item
+  // per mesh in both loops): the mesh is read from that core's cache. On the shared path item 0 is the disc
+  // mesh, which is summed over the lights once they are all done.
   if (shared) {
     if (m.disc.size != size || m.disc.rings != m.options.disc_rings || m.disc.sectors != m.options.disc_sectors)
       m.disc.build(size, m.options.disc_rings, m.options.disc_sectors);
     // meshes()[0] is the disc mesh, then one lobe mesh per light.
     m.meshes.resize(lights.size() + 1);
+    m.draws.resize(lights.size() + 1);
     m.disc_values.resize(lights.size());
-    m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
-      m.meshes[i + 1] = m.light_share(brdf, lights[i], m.disc_values[i], size);
+    m.pool.parallel_for(lights.size() + 1, [&](std::size_t i, unsigned) {
+      if (i == 0) return;
+      m.meshes[i] = m.light_share(brdf, lights[i - 1], m.disc_values[i - 1], size);
+      m.prepare(i);
     });
     LightMesh& disc = m.meshes[0];
     disc.positions = m.disc.positions;
@@ -534,23 +544,28 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
     disc.radiance.assign(m.disc.positions.size(), Rgb(0.0f));
     for (const std::vector<Rgb>& values : m.disc_values)  // in the lights' order: the same sums at any thread count
       for (std::size_t v = 0; v < values.size(); ++v) disc.radiance[v] += values[v];
+    m.prepare(0);
   } else {
     m.meshes.resize(lights.size());
+    m.draws.resize(lights.size());
     m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
       m.meshes[i] = build_light_mesh(brdf, lights[i], m.width, size, m.options);
+      m.prepare(i);
     });
   }
-  for (const LightMesh& mesh : m.meshes) m.append(mesh);
+  m.batches.resize(m.meshes.size());
+  for (std::size_t i = 0; i < m.meshes.size(); ++i) {
+    m.batches[i] = {};
+    m.batches[i].positions = m.draws[i].positions;
+    m.batches[i].colours = m.draws[i].colours;
+    m.batches[i].triangles = m.meshes[i].triangles;
+  }
 
   const Rasterizer::ClearValues black{RgbaF{0, 0, 0, 1}, 1.0f};
   DrawState state;  // identity matrices: disc coordinates are normalised device coordinates
   state.clamp_vertex_colour = false;
   state.blend = Blend::kAdditive;
-  VertexArrays arrays;
-  arrays.positions = m.positions;
-  arrays.colours = m.colours;
-  arrays.triangles = m.triangles;
-  m.rasterizer.draw(arrays, state, target, &black);
+  m.rasterizer.draw(std::span<const VertexArrays>(m.batches), state, target, &black);
 }
 
 ImageRgbaF FastSphereMap::image(const Framebuffer& target) {

@@ -456,3 +456,63 @@ TEST(Interpolation, OrthographicAdditiveRowsEqualQuadShading) { expect_blended_r
 
 }  // namespace
 }  // namespace urushi
+
+namespace urushi {
+namespace {
+
+// Rasterizer::draw of several arrays is one draw of their concatenation: overlapping triangles with random
+// colours added in float (so that a different order would round differently), in batches of different sizes —
+// one empty, one longer than a setup chunk, one with an index out of its own range, which is dropped as the
+// concatenation drops it — at one and two threads.
+TEST(Batches, DrawLikeTheirConcatenation) {
+  const int w = 173, h = 131;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coordinate(-1.1f, 1.1f), step(-0.2f, 0.2f), colour(0.0f, 3.0f);
+  const std::size_t sizes[] = {40, 0, 1500, 300, 7};
+  std::vector<Geometry> batches;
+  Geometry all;
+  for (const std::size_t count : sizes) {
+    Geometry g;
+    for (std::size_t t = 0; t < count; ++t) {
+      const glm::vec3 corner(coordinate(rng), coordinate(rng), 0.0f);
+      for (int k = 0; k < 3; ++k) {
+        g.positions.push_back(corner + glm::vec3(step(rng), step(rng), 0.0f));
+        g.colours.push_back({colour(rng), colour(rng), colour(rng), 0.0f});
+      }
+      const auto v = static_cast<unsigned>(3 * t);
+      g.triangles.push_back({v, v + 1, v + 2});
+    }
+    if (count == 300) g.triangles[17].y = static_cast<unsigned>(g.positions.size());  // out of range here
+    const auto base = static_cast<unsigned>(all.positions.size());
+    all.positions.insert(all.positions.end(), g.positions.begin(), g.positions.end());
+    all.colours.insert(all.colours.end(), g.colours.begin(), g.colours.end());
+    for (const glm::uvec3& t : g.triangles)
+      all.triangles.push_back(t.y >= g.positions.size() ? glm::uvec3(0xFFFFFFFFu) : t + glm::uvec3(base));
+    batches.push_back(std::move(g));
+  }
+  DrawState s;
+  s.clamp_vertex_colour = false;
+  s.blend = Blend::kAdditive;
+  const Rasterizer::ClearValues black{RgbaF{0, 0, 0, 0}, 1.0f};
+  for (const unsigned threads : {1u, 2u}) {
+    ThreadPool pool(threads);
+    Rasterizer rasterizer(pool);
+    Framebuffer one(w, h, Framebuffer::Format::kRgbaF), batched(w, h, Framebuffer::Format::kRgbaF);
+    rasterizer.draw(all.arrays(), s, one, &black);
+    const Rasterizer::Statistics whole = rasterizer.last_draw();
+    std::vector<VertexArrays> arrays;
+    for (const Geometry& g : batches) arrays.push_back(g.arrays());
+    rasterizer.draw(std::span<const VertexArrays>(arrays), s, batched, &black);
+    EXPECT_EQ(rasterizer.last_draw().triangles_in, whole.triangles_in);
+    EXPECT_EQ(rasterizer.last_draw().triangles_set_up, whole.triangles_set_up);
+    EXPECT_EQ(rasterizer.last_draw().fragments_shaded, whole.fragments_shaded);
+    EXPECT_GT(whole.fragments_shaded, static_cast<std::size_t>(w * h));  // the triangles overlap
+    int differ = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) differ += std::memcmp(&one.colourf_row(y)[x], &batched.colourf_row(y)[x], 16) != 0;
+    EXPECT_EQ(differ, 0) << threads << " threads";
+  }
+}
+
+}  // namespace
+}  // namespace urushi
