@@ -323,6 +323,17 @@ CoverFn select_cover(const DrawState& s) {
   return nullptr;
 }
 
+struct FragmentProgram;
+using ShadeVisibleFn = std::size_t (*)(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids,
+                                       int tx0, int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
+                                       Framebuffer& fb);
+std::size_t shade_visible(const FragmentProgram&, const Chunk*, const std::uint32_t*, int, int, int, int, int, int,
+                          Framebuffer&);
+#if defined(__x86_64__)
+std::size_t shade_visible_avx2(const FragmentProgram&, const Chunk*, const std::uint32_t*, int, int, int, int, int,
+                               int, Framebuffer&);
+#endif
+
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target)
@@ -351,6 +362,10 @@ struct FragmentProgram {
     }
     // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
     // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
+#if defined(__x86_64__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2 && wide) shade_visible = &shade_visible_avx2;
+#endif
     eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
                 layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
                 (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
@@ -361,6 +376,7 @@ struct FragmentProgram {
   bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
   bool clamp_fragments;    // the texture environment clamps (FIXED_ONLY: 8-bit targets)
   bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
+  ShadeVisibleFn shade_visible = &urushi::shade_visible;  // the deferred pass (raster_tile's phase 2)
 };
 
 using simd::f32x4;
@@ -372,7 +388,7 @@ struct QuadColour {
 
 // `clamp`: GL_CLAMP_FRAGMENT_COLOR's default, FIXED_ONLY (ARB_color_buffer_float), clamps the texture
 // environment's results for 8-bit targets only; into a float target ADD's highlights keep their radiance.
-inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p, bool clamp) {
+[[gnu::always_inline]] inline void apply_env(TexEnv env, const sampling::QuadTexels& t, QuadColour& p, bool clamp) {
   const f32x4 one = f32x4{} + 1.0f;
   switch (env) {
     case TexEnv::kReplace:
@@ -425,8 +441,8 @@ struct QuadPlanes {
 };
 
 // Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
-void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask,
-                QuadColour& out) {
+[[gnu::always_inline]] inline void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx,
+                                             int qy, unsigned mask, QuadColour& out) {
   const QuadPlanes planes(attr, qx, qy);
   if (program.layout.colour) {
     out = {planes[1], planes[2], planes[3], planes[4]};
@@ -468,7 +484,8 @@ inline std::uint64_t interpolate8(std::uint32_t t0, std::uint32_t t1, std::uint3
 }
 
 // shade_quad for FragmentProgram::eight_bit draws: the packed RGBA8 colours of the lanes of `mask`.
-simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy, unsigned mask) {
+[[gnu::always_inline]] inline simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr,
+                                                      int qx, int qy, unsigned mask) {
   const QuadPlanes planes(attr, qx, qy);
   simd::u32x4 residual, metal;
   const UnitProgram& u0 = program.units[0];
@@ -657,6 +674,86 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
   });
   return shaded;
 }
+
+// Phase 2 of a tile drawn with blending off: every quad of the dirty rectangle is shaded once per triangle
+// visible in it (its ids from phase 1), and written. Returns the pixels shaded. Inlined into a baseline and an
+// AVX2 copy (select_shade_visible): the fragment stage's plane arithmetic gains most from VEX's broadcasts and
+// three-operand forms; lane for lane the same operations (AVX2 implies no FMA), so the same bits.
+[[gnu::always_inline]] inline std::size_t shade_visible_body(const FragmentProgram& program, const Chunk* chunks,
+                                                             const std::uint32_t* ids, int tx0, int ty0,
+                                                             int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
+                                                             Framebuffer& fb) {
+  std::size_t shaded_here = 0;
+  // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
+  static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
+    const std::uint32_t* row0 = ids + static_cast<std::size_t>(qy - ty0) * kTileSize;
+    const std::uint32_t* row1 = row0 + kTileSize;
+    for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
+      const int i = qx - tx0;
+      const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
+      // The same for the attributes of the triangles two quads on.
+      if (i + 5 < kTileSize) {
+        for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
+          if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);
+      }
+      // Most quads inside a surface belong to one triangle: then there is one group of four.
+      const bool whole = id[0] == id[1] && id[0] == id[2] && id[0] == id[3];
+      if (whole && id[0] == kNoTriangle) continue;
+      unsigned done = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (id[k] == kNoTriangle || (done & (1u << k))) continue;
+        unsigned mask = 0xFu;
+        if (!whole) {
+          mask = 1u << k;
+          for (int j = k + 1; j < 4; ++j)
+            if (id[j] == id[k]) mask |= 1u << j;
+        }
+        done |= mask;
+        const TriangleAttributes attr = chunks[id[k] >> 16].triangles.attributes(id[k] & 0xFFFFu);
+        if (program.eight_bit) {
+          const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
+          if (mask == 0xFu) {
+            std::memcpy(fb.colour8_row(qy) + qx, &packed, 8);
+            std::memcpy(fb.colour8_row(qy + 1) + qx, reinterpret_cast<const char*>(&packed) + 8, 8);
+          } else {
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+          }
+        } else {
+          QuadColour colour;
+          shade_quad(program, attr, qx, qy, mask, colour);
+          if (fb.format() == Framebuffer::Format::kRgba8) {
+            const simd::u32x4 packed = pack8(colour);
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+          } else {
+            f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
+            simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j))
+                std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
+          }
+        }
+        shaded_here += kLanes[mask];
+      }
+    }
+  }
+  return shaded_here;
+}
+
+std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids, int tx0,
+                          int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
+  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+}
+
+#if defined(__x86_64__)
+[[gnu::target("avx2")]] std::size_t shade_visible_avx2(const FragmentProgram& program, const Chunk* chunks,
+                                                       const std::uint32_t* ids, int tx0, int ty0, int dirty_x0,
+                                                       int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
+  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+}
+#endif
 
 }  // namespace
 
@@ -887,61 +984,8 @@ void Rasterizer::Impl::raster_tile(int tile, int tiles_x, unsigned worker, const
   }
 
   if (deferred) {
-    // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
-    static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-    for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
-      const std::uint32_t* row0 = ids.data() + static_cast<std::size_t>(qy - ty0) * kTileSize;
-      const std::uint32_t* row1 = row0 + kTileSize;
-      for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
-        const int i = qx - tx0;
-        const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
-        // The same for the attributes of the triangles two quads on.
-        if (i + 5 < kTileSize) {
-          for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
-            if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);
-        }
-        // Most quads inside a surface belong to one triangle: then there is one group of four.
-        const bool whole = id[0] == id[1] && id[0] == id[2] && id[0] == id[3];
-        if (whole && id[0] == kNoTriangle) continue;
-        unsigned done = 0;
-        for (int k = 0; k < 4; ++k) {
-          if (id[k] == kNoTriangle || (done & (1u << k))) continue;
-          unsigned mask = 0xFu;
-          if (!whole) {
-            mask = 1u << k;
-            for (int j = k + 1; j < 4; ++j)
-              if (id[j] == id[k]) mask |= 1u << j;
-          }
-          done |= mask;
-          const TriangleAttributes attr = chunks[id[k] >> 16].triangles.attributes(id[k] & 0xFFFFu);
-          if (program.eight_bit) {
-            const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
-            if (mask == 0xFu) {
-              std::memcpy(fb.colour8_row(qy) + qx, &packed, 8);
-              std::memcpy(fb.colour8_row(qy + 1) + qx, reinterpret_cast<const char*>(&packed) + 8, 8);
-            } else {
-              for (int j = 0; j < 4; ++j)
-                if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
-            }
-          } else {
-            QuadColour colour;
-            shade_quad(program, attr, qx, qy, mask, colour);
-            if (fb.format() == Framebuffer::Format::kRgba8) {
-              const simd::u32x4 packed = pack8(colour);
-              for (int j = 0; j < 4; ++j)
-                if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
-            } else {
-              f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
-              simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
-              for (int j = 0; j < 4; ++j)
-                if (mask & (1u << j))
-                  std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
-            }
-          }
-          shaded_here += kLanes[mask];
-        }
-      }
-    }
+    shaded_here += program.shade_visible(program, chunks.data(), ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1,
+                                         dirty_y1, fb);
     for (int y = dirty_y0; y <= dirty_y1; ++y) {
       std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
       std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);

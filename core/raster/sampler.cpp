@@ -28,10 +28,13 @@ i32x4 wrap_index(i32x4 i, int size) {
 // (lp_build_unsigned_norm_to_float multiplies by the rounded reciprocal; it does not divide).
 void unpack(u32x4 packed, QuadTexels& out) {
   const f32x4 scale = f32x4{} + (1.0f / 255.0f);
-  out.r = __builtin_convertvector(packed & 255u, f32x4) * scale;
-  out.g = __builtin_convertvector((packed >> 8) & 255u, f32x4) * scale;
-  out.b = __builtin_convertvector((packed >> 16) & 255u, f32x4) * scale;
-  out.a = __builtin_convertvector(packed >> 24, f32x4) * scale;
+  // Through signed lanes (the channels are below 2^31): a signed conversion is one instruction, an unsigned
+  // one a sequence of them before AVX-512. The same floats.
+  const i32x4 bits = reinterpret_cast<i32x4>(packed);
+  out.r = __builtin_convertvector(bits & 255, f32x4) * scale;
+  out.g = __builtin_convertvector((bits >> 8) & 255, f32x4) * scale;
+  out.b = __builtin_convertvector((bits >> 16) & 255, f32x4) * scale;
+  out.a = __builtin_convertvector((bits >> 24) & 255, f32x4) * scale;
 }
 
 // The texel offsets and weights of bilinear filtering in one mip level, for every lane.
