@@ -171,13 +171,27 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   // The first draw clears each tile just before drawing into it, while the tile is in the cache.
   const Rasterizer::ClearValues clear{look.background, 1.0f};
   const Rasterizer::ClearValues* clear_first = &clear;
-  for (const RenderPiece& piece : pieces) {
+  // Nearest piece first: the pieces are opaque and depth-tested, so a farther piece's fragments behind a nearer
+  // one fail the depth test in the tile pass's coverage phase and are never shaded (drawn in the exhibit's
+  // order, the tray's fragments under the box and the cup were shaded and then overwritten: a third of the
+  // frame's shading). The picture is the same but where two pieces' depths tie exactly.
+  std::vector<std::pair<float, std::size_t>> order;  // (eye-space z of the piece's box centre, index)
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const RenderPiece& piece = pieces[i];
     if (!piece.mesh || !piece.residual) continue;
+    const Bounds box = piece.bounds ? *piece.bounds : bounds(*piece.mesh);
+    const glm::vec4 centre = view * piece.model * glm::vec4(0.5f * (box.min + box.max), 1.0f);
+    order.emplace_back(-centre.z, i);  // the camera looks down −z: nearer is less −z
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [depth, index] : order) {
+    const RenderPiece& piece = pieces[index];
     state.model_view = view * piece.model;
     urushi.texture = piece.residual;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
     m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
+    m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -43,6 +44,7 @@ struct RenderPiece {
   const Brdf* metal = nullptr;        // nullptr: no metal on this piece (unit 1 off)
   glm::mat4 model{1.0f};
   bool closed = false;                // a closed, consistently wound mesh (is_closed): its back faces are culled
+  std::optional<Bounds> bounds{};     // of the mesh (geometry's bounds()), if the caller keeps them; else found
 };
 
 struct RenderLook {
@@ -56,6 +58,7 @@ struct RenderTimes {
   double raster_ms = 0;
   double tone_ms = 0;
   int sphere_maps_made = 0;
+  std::size_t fragments_shaded = 0;  // by the pieces' draws: each visible pixel about once (nearest piece first)
 };
 
 class ExhibitRenderer {

@@ -78,6 +78,7 @@ Result<std::unique_ptr<KioskScene>> KioskScene::make(LoadedExhibit loaded, Threa
     }
     scene->textures_.push_back(texture);
     scene->closed_.push_back(is_closed(*piece.mesh));
+    scene->bounds_.push_back(bounds(*piece.mesh));
   }
   return scene;
 }
@@ -148,7 +149,8 @@ std::vector<RenderPiece> KioskScene::pieces(const Pose& pose) const {
   for (std::size_t i = 0; i < loaded_.pieces.size(); ++i) {
     const LoadedPiece& p = loaded_.pieces[i];
     const bool metal = p.builtin_texture || p.texture;
-    out.push_back({p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i]});
+    out.push_back(
+        {p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i], bounds_[i]});
   }
   return out;
 }

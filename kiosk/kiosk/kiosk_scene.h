@@ -54,6 +54,7 @@ class KioskScene {
   LoadedExhibit loaded_;
   std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
   std::vector<bool> closed_;                               // per piece: is_closed(mesh), for back-face culling
+  std::vector<Bounds> bounds_;                             // per piece: its mesh's, to draw the nearest first
 };
 
 }  // namespace urushi::kiosk

@@ -100,6 +100,32 @@ ImageRgba8 render_sphere(ThreadPool& pool, const SphereScene& s, const Texture& 
   return out;
 }
 
+// Pieces are drawn nearest first whatever their order, so that a piece hidden behind another is not shaded
+// there: a small sphere in front of a large one shades exactly the large one's pixels, and the picture is the
+// same in either order. (Drawn in the given order, far first, the small sphere's pixels were shaded twice.)
+TEST(ExhibitRenderer, HiddenPiecesAreNotShaded) {
+  ThreadPool pool(2);
+  SphereScene s;
+  const Mesh far = make_sphere(2.0f, 96, 48);
+  const Texture residual = *Texture::from_image(uniform(Rgb(0.5f, 0.3f, 0.2f), 0.3f), true);
+  const Lambert lambert(Rgb(0.6f));
+  const RenderPiece near_piece{&s.mesh, &residual, &lambert, glm::mat4(1.0f)};
+  const RenderPiece far_piece{&far, &residual, &lambert, glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -4))};
+  ExhibitRenderer renderer(pool, 256);
+  auto render = [&](std::vector<RenderPiece> pieces, ImageRgba8& out) {
+    renderer.render(pieces, s.lights, s.view, s.projection, s.look, 128, 128, out);
+    return renderer.last_times().fragments_shaded;
+  };
+  ImageRgba8 alone, far_first, near_first;
+  const std::size_t far_alone = render({far_piece}, alone);
+  const std::size_t near_alone = render({near_piece}, alone);
+  EXPECT_EQ(render({far_piece, near_piece}, far_first), far_alone);
+  EXPECT_EQ(render({near_piece, far_piece}, near_first), far_alone);
+  EXPECT_GT(near_alone, 3000u);  // the small sphere covers thousands of the large one's pixels
+  EXPECT_EQ(far_first.pixels().size(), near_first.pixels().size());
+  EXPECT_TRUE(std::equal(far_first.pixels().begin(), far_first.pixels().end(), near_first.pixels().begin()));
+}
+
 TEST(ExhibitRenderer, UrushiIsLambertianRadianceThroughTheResidual) {
   ThreadPool pool(2);
   SphereScene s;
