@@ -46,8 +46,6 @@ struct ExhibitRenderer::Impl {
   // One BRDF's sphere map and the lights it was made for.
   struct Map {
     std::unique_ptr<FastSphereMap> maker;  // on the renderer's pool
-    std::unique_ptr<ThreadPool> alone;     // a pool of one: this map made by one thread beside the others
-    std::unique_ptr<FastSphereMap> maker_alone;
     Framebuffer target;
     Texture texture;
     std::vector<SphereLight> lights;
@@ -63,43 +61,24 @@ struct ExhibitRenderer::Impl {
   Framebuffer frame;
   RenderTimes times;
 
-  // Remakes the maps of `brdfs` whose lights changed. One stale map is made on the whole pool; several are
-  // made side by side, each by one thread alone (a map's loops are small and stop at every phase for the
-  // slowest thread, while whole maps share no data): the same texels either way, as a map is bit-identical
-  // whatever its thread count.
+  // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
+  // several side by side, each by one thread alone, waited for the slowest: the coat's map, one mesh per light,
+  // costs twice the metal's.)
   void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights) {
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
       Map& m = maps[brdf];
       if (!m.made || !same_lights(lights, m.lights)) stale.emplace_back(brdf, &m);
     }
-    if (stale.empty()) return;
-    auto make = [&](const Brdf& brdf, Map& m, bool alone) {
-      if (m.target.width() != map_size)
-        m.target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
-      ThreadPool* on = &pool;
-      FastSphereMap* maker = nullptr;
-      if (alone) {
-        if (!m.alone) m.alone = std::make_unique<ThreadPool>(1);
-        if (!m.maker_alone) m.maker_alone = std::make_unique<FastSphereMap>(*m.alone);
-        on = m.alone.get();
-        maker = m.maker_alone.get();
-      } else {
-        if (!m.maker) m.maker = std::make_unique<FastSphereMap>(pool);
-        maker = m.maker.get();
-      }
-      maker->render(brdf, lights, m.target);
+    for (auto& [brdf, m] : stale) {
+      if (m->target.width() != map_size) m->target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+      if (!m->maker) m->maker = std::make_unique<FastSphereMap>(pool);
+      m->maker->render(*brdf, lights, m->target);
       // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
       // own map does not: it reflects at the surface).
-      m.texture = FastSphereMap::texture(m.target, *on, &brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
-      m.lights.assign(lights.begin(), lights.end());
-      m.made = true;
-    };
-    if (stale.size() == 1 || pool.size() == 1) {
-      for (auto& [brdf, m] : stale) make(*brdf, *m, false);
-    } else {
-      pool.parallel_for(stale.size(),
-                        [&](std::size_t i, unsigned) { make(*stale[i].first, *stale[i].second, true); });
+      m->texture = FastSphereMap::texture(m->target, pool, brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
+      m->lights.assign(lights.begin(), lights.end());
+      m->made = true;
     }
     times.sphere_maps_made += static_cast<int>(stale.size());
   }
