@@ -799,15 +799,17 @@ void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& tar
 
 void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffer& target,
                       const ClearValues* clear_first) {
-  draw_batches({&in, 1}, false, state, target, clear_first);
+  draw_batches({&in, 1}, false, {}, state, target, clear_first);
 }
 
 void Rasterizer::draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
-                      const ClearValues* clear_first) {
-  draw_batches(batches, true, state, target, clear_first);
+                      const ClearValues* clear_first, std::span<const std::uint32_t> placement) {
+  assert(placement.empty() || placement.size() == batches.size());
+  draw_batches(batches, true, placement, state, target, clear_first);
 }
 
-void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_per_item, const DrawState& state,
+void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_per_item,
+                              std::span<const std::uint32_t> placement, const DrawState& state,
                               Framebuffer& target, const ClearValues* clear_first) {
   Impl& m = *impl_;
   m.statistics = {};
@@ -887,7 +889,8 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   if (batch_per_item) {
     // Both stages of a batch on one thread: a batch made on that thread is read from its cache, and so are
     // the vertices its setup reads.
-    m.pool.parallel_for(batch_count, [&](std::size_t b, unsigned) {
+    m.pool.parallel_for(batch_count, [&](std::size_t item, unsigned) {
+      const std::size_t b = placement.empty() ? item : placement[item];
       run_vertices(b, 0, batches[b].positions.size());
       for (std::size_t c = m.chunk_base[b]; c < m.chunk_base[b + 1]; ++c) set_up(b, c);
     });

@@ -14,6 +14,7 @@
 // Textures are sampled per 2×2 pixel quad, so the level of detail comes from the quad's differences.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 
@@ -55,9 +56,13 @@ class Rasterizer {
   // Several small vertex arrays drawn with one state as one draw: the same pixels, blended in the same order,
   // as one draw of their concatenation. Each array's vertex stage and setup run on one thread, one array per
   // work item, so that arrays built on the pool (a sphere map's light meshes, §3.3) are set up by the thread
-  // that built them while they sit in its cache. Arrays of more than a few thousand triangles gain nothing.
+  // that built them while they sit in its cache. `placement`, if given, is a permutation of the arrays: the
+  // order in which they are handed to the pool, whose threads take contiguous shares of it as they take
+  // contiguous shares of the tiles (bottom rows first); arrays listed by where they lie on the screen, bottom
+  // first, are then mostly set up by the thread that will rasterize them. It changes no pixel. Arrays of more
+  // than a few thousand triangles gain nothing.
   void draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
-            const ClearValues* clear_first = nullptr);
+            const ClearValues* clear_first = nullptr, std::span<const std::uint32_t> placement = {});
 
   // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
   void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);
@@ -70,8 +75,9 @@ class Rasterizer {
   const Statistics& last_draw() const;
 
  private:
-  void draw_batches(std::span<const VertexArrays> batches, bool batch_per_item, const DrawState& state,
-                    Framebuffer& target, const ClearValues* clear_first);
+  void draw_batches(std::span<const VertexArrays> batches, bool batch_per_item,
+                    std::span<const std::uint32_t> placement, const DrawState& state, Framebuffer& target,
+                    const ClearValues* clear_first);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

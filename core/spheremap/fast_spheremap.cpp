@@ -453,6 +453,8 @@ struct FastSphereMap::Impl {
   };
   std::vector<DrawArrays> draws;
   std::vector<VertexArrays> batches;
+  std::vector<std::uint32_t> order;      // the lights by their highlights' height in the map, bottom first
+  std::vector<std::uint32_t> placement;  // the draw's batches in the order they are handed to the pool
 
   void prepare(std::size_t i) {
     const LightMesh& mesh = meshes[i];
@@ -523,20 +525,33 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
   const bool shared =
       m.options.path == Path::kShared || (m.options.path == Path::kAuto && lights.size() >= 2 && m.lobe_ends);
   // Each light's mesh is built, shaded and converted for drawing in one work item, and drawn as one batch of
-  // the draw below, whose setup then runs on the same thread as long as the pool's shares fall alike (one item
-  // per mesh in both loops): the mesh is read from that core's cache. On the shared path item 0 is the disc
-  // mesh, which is summed over the lights once they are all done.
+  // the draw below. Both loops hand the lights out in the order of their highlights' height in the map, bottom
+  // first (the draw's placement), as the pool's threads take contiguous shares of the tiles bottom first: a
+  // light's mesh is then mostly built, set up and rasterized by one thread, out of that core's cache (a core
+  // writing setup records another had read in the last map's tile pass waited for them; with the meshes
+  // placed by height, ten lights' setup ran in a third less time). The order changes no pixel: the draw keeps
+  // the lights' order. On the shared path the disc mesh, drawn first, is summed over the lights once they are
+  // all done, and set up in the middle of the placement.
+  const std::size_t count = lights.size();
+  m.order.resize(count);
+  for (std::size_t i = 0; i < count; ++i) m.order[i] = static_cast<std::uint32_t>(i);
+  std::vector<float> height(count);
+  for (std::size_t i = 0; i < count; ++i)
+    height[i] = glm::normalize(light_direction(lights[i]) + glm::vec3(0, 0, 1)).y;  // the highlight's normal
+  std::stable_sort(m.order.begin(), m.order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return height[a] < height[b]; });
+  m.placement.clear();
   if (shared) {
     if (m.disc.size != size || m.disc.rings != m.options.disc_rings || m.disc.sectors != m.options.disc_sectors)
       m.disc.build(size, m.options.disc_rings, m.options.disc_sectors);
     // meshes()[0] is the disc mesh, then one lobe mesh per light.
-    m.meshes.resize(lights.size() + 1);
-    m.draws.resize(lights.size() + 1);
-    m.disc_values.resize(lights.size());
-    m.pool.parallel_for(lights.size() + 1, [&](std::size_t i, unsigned) {
-      if (i == 0) return;
-      m.meshes[i] = m.light_share(brdf, lights[i - 1], m.disc_values[i - 1], size);
-      m.prepare(i);
+    m.meshes.resize(count + 1);
+    m.draws.resize(count + 1);
+    m.disc_values.resize(count);
+    m.pool.parallel_for(count, [&](std::size_t item, unsigned) {
+      const std::size_t i = m.order[item];
+      m.meshes[i + 1] = m.light_share(brdf, lights[i], m.disc_values[i], size);
+      m.prepare(i + 1);
     });
     LightMesh& disc = m.meshes[0];
     disc.positions = m.disc.positions;
@@ -545,13 +560,20 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
     for (const std::vector<Rgb>& values : m.disc_values)  // in the lights' order: the same sums at any thread count
       for (std::size_t v = 0; v < values.size(); ++v) disc.radiance[v] += values[v];
     m.prepare(0);
+    for (std::size_t item = 0; item < count; ++item) {
+      if (item == count / 2) m.placement.push_back(0);
+      m.placement.push_back(m.order[item] + 1);
+    }
+    if (count == 0) m.placement.push_back(0);
   } else {
-    m.meshes.resize(lights.size());
-    m.draws.resize(lights.size());
-    m.pool.parallel_for(lights.size(), [&](std::size_t i, unsigned) {
+    m.meshes.resize(count);
+    m.draws.resize(count);
+    m.pool.parallel_for(count, [&](std::size_t item, unsigned) {
+      const std::size_t i = m.order[item];
       m.meshes[i] = build_light_mesh(brdf, lights[i], m.width, size, m.options);
       m.prepare(i);
     });
+    m.placement = m.order;
   }
   m.batches.resize(m.meshes.size());
   for (std::size_t i = 0; i < m.meshes.size(); ++i) {
@@ -565,7 +587,7 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
   DrawState state;  // identity matrices: disc coordinates are normalised device coordinates
   state.clamp_vertex_colour = false;
   state.blend = Blend::kAdditive;
-  m.rasterizer.draw(std::span<const VertexArrays>(m.batches), state, target, &black);
+  m.rasterizer.draw(std::span<const VertexArrays>(m.batches), state, target, &black, m.placement);
 }
 
 ImageRgbaF FastSphereMap::image(const Framebuffer& target) {
