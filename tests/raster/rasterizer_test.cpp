@@ -463,7 +463,7 @@ namespace {
 // Rasterizer::draw of several arrays is one draw of their concatenation: overlapping triangles with random
 // colours added in float (so that a different order would round differently), in batches of different sizes —
 // one empty, one longer than a setup chunk, one with an index out of its own range, which is dropped as the
-// concatenation drops it — at one and two threads.
+// concatenation drops it — at one and two threads, and handed to the threads in another order.
 TEST(Batches, DrawLikeTheirConcatenation) {
   const int w = 173, h = 131;
   std::mt19937 rng(7);
@@ -511,6 +511,13 @@ TEST(Batches, DrawLikeTheirConcatenation) {
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) differ += std::memcmp(&one.colourf_row(y)[x], &batched.colourf_row(y)[x], 16) != 0;
     EXPECT_EQ(differ, 0) << threads << " threads";
+    // Handed to the threads in another order, the batches still blend in theirs.
+    const std::uint32_t placement[] = {3, 0, 4, 2, 1};
+    rasterizer.draw(std::span<const VertexArrays>(arrays), s, batched, &black, placement);
+    differ = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) differ += std::memcmp(&one.colourf_row(y)[x], &batched.colourf_row(y)[x], 16) != 0;
+    EXPECT_EQ(differ, 0) << threads << " threads, placed";
   }
 }
 
