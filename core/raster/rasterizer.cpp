@@ -677,8 +677,9 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
 
 // Phase 2 of a tile drawn with blending off: every quad of the dirty rectangle is shaded once per triangle
 // visible in it (its ids from phase 1), and written. Returns the pixels shaded. Inlined into a baseline and an
-// AVX2 copy (select_shade_visible): the fragment stage's plane arithmetic gains most from VEX's broadcasts and
-// three-operand forms; lane for lane the same operations (AVX2 implies no FMA), so the same bits.
+// AVX2 copy (FragmentProgram::shade_visible picks one at run time): the fragment stage's plane arithmetic gains
+// most from VEX's broadcasts and three-operand forms; lane for lane the same operations (AVX2 implies no FMA),
+// so the same bits.
 [[gnu::always_inline]] inline std::size_t shade_visible_body(const FragmentProgram& program, const Chunk* chunks,
                                                              const std::uint32_t* ids, int tx0, int ty0,
                                                              int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
@@ -692,7 +693,7 @@ std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, T
     for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
       const int i = qx - tx0;
       const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
-      // The same for the attributes of the triangles two quads on.
+      // Setup wrote the attributes long before: ask for those of the triangles two quads on.
       if (i + 5 < kTileSize) {
         for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
           if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);

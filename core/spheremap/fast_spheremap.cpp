@@ -528,9 +528,9 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
   // the draw below. Both loops hand the lights out in the order of their highlights' height in the map, bottom
   // first (the draw's placement), as the pool's threads take contiguous shares of the tiles bottom first: a
   // light's mesh is then mostly built, set up and rasterized by one thread, out of that core's cache (a core
-  // writing setup records another had read in the last map's tile pass waited for them; with the meshes
-  // placed by height, ten lights' setup ran in a third less time). The order changes no pixel: the draw keeps
-  // the lights' order. On the shared path the disc mesh, drawn first, is summed over the lights once they are
+  // reading or overwriting records the other core wrote or read waits for them: ten lights' map took 4–6 %
+  // less time placed by height than in the lights' order). The order changes no pixel: the draw keeps the
+  // lights' order. On the shared path the disc mesh, drawn first, is summed over the lights once they are
   // all done, and set up in the middle of the placement.
   const std::size_t count = lights.size();
   m.order.resize(count);
