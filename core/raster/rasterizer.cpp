@@ -805,7 +805,16 @@ void Rasterizer::draw(const VertexArrays& in, const DrawState& state, Framebuffe
 
 void Rasterizer::draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
                       const ClearValues* clear_first, std::span<const std::uint32_t> placement) {
-  assert(placement.empty() || placement.size() == batches.size());
+#ifndef NDEBUG
+  if (!placement.empty()) {  // a permutation: every batch set up once, by one thread
+    assert(placement.size() == batches.size());
+    std::vector<bool> seen(batches.size(), false);
+    for (const std::uint32_t b : placement) {
+      assert(b < batches.size() && !seen[b]);
+      seen[b] = true;
+    }
+  }
+#endif
   draw_batches(batches, true, placement, state, target, clear_first);
 }
 

@@ -1,6 +1,8 @@
 #include "core/render/exhibit_renderer.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -160,7 +162,9 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     if (!piece.mesh || !piece.residual) continue;
     const Bounds box = piece.bounds ? *piece.bounds : bounds(*piece.mesh);
     const glm::vec4 centre = view * piece.model * glm::vec4(0.5f * (box.min + box.max), 1.0f);
-    order.emplace_back(-centre.z, i);  // the camera looks down −z: nearer is less −z
+    const float depth = -centre.z;  // the camera looks down −z: nearer is less −z
+    // A NaN would break the sort's ordering: such a piece (a broken placement) is drawn last, as the far ones.
+    order.emplace_back(std::isfinite(depth) ? depth : std::numeric_limits<float>::infinity(), i);
   }
   std::sort(order.begin(), order.end());
   for (const auto& [depth, index] : order) {
