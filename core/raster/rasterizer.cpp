@@ -301,11 +301,18 @@ using CoverFn = void (*)(const TriangleCoverage&, const std::int64_t*, int, int,
 
 std::atomic<bool> wide_vectors_allowed{true};
 
+#if defined(__x86_64__)
+// Whether this draw takes the AVX2 copies: the processor has AVX2 and wide vectors are allowed.
+bool use_avx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2 && wide_vectors_allowed.load(std::memory_order_relaxed);
+}
+#endif
+
 template <DepthFunc func>
 CoverFn select_cover(bool test, bool write) {
 #if defined(__x86_64__)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2 && wide_vectors_allowed.load(std::memory_order_relaxed)) {
+  if (use_avx2()) {
     if (!test) return &cover_avx2<func, false, false>;
     return write ? &cover_avx2<func, true, true> : &cover_avx2<func, true, false>;
   }
@@ -360,12 +367,11 @@ struct FragmentProgram {
         taken = units[k - 1].sample_pair != nullptr;
       }
     }
+#if defined(__x86_64__)
+    if (use_avx2()) shade_visible = &shade_visible_avx2;
+#endif
     // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
     // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
-#if defined(__x86_64__)
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-    if (avx2 && wide) shade_visible = &shade_visible_avx2;
-#endif
     eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
                 layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
                 (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
