@@ -267,16 +267,25 @@ int chord_segments(float theta, float width, float error) {
 // The rings of `plan` around the light, shaded with the light alone; `outer` receives the index of the first
 // vertex of the last ring (the vertices from there on are that ring's). A lobe mesh's last ring carries zero
 // (FastSphereMap's shared path) and is not shaded.
+// The mesh of a ring plan, shaded — or, given `shade_later`, with each vertex's shading normal left there and its
+// radiance zero (FastSphereMap shades one light's vertices across the pool; a whole mesh only).
 LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame& frame, const RingPlan& plan,
-                    float width, int map_size, const SphereMapMeshOptions& options, std::size_t* outer) {
+                    float width, int map_size, const SphereMapMeshOptions& options, std::size_t* outer,
+                    std::vector<glm::vec3>* shade_later = nullptr) {
   LightMesh mesh;
   const std::size_t expected = static_cast<std::size_t>(plan.rings) * static_cast<std::size_t>(plan.min_segments + 16);
   mesh.positions.reserve(expected);
   mesh.radiance.reserve(expected);
   mesh.triangles.reserve(2 * expected);
   const RimRule rim(map_size, options.edge);
+  if (shade_later) shade_later->clear();
   auto add_vertex = [&](const glm::vec3& n, bool shade) {
-    mesh.radiance.push_back(shade ? sphere_radiance(brdf, light, SpherePoint(rim.shade(n))) : Rgb(0.0f));
+    if (shade_later) {
+      shade_later->push_back(rim.shade(n));
+      mesh.radiance.emplace_back(0.0f);
+    } else {
+      mesh.radiance.push_back(shade ? sphere_radiance(brdf, light, SpherePoint(rim.shade(n))) : Rgb(0.0f));
+    }
     mesh.positions.push_back(rim.place(n));
   };
 
@@ -424,15 +433,23 @@ struct DiscMesh {
   }
 };
 
+LightMesh whole_light_mesh(const Brdf& brdf, const SphereLight& light, float width, int map_size,
+                           const SphereMapMeshOptions& options, std::vector<glm::vec3>* shade_later) {
+  const RingFrame frame = ring_frame(light_direction(light));
+  const float theta_last = last_ring_angle(frame);
+  if (theta_last <= 1e-4f) {
+    if (shade_later) shade_later->clear();
+    return {};
+  }
+  return ring_mesh(brdf, light, frame, {theta_last, std::max(1, options.rings), false, options.min_segments, 0.0f}, width, map_size,
+                   options, nullptr, shade_later);
+}
+
 }  // namespace
 
 LightMesh build_light_mesh(const Brdf& brdf, const SphereLight& light, float width, int map_size,
                            const SphereMapMeshOptions& options) {
-  const RingFrame frame = ring_frame(light_direction(light));
-  const float theta_last = last_ring_angle(frame);
-  if (theta_last <= 1e-4f) return {};
-  return ring_mesh(brdf, light, frame, {theta_last, std::max(1, options.rings), false, options.min_segments, 0.0f}, width, map_size,
-                   options, nullptr);
+  return whole_light_mesh(brdf, light, width, map_size, options, nullptr);
 }
 
 struct FastSphereMap::Impl {
@@ -456,12 +473,24 @@ struct FastSphereMap::Impl {
   std::vector<std::uint32_t> order;      // the lights by their highlights' height in the map, bottom first
   std::vector<std::uint32_t> placement;  // the draw's batches in the order they are handed to the pool
 
+  // Fewer lights than threads on the per-light path: each light's mesh is built first, then the vertices of
+  // all of them are shaded in spans across the pool (a light's mesh shaded on one thread left the other idle).
+  std::vector<std::vector<glm::vec3>> shade_later;  // per light, each vertex's shading normal
+  struct VertexSpan {
+    std::size_t light, begin, end;
+  };
+  std::vector<VertexSpan> spans;
+
   void prepare(std::size_t i) {
+    const std::size_t n = meshes[i].positions.size();
+    draws[i].positions.resize(n);
+    draws[i].colours.resize(n);
+    prepare(i, 0, n);
+  }
+  void prepare(std::size_t i, std::size_t begin, std::size_t end) {
     const LightMesh& mesh = meshes[i];
     DrawArrays& d = draws[i];
-    d.positions.resize(mesh.positions.size());
-    d.colours.resize(mesh.positions.size());
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    for (std::size_t v = begin; v < end; ++v) {
       d.positions[v] = glm::vec3(mesh.positions[v], 0.0f);
       d.colours[v] = glm::vec4(mesh.radiance[v], 0.0f);  // alpha adds nothing: the clear's 1 stays
     }
@@ -565,13 +594,35 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
       m.placement.push_back(m.order[item] + 1);
     }
     if (count == 0) m.placement.push_back(0);
-  } else {
+  } else if (count >= m.pool.size()) {
     m.meshes.resize(count);
     m.draws.resize(count);
     m.pool.parallel_for(count, [&](std::size_t item, unsigned) {
       const std::size_t i = m.order[item];
       m.meshes[i] = build_light_mesh(brdf, lights[i], m.width, size, m.options);
       m.prepare(i);
+    });
+    m.placement = m.order;
+  } else {
+    m.meshes.resize(count);
+    m.draws.resize(count);
+    m.shade_later.resize(count);
+    m.pool.parallel_for(count, [&](std::size_t i, unsigned) {
+      m.meshes[i] = whole_light_mesh(brdf, lights[i], m.width, size, m.options, &m.shade_later[i]);
+      m.draws[i].positions.resize(m.meshes[i].positions.size());
+      m.draws[i].colours.resize(m.meshes[i].positions.size());
+    });
+    constexpr std::size_t kSpan = 128;  // vertices per work item: ~20 µs of table lookups
+    m.spans.clear();
+    for (std::size_t i = 0; i < count; ++i)
+      for (std::size_t begin = 0, n = m.meshes[i].positions.size(); begin < n; begin += kSpan)
+        m.spans.push_back({i, begin, std::min(n, begin + kSpan)});
+    m.pool.parallel_for(m.spans.size(), [&](std::size_t item, unsigned) {
+      const auto [i, begin, end] = m.spans[item];
+      std::vector<Rgb>& radiance = m.meshes[i].radiance;
+      for (std::size_t v = begin; v < end; ++v)
+        radiance[v] = sphere_radiance(brdf, lights[i], SpherePoint(m.shade_later[i][v]));
+      m.prepare(i, begin, end);
     });
     m.placement = m.order;
   }

@@ -92,7 +92,8 @@ class FastSphereMap {
   ~FastSphereMap();
 
   // Recomputes the map for `lights` (valid, see validate_lights) into `target`, a size×size RGBA float
-  // framebuffer: meshes are built and shaded light by light in parallel, then drawn in one additive draw.
+  // framebuffer: meshes are built and shaded light by light in parallel (with fewer lights than threads, the
+  // vertices of each light's mesh are shaded across the pool), then drawn in one additive draw.
   // The BRDF's lobe width is measured once per BRDF object.
   void render(const Brdf& brdf, std::span<const SphereLight> lights, Framebuffer& target);
 

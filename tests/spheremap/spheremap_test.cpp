@@ -252,10 +252,35 @@ TEST(FastSphereMap, LightBehindTheSphereLightsNothing) {
 
 TEST(FastSphereMap, BitIdenticalWhateverTheThreadCount) {
   const BrdfPtr gold = *make_preset("gold-metallic-paint");
-  const auto lights = spread_lights(5);
-  for (bool shared : {true, false}) {
-    const ImageRgbaF a = fast_map(*gold, lights, 128, 1, shared), b = fast_map(*gold, lights, 128, 3, shared);
-    EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin())) << "shared " << shared;
+  // Five lights on three threads: a light's mesh per work item; one or two: their vertices shaded across the pool.
+  for (int count : {5, 1, 2}) {
+    const auto lights = spread_lights(count);
+    for (bool shared : {true, false}) {
+      const ImageRgbaF a = fast_map(*gold, lights, 128, 1, shared), b = fast_map(*gold, lights, 128, 3, shared);
+      EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()))
+          << count << " lights, shared " << shared;
+    }
+  }
+}
+
+// With fewer lights than threads each mesh is built first and its vertices shaded across the pool afterwards:
+// the meshes are build_light_mesh's, vertex for vertex.
+TEST(FastSphereMap, MeshesShadedAcrossThePoolAreTheLightsOwn) {
+  const BrdfPtr gold = *make_preset("gold-metallic-paint");
+  const auto lights = spread_lights(2);
+  ThreadPool pool(3);
+  FastSphereMap maker(pool, path_options(false));
+  Framebuffer target(128, 128, Framebuffer::Format::kRgbaF);
+  maker.render(*gold, lights, target);
+  ASSERT_EQ(maker.meshes().size(), 2u);
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const LightMesh own = build_light_mesh(*gold, lights[i], lobe_width(*gold), 128, path_options(false));
+    const LightMesh& made = maker.meshes()[i];
+    ASSERT_EQ(made.positions.size(), own.positions.size());
+    ASSERT_FALSE(own.positions.empty());
+    EXPECT_TRUE(std::equal(made.positions.begin(), made.positions.end(), own.positions.begin()));
+    EXPECT_TRUE(std::equal(made.radiance.begin(), made.radiance.end(), own.radiance.begin())) << "light " << i;
+    EXPECT_TRUE(std::equal(made.triangles.begin(), made.triangles.end(), own.triangles.begin()));
   }
 }
 
