@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <limits>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "core/brdf/clear_coat.h"
 #include "core/brdf/models.h"
 #include "core/image/colour.h"
+#include "core/nashiji/coat_lanes.h"
 #include "core/nashiji/distribution.h"
 #include "core/raster/simd.h"
 #include "core/raytrace/bvh.h"
@@ -310,6 +312,150 @@ struct CoatSlab {
     }
     return radiance;
   }
+
+  // shade<true> for four view rays of the flat panel at once (render's packet path): lane k of p and d is ray k's
+  // top-surface point and unit direction, for the lanes set in `live` (the others' colours are undefined). The
+  // formulas are coat_lanes.h's, the same operations as shade's lane for lane; what each ray meets — its flake,
+  // the flakes shading it, the motif and its metal under it — is looked up ray by ray. The same bits as shade<true>.
+  void shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d, unsigned live,
+                   std::span<const TraceLight> lights, std::span<const Directional> directional,
+                   const NashijiOptions& options, Rgb out[4]) const {
+    using namespace coat_lanes;
+    // The lane versions, not the scalar ones above.
+    using coat_lanes::beckmann_d, coat_lanes::beckmann_g1, coat_lanes::dielectric_fresnel, coat_lanes::clamp,
+        coat_lanes::max, coat_lanes::dot, coat_lanes::length, coat_lanes::normalize, coat_lanes::select;
+    const f32x4 zero{};
+    const Vec3 v = -d;
+    const f32x4 f_v = dielectric_fresnel(v.z, ior), t_v = 1.0f - f_v;
+    Vec3 radiance = f_v * Vec3::splat(options.ambient);
+    // The varnish's own glossy reflection of the lights.
+    const f32x4 g1_v = ggx_smith_g1(gloss.alpha, v.z);
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const TraceLight& light = lights[i];
+      Vec3 l, e;
+      f32x4 g1_l;
+      if (light.kind == TraceLight::Kind::kPoint) {
+        const Vec3 to = Vec3::splat(light.position) - p;
+        const f32x4 distance = length(to);
+        l = to / distance;
+        e = Vec3::splat(light.irradiance) /
+            (light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance);
+        g1_l = ggx_smith_g1(gloss.alpha, l.z);
+      } else {
+        l = Vec3::splat(light.direction);
+        e = Vec3::splat(light.irradiance);
+        g1_l = splat(directional[i].g1);
+      }
+      const Vec3 sum = l + v;
+      const f32x4 sum_length = length(sum);
+      const Vec3 h = sum / sum_length;
+      const f32x4 fresnel = gloss.f0 + (1.0f - gloss.f0) * schlick_weight(dot(l, h));
+      const f32x4 reflected = gloss.strength * fresnel * ggx_distribution(gloss.alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
+      const i32x4 lit = (l.z > 0.0f) & ~(sum_length <= 1e-7f);
+      radiance = radiance + select(lit, reflected * e, Vec3{zero, zero, zero});
+    }
+
+    // Into the coat, and down to a flake or the ground, ray by ray.
+    const Vec3 inside = refract_up(d, inv_ior);
+    const Vec3 v_in = -inside;
+    const f32x4 t_ground = top / -inside.z;
+    FlakeFieldHit hits[4];
+    unsigned on_flake = 0;
+    f32x4 t_end = t_ground;
+    Vec3 n{zero, zero, splat(1.0f)}, f0{zero, zero, zero};
+    for (unsigned lanes = live; lanes != 0; lanes &= lanes - 1) {
+      const int k = std::countr_zero(lanes);
+      if (!field->intersect(p.lane(k), inside.lane(k), 0.0f, t_ground[k], hits[k])) continue;
+      on_flake |= 1u << k;
+      t_end[k] = hits[k].t;
+      n.set_lane(k, hits[k].normal);
+      f0.set_lane(k, alloy_f0(hits[k].alloy));
+    }
+    const i32x4 flake = (i32x4{1, 2, 4, 8} & static_cast<std::int32_t>(on_flake)) != 0;
+    const Vec3 q = p + t_end * inside;
+    Vec3 tau{zero, zero, zero};
+    for (const Band& b : bands) {
+      const f32x4 height = max(zero, b.z1 - max(splat(b.z0), q.z));
+      tau = tau + Vec3{b.sigma[0] * height, b.sigma[1] * height, b.sigma[2] * height};
+    }
+    auto transmittance = [&](f32x4 length) {
+      return Vec3{exp_lanes(-(tau.x * length)), exp_lanes(-(tau.y * length)), exp_lanes(-(tau.z * length))};
+    };
+    const f32x4 up_v = 1.0f / max(v_in.z, splat(1e-4f));
+    const f32x4 view_scale = t_v / (ior * ior);
+    f32x4 p_metal = zero;
+    if (motif)
+      for (unsigned lanes = live & ~on_flake; lanes != 0; lanes &= lanes - 1) {
+        const int k = std::countr_zero(lanes);
+        p_metal[k] = std::clamp(
+            sample_motif(*motif, q.x[k] / static_cast<float>(size_m.x), q.y[k] / static_cast<float>(size_m.y)).a,
+            0.0f, 1.0f);
+      }
+    const float offset = 1e-3f * field->cell_size();
+    const Vec3 lift = splat(offset) * n;  // off the flake (n is the ground's up elsewhere), in the field
+    const Vec3 diffuse = ((1.0f - p_metal) * Vec3::splat(ground)) / splat(kPi);
+
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const TraceLight& light = lights[i];
+      Vec3 l_in, e_in;
+      if (light.kind == TraceLight::Kind::kPoint) {
+        // light_at at q, lane for lane.
+        const Vec3 to = Vec3::splat(light.position) - q;
+        const f32x4 distance = length(to);
+        const Vec3 l = to / distance;
+        const Vec3 e = Vec3::splat(light.irradiance) /
+                       (light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance);
+        const i32x4 above = ~(l.z <= 0.0f);
+        l_in = select(above, -refract_up(-l, inv_ior), Vec3{zero, zero, splat(-1.0f)});
+        e_in = select(above, ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z) * e, Vec3{zero, zero, zero});
+      } else {
+        l_in = Vec3::splat(directional[i].in.l_in);
+        e_in = Vec3::splat(directional[i].in.e_in);
+      }
+      const f32x4 cos_n = dot(n, l_in);
+      i32x4 active = ~(cos_n <= 0.0f) & ~((e_in.x == 0.0f) & (e_in.y == 0.0f) & (e_in.z == 0.0f));
+      // flake_brdf on the flakes.
+      const f32x4 nl = cos_n, nv = dot(n, v_in);
+      const Vec3 h = normalize(l_in + v_in);
+      const f32x4 dist = beckmann_d(dot(n, h), options.flake_roughness);
+      const f32x4 m = 1.0f - clamp(dot(h, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
+      const f32x4 scale = dist * beckmann_g1(nl, options.flake_roughness) * beckmann_g1(nv, options.flake_roughness) /
+                          (4.0f * nl * nv);
+      const i32x4 mirrors = ~(nl <= 0.0f) & ~(nv <= 0.0f) & ~(dist <= 0.0f);
+      const Vec3 glint = select(mirrors, (f0 + (Vec3::splat(Rgb(1.0f)) - f0) * Vec3{m5, m5, m5}) * Vec3{scale, scale, scale},
+                                Vec3{zero, zero, zero});
+      Vec3 f = select(flake, glint, diffuse);
+      active &= ~flake | ~((f.x == 0.0f) & (f.y == 0.0f) & (f.z == 0.0f));
+      if (motif && motif_metal)
+        for (unsigned lanes = live & ~on_flake; lanes != 0; lanes &= lanes - 1) {
+          const int k = std::countr_zero(lanes);
+          if (!active[k] || !(p_metal[k] > 0.0f)) continue;
+          f.set_lane(k, f.lane(k) + p_metal[k] * motif_metal->eval(l_in.lane(k), v_in.lane(k)));
+        }
+      const Vec3 unabsorbed = view_scale * f * e_in * Vec3{cos_n, cos_n, cos_n};
+      active &= at_least(unabsorbed, kInvisibleRadiance);
+      const Vec3 contribution = unabsorbed * transmittance(up_v + 1.0f / l_in.z);
+      active &= at_least(contribution, kInvisibleRadiance);
+      const f32x4 reach = (top - q.z) / l_in.z;
+      for (unsigned lanes = live; lanes != 0; lanes &= lanes - 1) {
+        const int k = std::countr_zero(lanes);
+        if (active[k] && field->occluded(q.lane(k) + lift.lane(k), l_in.lane(k), 0.0f, reach[k])) active[k] = 0;
+      }
+      radiance = select(active, radiance + contribution, radiance);
+    }
+
+    // The room around: in a flake's mirror, if the mirrored ray gets out of the coat, and on the ground.
+    const f32x4 r_z = inside.z - n.z * dot(n, inside) * 2.0f;  // glm::reflect's z
+    const f32x4 cos_out = simd::sqrt(max(zero, 1.0f - ior * ior * (1.0f - r_z * r_z)));
+    const f32x4 m = 1.0f - clamp(dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
+    const Vec3 mirror = (f0 + (Vec3::splat(Rgb(1.0f)) - f0) * Vec3{m5, m5, m5});
+    const Vec3 mirrored = (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * transmittance(up_v + 1.0f / r_z) *
+                          mirror * Vec3::splat(options.ambient);
+    const Vec3 grounded = (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(up_v) *
+                          Vec3::splat(ground) * Vec3::splat(options.ambient);
+    radiance = select(flake, select(r_z > cos_critical, radiance + mirrored, radiance), radiance + grounded);
+    for (int k = 0; k < 4; ++k) out[k] = radiance.lane(k);
+  }
 };
 
 // A curved piece: its mesh in the room, its chart, and its coat.
@@ -368,13 +514,18 @@ struct NashijiTracer::Impl {
 
   // The flat panel along the camera ray o + t·d (slab frame, d unit), or −1 where it misses the panel.
   Rgb shade_panel(const glm::vec3& o, const glm::vec3& d) const {
+    glm::vec3 p;
+    if (!panel_point(o, d, p)) return Rgb(-1.0f);
+    return panel->shade<true>(p, d, glm::mat2(1.0f), true, lights, directional, options);
+  }
+  // Where the ray o + t·d (slab frame) enters the panel's top surface, if it does.
+  bool panel_point(const glm::vec3& o, const glm::vec3& d, glm::vec3& p) const {
     const CoatSlab& coat = *panel;
-    if (!(d.z < 0.0f) || o.z < coat.top) return Rgb(-1.0f);  // seen from below or from inside: not the panel
+    if (!(d.z < 0.0f) || o.z < coat.top) return false;  // seen from below or from inside: not the panel
     const float t_top = (coat.top - o.z) / d.z;
-    const glm::vec3 p = o + t_top * d;
-    if (p.x < 0.0f || p.y < 0.0f || p.x > static_cast<float>(coat.size_m.x) || p.y > static_cast<float>(coat.size_m.y))
-      return Rgb(-1.0f);
-    return coat.shade<true>(p, d, glm::mat2(1.0f), true, lights, directional, options);
+    p = o + t_top * d;
+    return !(p.x < 0.0f || p.y < 0.0f || p.x > static_cast<float>(coat.size_m.x) ||
+             p.y > static_cast<float>(coat.size_m.y));
   }
 
   // A curved piece along the room ray, or −1 where it misses them all. The locally flat shell
@@ -549,9 +700,49 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
     const PixelRect active = window_box_of(corners, projection * view, width, height);
     const glm::vec3 eye(m.room_to_slab * glm::vec4(camera.eye(), 1.0f));
     const glm::mat3 to_slab(m.room_to_slab);
-    // The camera's rays are unit length and the placement is rigid: the direction needs no normalising.
-    auto pixel = pixel_of([&](const Ray& ray) { return m.shade_panel(eye, to_slab * ray.direction); });
-    return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
+    // The camera's rays are unit length and the placement is rigid: the direction needs no normalising. A row's
+    // samples are shaded four at a time (CoatSlab::shade_lanes: the bits of shade_panel), and each pixel sums its
+    // own in their order, as pixel_of does.
+    if (!m.options.ray_packets) {
+      auto pixel = pixel_of([&](const Ray& ray) { return m.shade_panel(eye, to_slab * ray.direction); });
+      return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
+    }
+    const float n = static_cast<float>(spp);
+    auto row = [&](int, int, int, std::span<const glm::vec2> samples, unsigned, RgbaF* out) {
+      Rgb sum(0.0f);
+      int hits = 0, taken = 0;
+      for (std::size_t first = 0; first < samples.size(); first += 4) {
+        const int count = static_cast<int>(std::min<std::size_t>(4, samples.size() - first));
+        auto p = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, coat.top));
+        auto d = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, -1.0f));
+        unsigned live = 0;
+        for (int k = 0; k < count; ++k) {
+          const glm::vec2 s = samples[first + static_cast<std::size_t>(k)];
+          const glm::vec3 dk = to_slab * camera.primary(s.x, s.y).direction;
+          glm::vec3 pk;
+          if (!m.panel_point(eye, dk, pk)) continue;
+          live |= 1u << k;
+          p.set_lane(k, pk);
+          d.set_lane(k, dk);
+        }
+        Rgb colour[4];
+        if (live) coat.shade_lanes(p, d, live, m.lights, m.directional, m.options, colour);
+        for (int k = 0; k < count; ++k) {
+          if (live >> k & 1u) {
+            sum += colour[k];
+            ++hits;
+          } else {
+            sum += background;
+          }
+          if (++taken == spp) {
+            *out++ = RgbaF{sum.r / n, sum.g / n, sum.b / n, static_cast<float>(hits) / n};
+            sum = Rgb(0.0f);
+            hits = taken = 0;
+          }
+        }
+      }
+    };
+    return render_tile_rows_inline(pool, width, height, spp, row, progress, active, outside);
   }
   const PixelRect active = window_box_of(m.corners, projection * view, width, height);
   auto pixel = pixel_of([&](const Ray& ray) { return m.shade_piece(ray); });

@@ -74,6 +74,17 @@ inline void transpose4(f32x4& a, f32x4& b, f32x4& c, f32x4& d) {
 #endif
 }
 
+// √x per lane, correctly rounded as std::sqrt is: the same bits.
+inline f32x4 sqrt(f32x4 x) {
+#if defined(__SSE2__)
+  return reinterpret_cast<f32x4>(_mm_sqrt_ps(reinterpret_cast<__m128>(x)));
+#elif defined(__ARM_NEON)
+  return reinterpret_cast<f32x4>(vsqrtq_f32(reinterpret_cast<float32x4_t>(x)));
+#else
+  return f32x4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
+
 // Whether any lane of a comparison result (0 or all ones per lane) is set.
 inline bool any(i32x4 mask) {
 #if defined(__SSE2__)

@@ -89,4 +89,49 @@ ImageRgbaF render_tiles_inline(ThreadPool& pool, int width, int height, int spp,
   return image;
 }
 
+// The same loop handing the caller each row's run of pixels inside `active` at once (at most kRayTileSize), so
+// that it can trace them in packets: row(y, x0, x1, samples, worker, out) fills out[0 … x1 − x0) for the pixels
+// [x0, x1) of row y, `samples` holding their sample positions pixel after pixel, spp each (pixel_samples').
+template <typename Row>
+ImageRgbaF render_tile_rows_inline(ThreadPool& pool, int width, int height, int spp, Row&& row,
+                                   const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
+  ImageRgbaF image(width, height);
+  const int tiles_x = (width + kRayTileSize - 1) / kRayTileSize;
+  const int tiles_y = (height + kRayTileSize - 1) / kRayTileSize;
+  const auto total = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
+  std::vector<std::vector<glm::vec2>> scratch(pool.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  pool.parallel_for(total, [&](std::size_t tile, unsigned worker) {
+    const int x0 = static_cast<int>(tile % static_cast<std::size_t>(tiles_x)) * kRayTileSize;
+    const int y0 = static_cast<int>(tile / static_cast<std::size_t>(tiles_x)) * kRayTileSize;
+    const int x1 = std::min(width, x0 + kRayTileSize);
+    std::vector<glm::vec2>& samples = scratch[worker];
+    std::vector<glm::vec2> pixel;
+    for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
+      RgbaF* out = &image.at(0, height - 1 - y);
+      const bool inside = y >= active.y0 && y < active.y1;
+      const int a0 = inside ? std::clamp(active.x0, x0, x1) : x1, a1 = inside ? std::clamp(active.x1, a0, x1) : x1;
+      std::fill(out + x0, out + a0, outside);
+      std::fill(out + a1, out + x1, outside);
+      if (a0 == a1) continue;
+      samples.clear();
+      for (int x = a0; x < a1; ++x) {
+        if (spp == 1) {
+          samples.emplace_back(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+        } else {
+          pixel_samples(x, y, spp, pixel);
+          samples.insert(samples.end(), pixel.begin(), pixel.end());
+        }
+      }
+      row(y, a0, a1, std::span<const glm::vec2>(samples), worker, out + a0);
+    }
+    if (progress) {
+      const std::lock_guard lock(progress_mutex);
+      progress(++done, total);
+    }
+  });
+  return image;
+}
+
 }  // namespace urushi

@@ -10,6 +10,7 @@
 
 #include "core/base/hash.h"
 #include "core/brdf/clear_coat.h"
+#include "core/nashiji/builtin_nashiji.h"
 #include "core/nashiji/distribution.h"
 #include "core/nashiji/nashiji_tracer.h"
 #include "core/nashiji/superellipsoid.h"
@@ -204,6 +205,35 @@ TEST(NashijiTracer, TheSamePictureAtAnyThreadCountAndErrorsBeforeRendering) {
   ASSERT_FALSE(negative.ok());
   EXPECT_NE(negative.error().message.find("layers[1].density_per_m2"), std::string::npos) << negative.error().message;
   EXPECT_EQ(negative.error().message.find('\n'), std::string::npos);
+}
+
+// The flat panel's rays shaded four at a time give the bits of one at a time: the built-in lid (its motif and
+// its metal, a directional key and a point lamp), from its home and from a raking angle, one sample a pixel and
+// three (packets then straddle pixels), and a width that leaves partial packets at the ends of rows.
+TEST(NashijiTracer, RayPacketsGiveTheBitsOfOneRayAtATime) {
+  ThreadPool pool(2);
+  const NashijiScene lid = builtin_nashiji_scene();
+  constexpr int kW = 98, kH = 72;
+  const glm::mat4 projection = glm::perspective(glm::radians(lid.fov_deg), float(kW) / kH, 0.01f, 2.0f);
+  for (int spp : {1, 3}) {
+    NashijiOptions one_by_one;
+    one_by_one.spp = spp;
+    one_by_one.ray_packets = false;
+    NashijiOptions packets = one_by_one;
+    packets.ray_packets = true;
+    auto a = make_nashiji_tracer(lid, one_by_one, pool), b = make_nashiji_tracer(lid, packets, pool);
+    ASSERT_TRUE(a.ok() && b.ok());
+    for (const auto& [yaw, pitch] : {std::pair{0.0f, lid.pitch_deg}, std::pair{50.0f, 25.0f}}) {
+      const glm::mat4 view = nashiji_view(lid, yaw, pitch, lid.distance);
+      const ImageRgbaF x = (*a)->render(view, projection, kW, kH, pool), y = (*b)->render(view, projection, kW, kH, pool);
+      int lit = 0;
+      for (std::size_t i = 0; i < x.pixels().size(); ++i) {
+        ASSERT_EQ(x.pixels()[i], y.pixels()[i]) << "pixel " << i << ", spp " << spp << ", yaw " << yaw;
+        lit += x.pixels()[i].a > 0.0f;
+      }
+      EXPECT_GT(lit, kW * kH / 10) << "the lid fills part of the picture";
+    }
+  }
 }
 
 }  // namespace
