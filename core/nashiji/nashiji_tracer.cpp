@@ -713,12 +713,14 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
       int hits = 0, taken = 0;
       for (std::size_t first = 0; first < samples.size(); first += 4) {
         const int count = static_cast<int>(std::min<std::size_t>(4, samples.size() - first));
+        glm::vec3 room[4] = {glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f),
+                             glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f)};
+        camera.directions(samples.data() + first, count, room);
         auto p = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, coat.top));
         auto d = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, -1.0f));
         unsigned live = 0;
         for (int k = 0; k < count; ++k) {
-          const glm::vec2 s = samples[first + static_cast<std::size_t>(k)];
-          const glm::vec3 dk = to_slab * camera.primary(s.x, s.y).direction;
+          const glm::vec3 dk = to_slab * room[k];
           glm::vec3 pk;
           if (!m.panel_point(eye, dk, pk)) continue;
           live |= 1u << k;

@@ -31,4 +31,14 @@ Ray RayCamera::primary(float px, float py) const {
   return ray;
 }
 
+void RayCamera::directions(const glm::vec2* positions, int count, glm::vec3* out) const {
+  for (int i = 0; i < count; ++i) {
+    const double px = positions[i].x, py = positions[i].y;
+    const double x = per_x_.x * px + per_y_.x * py + at_origin_.x, y = per_x_.y * px + per_y_.y * py + at_origin_.y,
+                 z = per_x_.z * px + per_y_.z * py + at_origin_.z;
+    const double scale = 1.0 / std::sqrt(x * x + y * y + z * z);
+    out[i] = glm::vec3(static_cast<float>(x * scale), static_cast<float>(y * scale), static_cast<float>(z * scale));
+  }
+}
+
 }  // namespace urushi

@@ -20,6 +20,8 @@ class RayCamera {
   RayCamera(const glm::mat4& view, const glm::mat4& projection, int width, int height);
 
   Ray primary(float px, float py) const;
+  // primary()'s directions of `count` window positions, in a loop the compiler can vectorise: the same bits.
+  void directions(const glm::vec2* positions, int count, glm::vec3* out) const;
 
   glm::vec3 eye() const { return glm::vec3(eye_); }
   int width() const { return width_; }
