@@ -5,6 +5,7 @@
 //  BM_TracerPair        NashijiTracer::render of the built-in lid, both eyes (stereo_views as `urushi nashiji
 //                       --stereo` makes them), 640×480, 1 spp: the whole frame — refraction, flakes, shadow
 //                       rays between flakes, absorption, shading.
+//  BM_TracerPairSized   the same with 1e5 flakes on 2 threads at 640×480 and 1280×720 an eye, 1 and 16 spp.
 //  BM_FieldPair         the same refracted rays, closest hit only, in the project's FlakeField (no shading):
 //                       the index's share of the frame, and what Embree is compared with ray for ray.
 //  BM_EmbreePair        the same rays in Embree 3, the flakes as RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT (centre,
@@ -42,6 +43,7 @@ namespace urushi {
 namespace {
 
 constexpr int kWidth = 640, kHeight = 480;
+constexpr std::size_t kBuiltin = 0, kHundredThousand = 100'000;
 
 // The built-in lid with its flakes (layers' density scaled so that there are about `target` flakes; 0 keeps the
 // built-in density), made once per target.
@@ -173,6 +175,36 @@ void BM_TracerPair(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(l.tracer->memory_bytes());
 }
 
+// The renderer at other sizes and sample counts (1e5 flakes, 2 threads): 640×480 and 1280×720 an eye, 1 sample a
+// pixel and 16 (converged), the eyes as BM_TracerPair's for the picture's aspect. "rays/s" counts camera rays.
+void BM_TracerPairSized(benchmark::State& state) {
+  const Lid& l = lid(kHundredThousand);
+  const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  const int spp = static_cast<int>(state.range(2));
+  ThreadPool pool(2);
+  const glm::mat4 view = nashiji_view(l.scene, 0.0f, l.scene.pitch_deg, l.scene.distance);
+  StereoRig rig;
+  rig.convergence_m = l.scene.distance;
+  const auto [left, right] = stereo_views(view, l.scene.fov_deg, float(width) / float(height),
+                                          std::max(0.005f, l.scene.distance * 0.2f), l.scene.distance * 4.0f + 1.0f,
+                                          rig);
+  NashijiOptions options;
+  options.spp = spp;
+  auto tracer = NashijiTracer::make_with_flakes(l.scene.panel, l.flakes, l.scene.lights, options);
+  if (!tracer) {
+    state.SkipWithError(tracer.error().message.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    for (const EyeView& eye : {left, right}) {
+      ImageRgbaF frame = (*tracer)->render(eye.view, eye.projection, width, height, pool);
+      benchmark::DoNotOptimize(frame.pixels().data());
+    }
+  }
+  state.counters["pairs/s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] = benchmark::Counter(2.0 * width * height * spp, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_FieldPair(benchmark::State& state) {
   const Lid& l = lid(static_cast<std::size_t>(state.range(0)));
   ThreadPool pool(static_cast<unsigned>(state.range(1)));
@@ -191,11 +223,18 @@ void BM_FieldPair(benchmark::State& state) {
   counters(state, l, hits);
 }
 
-constexpr std::size_t kBuiltin = 0, kHundredThousand = 100'000;
 
 BENCHMARK(BM_TracerPair)
     ->ArgNames({"flakes", "threads"})
     ->ArgsProduct({{kBuiltin, kHundredThousand}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_TracerPairSized)
+    ->ArgNames({"width", "height", "spp"})
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 16})
+    ->Args({1280, 720, 1})
+    ->Args({1280, 720, 16})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_FieldPair)
