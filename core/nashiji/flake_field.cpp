@@ -288,15 +288,14 @@ bool FlakeField::walk(const glm::vec3& origin, const glm::vec3& direction, float
     }
     if (exit >= best || exit >= w1) break;  // a later cell's hits lie beyond this cell's exit
     entry = exit;
-    if (next_x < next_y) {
-      ix += step_x;
-      next_x += delta_x;
-      if (ix < 0 || ix >= nx_) break;
-    } else {
-      iy += step_y;
-      next_y += delta_y;
-      if (iy < 0 || iy >= ny_) break;
-    }
+    // Branch-free: which way the walk steps is a coin toss the predictor cannot learn.
+    const bool along_x = next_x < next_y;
+    ix += along_x ? step_x : 0;
+    iy += along_x ? 0 : step_y;
+    next_x = along_x ? next_x + delta_x : next_x;
+    next_y = along_x ? next_y : next_y + delta_y;
+    if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx_) || static_cast<unsigned>(iy) >= static_cast<unsigned>(ny_))
+      break;
   }
   return found;
 }
