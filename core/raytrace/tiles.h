@@ -47,48 +47,6 @@ ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const 
 ImageRgbaF render_tiles(ThreadPool& pool, int width, int height, int spp, const PixelFunction& pixel,
                         const TileProgress& progress, const PixelRect& active, const RgbaF& outside);
 
-// The same loop for any callable with PixelFunction's signature, compiled into it: for tracers whose pixels
-// cost so little that a call through std::function per pixel shows (the nashiji kiosk's 1-spp pairs).
-template <typename Pixel>
-ImageRgbaF render_tiles_inline(ThreadPool& pool, int width, int height, int spp, Pixel&& pixel,
-                               const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
-  ImageRgbaF image(width, height);
-  const int tiles_x = (width + kRayTileSize - 1) / kRayTileSize;
-  const int tiles_y = (height + kRayTileSize - 1) / kRayTileSize;
-  const auto total = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
-  std::vector<std::vector<glm::vec2>> scratch(pool.size());
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  pool.parallel_for(total, [&](std::size_t tile, unsigned worker) {
-    const int x0 = static_cast<int>(tile % static_cast<std::size_t>(tiles_x)) * kRayTileSize;
-    const int y0 = static_cast<int>(tile / static_cast<std::size_t>(tiles_x)) * kRayTileSize;
-    const int x1 = std::min(width, x0 + kRayTileSize);
-    std::vector<glm::vec2>& samples = scratch[worker];
-    for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
-      RgbaF* row = &image.at(0, height - 1 - y);
-      // The row's pixels inside `active`, [a0, a1); the others show `outside`.
-      const bool inside = y >= active.y0 && y < active.y1;
-      const int a0 = inside ? std::clamp(active.x0, x0, x1) : x1, a1 = inside ? std::clamp(active.x1, a0, x1) : x1;
-      std::fill(row + x0, row + a0, outside);
-      for (int x = a0; x < a1; ++x) {
-        if (spp == 1) {  // pixel_samples' one sample, without the call
-          const glm::vec2 centre(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-          row[x] = pixel(x, y, std::span<const glm::vec2>(&centre, 1), worker);
-        } else {
-          pixel_samples(x, y, spp, samples);
-          row[x] = pixel(x, y, std::span<const glm::vec2>(samples), worker);
-        }
-      }
-      std::fill(row + a1, row + x1, outside);
-    }
-    if (progress) {
-      const std::lock_guard lock(progress_mutex);
-      progress(++done, total);
-    }
-  });
-  return image;
-}
-
 // The same loop handing the caller each row's run of pixels inside `active` at once (at most kRayTileSize), so
 // that it can trace them in packets: row(y, x0, x1, samples, worker, out) fills out[0 … x1 − x0) for the pixels
 // [x0, x1) of row y, `samples` holding their sample positions pixel after pixel, spp each (pixel_samples').
@@ -107,7 +65,7 @@ ImageRgbaF render_tile_rows_inline(ThreadPool& pool, int width, int height, int 
     const int y0 = static_cast<int>(tile / static_cast<std::size_t>(tiles_x)) * kRayTileSize;
     const int x1 = std::min(width, x0 + kRayTileSize);
     std::vector<glm::vec2>& samples = scratch[worker];
-    std::vector<glm::vec2> pixel;
+    std::vector<glm::vec2> one_pixel;
     for (int y = y0; y < std::min(height, y0 + kRayTileSize); ++y) {
       RgbaF* out = &image.at(0, height - 1 - y);
       const bool inside = y >= active.y0 && y < active.y1;
@@ -120,8 +78,8 @@ ImageRgbaF render_tile_rows_inline(ThreadPool& pool, int width, int height, int 
         if (spp == 1) {
           samples.emplace_back(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
         } else {
-          pixel_samples(x, y, spp, pixel);
-          samples.insert(samples.end(), pixel.begin(), pixel.end());
+          pixel_samples(x, y, spp, one_pixel);
+          samples.insert(samples.end(), one_pixel.begin(), one_pixel.end());
         }
       }
       row(y, a0, a1, std::span<const glm::vec2>(samples), worker, out + a0);
@@ -132,6 +90,19 @@ ImageRgbaF render_tile_rows_inline(ThreadPool& pool, int width, int height, int 
     }
   });
   return image;
+}
+
+// The same loop for any callable with PixelFunction's signature, compiled into it: for tracers whose pixels
+// cost so little that a call through std::function per pixel shows (the nashiji kiosk's 1-spp pairs).
+template <typename Pixel>
+ImageRgbaF render_tiles_inline(ThreadPool& pool, int width, int height, int spp, Pixel&& pixel,
+                               const TileProgress& progress, const PixelRect& active, const RgbaF& outside) {
+  const auto per_pixel = static_cast<std::size_t>(spp);
+  auto row = [&](int y, int x0, int x1, std::span<const glm::vec2> samples, unsigned worker, RgbaF* out) {
+    for (int x = x0; x < x1; ++x)
+      out[x - x0] = pixel(x, y, samples.subspan(static_cast<std::size_t>(x - x0) * per_pixel, per_pixel), worker);
+  };
+  return render_tile_rows_inline(pool, width, height, spp, row, progress, active, outside);
 }
 
 }  // namespace urushi
