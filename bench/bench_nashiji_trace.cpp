@@ -223,7 +223,6 @@ void BM_FieldPair(benchmark::State& state) {
   counters(state, l, hits);
 }
 
-
 BENCHMARK(BM_TracerPair)
     ->ArgNames({"flakes", "threads"})
     ->ArgsProduct({{kBuiltin, kHundredThousand}, {1, 2}})

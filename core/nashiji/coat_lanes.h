@@ -22,7 +22,9 @@ inline f32x4 splat(float v) { return f32x4{v, v, v, v}; }  // not {} + v, which 
 // Lane k of each member is ray k's.
 struct Vec3 {
   f32x4 x, y, z;
-  static Vec3 splat(const glm::vec3& v) { return {coat_lanes::splat(v.x), coat_lanes::splat(v.y), coat_lanes::splat(v.z)}; }
+  static Vec3 splat(const glm::vec3& v) {
+    return {coat_lanes::splat(v.x), coat_lanes::splat(v.y), coat_lanes::splat(v.z)};
+  }
   glm::vec3 lane(int k) const { return {x[k], y[k], z[k]}; }
   void set_lane(int k, const glm::vec3& v) {
     x[k] = v.x;

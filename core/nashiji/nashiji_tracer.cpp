@@ -350,7 +350,8 @@ struct CoatSlab {
       const f32x4 sum_length = length(sum);
       const Vec3 h = sum / sum_length;
       const f32x4 fresnel = gloss.f0 + (1.0f - gloss.f0) * schlick_weight(dot(l, h));
-      const f32x4 reflected = gloss.strength * fresnel * ggx_distribution(gloss.alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
+      const f32x4 reflected =
+          gloss.strength * fresnel * ggx_distribution(gloss.alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
       const i32x4 lit = (l.z > 0.0f) & ~(sum_length <= 1e-7f);
       radiance = radiance + select(lit, reflected * e, Vec3{zero, zero, zero});
     }
@@ -394,6 +395,9 @@ struct CoatSlab {
     const float offset = 1e-3f * field->cell_size();
     const Vec3 lift = splat(offset) * n;  // off the flake (n is the ground's up elsewhere), in the field
     const Vec3 diffuse = ((1.0f - p_metal) * Vec3::splat(ground)) / splat(kPi);
+    // The alloy's Schlick Fresnel, f0 + (1 − f0)·m⁵, for the lights' glints and the room's mirror image.
+    const Vec3 one_minus_f0 = Vec3::splat(Rgb(1.0f)) - f0;
+    auto alloy_fresnel = [&](f32x4 m5) { return f0 + one_minus_f0 * Vec3{m5, m5, m5}; };
 
     for (std::size_t i = 0; i < lights.size(); ++i) {
       const TraceLight& light = lights[i];
@@ -422,8 +426,7 @@ struct CoatSlab {
       const f32x4 scale = dist * beckmann_g1(nl, options.flake_roughness) * beckmann_g1(nv, options.flake_roughness) /
                           (4.0f * nl * nv);
       const i32x4 mirrors = ~(nl <= 0.0f) & ~(nv <= 0.0f) & ~(dist <= 0.0f);
-      const Vec3 glint = select(mirrors, (f0 + (Vec3::splat(Rgb(1.0f)) - f0) * Vec3{m5, m5, m5}) * Vec3{scale, scale, scale},
-                                Vec3{zero, zero, zero});
+      const Vec3 glint = select(mirrors, alloy_fresnel(m5) * Vec3{scale, scale, scale}, Vec3{zero, zero, zero});
       Vec3 f = select(flake, glint, diffuse);
       active &= ~flake | ~((f.x == 0.0f) & (f.y == 0.0f) & (f.z == 0.0f));
       if (motif && motif_metal)
@@ -448,9 +451,8 @@ struct CoatSlab {
     const f32x4 r_z = inside.z - n.z * dot(n, inside) * 2.0f;  // glm::reflect's z
     const f32x4 cos_out = simd::sqrt(max(zero, 1.0f - ior * ior * (1.0f - r_z * r_z)));
     const f32x4 m = 1.0f - clamp(dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
-    const Vec3 mirror = (f0 + (Vec3::splat(Rgb(1.0f)) - f0) * Vec3{m5, m5, m5});
     const Vec3 mirrored = (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * transmittance(up_v + 1.0f / r_z) *
-                          mirror * Vec3::splat(options.ambient);
+                          alloy_fresnel(m5) * Vec3::splat(options.ambient);
     const Vec3 grounded = (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(up_v) *
                           Vec3::splat(ground) * Vec3::splat(options.ambient);
     radiance = select(flake, select(r_z > cos_critical, radiance + mirrored, radiance), radiance + grounded);

@@ -266,9 +266,8 @@ int chord_segments(float theta, float width, float error) {
 
 // The rings of `plan` around the light, shaded with the light alone; `outer` receives the index of the first
 // vertex of the last ring (the vertices from there on are that ring's). A lobe mesh's last ring carries zero
-// (FastSphereMap's shared path) and is not shaded.
-// The mesh of a ring plan, shaded — or, given `shade_later`, with each vertex's shading normal left there and its
-// radiance zero (FastSphereMap shades one light's vertices across the pool; a whole mesh only).
+// (FastSphereMap's shared path) and is not shaded. Given `shade_later`, no vertex is shaded: each one's shading
+// normal is left there and its radiance zero, for FastSphereMap to shade them across the pool (whole meshes only).
 LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame& frame, const RingPlan& plan,
                     float width, int map_size, const SphereMapMeshOptions& options, std::size_t* outer,
                     std::vector<glm::vec3>* shade_later = nullptr) {
@@ -603,7 +602,7 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
       m.prepare(i);
     });
     m.placement = m.order;
-  } else {
+  } else {  // fewer lights than threads: see shade_later
     m.meshes.resize(count);
     m.draws.resize(count);
     m.shade_later.resize(count);
