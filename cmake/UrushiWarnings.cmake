@@ -6,7 +6,10 @@ target_compile_options(urushi_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
   -Wimplicit-fallthrough
   # lrint() compiles to one rounding instruction only when it need not set errno.
-  -fno-math-errno)
+  -fno-math-errno
+  # No multiply-add is fused unless the source says so: GCC's default for C++ contracts a·b + c into an FMA
+  # wherever the target has one (every ARM64, x86-64 with FMA), and the pictures must be the same bits on all.
+  -ffp-contract=off)
 if(URUSHI_WARNINGS_AS_ERRORS)
   target_compile_options(urushi_options INTERFACE -Werror)
 endif()

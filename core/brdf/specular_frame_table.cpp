@@ -72,8 +72,6 @@ Taps taps(const GradedAxis& axis, AxisEnd lower, AxisEnd upper, float x, Interpo
   return t;
 }
 
-using Lanes = float __attribute__((vector_size(16)));
-using IntLanes = std::int32_t __attribute__((vector_size(16)));
 
 template <typename V, typename T>
 V load_lanes(const T (&a)[4]) {
@@ -86,30 +84,30 @@ V load_lanes(const T (&a)[4]) {
 // weighs them — GradedAxis::position, the cell, the cubic's weights, the same operations lane by lane, so the
 // same bits — with the four nodes given as the first one's index in the axis padded with `ghosts` nodes.
 struct CubicTapLanes {
-  IntLanes first;
-  Lanes weight[4];  // weight[m], lane a: that of axis a's node first + m
+  simd::i32x4 first;
+  simd::f32x4 weight[4];  // weight[m], lane a: that of axis a's node first + m
 };
 
 template <typename Axes>
-[[gnu::always_inline]] inline CubicTapLanes cubic_taps(const Axes& axes, Lanes x, int ghosts) {
-  const Lanes zero{}, one = zero + 1.0f;
-  Lanes u = (x - load_lanes<Lanes>(axes.lo)) / load_lanes<Lanes>(axes.span);
+[[gnu::always_inline]] inline CubicTapLanes cubic_taps(const Axes& axes, simd::f32x4 x, int ghosts) {
+  const simd::f32x4 zero{}, one = zero + 1.0f;
+  simd::f32x4 u = (x - load_lanes<simd::f32x4>(axes.lo)) / load_lanes<simd::f32x4>(axes.span);
   u = u > zero ? (u < one ? u : one) : zero;  // NaN → 0
-  Lanes g = u;
+  simd::f32x4 g = u;
   if (axes.any_graded)
     for (int a = 0; a < 3; ++a)
       if (axes.graded[a]) g[a] = std::pow(u[a], axes.inverse_grading[a]);
-  const Lanes last = load_lanes<Lanes>(axes.last);
+  const simd::f32x4 last = load_lanes<simd::f32x4>(axes.last);
   // Centred: half a cell at each end lies outside the nodes (GradedAxis::position).
-  Lanes centred = g * load_lanes<Lanes>(axes.count) - 0.5f;
+  simd::f32x4 centred = g * load_lanes<simd::f32x4>(axes.count) - 0.5f;
   centred = centred < zero - 0.5f ? zero - 0.5f : (last < centred ? last : centred);
-  const Lanes p = load_lanes<IntLanes>(axes.centred) ? centred : g * last;
-  IntLanes i = __builtin_convertvector(p, IntLanes);  // toward zero; p ≥ −½, so the floor is one less below 0
-  i += __builtin_convertvector(i, Lanes) > p;        // a true comparison is −1
-  const IntLanes last_cell = load_lanes<IntLanes>(axes.last_cell);
+  const simd::f32x4 p = load_lanes<simd::i32x4>(axes.centred) ? centred : g * last;
+  simd::i32x4 i = __builtin_convertvector(p, simd::i32x4);  // toward zero; p ≥ −½, so the floor is one less below 0
+  i += __builtin_convertvector(i, simd::f32x4) > p;        // a true comparison is −1
+  const simd::i32x4 last_cell = load_lanes<simd::i32x4>(axes.last_cell);
   i = i < last_cell ? i : last_cell;
-  const Lanes f = p - __builtin_convertvector(i, Lanes);
-  const Lanes f2 = f * f, f3 = f2 * f;
+  const simd::f32x4 f = p - __builtin_convertvector(i, simd::f32x4);
+  const simd::f32x4 f2 = f * f, f3 = f2 * f;
   CubicTapLanes t;
   t.first = i - 1 + ghosts;
   t.weight[0] = 0.5f * (-f3 + 2.0f * f2 - f);
@@ -121,18 +119,18 @@ template <typename Axes>
 
 // The lookup's sum Σa Σb (w0a·w1b)·(Σc w2c·row_ab[k_c]) over the taps of the three axes, always in this order
 // of operations (TableGrid::lookup sums its padded block in the same order).
-Lanes sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const Lanes* stored, int n1, int n2) {
+simd::f32x4 sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const simd::f32x4* stored, int n1, int n2) {
   const int count0 = t0.count, count1 = t1.count, count2 = t2.count;
   int flipped[4];  // axis 2's taps seen across one pole, where the azimuth turns by π
   for (int c = 0; c < count2; ++c) flipped[c] = n2 - 1 - t2.index[c];
-  Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
+  simd::f32x4 sum{0.0f, 0.0f, 0.0f, 0.0f};
   for (int a = 0; a < count0; ++a) {
     for (int b = 0; b < count1; ++b) {
       const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
-      const Lanes* row = &stored[(static_cast<std::size_t>(t0.index[a]) * static_cast<std::size_t>(n1) +
+      const simd::f32x4* row = &stored[(static_cast<std::size_t>(t0.index[a]) * static_cast<std::size_t>(n1) +
                                   static_cast<std::size_t>(t1.index[b])) * static_cast<std::size_t>(n2)];
       const int* k = flip ? flipped : t2.index;
-      Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
+      simd::f32x4 along{0.0f, 0.0f, 0.0f, 0.0f};
       for (int c = 0; c < count2; ++c) along += t2.weight[c] * row[k[c]];
       sum += (t0.weight[a] * t1.weight[b]) * along;
     }
@@ -227,7 +225,7 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
   stored_.reserve(entries_.size());
   for (const Rgb& e : entries_) {
     const Rgb v = options_.values == ValueSpace::kLog ? glm::log(e + epsilon_) : e;
-    stored_.push_back(Lanes{v.r, v.g, v.b, 0.0f});
+    stored_.push_back(simd::f32x4{v.r, v.g, v.b, 0.0f});
   }
   const auto& axes = shape_.axes;
   if (options_.interpolation != Interpolation::kCubic ||
@@ -269,16 +267,16 @@ TableGrid::TableGrid(const GridShape& shape, TableOptions options, std::vector<R
 
 Rgb TableGrid::lookup(float x0, float x1, float x2) const {
   if (!padded_.empty()) {  // the common case, summed in sum_taps()'s order
-    const CubicTapLanes t = cubic_taps(cubic_, Lanes{x0, x1, x2, x2}, kGhosts);
+    const CubicTapLanes t = cubic_taps(cubic_, simd::f32x4{x0, x1, x2, x2}, kGhosts);
     const std::size_t stride0 = static_cast<std::size_t>(padded1_) * static_cast<std::size_t>(padded2_);
     const std::size_t stride1 = static_cast<std::size_t>(padded2_);
-    const Lanes* block = &padded_[static_cast<std::size_t>(t.first[0]) * stride0 +
+    const simd::f32x4* block = &padded_[static_cast<std::size_t>(t.first[0]) * stride0 +
                                   static_cast<std::size_t>(t.first[1]) * stride1 + static_cast<std::size_t>(t.first[2])];
-    Lanes sum{0.0f, 0.0f, 0.0f, 0.0f};
+    simd::f32x4 sum{0.0f, 0.0f, 0.0f, 0.0f};
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
-        const Lanes* row = block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
-        Lanes along{0.0f, 0.0f, 0.0f, 0.0f};
+        const simd::f32x4* row = block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
+        simd::f32x4 along{0.0f, 0.0f, 0.0f, 0.0f};
         for (int c = 0; c < 4; ++c) along += t.weight[c][2] * row[c];
         sum += (t.weight[a][0] * t.weight[b][1]) * along;
       }
@@ -289,15 +287,15 @@ Rgb TableGrid::lookup(float x0, float x1, float x2) const {
   const Taps t1 = taps(shape_.axes[1], shape_.lower[1], shape_.upper[1], x1, options_.interpolation);
   const Taps t2 = taps(shape_.axes[2], shape_.lower[2], shape_.upper[2], x2, options_.interpolation);
   const int n1 = shape_.axes[1].count, n2 = shape_.axes[2].count;
-  const Lanes sum = sum_taps(t0, t1, t2, stored_.data(), n1, n2);
+  const simd::f32x4 sum = sum_taps(t0, t1, t2, stored_.data(), n1, n2);
   return value_of(sum);
 }
 
 // f from the interpolated sum: log(f + ε) back to f by a four-lane exp (within 2 ulp of expf, fast_math.h),
 // clamped to ≥ 0 and finite.
-Rgb TableGrid::value_of(Lanes sum) const {
+Rgb TableGrid::value_of(simd::f32x4 sum) const {
   if (options_.values == ValueSpace::kLog) {
-    const Lanes e = exp_lanes(sum);
+    const simd::f32x4 e = exp_lanes(sum);
     return sanitize(Rgb(e[0], e[1], e[2]) - epsilon_);
   }
   return sanitize(Rgb(sum[0], sum[1], sum[2]));
@@ -377,8 +375,8 @@ SpecularFrameCoordinates specular_frame_coordinates(const glm::vec3& wi, const g
   const float ct = wi.z * (ux * wo.x + uy * wo.y) + r * wo.z;
   const float cb = std::abs(-uy * wo.x + ux * wo.y);
   // atan2_poly rather than libm's (libm's three cost as much as the rest of a lookup), the three in one vector.
-  const FloatLanes angles =
-      atan2_lanes(FloatLanes{r, std::sqrt(ct * ct + cb * cb), cb, 0.0f}, FloatLanes{wi.z, cs, ct, 1.0f});
+  const simd::f32x4 angles =
+      atan2_lanes(simd::f32x4{r, std::sqrt(ct * ct + cb * cb), cb, 0.0f}, simd::f32x4{wi.z, cs, ct, 1.0f});
   return {angles[0], angles[1], angles[2]};
 }
 

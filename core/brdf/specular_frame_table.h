@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "core/base/result.h"
+#include "core/base/simd.h"
 #include "core/brdf/brdf.h"
 #include "core/brdf/table_error.h"
 
@@ -111,18 +112,17 @@ class TableGrid {
   GridShape shape_;
   TableOptions options_;
   std::vector<Rgb> entries_;  // f at the nodes, as tabulated and stored in files
-  using Lanes = float __attribute__((vector_size(16)));
-  Rgb value_of(Lanes sum) const;  // f from an interpolated sum of stored values
+  Rgb value_of(simd::f32x4 sum) const;  // f from an interpolated sum of stored values
   // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
-  // vector multiply-add (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM64, both baseline). Released
+  // vector multiply-add (core/base/simd.h). Released
   // once padded_ below holds the values.
-  std::vector<Lanes> stored_;
+  std::vector<simd::f32x4> stored_;
   // The same nodes with kGhosts more before and after each axis, holding the nodes that the axes' ends
   // (AxisEnd, across the pole with the azimuth turned) make of them: a cubic lookup then reads a 4×4×4 block
   // at fixed strides, nothing to resolve per tap — the same values summed in the same order as from stored_.
   // Empty unless the lookup is cubic with at least two nodes on every axis.
   static constexpr int kGhosts = 2;
-  std::vector<Lanes> padded_;
+  std::vector<simd::f32x4> padded_;
   int padded1_ = 0, padded2_ = 0;  // padded node counts of axes 1 and 2
   // The axes as the padded lookup finds its taps, all three at once in the lanes of a vector (lane a: axis a, lane
   // 3 a copy of axis 2): GradedAxis::position's arithmetic lane by lane.

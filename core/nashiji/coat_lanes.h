@@ -10,7 +10,7 @@
 
 #include <glm/glm.hpp>
 
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 
 namespace urushi::coat_lanes {
 

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "core/nashiji/superellipsoid.h"
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 
 namespace urushi {
 namespace {

@@ -16,7 +16,7 @@
 #include "core/image/colour.h"
 #include "core/nashiji/coat_lanes.h"
 #include "core/nashiji/distribution.h"
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 #include "core/raytrace/bvh.h"
 #include "core/raytrace/camera.h"
 

@@ -12,7 +12,7 @@
 
 #include <cstdint>
 
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 #include "core/raster/state.h"
 #include "core/raster/texture.h"
 

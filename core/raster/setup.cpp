@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 
 namespace urushi {
 namespace {

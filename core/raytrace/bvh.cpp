@@ -8,10 +8,7 @@
 #include <cstring>
 #include <limits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
+#include "core/base/simd.h"
 #include "core/raytrace/triangle.h"
 
 namespace urushi {
@@ -181,8 +178,8 @@ class Builder {
   std::vector<std::uint32_t>& order_;
 };
 
-using f32x4 = float __attribute__((vector_size(16)));
-using i32x4 = std::int32_t __attribute__((vector_size(16)));
+using simd::f32x4;
+using simd::i32x4;
 
 f32x4 min4(f32x4 a, f32x4 b) {
   return a < b ? a : b;
@@ -191,13 +188,6 @@ f32x4 max4(f32x4 a, f32x4 b) {
   return a > b ? a : b;
 }
 
-int lane_mask(i32x4 m) {
-#if defined(__SSE2__)
-  return _mm_movemask_ps(reinterpret_cast<__m128>(m));
-#else
-  return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
-#endif
-}
 
 // The ray's slab test against a node's four child boxes, with the far distances widened by 2γ₃ = 6u/(1 − 3u)
 // (u = 2⁻²⁴): the three roundings of (bound − origin)·(1/direction) cannot make a box the ray touches look
@@ -234,7 +224,7 @@ struct BoxRay {
     const f32x4 t0 = max4(max4(slab(near[0], 0), slab(near[1], 1)), max4(slab(near[2], 2), f32x4{} + t_min));
     const f32x4 t1 = min4(min4(slab(far[0], 0), slab(far[1], 1)), min4(slab(far[2], 2), f32x4{} + t_max));
     t_near = t0;
-    return lane_mask(t0 <= t1 * 1.0000003576f);
+    return simd::lane_bits(t0 <= t1 * 1.0000003576f);
   }
 };
 

@@ -8,7 +8,7 @@
 
 #include "core/image/colour.h"
 #include "core/raster/framebuffer.h"
-#include "core/raster/simd.h"
+#include "core/base/simd.h"
 
 namespace urushi {
 

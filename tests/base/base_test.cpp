@@ -127,7 +127,7 @@ TEST(FastMath, Atan2LanesIsAtan2PolyBitForBit) {
   for (std::size_t i = 0; i + 3 < values.size(); i += 3) {
     const float y[4] = {values[i], values[i + 1], values[i + 2], values[i + 3]};
     const float x[4] = {values[i + 3], values[i], values[(i * 7) % values.size()], values[i + 1]};
-    const FloatLanes a = atan2_lanes(FloatLanes{y[0], y[1], y[2], y[3]}, FloatLanes{x[0], x[1], x[2], x[3]});
+    const simd::f32x4 a = atan2_lanes(simd::f32x4{y[0], y[1], y[2], y[3]}, simd::f32x4{x[0], x[1], x[2], x[3]});
     for (int k = 0; k < 4; ++k) {
       const float scalar = atan2_poly(y[k], x[k]);
       if (std::isnan(scalar)) {
@@ -155,7 +155,7 @@ TEST(FastMath, ExpLanesIsWithinAnUlpOrTwoOfExpf) {
     float x[4];
     for (int k = 0; k < 4; ++k) x[k] = -87.0f + 175.0f * static_cast<float>(i + k) / 65536.0f;
     x[0] = i == 0 ? 0.0f : x[0];
-    const FloatLanes e = exp_lanes(FloatLanes{x[0], x[1], x[2], x[3]});
+    const simd::f32x4 e = exp_lanes(simd::f32x4{x[0], x[1], x[2], x[3]});
     for (int k = 0; k < 4; ++k) {
       if (x[k] > 88.0f) continue;
       int& worst = x[k] <= 0.0f ? worst_negative : worst_positive;
@@ -164,7 +164,7 @@ TEST(FastMath, ExpLanesIsWithinAnUlpOrTwoOfExpf) {
   }
   EXPECT_LE(worst_negative, 1);
   EXPECT_LE(worst_positive, 2);
-  const FloatLanes ends = exp_lanes(FloatLanes{-1000.0f, 1000.0f, NAN, 0.0f});
+  const simd::f32x4 ends = exp_lanes(simd::f32x4{-1000.0f, 1000.0f, NAN, 0.0f});
   EXPECT_FLOAT_EQ(ends[0], std::exp(-87.0f));
   EXPECT_FLOAT_EQ(ends[1], std::exp(88.0f));
   EXPECT_FLOAT_EQ(ends[2], std::exp(-87.0f));

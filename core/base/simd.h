@@ -1,8 +1,9 @@
-// Four-lane vectors for the fragment stage: one lane per pixel of a 2×2 quad. 128-bit SIMD is part of every
-// target urushi runs on (SSE2 is baseline x86-64, NEON is baseline ARM64), so these GCC/Clang vector types
-// need no runtime dispatch and no -march flag: the same binary is fast on any kiosk. The few operations the
-// vector extensions cannot express with the rounding GL needs (float → int, round half to even) use the
-// baseline instruction of each architecture, with a scalar fallback for anything else.
+// Four-lane vectors, the one home of urushi's vector types: a 2×2 quad of the fragment stage, four boxes of the
+// BVH, three table axes, four flakes or rays. 128-bit SIMD is part of every target urushi runs on (SSE2 is
+// baseline x86-64, NEON is baseline ARM64), so these GCC/Clang vector types need no runtime dispatch and no
+// -march flag: the same binary is fast on any kiosk. The few operations the vector extensions cannot express
+// with the rounding GL needs (float → int, round half to even) use the baseline instruction of each
+// architecture, with a scalar fallback for anything else.
 #pragma once
 
 #include <cmath>
@@ -93,6 +94,15 @@ inline bool any(i32x4 mask) {
   return vmaxvq_u32(reinterpret_cast<uint32x4_t>(mask)) != 0;
 #else
   return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
+#endif
+}
+
+// The lanes of a comparison result (0 or all ones per lane) as the bits 0–3 of an int.
+inline int lane_bits(i32x4 mask) {
+#if defined(__SSE2__)
+  return _mm_movemask_ps(reinterpret_cast<__m128>(mask));
+#else
+  return (mask[0] & 1) | (mask[1] & 2) | (mask[2] & 4) | (mask[3] & 8);
 #endif
 }
 
