@@ -7,7 +7,7 @@ set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
           libpng-dev libjpeg62-turbo-dev libopenexr-dev libimath-dev libglm-dev libhwy-dev nlohmann-json3-dev libglfw3-dev xvfb libcamera-dev
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev clang-format)
 for arg in "$@"; do
   case "$arg" in
     --mesa) packages+=(libosmesa6-dev libgl1-mesa-dri) ;;
