@@ -1,3 +1,3 @@
 urushi_test(brdf
-  SOURCES models_test.cpp merl_test.cpp table_test.cpp
+  SOURCES models_test.cpp merl_test.cpp table_test.cpp table_lookup_test.cpp
   DEPENDS urushi::brdf)
