@@ -1,12 +1,16 @@
 // The lines of a text file held in memory, for every line-oriented format (OBJ, BRDF tables, HDR responses,
 // input recordings): LF or CRLF endings, the last line with or without its end, and the position of the line
-// last read, so that a problem is reported as "file:line: problem" (FileLoc).
+// last read, so that a problem is reported as "file:line: problem" (FileLoc). A reader that streams a large
+// file hands over its text in pieces that end at a line end (continue_with); the line count runs on across
+// them. What a line means — its words, comments, blank lines — is the format's business; split_words() and
+// quote_token() are the two pieces that several formats share.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "core/base/file_loc.h"
 
@@ -28,17 +32,56 @@ class LineReader {
     return true;
   }
 
+  // The next piece of a text that arrives in pieces, once next() has read all of the one before, which
+  // ended with a line end: its first line is numbered on from the last line read.
+  void continue_with(std::string_view more) {
+    text_ = more;
+    at_ = 0;
+  }
+
   // The line last read (line 0 before the first).
   const FileLoc& where() const { return where_; }
   int line_number() const { return where_.line; }
 
   // "file:line: problem" for the line last read.
   Error error(const std::string& problem) const { return error_at(where_, problem); }
+  // "file:line: problem" for another line (one read earlier, whose problem shows only later).
+  Error error_on(int line, const std::string& problem) const {
+    return error_at(FileLoc{where_.file, line, 0}, problem);
+  }
 
  private:
   std::string_view text_;
   std::size_t at_ = 0;
   FileLoc where_;
 };
+
+// The words of a line, separated by runs of spaces and tabs.
+inline std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    std::size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
+    if (j > i) words.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return words;
+}
+
+// A token for a one-line message, in single quotes: control and non-ASCII bytes (a binary file, a stray CR)
+// shown as '?', and cut after 40 bytes with "...".
+inline std::string quote_token(std::string_view token) {
+  constexpr std::size_t kMax = 40;
+  std::string out("'");
+  for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    out.push_back(c < 0x20 || c >= 0x7f ? '?' : static_cast<char>(c));
+  }
+  if (token.size() > kMax) out.append("...");
+  out.push_back('\'');
+  return out;
+}
 
 }  // namespace urushi

@@ -44,5 +44,44 @@ TEST(LineReader, EmptyTextHasNoLines) {
   EXPECT_EQ(reader.error("empty").message, "f.txt: empty");
 }
 
+TEST(LineReader, PiecesContinueTheLineCount) {
+  LineReader reader("a\nb\n", "f.obj");
+  std::vector<std::string> lines;
+  for (std::string_view line; reader.next(line);) lines.emplace_back(line);
+  reader.continue_with("c\r\nd");
+  for (std::string_view line; reader.next(line);) lines.emplace_back(line);
+  EXPECT_EQ(lines, (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_EQ(reader.error("late").message, "f.obj:4: late");
+  reader.continue_with("");
+  std::string_view line;
+  EXPECT_FALSE(reader.next(line));
+  EXPECT_EQ(reader.line_number(), 4);
+}
+
+TEST(LineReader, ErrorOnAnEarlierLine) {
+  LineReader reader("f 1 2 3\nv 0 0 0\n", "f.obj");
+  std::string_view line;
+  while (reader.next(line)) {
+  }
+  EXPECT_EQ(reader.error_on(1, "face index out of range").message, "f.obj:1: face index out of range");
+  EXPECT_EQ(LineReader("", "").error_on(3, "x").message, ":3: x");
+}
+
+TEST(SplitWords, SpacesAndTabsSeparate) {
+  using Words = std::vector<std::string_view>;
+  EXPECT_EQ(split_words("  psi 8\tcentred  "), (Words{"psi", "8", "centred"}));
+  EXPECT_EQ(split_words(""), Words{});
+  EXPECT_EQ(split_words(" \t "), Words{});
+  EXPECT_EQ(split_words("a\rb"), (Words{"a\rb"}));  // only spaces and tabs separate
+}
+
+TEST(QuoteToken, MasksAndCuts) {
+  EXPECT_EQ(quote_token("x7"), "'x7'");
+  EXPECT_EQ(quote_token(""), "''");
+  EXPECT_EQ(quote_token(std::string_view("a\r\0\x80\x7f", 5)), "'a" + std::string(4, '?') + "'");
+  EXPECT_EQ(quote_token(std::string(40, 'z')), "'" + std::string(40, 'z') + "'");
+  EXPECT_EQ(quote_token(std::string(41, 'z')), "'" + std::string(40, 'z') + "...'");
+}
+
 }  // namespace
 }  // namespace urushi
