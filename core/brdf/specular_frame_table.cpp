@@ -11,6 +11,7 @@
 
 #include "core/base/atomic_file.h"
 #include "core/base/fast_math.h"
+#include "core/base/line_reader.h"
 
 namespace urushi {
 namespace {
@@ -169,19 +170,6 @@ bool parse_float(std::string_view s, float& out) {
 bool parse_int(std::string_view s, int& out) {
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
   return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-std::vector<std::string_view> words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
 }
 
 const char* interpolation_word(Interpolation i) {
@@ -522,56 +510,33 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   auto bytes = read_file(path);
   if (!bytes) return bytes.error();
   const std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
-  const std::string where = path.string();
-  std::size_t at = 0;
-  int line_number = 0;
-  // The next line, without its end; false at the end of the file.
-  auto next_line = [&](std::string_view& line) {
-    if (at >= text.size()) return false;
-    std::size_t end = text.find('\n', at);
-    if (end == std::string_view::npos) end = text.size();
-    line = text.substr(at, end - at);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    at = end + 1;
-    ++line_number;
-    return true;
-  };
-  auto fail = [&](const std::string& problem) {
-    return Error{where + ":" + std::to_string(line_number) + ": " + problem};
-  };
-  auto quoted = [](std::string_view s) {
-    std::string q(s.substr(0, 40));
-    for (char& c : q)
-      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-    return "'" + q + (s.size() > 40 ? "...'" : "'");
-  };
+  LineReader reader(text, path.string());
+  auto fail = [&](const std::string& problem) { return reader.error(problem); };
   std::string_view line;
   // A header line "key values…"; the error names the key that was expected.
   auto header = [&](const char* key, std::vector<std::string_view>& values) -> std::optional<Error> {
-    if (!next_line(line)) return fail(std::string("file ends before the '") + key + "' line");
-    std::vector<std::string_view> w = words(line);
-    if (w.empty() || w[0] != key) return fail(std::string("expected '") + key + " ...', got " + quoted(line));
+    if (!reader.next(line)) return fail(std::string("file ends before the '") + key + "' line");
+    std::vector<std::string_view> w = split_words(line);
+    if (w.empty() || w[0] != key)
+      return fail(std::string("expected '") + key + " ...', got " + quote_token(line));
     values.assign(w.begin() + 1, w.end());
     return std::nullopt;
   };
   auto count = [&](const char* key, std::string_view value, int& out) -> std::optional<Error> {
     if (!parse_int(value, out) || out < 1 || out > kMaxNodes)
       return fail(std::string(key) + " count must be a whole number from 1 to " + std::to_string(kMaxNodes) +
-                  ", got " + quoted(value));
+                  ", got " + quote_token(value));
     return std::nullopt;
   };
 
-  if (!next_line(line)) {
-    line_number = 1;
-    return fail("empty file, not a specular-frame table");
-  }
+  if (!reader.next(line)) return reader.error_on(1, "empty file, not a specular-frame table");
   {
-    std::vector<std::string_view> w = words(line);
+    std::vector<std::string_view> w = split_words(line);
     if (w.empty() || w[0] != kTableMagic)
       return fail("not a specular-frame table (the first line must be '" + std::string(kTableMagic) + " " +
                   std::to_string(kTableVersion) + "')");
     int version = 0;
-    if (w.size() != 2 || !parse_int(w[1], version)) return fail("bad version line " + quoted(line));
+    if (w.size() != 2 || !parse_int(w[1], version)) return fail("bad version line " + quote_token(line));
     if (version != kTableVersion)
       return fail("table version " + std::to_string(version) + ", but this urushi reads version " +
                   std::to_string(kTableVersion));
@@ -583,19 +548,19 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   for (std::string_view s : v) source_name += (source_name.empty() ? "" : " ") + std::string(s);
   if (auto e = header("psi", v)) return *e;
   if (v.size() != 2 || (v[1] != "centred" && v[1] != "ends"))
-    return fail("expected 'psi COUNT centred|ends', got " + quoted(line));
+    return fail("expected 'psi COUNT centred|ends', got " + quote_token(line));
   if (auto e = count("psi", v[0], layout.n_psi)) return *e;
   layout.psi_centred = v[1] == "centred";
   if (auto e = header("theta", v)) return *e;
-  if (v.size() != 3) return fail("expected 'theta COUNT THETA_MAX GRADING', got " + quoted(line));
+  if (v.size() != 3) return fail("expected 'theta COUNT THETA_MAX GRADING', got " + quote_token(line));
   if (auto e = count("theta", v[0], layout.n_theta)) return *e;
   if (!parse_float(v[1], layout.theta_max) || !(layout.theta_max > 0.0f && layout.theta_max <= kPi))
-    return fail("theta_max must be in (0, pi], got " + quoted(v[1]));
+    return fail("theta_max must be in (0, pi], got " + quote_token(v[1]));
   if (!parse_float(v[2], layout.theta_grading) ||
       !(layout.theta_grading >= 0.25f && layout.theta_grading <= 16.0f))
-    return fail("theta grading must be in [0.25, 16], got " + quoted(v[2]));
+    return fail("theta grading must be in [0.25, 16], got " + quote_token(v[2]));
   if (auto e = header("phi", v)) return *e;
-  if (v.size() != 1) return fail("expected 'phi COUNT', got " + quoted(line));
+  if (v.size() != 1) return fail("expected 'phi COUNT', got " + quote_token(line));
   if (auto e = count("phi", v[0], layout.n_phi)) return *e;
   if (auto e = header("interpolation", v)) return *e;
   if (v.size() == 1 && v[0] == "cubic") {
@@ -603,7 +568,7 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   } else if (v.size() == 1 && v[0] == "multilinear") {
     layout.options.interpolation = Interpolation::kMultilinear;
   } else {
-    return fail("interpolation must be 'cubic' or 'multilinear', got " + quoted(line));
+    return fail("interpolation must be 'cubic' or 'multilinear', got " + quote_token(line));
   }
   if (auto e = header("values", v)) return *e;
   if (v.size() == 1 && v[0] == "log") {
@@ -611,7 +576,7 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   } else if (v.size() == 1 && v[0] == "linear") {
     layout.options.values = ValueSpace::kLinear;
   } else {
-    return fail("values must be 'log' or 'linear', got " + quoted(line));
+    return fail("values must be 'log' or 'linear', got " + quote_token(line));
   }
   if (auto e = header("entries", v)) return *e;
   const long long grid = static_cast<long long>(layout.n_psi) * layout.n_theta * layout.n_phi;
@@ -620,32 +585,32 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   if (grid > kMaxEntries) return fail("grid " + grid_text + " is larger than " + std::to_string(kMaxEntries));
   int declared = 0;
   if (v.size() != 1 || !parse_int(v[0], declared))
-    return fail("expected 'entries COUNT', got " + quoted(line));
+    return fail("expected 'entries COUNT', got " + quote_token(line));
   if (declared != grid)
     return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
 
   std::vector<Rgb> entries;
   entries.reserve(static_cast<std::size_t>(grid));
   for (long long i = 0; i < grid; ++i) {
-    if (!next_line(line))
+    if (!reader.next(line))
       return fail("file ends after " + std::to_string(i) + " of " + std::to_string(grid) + " entries");
-    std::vector<std::string_view> w = words(line);
+    std::vector<std::string_view> w = split_words(line);
     Rgb e;
-    if (w.size() != 3) return fail("expected an entry 'R G B', got " + quoted(line));
+    if (w.size() != 3) return fail("expected an entry 'R G B', got " + quote_token(line));
     for (int c = 0; c < 3; ++c) {
       if (!parse_float(w[c], e[c])) {
         // from_chars reads "nan" and "inf" too; those are named as what they are, below.
-        return fail("entry " + quoted(w[c]) + " is not a number");
+        return fail("entry " + quote_token(w[c]) + " is not a number");
       }
-      if (!std::isfinite(e[c])) return fail("entry " + quoted(w[c]) + " is not finite");
-      if (e[c] < 0.0f) return fail("entry " + quoted(w[c]) + " is negative");
+      if (!std::isfinite(e[c])) return fail("entry " + quote_token(w[c]) + " is not finite");
+      if (e[c] < 0.0f) return fail("entry " + quote_token(w[c]) + " is negative");
     }
     entries.push_back(e);
   }
-  if (!next_line(line) || words(line) != std::vector<std::string_view>{"end"})
+  if (!reader.next(line) || split_words(line) != std::vector<std::string_view>{"end"})
     return fail("expected 'end' after " + std::to_string(grid) + " entries");
-  while (next_line(line)) {
-    if (!words(line).empty()) return fail("unexpected text after 'end': " + quoted(line));
+  while (reader.next(line)) {
+    if (!split_words(line).empty()) return fail("unexpected text after 'end': " + quote_token(line));
   }
   return SpecularFrameTable(layout, std::move(entries), source_name);
 }

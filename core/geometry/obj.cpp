@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "core/base/line_reader.h"
 #include "core/geometry/polygon.h"
 
 namespace urushi {
@@ -37,20 +38,6 @@ struct Face {
 
 bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-// Tokens go into one-line error messages, so control and non-ASCII bytes (a binary file, a stray CR) are
-// masked and long tokens are cut.
-std::string quoted(std::string_view token) {
-  constexpr std::size_t kMax = 40;
-  std::string out("'");
-  for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    out.push_back(c < 0x20 || c >= 0x7f ? '?' : static_cast<char>(c));
-  }
-  if (token.size() > kMax) out.append("...");
-  out.push_back('\'');
-  return out;
 }
 
 class Tokens {
@@ -79,12 +66,12 @@ std::optional<std::string> parse_number(std::string_view token, float& out) {
   if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);  // from_chars rejects a leading '+'
   double value = 0.0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (ec == std::errc::result_out_of_range) return "number " + quoted(token) + " is out of range";
+  if (ec == std::errc::result_out_of_range) return "number " + quote_token(token) + " is out of range";
   if (ec != std::errc() || end != digits.data() + digits.size()) {
-    return "cannot parse " + quoted(token) + " as a number";
+    return "cannot parse " + quote_token(token) + " as a number";
   }
-  if (!std::isfinite(value)) return "coordinate " + quoted(token) + " is not finite";
-  if (std::abs(value) > double{FLT_MAX}) return "number " + quoted(token) + " is out of range";
+  if (!std::isfinite(value)) return "coordinate " + quote_token(token) + " is not finite";
+  if (std::abs(value) > double{FLT_MAX}) return "number " + quote_token(token) + " is out of range";
   out = static_cast<float>(value);
   return std::nullopt;
 }
@@ -128,7 +115,7 @@ void count_statements(std::string_view slice, StatementCounts& counts) {
 
 class ObjParser {
  public:
-  explicit ObjParser(std::string_view name) : name_(name) {}
+  explicit ObjParser(std::string_view name) : lines_({}, std::string(name)) {}
 
   // `counts` were found in a sample `scale` times smaller than the file.
   void reserve(const StatementCounts& counts, double scale) {
@@ -146,23 +133,18 @@ class ObjParser {
       text.remove_prefix(3);
     }
     started_ = true;
-    std::size_t pos = 0;
-    while (pos < text.size()) {
-      const void* newline = std::memchr(text.data() + pos, '\n', text.size() - pos);
-      const std::size_t end =
-          newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - text.data()) : text.size();
-      const std::string_view line = text.substr(pos, end - pos);
-      ++line_;
+    lines_.continue_with(text);
+    for (std::string_view line; lines_.next(line);) {
       if (!content_) content_ = line.find_first_not_of(" \t\r\v\f") != std::string_view::npos;
-      if (std::optional<std::string> problem = parse_line(line, line_)) return error(line_, *problem);
-      pos = end + 1;
+      if (std::optional<std::string> problem = parse_line(line, lines_.line_number()))
+        return lines_.error(*problem);
     }
     return std::nullopt;
   }
 
   Result<Mesh> finish() {
     if (faces_.empty()) {
-      const std::size_t last = std::max<std::size_t>(line_, 1);
+      const int last = std::max(lines_.line_number(), 1);
       if (!content_) return error(last, "no triangles: the file is empty");
       return error(
           last, "no triangles: the file has " + std::to_string(positions_.size()) + " vertices but no faces");
@@ -171,11 +153,9 @@ class ObjParser {
   }
 
  private:
-  Error error(std::size_t line, const std::string& problem) const {
-    return error_at(name_ + ":" + std::to_string(line), problem);
-  }
+  Error error(int line, const std::string& problem) const { return lines_.error_on(line, problem); }
 
-  std::optional<std::string> parse_line(std::string_view text, std::size_t line) {
+  std::optional<std::string> parse_line(std::string_view text, int line) {
     Tokens tokens(text);
     const std::string_view keyword = tokens.next();
     if (keyword.empty()) return std::nullopt;
@@ -190,9 +170,9 @@ class ObjParser {
     }
     if (one_of(keyword, {"cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole",
                          "scrv", "sp", "end", "con"})) {
-      return "free-form geometry (" + quoted(keyword) + ") is not supported; export the model as polygons";
+      return "free-form geometry (" + quote_token(keyword) + ") is not supported; export the model as polygons";
     }
-    return "unknown statement " + quoted(keyword);
+    return "unknown statement " + quote_token(keyword);
   }
 
   // Reads up to `wanted` numbers into `values`, then requires any further tokens to be numbers as well
@@ -247,13 +227,13 @@ class ObjParser {
     long long value = 0;
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
     if (ec == std::errc::result_out_of_range) {
-      return std::string(kind_name(kind)) + " index " + quoted(field) + " out of range";
+      return std::string(kind_name(kind)) + " index " + quote_token(field) + " out of range";
     }
     if (ec != std::errc() || end != field.data() + field.size()) {
-      return "cannot parse face corner " + quoted(corner) + " (expected v, v/vt, v//vn or v/vt/vn)";
+      return "cannot parse face corner " + quote_token(corner) + " (expected v, v/vt, v//vn or v/vt/vn)";
     }
     if (value == 0) {
-      return "index 0 in face corner " + quoted(corner) + " is invalid (OBJ indices start at 1)";
+      return "index 0 in face corner " + quote_token(corner) + " is invalid (OBJ indices start at 1)";
     }
     if (value < 0) {
       if (static_cast<unsigned long long>(-(value + 1)) >= defined) {
@@ -270,7 +250,7 @@ class ObjParser {
     return std::nullopt;
   }
 
-  std::optional<std::string> parse_face(Tokens& tokens, std::size_t line) {
+  std::optional<std::string> parse_face(Tokens& tokens, int line) {
     const auto first = static_cast<std::uint32_t>(corners_.size());
     const std::size_t defined[3] = {positions_.size(), uvs_.size(), normals_.size()};
     for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
@@ -283,11 +263,11 @@ class ObjParser {
         if (!field.empty()) {
           if (auto problem = parse_index(field, token, kind, defined[kind], *slots[kind])) return problem;
         } else if (kind == 0) {
-          return "face corner " + quoted(token) + " has no vertex index";
+          return "face corner " + quote_token(token) + " has no vertex index";
         }
         if (slash == std::string_view::npos) break;
         rest.remove_prefix(slash + 1);
-        if (kind == 2) return "cannot parse face corner " + quoted(token) + " (too many '/')";
+        if (kind == 2) return "cannot parse face corner " + quote_token(token) + " (too many '/')";
       }
       corners_.push_back(corner);
     }
@@ -310,10 +290,10 @@ class ObjParser {
         const std::uint32_t indices[3] = {corners_[c].v, corners_[c].vt, corners_[c].vn};
         for (int kind = 0; kind < 3; ++kind) {
           if (indices[kind] != kMissing && indices[kind] >= counts[kind]) {
-            return error(faces_[f].line, "face " + std::string(kind_name(kind)) + " index " +
-                                             std::to_string(std::uint64_t{indices[kind]} + 1) +
-                                             " out of range (file has " + std::to_string(counts[kind]) + " " +
-                                             plural[kind] + ")");
+            return error(static_cast<int>(faces_[f].line),
+                         "face " + std::string(kind_name(kind)) + " index " +
+                             std::to_string(std::uint64_t{indices[kind]} + 1) + " out of range (file has " +
+                             std::to_string(counts[kind]) + " " + plural[kind] + ")");
           }
         }
       }
@@ -417,8 +397,7 @@ class ObjParser {
     return mesh;
   }
 
-  std::string name_;
-  std::size_t line_ = 0;
+  LineReader lines_;  // the whole file's line count, across the pieces feed() is given
   bool started_ = false;
   bool content_ = false;  // any non-blank line, to tell an empty file from one without faces
   std::vector<glm::vec3> positions_;

@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <span>
 #include <sstream>
+#include <string_view>
 
 #include "core/base/atomic_file.h"
+#include "core/base/line_reader.h"
 
 namespace urushi {
 namespace {
@@ -17,7 +19,8 @@ constexpr const char* kChannel[3] = {"red", "green", "blue"};
 }  // namespace
 
 Status validate_response(const std::string& where, const CameraResponse& r) {
-  if (r.levels < 2 || r.levels > 65536) return error_at(where, "levels " + std::to_string(r.levels) + " is not 2 … 65536");
+  if (r.levels < 2 || r.levels > 65536)
+    return error_at(where, "levels " + std::to_string(r.levels) + " is not 2 … 65536");
   for (int c = 0; c < 3; ++c) {
     const auto& g = r.g[c];
     if (g.size() != static_cast<std::size_t>(r.levels))
@@ -53,16 +56,14 @@ Result<CameraResponse> read_response(const std::filesystem::path& path) {
   const std::string where = path.string();
   auto bytes = read_file(path);
   if (!bytes) return bytes.error();
-  std::istringstream in(std::string(reinterpret_cast<const char*>(bytes->data()), bytes->size()));
+  LineReader reader(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()), where);
   CameraResponse r;
   std::string line;
-  int number = 0;
-  auto at = [&](const std::string& problem) { return error_at(where + ":" + std::to_string(number), problem); };
+  auto at = [&](const std::string& problem) { return reader.error(problem); };
   // The next line that is not blank or a comment; comments may carry the balance.
   auto next = [&]() {
-    while (std::getline(in, line)) {
-      ++number;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (std::string_view text; reader.next(text);) {
+      line.assign(text);
       if (line.rfind("# balance: ", 0) == 0) r.balance = line.substr(11);
       if (line.empty() || line[0] == '#') continue;
       return true;
@@ -86,7 +87,8 @@ Result<CameraResponse> read_response(const std::filesystem::path& path) {
   }
   for (auto& g : r.g) g.resize(r.levels);
   for (int z = 0; z < r.levels; ++z) {
-    if (!next()) return at("ends after code " + std::to_string(z - 1) + ", expected " + std::to_string(r.levels) + " codes");
+    if (!next())
+      return at("ends after code " + std::to_string(z - 1) + ", expected " + std::to_string(r.levels) + " codes");
     std::istringstream words(line);
     long long code = -1;
     std::string v[3], rest;

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/base/atomic_file.h"
+#include "core/base/line_reader.h"
 
 namespace urushi {
 
@@ -59,19 +60,6 @@ void append_number(std::string& out, T value) {
   char buffer[64];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
   out.append(buffer, ec == std::errc() ? end : buffer);
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
-    if (j > i) fields.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return fields;
 }
 
 template <class T>
@@ -145,20 +133,11 @@ Status write_recording(const std::filesystem::path& path, std::span<const InputE
 Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std::string& name) {
   std::vector<InputEvent> events;
   bool header_seen = false;
-  int line_number = 0;
   double previous_time = -INFINITY;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t eol = text.find('\n', pos);
-    if (eol == std::string_view::npos) eol = text.size();
-    std::string_view line = text.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const auto fail = [&](const std::string& problem) {
-      return error_at(name + ":" + std::to_string(line_number), problem);
-    };
-    const std::vector<std::string_view> f = split(line);
+  LineReader reader(text, name);
+  const auto fail = [&](const std::string& problem) { return reader.error(problem); };
+  for (std::string_view line; reader.next(line);) {
+    const std::vector<std::string_view> f = split_words(line);
     if (f.empty() || f[0].front() == '#') continue;
 
     if (!header_seen) {
