@@ -8,6 +8,7 @@
 #include "core/brdf/merl.h"
 #include "core/brdf/presets.h"
 #include "core/brdf/specular_frame_table.h"
+#include "core/brdf/table_file.h"
 
 namespace urushi {
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/brdf/grid_search.h"
+
 namespace urushi {
 namespace {
 

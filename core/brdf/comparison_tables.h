@@ -21,7 +21,8 @@
 
 #include "core/base/result.h"
 #include "core/brdf/brdf.h"
-#include "core/brdf/specular_frame_table.h"
+#include "core/brdf/table_error.h"
+#include "core/brdf/table_grid.h"
 
 namespace urushi {
 

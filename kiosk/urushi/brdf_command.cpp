@@ -11,6 +11,7 @@
 #include "core/brdf/brdf_source.h"
 #include "core/brdf/comparison_tables.h"
 #include "core/brdf/specular_frame_table.h"
+#include "core/brdf/table_file.h"
 #include "core/brdf/table_error.h"
 #include "core/image/plot.h"
 #include "core/image/png.h"

@@ -11,6 +11,7 @@
 #include "core/brdf/furnace.h"
 #include "core/brdf/merl.h"
 #include "core/brdf/specular_frame_table.h"
+#include "core/brdf/table_file.h"
 #include "core/brdf/models.h"
 #include "core/brdf/presets.h"
 

@@ -15,6 +15,7 @@
 #include "core/brdf/presets.h"
 #include "core/brdf/specular_frame_table.h"
 #include "core/brdf/table_error.h"
+#include "core/brdf/table_file.h"
 
 namespace urushi {
 namespace {
