@@ -1,5 +1,5 @@
 // Where a BRDF comes from, as a user names it on the command line or in an exhibit file: a preset name
-// (presets.h), a specular-frame table file (specular_frame_table.h) or a MERL binary file (merl.h).
+// (presets.h), a specular-frame table file (table_file.h) or a MERL binary file (merl.h).
 #pragma once
 
 #include <string>

@@ -1,16 +1,14 @@
 // The two foils the specular-frame table (specular_frame_table.h) is measured against, built from any BRDF
-// within the same budget of RGB entries, with the same interpolation (TableGrid) and the same care at the
-// horizon, so that what differs is only where the nodes sit:
+// within the same budget of RGB entries, with the same interpolation (TableGrid, table_grid.h) and the same
+// care at the horizon, so that what differs is only where the nodes sit:
 //
 // - NormalFrameGrid, f(θi, θo, Δφ): the "spherical coordinate system with polar axis along the surface normal
-// and
-//   a uniform grid of points" that the paper (§3.1) says needs "up to hundred thousand of tabular entries"
-//   for a specular peak. θi, θo uniform on [0, π/2], Δφ = |φo − φi| uniform on [0, π] (folded by the symmetry
-//   of an isotropic BRDF about the plane of incidence).
+//   and a uniform grid of points" that the paper (§3.1) says needs "up to hundred thousand of tabular
+//   entries" for a specular peak. θi, θo uniform on [0, π/2], Δφ = |φo − φi| uniform on [0, π] (folded by the
+//   symmetry of an isotropic BRDF about the plane of incidence).
 // - HalfDifferenceGrid, f(θh, θd, φd): Rusinkiewicz's (1998) halfway/difference coordinates, which the paper
-// cites
-//   (§3.1) and which MERL's measured BRDFs use: h = (ωi + ωo)/|ωi + ωo| with polar angle θh, and d = ωi in
-//   the frame where h is the pole, (θd, φd), φd folded to [0, π] by the same mirror symmetry. θd and φd
+//   cites (§3.1) and which MERL's measured BRDFs use: h = (ωi + ωo)/|ωi + ωo| with polar angle θh, and d = ωi
+//   in the frame where h is the pole, (θd, φd), φd folded to [0, π] by the same mirror symmetry. θd and φd
 //   uniform; θh uniform (grading 1) or, as MERL stores it, uniform in √θh (grading 2: θh_k =
 //   (π/2)(k/(N−1))²). Ngan et al. 2005 found that lobes about h fit measured paints better than lobes about
 //   s, so this grid is the serious competitor; docs/brdf.md says where each wins.

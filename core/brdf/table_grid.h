@@ -13,8 +13,8 @@
 // The cubic lookup runs on a padded copy of the values: kGhosts more nodes before and after each axis hold
 // what the axis's ends make of the nodes, so a lookup reads one 4×4×4 block at fixed strides with the three
 // axes' taps computed at once in the lanes of a vector (core/base/simd.h), nothing resolved per tap. The
-// general path (multilinear, or an axis of one node) resolves each tap and sums the same taps in the same
-// order, so both give the same bits.
+// general path (multilinear lookups, or an axis of a single node) resolves each tap as it goes; on a cubic
+// lookup it would sum the same taps in the same order as the padded block, so the two give the same bits.
 //
 // Nodes below the horizon. A BRDF is zero below the horizon by convention, but a zero node would drag the
 // cells that straddle the horizon towards zero, where the true BRDF is not. sample_grid() therefore evaluates
