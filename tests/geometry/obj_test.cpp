@@ -274,5 +274,35 @@ TEST(Obj, LoadsALargeFileCompletely) {
   EXPECT_EQ(back->positions.size(), bowl.positions.size());
 }
 
+
+// load_obj reads a file in pieces of about a megabyte; the line count runs on across them, for an error found
+// as a line is read and for a face whose index is checked only at the end, with LF or CRLF endings.
+TEST(Obj, ErrorsLateInAStreamedFileNameTheirLine) {
+  for (const char* end : {"\n", "\r\n"}) {
+    SCOPED_TRACE(end[0] == '\r' ? "CRLF" : "LF");
+    std::string head;
+    int lines = 0;
+    for (int i = 0; i < 200'000; ++i, ++lines) head += "v " + std::to_string(i) + " 0.25 -1.5" + end;
+    for (int i = 1; i + 2 <= 200'000; i += 2, ++lines)
+      head += "f " + std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 2) + end;
+    ASSERT_GT(head.size(), 3u << 20);
+    const std::filesystem::path path = output("late_error.obj");
+    auto load_with = [&](const std::string& last) {
+      std::ofstream(path, std::ios::binary) << head << last << end << "f 1 2 3" << end;
+      Result<Mesh> mesh = load_obj(path);
+      std::filesystem::remove(path);
+      return mesh;
+    };
+    const Result<Mesh> parse = load_with("f 1 2 zz");
+    ASSERT_FALSE(parse.ok());
+    EXPECT_EQ(parse.error().message, path.string() + ":" + std::to_string(lines + 1) +
+                                         ": cannot parse face corner 'zz' (expected v, v/vt, v//vn or v/vt/vn)");
+    const Result<Mesh> range = load_with("f 1 2 300000");
+    ASSERT_FALSE(range.ok());
+    EXPECT_EQ(range.error().message, path.string() + ":" + std::to_string(lines + 1) +
+                                         ": face vertex index 300000 out of range (file has 200000 vertices)");
+  }
+}
+
 }  // namespace
 }  // namespace urushi
