@@ -31,6 +31,7 @@
 #include "core/nashiji/distribution.h"
 #include "core/nashiji/flake_field.h"
 #include "core/nashiji/nashiji_tracer.h"
+#include "core/nashiji/stereo.h"
 #include "core/raytrace/camera.h"
 #include "core/raytrace/tiles.h"
 

@@ -4,6 +4,7 @@ urushi_module(nashiji
     superellipsoid.cpp
     coat.cpp distribution.cpp  # the coat and its flakes
     flake_field.cpp nashiji_tracer.cpp builtin_nashiji.cpp  # the flakes indexed for rays, the renderer, the built-in lid
+    stereo.cpp  # the two eyes' views, side-by-side and anaglyph pictures
     surface_chart.cpp  # issue 8: the coat over a curved piece's UV chart, a locally flat shell
     exhibit_nashiji.cpp  # issue 8: the nashiji pieces of an exhibit file
     coat_file.cpp  # issue 8: nashiji coat files (urushi-nashiji 1), docs/nashiji_file.md

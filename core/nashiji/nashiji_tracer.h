@@ -2,7 +2,7 @@
 // the coat laid over it as a locally flat shell (surface_chart.h) — under a clear coat in which every flake is
 // explicit, seen through the coat's refracting top surface, so that each eye sees each flake where it really
 // lies: at depth d below the surface it appears at ≈ d/n (the refraction's apparent depth), not on the surface
-// as every surface glint model draws it. Rendered mono or as a stereo pair.
+// as every surface glint model draws it. Rendered one view at a time: stereo.h makes the two eyes' views.
 //
 // Per primary ray:
 //  1. The top surface (z = coat thickness in the slab frame): Fresnel (exact, unpolarised, index n of the top
@@ -121,23 +121,5 @@ class NashijiTracer {
   explicit NashijiTracer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
-
-// Two eyes (paper Fig. 7): parallel cameras `interocular_m` apart along the view's x axis, each with an off-axis
-// frustum so that the plane at `convergence_m` in front of the cyclopean eye has zero disparity (a stereo
-// display's screen plane). Returns {view, projection} for the left eye, then the right.
-struct EyeView {
-  glm::mat4 view, projection;
-};
-struct StereoRig {
-  float interocular_m = 0.064f;
-  float convergence_m = 0.5f;
-};
-std::pair<EyeView, EyeView> stereo_views(const glm::mat4& view, float fov_y_deg, float aspect, float near,
-                                         float far, const StereoRig& rig);
-
-// Pictures of a pair: side by side (left | right for parallel viewing, right | left for cross-eyed), and the
-// red–cyan anaglyph (Dubois' least-squares matrices for red–cyan glasses, in linear light).
-ImageRgba8 side_by_side(const ImageRgba8& left, const ImageRgba8& right, bool cross_eyed);
-ImageRgba8 anaglyph(const ImageRgba8& left, const ImageRgba8& right);
 
 }  // namespace urushi

@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/nashiji/stereo.h"
 #include "core/render/tone_map.h"
 
 namespace urushi::kiosk {

@@ -11,6 +11,7 @@
 #include "core/nashiji/builtin_nashiji.h"
 #include "core/nashiji/coat_file.h"
 #include "core/nashiji/exhibit_nashiji.h"
+#include "core/nashiji/stereo.h"
 #include "core/render/tone_map.h"
 #include "kiosk/urushi/args.h"
 #include "kiosk/urushi/exhibit_view.h"

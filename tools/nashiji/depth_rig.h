@@ -37,6 +37,7 @@
 
 #include "core/base/thread_pool.h"
 #include "core/nashiji/nashiji_tracer.h"
+#include "core/nashiji/stereo.h"
 #include "core/raytrace/camera.h"
 
 namespace urushi::depth_rig {
