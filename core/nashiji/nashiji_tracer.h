@@ -4,21 +4,23 @@
 // lies: at depth d below the surface it appears at ≈ d/n (the refraction's apparent depth), not on the surface
 // as every surface glint model draws it. Rendered one view at a time: stereo.h makes the two eyes' views.
 //
-// Per primary ray:
+// Per primary ray the tracer finds where the ray meets the coat's top surface, and the coat slab
+// (coat_slab.h) works out the light's path through the coat from there:
 //  1. The top surface (z = coat thickness in the slab frame): Fresnel (exact, unpolarised, index n of the top
 //     varnish) splits the light; the coat's glossy reflection of the lights is added (the clear coat of
 //     core/brdf/clear_coat.h), and the ray refracts into the coat.
 //  2. Inside, the refracted ray walks the flake field (flake_field.h) down to the ground. A flake is a metal
-//     mirror with a slight roughness: Beckmann of RMS slope flake_roughness about the flake's normal with the
-//     alloy's Schlick Fresnel (gold, silver, electrum). The urushi ground (z = 0) is Lambertian of the coat's ground
-//     colour — or, where the panel's makie motif lies, the motif's metal.
+//     mirror with a slight roughness (optics.h: Beckmann about the flake's normal with the alloy's Schlick
+//     Fresnel). The urushi ground (z = 0) is Lambertian of the coat's ground colour — or, where the panel's
+//     makie motif lies, the motif's metal.
 //  3. Each light reaches a point inside along its refracted direction, through the top (transmittance 1 − F),
-//     unless a flake above is in the way (shadow rays in the field: the flakes shadow each other and the
-//     ground), and is absorbed on the way by each layer it crosses (Beer–Lambert, per RGB, σ of the layer, the
-//     path's length inside the layer), as is the light on its way up to the viewer.
-//  4. Radiometry across the surface: a collimated light of irradiance E (normal to the beam) enters as
-//     T·E·cos θ/cos θ' (the beam narrows), radiance leaving the coat is T/n² of the radiance inside (Veach
-//     1997, §5.2): a Lambertian ground under a clear coat looks darker by about 1/n², as real coated lacquer.
+//     unless a flake above is in the way (shadow rays in the field), and is absorbed on the way by each layer
+//     it crosses (Beer–Lambert, §2.4), as is the light on its way up to the viewer.
+//  4. Radiance leaving the coat is T/n² of the radiance inside (Veach 1997, §5.2): a Lambertian ground under a
+//     clear coat looks darker by about 1/n², as real coated lacquer.
+// The flat panel's rays are found by one plane and shaded four at a time (CoatSlab::shade_lanes, the bits of
+// one at a time); the picture is made in tiles on the pool (core/raytrace/tiles.h), each pixel's samples summed
+// in their order, so that any thread count gives the same bits.
 // A curved piece's primary ray finds its top surface in a BVH (core/raytrace), and at the hit the coat is the flat
 // slab of the tangent plane: the same steps 1–4 run there, in the frame of the interpolated shading normal, the
 // flakes found in the chart's field through its local Jacobian (surface_chart.h); the lights are those the point
