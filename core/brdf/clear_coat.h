@@ -17,6 +17,12 @@ struct ClearCoat {
   Rgb tint{1.0f};         // transmittance of the coat, applied to the urushi and the metal below
 };
 
+// The coat's F0 = ((n − 1)/(n + 1))², of Schlick's Fresnel.
+inline float clear_coat_f0(float ior) {
+  const float r = (ior - 1.0f) / (ior + 1.0f);
+  return r * r;
+}
+
 // The coat's reflection as a BRDF: GGX with Smith shadowing and Schlick Fresnel from F0 = ((n − 1)/(n + 1))²,
 // scaled by strength, no diffuse part.
 BrdfPtr make_clear_coat_brdf(const ClearCoat& coat);

@@ -17,16 +17,6 @@ Rgb Lambert::eval(const glm::vec3& wi, const glm::vec3& wo) const {
   return above(wi, wo) ? albedo_ * kInvPi : Rgb(0.0f);
 }
 
-float fresnel_dielectric(float cos_theta, float eta) {
-  const float c = std::clamp(cos_theta, 0.0f, 1.0f);
-  const float sin2_t = (1.0f - c * c) / (eta * eta);
-  if (sin2_t >= 1.0f) return 1.0f;  // total internal reflection (eta < 1)
-  const float ct = std::sqrt(1.0f - sin2_t);
-  const float rs = (c - eta * ct) / (c + eta * ct);
-  const float rp = (eta * c - ct) / (eta * c + ct);
-  return 0.5f * (rs * rs + rp * rp);
-}
-
 Rgb fresnel_conductor(float cos_theta, const Rgb& eta, const Rgb& k) {
   // The exact unpolarised reflectance of a conductor (e.g. pbrt's FrComplex written out per channel).
   const float c = std::clamp(cos_theta, 0.0f, 1.0f);
@@ -46,8 +36,6 @@ Rgb fresnel_conductor(float cos_theta, const Rgb& eta, const Rgb& k) {
   return out;
 }
 
-Rgb fresnel_schlick(float cos_theta, const Rgb& f0) { return f0 + (Rgb(1.0f) - f0) * schlick_weight(cos_theta); }
-
 Rgb CoatedUrushi::eval(const glm::vec3& wi, const glm::vec3& wo) const {
   if (!above(wi, wo)) return Rgb(0.0f);
   const float t = (1.0f - fresnel_dielectric(wi.z, eta_)) * (1.0f - fresnel_dielectric(wo.z, eta_));
@@ -55,12 +43,8 @@ Rgb CoatedUrushi::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 }
 
 float CookTorrance::distribution(float cos_theta_h) const {
-  if (cos_theta_h <= 0.0f) return 0.0f;
   if (p_.distribution == Distribution::kGgx) return ggx_distribution(p_.roughness, cos_theta_h);
-  const float c2 = cos_theta_h * cos_theta_h;
-  const float r2 = p_.roughness * p_.roughness;
-  const float tan2 = (1.0f - c2) / c2;
-  return std::exp(-tan2 / r2) * kInvPi / (r2 * c2 * c2);
+  return beckmann_distribution(p_.roughness, cos_theta_h);
 }
 
 namespace {
@@ -68,12 +52,7 @@ namespace {
 // Smith's masking G1 for the distribution (Walter et al. 2007): Beckmann by its rational fit, GGX exactly.
 float smith_g1(CookTorrance::Distribution d, float roughness, float cos_theta) {
   if (d == CookTorrance::Distribution::kGgx) return ggx_smith_g1(roughness, cos_theta);
-  if (cos_theta <= 0.0f) return 0.0f;
-  const float tan_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta)) / cos_theta;
-  if (tan_theta == 0.0f) return 1.0f;
-  const float a = 1.0f / (roughness * tan_theta);
-  if (a >= 1.6f) return 1.0f;
-  return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
+  return beckmann_smith_g1(roughness, cos_theta);
 }
 
 }  // namespace

@@ -24,19 +24,30 @@ class Lambert final : public Brdf {
 };
 
 // Fresnel reflectance of a smooth dielectric boundary (unpolarised, exact), light arriving from outside at
-// cos θ onto a medium of relative index eta.
-float fresnel_dielectric(float cos_theta, float eta);
+// cos θ onto a medium of relative index eta. Inline, with the Schlick and microfacet terms below, for the
+// nashiji coat (core/nashiji/optics.h), which evaluates them for every light at every sample.
+inline float fresnel_dielectric(float cos_theta, float eta) {
+  const float c = std::clamp(cos_theta, 0.0f, 1.0f);
+  const float sin2_t = (1.0f - c * c) / (eta * eta);
+  if (sin2_t >= 1.0f) return 1.0f;  // total internal reflection (eta < 1)
+  const float ct = std::sqrt(1.0f - sin2_t);
+  const float rs = (c - eta * ct) / (c + eta * ct);
+  const float rp = (eta * c - ct) / (eta * c + ct);
+  return 0.5f * (rs * rs + rp * rp);
+}
 
 // Fresnel reflectance of a smooth conductor of complex index eta + i·k per channel (unpolarised, exact).
 Rgb fresnel_conductor(float cos_theta, const Rgb& eta, const Rgb& k);
 
-// Schlick's approximation F0 + (1 − F0)(1 − cos θ)^5.
-Rgb fresnel_schlick(float cos_theta, const Rgb& f0);
-// Its weight (1 − cos θ)⁵, cos θ clamped to [0, 1]: F = f0 + (1 − f0)·w, for callers with a scalar f0.
+// Schlick's weight (1 − cos θ)⁵, cos θ clamped to [0, 1]: F = f0 + (1 − f0)·w, for callers with a scalar f0.
 inline float schlick_weight(float cos_theta) {
   const float m = 1.0f - std::clamp(cos_theta, 0.0f, 1.0f);
   const float m2 = m * m;
   return m2 * m2 * m;
+}
+// Schlick's approximation F0 + (1 − F0)(1 − cos θ)^5.
+inline Rgb fresnel_schlick(float cos_theta, const Rgb& f0) {
+  return f0 + (Rgb(1.0f) - f0) * schlick_weight(cos_theta);
 }
 
 // Coloured urushi: a Lambertian pigmented layer under a smooth, clear coat of index eta (≈ 1.5 for cured
@@ -76,6 +87,24 @@ inline float ggx_smith_g1(float alpha, float cos_theta) {
   if (tan_theta == 0.0f) return 1.0f;
   const float a2t2 = alpha * alpha * tan_theta * tan_theta;
   return 2.0f / (1.0f + std::sqrt(1.0f + a2t2));
+}
+
+// Beckmann's distribution of RMS slope m, D(h) = exp(−tan²θh / m²) / (π m² cos⁴θh), normalised as below, and
+// Smith's masking G1 for it in Walter et al.'s rational approximation (2007, eq. 27); 0 below the horizon.
+// CookTorrance's Beckmann is these.
+inline float beckmann_distribution(float m, float cos_theta_h) {
+  if (cos_theta_h <= 0.0f) return 0.0f;
+  const float c2 = cos_theta_h * cos_theta_h, r2 = m * m;
+  const float tan2 = (1.0f - c2) / c2;
+  return std::exp(-tan2 / r2) * std::numbers::inv_pi_v<float> / (r2 * c2 * c2);
+}
+inline float beckmann_smith_g1(float m, float cos_theta) {
+  if (cos_theta <= 0.0f) return 0.0f;
+  const float tan_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta)) / cos_theta;
+  if (tan_theta == 0.0f) return 1.0f;
+  const float a = 1.0f / (m * tan_theta);
+  if (a >= 1.6f) return 1.0f;
+  return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
 }
 
 // A microfacet BRDF, Cook & Torrance 1982 in today's normalisation:

@@ -66,13 +66,14 @@ inline Vec3 refract_up(const Vec3& i, float eta) {
   return select(k >= 0.0f, r, Vec3{zero, zero, zero});
 }
 
-// The tracer's dielectric_fresnel: exact, unpolarised, seen from outside at cos θ.
-inline f32x4 dielectric_fresnel(f32x4 cos_i, float n) {
-  cos_i = clamp(cos_i, 0.0f, 1.0f);
-  const f32x4 sin_t2 = (1.0f - cos_i * cos_i) / (n * n);
-  const f32x4 cos_t = simd::sqrt(max(splat(0.0f), 1.0f - sin_t2));
-  const f32x4 rs = (cos_i - n * cos_t) / (cos_i + n * cos_t), rp = (n * cos_i - cos_t) / (n * cos_i + cos_t);
-  return 0.5f * (rs * rs + rp * rp);
+// models.h's fresnel_dielectric: exact, unpolarised, seen from outside at cos θ.
+inline f32x4 fresnel_dielectric(f32x4 cos_theta, float eta) {
+  const f32x4 c = clamp(cos_theta, 0.0f, 1.0f);
+  const f32x4 sin2_t = (1.0f - c * c) / (eta * eta);
+  const f32x4 ct = simd::sqrt(max(splat(0.0f), 1.0f - sin2_t));  // the max only keeps lanes past TIR finite
+  const f32x4 rs = (c - eta * ct) / (c + eta * ct);
+  const f32x4 rp = (eta * c - ct) / (eta * c + ct);
+  return sin2_t >= 1.0f ? splat(1.0f) : 0.5f * (rs * rs + rp * rp);
 }
 
 // models.h's schlick_weight, ggx_distribution and ggx_smith_g1.

@@ -68,7 +68,7 @@ CoatSlab::CoatSlab(const NashijiCoat& coat, std::vector<Flake> flakes, bool exac
   ClearCoat clear;
   clear.ior = ior;
   gloss = VarnishGloss(clear);
-  const float r = (ior - 1.0f) / (ior + 1.0f), f0 = r * r;
+  const float f0 = clear_coat_f0(ior);
   hemispherical_transmittance = 1.0f - f0 - (1.0f - f0) / 21.0f;
 }
 
@@ -94,7 +94,7 @@ LightIn CoatSlab::light_at(const TraceLight& light, const glm::vec3& q) const {
   const auto [l, e] = seen_from(light, q);
   if (l.z <= 0.0f) return {l, glm::vec3(0.0f, 0.0f, -1.0f), Rgb(0.0f)};  // below the slab's horizon
   const glm::vec3 l_in = -glm::refract(-l, glm::vec3(0.0f, 0.0f, 1.0f), inv_ior);
-  return {l, l_in, e * ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z)};
+  return {l, l_in, e * ((1.0f - fresnel_dielectric(l.z, ior)) * l.z / l_in.z)};
 }
 Directional CoatSlab::directional(const TraceLight& light) const {
   return {light_at(light, glm::vec3(0.0f)), light.direction.z > 0.0f ? gloss.g1(light.direction.z) : 0.0f};
@@ -114,7 +114,7 @@ Rgb CoatSlab::shade(const glm::vec3& p, const glm::vec3& d, const glm::mat2& to_
                     const SlabShading& shading) const {
   auto field_direction = [&](const glm::vec3& w) { return kFlat ? w : into_field(to_field, w); };
   const glm::vec3 v = -d;
-  const float f_v = dielectric_fresnel(v.z, ior), t_v = 1.0f - f_v;
+  const float f_v = fresnel_dielectric(v.z, ior), t_v = 1.0f - f_v;
   Rgb radiance = f_v * shading.ambient;
   // The varnish's own glossy reflection of the lights, on top of everything.
   const float g1_v = gloss.g1(v.z);
@@ -172,7 +172,7 @@ Rgb CoatSlab::shade(const glm::vec3& p, const glm::vec3& d, const glm::mat2& to_
       const float cos_out = std::sqrt(std::max(0.0f, 1.0f - ior * ior * (1.0f - cos_out_in * cos_out_in)));
       const float m = 1.0f - std::clamp(glm::dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
       const Rgb f = f0 + (Rgb(1.0f) - f0) * m5;
-      radiance += (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * transmittance(tau, up_v + 1.0f / cos_out_in) *
+      radiance += (t_v * (1.0f - fresnel_dielectric(cos_out, ior))) * transmittance(tau, up_v + 1.0f / cos_out_in) *
                   f * shading.ambient;
     }
   } else {
@@ -194,11 +194,11 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
                            const SlabShading& shading, Rgb out[4]) const {
   using namespace coat_lanes;
   // The lane versions, not the scalar ones above.
-  using coat_lanes::beckmann_d, coat_lanes::beckmann_g1, coat_lanes::dielectric_fresnel, coat_lanes::clamp,
+  using coat_lanes::beckmann_d, coat_lanes::beckmann_g1, coat_lanes::fresnel_dielectric, coat_lanes::clamp,
       coat_lanes::max, coat_lanes::dot, coat_lanes::length, coat_lanes::normalize, coat_lanes::select;
   const f32x4 zero{};
   const Vec3 v = -d;
-  const f32x4 f_v = dielectric_fresnel(v.z, ior), t_v = 1.0f - f_v;
+  const f32x4 f_v = fresnel_dielectric(v.z, ior), t_v = 1.0f - f_v;
   Vec3 radiance = f_v * Vec3::splat(shading.ambient);
   // The varnish's own glossy reflection of the lights.
   const f32x4 g1_v = ggx_smith_g1(gloss.alpha, v.z);
@@ -283,7 +283,7 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
                      (light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance);
       const i32x4 above = ~(l.z <= 0.0f);
       l_in = select(above, -refract_up(-l, inv_ior), Vec3{zero, zero, splat(-1.0f)});
-      e_in = select(above, ((1.0f - dielectric_fresnel(l.z, ior)) * l.z / l_in.z) * e, Vec3{zero, zero, zero});
+      e_in = select(above, ((1.0f - fresnel_dielectric(l.z, ior)) * l.z / l_in.z) * e, Vec3{zero, zero, zero});
     } else {
       l_in = Vec3::splat(directional[i].in.l_in);
       e_in = Vec3::splat(directional[i].in.e_in);
@@ -323,7 +323,7 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
   const f32x4 r_z = inside.z - n.z * dot(n, inside) * 2.0f;  // glm::reflect's z
   const f32x4 cos_out = simd::sqrt(max(zero, 1.0f - ior * ior * (1.0f - r_z * r_z)));
   const f32x4 m = 1.0f - clamp(dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
-  const Vec3 mirrored = (t_v * (1.0f - dielectric_fresnel(cos_out, ior))) * transmittance(up_v + 1.0f / r_z) *
+  const Vec3 mirrored = (t_v * (1.0f - fresnel_dielectric(cos_out, ior))) * transmittance(up_v + 1.0f / r_z) *
                         alloy_fresnel(m5) * Vec3::splat(shading.ambient);
   const Vec3 grounded = (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(up_v) *
                         Vec3::splat(ground) * Vec3::splat(shading.ambient);

@@ -32,15 +32,8 @@ inline Rgb alloy_f0(Alloy alloy) {
   return Rgb(1.0f);
 }
 
-// Unpolarised Fresnel reflectance of a dielectric seen from outside at cos θ (exact, not Schlick: the top
-// surface's reflection is what the depth cue is seen through).
-inline float dielectric_fresnel(float cos_i, float n) {
-  cos_i = std::clamp(cos_i, 0.0f, 1.0f);
-  const float sin_t2 = (1.0f - cos_i * cos_i) / (n * n);
-  const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin_t2));
-  const float rs = (cos_i - n * cos_t) / (cos_i + n * cos_t), rp = (n * cos_i - cos_t) / (n * cos_i + cos_t);
-  return 0.5f * (rs * rs + rp * rp);
-}
+// The top surface splits the light by core/brdf's fresnel_dielectric (models.h): exact, not Schlick, because the
+// top's reflection is what the depth cue is seen through.
 
 // Beckmann's distribution, not GGX: a beaten flake is a mirror with a little waviness and no long tail — away
 // from its mirror direction it is dark, which is what makes nashiji sparkle instead of glow (GGX of the same
@@ -78,10 +71,8 @@ inline Rgb flake_brdf(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v
 struct VarnishGloss {
   float alpha = 0.0f, f0 = 0.0f, strength = 0.0f;
 
-  explicit VarnishGloss(const ClearCoat& coat) : alpha(coat.roughness), strength(coat.strength) {
-    const float r = (coat.ior - 1.0f) / (coat.ior + 1.0f);
-    f0 = r * r;
-  }
+  explicit VarnishGloss(const ClearCoat& coat)
+      : alpha(coat.roughness), f0(clear_coat_f0(coat.ior)), strength(coat.strength) {}
   float g1(float cos_theta) const { return ggx_smith_g1(alpha, cos_theta); }
   // f_r(l, v)·cos θ_l for l and v above the surface, with G1(l) and G1(v) given (a directional light's and the
   // view's are shared by many evaluations): F(l·h) D(h) G1(l) G1(v) / (4 cos θ_v).
