@@ -96,22 +96,22 @@ inline f32x4 ggx_smith_g1(float alpha, f32x4 cos_theta) {
   return cos_theta <= 0.0f ? splat(0.0f) : tan_theta == 0.0f ? splat(1.0f) : value;
 }
 
-// The tracer's beckmann_d (its exponential by std::exp, lane by lane: exp_lanes differs by an ulp) and
-// beckmann_g1.
-inline f32x4 beckmann_d(f32x4 cos_h, float m) {
-  constexpr float kPi = std::numbers::pi_v<float>;
+// models.h's beckmann_distribution (its exponential by std::exp, lane by lane: exp_lanes differs by an ulp)
+// and beckmann_smith_g1.
+inline f32x4 beckmann_distribution(float m, f32x4 cos_h) {
   const f32x4 c2 = cos_h * cos_h;
+  const float r2 = m * m;
   const f32x4 tan2 = (1.0f - c2) / c2;
-  const f32x4 arg = -tan2 / (m * m);
+  const f32x4 arg = -tan2 / r2;
   const f32x4 e{std::exp(arg[0]), std::exp(arg[1]), std::exp(arg[2]), std::exp(arg[3])};
-  const f32x4 value = e / (kPi * m * m * c2 * c2);
-  return c2 <= 0.0f ? splat(0.0f) : value;
+  const f32x4 value = e * std::numbers::inv_pi_v<float> / (r2 * c2 * c2);
+  return cos_h <= 0.0f ? splat(0.0f) : value;
 }
-inline f32x4 beckmann_g1(f32x4 cos_theta, float m) {
-  const f32x4 c = clamp(cos_theta, 1e-6f, 1.0f);
-  const f32x4 a = c / (m * simd::sqrt(max(splat(1e-12f), 1.0f - c * c)));
+inline f32x4 beckmann_smith_g1(float m, f32x4 cos_theta) {
+  const f32x4 tan_theta = simd::sqrt(max(splat(0.0f), 1.0f - cos_theta * cos_theta)) / cos_theta;
+  const f32x4 a = 1.0f / (m * tan_theta);
   const f32x4 value = (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
-  return a >= 1.6f ? splat(1.0f) : value;
+  return cos_theta <= 0.0f ? splat(0.0f) : (tan_theta == 0.0f) | (a >= 1.6f) ? splat(1.0f) : value;
 }
 
 // max(r, g, b) ≥ threshold, as the tracer's visible() asks it of a colour.

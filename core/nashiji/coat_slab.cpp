@@ -170,10 +170,8 @@ Rgb CoatSlab::shade(const glm::vec3& p, const glm::vec3& d, const glm::mat2& to_
     const float cos_out_in = r.z;
     if (cos_out_in > cos_critical) {
       const float cos_out = std::sqrt(std::max(0.0f, 1.0f - ior * ior * (1.0f - cos_out_in * cos_out_in)));
-      const float m = 1.0f - std::clamp(glm::dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
-      const Rgb f = f0 + (Rgb(1.0f) - f0) * m5;
       radiance += (t_v * (1.0f - fresnel_dielectric(cos_out, ior))) * transmittance(tau, up_v + 1.0f / cos_out_in) *
-                  f * shading.ambient;
+                  fresnel_schlick(glm::dot(n, v_in), f0) * shading.ambient;
     }
   } else {
     radiance += (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(tau, up_v) * ground *
@@ -194,7 +192,7 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
                            const SlabShading& shading, Rgb out[4]) const {
   using namespace coat_lanes;
   // The lane versions, not the scalar ones above.
-  using coat_lanes::beckmann_d, coat_lanes::beckmann_g1, coat_lanes::fresnel_dielectric, coat_lanes::clamp,
+  using coat_lanes::beckmann_distribution, coat_lanes::beckmann_smith_g1, coat_lanes::fresnel_dielectric, coat_lanes::clamp,
       coat_lanes::max, coat_lanes::dot, coat_lanes::length, coat_lanes::normalize, coat_lanes::select;
   const f32x4 zero{};
   const Vec3 v = -d;
@@ -267,9 +265,12 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
   const float offset = 1e-3f * field->cell_size();
   const Vec3 lift = splat(offset) * n;  // off the flake (n is the ground's up elsewhere), in the field
   const Vec3 diffuse = ((1.0f - p_metal) * Vec3::splat(ground)) / splat(kPi);
-  // The alloy's Schlick Fresnel, f0 + (1 − f0)·m⁵, for the lights' glints and the room's mirror image.
+  // The alloy's Schlick Fresnel, f0 + (1 − f0)·w, for the lights' glints and the room's mirror image.
   const Vec3 one_minus_f0 = Vec3::splat(Rgb(1.0f)) - f0;
-  auto alloy_fresnel = [&](f32x4 m5) { return f0 + one_minus_f0 * Vec3{m5, m5, m5}; };
+  auto alloy_fresnel = [&](f32x4 cos_theta) {
+    const f32x4 w = schlick_weight(cos_theta);
+    return f0 + one_minus_f0 * Vec3{w, w, w};
+  };
 
   for (std::size_t i = 0; i < lights.size(); ++i) {
     const TraceLight& light = lights[i];
@@ -293,12 +294,12 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
     // flake_brdf on the flakes.
     const f32x4 nl = cos_n, nv = dot(n, v_in);
     const Vec3 h = normalize(l_in + v_in);
-    const f32x4 dist = beckmann_d(dot(n, h), shading.flake_roughness);
-    const f32x4 m = 1.0f - clamp(dot(h, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
-    const f32x4 scale = dist * beckmann_g1(nl, shading.flake_roughness) * beckmann_g1(nv, shading.flake_roughness) /
+    const f32x4 dist = beckmann_distribution(shading.flake_roughness, dot(n, h));
+    const f32x4 scale = dist * beckmann_smith_g1(shading.flake_roughness, nl) *
+                        beckmann_smith_g1(shading.flake_roughness, nv) /
                         (4.0f * nl * nv);
     const i32x4 mirrors = ~(nl <= 0.0f) & ~(nv <= 0.0f) & ~(dist <= 0.0f);
-    const Vec3 glint = select(mirrors, alloy_fresnel(m5) * Vec3{scale, scale, scale}, Vec3{zero, zero, zero});
+    const Vec3 glint = select(mirrors, alloy_fresnel(dot(h, v_in)) * Vec3{scale, scale, scale}, Vec3{zero, zero, zero});
     Vec3 f = select(flake, glint, diffuse);
     active &= ~flake | ~((f.x == 0.0f) & (f.y == 0.0f) & (f.z == 0.0f));
     if (motif && motif_metal)
@@ -322,9 +323,8 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
   // The room around: in a flake's mirror, if the mirrored ray gets out of the coat, and on the ground.
   const f32x4 r_z = inside.z - n.z * dot(n, inside) * 2.0f;  // glm::reflect's z
   const f32x4 cos_out = simd::sqrt(max(zero, 1.0f - ior * ior * (1.0f - r_z * r_z)));
-  const f32x4 m = 1.0f - clamp(dot(n, v_in), 0.0f, 1.0f), m5 = m * m * m * m * m;
   const Vec3 mirrored = (t_v * (1.0f - fresnel_dielectric(cos_out, ior))) * transmittance(up_v + 1.0f / r_z) *
-                        alloy_fresnel(m5) * Vec3::splat(shading.ambient);
+                        alloy_fresnel(dot(n, v_in)) * Vec3::splat(shading.ambient);
   const Vec3 grounded = (view_scale * (1.0f - p_metal) * hemispherical_transmittance) * transmittance(up_v) *
                         Vec3::splat(ground) * Vec3::splat(shading.ambient);
   radiance = select(flake, select(r_z > cos_critical, radiance + mirrored, radiance), radiance + grounded);

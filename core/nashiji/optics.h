@@ -35,34 +35,19 @@ inline Rgb alloy_f0(Alloy alloy) {
 // The top surface splits the light by core/brdf's fresnel_dielectric (models.h): exact, not Schlick, because the
 // top's reflection is what the depth cue is seen through.
 
-// Beckmann's distribution, not GGX: a beaten flake is a mirror with a little waviness and no long tail — away
-// from its mirror direction it is dark, which is what makes nashiji sparkle instead of glow (GGX of the same
-// width still reflects 1/1000 of its peak 30° off it, a visible gold haze over every flake).
-inline float beckmann_d(float cos_h, float m) {
-  const float c2 = cos_h * cos_h;
-  if (c2 <= 0.0f) return 0.0f;
-  const float tan2 = (1.0f - c2) / c2;
-  return std::exp(-tan2 / (m * m)) / (std::numbers::pi_v<float> * m * m * c2 * c2);
-}
-// Smith's shadowing for Beckmann in Walter et al.'s rational approximation (2007, eq. 27).
-inline float beckmann_g1(float cos_theta, float m) {
-  const float c = std::clamp(cos_theta, 1e-6f, 1.0f);
-  const float a = c / (m * std::sqrt(std::max(1e-12f, 1.0f - c * c)));
-  if (a >= 1.6f) return 1.0f;
-  return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
-}
-
-// The metal flake's glossy mirror: Beckmann with Smith shadowing and the alloy's Schlick Fresnel, n the flake's
-// normal, both directions inside the coat and facing n.
+// The metal flake's glossy mirror, n the flake's normal, both directions inside the coat and facing n:
+// Cook–Torrance with core/brdf's Beckmann distribution, its Smith shadowing and the alloy's Schlick Fresnel
+// (models.h). Beckmann, not GGX: a beaten flake is a mirror with a little waviness and no long tail — away from
+// its mirror direction it is dark, which is what makes nashiji sparkle instead of glow (GGX of the same width
+// still reflects 1/1000 of its peak 30° off it, a visible gold haze over every flake).
 inline Rgb flake_brdf(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v, const Rgb& f0, float roughness) {
   const float nl = glm::dot(n, l), nv = glm::dot(n, v);
   if (nl <= 0.0f || nv <= 0.0f) return Rgb(0.0f);
   const glm::vec3 h = glm::normalize(l + v);
-  const float d = beckmann_d(glm::dot(n, h), roughness);
+  const float d = beckmann_distribution(roughness, glm::dot(n, h));
   if (d <= 0.0f) return Rgb(0.0f);
-  const float m = 1.0f - std::clamp(glm::dot(h, v), 0.0f, 1.0f), m5 = m * m * m * m * m;
-  const Rgb f = f0 + (Rgb(1.0f) - f0) * m5;
-  return f * (d * beckmann_g1(nl, roughness) * beckmann_g1(nv, roughness) / (4.0f * nl * nv));
+  const float g1_l = beckmann_smith_g1(roughness, nl), g1_v = beckmann_smith_g1(roughness, nv);
+  return fresnel_schlick(glm::dot(h, v), f0) * (d * g1_l * g1_v / (4.0f * nl * nv));
 }
 
 // The varnish's glossy reflection of a light: core/brdf/clear_coat.h's BRDF — GGX with Smith shadowing and
