@@ -192,8 +192,9 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
                            const SlabShading& shading, Rgb out[4]) const {
   using namespace coat_lanes;
   // The lane versions, not the scalar ones above.
-  using coat_lanes::beckmann_distribution, coat_lanes::beckmann_smith_g1, coat_lanes::fresnel_dielectric, coat_lanes::clamp,
-      coat_lanes::max, coat_lanes::dot, coat_lanes::length, coat_lanes::normalize, coat_lanes::select;
+  using coat_lanes::beckmann_distribution, coat_lanes::beckmann_smith_g1, coat_lanes::fresnel_dielectric,
+      coat_lanes::clamp, coat_lanes::max, coat_lanes::dot, coat_lanes::length, coat_lanes::normalize,
+      coat_lanes::select;
   const f32x4 zero{};
   const Vec3 v = -d;
   const f32x4 f_v = fresnel_dielectric(v.z, ior), t_v = 1.0f - f_v;

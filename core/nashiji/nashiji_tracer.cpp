@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/nashiji/coat_lanes.h"
 #include "core/nashiji/coat_slab.h"
@@ -20,6 +21,12 @@ constexpr float kGrazingCos = 0.02f;
 // Shadow rays towards the lights start this far off a curved piece (times its size), along the face's normal:
 // well above float's rounding of a hit on a piece centimetres wide, well below the coat's thickness.
 constexpr float kShadowOffset = 1e-5f;
+
+// shade_piece keeps a point's lights in arrays of kMaxNashijiLights on the stack.
+Status check_light_limit(std::size_t count) {
+  if (count <= kMaxNashijiLights) return {};
+  return Error{"nashiji: " + std::to_string(count) + " lights, at most " + std::to_string(kMaxNashijiLights)};
+}
 
 // A curved piece: its mesh in the room, its chart, and its coat.
 struct CoatedPiece {
@@ -169,6 +176,7 @@ NashijiTracer::~NashijiTracer() = default;
 Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make(const NashijiPanel& panel, std::vector<TraceLight> lights,
                                                            const NashijiOptions& options, ThreadPool& pool) {
   if (lights.empty()) return Error{"nashiji: the scene has no lights (nothing would sparkle)"};
+  if (Status limit = check_light_limit(lights.size()); !limit) return limit.error();
   if (!(panel.size_m.x > 0.0 && panel.size_m.y > 0.0)) return Error{"nashiji: the panel's size must be positive"};
   auto flakes = flakes_of_rectangle(panel.coat, panel.size_m, kDefaultFlakeBudget, &pool);
   if (!flakes) return flakes.error();
@@ -180,6 +188,7 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make_with_flakes(const Nas
                                                                        std::vector<TraceLight> lights,
                                                                        const NashijiOptions& options) {
   if (lights.empty()) return Error{"nashiji: the scene has no lights (nothing would sparkle)"};
+  if (Status limit = check_light_limit(lights.size()); !limit) return limit.error();
   if (!(panel.size_m.x > 0.0 && panel.size_m.y > 0.0)) return Error{"nashiji: the panel's size must be positive"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
@@ -198,8 +207,7 @@ Result<std::unique_ptr<NashijiTracer>> NashijiTracer::make(std::span<const Nashi
                                                            std::vector<TraceLight> lights,
                                                            const NashijiOptions& options, ThreadPool& pool) {
   if (lights.empty()) return Error{"nashiji: the scene has no lights (nothing would sparkle)"};
-  if (lights.size() > kMaxNashijiLights)
-    return Error{"nashiji: " + std::to_string(lights.size()) + " lights, at most " + std::to_string(kMaxNashijiLights)};
+  if (Status limit = check_light_limit(lights.size()); !limit) return limit.error();
   if (surfaces.empty()) return Error{"nashiji: no nashiji piece to trace"};
   auto impl = std::make_unique<Impl>();
   impl->options = options;
@@ -324,7 +332,11 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
   return render_tiles_inline(pool, width, height, spp, pixel, progress, active, outside);
 }
 
-void NashijiTracer::set_lights(std::vector<TraceLight> lights) { impl_->set_lights(std::move(lights)); }
+Status NashijiTracer::set_lights(std::vector<TraceLight> lights) {
+  if (Status limit = check_light_limit(lights.size()); !limit) return limit;
+  impl_->set_lights(std::move(lights));
+  return {};
+}
 
 std::size_t NashijiTracer::flake_count() const {
   std::size_t n = 0;

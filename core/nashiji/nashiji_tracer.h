@@ -74,7 +74,8 @@ struct NashijiSurface {
   BrdfPtr motif_metal;
 };
 
-// A curved piece's lights are made per hit, on the stack.
+// The most lights a tracer takes: a curved piece's are made per hit, in arrays this long on the stack. Every
+// way of setting lights (make, make_with_flakes, set_lights) refuses more, with an Error naming the limit.
 inline constexpr std::size_t kMaxNashijiLights = 16;
 
 struct NashijiOptions {
@@ -110,8 +111,9 @@ class NashijiTracer {
   ImageRgbaF render(const glm::mat4& view, const glm::mat4& projection, int width, int height, ThreadPool& pool,
                     const TileProgress& progress = {}) const;
 
-  // New lights (room space), e.g. turned with the piece: cheap, the flakes stay.
-  void set_lights(std::vector<TraceLight> lights);
+  // New lights (room space), e.g. turned with the piece: cheap, the flakes stay. More than kMaxNashijiLights
+  // is an Error, and the tracer keeps the lights it had.
+  Status set_lights(std::vector<TraceLight> lights);
 
   std::size_t flake_count() const;
   std::size_t memory_bytes() const;  // flakes and their index (and the pieces' BVH)

@@ -62,7 +62,8 @@ struct NashijiStage::Impl {
       l.direction = turn * l.direction;
       l.position = turn * l.position;
     }
-    tracer->set_lights(std::move(lights));
+    [[maybe_unused]] const Status turned = tracer->set_lights(std::move(lights));
+    assert(turned.ok());  // as many lights as the scene's, which making the tracer accepted
   }
 };
 

@@ -7,6 +7,7 @@ urushi_test(nashiji
     zoom_test.cpp  # issue 8: a 4x zoom shows the same flakes in the same places
     coat_file_test.cpp  # issue 8: nashiji coat files (core/nashiji/coat_file.h)
     curved_test.cpp  # issue 8: nashiji over curved pieces' UV charts, and in exhibit files
+    lights_test.cpp  # the light limit, wherever lights are set
   DEPENDS
     urushi::nashiji
     urushi::brdf)
