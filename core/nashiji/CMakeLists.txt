@@ -4,7 +4,8 @@ urushi_module(nashiji
     superellipsoid.cpp
     coat.cpp distribution.cpp  # the coat and its flakes
     flake_field.cpp  # the flakes indexed for rays
-    coat_slab.cpp nashiji_tracer.cpp builtin_nashiji.cpp  # a coat's optics, the renderer, the built-in lid
+    coat_slab.cpp  # the light's path through a coat, with optics.h and coat_lanes.h
+    nashiji_tracer.cpp builtin_nashiji.cpp  # the renderer, the built-in lid
     stereo.cpp  # the two eyes' views, side-by-side and anaglyph pictures
     surface_chart.cpp  # issue 8: the coat over a curved piece's UV chart, a locally flat shell
     exhibit_nashiji.cpp  # issue 8: the nashiji pieces of an exhibit file

@@ -1,8 +1,8 @@
-// The nashiji coat's shading formulas four rays at a time, one ray per lane (the flat panel's packet path in
-// nashiji_tracer.cpp). Each function does, lane for lane, the operations of its scalar twin in the tracer —
-// glm's dot, normalize and refract, the varnish's GGX, the flakes' Beckmann, exact Fresnel — in the same order,
-// with nothing contracted on the baseline targets: the same bits as the scalar path, at a fraction of the
-// instructions, and no branches on what each ray met.
+// The coat slab's shading formulas four rays at a time, one ray per lane (CoatSlab::shade_lanes, coat_slab.h:
+// the flat panel's packets). Each function does, lane for lane, the operations of its scalar twin — glm's dot,
+// normalize and refract, and core/brdf's exact Fresnel, GGX, Beckmann and Schlick (models.h) that the varnish
+// and the flakes use (optics.h) — in the same order, with nothing contracted on the baseline targets: the same
+// bits as the scalar path, at a fraction of the instructions, and no branches on what each ray met.
 #pragma once
 
 #include <cmath>
@@ -114,7 +114,7 @@ inline f32x4 beckmann_smith_g1(float m, f32x4 cos_theta) {
   return cos_theta <= 0.0f ? splat(0.0f) : (tan_theta == 0.0f) | (a >= 1.6f) ? splat(1.0f) : value;
 }
 
-// max(r, g, b) ≥ threshold, as the tracer's visible() asks it of a colour.
+// max(r, g, b) ≥ threshold, as CoatSlab::shade's visible() asks it of a colour.
 inline i32x4 at_least(const Vec3& c, float threshold) {
   const f32x4 t = splat(threshold);
   return (c.x >= t) | (c.y >= t) | (c.z >= t);

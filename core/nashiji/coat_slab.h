@@ -1,14 +1,15 @@
-// The coat slab (paper §5): one coat of nashiji as the light crosses it, in the frame of its top surface (z
-// along the normal, the ground at z = 0, the varnish's top at z = `top`). A view ray meets the top, where the
-// varnish reflects the room and the lights (optics.h) and the rest refracts in; inside, the ray walks the flake
-// field (flake_field.h) down to a flake or the urushi ground; there each light, refracted in through the top
-// and weakened by its Fresnel transmittance (T·E·cos θ / cos θ', the beam narrowing), is reflected towards the
-// eye unless a flake above shades it; on both paths each layer absorbs by Beer–Lambert (§2.4: σ per RGB, the
-// path's length in the layer); and what leaves the coat is T/n² of the radiance inside (Veach 1997, §5.2). The
-// flat panel's slab is the panel itself; a curved piece's is the tangent plane at a hit, the flakes found
-// through the chart's local Jacobian (surface_chart.h). `shade` works one ray out; `shade_lanes`, four of the
-// flat panel's at once with coat_lanes.h — the slab's formulas one ray per vector lane, in the same order —
-// for the same bits.
+// The coat slab (paper §2.2, §5): one coat of nashiji — layers of lacquer with flakes, under the varnish — as
+// the light crosses it, in the frame of its top surface (z along the normal, the ground at z = 0, the varnish's
+// top at z = `top`). A view ray meets the top, where the varnish reflects the room and the lights (optics.h)
+// and the rest refracts in; inside, the ray walks the flake field (flake_field.h) down to a flake or the urushi
+// ground; there each light, refracted in through the top and weakened by its Fresnel transmittance
+// (T·E·cos θ / cos θ', the beam narrowing), is reflected towards the eye unless a flake above shades it (a
+// flake is a tiny shining mirror: §2.4's sparkle); on both paths each layer absorbs by Beer–Lambert (§5's
+// absorbing media: σ per RGB, the path's length in the layer); and what leaves the coat is T/n² of the radiance
+// inside (Veach 1997, §5.2). The flat panel's slab is the panel itself; a curved piece's is the tangent plane
+// at a hit, the flakes found through the chart's local Jacobian (surface_chart.h). `shade` works one ray out;
+// `shade_lanes`, four of the flat panel's at once with coat_lanes.h — the slab's formulas one ray per vector
+// lane, in the same order — for the same bits.
 #pragma once
 
 #include <memory>

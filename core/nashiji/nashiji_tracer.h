@@ -15,7 +15,7 @@
 //     makie motif lies, the motif's metal.
 //  3. Each light reaches a point inside along its refracted direction, through the top (transmittance 1 − F),
 //     unless a flake above is in the way (shadow rays in the field), and is absorbed on the way by each layer
-//     it crosses (Beer–Lambert, §2.4), as is the light on its way up to the viewer.
+//     it crosses (Beer–Lambert, §5), as is the light on its way up to the viewer.
 //  4. Radiance leaving the coat is T/n² of the radiance inside (Veach 1997, §5.2): a Lambertian ground under a
 //     clear coat looks darker by about 1/n², as real coated lacquer.
 // The flat panel's rays are found by one plane and shaded four at a time (CoatSlab::shade_lanes, the bits of

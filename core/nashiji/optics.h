@@ -3,8 +3,10 @@
 // light into what it reflects and what refracts into the coat, and whose slight gloss (core/brdf's clear coat:
 // GGX with Smith shadowing and Schlick's Fresnel) reflects the lights; the flakes, beaten gold, silver or
 // electrum, each a nearly mirror-flat metal face (Beckmann about its normal, with the alloy's Schlick Fresnel);
-// and the urushi ground below, Lambertian, which the slab shades itself. Inline: they are evaluated for every
-// light at every sample.
+// and the urushi ground below, Lambertian, which the slab shades itself. The formulas are core/brdf's
+// (models.h: fresnel_dielectric, beckmann_distribution and beckmann_smith_g1, fresnel_schlick, the GGX terms),
+// the same functions its BRDFs evaluate; what is nashiji's own is here: the alloys' F0, and the flake's mirror
+// and the varnish's gloss assembled from them — inline, as they are evaluated for every light at every sample.
 #pragma once
 
 #include <algorithm>
@@ -51,8 +53,8 @@ inline Rgb flake_brdf(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v
 }
 
 // The varnish's glossy reflection of a light: core/brdf/clear_coat.h's BRDF — GGX with Smith shadowing and
-// Schlick's Fresnel — written out here, where it is evaluated for every light at every pixel, from the GGX terms
-// the general Cook–Torrance uses (models.h) but without its virtual call and switches.
+// Schlick's Fresnel — from the GGX and Schlick terms the general Cook–Torrance uses (models.h), without its
+// virtual call and switches: it is evaluated for every light at every sample.
 struct VarnishGloss {
   float alpha = 0.0f, f0 = 0.0f, strength = 0.0f;
 

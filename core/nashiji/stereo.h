@@ -1,5 +1,6 @@
-// Nashiji in stereo (paper §5, Fig. 7): each eye sees a flake at its own depth under the refracting coat, so a
-// pair of pictures shows the depth that no single glint model can. Two parallel cameras stand `interocular_m`
+// Nashiji in stereo (paper §2.4, §5, Fig. 7): each eye sees a flake at its own depth under the refracting coat,
+// and the same flake can be bright for one eye and dark for the other (§5's rivalry), so a pair of pictures
+// shows the depth that no single glint model can. Two parallel cameras stand `interocular_m`
 // apart along the view's x axis; each has an off-axis frustum, sheared so that the plane `convergence_m` in
 // front of the cyclopean eye has zero disparity — a stereo display's screen plane, where surface marks stay
 // put and flakes below it recede. The pair is then shown side by side (left | right for parallel viewing,
