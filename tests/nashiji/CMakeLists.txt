@@ -8,6 +8,7 @@ urushi_test(nashiji
     coat_file_test.cpp  # issue 8: nashiji coat files (core/nashiji/coat_file.h)
     curved_test.cpp  # issue 8: nashiji over curved pieces' UV charts, and in exhibit files
     lights_test.cpp  # the light limit, wherever lights are set
+    optics_test.cpp  # the coat's optics are core/brdf's models
   DEPENDS
     urushi::nashiji
     urushi::brdf)
