@@ -1,8 +1,8 @@
-// The nashiji coat's shading formulas four rays at a time, one ray per lane (the flat panel's packet path in
-// nashiji_tracer.cpp). Each function does, lane for lane, the operations of its scalar twin in the tracer —
-// glm's dot, normalize and refract, the varnish's GGX, the flakes' Beckmann, exact Fresnel — in the same order,
-// with nothing contracted on the baseline targets: the same bits as the scalar path, at a fraction of the
-// instructions, and no branches on what each ray met.
+// The coat slab's shading formulas four rays at a time, one ray per lane (CoatSlab::shade_lanes, coat_slab.h:
+// the flat panel's packets). Each function does, lane for lane, the operations of its scalar twin — glm's dot,
+// normalize and refract, and core/brdf's exact Fresnel, GGX, Beckmann and Schlick (models.h) that the varnish
+// and the flakes use (optics.h) — in the same order, with nothing contracted on the baseline targets: the same
+// bits as the scalar path, at a fraction of the instructions, and no branches on what each ray met.
 #pragma once
 
 #include <cmath>
@@ -66,13 +66,14 @@ inline Vec3 refract_up(const Vec3& i, float eta) {
   return select(k >= 0.0f, r, Vec3{zero, zero, zero});
 }
 
-// The tracer's dielectric_fresnel: exact, unpolarised, seen from outside at cos θ.
-inline f32x4 dielectric_fresnel(f32x4 cos_i, float n) {
-  cos_i = clamp(cos_i, 0.0f, 1.0f);
-  const f32x4 sin_t2 = (1.0f - cos_i * cos_i) / (n * n);
-  const f32x4 cos_t = simd::sqrt(max(splat(0.0f), 1.0f - sin_t2));
-  const f32x4 rs = (cos_i - n * cos_t) / (cos_i + n * cos_t), rp = (n * cos_i - cos_t) / (n * cos_i + cos_t);
-  return 0.5f * (rs * rs + rp * rp);
+// models.h's fresnel_dielectric: exact, unpolarised, seen from outside at cos θ.
+inline f32x4 fresnel_dielectric(f32x4 cos_theta, float eta) {
+  const f32x4 c = clamp(cos_theta, 0.0f, 1.0f);
+  const f32x4 sin2_t = (1.0f - c * c) / (eta * eta);
+  const f32x4 ct = simd::sqrt(max(splat(0.0f), 1.0f - sin2_t));  // the max only keeps lanes past TIR finite
+  const f32x4 rs = (c - eta * ct) / (c + eta * ct);
+  const f32x4 rp = (eta * c - ct) / (eta * c + ct);
+  return sin2_t >= 1.0f ? splat(1.0f) : 0.5f * (rs * rs + rp * rp);
 }
 
 // models.h's schlick_weight, ggx_distribution and ggx_smith_g1.
@@ -95,25 +96,25 @@ inline f32x4 ggx_smith_g1(float alpha, f32x4 cos_theta) {
   return cos_theta <= 0.0f ? splat(0.0f) : tan_theta == 0.0f ? splat(1.0f) : value;
 }
 
-// The tracer's beckmann_d (its exponential by std::exp, lane by lane: exp_lanes differs by an ulp) and
-// beckmann_g1.
-inline f32x4 beckmann_d(f32x4 cos_h, float m) {
-  constexpr float kPi = std::numbers::pi_v<float>;
+// models.h's beckmann_distribution (its exponential by std::exp, lane by lane: exp_lanes differs by an ulp)
+// and beckmann_smith_g1.
+inline f32x4 beckmann_distribution(float m, f32x4 cos_h) {
   const f32x4 c2 = cos_h * cos_h;
+  const float r2 = m * m;
   const f32x4 tan2 = (1.0f - c2) / c2;
-  const f32x4 arg = -tan2 / (m * m);
+  const f32x4 arg = -tan2 / r2;
   const f32x4 e{std::exp(arg[0]), std::exp(arg[1]), std::exp(arg[2]), std::exp(arg[3])};
-  const f32x4 value = e / (kPi * m * m * c2 * c2);
-  return c2 <= 0.0f ? splat(0.0f) : value;
+  const f32x4 value = e * std::numbers::inv_pi_v<float> / (r2 * c2 * c2);
+  return cos_h <= 0.0f ? splat(0.0f) : value;
 }
-inline f32x4 beckmann_g1(f32x4 cos_theta, float m) {
-  const f32x4 c = clamp(cos_theta, 1e-6f, 1.0f);
-  const f32x4 a = c / (m * simd::sqrt(max(splat(1e-12f), 1.0f - c * c)));
+inline f32x4 beckmann_smith_g1(float m, f32x4 cos_theta) {
+  const f32x4 tan_theta = simd::sqrt(max(splat(0.0f), 1.0f - cos_theta * cos_theta)) / cos_theta;
+  const f32x4 a = 1.0f / (m * tan_theta);
   const f32x4 value = (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
-  return a >= 1.6f ? splat(1.0f) : value;
+  return cos_theta <= 0.0f ? splat(0.0f) : (tan_theta == 0.0f) | (a >= 1.6f) ? splat(1.0f) : value;
 }
 
-// max(r, g, b) ≥ threshold, as the tracer's visible() asks it of a colour.
+// max(r, g, b) ≥ threshold, as CoatSlab::shade's visible() asks it of a colour.
 inline i32x4 at_least(const Vec3& c, float threshold) {
   const f32x4 t = splat(threshold);
   return (c.x >= t) | (c.y >= t) | (c.z >= t);

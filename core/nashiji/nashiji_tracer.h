@@ -2,23 +2,25 @@
 // the coat laid over it as a locally flat shell (surface_chart.h) — under a clear coat in which every flake is
 // explicit, seen through the coat's refracting top surface, so that each eye sees each flake where it really
 // lies: at depth d below the surface it appears at ≈ d/n (the refraction's apparent depth), not on the surface
-// as every surface glint model draws it. Rendered mono or as a stereo pair.
+// as every surface glint model draws it. Rendered one view at a time: stereo.h makes the two eyes' views.
 //
-// Per primary ray:
+// Per primary ray the tracer finds where the ray meets the coat's top surface, and the coat slab
+// (coat_slab.h) works out the light's path through the coat from there:
 //  1. The top surface (z = coat thickness in the slab frame): Fresnel (exact, unpolarised, index n of the top
 //     varnish) splits the light; the coat's glossy reflection of the lights is added (the clear coat of
 //     core/brdf/clear_coat.h), and the ray refracts into the coat.
 //  2. Inside, the refracted ray walks the flake field (flake_field.h) down to the ground. A flake is a metal
-//     mirror with a slight roughness: Beckmann of RMS slope flake_roughness about the flake's normal with the
-//     alloy's Schlick Fresnel (gold, silver, electrum). The urushi ground (z = 0) is Lambertian of the coat's ground
-//     colour — or, where the panel's makie motif lies, the motif's metal.
+//     mirror with a slight roughness (optics.h: Beckmann about the flake's normal with the alloy's Schlick
+//     Fresnel). The urushi ground (z = 0) is Lambertian of the coat's ground colour — or, where the panel's
+//     makie motif lies, the motif's metal.
 //  3. Each light reaches a point inside along its refracted direction, through the top (transmittance 1 − F),
-//     unless a flake above is in the way (shadow rays in the field: the flakes shadow each other and the
-//     ground), and is absorbed on the way by each layer it crosses (Beer–Lambert, per RGB, σ of the layer, the
-//     path's length inside the layer), as is the light on its way up to the viewer.
-//  4. Radiometry across the surface: a collimated light of irradiance E (normal to the beam) enters as
-//     T·E·cos θ/cos θ' (the beam narrows), radiance leaving the coat is T/n² of the radiance inside (Veach
-//     1997, §5.2): a Lambertian ground under a clear coat looks darker by about 1/n², as real coated lacquer.
+//     unless a flake above is in the way (shadow rays in the field), and is absorbed on the way by each layer
+//     it crosses (Beer–Lambert, §5), as is the light on its way up to the viewer.
+//  4. Radiance leaving the coat is T/n² of the radiance inside (Veach 1997, §5.2): a Lambertian ground under a
+//     clear coat looks darker by about 1/n², as real coated lacquer.
+// The flat panel's rays are found by one plane and shaded four at a time (CoatSlab::shade_lanes, the bits of
+// one at a time); the picture is made in tiles on the pool (core/raytrace/tiles.h), each pixel's samples summed
+// in their order, so that any thread count gives the same bits.
 // A curved piece's primary ray finds its top surface in a BVH (core/raytrace), and at the hit the coat is the flat
 // slab of the tangent plane: the same steps 1–4 run there, in the frame of the interpolated shading normal, the
 // flakes found in the chart's field through its local Jacobian (surface_chart.h); the lights are those the point
@@ -72,7 +74,8 @@ struct NashijiSurface {
   BrdfPtr motif_metal;
 };
 
-// A curved piece's lights are made per hit, on the stack.
+// The most lights a tracer takes: a curved piece's are made per hit, in arrays this long on the stack. Every
+// way of setting lights (make, make_with_flakes, set_lights) refuses more, with an Error naming the limit.
 inline constexpr std::size_t kMaxNashijiLights = 16;
 
 struct NashijiOptions {
@@ -108,8 +111,9 @@ class NashijiTracer {
   ImageRgbaF render(const glm::mat4& view, const glm::mat4& projection, int width, int height, ThreadPool& pool,
                     const TileProgress& progress = {}) const;
 
-  // New lights (room space), e.g. turned with the piece: cheap, the flakes stay.
-  void set_lights(std::vector<TraceLight> lights);
+  // New lights (room space), e.g. turned with the piece: cheap, the flakes stay. More than kMaxNashijiLights
+  // is an Error, and the tracer keeps the lights it had.
+  Status set_lights(std::vector<TraceLight> lights);
 
   std::size_t flake_count() const;
   std::size_t memory_bytes() const;  // flakes and their index (and the pieces' BVH)
@@ -121,23 +125,5 @@ class NashijiTracer {
   explicit NashijiTracer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
-
-// Two eyes (paper Fig. 7): parallel cameras `interocular_m` apart along the view's x axis, each with an off-axis
-// frustum so that the plane at `convergence_m` in front of the cyclopean eye has zero disparity (a stereo
-// display's screen plane). Returns {view, projection} for the left eye, then the right.
-struct EyeView {
-  glm::mat4 view, projection;
-};
-struct StereoRig {
-  float interocular_m = 0.064f;
-  float convergence_m = 0.5f;
-};
-std::pair<EyeView, EyeView> stereo_views(const glm::mat4& view, float fov_y_deg, float aspect, float near,
-                                         float far, const StereoRig& rig);
-
-// Pictures of a pair: side by side (left | right for parallel viewing, right | left for cross-eyed), and the
-// red–cyan anaglyph (Dubois' least-squares matrices for red–cyan glasses, in linear light).
-ImageRgba8 side_by_side(const ImageRgba8& left, const ImageRgba8& right, bool cross_eyed);
-ImageRgba8 anaglyph(const ImageRgba8& left, const ImageRgba8& right);
 
 }  // namespace urushi
