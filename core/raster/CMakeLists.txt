@@ -1,3 +1,4 @@
 urushi_module(raster
-  SOURCES camera.cpp framebuffer.cpp rasterizer.cpp sampler.cpp setup.cpp texture.cpp vertex_stage.cpp
+  SOURCES bins.cpp blend.cpp camera.cpp coverage.cpp fragment.cpp framebuffer.cpp rasterizer.cpp sampler.cpp
+          setup.cpp texture.cpp tiles.cpp vertex_stage.cpp
   DEPENDS urushi::base urushi::image urushi::geometry glm::glm)

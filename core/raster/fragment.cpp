@@ -1,0 +1,157 @@
+#include "core/raster/fragment.h"
+
+#include <atomic>
+#include <cstring>
+
+#include "core/raster/rasterizer.h"
+
+namespace urushi {
+namespace {
+
+std::atomic<bool> wide_vectors_allowed{true};
+
+}  // namespace
+
+void allow_wide_vectors(bool allowed) { wide_vectors_allowed.store(allowed, std::memory_order_relaxed); }
+
+namespace raster {
+namespace {
+
+#if defined(__x86_64__)
+// Whether this draw takes the AVX2 copies: the processor has AVX2 and wide vectors are allowed.
+bool use_avx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2 && wide_vectors_allowed.load(std::memory_order_relaxed);
+}
+#else
+bool use_avx2() { return false; }
+#endif
+
+#if defined(__x86_64__)
+std::size_t shade_visible_avx2(const FragmentProgram&, const Chunk*, const std::uint32_t*, int, int, int, int, int,
+                               int, Framebuffer&);
+#endif
+
+// Phase 2 of a tile drawn with blending off: every quad of the dirty rectangle is shaded once per triangle
+// visible in it (its ids from phase 1), and written. Returns the pixels shaded. Inlined into a baseline and an
+// AVX2 copy (FragmentProgram::shade_visible picks one at run time): the fragment stage's plane arithmetic gains
+// most from VEX's broadcasts and three-operand forms; lane for lane the same operations (AVX2 implies no FMA),
+// so the same bits.
+[[gnu::always_inline]] inline std::size_t shade_visible_body(const FragmentProgram& program, const Chunk* chunks,
+                                                             const std::uint32_t* ids, int tx0, int ty0,
+                                                             int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
+                                                             Framebuffer& fb) {
+  std::size_t shaded_here = 0;
+  // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
+  static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
+    const std::uint32_t* row0 = ids + static_cast<std::size_t>(qy - ty0) * kTileSize;
+    const std::uint32_t* row1 = row0 + kTileSize;
+    for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
+      const int i = qx - tx0;
+      const std::uint32_t id[4] = {row0[i], row0[i + 1], row1[i], row1[i + 1]};
+      // Setup wrote the attributes long before: ask for those of the triangles two quads on.
+      if (i + 5 < kTileSize) {
+        for (const std::uint32_t ahead : {row0[i + 4], row1[i + 5]})
+          if (ahead != kNoTriangle) prefetch(chunks[ahead >> 16].triangles.attributes(ahead & 0xFFFFu).data, 2);
+      }
+      // Most quads inside a surface belong to one triangle: then there is one group of four.
+      const bool whole = id[0] == id[1] && id[0] == id[2] && id[0] == id[3];
+      if (whole && id[0] == kNoTriangle) continue;
+      unsigned done = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (id[k] == kNoTriangle || (done & (1u << k))) continue;
+        unsigned mask = 0xFu;
+        if (!whole) {
+          mask = 1u << k;
+          for (int j = k + 1; j < 4; ++j)
+            if (id[j] == id[k]) mask |= 1u << j;
+        }
+        done |= mask;
+        const TriangleAttributes attr = chunks[id[k] >> 16].triangles.attributes(id[k] & 0xFFFFu);
+        if (program.eight_bit) {
+          const simd::u32x4 packed = shade_quad8(program, attr, qx, qy, mask);
+          if (mask == 0xFu) {
+            std::memcpy(fb.colour8_row(qy) + qx, &packed, 8);
+            std::memcpy(fb.colour8_row(qy + 1) + qx, reinterpret_cast<const char*>(&packed) + 8, 8);
+          } else {
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+          }
+        } else {
+          QuadColour colour;
+          shade_quad(program, attr, qx, qy, mask, colour);
+          if (fb.format() == Framebuffer::Format::kRgba8) {
+            const simd::u32x4 packed = pack8(colour);
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+          } else {
+            f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
+            simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+            for (int j = 0; j < 4; ++j)
+              if (mask & (1u << j))
+                std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
+          }
+        }
+        shaded_here += kLanes[mask];
+      }
+    }
+  }
+  return shaded_here;
+}
+
+}  // namespace
+
+std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids, int tx0,
+                          int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
+  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+}
+
+#if defined(__x86_64__)
+namespace {
+
+[[gnu::target("avx2")]] std::size_t shade_visible_avx2(const FragmentProgram& program, const Chunk* chunks,
+                                                       const std::uint32_t* ids, int tx0, int ty0, int dirty_x0,
+                                                       int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
+  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+}
+
+}  // namespace
+#endif
+
+FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format target)
+    : layout(state), cover(select_cover(state, use_avx2())), clamp_fragments(target == Framebuffer::Format::kRgba8) {
+  bool taken = false;  // the previous unit is sampled with the one before it
+  const bool wide = wide_vectors_allowed.load(std::memory_order_relaxed);
+  for (int k = 0; k < layout.unit_count; ++k) {
+    const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
+    units[k] = {unit.texture,
+                sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                nullptr,
+                unit.env,
+                layout.coordinate_plane[k]};
+    // Two units reading the same coordinates with the same addressing find the same texels and weights:
+    // sample them together (the kiosk's metal and coat sphere maps).
+    const bool pairs = k > 0 && !taken && units[k - 1].plane == units[k].plane;
+    taken = false;
+    if (pairs) {
+      const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
+      if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
+        units[k - 1].sample_pair = sampling::select_pair_sampler(
+            *previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide);
+      taken = units[k - 1].sample_pair != nullptr;
+    }
+  }
+#if defined(__x86_64__)
+  if (use_avx2()) shade_visible = &shade_visible_avx2;
+#endif
+  // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
+  // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
+  eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
+              layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
+              (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
+}
+
+}  // namespace raster
+}  // namespace urushi
