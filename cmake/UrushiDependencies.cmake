@@ -5,7 +5,7 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(glm REQUIRED CONFIG)
-find_package(hwy REQUIRED CONFIG)
+find_package(hwy REQUIRED CONFIG)  # the SIMD kernels compiled per instruction set, and their dispatch
 find_package(nlohmann_json 3 REQUIRED CONFIG)  # bracket sidecars, exhibit files
 
 if(URUSHI_BUILD_TESTS)

@@ -1,3 +1,4 @@
 urushi_module(base
-  SOURCES atomic_file.cpp thread_pool.cpp
-  DEPENDS Threads::Threads)
+  SOURCES atomic_file.cpp simd_targets.cpp thread_pool.cpp
+  DEPENDS Threads::Threads
+  PRIVATE_DEPENDS hwy::hwy)

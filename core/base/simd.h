@@ -1,9 +1,10 @@
 // Four-lane vectors, the one home of urushi's vector types: a 2×2 quad of the fragment stage, four boxes of the
 // BVH, three table axes, four flakes or rays. 128-bit SIMD is part of every target urushi runs on (SSE2 is
 // baseline x86-64, NEON is baseline ARM64), so these GCC/Clang vector types need no runtime dispatch and no
-// -march flag: the same binary is fast on any kiosk. The few operations the vector extensions cannot express
-// with the rounding GL needs (float → int, round half to even) use the baseline instruction of each
-// architecture, with a scalar fallback for anything else.
+// -march flag: the same binary is fast on any kiosk. Kernels that gain from later instruction sets compile
+// this same code once per target instead (simd_targets.h), where it takes their encodings. The few operations
+// the vector extensions cannot express with the rounding GL needs (float → int, round half to even) use the
+// baseline instruction of each architecture, with a scalar fallback for anything else.
 #pragma once
 
 #include <cmath>

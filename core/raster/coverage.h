@@ -1,8 +1,8 @@
 // Coverage: which pixels of a tile a triangle covers, with setup's integer edge functions (setup.h), and the
-// depth test. Two walks share the tie rule: the deferred pass's first phase (cover(), selected per depth state
-// by select_cover) tests the edges several pixels at a time and leaves per pixel the id of the triangle whose
-// fragment last passed the depth test; row_spans finds each row's exact span for the blended Gouraud rows
-// (blend.h), whose triangles are long and thin.
+// depth test. Two walks share the tie rule. The deferred pass's first phase (cover() in coverage.cpp, selected
+// per depth state and instruction set by select_cover) tests the edges a vector of pixels at a time and leaves
+// per pixel the id of the triangle whose fragment last passed the depth test; row_spans finds each row's exact
+// span for the blended Gouraud rows (blend.h), whose triangles are long and thin.
 #pragma once
 
 #include <algorithm>
@@ -130,7 +130,7 @@ std::size_t for_each(const TriangleCoverage& tri, int x0, int y0, int x1, int y1
 using CoverFn = void (*)(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
                          int tile_x1, Framebuffer& fb, std::uint32_t* ids, std::uint32_t id);
 
-// The coverage pass for the draw's depth state; with `avx2`, its eight-lane copy.
-CoverFn select_cover(const DrawState& state, bool avx2);
+// The coverage pass for the draw's depth state, compiled for the dispatched target (core/base/simd_targets.h).
+CoverFn select_cover(const DrawState& state);
 
 }  // namespace urushi::raster

@@ -1,46 +1,23 @@
 #include "core/raster/fragment.h"
 
-#include <atomic>
 #include <cstring>
 
-#include "core/raster/rasterizer.h"
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "core/raster/fragment.cpp"
+#include <hwy/foreach_target.h>  // before highway.h
+#include <hwy/highway.h>
 
-namespace urushi {
+HWY_BEFORE_NAMESPACE();
+namespace urushi::raster {
+namespace HWY_NAMESPACE {
 namespace {
-
-std::atomic<bool> wide_vectors_allowed{true};
-
-}  // namespace
-
-void allow_wide_vectors(bool allowed) { wide_vectors_allowed.store(allowed, std::memory_order_relaxed); }
-
-namespace raster {
-namespace {
-
-#if defined(__x86_64__)
-// Whether this draw takes the AVX2 copies: the processor has AVX2 and wide vectors are allowed.
-bool use_avx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2 && wide_vectors_allowed.load(std::memory_order_relaxed);
-}
-#else
-bool use_avx2() { return false; }
-#endif
-
-#if defined(__x86_64__)
-std::size_t shade_visible_avx2(const FragmentProgram&, const Chunk*, const std::uint32_t*, int, int, int, int, int,
-                               int, Framebuffer&);
-#endif
 
 // Phase 2 of a tile drawn with blending off: every quad of the dirty rectangle is shaded once per triangle
-// visible in it (its ids from phase 1), and written. Returns the pixels shaded. Inlined into a baseline and an
-// AVX2 copy (FragmentProgram::shade_visible picks one at run time): the fragment stage's plane arithmetic gains
-// most from VEX's broadcasts and three-operand forms; lane for lane the same operations (AVX2 implies no FMA),
-// so the same bits.
-[[gnu::always_inline]] inline std::size_t shade_visible_body(const FragmentProgram& program, const Chunk* chunks,
-                                                             const std::uint32_t* ids, int tx0, int ty0,
-                                                             int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
-                                                             Framebuffer& fb) {
+// visible in it (its ids from phase 1), and written. Returns the pixels shaded. Compiled once per target
+// (core/base/simd_targets.h): shade_quad's 4-lane plane arithmetic gains most from VEX's broadcasts and
+// three-operand forms, and it is lane for lane the same operations on every target, so the same bits.
+std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids, int tx0,
+                          int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
   std::size_t shaded_here = 0;
   // Slots outside the tile's part of the picture keep kNoTriangle, so quads need no bounds checks.
   static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
@@ -102,32 +79,25 @@ std::size_t shade_visible_avx2(const FragmentProgram&, const Chunk*, const std::
 
 }  // namespace
 
-std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids, int tx0,
-                          int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
-  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
-}
+ShadeVisibleFn SelectShadeVisible() { return &shade_visible; }
 
-#if defined(__x86_64__)
-namespace {
+}  // namespace HWY_NAMESPACE
+}  // namespace urushi::raster
+HWY_AFTER_NAMESPACE();
 
-[[gnu::target("avx2")]] std::size_t shade_visible_avx2(const FragmentProgram& program, const Chunk* chunks,
-                                                       const std::uint32_t* ids, int tx0, int ty0, int dirty_x0,
-                                                       int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb) {
-  return shade_visible_body(program, chunks, ids, tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
-}
+#if HWY_ONCE
+namespace urushi::raster {
 
-}  // namespace
-#endif
+HWY_EXPORT(SelectShadeVisible);
 
 FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format target)
-    : layout(state), cover(select_cover(state, use_avx2())), clamp_fragments(target == Framebuffer::Format::kRgba8) {
+    : layout(state), cover(select_cover(state)), clamp_fragments(target == Framebuffer::Format::kRgba8) {
   bool taken = false;  // the previous unit is sampled with the one before it
-  const bool wide = wide_vectors_allowed.load(std::memory_order_relaxed);
   for (int k = 0; k < layout.unit_count; ++k) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
     units[k] = {unit.texture,
-                sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
-                sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide),
+                sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
                 nullptr,
                 unit.env,
                 layout.coordinate_plane[k]};
@@ -139,13 +109,11 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
       const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
       if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
         units[k - 1].sample_pair = sampling::select_pair_sampler(
-            *previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t, wide);
+            *previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
       taken = units[k - 1].sample_pair != nullptr;
     }
   }
-#if defined(__x86_64__)
-  if (use_avx2()) shade_visible = &shade_visible_avx2;
-#endif
+  shade_visible = HWY_DYNAMIC_DISPATCH(SelectShadeVisible)();
   // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
   // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
   eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
@@ -153,5 +121,5 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
               (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
 }
 
-}  // namespace raster
-}  // namespace urushi
+}  // namespace urushi::raster
+#endif

@@ -33,10 +33,6 @@ using ShadeVisibleFn = std::size_t (*)(const FragmentProgram& program, const Chu
                                        int tx0, int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
                                        Framebuffer& fb);
 
-// Phase 2 of a tile drawn with blending off: see fragment.cpp.
-std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* ids, int tx0,
-                          int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb);
-
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target);
@@ -46,7 +42,7 @@ struct FragmentProgram {
   bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
   bool clamp_fragments;    // the texture environment clamps (FIXED_ONLY: 8-bit targets)
   bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
-  ShadeVisibleFn shade_visible = &raster::shade_visible;  // the deferred pass (raster_tile's phase 2)
+  ShadeVisibleFn shade_visible;  // the deferred pass's second phase (fragment.cpp), for the dispatched target
 };
 
 using simd::f32x4;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/base/simd_targets.h"
 #include "core/raster/bins.h"
 #include "core/raster/fragment.h"
 #include "core/raster/setup.h"
@@ -29,6 +30,8 @@ struct Rasterizer::Impl {
   std::vector<std::size_t> shaded;                   // per worker
   Statistics statistics;
 };
+
+void allow_wide_vectors(bool allowed) { simd::allow_wide_vectors(allowed); }
 
 Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {}
 Rasterizer::~Rasterizer() = default;

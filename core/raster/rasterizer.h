@@ -28,8 +28,9 @@ namespace urushi {
 
 inline constexpr int kTileSize = 64;
 
-// Whether draws may use the processor's wider vectors where it has them (AVX2 on x86-64, found at run time): on
-// by default; the pictures are the same bits either way, which the tests check by turning it off.
+// Whether draws may use the instruction sets beyond the baseline where the processor has them (SSSE3 to AVX-512
+// on x86-64, SVE on ARM64; core/base/simd_targets.h): on by default; the pictures are the same bits either way,
+// which the tests check target by target.
 void allow_wide_vectors(bool allowed);
 
 class Rasterizer {

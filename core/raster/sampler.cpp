@@ -4,7 +4,14 @@
 #include <cmath>
 #include <cstring>
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "core/raster/sampler.cpp"
+#include <hwy/foreach_target.h>  // before highway.h
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
 namespace urushi::sampling {
+namespace HWY_NAMESPACE {
 namespace {
 
 using simd::u32x4;
@@ -213,8 +220,11 @@ template <Wrap ws, Wrap wt>
   b = {pb[0], pb[1], pb[2], pb[3]};
 }
 
-// The samplers as the baseline build compiles them (SSE2 on x86-64, NEON on ARM64)…
-struct Baseline {
+// The samplers, compiled once per target (core/base/simd_targets.h): three-operand VEX forms, a 32-bit lane
+// multiply for the row offsets and in-register lane extraction where the target has them, but the same integer
+// and float operations in the same order (nothing is contracted into a multiply-add), so the same bits, which
+// Determinism.WideVectorsGiveTheSamePicture checks.
+struct Kernels {
   template <Filter f, Wrap ws, Wrap wt>
   static void quad8(const Texture& t, const QuadCoords& q, unsigned mask, u32x4& out) {
     sample_quad8<f, ws, wt>(t, q, mask, out);
@@ -228,40 +238,6 @@ struct Baseline {
     sample_pair_bilinear<ws, wt>(ta, tb, q, a, b);
   }
 };
-
-#if defined(__x86_64__)
-// …and the same source compiled for AVX2, chosen at run time where the processor has it: three-operand VEX
-// forms, a 32-bit lane multiply for the row offsets, in-register lane extraction. The same integer and float
-// operations in the same order (AVX2 implies no FMA, and nothing is contracted): the same bits, which
-// Determinism.WideVectorsGiveTheSamePicture checks.
-struct Avx2 {
-  template <Filter f, Wrap ws, Wrap wt>
-  [[gnu::target("avx2")]] static void quad8(const Texture& t, const QuadCoords& q, unsigned mask,
-                                            u32x4& out) {
-    sample_quad8<f, ws, wt>(t, q, mask, out);
-  }
-  template <Filter f, Wrap ws, Wrap wt, Texture::Format format>
-  [[gnu::target("avx2")]] static void quad(const Texture& t, const QuadCoords& q, unsigned mask,
-                                           QuadTexels& out) {
-    sample_quad<f, ws, wt, format>(t, q, mask, out);
-  }
-  template <Wrap ws, Wrap wt>
-  [[gnu::target("avx2")]] static void pair(const Texture& ta, const Texture& tb, const QuadCoords& q,
-                                           QuadTexels& a, QuadTexels& b) {
-    sample_pair_bilinear<ws, wt>(ta, tb, q, a, b);
-  }
-};
-
-bool use_avx2(bool allow_wide) {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return allow_wide && avx2;
-}
-#else
-using Avx2 = Baseline;
-bool use_avx2(bool) {
-  return false;
-}
-#endif
 
 template <class Family, Filter f>
 SampleQuad8Fn by_wrap8(Wrap ws, Wrap wt) {
@@ -325,6 +301,25 @@ SamplePairFn pair_sampler(Wrap wrap_s, Wrap wrap_t) {
 
 }  // namespace
 
+SampleQuad8Fn SelectSampler8(Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  return sampler8<Kernels>(filter, wrap_s, wrap_t);
+}
+SampleQuadFn SelectSampler(Texture::Format format, Filter filter, Wrap wrap_s, Wrap wrap_t) {
+  return sampler<Kernels>(format, filter, wrap_s, wrap_t);
+}
+SamplePairFn SelectPairSampler(Wrap wrap_s, Wrap wrap_t) { return pair_sampler<Kernels>(wrap_s, wrap_t); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace urushi::sampling
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace urushi::sampling {
+
+HWY_EXPORT(SelectSampler8);
+HWY_EXPORT(SelectSampler);
+HWY_EXPORT(SelectPairSampler);
+
 float level_of_detail(const QuadCoords& q, int width, int height) {
   float dsx = (q.s[kQuadRight] - q.s[kQuadRef]) * static_cast<float>(width);
   float dtx = (q.t[kQuadRight] - q.t[kQuadRef]) * static_cast<float>(height);
@@ -339,30 +334,26 @@ float level_of_detail(const QuadCoords& q, int width, int height) {
   return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
 }
 
-SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                              bool allow_wide) {
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   if (texture.format() != Texture::Format::kRgba8) return nullptr;
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
-  return use_avx2(allow_wide) ? sampler8<Avx2>(filter, wrap_s, wrap_t)
-                              : sampler8<Baseline>(filter, wrap_s, wrap_t);
+  return HWY_DYNAMIC_DISPATCH(SelectSampler8)(filter, wrap_s, wrap_t);
 }
 
-SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                                 bool allow_wide) {
+SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   const bool linear = filter == Filter::kLinear || (filter == Filter::kLinearMipmapLinear && a.level_count() == 1 &&
                                                     b.level_count() == 1);
   if (!linear || a.format() != Texture::Format::kRgbaF || b.format() != Texture::Format::kRgbaF ||
       a.width() != b.width() || a.height() != b.height())
     return nullptr;
-  return use_avx2(allow_wide) ? pair_sampler<Avx2>(wrap_s, wrap_t) : pair_sampler<Baseline>(wrap_s, wrap_t);
+  return HWY_DYNAMIC_DISPATCH(SelectPairSampler)(wrap_s, wrap_t);
 }
 
-SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                            bool allow_wide) {
+SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   // Without a mip chain, trilinear filtering is bilinear (GL would call the texture incomplete; we are kinder).
   if (filter == Filter::kLinearMipmapLinear && texture.level_count() == 1) filter = Filter::kLinear;
-  return use_avx2(allow_wide) ? sampler<Avx2>(texture.format(), filter, wrap_s, wrap_t)
-                              : sampler<Baseline>(texture.format(), filter, wrap_s, wrap_t);
+  return HWY_DYNAMIC_DISPATCH(SelectSampler)(texture.format(), filter, wrap_s, wrap_t);
 }
 
 }  // namespace urushi::sampling
+#endif

@@ -62,23 +62,19 @@ inline std::uint32_t lerp8(std::uint32_t c0, std::uint32_t c1, std::uint32_t w) 
 // Samples the lanes of `mask` (bit k = lane k); other lanes of `out` are unspecified.
 using SampleQuadFn = void (*)(const Texture&, const QuadCoords&, unsigned mask, QuadTexels& out);
 
-// The specialised sampler for a unit's texture format, filter and wrap modes.
-// With `allow_wide`, on x86-64 processors that have AVX2, the same code compiled for AVX2 (the same bits; see
-// sampler.cpp); the other selectors below take it too.
-SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                            bool allow_wide = false);
+// The specialised sampler for a unit's texture format, filter and wrap modes, compiled for the dispatched
+// target (core/base/simd_targets.h; the same bits on every target), as are the other selectors' samplers.
+SampleQuadFn select_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
 // Two float textures of the same size sampled at the same coordinates with the same filter and wrap modes
 // share their texel offsets and weights: both at once, every lane (as the float samplers do anyway). nullptr
 // where that does not apply (other formats or sizes, mipmaps).
 using SamplePairFn = void (*)(const Texture&, const Texture&, const QuadCoords&, QuadTexels& a, QuadTexels& b);
-SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                                 bool allow_wide = false);
+SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
 // For RGBA8 textures, the same sampler returning the lanes' texels packed (no float conversion), for
 // texture environments that stay in 8 bits; nullptr for float textures.
 using SampleQuad8Fn = void (*)(const Texture&, const QuadCoords&, unsigned mask, simd::u32x4& out);
-SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t,
-                              bool allow_wide = false);
+SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
 }  // namespace urushi::sampling

@@ -113,8 +113,8 @@ void emit_window(const WindowVertex* const w[3], const SetupTarget& target, cons
     tri.b[e] = eb;
     edge_c[e] = inclusive ? c : c - 1;
   }
-  // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the seven pixels an
-  // eight-lane vector may overshoot it by) is below (|a| + |b|)·1031 < 2^30.
+  // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the 63 pixels a
+  // vector of up to 64 lanes, SVE's widest, may overshoot it by) is below (|a| + |b|)·1087 < 2^30.
   constexpr std::int32_t kSmallExtent = 1024 * kSubpixelOne;
   const bool small = max_x - min_x < kSmallExtent && max_y - min_y < kSmallExtent;
   for (int e = 0; e < 3; ++e) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 
+#include "core/base/simd_targets.h"
 #include "core/demo/demo_assets.h"
 #include "kiosk/urushi/render_job.h"
 
@@ -330,9 +331,10 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
 
-// The coverage pass and the samplers in AVX2 (where the processor has it) and in the baseline four lanes give
-// the same bits: every filter, lit and unlit (the float and the 8-bit pipelines), into 8-bit and float
-// targets, and two float sphere maps sampled together as the kiosk's metal and coat are.
+// The coverage pass, the deferred fragment pass and the samplers give the same bits on every instruction set
+// they are compiled for that this processor supports (SSSE3 to AVX-512 here, say) as on the baseline: every
+// filter, lit and unlit (the float and the 8-bit pipelines), into 8-bit and float targets, and two float sphere
+// maps sampled together as the kiosk's metal and coat are.
 TEST(Determinism, WideVectorsGiveTheSamePicture) {
   for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
     for (bool light : {false, true}) {
@@ -365,15 +367,21 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
             cli::render_scene(rasterizer, scene, fb);
             return fb.to_image_f();
           };
-          const ImageRgbaF wide = render();
           allow_wide_vectors(false);
+          ASSERT_EQ(simd::dispatched_target(), simd::baseline_target());
           const ImageRgbaF baseline = render();
           allow_wide_vectors(true);
-          ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
-          EXPECT_TRUE(
-              std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
-              << "filter " << static_cast<int>(filter) << ", light " << light << ", float maps " << float_maps
-              << ", float target " << (format == Framebuffer::Format::kRgbaF);
+          for (const std::int64_t target : simd::available_targets()) {
+            simd::force_target(target);
+            ASSERT_EQ(simd::dispatched_target(), target) << simd::target_name(target);
+            const ImageRgbaF wide = render();
+            ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
+            EXPECT_TRUE(
+                std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
+                << simd::target_name(target) << ": filter " << static_cast<int>(filter) << ", light " << light
+                << ", float maps " << float_maps << ", float target " << (format == Framebuffer::Format::kRgbaF);
+          }
+          simd::force_target(0);
         }
       }
     }

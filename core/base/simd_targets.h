@@ -1,0 +1,38 @@
+// The instruction sets urushi's kernels are compiled for, and the one run-time choice among them. A kernel file
+// (core/raster's coverage, fragment and sampler kernels) is compiled once per target by Highway's
+// foreach_target.h — SSSE3, SSE4, AVX2 and AVX-512 on x86-64, NEON and SVE on ARM64, and a baseline that every
+// processor runs — and Highway's dynamic dispatch picks the best target the processor supports, from one
+// CPU-feature check (hwy::SupportedTargets). On x86-64 the baseline is Highway's SCALAR target (its EMU128 is
+// marked broken before GCC 12.3): code written with Highway's ops takes one lane there, while code on simd.h's
+// 4-lane types is plain SSE2 as in the rest of the binary. Every target gives the same bits: the kernels are
+// the same integer and float operations in the same order, and no multiply-add is fused (-ffp-contract=off,
+// and no kernel calls MulAdd), which Determinism.WideVectorsGiveTheSamePicture checks target by target.
+//
+// The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2), caps dispatch at that target for
+// the whole run: to measure what a wider one gains, or to keep a processor that throttles off AVX-512.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace urushi::simd {
+
+// The targets compiled in and supported by this processor, best last, as Highway's target bits.
+std::vector<std::int64_t> available_targets();
+
+// The bit of the baseline target, which every processor the binary runs on supports.
+std::int64_t baseline_target();
+
+// Highway's name of a target ("AVX2", "EMU128", …).
+const char* target_name(std::int64_t target);
+
+// The target the kernels dispatch to now.
+std::int64_t dispatched_target();
+
+// Restricts dispatch to one target (0: the best supported again); for tests and benchmarks, between draws.
+void force_target(std::int64_t target);
+
+// Whether kernels may take targets beyond the baseline (on by default); off is force_target(baseline).
+void allow_wide_vectors(bool allowed);
+
+}  // namespace urushi::simd
