@@ -16,6 +16,12 @@ namespace {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+constexpr bool kMaskedStores = true;  // vpmaskmovd and AVX-512's masked moves neither load nor fault
+#else
+constexpr bool kMaskedStores = false;
+#endif
+
 // Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
 template <DepthFunc func, bool test, bool write>
 void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
@@ -44,8 +50,9 @@ void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int
 // and the kiosk's triangles are a few pixels wide, so most rows take one step), with the edges in 32-bit
 // integers (see TriangleCoverage) and the depth in float: per lane the same operations on every target, so the
 // same bits. Specialised per depth state, so that the inner loop carries no state. `tile_x1` bounds the vector
-// stores: pixels right of the tile belong to another thread, so a step that would cross the tile's edge is
-// finished lane by lane (a masked store is a load and a store on some targets).
+// stores: pixels right of the tile belong to another thread, so a step that would cross the tile's edge stores
+// under a mask where the target's masked stores leave the other lanes untouched, and lane by lane elsewhere
+// (there a masked store is a load and a store, which would race with the neighbouring tile's thread).
 template <DepthFunc func, bool test, bool write>
 void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, int tile_x1,
            Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {
@@ -91,6 +98,15 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
         }
         if constexpr (write) hn::StoreU(hn::IfThenElse(pass, z, d), df, depth + i);
         hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), id_lanes, hn::LoadU(du, id_row + i)), du, id_row + i);
+      } else if constexpr (kMaskedStores) {
+        const auto in_tile = hn::FirstN(df, static_cast<std::size_t>(tile_x1 - x + 1));
+        auto pass = hn::And(hn::RebindMask(df, inside), in_tile);
+        if constexpr (test && func != DepthFunc::kAlways) {
+          const auto d = hn::MaskedLoad(in_tile, df, depth + i);
+          pass = hn::And(pass, func == DepthFunc::kLess ? hn::Lt(z, d) : hn::Le(z, d));
+        }
+        if constexpr (write) hn::BlendedStore(z, pass, df, depth + i);
+        hn::BlendedStore(id_lanes, hn::RebindMask(du, pass), du, id_row + i);
       } else {
         constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int32_t);
         std::int32_t in[kMaxLanes];

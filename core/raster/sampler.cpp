@@ -59,7 +59,7 @@ struct BilinearTaps {
     const i32x4 lanes[6] = {row0 + x0, row0 + x1, row1 + x0, row1 + x1, qs & 255, qt & 255};
     std::memcpy(values, lanes, sizeof values);
   }
-  std::uint32_t filter(const std::uint32_t* texels, int k) const {
+  [[gnu::always_inline]] std::uint32_t filter(const std::uint32_t* texels, int k) const {
     return bilinear8(texels[values[0][k]], texels[values[1][k]], texels[values[2][k]], texels[values[3][k]],
                      static_cast<std::uint32_t>(values[4][k]), static_cast<std::uint32_t>(values[5][k]));
   }
@@ -319,20 +319,6 @@ namespace urushi::sampling {
 HWY_EXPORT(SelectSampler8);
 HWY_EXPORT(SelectSampler);
 HWY_EXPORT(SelectPairSampler);
-
-float level_of_detail(const QuadCoords& q, int width, int height) {
-  float dsx = (q.s[kQuadRight] - q.s[kQuadRef]) * static_cast<float>(width);
-  float dtx = (q.t[kQuadRight] - q.t[kQuadRef]) * static_cast<float>(height);
-  float dsy = (q.s[kQuadOther] - q.s[kQuadRef]) * static_cast<float>(width);
-  float dty = (q.t[kQuadOther] - q.t[kQuadRef]) * static_cast<float>(height);
-  float rho_x2 = dsx * dsx + dtx * dtx, rho_y2 = dsy * dsy + dty * dty;
-  float rho2 = rho_x2 > rho_y2 ? rho_x2 : rho_y2;
-  if (!(rho2 > 0.0f)) return -128.0f;  // zero or NaN derivatives: magnification
-  if (rho2 > 3.0e38f) rho2 = 3.0e38f;
-  std::int32_t bits;
-  std::memcpy(&bits, &rho2, sizeof bits);
-  return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
-}
 
 SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   if (texture.format() != Texture::Format::kRgba8) return nullptr;

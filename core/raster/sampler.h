@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "core/base/simd.h"
 #include "core/raster/state.h"
@@ -37,7 +38,20 @@ inline constexpr int kQuadRef = 2, kQuadRight = 3, kQuadOther = 0;
 
 // λ of FIXED_FUNCTION.md: ρ² = max(|d/dx|², |d/dy|²) in texels of level 0, λ = ½·flog2(ρ²) with llvmpipe's
 // piecewise-linear log2 read straight off the float's bits: flog2(m·2^e) = e + (m − 1).
-float level_of_detail(const QuadCoords& q, int width, int height);
+// Inlined into each target's samplers (a call costs as much as the arithmetic).
+[[gnu::always_inline]] inline float level_of_detail(const QuadCoords& q, int width, int height) {
+  float dsx = (q.s[kQuadRight] - q.s[kQuadRef]) * static_cast<float>(width);
+  float dtx = (q.t[kQuadRight] - q.t[kQuadRef]) * static_cast<float>(height);
+  float dsy = (q.s[kQuadOther] - q.s[kQuadRef]) * static_cast<float>(width);
+  float dty = (q.t[kQuadOther] - q.t[kQuadRef]) * static_cast<float>(height);
+  float rho_x2 = dsx * dsx + dtx * dtx, rho_y2 = dsy * dsy + dty * dty;
+  float rho2 = rho_x2 > rho_y2 ? rho_x2 : rho_y2;
+  if (!(rho2 > 0.0f)) return -128.0f;  // zero or NaN derivatives: magnification
+  if (rho2 > 3.0e38f) rho2 = 3.0e38f;
+  std::int32_t bits;
+  std::memcpy(&bits, &rho2, sizeof bits);
+  return 0.5f * (static_cast<float>(bits) * (1.0f / 8388608.0f) - 127.0f);
+}
 
 // Bilinear filter of the texels t00 t10 (row j0) and t01 t11 (row j0+1) with 8-bit weights a (towards i0+1)
 // and b (towards j0+1): lerp8(lerp8(t00, t10, a), lerp8(t01, t11, a), b) per channel.
