@@ -1,9 +1,14 @@
 // Google Benchmark of the rasterizer on the makie bowl (≈50k triangles, unculled, 1024² residual texture,
 // 256² sphere map), as `urushi render` draws it. The comparison with llvmpipe in the same run is
-// tools/llvmpipe/bench_llvmpipe.cpp; this one tracks urushi alone, per filter, size and thread count.
+// tools/llvmpipe/bench_llvmpipe.cpp; this one tracks urushi alone, per filter, size and thread count, and per
+// instruction set of the dispatched kernels.
 //   bench_raster --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <vector>
+
+#include "core/base/simd_targets.h"
 #include "kiosk/urushi/render_job.h"
 
 namespace urushi {
@@ -15,17 +20,17 @@ namespace {
   cli::render_scene(rasterizer, scene, framebuffer);
 }
 
-void BM_MakieBowl(benchmark::State& state) {
+void run_bowl(benchmark::State& state, int width, Filter filter, unsigned threads) {
   cli::RenderOptions options;
-  options.width = static_cast<int>(state.range(0));
+  options.width = width;
   options.height = options.width * 9 / 16;
-  options.filter = static_cast<Filter>(state.range(1));
+  options.filter = filter;
   cli::Scene scene;
   if (!cli::prepare_scene(options, scene)) {
     state.SkipWithError("cannot prepare the bowl scene");
     return;
   }
-  ThreadPool pool(static_cast<unsigned>(state.range(2)));
+  ThreadPool pool(threads);
   Rasterizer rasterizer(pool);
   Framebuffer framebuffer(scene.width, scene.height);
   // The first frame grows the rasterizer's buffers to their working size; every later one reuses them.
@@ -37,11 +42,34 @@ void BM_MakieBowl(benchmark::State& state) {
   state.counters["fragments"] = static_cast<double>(rasterizer.last_draw().fragments_shaded);
 }
 
+void BM_MakieBowl(benchmark::State& state) {
+  run_bowl(state, static_cast<int>(state.range(0)), static_cast<Filter>(state.range(1)),
+           static_cast<unsigned>(state.range(2)));
+}
+
 BENCHMARK(BM_MakieBowl)
     ->ArgNames({"width", "filter", "threads"})
     ->ArgsProduct({{1280, 1920}, {0, 1, 2}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The bowl at 1280×720, trilinear, on one thread, with the kernels dispatched to one instruction set: `target`
+// indexes core/base/simd_targets.h's available_targets() (the baseline first, the best last), so one run
+// compares the targets this processor supports, alternated with --benchmark_repetitions.
+void BM_MakieBowlByTarget(benchmark::State& state) {
+  const std::vector<std::int64_t> targets = simd::available_targets();
+  const auto k = static_cast<std::size_t>(state.range(0));
+  if (k >= targets.size()) {
+    state.SkipWithError("no such target on this processor");
+    return;
+  }
+  simd::force_target(targets[k]);
+  state.SetLabel(simd::target_name(targets[k]));
+  run_bowl(state, 1280, Filter::kLinearMipmapLinear, 1);
+  simd::force_target(0);
+}
+
+BENCHMARK(BM_MakieBowlByTarget)->ArgNames({"target"})->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace urushi

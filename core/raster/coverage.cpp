@@ -46,13 +46,14 @@ void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int
 
 // The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
 // `ids` (its slot for pixel (x0, y0); rows kTileSize apart) the triangle whose fragment last passed. A row's
-// pixels are tested as many at a time as the target's vectors hold 32-bit lanes (4 to 16 on x86-64; the bowl's
-// and the kiosk's triangles are a few pixels wide, so most rows take one step), with the edges in 32-bit
-// integers (see TriangleCoverage) and the depth in float: per lane the same operations on every target, so the
-// same bits. Specialised per depth state, so that the inner loop carries no state. `tile_x1` bounds the vector
-// stores: pixels right of the tile belong to another thread, so a step that would cross the tile's edge stores
-// under a mask where the target's masked stores leave the other lanes untouched, and lane by lane elsewhere
-// (there a masked store is a load and a store, which would race with the neighbouring tile's thread).
+// pixels are tested as many at a time as the target's vectors hold 32-bit lanes (4 to 16 on x86-64's vector
+// targets, one on the SCALAR baseline; the bowl's and the kiosk's triangles are a few pixels wide, so most rows
+// take one step), with the edges in 32-bit integers (see TriangleCoverage) and the depth in float: per lane the
+// same operations on every target, so the same bits. Specialised per depth state, so that the inner loop carries
+// no state. `tile_x1` bounds the vector stores: pixels right of the tile belong to another thread, so a step
+// that would cross the tile's edge stores under a mask where the target's masked stores leave the other lanes
+// untouched, and lane by lane elsewhere (there a masked store is a load and a store, which would race with the
+// neighbouring tile's thread).
 template <DepthFunc func, bool test, bool write>
 void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, int tile_x1,
            Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {

@@ -5,11 +5,14 @@
 // Tolerances are the conformance goals, counted over the pixels that either picture covers (the
 // background would otherwise inflate them): nearest, bilinear and flat scenes need ≥ 99.5 % of pixels within
 // 1/255 of llvmpipe, trilinear ones ≥ 99 % within 2/255. A failing scene leaves urushi's picture and a diff
-// (red: over the tolerance) in the build tree's test-output/raster-golden/.
+// (red: over the tolerance) in the build tree's test-output/raster-golden/. Every scene is also drawn with the
+// kernels dispatched to each instruction set this processor supports, which must give the same bits.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
+#include "core/base/simd_targets.h"
 #include "core/image/compare.h"
 #include "core/image/png.h"
 #include "core/raster/rasterizer.h"
@@ -45,6 +48,15 @@ void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.scene << "-" << c
 
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
+ImageRgba8 render(const SceneSetup& setup) {
+  ThreadPool pool(2);
+  Rasterizer rasterizer(pool);
+  Framebuffer fb(setup.width, setup.height);
+  rasterizer.clear(fb, setup.clear, 1.0f);
+  rasterizer.draw(setup.arrays(), setup.state, fb);
+  return opaque(fb.to_image());  // goldens are stored opaque
+}
+
 TEST_P(Golden, MatchesLlvmpipe) {
   const GoldenCase& c = GetParam();
   const auto scenes = conformance::conformance_scenes();
@@ -53,13 +65,15 @@ TEST_P(Golden, MatchesLlvmpipe) {
   SceneSetup setup;
   ASSERT_TRUE(scene->build(setup).ok());
   if (setup.textured()) setup.set_filter(c.filter);
-
-  ThreadPool pool(2);
-  Rasterizer rasterizer(pool);
-  Framebuffer fb(setup.width, setup.height);
-  rasterizer.clear(fb, setup.clear, 1.0f);
-  rasterizer.draw(setup.arrays(), setup.state, fb);
-  const ImageRgba8 picture = opaque(fb.to_image());  // goldens are stored opaque
+  const ImageRgba8 picture = render(setup);
+  for (const std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    const ImageRgba8 on_target = render(setup);
+    simd::force_target(0);
+    ASSERT_EQ(on_target.size(), picture.size());
+    EXPECT_EQ(std::memcmp(on_target.pixels().data(), picture.pixels().data(), picture.pixels().size_bytes()), 0)
+        << simd::target_name(target) << " differs from " << simd::target_name(simd::dispatched_target());
+  }
 
   const std::string name = c.scene + "-" + c.label;
   auto golden = read_png(std::filesystem::path(URUSHI_FIXTURES) / "raster" / "llvmpipe" / (name + ".png"));
