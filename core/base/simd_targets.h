@@ -8,8 +8,9 @@
 // the same integer and float operations in the same order, and no multiply-add is fused (-ffp-contract=off,
 // and no kernel calls MulAdd), which Determinism.WideVectorsGiveTheSamePicture checks target by target.
 //
-// The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2), caps dispatch at that target for
-// the whole run: to measure what a wider one gains, or to keep a processor that throttles off AVX-512.
+// The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2, any case), caps dispatch at that
+// target for the whole run: to measure what a wider one gains, or to keep a processor that throttles off
+// AVX-512. A name that is not a compiled target is ignored.
 #pragma once
 
 #include <cstdint>
