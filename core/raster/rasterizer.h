@@ -1,17 +1,20 @@
 // The fixed-function rasterizer: OpenGL 1.3's pipeline as llvmpipe computes it (FIXED_FUNCTION.md), on the CPU.
 //
-// How a draw runs:
-// 1. The vertex stage transforms, lights and texgens vertices in parallel ranges.
-// 2. Triangle setup (clipping, culling, fixed-point edges, attribute planes) runs in fixed chunks of triangles;
-//    each chunk bins its triangles into kTileSize² screen tiles, keeping submission order within a bin.
-// 3. Tiles are rasterized on the thread pool, each by one thread, reading the bins of every chunk in order. A
-//    tile's pixels depend only on its bins, so the picture is bit-identical whatever the thread count.
+// How a draw runs (this file's draw, in rasterizer.cpp, runs the three phases):
+// 1. The vertex stage (vertex_stage.h) transforms, lights and texgens vertices in parallel ranges.
+// 2. Triangle setup (setup.h: clipping, culling, fixed-point edges, attribute planes) runs in fixed chunks of
+//    triangles; each chunk bins its triangles into kTileSize² screen tiles (bins.h), keeping submission order
+//    within a bin.
+// 3. Tiles (tiles.h) are rasterized on the thread pool, each by one thread, reading the bins of every chunk in
+//    order. A tile's pixels depend only on its bins, so the picture is bit-identical whatever the thread count.
 // Within a tile, when blending is off the fragment stage is deferred: a first pass resolves coverage and the
-//    depth test into a per-pixel triangle index, and a second pass shades each visible pixel once. The result
-//    is exactly that of shading every fragment in order — with blending off, a pixel ends with the colour of
-//    the last fragment that passed its depth test — but hidden surfaces cost no texturing. With blending on,
-//    fragments are shaded and blended in submission order.
-// Textures are sampled per 2×2 pixel quad, so the level of detail comes from the quad's differences.
+//    depth test into a per-pixel triangle index (coverage.h), and a second pass shades each visible pixel once
+//    (fragment.h). The result is exactly that of shading every fragment in order — with blending off, a pixel
+//    ends with the colour of the last fragment that passed its depth test — but hidden surfaces cost no
+//    texturing. With blending on, fragments are shaded and blended in submission order (blend.h).
+// Textures are sampled per 2×2 pixel quad (sampler.h), so the level of detail comes from the quad's
+// differences. The coverage pass, the deferred fragment pass and the samplers are compiled once per instruction
+// set and dispatched at run time (core/base/simd_targets.h), with the same bits on every one.
 #pragma once
 
 #include <cstdint>
