@@ -1,3 +1,3 @@
 urushi_module(base
-  SOURCES atomic_file.cpp thread_pool.cpp
+  SOURCES atomic_file.cpp read_file.cpp thread_pool.cpp
   DEPENDS Threads::Threads)

@@ -53,17 +53,4 @@ Status write_file_atomically(const std::filesystem::path& path, std::span<const 
   return target.commit();
 }
 
-Result<std::vector<std::byte>> read_file(const std::filesystem::path& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return error_at(path.string(), std::string("cannot open: ") + std::strerror(errno));
-  std::vector<std::byte> bytes;
-  std::byte buffer[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.insert(bytes.end(), buffer, buffer + n);
-  bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed) return error_at(path.string(), "read error");
-  return bytes;
-}
-
 }  // namespace urushi

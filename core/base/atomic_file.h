@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "core/base/read_file.h"  // read_file, the other direction, for the files that include this header
 #include "core/base/result.h"
 
 namespace urushi {
@@ -32,8 +33,5 @@ class AtomicPath {
 
 // Writes bytes to `path` atomically (temporary file, flush, rename).
 Status write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes);
-
-// Reads a whole file; the error names the file.
-Result<std::vector<std::byte>> read_file(const std::filesystem::path& path);
 
 }  // namespace urushi

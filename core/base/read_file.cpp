@@ -1,0 +1,100 @@
+#include "core/base/read_file.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <system_error>
+
+namespace urushi {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CloseFile {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, CloseFile>;
+
+Result<File> open(const fs::path& path) {
+  File file(std::fopen(path.c_str(), "rb"));
+  if (!file) return error_at(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  return file;
+}
+
+// Why `path` is no input file, or an empty string when it names a regular file.
+std::string unreadable_reason(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found) return "no such file";
+  if (ec) return "cannot open: " + ec.message();
+  if (!fs::is_regular_file(status)) return "not a regular file";
+  return {};
+}
+
+std::string too_large(std::uintmax_t size, std::uintmax_t max_bytes, std::string_view what) {
+  return "too large for " + std::string(what) + " (" + std::to_string(size) + " bytes, at most " +
+         std::to_string(max_bytes) + ")";
+}
+
+// Appends to `out` until the end of the file or until more than `max_bytes` are held.
+template <class Bytes>
+Status read_all(std::FILE* file, const fs::path& path, std::uintmax_t max_bytes, Bytes& out) {
+  char buffer[1 << 16];
+  std::size_t n;
+  while (out.size() <= max_bytes && (n = std::fread(buffer, 1, sizeof buffer, file)) > 0) {
+    const auto* first = reinterpret_cast<const typename Bytes::value_type*>(buffer);
+    out.insert(out.end(), first, first + n);
+  }
+  if (std::ferror(file)) return error_at(path.string(), "read error");
+  return {};
+}
+
+template <class Bytes>
+Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::string_view what) {
+  const std::string where = path.string();
+  if (std::string reason = unreadable_reason(path); !reason.empty()) return error_at(where, reason);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return error_at(where, "cannot read its size");
+  if (size > max_bytes) return error_at(where, too_large(size, max_bytes, what));
+  Result<File> file = open(path);
+  if (!file) return file.error();
+  Bytes bytes;
+  bytes.reserve(static_cast<std::size_t>(size));
+  if (Status s = read_all(file->get(), path, max_bytes, bytes); !s) return s.error();
+  if (bytes.size() > max_bytes) return error_at(where, too_large(bytes.size(), max_bytes, what));
+  return bytes;
+}
+
+}  // namespace
+
+Result<std::string> read_input_text(const fs::path& path, std::uintmax_t max_bytes, std::string_view what) {
+  return read_checked<std::string>(path, max_bytes, what);
+}
+
+Result<std::vector<std::byte>> read_input_bytes(const fs::path& path, std::uintmax_t max_bytes,
+                                                std::string_view what) {
+  return read_checked<std::vector<std::byte>>(path, max_bytes, what);
+}
+
+Result<std::vector<std::byte>> read_input_prefix(const fs::path& path, std::size_t count) {
+  if (std::string reason = unreadable_reason(path); !reason.empty()) return error_at(path.string(), reason);
+  Result<File> file = open(path);
+  if (!file) return file.error();
+  std::vector<std::byte> head(count);
+  const std::size_t n = std::fread(head.data(), 1, count, file->get());
+  if (std::ferror(file->get())) return error_at(path.string(), "read error");
+  head.resize(n);
+  return head;
+}
+
+Result<std::vector<std::byte>> read_file(const fs::path& path) {
+  Result<File> file = open(path);
+  if (!file) return file.error();
+  std::vector<std::byte> bytes;
+  if (Status s = read_all(file->get(), path, kAnyFileSize, bytes); !s) return s.error();
+  return bytes;
+}
+
+}  // namespace urushi
