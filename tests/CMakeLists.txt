@@ -15,6 +15,7 @@ endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 add_subdirectory(base)
+add_subdirectory(json)
 add_subdirectory(image)
 add_subdirectory(geometry)
 add_subdirectory(raster)

@@ -1,3 +1,3 @@
 urushi_module(json
-  SOURCES json_text.cpp
-  DEPENDS urushi::image glm::glm nlohmann_json::nlohmann_json)
+  SOURCES json_reader.cpp json_text.cpp
+  DEPENDS urushi::base urushi::image glm::glm nlohmann_json::nlohmann_json)

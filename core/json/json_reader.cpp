@@ -1,0 +1,205 @@
+#include "core/json/json_reader.h"
+
+#include <algorithm>
+#include <system_error>
+
+#include "core/base/file_loc.h"
+
+namespace urushi {
+
+namespace fs = std::filesystem;
+
+Result<Json> parse_json(std::string_view text, const fs::path& file) {
+  try {
+    return Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& e) {
+    // e.byte is 1-based, just past the offending character.
+    const std::size_t at = std::min(text.size(), e.byte == 0 ? 0 : static_cast<std::size_t>(e.byte - 1));
+    FileLoc where{file.string(), 1, 1};
+    for (std::size_t i = 0; i < at; ++i) text[i] == '\n' ? (++where.line, where.column = 1) : ++where.column;
+    // nlohmann's "[json.exception.parse_error.101] parse error at line L, column C: " goes: FileLoc says where.
+    std::string problem = e.what();
+    if (const std::size_t colon = problem.find(": "); colon != std::string::npos) problem = problem.substr(colon + 2);
+    return error_at(where, problem.rfind("syntax error", 0) == 0 ? problem : "syntax error: " + problem);
+  }
+}
+
+std::string Range::interval() const {
+  std::string s(open_min ? "(" : "[");  // appended, not +: GCC 12's false -Wrestrict
+  return s.append(number_text(min)).append(", ").append(number_text(max)).append(open_max ? ")" : "]");
+}
+
+std::string Range::text() const {
+  if (max == std::numeric_limits<double>::infinity())
+    return std::string(open_min ? "> " : ">= ").append(number_text(min));
+  return std::string("in ").append(interval());
+}
+
+JsonReader::JsonReader(fs::path file, RangeWording wording)
+    : file_(file.string()), folder_(file.parent_path()), wording_(wording) {}
+
+void JsonReader::fail(const std::string& path, const std::string& problem) {
+  if (!error_) error_ = Error{file_ + ": " + (path.empty() ? "" : path + ": ") + problem};
+}
+
+std::string JsonReader::child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string JsonReader::element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+const Json* JsonReader::member(const Json* object, const std::string& key) {
+  if (!object) return nullptr;
+  const auto it = object->find(key);
+  return it == object->end() ? nullptr : &*it;
+}
+
+std::string JsonReader::range_problem(const std::string& shown, const Range& range) const {
+  if (wording_ == RangeWording::kOutOfRange) return shown + " is out of range " + range.interval();
+  return "must be " + range.text() + ", got " + shown;
+}
+
+const Json* JsonReader::document(const Json& doc, const std::string& what, const std::string& format,
+                                 const std::vector<std::string>& allowed) {
+  if (failed()) return nullptr;
+  if (!doc.is_object()) {
+    fail("", what + " is a JSON object {...}, not " + json_described(doc));
+    return nullptr;
+  }
+  const Json* top = object(doc, "", allowed);
+  const Json* given = member(top, "format");
+  if (top && !given) fail("format", "missing: " + what + " starts with \"format\": \"" + format + "\"");
+  else if (top && *given != format)
+    fail("format", json_shown(*given) + " is not a format this urushi reads (\"" + format + "\")");
+  return failed() ? nullptr : top;
+}
+
+const Json* JsonReader::object(const Json& value, const std::string& path, const std::vector<std::string>& allowed) {
+  if (failed()) return nullptr;
+  if (!value.is_object()) {
+    fail(path, "expected an object {...}, got " + json_described(value));
+    return nullptr;
+  }
+  for (const auto& [key, unused] : value.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const auto guess = nearest_word(key, allowed);
+    fail(child(path, key), guess ? "unknown key '" + key + "' (did you mean '" + *guess + "'?)"
+                                 : "unknown key '" + key + "' (allowed: " + joined(allowed) + ")");
+    return nullptr;
+  }
+  return &value;
+}
+
+const Json* JsonReader::sub_object(const Json* object, const std::string& path, const std::string& key,
+                                   const std::vector<std::string>& allowed) {
+  const Json* v = member(object, key);
+  return v ? this->object(*v, child(path, key), allowed) : nullptr;
+}
+
+const Json* JsonReader::array(const Json* object, const std::string& path, const std::string& key,
+                              std::size_t min_count, std::size_t max_count, const std::string& what) {
+  const Json* v = member(object, key);
+  return v && array_value(*v, child(path, key), min_count, max_count, what) ? v : nullptr;
+}
+
+bool JsonReader::array_value(const Json& value, const std::string& path, std::size_t min_count,
+                             std::size_t max_count, const std::string& what) {
+  if (failed()) return false;
+  if (!value.is_array() || value.size() < min_count || value.size() > max_count)
+    fail(path, "expected an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) + " " + what +
+                   ", got " + json_described(value));
+  return !failed();
+}
+
+void JsonReader::integer_value(const Json& v, const std::string& path, long long min, long long max, int& out) {
+  if (failed()) return;
+  if (!v.is_number_integer()) return fail(path, "expected a whole number, got " + json_described(v));
+  // Unsigned values beyond long long are out of range either way.
+  const bool too_big = v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(max);
+  const long long n = too_big ? max : v.get<long long>();
+  if (too_big || n < min || n > max) {
+    const std::string interval = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+    return fail(path, wording_ == RangeWording::kOutOfRange ? json_shown(v) + " is out of range " + interval
+                                                            : "must be in " + interval + ", got " + json_shown(v));
+  }
+  out = static_cast<int>(n);
+}
+
+void JsonReader::integer(const Json* object, const std::string& path, const std::string& key, long long min,
+                         long long max, int& out) {
+  if (const Json* v = member(object, key)) integer_value(*v, child(path, key), min, max, out);
+}
+
+void JsonReader::boolean(const Json* object, const std::string& path, const std::string& key, bool& out) {
+  const Json* v = member(object, key);
+  if (!v || failed()) return;
+  if (!v->is_boolean()) return fail(child(path, key), "expected true or false, got " + json_described(*v));
+  out = v->get<bool>();
+}
+
+void JsonReader::text(const Json* object, const std::string& path, const std::string& key, std::size_t max_bytes,
+                      bool one_line, std::string& out) {
+  const Json* v = member(object, key);
+  if (!v || failed()) return;
+  const std::string where = child(path, key);
+  if (!v->is_string()) return fail(where, "expected a string, got " + json_described(*v));
+  const std::string& s = v->get_ref<const std::string&>();
+  if (s.size() > max_bytes)
+    return fail(where, "too long: " + std::to_string(s.size()) + " bytes, at most " + std::to_string(max_bytes));
+  if (one_line && s.find_first_of("\r\n") != std::string::npos) return fail(where, "must be one line");
+  out = s;
+}
+
+void JsonReader::choice(const Json* object, const std::string& path, const std::string& key,
+                        const std::vector<std::string>& names, int& out) {
+  const Json* v = member(object, key);
+  if (!v || failed()) return;
+  const std::string where = child(path, key);
+  if (!v->is_string()) return fail(where, "expected one of " + joined(names) + ", got " + json_described(*v));
+  const std::string& s = v->get_ref<const std::string&>();
+  const auto it = std::find(names.begin(), names.end(), s);
+  if (it != names.end()) {
+    out = static_cast<int>(it - names.begin());
+    return;
+  }
+  const auto guess = nearest_word(s, names);
+  fail(where, "'" + s + "' is not one of " + joined(names) + (guess ? " (did you mean '" + *guess + "'?)" : ""));
+}
+
+void JsonReader::colour(const Json* object, const std::string& path, const std::string& key, glm::vec3& out,
+                        const std::string& shape) {
+  const Json* v = member(object, key);
+  if (!v || failed()) return;
+  const std::string where = child(path, key);
+  const std::string expected = "expected a colour \"#rrggbb\" (sRGB) or [r, g, b] (linear), got ";
+  if (v->is_string()) {
+    const auto c = parse_srgb_hex(v->get_ref<const std::string&>());
+    if (!c) return fail(where, expected + json_shown(*v));
+    out = *c;
+    return;
+  }
+  if (!v->is_array()) return fail(where, expected + json_described(*v));
+  numbers_value(*v, where, Range{0.0, 1.0}, out, shape);
+}
+
+void JsonReader::file_value(const Json& v, const std::string& path, const std::string& what, fs::path& out) {
+  if (failed()) return;
+  if (!v.is_string() || v.get_ref<const std::string&>().empty())
+    return fail(path, "expected " + what + " path, got " + json_described(v));
+  const fs::path given = v.get<std::string>();
+  const fs::path resolved = (given.is_absolute() ? given : folder_ / given).lexically_normal();
+  std::error_code ec;
+  if (!fs::exists(resolved, ec))
+    return fail(path, "no such file '" + given.string() + "' (looked for " + resolved.string() + ")");
+  if (!fs::is_regular_file(resolved, ec)) return fail(path, "'" + given.string() + "' is not a regular file");
+  out = resolved;
+}
+
+void JsonReader::file(const Json* object, const std::string& path, const std::string& key, const std::string& what,
+                      fs::path& out) {
+  if (const Json* v = member(object, key)) file_value(*v, child(path, key), what, out);
+}
+
+}  // namespace urushi
