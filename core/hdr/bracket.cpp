@@ -6,12 +6,11 @@
 #include <numeric>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "core/base/atomic_file.h"
+#include "core/base/read_file.h"
 #include "core/image/image_io.h"
 #include "core/image/jpeg.h"
 #include "core/image/png.h"
+#include "core/json/json_reader.h"
 
 namespace urushi {
 namespace {
@@ -129,11 +128,12 @@ Status validate_bracket(const Bracket& b) {
 
 Result<Bracket> read_bracket(const fs::path& sidecar) {
   const std::string where = sidecar.string();
-  auto bytes = read_file(sidecar);
-  if (!bytes) return bytes.error();
-  const auto* text = reinterpret_cast<const char*>(bytes->data());
-  const nlohmann::json doc = nlohmann::json::parse(text, text + bytes->size(), nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return error_at(where, "not valid JSON");
+  // No cap: a sidecar that parsed before is read still, however many shots it lists.
+  Result<std::string> text = read_input_text(sidecar, kAnyFileSize, "a bracket sidecar");
+  if (!text) return text.error();
+  Result<Json> parsed = parse_json(*text, sidecar);
+  if (!parsed) return parsed.error();
+  const Json& doc = *parsed;
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
     return error_at(where, "no \"format\": expected \"urushi-bracket 1\"");
   if (doc["format"] != "urushi-bracket 1")

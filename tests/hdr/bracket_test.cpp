@@ -1,6 +1,7 @@
 // Reading brackets from sidecars: good ones load as the codes that were written, and every bad one is refused
 // with one line naming the file and the problem.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -111,8 +112,13 @@ TEST(Bracket, BadSidecarsAreOneLineErrors) {
   expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "gone.png", "exposure_s": 0.2}]})"),
                "gone.png", "");
   expect_error(rewrite(R"({"format": "urushi-bracket 2", "shots": []})"), "bracket.json", "is not \"urushi-bracket 1\"");
-  expect_error(rewrite("{ not json"), "bracket.json", "not valid JSON");
-  expect_error(dir / "nothing.json", "nothing.json", "");
+  expect_error(rewrite("{ not json"), "bracket.json:1:4: ", "syntax error while parsing object key");
+  expect_error(dir / "nothing.json", "nothing.json", "no such file");
+  // A folder and a pipe are refused before anything opens them (reading a pipe would wait for a writer).
+  fs::create_directories(dir / "folder.json");
+  expect_error(dir / "folder.json", "folder.json", "not a regular file");
+  ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
+  expect_error(dir / "pipe.json", "pipe.json", "not a regular file");
 
   // Different sizes.
   ASSERT_TRUE(write_png(dir / "small.png", ImageRgba8(8, 8, Rgba8{50, 50, 50, 255})).ok());
