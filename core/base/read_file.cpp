@@ -22,16 +22,6 @@ Result<File> open(const fs::path& path) {
   return file;
 }
 
-// Why `path` is no input file, or an empty string when it names a regular file.
-std::string unreadable_reason(const fs::path& path) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (status.type() == fs::file_type::not_found) return "no such file";
-  if (ec) return "cannot open: " + ec.message();
-  if (!fs::is_regular_file(status)) return "not a regular file";
-  return {};
-}
-
 std::string too_large(std::uintmax_t size, std::uintmax_t max_bytes, std::string_view what) {
   return "too large for " + std::string(what) + " (" + std::to_string(size) + " bytes, at most " +
          std::to_string(max_bytes) + ")";
@@ -53,7 +43,7 @@ Status read_all(std::FILE* file, const fs::path& path, std::uintmax_t max_bytes,
 template <class Bytes>
 Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::string_view what) {
   const std::string where = path.string();
-  if (std::string reason = unreadable_reason(path); !reason.empty()) return error_at(where, reason);
+  if (Status s = check_input_file(path); !s) return s.error();
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return error_at(where, "cannot read its size");
@@ -69,6 +59,15 @@ Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::
 
 }  // namespace
 
+Status check_input_file(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found) return error_at(path.string(), "no such file");
+  if (ec) return error_at(path.string(), "cannot open: " + ec.message());
+  if (!fs::is_regular_file(status)) return error_at(path.string(), "not a regular file");
+  return {};
+}
+
 Result<std::string> read_input_text(const fs::path& path, std::uintmax_t max_bytes, std::string_view what) {
   return read_checked<std::string>(path, max_bytes, what);
 }
@@ -79,7 +78,7 @@ Result<std::vector<std::byte>> read_input_bytes(const fs::path& path, std::uintm
 }
 
 Result<std::vector<std::byte>> read_input_prefix(const fs::path& path, std::size_t count) {
-  if (std::string reason = unreadable_reason(path); !reason.empty()) return error_at(path.string(), reason);
+  if (Status s = check_input_file(path); !s) return s.error();
   Result<File> file = open(path);
   if (!file) return file.error();
   std::vector<std::byte> head(count);

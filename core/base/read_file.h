@@ -5,7 +5,8 @@
 // device, or a pipe, which would block the reader); and, for formats that are a page of settings, "too large
 // for an exhibit file (N bytes, at most M)" -- a gigabyte exhibit is a wrong path, and reading it would stall
 // the kiosk. The cap is checked against the size before reading and again while reading, so a file that grows
-// in between is refused too. read_file reads without the checks, for readers that word their own.
+// in between is refused too. check_input_file is the look alone, for readers that stream a file (image
+// headers); read_file reads without it, for readers that word their own failures.
 #pragma once
 
 #include <cstddef>
@@ -29,6 +30,10 @@ Result<std::string> read_input_text(const std::filesystem::path& path, std::uint
                                     std::string_view what);
 Result<std::vector<std::byte>> read_input_bytes(const std::filesystem::path& path, std::uintmax_t max_bytes,
                                                 std::string_view what);
+
+// The checks alone, for readers that stream a file instead of holding it ("no such file", "not a regular file",
+// "cannot open: <reason>" when the path cannot be looked at).
+Status check_input_file(const std::filesystem::path& path);
 
 // At most `count` bytes from the start of the file, after the same checks (a file's head has no cap).
 Result<std::vector<std::byte>> read_input_prefix(const std::filesystem::path& path, std::size_t count);

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <string>
 
+#include "core/base/read_file.h"
+
 namespace urushi {
 namespace {
 
@@ -83,9 +85,7 @@ Result<glm::ivec2> jpeg_size(Bytes& in, const std::string& where) {
 
 Result<glm::ivec2> read_image_size(const std::filesystem::path& path) {
   const std::string where = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return error_at(where, "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) return error_at(where, "not a regular file");
+  if (Status s = check_input_file(path); !s) return s.error();
   Bytes in(path);
   if (!in.open()) return error_at(where, "cannot open");
   std::array<std::uint8_t, 2> magic{};

@@ -1,10 +1,8 @@
 #include "core/exhibit/parse.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -367,13 +365,9 @@ Result<Exhibit> read_exhibit(const std::filesystem::path& file) {
 
 namespace {
 
-// A float as the shortest decimal that reads back to it, so 0.6f is written 0.6 and not 0.60000002384.
+// Whole numbers as integers: an exhibit says "fov": 30, not 30.0.
 Json decimal(float v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  (void)ec;
-  *end = '\0';
-  const double d = std::strtod(buffer, nullptr);
+  const double d = shortest_decimal(v);
   if (d == std::floor(d) && std::abs(d) < 1e9) return static_cast<long long>(d);
   return d;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/image/colour.h"
 
@@ -44,6 +45,14 @@ std::string number_text(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", value);
   return buffer;
+}
+
+double shortest_decimal(float value) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer - 1, value);
+  (void)ec;
+  *end = '\0';
+  return std::strtod(buffer, nullptr);
 }
 
 std::string joined(const std::vector<std::string>& words) {

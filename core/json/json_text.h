@@ -26,6 +26,10 @@ std::string joined(const std::vector<std::string>& words);
 // The allowed word a typo most likely meant: within two edits, and fewer than half the word's letters.
 std::optional<std::string> nearest_word(std::string_view word, const std::vector<std::string>& allowed);
 
+// The double whose decimal is the shortest that reads back to `value`, so that 0.6f is written 0.6 and not
+// 0.60000002384.
+double shortest_decimal(float value);
+
 // "#rrggbb" (8-bit sRGB, as a colour picker gives it) as linear RGB; nullopt unless exactly that form.
 std::optional<glm::vec3> parse_srgb_hex(std::string_view text);
 // The "#rrggbb" whose decoding is exactly `linear`, or nullopt when no 8-bit sRGB colour is.

@@ -1,10 +1,8 @@
 #include "core/nashiji/coat_file.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -147,14 +145,7 @@ Error in_file_terms(const fs::path& file, const Error& e) {
 
 using Out = nlohmann::ordered_json;
 
-// A float as the shortest decimal that reads back to it, so 0.6f is written 0.6 and not 0.60000002384.
-Out decimal(float v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer - 1, v);
-  (void)ec;
-  *end = '\0';
-  return std::strtod(buffer, nullptr);
-}
+Out decimal(float v) { return shortest_decimal(v); }
 
 Out triple(glm::vec3 v) { return Out::array({decimal(v.x), decimal(v.y), decimal(v.z)}); }
 
