@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,15 @@ TEST(ReadInput, RefusesWhatIsNoInputFileInPlainWords) {
   write(dir / "big.json", std::string(17, ' '));
   EXPECT_EQ(refusal(dir / "big.json"),
             (dir / "big.json").string() + ": too large for a test file (17 bytes, at most 16)");
+}
+
+TEST(ReadInput, AFileTheSystemRefusesSaysWhy) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root may read any file";
+  const fs::path dir = scratch("refused");
+  write(dir / "secret.json", "{}");
+  fs::permissions(dir / "secret.json", fs::perms::none);
+  EXPECT_EQ(refusal(dir / "secret.json"), (dir / "secret.json").string() + ": cannot open: Permission denied");
+  fs::permissions(dir / "secret.json", fs::perms::owner_all);
 }
 
 TEST(ReadInput, SymbolicLinksAreFollowed) {

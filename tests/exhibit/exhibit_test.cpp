@@ -198,6 +198,17 @@ TEST(Parse, SyntaxErrorGivesLineAndColumn) {
   EXPECT_EQ(e.error().message.rfind("x.json:3:14: syntax error while parsing value", 0), 0u) << e.error().message;
 }
 
+TEST(Read, RefusesAFolderAndAnOversizedFileUnread) {
+  const fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "exhibit" / "unread";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder.json");
+  EXPECT_EQ(read_exhibit(dir / "folder.json").error().message,
+            (dir / "folder.json").string() + ": not a regular file");
+  std::ofstream(dir / "big.json") << "{\"format\": \"urushi-exhibit 1\"}" << std::string(kMaxExhibitFileBytes, ' ');
+  EXPECT_EQ(read_exhibit(dir / "big.json").error().message,
+            (dir / "big.json").string() + ": too large for an exhibit file (1048606 bytes, at most 1048576)");
+}
+
 TEST(Parse, UnknownKeyFarFromAnyListsTheAllowedOnes) {
   auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "camera": {"zzz": 1}})", "x.json");
   ASSERT_FALSE(e.ok());

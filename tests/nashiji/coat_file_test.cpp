@@ -267,6 +267,12 @@ TEST(CoatFile, TheBudgetIsTheCallersAndTheFormatAndSyntaxAreChecked) {
   auto none = read_nashiji(scratch() / "nowhere.json");
   ASSERT_FALSE(none.ok());
   EXPECT_NE(none.error().message.find("nowhere.json: no such file"), std::string::npos);
+  fs::create_directories(scratch() / "folder.json");
+  EXPECT_EQ(read_nashiji(scratch() / "folder.json").error().message,
+            (scratch() / "folder.json").string() + ": not a regular file");
+  const fs::path big = write_text("big.json", "{}" + std::string(kMaxNashijiFileBytes, ' '));
+  EXPECT_EQ(read_nashiji(big).error().message,
+            big.string() + ": too large for a nashiji description (1048578 bytes, at most 1048576)");
 }
 
 }  // namespace
