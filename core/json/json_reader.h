@@ -6,7 +6,15 @@
 // kept as "<file>: <path>: <problem>" and turns every later call into a no-op, so a format's reader needs no
 // error handling between calls and asks failed() once at the end. Objects refuse keys outside their allowed
 // list, naming the nearest allowed key when the unknown one looks like a typo (nearest_word), so that a typo is
-// an error and never a silently kept default. json_text.h holds the wording the messages share.
+// an error and never a silently kept default. json_text.h holds the wording the messages share. A new format
+// (an environment map, say) reads in a handful of lines:
+//   Result<Json> doc = parse_json(text, file);
+//   if (!doc) return doc.error();
+//   JsonReader r(file, RangeWording::kMustBe);
+//   const Json* top = r.document(*doc, "an environment map", "urushi-envmap 1", {"format", "image", "turn"});
+//   r.file(top, "", "image", "an OpenEXR", map.image);
+//   r.number(top, "", "turn", Range{-180, 180}, map.turn_deg);
+//   if (r.failed()) return r.error();
 #pragma once
 
 #include <cmath>

@@ -1,7 +1,8 @@
-// What urushi's JSON files — exhibits (core/exhibit) and nashiji coats (core/nashiji) — share in how they are
+// The words and numbers urushi's JSON files (exhibits, nashiji coats, bracket sidecars) share in how they are
 // read and written: values shown short in one-line messages, the type a value was instead of the expected one,
-// the allowed word a typo most likely meant, colours as "#rrggbb" sRGB where that is exact, and output with
-// short arrays on one line. One place, so that every file reports its problems alike.
+// the allowed word a typo most likely meant, colours as "#rrggbb" sRGB where that is exact, floats as their
+// shortest decimal, and output with short arrays on one line. One place, so that every file reports its
+// problems alike; json_reader.h reads a document against its schema with them.
 #pragma once
 
 #include <optional>
