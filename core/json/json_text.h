@@ -1,7 +1,8 @@
-// What urushi's JSON files — exhibits (core/exhibit) and nashiji coats (core/nashiji) — share in how they are
+// The words and numbers urushi's JSON files (exhibits, nashiji coats, bracket sidecars) share in how they are
 // read and written: values shown short in one-line messages, the type a value was instead of the expected one,
-// the allowed word a typo most likely meant, colours as "#rrggbb" sRGB where that is exact, and output with
-// short arrays on one line. One place, so that every file reports its problems alike.
+// the allowed word a typo most likely meant, colours as "#rrggbb" sRGB where that is exact, floats as their
+// shortest decimal, and output with short arrays on one line. One place, so that every file reports its
+// problems alike; json_reader.h reads a document against its schema with them.
 #pragma once
 
 #include <optional>
@@ -25,6 +26,10 @@ std::string number_text(double value);
 std::string joined(const std::vector<std::string>& words);
 // The allowed word a typo most likely meant: within two edits, and fewer than half the word's letters.
 std::optional<std::string> nearest_word(std::string_view word, const std::vector<std::string>& allowed);
+
+// The double whose decimal is the shortest that reads back to `value`, so that 0.6f is written 0.6 and not
+// 0.60000002384.
+double shortest_decimal(float value);
 
 // "#rrggbb" (8-bit sRGB, as a colour picker gives it) as linear RGB; nullopt unless exactly that form.
 std::optional<glm::vec3> parse_srgb_hex(std::string_view text);
