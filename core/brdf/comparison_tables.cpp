@@ -79,7 +79,7 @@ DirectionPair half_node_pair(float theta_h, float theta_d, float phi_d) {
 
 // Every split of the budget among the axes: two counts from kFoilCounts, the third what is left (at least 2).
 // Above kLargeBudget only splits whose axes differ by at most kMaxRatio in node count are tried — the best
-// splits at smaller budgets are all of that kind, and building each candidate of 10^5 entries costs ~10 ms.
+// splits at smaller budgets are all of that kind, and each candidate of 10^5 entries is a whole table to build.
 constexpr int kLargeBudget = 20000;
 constexpr int kMaxRatio = 16;
 

@@ -120,8 +120,8 @@ Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions
     return shapes;
   };
   // First the split of the budget among ψ and φ (Nθ takes the rest), at two gradings and both ψ placements;
-  // then every grading for the kSplits best splits. Measured against trying everything at once: the same
-  // choices to within 10 % of the error, in a fifth of the time.
+  // then every grading for the kSplits best splits: against trying everything at once, nearly the same
+  // choices for a small part of the work.
   constexpr float kFirstGradings[] = {1.0f, 2.5f};
   constexpr bool kBothCentrings[] = {false, true};
   std::vector<SpecularFrameLayout> first;

@@ -28,7 +28,7 @@ DemoMakiePhoto make_demo_makie_photo(int size);
 // RGB the residual urushi reflectance (linear), alpha the recovered metal fraction p.
 ImageRgbaF make_demo_makie_residual(int size, ThreadPool& pool);
 
-// A size×size sphere map (FIXED_FUNCTION.md's layout; rows top-down, as files store them) of a gold metallic
+// A size×size sphere map (docs/fixed_function.md §7's layout; rows top-down, as files store them) of a gold metallic
 // finish lit from `light` (eye space, towards the light), sRGB-encoded. Texels outside the unit disc repeat the
 // rim so that filtering at the rim does not darken it.
 ImageRgba8 make_demo_sphere_map(int size, glm::vec3 light);

@@ -84,7 +84,7 @@ struct NashijiOptions {
   float flake_roughness = 0.08f;  // Beckmann RMS slope of a flake's face: beaten metal is nearly a mirror
   Rgb ambient{0.02f};             // radiance of the room around, reflected by the flakes and the coat
   RgbaF background{0.02f, 0.02f, 0.022f, 1.0f};
-  // The flat panel's rays shaded four at a time (the same bits as one at a time, in about 80 % of the time);
+  // The flat panel's rays shaded four at a time (the same bits as one at a time, in less time: docs/nashiji.md);
   // off, one at a time, as curved pieces always are: the reference the packets are tested against.
   bool ray_packets = true;
 };

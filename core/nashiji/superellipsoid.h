@@ -17,12 +17,12 @@
 // 1) or when the tangent's root lies beyond the bracket (g stays above its tangent). A ray starting inside
 // the flake is handled the same way from the far end of the bracket, towards its exit.
 //
-// Cost (bench/bench_nashiji.cpp; medians on a loaded 2-core machine): the exact test takes 2–4 evaluations
-// of N with its gradient, 45–55 ns each, plus ~30 ns for the double-precision bracket and the normal:
-// 160–250 ns a ray. An evaluation is two p-norms, each a root (1 + ratio^p)^(1/p) by powf (a square root for
+// Cost (bench/bench_nashiji.cpp measures it; docs/nashiji.md has the figures): the exact test takes 2–4
+// evaluations of N with its gradient, plus the double-precision bracket and the normal. An evaluation is two
+// p-norms, each a root (1 + ratio^p)^(1/p) by powf (a square root for
 // e = 1) and ratio^(p−1), by products where p − 1 is whole (e = 1, 0.5, 0.2, 0.1, 0.05…), else by powf;
 // both are skipped where ratio^(p−1) is below float rounding — for small exponents, most of the flake away
-// from its rims. The platelet test takes 4–7 ns.
+// from its rims. The platelet test is one plane intersection, dozens of times cheaper.
 //
 // The platelet test is the fast approximation: the superellipse |x/a|^(2/e2) + |y/b|^(2/e2) ≤ 1 of zero
 // thickness in the plane z = 0, one plane intersection and one inside test. It differs from the exact flake

@@ -115,7 +115,7 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
   }
   shade_visible = HWY_DYNAMIC_DISPATCH(SelectShadeVisible)();
   // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
-  // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (FIXED_FUNCTION.md).
+  // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (docs/fixed_function.md §14).
   eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
               layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
               (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));

@@ -1,4 +1,4 @@
-// The fixed-function rasterizer: OpenGL 1.3's pipeline as llvmpipe computes it (FIXED_FUNCTION.md), on the CPU.
+// The fixed-function rasterizer: OpenGL 1.3's pipeline as llvmpipe computes it (docs/fixed_function.md), on the CPU.
 //
 // How a draw runs (this file's draw, in rasterizer.cpp, runs the three phases):
 // 1. The vertex stage (vertex_stage.h) transforms, lights and texgens vertices in parallel ranges.

@@ -1,4 +1,4 @@
-// Texture sampling with llvmpipe's arithmetic (FIXED_FUNCTION.md, "Texel addressing" onwards), for one 2×2
+// Texture sampling with llvmpipe's arithmetic (docs/fixed_function.md §9–§12), for one 2×2
 // pixel quad at a time (a lane per pixel, see simd.h), so that the level of detail comes from the quad's
 // differences as in GL.
 //
@@ -36,7 +36,7 @@ struct QuadTexels {
 // the upper row and the left column in GL window coordinates.
 inline constexpr int kQuadRef = 2, kQuadRight = 3, kQuadOther = 0;
 
-// λ of FIXED_FUNCTION.md: ρ² = max(|d/dx|², |d/dy|²) in texels of level 0, λ = ½·flog2(ρ²) with llvmpipe's
+// λ of docs/fixed_function.md §12: ρ² = max(|d/dx|², |d/dy|²) in texels of level 0, λ = ½·flog2(ρ²) with llvmpipe's
 // piecewise-linear log2 read straight off the float's bits: flog2(m·2^e) = e + (m − 1).
 // Inlined into each target's samplers (a call costs as much as the arithmetic).
 [[gnu::always_inline]] inline float level_of_detail(const QuadCoords& q, int width, int height) {

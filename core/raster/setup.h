@@ -1,7 +1,7 @@
 // Primitive assembly and triangle setup: clipping in homogeneous coordinates, the viewport transform, culling,
 // and the fixed-point edge functions and attribute planes the tile rasterizer evaluates.
 //
-// Numeric contract (FIXED_FUNCTION.md, "Window coordinates and coverage"):
+// Numeric contract (docs/fixed_function.md §1–§5):
 // - Vertices snap to 1/256 pixel (kSubpixelBits = 8, as llvmpipe's FIXED_ORDER), after moving the origin to the
 //   centre of pixel (0, 0): X = round_half_even((x_w − ½)·256). Pixel (i, j) is then sampled at (256i, 256j).
 // - Triangles that cross a plane of the view volume are clipped against it, in x and y as well as near and

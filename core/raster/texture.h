@@ -1,6 +1,6 @@
 // A texture as OpenGL holds it after glTexImage2D: row 0 is the BOTTOM row of the image file (texture t = 0),
 // RGBA8 or RGBA32F texels, and an optional mip chain made by a 2×2 box filter — `(a+b+c+d+2)>>2` per 8-bit
-// channel, as in the reference scenes of FIXED_FUNCTION.md. A level of odd size takes its last row or column
+// channel, as docs/fixed_function.md §8 says. A level of odd size takes its last row or column
 // from the clamped edge. Textures are immutable once made, so many draws and threads may share one.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The vertex stage of the fixed-function pipeline: model-view and projection transforms, the normal matrix and
 // GL_NORMALIZE, per-vertex lighting (the Gouraud colour) and sphere-map texture coordinate generation
-// (FIXED_FUNCTION.md, "Sphere-map texgen"). Each vertex is independent, so ranges run on any thread.
+// (docs/fixed_function.md §6, §7). Each vertex is independent, so ranges run on any thread.
 #pragma once
 
 #include <cstddef>

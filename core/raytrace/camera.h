@@ -1,7 +1,7 @@
 // The pinhole camera of the ray tracer, registered pixel for pixel with the rasterizer's: it is made from the
 // same view and projection matrices (OpenGL conventions, core/raster/camera.h) and image size, and a ray
 // through a position in window coordinates — x right, y UP, pixel (i, j)'s centre at (i + ½, j + ½), row 0 at
-// the bottom, as in /work/shared/FIXED_FUNCTION.md — passes through every point the rasterizer projects to
+// the bottom, as in docs/fixed_function.md §1 — passes through every point the rasterizer projects to
 // that position. Rays start at the eye (not on the near plane the rasterizer clips at) with unit direction,
 // so t is a distance. The unprojection is done in double, so registration is limited by the float of the
 // result only.

@@ -556,8 +556,8 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
   // the draw below. Both loops hand the lights out in the order of their highlights' height in the map, bottom
   // first (the draw's placement), as the pool's threads take contiguous shares of the tiles bottom first: a
   // light's mesh is then mostly built, set up and rasterized by one thread, out of that core's cache (a core
-  // reading or overwriting records the other core wrote or read waits for them: ten lights' map took 4–6 %
-  // less time placed by height than in the lights' order). The order changes no pixel: the draw keeps the
+  // reading or overwriting records the other core wrote or read waits for them; docs/performance.md has the
+  // measurement). The order changes no pixel: the draw keeps the
   // lights' order. On the shared path the disc mesh, drawn first, is summed over the lights once they are
   // all done, and set up in the middle of the placement.
   const std::size_t count = lights.size();
@@ -611,7 +611,7 @@ void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights
       m.draws[i].positions.resize(m.meshes[i].positions.size());
       m.draws[i].colours.resize(m.meshes[i].positions.size());
     });
-    constexpr std::size_t kSpan = 128;  // vertices per work item: ~20 µs of table lookups
+    constexpr std::size_t kSpan = 128;  // vertices per work item: lookups enough to outweigh taking the item
     m.spans.clear();
     for (std::size_t i = 0; i < count; ++i)
       for (std::size_t begin = 0, n = m.meshes[i].positions.size(); begin < n; begin += kSpan)

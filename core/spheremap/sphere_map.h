@@ -1,6 +1,6 @@
 // Sphere maps (paper §3.2): the orthographic image of a unit sphere whose surface has a given BRDF, under the
 // current lights, seen along −z in eye space — exactly the layout GL_SPHERE_MAP texgen looks up
-// (FIXED_FUNCTION.md): the pixel at disc position (x, y) shows the sphere point with normal
+// (docs/fixed_function.md §7): the pixel at disc position (x, y) shows the sphere point with normal
 // N = (x, y, √(1 − x² − y²)), viewed from V = (0, 0, 1), and its value is the radiance
 //   L(V) = Σk f(ωik, V) · Ek · max(0, N·ωik)                                     (§3.2)
 // with the BRDF evaluated in the sphere's local frame at N. Lights live in the same eye space, so a map is

@@ -1,4 +1,4 @@
-// The texel arithmetic of FIXED_FUNCTION.md, checked against hand-computed values.
+// The texel arithmetic of docs/fixed_function.md §9–§13, checked against hand-computed values.
 #include "core/raster/sampler.h"
 
 #include <gtest/gtest.h>
@@ -105,7 +105,7 @@ TEST(Sampler, FloatTexturesFilterInFloat) {
   EXPECT_NEAR(out.r[0], 7.0f, 1e-5f);
 }
 
-// The 16-bit-lane filter against FIXED_FUNCTION.md's formula, over random texels and every weight pair class.
+// The 16-bit-lane filter against docs/fixed_function.md's formula (§10), over random texels and every weight pair class.
 TEST(Sampler, VectorFilterMatchesTheScalarFormula) {
   auto lerp = [](int a, int b, int w) { return (a * (256 - w) + b * w + 128) >> 8; };
   std::uint32_t state = 1;
