@@ -1,5 +1,6 @@
 # Compile options shared by every urushi target. No -march=native: the same binary must run on any
-# x86-64 or ARM64 kiosk; vector code uses runtime dispatch instead (see core/raster/README in ARCHITECTURE.md).
+# x86-64 or ARM64 kiosk; vector kernels are compiled once per target and picked at run time instead
+# (core/base/simd_targets.h).
 add_library(urushi_options INTERFACE)
 add_library(urushi::options ALIAS urushi_options)
 target_compile_options(urushi_options INTERFACE

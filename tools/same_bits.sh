@@ -2,12 +2,17 @@
 # Renders every scene and exhibit with two builds of urushi and compares the files byte for byte: the proof that a
 # change which should move no pixel moved none. Each case runs at 1, 2 and 3 threads, so a result that depends on
 # how work is split shows up as well.
-#   tools/same_bits.sh OLD_BUILD NEW_BUILD [OUT_DIR]     e.g. tools/same_bits.sh /tmp/old/build/release build/release
-# OLD_BUILD and NEW_BUILD are build folders (kiosk/urushi and kiosk/urushi-kiosk inside). Prints one line per case
-# and a closing "N passed, N failed" line; exits non-zero if any output differs or fails to render.
+#   tools/same_bits.sh [--targets "SCALAR SSE4 AVX2 AVX3"] OLD_BUILD NEW_BUILD [OUT_DIR]
+#   e.g. tools/same_bits.sh /tmp/old/build/release build/release
+# OLD_BUILD and NEW_BUILD are build folders (kiosk/urushi and kiosk/urushi-kiosk inside). With --targets, every
+# case runs once per instruction set named, the new build capped at it (URUSHI_SIMD, core/base/simd_targets.h),
+# against the old build as it dispatches. Prints one line per case and a closing "N passed, N failed" line;
+# exits non-zero if any output differs or fails to render.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { echo "usage: tools/same_bits.sh OLD_BUILD NEW_BUILD [OUT_DIR]" >&2; exit 2; }
+targets=best
+if [ "${1:-}" = --targets ]; then targets=$2; shift 2; fi
+[ $# -ge 2 ] || { echo "usage: tools/same_bits.sh [--targets LIST] OLD_BUILD NEW_BUILD [OUT_DIR]" >&2; exit 2; }
 old=$1 new=$2 out=${3:-$(mktemp -d)}
 for b in "$old" "$new"; do
   for p in urushi urushi-kiosk; do
@@ -19,7 +24,7 @@ mkdir -p "$out/old" "$out/new"
 passed=0 failed=0
 # case NAME PROGRAM ARGS...: ARGS may hold @OUT@, the output path (a file, or a folder for the kiosk).
 case_() {
-  local name=$1 program=$2
+  local name=$target_name$1 program=$2
   shift 2
   local ok=1
   for side in old new; do
@@ -29,7 +34,9 @@ case_() {
     rm -rf "$target"
     local args=()
     for a in "$@"; do args+=("${a//@OUT@/$target}"); done
-    if ! "$build/kiosk/$program" "${args[@]}" >"$out/$side/$name.log" 2>&1; then
+    local cap=()
+    [ $side = new ] && [ "$simd" != best ] && cap=(env URUSHI_SIMD="$simd")
+    if ! "${cap[@]}" "$build/kiosk/$program" "${args[@]}" >"$out/$side/$name.log" 2>&1; then
       echo "FAIL $name: the $side build failed ($(tail -n 1 "$out/$side/$name.log"))"
       ok=0
     fi
@@ -45,6 +52,9 @@ case_() {
   if [ $ok = 1 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
 }
 
+for simd in $targets; do
+target_name=""
+[ "$simd" != best ] && target_name="$simd-"
 for t in 1 2 3; do
   # The makie pass (paper §4.3): every built-in mesh, each filter, lit and unlit, and an odd size.
   for mesh in bowl box tray sphere quad; do
@@ -78,6 +88,7 @@ done
 # Once: files that do not depend on threads.
 case_ "gold2.table" urushi brdf tabulate --brdf gold-metallic-paint2 --budget 60 --out @OUT@
 case_ "kiosk-nashiji" urushi-kiosk --nashiji --headless --frames 2 --size 320x240 --out @OUT@
+done
 
 echo "outputs in $out"
 echo "$passed passed, $failed failed"

@@ -7,9 +7,9 @@ urushi_module(nashiji
     coat_slab.cpp  # the light's path through a coat, with optics.h and coat_lanes.h
     nashiji_tracer.cpp builtin_nashiji.cpp  # the renderer, the built-in lid
     stereo.cpp  # the two eyes' views, side-by-side and anaglyph pictures
-    surface_chart.cpp  # issue 8: the coat over a curved piece's UV chart, a locally flat shell
-    exhibit_nashiji.cpp  # issue 8: the nashiji pieces of an exhibit file
-    coat_file.cpp  # issue 8: nashiji coat files (urushi-nashiji 1), docs/nashiji_file.md
+    surface_chart.cpp  # the coat over a curved piece's UV chart, a locally flat shell
+    exhibit_nashiji.cpp  # the nashiji pieces of an exhibit file
+    coat_file.cpp  # nashiji coat files (urushi-nashiji 1), docs/nashiji_file.md
   DEPENDS
     urushi::base
     urushi::image
@@ -18,5 +18,3 @@ urushi_module(nashiji
     urushi::brdf
     glm::glm)
 target_link_libraries(urushi_nashiji PRIVATE urushi::json nlohmann_json::nlohmann_json)  # coat_file.cpp
-# The flakes must come out bit-identical on x86-64 and ARM64 kiosks: no FMA contraction in their generation.
-set_source_files_properties(coat.cpp distribution.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

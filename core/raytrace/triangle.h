@@ -7,8 +7,8 @@
 // them. Edge functions that come out exactly 0 in float are recomputed in double, which settles the ties
 // float cannot.
 //
-// The antisymmetry needs the products rounded separately: this folder is compiled with -ffp-contract=off, or
-// an FMA (ARM64 contracts by default) would round a·b − c·d differently from its negation.
+// The antisymmetry needs the products rounded separately: urushi is compiled with -ffp-contract=off
+// (cmake/UrushiWarnings.cmake), or an FMA would round a·b − c·d differently from its negation.
 //
 // Both faces are hit (no culling): the exhibit's pieces include single-sided shells seen from both sides.
 #pragma once
