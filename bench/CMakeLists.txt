@@ -1,5 +1,5 @@
 add_executable(bench_raster bench_raster.cpp)
-target_link_libraries(bench_raster PRIVATE urushi::cli urushi::options benchmark::benchmark)
+target_link_libraries(bench_raster PRIVATE urushi::render urushi::options benchmark::benchmark)
 
 add_executable(bench_obj bench_obj.cpp)
 target_link_libraries(bench_obj PRIVATE urushi::geometry urushi::options benchmark::benchmark)
@@ -18,7 +18,8 @@ target_link_libraries(bench_capture PRIVATE urushi::capture urushi::options benc
 
 # The ray tracer's benchmark; Embree 3 (libembree-dev, amd64 only) is the optional comparison.
 add_executable(bench_raytrace bench_raytrace.cpp)
-target_link_libraries(bench_raytrace PRIVATE urushi::raytrace urushi::exhibit urushi_kiosk_scene urushi::options benchmark::benchmark)
+target_link_libraries(bench_raytrace PRIVATE urushi::raytrace urushi::exhibit urushi::render urushi::options
+                      benchmark::benchmark)
 find_package(embree 3 QUIET)
 if(embree_FOUND)
   target_link_libraries(bench_raytrace PRIVATE embree)

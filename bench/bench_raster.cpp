@@ -4,24 +4,24 @@
 //   bench_raster --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "kiosk/urushi/render_job.h"
+#include "core/render/makie_pass.h"
 
 namespace urushi {
 namespace {
 
 // One timed frame, out of line so that a profiler can count it alone:
 //   valgrind --tool=callgrind --toggle-collect='*timed_frame*' bench_raster --benchmark_filter=...
-[[gnu::noinline]] void timed_frame(Rasterizer& rasterizer, const cli::Scene& scene, Framebuffer& framebuffer) {
-  cli::render_scene(rasterizer, scene, framebuffer);
+[[gnu::noinline]] void timed_frame(Rasterizer& rasterizer, const MakiePass& scene, Framebuffer& framebuffer) {
+  draw_makie_pass(rasterizer, scene, framebuffer);
 }
 
 void BM_MakieBowl(benchmark::State& state) {
-  cli::RenderOptions options;
+  MakiePassOptions options;
   options.width = static_cast<int>(state.range(0));
   options.height = options.width * 9 / 16;
   options.filter = static_cast<Filter>(state.range(1));
-  cli::Scene scene;
-  if (!cli::prepare_scene(options, scene)) {
+  MakiePass scene;
+  if (!prepare_makie_pass(options, scene)) {
     state.SkipWithError("cannot prepare the bowl scene");
     return;
   }
@@ -29,7 +29,7 @@ void BM_MakieBowl(benchmark::State& state) {
   Rasterizer rasterizer(pool);
   Framebuffer framebuffer(scene.width, scene.height);
   // The first frame grows the rasterizer's buffers to their working size; every later one reuses them.
-  cli::render_scene(rasterizer, scene, framebuffer);
+  draw_makie_pass(rasterizer, scene, framebuffer);
   for (auto _ : state) {
     timed_frame(rasterizer, scene, framebuffer);
     benchmark::DoNotOptimize(framebuffer.colour8_row(0));

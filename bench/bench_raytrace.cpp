@@ -19,7 +19,7 @@
 #include "core/raytrace/camera.h"
 #include "core/raytrace/makie_tracer.h"
 #include "core/raytrace/tiles.h"
-#include "kiosk/kiosk/kiosk_scene.h"
+#include "core/render/exhibit_scene.h"
 
 #if defined(URUSHI_HAVE_EMBREE)
 #include <embree3/rtcore.h>
@@ -37,7 +37,7 @@ struct BenchScene {
   std::size_t triangles = 0;
 };
 
-// The built-in exhibit at the kiosk's home pose, with KioskScene::view's arithmetic.
+// The built-in exhibit at the kiosk's home pose, with ExhibitScene::view's arithmetic.
 const BenchScene& bench_scene() {
   static const BenchScene scene = [] {
     BenchScene s;
@@ -169,13 +169,13 @@ BENCHMARK(BM_OwnShadow)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMi
 // its four lights, the BRDFs evaluated per sample): the BVH build excluded, the frame from rays to radiance.
 void BM_MakieFrame(benchmark::State& state) {
   ThreadPool pool(static_cast<unsigned>(state.range(1)));
-  static std::unique_ptr<kiosk::KioskScene> exhibit = [&] {
+  static std::unique_ptr<ExhibitScene> exhibit = [&] {
     auto loaded = load_exhibit(builtin_exhibit());
-    auto scene = kiosk::KioskScene::make(std::move(*loaded), pool);
+    auto scene = ExhibitScene::make(std::move(*loaded), pool);
     return std::move(*scene);
   }();
   const Pose pose = exhibit->interaction_settings().home;
-  const kiosk::View view = exhibit->view(pose, kWidth, kHeight);
+  const SceneView view = exhibit->view(pose, kWidth, kHeight);
   auto tracer = MakieTracer::make(exhibit->trace_scene(pose, view), pool);
   TraceOptions options;
   options.spp = static_cast<int>(state.range(0));

@@ -1,3 +1,4 @@
 urushi_module(render
-  SOURCES exhibit_renderer.cpp tone_map.cpp
-  DEPENDS urushi::base urushi::image urushi::geometry urushi::raster urushi::brdf urushi::spheremap glm::glm)
+  SOURCES exhibit_renderer.cpp tone_map.cpp makie_pass.cpp exhibit_scene.cpp
+  DEPENDS urushi::base urushi::image urushi::geometry urushi::raster urushi::brdf urushi::spheremap urushi::demo
+          urushi::exhibit urushi::interaction urushi::raytrace glm::glm)

@@ -19,8 +19,8 @@
 #include "core/interaction/interaction.h"
 #include "core/interaction/recording.h"
 #include "core/nashiji/exhibit_nashiji.h"
-#include "kiosk/kiosk/kiosk_scene.h"
-#include "kiosk/urushi/args.h"
+#include "core/render/exhibit_scene.h"
+#include "kiosk/common/args.h"
 #include "kiosk/kiosk/nashiji_stage.h"
 #include "platform/present/presenter.h"
 
@@ -118,12 +118,12 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
   return o;
 }
 
-Result<std::unique_ptr<KioskScene>> load_scene(const fs::path& file, ThreadPool& pool) {
+Result<std::unique_ptr<ExhibitScene>> load_scene(const fs::path& file, ThreadPool& pool) {
   Result<Exhibit> exhibit = file.empty() ? Result<Exhibit>(builtin_exhibit()) : read_exhibit(file);
   if (!exhibit) return exhibit.error();
   auto loaded = load_exhibit(*exhibit);
   if (!loaded) return loaded.error();
-  return KioskScene::make(std::move(*loaded), pool);
+  return ExhibitScene::make(std::move(*loaded), pool);
 }
 
 // The card shown instead of the exhibit while its file is broken: what is wrong, and that it will be read again.
@@ -199,7 +199,7 @@ double resident_mb() {
 
 // --soak: the kiosk's loop without a presenter, for a long run's memory and errors: the recorded visitor (or no
 // input) replayed again and again, so the state machine cycles attract → interactive → spin → return.
-int soak(const Options& o, KioskScene& scene, ThreadPool& pool, std::vector<InputEvent> visitor) {
+int soak(const Options& o, ExhibitScene& scene, ThreadPool& pool, std::vector<InputEvent> visitor) {
   const glm::ivec2 size = o.size.value_or(glm::ivec2(320, 180));
   constexpr double kStep = 0.1;  // kiosk seconds per frame: a 90 s idle timeout is 900 frames
   InteractionSettings settings = scene.interaction_settings();
@@ -217,7 +217,7 @@ int soak(const Options& o, KioskScene& scene, ThreadPool& pool, std::vector<Inpu
     const InteractionFrame& state = interaction.update(now, replay.take_until(now));
     for (const StateChange& c : state.changes) cycles += c.to == InteractionState::kAttract;
     try {
-      const View v = scene.view(state.pose, size.x, size.y);
+      const SceneView v = scene.view(state.pose, size.x, size.y);
       renderer.render(scene.pieces(state.pose), scene.lights(state.pose, v), v.view, v.projection, look, size.x,
                       size.y, image);
     } catch (const std::exception& e) {
@@ -239,7 +239,7 @@ double median(std::vector<double> v) {
 
 // --benchmark: the sustained frame time of the exhibit, with the lights still (the turntable turns the piece,
 // the sphere maps keep) and with the light gesture moving the lights every frame (maps remade every frame).
-int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
+int benchmark(const Options& o, ExhibitScene& scene, ThreadPool& pool) {
   const glm::ivec2 size = o.size.value_or(scene.exhibit().kiosk.frame_size);
   const int frames = o.frames > 0 ? o.frames : 300;
   ExhibitRenderer renderer(pool, 256, scene.coat());
@@ -252,7 +252,7 @@ int benchmark(const Options& o, KioskScene& scene, ThreadPool& pool) {
       pose.yaw = 5.6 * i / 60.0;
       if (moving) pose.light_yaw = 30.0 * std::sin(i * 0.05);
       const auto start = std::chrono::steady_clock::now();
-      const View v = scene.view(pose, size.x, size.y);
+      const SceneView v = scene.view(pose, size.x, size.y);
       const auto pieces = scene.pieces(pose);
       renderer.render(pieces, scene.lights(pose, v), v.view, v.projection, look, size.x, size.y, image);
       if (i >= 10) {  // after a warm-up
@@ -437,7 +437,7 @@ int run(const std::vector<std::string>& argv) {
   ReplaySource replay(*replayed, 0.0);
   std::vector<InputEvent> recorded;
 
-  auto fresh_interaction = [&](const KioskScene* s, double now) {
+  auto fresh_interaction = [&](const ExhibitScene* s, double now) {
     InteractionSettings settings = s ? s->interaction_settings() : InteractionSettings{};
     settings.zoom_buttons = zoom_buttons(size);
     if (!check_settings(settings)) settings = InteractionSettings{};
@@ -447,7 +447,7 @@ int run(const std::vector<std::string>& argv) {
   auto clock = [&](int frame) {
     return headless ? frame / o.fps : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  std::unique_ptr<KioskScene> current = scene ? std::move(*scene) : nullptr;
+  std::unique_ptr<ExhibitScene> current = scene ? std::move(*scene) : nullptr;
   auto interaction = fresh_interaction(current.get(), 0.0);
   auto renderer = std::make_unique<ExhibitRenderer>(pool, 256, current ? current->coat() : ClearCoat{});
   std::optional<fs::file_time_type> stamp;
@@ -497,7 +497,7 @@ int run(const std::vector<std::string>& argv) {
 
       if (current) {
         const Pose& pose = state.pose;
-        const View v = current->view(pose, size.x, size.y);
+        const SceneView v = current->view(pose, size.x, size.y);
         const auto pieces = current->pieces(pose);
         renderer->render(pieces, current->lights(pose, v), v.view, v.projection, current->look(), size.x, size.y,
                          image);

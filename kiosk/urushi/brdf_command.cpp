@@ -14,7 +14,7 @@
 #include "core/brdf/table_error.h"
 #include "core/image/plot.h"
 #include "core/image/png.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 
 namespace urushi::cli {
 namespace {

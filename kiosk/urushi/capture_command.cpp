@@ -16,7 +16,7 @@
 #include "core/makie/decompose.h"
 #include "core/makie/photo.h"
 #include "core/makie/texture.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "platform/capture/bracketing.h"
 #include "platform/capture/camera.h"
 #include "platform/capture/libcamera_backend.h"

@@ -13,7 +13,7 @@ const std::set<std::string>& exhibit_view_option_names() {
   return names;
 }
 
-Result<std::unique_ptr<kiosk::KioskScene>> load_exhibit_scene(const Args& args, ThreadPool& pool) {
+Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, ThreadPool& pool) {
   const std::string file = args.text("exhibit").value_or("builtin");
   Result<Exhibit> exhibit = file == "builtin" ? Result<Exhibit>(builtin_exhibit()) : read_exhibit(file);
   if (!exhibit) return exhibit.error();
@@ -48,10 +48,10 @@ Result<std::unique_ptr<kiosk::KioskScene>> load_exhibit_scene(const Args& args, 
   }
   auto loaded = load_exhibit(*exhibit);
   if (!loaded) return loaded.error();
-  return kiosk::KioskScene::make(std::move(*loaded), pool);
+  return ExhibitScene::make(std::move(*loaded), pool);
 }
 
-Result<Pose> read_pose(const Args& args, const kiosk::KioskScene& scene) {
+Result<Pose> read_pose(const Args& args, const ExhibitScene& scene) {
   const InteractionSettings settings = scene.interaction_settings();
   const PoseLimits& limits = settings.limits;
   Pose pose = settings.home;

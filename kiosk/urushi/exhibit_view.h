@@ -12,9 +12,9 @@
 #include "core/image/image.h"
 #include "core/interaction/settings.h"
 #include "core/raytrace/makie_tracer.h"
+#include "core/render/exhibit_scene.h"
 #include "core/render/tone_map.h"
-#include "kiosk/kiosk/kiosk_scene.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 
 namespace urushi::cli {
 
@@ -24,12 +24,12 @@ const std::set<std::string>& exhibit_view_option_names();
 // `--exhibit FILE|builtin` (default builtin), and `--lights TEXT` (spheremap_command.h's syntax, in the
 // camera's frame, point positions in metres) and/or `--room-lights TEXT` (the same, fixed to the room) in place
 // of the exhibit's own lights.
-Result<std::unique_ptr<kiosk::KioskScene>> load_exhibit_scene(const Args& args, ThreadPool& pool);
+Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, ThreadPool& pool);
 
 // The exhibit's home pose, changed by --yaw (the piece's turn, degrees), --pitch (the camera's, degrees),
 // --distance (metres) and --light-yaw/--light-pitch (the light gesture, degrees), each within the exhibit's
 // limits.
-Result<Pose> read_pose(const Args& args, const kiosk::KioskScene& scene);
+Result<Pose> read_pose(const Args& args, const ExhibitScene& scene);
 
 // The switches that give the tracer the kiosk's approximations one by one: --no-shadows,
 // --no-coat-transmission, --distant-lights, --sphere-map-shading, and --kiosk-model for all four.

@@ -92,7 +92,7 @@ int run_fidelity(const std::vector<std::string>& argv) {
   auto pose = read_pose(*args, **scene);
   if (!pose) return fail(pose.error());
   const int w = size->x, h = size->y;
-  const kiosk::View view = (*scene)->view(*pose, w, h);
+  const SceneView view = (*scene)->view(*pose, w, h);
   const RenderLook look = (*scene)->look();
 
   ImageRgba8 kiosk_frame;
@@ -108,7 +108,7 @@ int run_fidelity(const std::vector<std::string>& argv) {
       // The same frame n² times larger, averaged down in linear light: the kiosk without its texture filtering
       // and aliasing, to tell those apart from the approximations of the model.
       ImageRgba8 large;
-      const kiosk::View large_view = (*scene)->view(*pose, n * w, n * h);
+      const SceneView large_view = (*scene)->view(*pose, n * w, n * h);
       renderer.render(pieces, (*scene)->lights(*pose, large_view), large_view.view, large_view.projection, look,
                       n * w, n * h, large);
       kiosk_frame = downsample(large, n);

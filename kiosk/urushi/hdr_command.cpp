@@ -11,7 +11,7 @@
 #include "core/hdr/merge.h"
 #include "core/image/exr.h"
 #include "core/image/png.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {

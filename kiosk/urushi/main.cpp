@@ -8,14 +8,14 @@
 
 #include "core/base/thread_pool.h"
 #include "core/image/png.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/capture_command.h"
 #include "kiosk/urushi/fidelity_command.h"
 #include "kiosk/urushi/hdr_command.h"
 #include "kiosk/urushi/makie_command.h"
 #include "kiosk/urushi/nashiji_command.h"
-#include "kiosk/urushi/render_job.h"
+#include "kiosk/urushi/render_options.h"
 #include "kiosk/urushi/spheremap_command.h"
 #include "kiosk/urushi/trace_command.h"
 
@@ -74,17 +74,17 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
   }
   if (options->out.empty() && options->frames == 0) return fail(Error{command + ": --out FILE is required"});
 
-  Scene scene;
-  if (Status s = prepare_scene(*options, scene); !s) return fail(s.error());
+  MakiePass scene;
+  if (Status s = prepare_makie_pass(*options, scene); !s) return fail(s.error());
   ThreadPool pool(static_cast<unsigned>(options->threads));
   Rasterizer rasterizer(pool);
   Framebuffer framebuffer(scene.width, scene.height);
 
-  for (int i = 0; i < options->warmup; ++i) render_scene(rasterizer, scene, framebuffer);
+  for (int i = 0; i < options->warmup; ++i) draw_makie_pass(rasterizer, scene, framebuffer);
   std::vector<double> times;
   for (int i = 0; i < std::max(1, options->frames); ++i) {
     auto start = std::chrono::steady_clock::now();
-    render_scene(rasterizer, scene, framebuffer);
+    draw_makie_pass(rasterizer, scene, framebuffer);
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());

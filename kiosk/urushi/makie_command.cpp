@@ -17,7 +17,7 @@
 #include "core/makie/decompose.h"
 #include "core/makie/photo.h"
 #include "core/makie/texture.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {

@@ -12,7 +12,7 @@
 #include "core/nashiji/coat_file.h"
 #include "core/nashiji/exhibit_nashiji.h"
 #include "core/render/tone_map.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/progress.h"
 

@@ -13,7 +13,7 @@
 #include "core/image/png.h"
 #include "core/spheremap/fast_spheremap.h"
 #include "core/spheremap/reference.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 
 namespace urushi::cli {
 namespace {

@@ -10,7 +10,7 @@
 #include "core/raytrace/makie_tracer.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/progress.h"
-#include "kiosk/urushi/render_job.h"
+#include "kiosk/urushi/render_options.h"
 #include "kiosk/urushi/spheremap_command.h"
 
 namespace urushi::cli {
@@ -73,8 +73,8 @@ struct Job {
   int width = 0, height = 0;
   ToneMapper tone;
   // What the scene points into.
-  std::unique_ptr<kiosk::KioskScene> exhibit;
-  std::unique_ptr<Scene> render_scene;
+  std::unique_ptr<ExhibitScene> exhibit;
+  std::unique_ptr<MakiePass> render_scene;
   Texture residual;
   BrdfPtr brdf;
 };
@@ -96,8 +96,8 @@ Status prepare_mesh_job(const Args& args, Job& job) {
   auto options = read_render_options(args);
   if (!options) return options.error();
   options->spheremap = "none";
-  job.render_scene = std::make_unique<Scene>();
-  if (Status s = prepare_scene(*options, *job.render_scene); !s) return s;
+  job.render_scene = std::make_unique<MakiePass>();
+  if (Status s = prepare_makie_pass(*options, *job.render_scene); !s) return s;
   auto residual = linear_copy(job.render_scene->texture);
   if (!residual) return residual.error();
   job.residual = std::move(*residual);
@@ -131,7 +131,7 @@ Status prepare_exhibit_job(const Args& args, ThreadPool& pool, Job& job) {
   if (!size) return size.error();
   job.width = size->x;
   job.height = size->y;
-  const kiosk::View view = job.exhibit->view(*pose, job.width, job.height);
+  const SceneView view = job.exhibit->view(*pose, job.width, job.height);
   job.view = view.view;
   job.projection = view.projection;
   job.scene = job.exhibit->trace_scene(*pose, view);

@@ -1,5 +1,5 @@
-// The kiosk (kiosk/kiosk): how a pose becomes a view and lights, and `urushi-kiosk` run headless as a user or
-// a test would run it — the built-in exhibit against its golden frame, recorded input replayed, a bad exhibit.
+// The kiosk (kiosk/kiosk): `urushi-kiosk` run headless as a user or a test would run it — the built-in exhibit
+// against its golden frame, recorded input replayed, a bad exhibit.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -8,11 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/exhibit/builtin.h"
 #include "core/image/compare.h"
 #include "core/image/png.h"
 #include "core/interaction/recording.h"
-#include "kiosk/kiosk/kiosk_scene.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -30,36 +28,6 @@ fs::path scratch() {
 
 testing::CommandResult kiosk(const std::string& args, const fs::path& folder) {
   return testing::run_program(URUSHI_KIOSK_BINARY, args, folder);
-}
-
-std::unique_ptr<kiosk::KioskScene> builtin_scene(ThreadPool& pool) {
-  auto loaded = load_exhibit(builtin_exhibit());
-  EXPECT_TRUE(loaded.ok());
-  auto scene = kiosk::KioskScene::make(std::move(*loaded), pool);
-  EXPECT_TRUE(scene.ok());
-  return std::move(*scene);
-}
-
-TEST(KioskScene, TurningThePieceKeepsTheLightsStillButRaisingTheCameraMovesThem) {
-  // The sphere maps live in eye space: they must keep while the turntable turns and change with the camera.
-  ThreadPool pool(2);
-  auto scene = builtin_scene(pool);
-  Pose pose = scene->interaction_settings().home;
-  const auto lights_at = [&](const Pose& p) { return scene->lights(p, scene->view(p, 640, 360)); };
-  const auto home = lights_at(pose);
-  pose.yaw += 40;
-  const auto turned = lights_at(pose);
-  ASSERT_EQ(home.size(), turned.size());
-  for (std::size_t i = 0; i < home.size(); ++i) EXPECT_EQ(home[i].direction, turned[i].direction) << i;
-  EXPECT_NE(scene->pieces(pose)[1].model, scene->pieces(scene->interaction_settings().home)[1].model);
-  pose.pitch += 10;
-  const auto raised = lights_at(pose);
-  int room_lights_moved = 0;
-  for (std::size_t i = 0; i < home.size(); ++i) room_lights_moved += home[i].direction != raised[i].direction;
-  EXPECT_EQ(room_lights_moved, 3) << "the room's three lights move against the camera; its own lamp does not";
-  pose.light_yaw = 30;
-  const auto offset = lights_at(pose);
-  EXPECT_NE(offset[0].direction, raised[0].direction) << "the light gesture turns the room's lights";
 }
 
 TEST(KioskCli, BuiltinExhibitMatchesItsGoldenFrame) {

@@ -12,7 +12,7 @@
 #include <random>
 
 #include "core/demo/demo_assets.h"
-#include "kiosk/urushi/render_job.h"
+#include "core/render/makie_pass.h"
 
 namespace urushi {
 namespace {
@@ -282,8 +282,8 @@ TEST(VertexStage, SphereMapTexgenFollowsTheFormula) {
 }
 
 // The makie bowl at a small size, to keep the tests quick.
-cli::RenderOptions small_bowl() {
-  cli::RenderOptions options;
+MakiePassOptions small_bowl() {
+  MakiePassOptions options;
   options.width = 320;
   options.height = 240;
   options.texture_size = 256;
@@ -292,10 +292,10 @@ cli::RenderOptions small_bowl() {
 
 // The lit makie bowl, rendered with the given thread count.
 ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
-  cli::RenderOptions options = small_bowl();
+  MakiePassOptions options = small_bowl();
   options.light = true;
-  cli::Scene scene;
-  EXPECT_TRUE(cli::prepare_scene(options, scene).ok());
+  MakiePass scene;
+  EXPECT_TRUE(prepare_makie_pass(options, scene).ok());
   if (opaque_blended) {
     // SRC_ALPHA blending of opaque fragments equals no blending, but runs the immediate path. REPLACE, so that
     // alpha is exactly 1 (an interpolated colour's alpha need not be).
@@ -307,11 +307,11 @@ ImageRgba8 render_bowl(unsigned threads, bool opaque_blended = false) {
   ThreadPool pool(threads);
   Rasterizer rasterizer(pool);
   Framebuffer fb(scene.width, scene.height);
-  cli::render_scene(rasterizer, scene, fb);
+  draw_makie_pass(rasterizer, scene, fb);
   if (!opaque_blended) return fb.to_image();
   ImageRgba8 deferred = fb.to_image();
   scene.state.blend = Blend::kAlpha;
-  cli::render_scene(rasterizer, scene, fb);
+  draw_makie_pass(rasterizer, scene, fb);
   ImageRgba8 immediate = fb.to_image();
   EXPECT_TRUE(deferred.pixels().size() == immediate.pixels().size() &&
               std::equal(deferred.pixels().begin(), deferred.pixels().end(), immediate.pixels().begin()))
@@ -337,11 +337,11 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
   for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
     for (bool light : {false, true}) {
       for (bool float_maps : {false, true}) {
-        cli::RenderOptions options = small_bowl();
+        MakiePassOptions options = small_bowl();
         options.filter = filter;
         options.light = light;
-        cli::Scene scene;
-        ASSERT_TRUE(cli::prepare_scene(options, scene).ok());
+        MakiePass scene;
+        ASSERT_TRUE(prepare_makie_pass(options, scene).ok());
         Texture map_f;
         if (float_maps) {
           // The sphere map as float texels, on units 1 and 2 with the same coordinates: the paired sampler.
@@ -362,7 +362,7 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
             ThreadPool pool(2);
             Rasterizer rasterizer(pool);
             Framebuffer fb(scene.width, scene.height, format);
-            cli::render_scene(rasterizer, scene, fb);
+            draw_makie_pass(rasterizer, scene, fb);
             return fb.to_image_f();
           };
           const ImageRgbaF wide = render();
@@ -384,15 +384,15 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
 // pipeline. Both must give the same picture, for every filter.
 TEST(Determinism, EightBitMakiePassEqualsTheFloatPipeline) {
   for (Filter filter : {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear}) {
-    cli::RenderOptions options = small_bowl();
+    MakiePassOptions options = small_bowl();
     options.filter = filter;
-    cli::Scene scene;
-    ASSERT_TRUE(cli::prepare_scene(options, scene).ok());
+    MakiePass scene;
+    ASSERT_TRUE(prepare_makie_pass(options, scene).ok());
     ThreadPool pool(2);
     Rasterizer rasterizer(pool);
     Framebuffer eight(scene.width, scene.height), wide(scene.width, scene.height, Framebuffer::Format::kRgbaF);
-    cli::render_scene(rasterizer, scene, eight);
-    cli::render_scene(rasterizer, scene, wide);
+    draw_makie_pass(rasterizer, scene, eight);
+    draw_makie_pass(rasterizer, scene, wide);
     ImageRgba8 a = eight.to_image(), b = wide.to_image();
     EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()))
         << "filter " << static_cast<int>(filter);

@@ -6,7 +6,7 @@
 add_library(urushi_llvmpipe_scenes STATIC scenes.cpp)
 add_library(urushi::llvmpipe_scenes ALIAS urushi_llvmpipe_scenes)
 target_include_directories(urushi_llvmpipe_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(urushi_llvmpipe_scenes PUBLIC urushi::cli PRIVATE urushi::options)
+target_link_libraries(urushi_llvmpipe_scenes PUBLIC urushi::raster urushi::demo urushi::render PRIVATE urushi::options)
 
 if(NOT URUSHI_WITH_LLVMPIPE)
   return()
@@ -22,7 +22,8 @@ target_include_directories(urushi_gl_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(urushi_gl_reference PUBLIC urushi::core PRIVATE PkgConfig::OSMESA urushi::options)
 
 add_executable(urushi-conformance conformance.cpp conformance_report.cpp)
-target_link_libraries(urushi-conformance PRIVATE urushi::llvmpipe_scenes urushi::gl_reference urushi::options)
+target_link_libraries(urushi-conformance PRIVATE urushi::llvmpipe_scenes urushi::gl_reference urushi::common
+                      urushi::options)
 
 add_executable(urushi-bench-llvmpipe bench_llvmpipe.cpp llvmpipe_worker.cpp)
-target_link_libraries(urushi-bench-llvmpipe PRIVATE urushi::gl_reference urushi::cli urushi::options)
+target_link_libraries(urushi-bench-llvmpipe PRIVATE urushi::gl_reference urushi::render urushi::common urushi::options)

@@ -1,5 +1,5 @@
 // urushi-bench-llvmpipe: the speed comparison the project reports. The makie bowl exactly as `urushi render`
-// draws it (prepare_scene's defaults: 50k triangles, no culling, 1024² makie texture or --texture-size, 256²
+// draws it (prepare_makie_pass's defaults: 50k triangles, no culling, 1024² makie texture or --texture-size, 256²
 // sphere map), at 1280×720 and 1920×1080 with each filter, through urushi with 1 and 2 threads and through
 // llvmpipe with LP_NUM_THREADS = 0, 1 and 2.
 //
@@ -25,8 +25,8 @@
 #include "core/base/thread_pool.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
-#include "kiosk/urushi/args.h"
-#include "kiosk/urushi/render_job.h"
+#include "kiosk/common/args.h"
+#include "core/render/makie_pass.h"
 #include "tools/llvmpipe/llvmpipe_worker.h"
 
 namespace urushi::bench {
@@ -177,7 +177,7 @@ struct LlvmpipeEngine {
   double cpu_ms = 0, wall_ms = 0;
 };
 
-void set_filter(cli::Scene& scene, Filter filter) {
+void set_filter(MakiePass& scene, Filter filter) {
   for (TextureUnit& unit : scene.state.units)
     if (unit.texture) unit.filter = filter;
 }
@@ -210,7 +210,7 @@ int run(const std::vector<std::string>& argv) {
   for (int n : o.threads) urushis.push_back(std::make_unique<UrushiEngine>(n));
 
   std::printf(
-      "urushi-bench-llvmpipe: makie bowl (prepare_scene defaults, %d^2 texture), %u hardware threads, "
+      "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture), %u hardware threads, "
       "%d rounds x %d frames per engine, %s malloc\n\n",
       o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames,
       o.tune_malloc ? "tuned" : "default");
@@ -222,12 +222,12 @@ int run(const std::vector<std::string>& argv) {
   std::string thread_check, warnings;
 
   for (const auto& [width, height] : o.sizes) {
-    cli::RenderOptions ro;
+    MakiePassOptions ro;
     ro.width = width;
     ro.height = height;
     ro.texture_size = o.texture_size;
-    auto scene = std::make_unique<cli::Scene>();
-    if (Status s = cli::prepare_scene(ro, *scene); !s) return fail(s.error().message);
+    auto scene = std::make_unique<MakiePass>();
+    if (Status s = prepare_makie_pass(ro, *scene); !s) return fail(s.error().message);
     Framebuffer framebuffer(width, height);
 
     for (Filter filter : o.filters) {
@@ -241,7 +241,7 @@ int run(const std::vector<std::string>& argv) {
         e.cpu_ms = e.wall_ms = 0;
       }
       for (auto& e : urushis) {
-        for (int i = 0; i < o.warmup; ++i) cli::render_scene(e->rasterizer, *scene, framebuffer);
+        for (int i = 0; i < o.warmup; ++i) draw_makie_pass(e->rasterizer, *scene, framebuffer);
         e->ms.clear();
         e->cpu_ms = e->wall_ms = 0;
       }
@@ -255,7 +255,7 @@ int run(const std::vector<std::string>& argv) {
             const double cpu0 = now_ms(CLOCK_PROCESS_CPUTIME_ID);
             for (int f = 0; f < o.frames; ++f) {
               const double t0 = now_ms(CLOCK_MONOTONIC);
-              cli::render_scene(e.rasterizer, *scene, framebuffer);
+              draw_makie_pass(e.rasterizer, *scene, framebuffer);
               const double t = now_ms(CLOCK_MONOTONIC) - t0;
               e.ms.push_back(t);
               e.wall_ms += t;

@@ -17,7 +17,7 @@
 #include "core/image/image_io.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 #include "tools/llvmpipe/conformance_report.h"
 #include "tools/llvmpipe/gl_reference.h"
 #include "tools/llvmpipe/scenes.h"

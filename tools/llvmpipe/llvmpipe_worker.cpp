@@ -18,7 +18,7 @@
 #include <memory>
 #include <string>
 
-#include "kiosk/urushi/render_job.h"
+#include "core/render/makie_pass.h"
 #include "tools/llvmpipe/gl_reference.h"
 
 namespace urushi::llvmpipe {
@@ -90,7 +90,7 @@ void copy_text(char (&dst)[256], const std::string& src) {
 // The worker's state: one scene and one context, rebuilt when the configuration changes.
 struct WorkerState {
   std::unique_ptr<GlReference> gl;
-  std::unique_ptr<cli::Scene> scene;
+  std::unique_ptr<MakiePass> scene;
   BenchConfig config{};
   bool has_scene = false;
 
@@ -99,12 +99,12 @@ struct WorkerState {
                       c.texture_size == config.texture_size;
     if (!same_scene) {
       if (gl) gl->forget_textures();
-      scene = std::make_unique<cli::Scene>();
-      cli::RenderOptions o;
+      scene = std::make_unique<MakiePass>();
+      MakiePassOptions o;
       o.width = c.width;
       o.height = c.height;
       o.texture_size = c.texture_size;
-      if (Status s = cli::prepare_scene(o, *scene); !s) return s;
+      if (Status s = prepare_makie_pass(o, *scene); !s) return s;
       if (!gl) {
         auto created = GlReference::create(c.width, c.height);
         if (!created) return created.error();

@@ -18,7 +18,7 @@
 
 namespace urushi::llvmpipe {
 
-// One configuration of the makie bowl: prepare_scene's defaults with this size, filter and texture size.
+// One configuration of the makie bowl: prepare_makie_pass's defaults with this size, filter and texture size.
 struct BenchConfig {
   std::int32_t width = 1280, height = 720;
   std::int32_t filter = 2;  // urushi::Filter as an integer

@@ -1,5 +1,5 @@
 // The conformance scenes, one function each. The makie-bowl scenes are built by the kiosk's own
-// prepare_scene(), so they are exactly what `urushi render` draws; the others are small synthetic draws that
+// prepare_makie_pass(), so they are exactly what `urushi render` draws; the others are small synthetic draws that
 // isolate one part of the pipeline, with procedural textures (no files) whose every mip level has detail.
 #include "tools/llvmpipe/scenes.h"
 
@@ -11,7 +11,7 @@
 #include "core/demo/demo_assets.h"
 #include "core/geometry/shapes.h"
 #include "core/raster/camera.h"
-#include "kiosk/urushi/render_job.h"
+#include "core/render/makie_pass.h"
 
 namespace urushi::conformance {
 
@@ -125,9 +125,9 @@ Mesh make_grid(int cells, float half, float tiles) {
 }
 
 // The kiosk's makie pass, as `urushi render` sets it up with these options.
-Status from_render_options(const cli::RenderOptions& options, SceneSetup& out) {
-  cli::Scene scene;
-  if (Status s = cli::prepare_scene(options, scene); !s) return s;
+Status from_render_options(const MakiePassOptions& options, SceneSetup& out) {
+  MakiePass scene;
+  if (Status s = prepare_makie_pass(options, scene); !s) return s;
   out.width = scene.width;
   out.height = scene.height;
   out.clear = scene.background;
@@ -142,8 +142,8 @@ Status from_render_options(const cli::RenderOptions& options, SceneSetup& out) {
   return {};
 }
 
-cli::RenderOptions bowl_options() {
-  cli::RenderOptions o;
+MakiePassOptions bowl_options() {
+  MakiePassOptions o;
   o.width = kWidth;
   o.height = kHeight;
   return o;
@@ -359,7 +359,7 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"makie-bowl-lit",
        "urushi render --light: Gouraud lighting MODULATEs the makie texture",
        [](SceneSetup& s) {
-         cli::RenderOptions o = bowl_options();
+         MakiePassOptions o = bowl_options();
          o.light = true;
          return from_render_options(o, s);
        },
@@ -367,7 +367,7 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"makie-bowl-culled",
        "urushi render --cull: back faces culled",
        [](SceneSetup& s) {
-         cli::RenderOptions o = bowl_options();
+         MakiePassOptions o = bowl_options();
          o.cull = true;
          return from_render_options(o, s);
        },

@@ -1,4 +1,4 @@
-#include "kiosk/urushi/args.h"
+#include "kiosk/common/args.h"
 
 #include <algorithm>
 #include <charconv>

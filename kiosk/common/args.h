@@ -1,5 +1,6 @@
 // A small command-line reader: `--name value` options and `--flag` switches, each allowed once, every one
-// checked against the command's list so that a typo is an error rather than silently ignored.
+// checked against the command's list so that a typo is an error rather than silently ignored. Both programs
+// (`urushi`, `urushi-kiosk`) and the llvmpipe tools read their command lines with it (urushi::common).
 #pragma once
 
 #include <map>

@@ -1,4 +1,4 @@
-#include "kiosk/kiosk/kiosk_scene.h"
+#include "core/render/exhibit_scene.h"
 
 #include <algorithm>
 #include <map>
@@ -8,7 +8,7 @@
 #include "core/demo/demo_assets.h"
 #include "core/image/colour.h"
 
-namespace urushi::kiosk {
+namespace urushi {
 namespace {
 
 glm::vec3 orbit_eye(const Camera& camera, double pitch_deg, double distance) {
@@ -41,8 +41,8 @@ Key chord_key(const std::string& key, int& code) {
 
 }  // namespace
 
-Result<std::unique_ptr<KioskScene>> KioskScene::make(LoadedExhibit loaded, ThreadPool& pool) {
-  std::unique_ptr<KioskScene> scene(new KioskScene(std::move(loaded)));
+Result<std::unique_ptr<ExhibitScene>> ExhibitScene::make(LoadedExhibit loaded, ThreadPool& pool) {
+  std::unique_ptr<ExhibitScene> scene(new ExhibitScene(std::move(loaded)));
   std::shared_ptr<const Texture> builtin;
   std::map<const ImageRgba8*, std::shared_ptr<const Texture>> decoded;
   const Exhibit& e = scene->loaded_.exhibit;
@@ -83,7 +83,7 @@ Result<std::unique_ptr<KioskScene>> KioskScene::make(LoadedExhibit loaded, Threa
   return scene;
 }
 
-InteractionSettings KioskScene::interaction_settings() const {
+InteractionSettings ExhibitScene::interaction_settings() const {
   const Exhibit& e = loaded_.exhibit;
   InteractionSettings s;
   s.home = Pose{0.0, e.camera.home_pitch_deg, e.camera.home_distance, 0.0, 0.0};
@@ -108,7 +108,7 @@ InteractionSettings KioskScene::interaction_settings() const {
   return s;
 }
 
-ClearCoat KioskScene::coat() const {
+ClearCoat ExhibitScene::coat() const {
   const Coat& c = loaded_.exhibit.coat;
   ClearCoat layer;
   layer.ior = c.ior;
@@ -117,7 +117,7 @@ ClearCoat KioskScene::coat() const {
   return layer;
 }
 
-RenderLook KioskScene::look() const {
+RenderLook ExhibitScene::look() const {
   const Exhibit& e = loaded_.exhibit;
   RenderLook look;
   look.background = {e.background.r, e.background.g, e.background.b, 1.0f};
@@ -128,9 +128,9 @@ RenderLook KioskScene::look() const {
   return look;
 }
 
-View KioskScene::view(const Pose& pose, int width, int height) const {
+SceneView ExhibitScene::view(const Pose& pose, int width, int height) const {
   const Camera& camera = loaded_.exhibit.camera;
-  View v;
+  SceneView v;
   const glm::vec3 eye = orbit_eye(camera, pose.pitch, pose.distance);
   v.view = glm::lookAt(eye, camera.target, glm::vec3(0, 1, 0));
   // Near and far around the pieces: the exhibit stands within a couple of metres of the target.
@@ -140,7 +140,7 @@ View KioskScene::view(const Pose& pose, int width, int height) const {
   return v;
 }
 
-std::vector<RenderPiece> KioskScene::pieces(const Pose& pose) const {
+std::vector<RenderPiece> ExhibitScene::pieces(const Pose& pose) const {
   const glm::vec3 target = loaded_.exhibit.camera.target;
   const glm::mat4 turn = glm::translate(glm::mat4(1.0f), glm::vec3(target.x, 0, target.z)) *
                          glm::rotate(glm::mat4(1.0f), glm::radians(static_cast<float>(pose.yaw)), {0, 1, 0}) *
@@ -155,7 +155,7 @@ std::vector<RenderPiece> KioskScene::pieces(const Pose& pose) const {
   return out;
 }
 
-std::vector<SphereLight> KioskScene::lights(const Pose& pose, const View& view) const {
+std::vector<SphereLight> ExhibitScene::lights(const Pose& pose, const SceneView& view) const {
   const Exhibit& e = loaded_.exhibit;
   const glm::mat3 to_eye(view.view);
   const glm::mat3 offset = light_offset(pose, e.camera);
@@ -182,7 +182,7 @@ std::vector<SphereLight> KioskScene::lights(const Pose& pose, const View& view) 
   return out;
 }
 
-MakieScene KioskScene::trace_scene(const Pose& pose, const View& view) const {
+MakieScene ExhibitScene::trace_scene(const Pose& pose, const SceneView& view) const {
   const Exhibit& e = loaded_.exhibit;
   MakieScene scene;
   for (const RenderPiece& p : pieces(pose)) scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal});
@@ -210,4 +210,4 @@ MakieScene KioskScene::trace_scene(const Pose& pose, const View& view) const {
   return scene;
 }
 
-}  // namespace urushi::kiosk
+}  // namespace urushi

@@ -1,6 +1,7 @@
-// What the kiosk draws from a loaded exhibit: the pieces as the renderer takes them (textures decoded to linear
-// reflectance, the built-in makie pattern made and decomposed once), the lights in eye space for a pose, the
-// camera for a pose, and the interaction settings the exhibit's timings and limits give.
+// What an exhibit looks like from a pose, as the kiosk, `urushi trace`/`fidelity` and the benchmarks draw it:
+// the pieces as the renderer takes them (textures decoded to linear reflectance, the built-in makie pattern
+// made and decomposed once), the lights in eye space for a pose, the camera for a pose, and the interaction
+// settings the exhibit's timings and limits give.
 //
 // How a pose becomes a view. The visitor turns the *piece* (a turntable: yaw about the vertical axis through the
 // camera's target), raises or lowers the *camera* (pitch, an orbit about the target) and zooms (distance).
@@ -23,38 +24,38 @@
 #include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_renderer.h"
 
-namespace urushi::kiosk {
+namespace urushi {
 
-struct View {
+struct SceneView {
   glm::mat4 view{1.0f}, projection{1.0f};
 };
 
-class KioskScene {
+class ExhibitScene {
  public:
   // Decodes the textures (errors name the exhibit and the piece) and makes the built-in pattern if a piece uses it.
-  static Result<std::unique_ptr<KioskScene>> make(LoadedExhibit loaded, ThreadPool& pool);
+  static Result<std::unique_ptr<ExhibitScene>> make(LoadedExhibit loaded, ThreadPool& pool);
 
   const Exhibit& exhibit() const { return loaded_.exhibit; }
   InteractionSettings interaction_settings() const;
   ClearCoat coat() const;
   RenderLook look() const;
 
-  View view(const Pose& pose, int width, int height) const;
+  SceneView view(const Pose& pose, int width, int height) const;
   // The pieces, turned by the pose's yaw about the target's vertical axis.
   std::vector<RenderPiece> pieces(const Pose& pose) const;
   // Every light in eye space: room lights through the view (and the light gesture), camera lights as given.
-  std::vector<SphereLight> lights(const Pose& pose, const View& view) const;
+  std::vector<SphereLight> lights(const Pose& pose, const SceneView& view) const;
   // The same pieces, lights and coat for the ray tracer (core/raytrace/makie_tracer.h), in room space: the
   // lights where they really are — point lights at their positions, with their falloff at each point lit —
   // not made distant as the sphere maps need them. The textures are the kiosk's own.
-  MakieScene trace_scene(const Pose& pose, const View& view) const;
+  MakieScene trace_scene(const Pose& pose, const SceneView& view) const;
 
  private:
-  explicit KioskScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
+  explicit ExhibitScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
   LoadedExhibit loaded_;
   std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
   std::vector<bool> closed_;                               // per piece: is_closed(mesh), for back-face culling
   std::vector<Bounds> bounds_;                             // per piece: its mesh's, to draw the nearest first
 };
 
-}  // namespace urushi::kiosk
+}  // namespace urushi

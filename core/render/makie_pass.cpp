@@ -1,0 +1,114 @@
+#include "core/render/makie_pass.h"
+
+#include <filesystem>
+
+#include "core/demo/demo_assets.h"
+#include "core/geometry/obj.h"
+#include "core/geometry/shapes.h"
+#include "core/image/image_io.h"
+#include "core/raster/setup.h"
+
+namespace urushi {
+namespace {
+
+Result<Mesh> load_mesh(const std::string& name) {
+  std::filesystem::path path(name);
+  if (path.has_extension() || name.find('/') != std::string::npos) return load_obj(path);
+  return make_builtin_shape(name);
+}
+
+Status load_texture(const std::string& path, Texture& texture) {
+  auto image = read_image_rgba8(path);
+  if (!image) {
+    auto hdr = read_image_float(path);  // an OpenEXR sphere map stays in float
+    if (!hdr) return image.error();
+    auto t = Texture::from_image(*hdr, true, path);
+    if (!t) return t.error();
+    texture = std::move(*t);
+    return {};
+  }
+  auto t = Texture::from_image(*image, true, path);
+  if (!t) return t.error();
+  texture = std::move(*t);
+  return {};
+}
+
+}  // namespace
+
+Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
+  auto mesh = load_mesh(o.mesh);
+  if (!mesh) return mesh.error();
+  pass.mesh = std::move(*mesh);
+
+  if (o.texture.empty()) {
+    auto t = Texture::from_image(make_demo_makie_texture(o.texture_size), true, "built-in makie texture");
+    if (!t) return t.error();
+    pass.texture = std::move(*t);
+  } else if (Status s = load_texture(o.texture, pass.texture); !s) {
+    return s;
+  }
+  if (o.spheremap.empty()) {
+    auto t = Texture::from_image(make_demo_sphere_map(o.spheremap_size, {-0.45f, 0.6f, 0.65f}), true,
+                                 "built-in sphere map");
+    if (!t) return t.error();
+    pass.spheremap = std::move(*t);
+  } else if (o.spheremap != "none") {
+    if (Status s = load_texture(o.spheremap, pass.spheremap); !s) return s;
+  }
+
+  auto [lo, hi] = bounds(pass.mesh);
+  glm::vec3 centre = 0.5f * (lo + hi);
+  float radius = 0.5f * glm::length(hi - lo);
+  pass.view.target = o.target.value_or(centre);
+  pass.view.eye = o.eye.value_or(centre + glm::normalize(glm::vec3(0.0f, 0.55f, 1.0f)) * radius * 2.9f);
+  pass.view.up = o.up;
+  pass.view.fov_y_degrees = o.fov;
+  pass.view.yaw_degrees = o.yaw;
+  pass.view.pitch_degrees = o.pitch;
+  fit_depth_range(pass.view, centre, radius);
+  pass.width = o.width;
+  pass.height = o.height;
+  pass.background = o.background;
+
+  DrawState& s = pass.state;
+  s = DrawState{};
+  s.model_view = model_view_matrix(pass.view);
+  s.projection = projection_matrix(pass.view, o.width, o.height);
+  s.normalize = true;
+  s.depth_test = true;
+  s.depth_func = DepthFunc::kLess;
+  s.cull = o.cull ? CullFace::kBack : CullFace::kNone;
+  if (o.light) {
+    s.lighting.enabled = true;
+    s.lighting.model_ambient = {0.25f, 0.25f, 0.25f, 1.0f};
+    s.lighting.material.ambient = {1, 1, 1, 1};
+    s.lighting.material.diffuse = {0.85f, 0.85f, 0.85f, 1.0f};
+    Light light;
+    light.position = glm::vec4(glm::normalize(glm::vec3(-0.45f, 0.6f, 0.65f)), 0.0f);
+    s.lighting.lights.push_back(light);
+  }
+  TextureUnit& residual = s.units[0];
+  residual.texture = &pass.texture;
+  residual.env = o.light ? TexEnv::kModulate : TexEnv::kReplace;
+  residual.filter = o.filter;
+  if (!pass.spheremap.empty()) {
+    TextureUnit& metal = s.units[1];
+    metal.texture = &pass.spheremap;
+    metal.env = TexEnv::kCombineInterpolate;
+    metal.texgen = TexGen::kSphereMap;
+    metal.filter = o.filter;
+    metal.wrap_s = metal.wrap_t = Wrap::kClampToEdge;
+  }
+  return {};
+}
+
+void draw_makie_pass(Rasterizer& rasterizer, const MakiePass& pass, Framebuffer& target) {
+  rasterizer.clear(target, pass.background, 1.0f);
+  rasterizer.draw(pass.mesh, pass.state, target);
+}
+
+ImageRgba8 to_picture(const Framebuffer& framebuffer) {
+  return opaque(framebuffer.to_image());
+}
+
+}  // namespace urushi
