@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/nashiji/exhibit_nashiji.h"
 #include "core/render/tone_map.h"
 
 namespace urushi::kiosk {
@@ -25,6 +26,9 @@ glm::mat4 band_projection(const glm::mat4& projection, int row0, int row1, int h
 
 struct NashijiStage::Impl {
   ThreadPool* pool = nullptr;
+  KioskSettings settings;
+  bool stereo_asked = false;  // --stereo; `stereo` below is that of the picture being refined
+  glm::ivec2 frame_size{0};   // the window's
   NashijiScene scene;
   std::unique_ptr<NashijiTracer> tracer;
   ToneMapper tone{0.0f, ToneCurve::kAces};
@@ -50,7 +54,8 @@ struct NashijiStage::Impl {
     // Each eye keeps the full frame's aspect squeezed into half its width: a side-by-side 3D display stretches
     // each half back.
     const auto [left, right] = stereo_views(view, scene.fov_deg, aspect, near, far, rig);
-    return {{left.view, left.projection, 0, size.x / 2}, {right.view, right.projection, size.x / 2, size.x - size.x / 2}};
+    return {{left.view, left.projection, 0, size.x / 2},
+            {right.view, right.projection, size.x / 2, size.x - size.x / 2}};
   }
 
   // The lights turn with the piece: the visitor turns the lid, not the room.
@@ -65,15 +70,21 @@ struct NashijiStage::Impl {
   }
 };
 
-Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool) {
-  return make(pool, builtin_nashiji_scene());
+Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings,
+                                                         bool stereo) {
+  return make(pool, settings, stereo, builtin_nashiji_scene(), 0.0f, settings.nashiji_frame_size);
 }
 
-Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, NashijiScene scene, float home_yaw_deg) {
+Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings,
+                                                         bool stereo, NashijiScene scene, float home_yaw_deg,
+                                                         glm::ivec2 frame_size) {
   std::unique_ptr<NashijiStage> stage(new NashijiStage);
   stage->impl_ = std::make_unique<Impl>();
   Impl& m = *stage->impl_;
   m.pool = &pool;
+  m.settings = settings;
+  m.stereo_asked = stereo;
+  m.frame_size = frame_size;
   m.scene = std::move(scene);
   m.home_yaw = home_yaw_deg;
   NashijiOptions options;
@@ -85,25 +96,32 @@ Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, Nashi
 
 NashijiStage::~NashijiStage() = default;
 
+StageWindow NashijiStage::window() const { return {impl_->frame_size, "urushi: nashiji", true, false}; }
+
 InteractionSettings NashijiStage::interaction_settings() const {
+  const NashijiLimits& limits = impl_->settings.nashiji_limits;
   InteractionSettings s;
   s.home = Pose{0.0, impl_->scene.pitch_deg, impl_->scene.distance, 0.0, 0.0};
   if (impl_->scene.surfaces.empty()) {
-    s.limits.min_pitch = 15.0;
-    s.limits.max_pitch = 85.0;
-    s.limits.min_distance = 0.08;
-    s.limits.max_distance = 0.5;
+    s.limits.min_pitch = limits.lid_min_pitch;
+    s.limits.max_pitch = limits.lid_max_pitch;
+    s.limits.min_distance = limits.lid_min_distance;
+    s.limits.max_distance = limits.lid_max_distance;
   } else {
-    // A curved piece is seen from the side too; zoom from 0.4 to 2.5 times its home distance.
-    s.limits.min_pitch = -10.0;
-    s.limits.max_pitch = 85.0;
-    s.limits.min_distance = 0.4 * impl_->scene.distance;
-    s.limits.max_distance = 2.5 * impl_->scene.distance;
+    // A curved piece is seen from the side too, and zoomed about its home distance.
+    s.limits.min_pitch = limits.curved_min_pitch;
+    s.limits.max_pitch = limits.curved_max_pitch;
+    s.limits.min_distance = limits.curved_min_distance * impl_->scene.distance;
+    s.limits.max_distance = limits.curved_max_distance * impl_->scene.distance;
   }
   // No turntable: the lid stands still until touched, so that it refines to its full quality; its sparkle
   // changes as the visitor turns it.
   s.attract_speed_deg_s = 0.0;
   return s;
+}
+
+void NashijiStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay&, ImageRgba8& image) {
+  frame(pose, size, impl_->stereo_asked, static_cast<long>(size.x) * size.y / 2, image);
 }
 
 int NashijiStage::level() const { return impl_->level; }
@@ -125,14 +143,15 @@ void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long sa
       const int w = std::max(1, eye.width / 2), h = std::max(1, size.y / 2);
       const ImageRgba8 small = m.tone.apply(m.tracer->render(eye.view, eye.projection, w, h, pool));
       for (int y = 0; y < size.y; ++y)
-        for (int x = 0; x < eye.width; ++x) out.at(eye.x0 + x, y) = small.at(std::min(w - 1, x / 2), std::min(h - 1, y / 2));
+        for (int x = 0; x < eye.width; ++x)
+          out.at(eye.x0 + x, y) = small.at(std::min(w - 1, x / 2), std::min(h - 1, y / 2));
     }
     m.level = 1;
     m.next_row = 0;
     return;
   }
   if (m.level > 2) return;  // refined: the picture stands
-  const int spp = m.level == 1 ? 1 : kRefinedSamples;
+  const int spp = m.level == 1 ? 1 : m.settings.nashiji_refined_samples;
   m.tracer->set_samples_per_pixel(spp);
   const long per_row = static_cast<long>(size.x) * spp;
   const int rows = static_cast<int>(std::clamp<long>(samples_per_frame / std::max(1L, per_row), 1, size.y));
@@ -149,6 +168,24 @@ void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long sa
     ++m.level;
     m.next_row = 0;
   }
+}
+
+StageSource nashiji_source(const std::filesystem::path& file, ThreadPool& pool, const KioskSettings& settings,
+                           bool stereo) {
+  StageSource source;
+  source.load = [file, &pool, &settings, stereo]() -> Result<std::unique_ptr<Stage>> {
+    Result<std::unique_ptr<NashijiStage>> stage = [&]() -> Result<std::unique_ptr<NashijiStage>> {
+      if (file.empty()) return NashijiStage::make(pool, settings, stereo);
+      auto exhibit = read_nashiji_exhibit(file);
+      if (!exhibit) return exhibit.error();
+      return NashijiStage::make(pool, settings, stereo, std::move(exhibit->scene), exhibit->home_yaw_deg,
+                                exhibit->exhibit.kiosk.frame_size);
+    }();
+    if (!stage) return stage.error();
+    return std::unique_ptr<Stage>(std::move(*stage));
+  };
+  source.broken = {settings.nashiji_frame_size, "urushi: nashiji", true, false};
+  return source;
 }
 
 }  // namespace urushi::kiosk

@@ -11,6 +11,7 @@
 #include "core/image/png.h"
 #include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_renderer.h"
+#include "kiosk/common/kiosk_settings.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/fidelity.h"
 #include "kiosk/urushi/progress.h"
@@ -79,7 +80,7 @@ int run_fidelity(const std::vector<std::string>& argv) {
   if (!out) return fail(Error{"urushi fidelity: --out DIR is required"});
   auto size = args->size("size", {640, 360}, 8192);
   if (!size) return fail(size.error());
-  auto map_size = args->integer("sphere-map-size", 256, 32, 4096);
+  auto map_size = args->integer("sphere-map-size", KioskSettings{}.sphere_map_size, 32, 4096);
   if (!map_size) return fail(map_size.error());
   auto supersample = args->integer("kiosk-supersample", 1, 1, 4);
   if (!supersample) return fail(supersample.error());

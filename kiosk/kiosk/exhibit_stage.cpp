@@ -1,0 +1,55 @@
+#include "kiosk/kiosk/exhibit_stage.h"
+
+#include "core/exhibit/builtin.h"
+#include "core/exhibit/parse.h"
+#include "kiosk/kiosk/overlays.h"
+
+namespace urushi::kiosk {
+namespace {
+
+StageWindow window_of(const Exhibit& e) {
+  return {e.kiosk.frame_size, e.title.empty() ? "urushi" : e.title, e.kiosk.fullscreen, e.kiosk.frame_time_overlay};
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ExhibitScene>> read_exhibit_scene(const std::filesystem::path& file, ThreadPool& pool) {
+  Result<Exhibit> exhibit = file.empty() ? Result<Exhibit>(builtin_exhibit()) : read_exhibit(file);
+  if (!exhibit) return exhibit.error();
+  auto loaded = load_exhibit(*exhibit);
+  if (!loaded) return loaded.error();
+  return ExhibitScene::make(std::move(*loaded), pool);
+}
+
+ExhibitStage::ExhibitStage(std::unique_ptr<ExhibitScene> scene, ThreadPool& pool, const KioskSettings& settings)
+    : scene_(std::move(scene)), renderer_(pool, settings.sphere_map_size, scene_->coat()) {}
+
+StageWindow ExhibitStage::window() const { return window_of(scene_->exhibit()); }
+
+InteractionSettings ExhibitStage::interaction_settings() const {
+  InteractionSettings settings = scene_->interaction_settings();
+  if (!check_settings(settings)) settings = InteractionSettings{};
+  return settings;
+}
+
+void ExhibitStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay& overlay, ImageRgba8& image) {
+  const SceneView v = scene_->view(pose, size.x, size.y);
+  const auto pieces = scene_->pieces(pose);
+  renderer_.render(pieces, scene_->lights(pose, v), v.view, v.projection, scene_->look(), size.x, size.y, image);
+  draw_overlays(image, scene_->exhibit(), overlay.zoom_buttons, overlay.frame_times, renderer_.last_times(),
+                overlay.frame_ms);
+}
+
+StageSource exhibit_source(const std::filesystem::path& file, ThreadPool& pool, const KioskSettings& settings) {
+  StageSource source;
+  source.load = [file, &pool, &settings]() -> Result<std::unique_ptr<Stage>> {
+    auto scene = read_exhibit_scene(file, pool);
+    if (!scene) return scene.error();
+    return std::unique_ptr<Stage>(std::make_unique<ExhibitStage>(std::move(*scene), pool, settings));
+  };
+  source.broken = window_of(builtin_exhibit());
+  source.card_without_display = true;
+  return source;
+}
+
+}  // namespace urushi::kiosk
