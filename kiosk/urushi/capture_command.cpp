@@ -103,7 +103,208 @@ std::vector<std::string> split(const std::string& text) {
 
 bool good_name(const std::string& n) {
   return !n.empty() && n != "." && n != ".." &&
-         std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+         std::all_of(n.begin(), n.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+}
+
+// What `urushi capture` was asked for, checked.
+struct CaptureOptions {
+  std::string camera_id, out, item;
+  std::vector<std::string> samples;  // after the item, in order
+  BracketOptions bracket;
+  int threads = 0;
+  std::optional<std::string> fourcc;
+  glm::ivec2 size{0, 0};  // 0: any
+  bool pause = false, merge = false, makie = false;
+  std::string metal;  // with makie: the sample that is the metal
+  std::optional<CameraResponse> response;
+
+  // "{name}" in the id: one camera per subject, reopened for each (fixture folders, one bracket per subject).
+  bool camera_per_subject() const { return camera_id.find("{name}") != std::string::npos; }
+  std::string camera_for(const std::string& name) const {
+    const std::size_t at = camera_id.find("{name}");
+    if (at == std::string::npos) return camera_id;
+    return camera_id.substr(0, at) + name + camera_id.substr(at + 6);
+  }
+  std::vector<std::string> subjects() const {
+    std::vector<std::string> all{item};
+    all.insert(all.end(), samples.begin(), samples.end());
+    return all;
+  }
+};
+
+Result<CaptureOptions> read_capture_options(const std::string& command, const Args& args) {
+  CaptureOptions o;
+  o.camera_id = args.text("camera").value_or("");
+  o.out = args.text("out").value_or("");
+  if (o.camera_id.empty()) return Error{command + ": --camera ID is required (see --list)"};
+  if (o.out.empty()) return Error{command + ": --out DIR is required"};
+  o.item = args.text("item").value_or("item");
+  if (!good_name(o.item)) return args.error("item", "'" + o.item + "' must be letters, digits, - or _");
+  if (auto s = args.text("samples")) o.samples = split(*s);
+  for (const std::string& s : o.samples)
+    if (!good_name(s) || s == o.item || std::count(o.samples.begin(), o.samples.end(), s) > 1)
+      return args.error("samples", "'" + s + "' must be a distinct name of letters, digits, - or _");
+  auto shots = args.integer("shots", kDefaultShots, 2, 32);
+  auto stops = args.number("stops", static_cast<float>(kDefaultStops), 0.1f, 4.0f);
+  auto middle = args.number("middle", 1.0f / 32, 1e-6f, 3600.0f);
+  auto gain = args.number("gain", 1.0f, 0.01f, 1000.0f);
+  auto threads = args.integer("threads", 0, 0, 256);
+  auto size = args.size("size", {0, 0}, 65535);
+  for (const Error* e : {shots ? nullptr : &shots.error(), stops ? nullptr : &stops.error(),
+                         middle ? nullptr : &middle.error(), gain ? nullptr : &gain.error(),
+                         threads ? nullptr : &threads.error(), size ? nullptr : &size.error()})
+    if (e) return *e;
+  o.bracket.shots = *shots;
+  o.bracket.stops = *stops;
+  o.bracket.middle_exposure_s = *middle;
+  o.bracket.gain = *gain;
+  o.threads = *threads;
+  o.size = *size;
+  o.fourcc = args.text("format");
+  o.pause = args.flag("pause");
+  o.makie = args.flag("makie");
+  o.merge = args.flag("merge") || o.makie;
+  if (args.text("response") && !o.merge) return args.error("response", "needs --merge");
+  const std::vector<std::string>& samples = o.samples;
+  if (o.makie) {
+    if (samples.size() < 2) return args.error("makie", "needs --samples with one to three urushi and a metal");
+    o.metal = args.text("metal").value_or(std::find(samples.begin(), samples.end(), "gold") != samples.end()
+                                              ? "gold" : samples.back());
+    if (std::find(samples.begin(), samples.end(), o.metal) == samples.end())
+      return args.error("metal", "'" + o.metal + "' is not among --samples");
+    if (samples.size() > 4) return args.error("samples", "one to three urushi and a metal for --makie");
+  } else if (args.text("metal")) {
+    return args.error("metal", "needs --makie");
+  }
+  if (auto r = args.text("response")) {
+    auto read = read_response(*r);
+    if (!read) return read.error();
+    o.response = std::move(*read);
+  }
+  return o;
+}
+
+// The camera `id` set to the format asked for (both parts must be offered together), else the largest offered.
+Result<std::unique_ptr<Camera>> open_configured(const std::string& command, const CaptureOptions& o,
+                                                const std::string& id) {
+  auto camera = open_camera(id);
+  if (!camera) return camera.error();
+  const std::vector<FrameFormat> offered = (*camera)->formats();
+  if (offered.empty()) return error_at(id, "offers no frame format");
+  std::optional<FrameFormat> chosen;
+  for (const FrameFormat& f : offered) {
+    if (o.fourcc && f.fourcc != *o.fourcc) continue;
+    if (o.size.x && (f.width != o.size.x || f.height != o.size.y)) continue;
+    if (!chosen || f.width * f.height > chosen->width * chosen->height) chosen = f;
+  }
+  if (!chosen) {
+    std::string all;
+    for (const FrameFormat& f : offered) all += (all.empty() ? "" : ", ") + format_text(f);
+    std::string wanted = o.fourcc.value_or("any");
+    if (o.size.x) wanted += ' ' + std::to_string(o.size.x) + 'x' + std::to_string(o.size.y);
+    return error_at(id, "format " + wanted + " not offered (offers " + all + ")");
+  }
+  if (Status s = (*camera)->configure(*chosen); !s) return s.error();
+  std::printf("%s: %s, %s\n", command.c_str(), id.c_str(), format_text(*chosen).c_str());
+  return std::move(*camera);
+}
+
+// Every subject's bracket, saved shot by shot as it arrives, with progress on stdout; the shots taken.
+Result<std::size_t> take_brackets(const std::string& command, const CaptureOptions& o) {
+  auto camera = open_configured(command, o, o.camera_for(o.item));
+  if (!camera) return camera.error();
+  const std::vector<std::string> subjects = o.subjects();
+  std::size_t total_shots = 0;
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    const std::string& name = subjects[i];
+    if (i > 0 && o.camera_per_subject()) {
+      camera = open_configured(command, o, o.camera_for(name));
+      if (!camera) return camera.error();
+    }
+    if (o.pause) {
+      std::printf("point the camera at %s and press Enter\n", name.c_str());
+      std::fflush(stdout);
+      std::string line;
+      std::getline(std::cin, line);
+    }
+    const fs::path folder = fs::path(o.out) / name;
+    std::printf("%s: bracket of %s into %s\n", command.c_str(), name.c_str(), folder.string().c_str());
+    std::fflush(stdout);
+    auto bracket = take_bracket(**camera, o.bracket, folder, [&](const Shot& s, int k, int n) {
+      std::printf("  %s %d/%d: %s (%s%s), gain %.3g, %d stale frames dropped\n", name.c_str(), k + 1, n,
+                  exposure_text(s.exposure_s).c_str(), s.confirmed ? "read back" : "as set",
+                  s.clamped ? ", clamped" : "", s.gain, s.dropped);
+      std::fflush(stdout);
+    });
+    if (!bracket) return error_at(command, bracket.error().message);
+    for (const std::string& note : bracket->notes) std::printf("  note: %s\n", note.c_str());
+    total_shots += bracket->shots.size();
+  }
+  return total_shots;
+}
+
+// Every bracket merged to radiance (subject order), each written as DIR/<name>.exr, with the response given
+// or calibrated from the item's bracket. The brackets are read back from disk, so what is merged is exactly
+// what was saved.
+Result<std::vector<ImageRgbaF>> merge_brackets(const std::string& command, const CaptureOptions& o,
+                                               ThreadPool& pool) {
+  const std::vector<std::string> subjects = o.subjects();
+  std::vector<Bracket> brackets;
+  for (const std::string& name : subjects) {
+    const fs::path sidecar = fs::path(o.out) / name / "bracket.json";
+    if (bracket_incomplete(sidecar)) return error_at(sidecar.string(), "incomplete bracket, not merged");
+    auto b = read_bracket(sidecar);
+    if (!b) return b.error();
+    brackets.push_back(std::move(*b));
+  }
+  CameraResponse response;
+  if (o.response) {
+    response = *o.response;
+  } else {
+    auto cal = calibrate_response(brackets[0], CalibrationOptions{}, pool);
+    if (!cal) return cal.error();
+    response = cal->response;
+    const fs::path file = fs::path(o.out) / "camera.response";
+    if (Status s = write_response(file, response); !s) return s.error();
+    std::printf("%s: calibrated the response from %s (%zu samples): %s\n", command.c_str(), o.item.c_str(),
+                cal->samples, file.string().c_str());
+  }
+  std::vector<ImageRgbaF> radiance;
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    auto merged = merge_bracket(brackets[i], response, pool);
+    if (!merged) return error_at(brackets[i].source, merged.error().message);
+    const fs::path file = fs::path(o.out) / (subjects[i] + ".exr");
+    if (Status s = write_exr(file, merged->radiance, ExrPixelType::Float); !s) return s.error();
+    std::printf("%s: merged %s (%zu flagged pixels): %s\n", command.c_str(), subjects[i].c_str(),
+                merged->flagged_pixels, file.string().c_str());
+    radiance.push_back(std::move(merged->radiance));
+  }
+  return radiance;
+}
+
+// The makie texture DIR/texture.png from the item's radiance, the samples' mean colours as the basis (Eq. 3).
+Status write_makie_texture(const std::string& command, const CaptureOptions& o,
+                           const std::vector<ImageRgbaF>& radiance, ThreadPool& pool,
+                           std::chrono::steady_clock::time_point start) {
+  const std::vector<std::string> subjects = o.subjects();
+  MakieColours colours;
+  for (std::size_t i = 1; i < subjects.size(); ++i) {
+    auto c = robust_mean(radiance[i], std::nullopt, (fs::path(o.out) / (subjects[i] + ".exr")).string());
+    if (!c) return c.error();
+    if (subjects[i] == o.metal) colours.metal = *c;
+    else colours.urushi.push_back(*c);
+  }
+  auto basis = make_makie_basis(colours, kMaxMakieCondition, command + ": --samples");
+  if (!basis) return basis.error();
+  const float strongest = std::max({colours.metal.x, colours.metal.y, colours.metal.z});
+  const ImageRgbaF decomposition = decompose_makie(radiance[0], *basis, pool);
+  const ImageRgba8 texture = makie_texture(decomposition, glm::vec3(kMetalReflectance / strongest), pool);
+  const fs::path file = fs::path(o.out) / "texture.png";
+  if (Status s = write_png(file, texture); !s) return s;
+  std::printf("%s: makie texture %s (metal %s on %.1f%% of texels); done in %.3f s\n", command.c_str(),
+              file.string().c_str(), o.metal.c_str(), 100.0 * metal_share(decomposition), since(start));
+  return {};
 }
 
 }  // namespace
@@ -121,171 +322,24 @@ int run_capture(const std::vector<std::string>& argv) {
   if (!args) return fail(args.error());
   if (args->flag("list")) return list();
   const auto start = std::chrono::steady_clock::now();
+  auto options = read_capture_options(command, *args);
+  if (!options) return fail(options.error());
+  const CaptureOptions& o = *options;
 
-  const std::string camera_id = args->text("camera").value_or("");
-  const std::string out = args->text("out").value_or("");
-  if (camera_id.empty()) return fail(Error{command + ": --camera ID is required (see --list)"});
-  if (out.empty()) return fail(Error{command + ": --out DIR is required"});
-  const std::string item = args->text("item").value_or("item");
-  if (!good_name(item)) return fail(args->error("item", "'" + item + "' must be letters, digits, - or _"));
-  std::vector<std::string> samples;
-  if (auto s = args->text("samples")) samples = split(*s);
-  for (const std::string& s : samples)
-    if (!good_name(s) || s == item || std::count(samples.begin(), samples.end(), s) > 1)
-      return fail(args->error("samples", "'" + s + "' must be a distinct name of letters, digits, - or _"));
-  auto shots = args->integer("shots", kDefaultShots, 2, 32);
-  auto stops = args->number("stops", static_cast<float>(kDefaultStops), 0.1f, 4.0f);
-  auto middle = args->number("middle", 1.0f / 32, 1e-6f, 3600.0f);
-  auto gain = args->number("gain", 1.0f, 0.01f, 1000.0f);
-  auto threads = args->integer("threads", 0, 0, 256);
-  auto size = args->size("size", {0, 0}, 65535);
-  for (const Error* e : {shots ? nullptr : &shots.error(), stops ? nullptr : &stops.error(),
-                         middle ? nullptr : &middle.error(), gain ? nullptr : &gain.error(),
-                         threads ? nullptr : &threads.error(), size ? nullptr : &size.error()})
-    if (e) return fail(*e);
-  const bool makie = args->flag("makie");
-  const bool merge = args->flag("merge") || makie;
-  if (args->text("response") && !merge) return fail(args->error("response", "needs --merge"));
-  std::string metal;
-  if (makie) {
-    if (samples.size() < 2) return fail(args->error("makie", "needs --samples with one to three urushi and a metal"));
-    metal = args->text("metal").value_or(std::find(samples.begin(), samples.end(), "gold") != samples.end()
-                                             ? "gold" : samples.back());
-    if (std::find(samples.begin(), samples.end(), metal) == samples.end())
-      return fail(args->error("metal", "'" + metal + "' is not among --samples"));
-    if (samples.size() > 4) return fail(args->error("samples", "one to three urushi and a metal for --makie"));
-  } else if (args->text("metal")) {
-    return fail(args->error("metal", "needs --makie"));
-  }
-  std::optional<CameraResponse> given_response;
-  if (auto r = args->text("response")) {
-    auto read = read_response(*r);
-    if (!read) return fail(read.error());
-    given_response = std::move(*read);
-  }
+  auto shots = take_brackets(command, o);
+  if (!shots) return fail(shots.error());
+  std::printf("%s: %zu brackets, %zu shots in %.3f s\n", command.c_str(), o.subjects().size(), *shots,
+              since(start));
+  if (!o.merge) return 0;
 
-  // "{name}" in the id: one camera per subject, reopened for each (fixture folders, one bracket per subject).
-  const std::size_t placeholder = camera_id.find("{name}");
-  auto id_for = [&](const std::string& name) {
-    if (placeholder == std::string::npos) return camera_id;
-    return camera_id.substr(0, placeholder) + name + camera_id.substr(placeholder + 6);
-  };
-  auto camera = open_camera(id_for(item));
-  if (!camera) return fail(camera.error());
-  // The format: as asked (both parts must be offered together), else the largest offered.
-  const auto fourcc = args->text("format");
-  auto configure = [&](Camera& cam, const std::string& id) -> Result<FrameFormat> {
-    const std::vector<FrameFormat> offered = cam.formats();
-    if (offered.empty()) return error_at(id, "offers no frame format");
-    std::optional<FrameFormat> chosen;
-    for (const FrameFormat& f : offered) {
-      if (fourcc && f.fourcc != *fourcc) continue;
-      if (size->x && (f.width != size->x || f.height != size->y)) continue;
-      if (!chosen || f.width * f.height > chosen->width * chosen->height) chosen = f;
-    }
-    if (!chosen) {
-      std::string all;
-      for (const FrameFormat& f : offered) all += (all.empty() ? "" : ", ") + format_text(f);
-      std::string wanted = fourcc.value_or("any");
-      if (size->x) wanted += ' ' + std::to_string(size->x) + 'x' + std::to_string(size->y);
-      return error_at(id, "format " + wanted + " not offered (offers " + all + ")");
-    }
-    if (Status s = cam.configure(*chosen); !s) return s.error();
-    std::printf("%s: %s, %s\n", command.c_str(), id.c_str(), format_text(*chosen).c_str());
-    return *chosen;
-  };
-  if (auto f = configure(**camera, id_for(item)); !f) return fail(f.error());
-
-  BracketOptions options;
-  options.shots = *shots;
-  options.stops = *stops;
-  options.middle_exposure_s = *middle;
-  options.gain = *gain;
-  std::vector<std::string> subjects{item};
-  subjects.insert(subjects.end(), samples.begin(), samples.end());
-  std::size_t total_shots = 0;
-  for (std::size_t i = 0; i < subjects.size(); ++i) {
-    const std::string& name = subjects[i];
-    if (i > 0 && placeholder != std::string::npos) {
-      camera = open_camera(id_for(name));
-      if (!camera) return fail(camera.error());
-      if (auto f = configure(**camera, id_for(name)); !f) return fail(f.error());
-    }
-    if (args->flag("pause")) {
-      std::printf("point the camera at %s and press Enter\n", name.c_str());
-      std::fflush(stdout);
-      std::string line;
-      std::getline(std::cin, line);
-    }
-    std::printf("%s: bracket of %s into %s\n", command.c_str(), name.c_str(), (fs::path(out) / name).string().c_str());
-    std::fflush(stdout);
-    auto bracket = take_bracket(**camera, options, fs::path(out) / name, [&](const Shot& s, int k, int n) {
-      std::printf("  %s %d/%d: %s (%s%s), gain %.3g, %d stale frames dropped\n", name.c_str(), k + 1, n,
-                  exposure_text(s.exposure_s).c_str(), s.confirmed ? "read back" : "as set",
-                  s.clamped ? ", clamped" : "", s.gain, s.dropped);
-      std::fflush(stdout);
-    });
-    if (!bracket) return fail(error_at(command, bracket.error().message));
-    for (const std::string& note : bracket->notes) std::printf("  note: %s\n", note.c_str());
-    total_shots += bracket->shots.size();
-  }
-  const double capture_s = since(start);
-  std::printf("%s: %zu brackets, %zu shots in %.3f s\n", command.c_str(), subjects.size(), total_shots, capture_s);
-  if (!merge) return 0;
-
-  // Merge: every bracket is read back from disk, so what is merged is exactly what was saved.
-  ThreadPool pool(static_cast<unsigned>(*threads));
-  std::vector<Bracket> brackets;
-  for (const std::string& name : subjects) {
-    const fs::path sidecar = fs::path(out) / name / "bracket.json";
-    if (bracket_incomplete(sidecar)) return fail(error_at(sidecar.string(), "incomplete bracket, not merged"));
-    auto b = read_bracket(sidecar);
-    if (!b) return fail(b.error());
-    brackets.push_back(std::move(*b));
-  }
-  CameraResponse response;
-  if (given_response) {
-    response = *given_response;
-  } else {
-    auto cal = calibrate_response(brackets[0], CalibrationOptions{}, pool);
-    if (!cal) return fail(cal.error());
-    response = cal->response;
-    const fs::path file = fs::path(out) / "camera.response";
-    if (Status s = write_response(file, response); !s) return fail(s.error());
-    std::printf("%s: calibrated the response from %s (%zu samples): %s\n", command.c_str(), item.c_str(),
-                cal->samples, file.string().c_str());
-  }
-  std::vector<ImageRgbaF> radiance;
-  for (std::size_t i = 0; i < subjects.size(); ++i) {
-    auto merged = merge_bracket(brackets[i], response, pool);
-    if (!merged) return fail(error_at(brackets[i].source, merged.error().message));
-    const fs::path file = fs::path(out) / (subjects[i] + ".exr");
-    if (Status s = write_exr(file, merged->radiance, ExrPixelType::Float); !s) return fail(s.error());
-    std::printf("%s: merged %s (%zu flagged pixels): %s\n", command.c_str(), subjects[i].c_str(),
-                merged->flagged_pixels, file.string().c_str());
-    radiance.push_back(std::move(merged->radiance));
-  }
-  if (!makie) {
+  ThreadPool pool(static_cast<unsigned>(o.threads));
+  auto radiance = merge_brackets(command, o, pool);
+  if (!radiance) return fail(radiance.error());
+  if (!o.makie) {
     std::printf("%s: done in %.3f s\n", command.c_str(), since(start));
     return 0;
   }
-
-  MakieColours colours;
-  for (std::size_t i = 1; i < subjects.size(); ++i) {
-    auto c = robust_mean(radiance[i], std::nullopt, (fs::path(out) / (subjects[i] + ".exr")).string());
-    if (!c) return fail(c.error());
-    if (subjects[i] == metal) colours.metal = *c;
-    else colours.urushi.push_back(*c);
-  }
-  auto basis = make_makie_basis(colours, kMaxMakieCondition, command + ": --samples");
-  if (!basis) return fail(basis.error());
-  const float strongest = std::max({colours.metal.x, colours.metal.y, colours.metal.z});
-  const ImageRgbaF decomposition = decompose_makie(radiance[0], *basis, pool);
-  const ImageRgba8 texture = makie_texture(decomposition, glm::vec3(kMetalReflectance / strongest), pool);
-  const fs::path file = fs::path(out) / "texture.png";
-  if (Status s = write_png(file, texture); !s) return fail(s.error());
-  std::printf("%s: makie texture %s (metal %s on %.1f%% of texels); done in %.3f s\n", command.c_str(),
-              file.string().c_str(), metal.c_str(), 100.0 * metal_share(decomposition), since(start));
+  if (Status s = write_makie_texture(command, o, *radiance, pool, start); !s) return fail(s.error());
   return 0;
 }
 

@@ -137,16 +137,23 @@ struct Loader {
   }
 };
 
-}  // namespace
+// What `urushi makie` was asked for, checked; the photo is not read yet.
+struct MakieOptions {
+  std::string photo, out, exr, preview;
+  std::vector<ColourSource> urushi;  // one to three, in order
+  ColourSource metal;
+  std::optional<ColourSource> white;
+  bool exposure_given = false;
+  float exposure = 0.0f;  // EV
+  int threads = 0;
+  float max_condition = kMaxMakieCondition;
+  TransferCurve transfer;
+  ImageFormat format = ImageFormat::Png;
+};
 
-int run_makie(const std::vector<std::string>& argv) {
-  const std::string command = "urushi makie";
-  if (asks_for_help(argv)) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+Result<MakieOptions> read_makie_options(const std::string& command, const std::vector<std::string>& argv) {
+  MakieOptions o;
   // Pull the repeatable urushi options out (in order) before Args, which allows each option once.
-  std::vector<ColourSource> urushi;
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const bool repeatable = std::any_of(std::begin(kUrushiForms), std::end(kUrushiForms),
@@ -155,32 +162,28 @@ int run_makie(const std::vector<std::string>& argv) {
       rest.push_back(argv[i]);
       continue;
     }
-    if (i + 1 >= argv.size()) return fail(Error{command + ": " + argv[i] + " needs a value"});
-    urushi.push_back({argv[i].substr(2), argv[i + 1]});
+    if (i + 1 >= argv.size()) return Error{command + ": " + argv[i] + " needs a value"};
+    o.urushi.push_back({argv[i].substr(2), argv[i + 1]});
     ++i;
   }
   auto args = Args::parse(command, rest,
                           {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample",
                            "white-rect", "exposure", "max-condition", "out", "exr", "preview", "threads"},
                           {});
-  if (!args) return fail(args.error());
-  const auto start = std::chrono::steady_clock::now();
-
-  const std::string photo_path = args->text("photo").value_or("");
-  const std::string out = args->text("out").value_or("");
-  const std::string exr = args->text("exr").value_or("");
-  const std::string preview = args->text("preview").value_or("");
-  if (photo_path.empty()) return fail(Error{command + ": --photo FILE is required"});
-  if (out.empty()) return fail(Error{command + ": --out FILE.png is required"});
-  if (!ends_with(out, ".png")) return fail(args->error("out", "'" + out + "' must end in .png"));
-  if (!exr.empty() && !ends_with(exr, ".exr"))
-    return fail(args->error("exr", "'" + exr + "' must end in .exr"));
-  if (!preview.empty() && !ends_with(preview, ".png"))
-    return fail(args->error("preview", "'" + preview + "' must end in .png"));
-  if (urushi.empty() || urushi.size() > 3)
-    return fail(Error{
-        command + ": give one to three urushi colours (--urushi, --urushi-sample or --urushi-rect), got " +
-        std::to_string(urushi.size())});
+  if (!args) return args.error();
+  o.photo = args->text("photo").value_or("");
+  o.out = args->text("out").value_or("");
+  o.exr = args->text("exr").value_or("");
+  o.preview = args->text("preview").value_or("");
+  if (o.photo.empty()) return Error{command + ": --photo FILE is required"};
+  if (o.out.empty()) return Error{command + ": --out FILE.png is required"};
+  if (!ends_with(o.out, ".png")) return args->error("out", "'" + o.out + "' must end in .png");
+  if (!o.exr.empty() && !ends_with(o.exr, ".exr")) return args->error("exr", "'" + o.exr + "' must end in .exr");
+  if (!o.preview.empty() && !ends_with(o.preview, ".png"))
+    return args->error("preview", "'" + o.preview + "' must end in .png");
+  if (o.urushi.empty() || o.urushi.size() > 3)
+    return Error{command + ": give one to three urushi colours (--urushi, --urushi-sample or --urushi-rect), got " +
+                 std::to_string(o.urushi.size())};
   auto pick_one = [&](const std::string& name, bool required) -> Result<std::optional<ColourSource>> {
     std::optional<ColourSource> found;
     for (const std::string& form : {name, name + "-sample", name + "-rect"})
@@ -194,101 +197,109 @@ int run_makie(const std::vector<std::string>& argv) {
       return Error{command + ": the metal's colour is required (--metal, --metal-sample or --metal-rect)"};
     return found;
   };
-  auto metal_source = pick_one("metal", true);
-  if (!metal_source) return fail(metal_source.error());
-  auto white_source = pick_one("white", false);
-  if (!white_source) return fail(white_source.error());
-  if (*white_source && args->text("exposure"))
-    return fail(args->error("exposure", "and a white reference exclude each other"));
+  auto metal = pick_one("metal", true);
+  if (!metal) return metal.error();
+  o.metal = **metal;
+  auto white = pick_one("white", false);
+  if (!white) return white.error();
+  o.white = *white;
+  o.exposure_given = args->text("exposure").has_value();
+  if (o.white && o.exposure_given) return args->error("exposure", "and a white reference exclude each other");
   auto threads = args->integer("threads", 0, 0, 256);
-  if (!threads) return fail(threads.error());
+  if (!threads) return threads.error();
   auto exposure = args->number("exposure", 0.0f, -64.0f, 64.0f);
-  if (!exposure) return fail(exposure.error());
+  if (!exposure) return exposure.error();
   auto max_condition = args->number("max-condition", kMaxMakieCondition, 1.0f, 1e6f);
-  if (!max_condition) return fail(max_condition.error());
+  if (!max_condition) return max_condition.error();
+  o.threads = *threads;
+  o.exposure = *exposure;
+  o.max_condition = *max_condition;
 
   auto transfer = parse_transfer_curve(command + ": --gamma", args->text("gamma").value_or("srgb"));
-  if (!transfer) return fail(transfer.error());
-  auto format = detect_image_format(photo_path);
-  if (!format) return fail(error_at(command + ": --photo", format.error().message));
-  if (*format == ImageFormat::OpenExr && args->text("gamma"))
-    return fail(
-        args->error("gamma", "applies to PNG/JPEG photos; " + photo_path + " is OpenEXR, linear already"));
+  if (!transfer) return transfer.error();
+  o.transfer = *transfer;
+  auto format = detect_image_format(o.photo);
+  if (!format) return error_at(command + ": --photo", format.error().message);
+  o.format = *format;
+  if (o.format == ImageFormat::OpenExr && args->text("gamma"))
+    return args->error("gamma", "applies to PNG/JPEG photos; " + o.photo + " is OpenEXR, linear already");
+  return o;
+}
 
-  // Stages weighted by rough cost; reading and writing files dominate big photos.
-  Progress progress("makie", 100);
-  auto photo = read_linear_photo(photo_path, *transfer);
-  if (!photo) return fail(error_at(command + ": --photo", photo.error().message));
-  progress.advance(30);
-
-  const Loader loader{command, *transfer, &*photo, photo_path};
+// The colours the options name (linear RGB) and the scale of the texture: one over the white reference, the
+// exposure given, or for a merged radiance photo the metal standing in for white.
+struct MeasuredColours {
   MakieColours colours;
-  for (const ColourSource& s : urushi) {
+  glm::vec3 scale{1.0f};
+};
+
+Result<MeasuredColours> measure_colours(const std::string& command, const MakieOptions& o,
+                                        const ImageRgbaF& photo) {
+  const Loader loader{command, o.transfer, &photo, o.photo};
+  MeasuredColours m;
+  for (const ColourSource& s : o.urushi) {
     auto c = loader.colour(s);
-    if (!c) return fail(c.error());
-    colours.urushi.push_back(*c);
+    if (!c) return c.error();
+    m.colours.urushi.push_back(*c);
   }
-  auto metal = loader.colour(**metal_source);
-  if (!metal) return fail(metal.error());
-  colours.metal = *metal;
-  glm::vec3 scale(std::exp2(*exposure));
-  if (*white_source) {
-    auto white = loader.colour(**white_source);
-    if (!white) return fail(white.error());
+  auto metal = loader.colour(o.metal);
+  if (!metal) return metal.error();
+  m.colours.metal = *metal;
+  m.scale = glm::vec3(std::exp2(o.exposure));
+  if (o.white) {
+    auto white = loader.colour(*o.white);
+    if (!white) return white.error();
     if (!(white->x > 0 && white->y > 0 && white->z > 0))
-      return fail(loader.fail(**white_source, "a white reference needs every channel above zero"));
-    scale = 1.0f / *white;
-  } else if (!args->text("exposure") && *format == ImageFormat::OpenExr) {
+      return loader.fail(*o.white, "a white reference needs every channel above zero");
+    m.scale = 1.0f / *white;
+  } else if (!o.exposure_given && o.format == ImageFormat::OpenExr) {
     // A merged radiance image is in the camera's arbitrary units (Debevec's g(mid) = 0), where "unchanged"
     // means nothing: without a white reference the metal sample stands in for one. Gold and silver finishes
     // reflect about 90 % in their strongest channel, so that channel is taken as 0.9 of white — one factor for
     // all channels, which keeps the photo's colour balance (dividing by gold per channel would turn it blue).
-    const float strongest = std::max({colours.metal.x, colours.metal.y, colours.metal.z});
-    scale = glm::vec3(kMetalReflectance / strongest);
+    const float strongest = std::max({m.colours.metal.x, m.colours.metal.y, m.colours.metal.z});
+    m.scale = glm::vec3(kMetalReflectance / strongest);
   }
-  auto basis = make_makie_basis(colours, *max_condition, command);
-  if (!basis) return fail(basis.error());
-  progress.advance(5);
+  return m;
+}
 
-  ThreadPool pool(static_cast<unsigned>(*threads));
-  const auto decompose_start = std::chrono::steady_clock::now();
-  // In place unless the preview still needs the photo.
-  ImageRgbaF kept_photo;
-  if (!preview.empty()) kept_photo = *photo;
-  const int width = photo->width(), height = photo->height();
-  ImageRgbaF& decomposition = *photo;
-  decompose_makie(decomposition, *basis, decomposition, pool);
-  const double decompose_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - decompose_start).count();
-  progress.advance(10);
-
-  // Every output is made in memory first and written only then, and a failed write removes what this run
-  // already wrote: a bad destination never leaves a texture without its EXR or preview.
+// The texture, and with --exr and --preview its linear copy and the preview, made in memory first and written
+// only then; a failed write removes what this run already wrote, so a bad destination never leaves a texture
+// without its EXR or preview. `decomposition` is the decomposed photo; `photo` is needed for the preview only.
+Status write_outputs(const std::string& command, const MakieOptions& o, const ImageRgbaF& photo,
+                     const ImageRgbaF& decomposition, const MakieBasis& basis, glm::vec3 scale, ThreadPool& pool,
+                     Progress& progress) {
   struct Output {
     std::string path;
     std::function<Status()> write;
   };
   const ImageRgba8 texture = makie_texture(decomposition, scale, pool);
-  std::vector<Output> outputs{{out, [&] { return write_png(out, texture); }}};
+  std::vector<Output> outputs{{o.out, [&] { return write_png(o.out, texture); }}};
   ImageRgbaF texture_linear;
-  if (!exr.empty()) {
+  if (!o.exr.empty()) {
     texture_linear = makie_texture_linear(decomposition, scale, pool);
-    outputs.push_back({exr, [&] { return write_exr(exr, texture_linear, ExrPixelType::Float); }});
+    outputs.push_back({o.exr, [&] { return write_exr(o.exr, texture_linear, ExrPixelType::Float); }});
   }
   ImageRgba8 preview_picture;
-  if (!preview.empty()) {
-    preview_picture = makie_preview(kept_photo, decomposition, *basis, scale);
-    outputs.push_back({preview, [&] { return write_png(preview, preview_picture); }});
+  if (!o.preview.empty()) {
+    preview_picture = makie_preview(photo, decomposition, basis, scale);
+    outputs.push_back({o.preview, [&] { return write_png(o.preview, preview_picture); }});
   }
   progress.advance(15);
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (Status s = outputs[i].write(); !s) {
       for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(outputs[j].path);
-      return fail(error_at(command, s.error().message));
+      return error_at(command, s.error().message);
     }
     progress.advance(40 / outputs.size());
   }
+  return {};
+}
 
+// The one line on stderr: the colours used, the basis's condition, the metal's share, the cone, the times.
+void report(const std::string& command, const MakieOptions& o, const MakieColours& colours, const MakieBasis& basis,
+            const ImageRgbaF& decomposition, double decompose_ms, std::chrono::steady_clock::time_point start,
+            unsigned threads) {
   std::string used;
   auto append = [&](const std::string& name, glm::vec3 c) {
     char buffer[96];
@@ -296,20 +307,66 @@ int run_makie(const std::vector<std::string>& argv) {
                   c.y, c.z);
     used += buffer;
   };
-  for (std::size_t l = 0; l < colours.urushi.size(); ++l)
-    append("c" + std::to_string(l + 1), colours.urushi[l]);
+  // Appended, not "c" + to_string(…): GCC 12 warns falsely (-Wrestrict, its bug 105329) on a literal + string.
+  for (std::size_t l = 0; l < colours.urushi.size(); ++l) {
+    std::string name = "c";
+    name += std::to_string(l + 1);
+    append(name, colours.urushi[l]);
+  }
   append("m", colours.metal);
   std::string cone;
-  for (int l : basis->outside_cone) cone += (cone.empty() ? "" : ",") + std::to_string(l + 1);
+  for (int l : basis.outside_cone) {
+    cone += cone.empty() ? "" : ",";
+    cone += std::to_string(l + 1);
+  }
   if (!cone.empty()) cone = " metal outside the urushi cone (m'<=0 for c" + cone + ": left out of Eq. 4)";
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::fprintf(stderr,
                "%s: wrote %s (%dx%d, %s, condition %.3g, metal on %.1f%% of texels,%s decomposition %.1f ms, "
                "total %.0f ms, %u threads)\n",
-               command.c_str(), out.c_str(), width, height, used.c_str(), basis->condition,
-               100.0 * metal_share(decomposition), cone.empty() ? "" : (cone + ",").c_str(), decompose_ms,
-               total_ms, pool.size());
+               command.c_str(), o.out.c_str(), decomposition.width(), decomposition.height(), used.c_str(),
+               basis.condition, 100.0 * metal_share(decomposition), cone.empty() ? "" : (cone + ",").c_str(),
+               decompose_ms, total_ms, threads);
+}
+
+}  // namespace
+
+int run_makie(const std::vector<std::string>& argv) {
+  const std::string command = "urushi makie";
+  if (asks_for_help(argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto options = read_makie_options(command, argv);
+  if (!options) return fail(options.error());
+  const MakieOptions& o = *options;
+
+  // Stages weighted by rough cost; reading and writing files dominate big photos.
+  Progress progress("makie", 100);
+  auto photo = read_linear_photo(o.photo, o.transfer);
+  if (!photo) return fail(error_at(command + ": --photo", photo.error().message));
+  progress.advance(30);
+  auto measured = measure_colours(command, o, *photo);
+  if (!measured) return fail(measured.error());
+  auto basis = make_makie_basis(measured->colours, o.max_condition, command);
+  if (!basis) return fail(basis.error());
+  progress.advance(5);
+
+  ThreadPool pool(static_cast<unsigned>(o.threads));
+  const auto decompose_start = std::chrono::steady_clock::now();
+  // In place unless the preview still needs the photo.
+  ImageRgbaF kept_photo;
+  if (!o.preview.empty()) kept_photo = *photo;
+  ImageRgbaF& decomposition = *photo;
+  decompose_makie(decomposition, *basis, decomposition, pool);
+  const double decompose_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - decompose_start).count();
+  progress.advance(10);
+  if (Status s = write_outputs(command, o, kept_photo, decomposition, *basis, measured->scale, pool, progress); !s)
+    return fail(s.error());
+  report(command, o, measured->colours, *basis, decomposition, decompose_ms, start, pool.size());
   return 0;
 }
 
