@@ -52,100 +52,131 @@ std::optional<fs::file_time_type> stamp_of(const fs::path& file) {
   return t;
 }
 
+// The loop's state between frames: the stage (none while the file is broken), the interaction, the file's
+// stamp, the recorded input and what the log has said.
+class FrameLoop {
+ public:
+  FrameLoop(const KioskOptions& o, const KioskSettings& k, const StageSource& source, Presenter& presenter,
+            bool headless, std::unique_ptr<Stage> stage, std::string load_error, bool overlay)
+      : o_(o), k_(k), source_(source), presenter_(presenter), headless_(headless), stage_(std::move(stage)),
+        load_error_(std::move(load_error)), overlay_(overlay), size_(presenter.size()),
+        stamp_(stamp_of(o.exhibit)) {}
+
+  // Frames until the operator's chord, the window's end or --frames; then the recording, if asked for.
+  Status run(const std::vector<InputEvent>& replayed) {
+    ReplaySource replay(replayed, 0.0);
+    interaction_ = fresh_interaction(0.0);
+    const auto start = std::chrono::steady_clock::now();
+    double frame_ms = 0;
+    for (int frame = 0; o_.frames == 0 || frame < o_.frames; ++frame) {
+      const auto frame_start = std::chrono::steady_clock::now();
+      const double now = headless_ ? frame / o_.fps
+                                   : std::chrono::duration<double>(frame_start - start).count();
+      try {
+        std::vector<InputEvent> events = presenter_.poll(now);
+        for (const InputEvent& e : replay.take_until(now)) events.push_back(e);
+        if (!o_.record.empty()) recorded_.insert(recorded_.end(), events.begin(), events.end());
+        for (const InputEvent& e : events)
+          if (e.kind == InputEvent::Kind::kResize) {
+            size_ = presenter_.size();
+            interaction_->set_zoom_buttons(zoom_buttons(size_, k_.zoom_buttons));
+          }
+        const InteractionFrame& state = interaction_->update(now, events);
+        if (state.quit_requested) break;
+        if (state.overlay_toggled) overlay_ = !overlay_;
+        watch_file(now);
+        show(state.pose, frame_ms, now);
+      } catch (const std::exception& e) {  // a bad frame is logged and skipped; the kiosk carries on
+        log(now, "frame " + std::to_string(frame) + ": " + e.what());
+      }
+      frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+    }
+    if (!o_.record.empty()) return write_recording(o_.record, recorded_);
+    return {};
+  }
+
+ private:
+  std::unique_ptr<Interaction> fresh_interaction(double now) const {
+    InteractionSettings settings = stage_ ? stage_->interaction_settings() : InteractionSettings{};
+    settings.zoom_buttons = zoom_buttons(size_, k_.zoom_buttons);
+    return std::make_unique<Interaction>(settings, now);
+  }
+
+  // A changed exhibit file is read again (at most once per reload_check_s); a broken one keeps the error card
+  // up, and each new problem is logged once.
+  void watch_file(double now) {
+    if (o_.exhibit.empty() || now - last_check_ < k_.reload_check_s) return;
+    last_check_ = now;
+    const auto t = stamp_of(o_.exhibit);
+    if (!t || (stamp_ && *t == *stamp_)) return;
+    stamp_ = t;
+    auto reloaded = source_.load();
+    if (reloaded) {
+      stage_ = std::move(*reloaded);
+      load_error_.clear();
+      interaction_ = fresh_interaction(now);
+      std::fprintf(stderr, "urushi-kiosk: %s: loaded\n", o_.exhibit.string().c_str());
+    } else if (reloaded.error().message != load_error_) {
+      load_error_ = reloaded.error().message;
+      stage_.reset();
+      std::fprintf(stderr, "urushi-kiosk: %s\n", load_error_.c_str());
+    }
+  }
+
+  // The stage's frame, or the error card, presented.
+  void show(const Pose& pose, double frame_ms, double now) {
+    if (stage_) {
+      const std::vector<ZoomButton> buttons = zoom_buttons(size_, k_.zoom_buttons);
+      stage_->draw(pose, size_, {buttons, overlay_, frame_ms}, image_);
+    } else {
+      if (image_.width() != size_.x || image_.height() != size_.y) image_ = ImageRgba8(size_.x, size_.y);
+      draw_error_card(image_, load_error_);
+    }
+    if (Status s = presenter_.present(image_); !s) log(now, s.error().message);
+    if (!stage_ && !headless_) std::this_thread::sleep_for(std::chrono::milliseconds(k_.error_card_pause_ms));
+  }
+
+  void log(double now, const std::string& line) {
+    if (now - last_log_ <= k_.log_interval_s) return;
+    std::fprintf(stderr, "urushi-kiosk: %s\n", line.c_str());
+    last_log_ = now;
+  }
+
+  const KioskOptions& o_;
+  const KioskSettings& k_;
+  const StageSource& source_;
+  Presenter& presenter_;
+  const bool headless_;
+  std::unique_ptr<Stage> stage_;
+  std::string load_error_;
+  bool overlay_;
+  glm::ivec2 size_;
+  std::optional<fs::file_time_type> stamp_;
+  std::unique_ptr<Interaction> interaction_;
+  std::vector<InputEvent> recorded_;
+  ImageRgba8 image_;
+  double last_check_ = 0, last_log_ = -1e9;
+};
+
 }  // namespace
 
 int run_frame_loop(KioskOptions o, const KioskSettings& k, const StageSource& source) {
   Result<std::unique_ptr<Stage>> loaded = source.load();
   if (!loaded && o.headless) return cli::fail(loaded.error());
   const StageWindow window = loaded ? (*loaded)->window() : source.broken;
-  glm::ivec2 size = o.size.value_or(window.frame_size);
   bool headless = false;
-  auto opened = open_presenter(o, k, size, window, headless);
+  auto opened = open_presenter(o, k, o.size.value_or(window.frame_size), window, headless);
   if (!opened) return cli::fail(opened.error());
   std::unique_ptr<Presenter> presenter = std::move(*opened);
   if (!loaded && headless && !source.card_without_display) return cli::fail(loaded.error());
   std::string load_error = loaded ? "" : loaded.error().message;
   if (!loaded) std::fprintf(stderr, "urushi-kiosk: %s\n", load_error.c_str());
-  std::unique_ptr<Stage> stage = loaded ? std::move(*loaded) : nullptr;
-  size = presenter->size();
-
   auto replayed = replayed_input(o);
   if (!replayed) return cli::fail(replayed.error());
-  ReplaySource replay(*replayed, 0.0);
-  std::vector<InputEvent> recorded;
 
-  auto fresh_interaction = [&](double now) {
-    InteractionSettings settings = stage ? stage->interaction_settings() : InteractionSettings{};
-    settings.zoom_buttons = zoom_buttons(size, k.zoom_buttons);
-    return std::make_unique<Interaction>(settings, now);
-  };
-  const auto start = std::chrono::steady_clock::now();
-  auto clock = [&](int frame) {
-    return headless ? frame / o.fps : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  auto interaction = fresh_interaction(0.0);
-  std::optional<fs::file_time_type> stamp = stamp_of(o.exhibit);
-  double last_check = 0, last_log = -1e9;
-  bool overlay = o.overlay || window.frame_time_overlay;
-  ImageRgba8 image;
-  double frame_ms = 0;
-  auto log = [&](double now, const std::string& line) {
-    if (now - last_log <= k.log_interval_s) return;
-    std::fprintf(stderr, "urushi-kiosk: %s\n", line.c_str());
-    last_log = now;
-  };
-
-  for (int frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
-    const auto frame_start = std::chrono::steady_clock::now();
-    const double now = clock(frame);
-    try {
-      std::vector<InputEvent> events = presenter->poll(now);
-      for (const InputEvent& e : replay.take_until(now)) events.push_back(e);
-      if (!o.record.empty()) recorded.insert(recorded.end(), events.begin(), events.end());
-      for (const InputEvent& e : events)
-        if (e.kind == InputEvent::Kind::kResize) {
-          size = presenter->size();
-          interaction->set_zoom_buttons(zoom_buttons(size, k.zoom_buttons));
-        }
-      const InteractionFrame& state = interaction->update(now, events);
-      if (state.quit_requested) break;
-      if (state.overlay_toggled) overlay = !overlay;
-
-      if (!o.exhibit.empty() && now - last_check >= k.reload_check_s) {
-        last_check = now;
-        const auto t = stamp_of(o.exhibit);
-        if (t && (!stamp || *t != *stamp)) {
-          stamp = t;
-          auto reloaded = source.load();
-          if (reloaded) {
-            stage = std::move(*reloaded);
-            load_error.clear();
-            interaction = fresh_interaction(now);
-            std::fprintf(stderr, "urushi-kiosk: %s: loaded\n", o.exhibit.string().c_str());
-          } else if (reloaded.error().message != load_error) {
-            load_error = reloaded.error().message;
-            stage.reset();
-            std::fprintf(stderr, "urushi-kiosk: %s\n", load_error.c_str());
-          }
-        }
-      }
-
-      if (stage) {
-        const std::vector<ZoomButton> buttons = zoom_buttons(size, k.zoom_buttons);
-        stage->draw(state.pose, size, {buttons, overlay, frame_ms}, image);
-      } else {
-        if (image.width() != size.x || image.height() != size.y) image = ImageRgba8(size.x, size.y);
-        draw_error_card(image, load_error);
-      }
-      if (Status s = presenter->present(image); !s) log(now, s.error().message);
-      if (!stage && !headless) std::this_thread::sleep_for(std::chrono::milliseconds(k.error_card_pause_ms));
-    } catch (const std::exception& e) {  // a bad frame is logged and skipped; the kiosk carries on
-      log(now, "frame " + std::to_string(frame) + ": " + e.what());
-    }
-    frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
-  }
-  if (!o.record.empty())
-    if (Status s = write_recording(o.record, recorded); !s) return cli::fail(s.error());
+  FrameLoop loop(o, k, source, *presenter, headless, loaded ? std::move(*loaded) : nullptr, load_error,
+                 o.overlay || window.frame_time_overlay);
+  if (Status s = loop.run(*replayed); !s) return cli::fail(s.error());
   if (headless) std::fprintf(stderr, "urushi-kiosk: wrote %d frames to %s\n", o.frames, o.out.string().c_str());
   return 0;
 }
