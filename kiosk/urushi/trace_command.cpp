@@ -74,7 +74,7 @@ struct Job {
   ToneMapper tone;
   // What the scene points into.
   std::unique_ptr<ExhibitScene> exhibit;
-  std::unique_ptr<MakiePass> render_scene;
+  std::unique_ptr<MakiePass> pass;
   Texture residual;
   BrdfPtr brdf;
 };
@@ -96,9 +96,9 @@ Status prepare_mesh_job(const Args& args, Job& job) {
   auto options = read_render_options(args);
   if (!options) return options.error();
   options->spheremap = "none";
-  job.render_scene = std::make_unique<MakiePass>();
-  if (Status s = prepare_makie_pass(*options, *job.render_scene); !s) return s;
-  auto residual = linear_copy(job.render_scene->texture);
+  job.pass = std::make_unique<MakiePass>();
+  if (Status s = prepare_makie_pass(*options, *job.pass); !s) return s;
+  auto residual = linear_copy(job.pass->texture);
   if (!residual) return residual.error();
   job.residual = std::move(*residual);
   auto brdf = load_brdf(args.text("brdf").value_or("gold-metallic-paint"));
@@ -106,13 +106,13 @@ Status prepare_mesh_job(const Args& args, Job& job) {
   job.brdf = *brdf;
   auto lights = parse_lights(args.text("lights").value_or("directional -0.45,0.6,0.65 intensity 3"));
   if (!lights) return args.error("lights", lights.error().message);
-  job.view = job.render_scene->state.model_view;
-  job.projection = job.render_scene->state.projection;
-  job.width = job.render_scene->width;
-  job.height = job.render_scene->height;
+  job.view = job.pass->state.model_view;
+  job.projection = job.pass->state.projection;
+  job.width = job.pass->width;
+  job.height = job.pass->height;
   const glm::mat4 eye_to_room = glm::inverse(job.view);
   for (const SphereLight& l : *lights) job.scene.lights.push_back(to_room(l, eye_to_room));
-  job.scene.pieces.push_back({&job.render_scene->mesh, glm::mat4(1.0f), &job.residual, job.brdf.get()});
+  job.scene.pieces.push_back({&job.pass->mesh, glm::mat4(1.0f), &job.residual, job.brdf.get()});
   const RgbaF bg = options->background;
   job.scene.background = {srgb_to_linear(bg.r), srgb_to_linear(bg.g), srgb_to_linear(bg.b), 1.0f};
   return {};

@@ -59,7 +59,7 @@ TEST(RayCamera, HitsProjectBackToTheirPixelFromAToolView) {
 }
 
 TEST(RayCamera, HitsProjectBackToTheirPixelFromTheKioskView) {
-  // KioskScene::view's arithmetic at the built-in exhibit's home pose, at a kiosk's size.
+  // ExhibitScene::view's arithmetic at the built-in exhibit's home pose, at a kiosk's size.
   const glm::vec3 target(0.0f, 0.04f, 0.0f);
   const float pitch = glm::radians(25.0f), distance = 0.35f;
   const glm::vec3 eye = target + distance * glm::vec3(0.0f, std::sin(pitch), std::cos(pitch));
