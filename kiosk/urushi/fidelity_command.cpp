@@ -62,6 +62,81 @@ nlohmann::json to_json(const DeltaEStats& s) {
   return {{"pixels", s.pixels}, {"mean", s.mean}, {"p99", s.p99}, {"max", s.max}, {"share_over_5", s.share_over}};
 }
 
+// The kiosk's frame as the kiosk draws it; with `supersample` n > 1 the same frame n² times larger, averaged
+// down in linear light: the kiosk without its texture filtering and aliasing, to tell those apart from the
+// approximations of the model.
+Result<ImageRgba8> kiosk_frame(const ExhibitScene& scene, const Pose& pose, const SceneView& view, glm::ivec2 size,
+                               int map_size, int supersample, ThreadPool& pool) {
+  const int w = size.x, h = size.y;
+  const RenderLook look = scene.look();
+  ExhibitRenderer renderer(pool, map_size, scene.coat());
+  const std::vector<RenderPiece> pieces = scene.pieces(pose);
+  const std::vector<SphereLight> lights = scene.lights(pose, view);
+  if (Status s = validate_lights(lights); !s) return Error{"urushi fidelity: " + s.error().message};
+  ImageRgba8 frame;
+  const int n = supersample;
+  if (n == 1) {
+    renderer.render(pieces, lights, view.view, view.projection, look, w, h, frame);
+    return frame;
+  }
+  ImageRgba8 large;
+  const SceneView large_view = scene.view(pose, n * w, n * h);
+  renderer.render(pieces, scene.lights(pose, large_view), large_view.view, large_view.projection, look, n * w,
+                  n * h, large);
+  return downsample(large, n);
+}
+
+// The tracer's picture of the same view, tone-mapped as the kiosk's screen shows it, and the surface each pixel
+// centre sees (metal or lacquer, for the measure).
+struct TracedTruth {
+  ImageRgba8 picture;
+  ImageRgbaF surface;
+  double seconds = 0;
+};
+
+Result<TracedTruth> trace_truth(const ExhibitScene& scene, const Pose& pose, const SceneView& view, glm::ivec2 size,
+                                const TraceOptions& trace, ThreadPool& pool) {
+  const int w = size.x, h = size.y;
+  const auto start = std::chrono::steady_clock::now();
+  auto tracer = MakieTracer::make(scene.trace_scene(pose, view), pool);
+  if (!tracer) return Error{"urushi fidelity: " + tracer.error().message};
+  ImageRgbaF radiance;
+  {
+    const std::size_t tiles = static_cast<std::size_t>((w + kRayTileSize - 1) / kRayTileSize) *
+                              static_cast<std::size_t>((h + kRayTileSize - 1) / kRayTileSize);
+    Progress progress("tracing", tiles);
+    radiance = (*tracer)->render(view.view, view.projection, w, h, trace, pool,
+                                 [&](std::size_t, std::size_t) { progress.advance(); });
+  }
+  TracedTruth t;
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.picture = tone_map(radiance, scene.look().tone);
+  t.surface = (*tracer)->surface_at_pixel_centres(view.view, view.projection, w, h, pool);
+  return t;
+}
+
+// What was measured and how, for fidelity.json (urushi-fidelity 1).
+nlohmann::json fidelity_json(const Args& args, const Pose& pose, glm::ivec2 size, const TraceOptions& trace,
+                             int map_size, int supersample, const FidelityReport& report, double trace_s) {
+  nlohmann::json doc;
+  doc["format"] = "urushi-fidelity 1";
+  doc["exhibit"] = args.text("exhibit").value_or("builtin");
+  doc["pose"] = {{"yaw", pose.yaw}, {"pitch", pose.pitch}, {"distance", pose.distance},
+                 {"light_yaw", pose.light_yaw}, {"light_pitch", pose.light_pitch}};
+  if (auto lights = args.text("lights")) doc["lights"] = *lights;
+  if (auto lights = args.text("room-lights")) doc["room_lights"] = *lights;
+  doc["size"] = {size.x, size.y};
+  doc["spp"] = trace.spp;
+  doc["tracer"] = {{"shadows", trace.shadows}, {"coat_transmission", trace.coat_transmission},
+                   {"distant_lights", trace.distant_lights}, {"sphere_map_shading", trace.sphere_map_shading}};
+  doc["sphere_map_size"] = map_size;
+  doc["kiosk_supersample"] = supersample;
+  doc["delta_e"] = {
+      {"metal", to_json(report.metal)}, {"lacquer", to_json(report.lacquer)}, {"all", to_json(report.all)}};
+  doc["trace_seconds"] = trace_s;
+  return doc;
+}
+
 }  // namespace
 
 int run_fidelity(const std::vector<std::string>& argv) {
@@ -87,85 +162,39 @@ int run_fidelity(const std::vector<std::string>& argv) {
   auto threads = args->integer("threads", 0, 0, 256);
   if (!threads) return fail(threads.error());
   ThreadPool pool(static_cast<unsigned>(*threads));
-
   auto scene = load_exhibit_scene(*args, pool);
   if (!scene) return fail(scene.error());
   auto pose = read_pose(*args, **scene);
   if (!pose) return fail(pose.error());
-  const int w = size->x, h = size->y;
-  const SceneView view = (*scene)->view(*pose, w, h);
-  const RenderLook look = (*scene)->look();
+  const SceneView view = (*scene)->view(*pose, size->x, size->y);
 
-  ImageRgba8 kiosk_frame;
-  {
-    ExhibitRenderer renderer(pool, *map_size, (*scene)->coat());
-    const std::vector<RenderPiece> pieces = (*scene)->pieces(*pose);
-    const std::vector<SphereLight> lights = (*scene)->lights(*pose, view);
-    if (Status s = validate_lights(lights); !s) return fail(Error{"urushi fidelity: " + s.error().message});
-    const int n = *supersample;
-    if (n == 1) {
-      renderer.render(pieces, lights, view.view, view.projection, look, w, h, kiosk_frame);
-    } else {
-      // The same frame n² times larger, averaged down in linear light: the kiosk without its texture filtering
-      // and aliasing, to tell those apart from the approximations of the model.
-      ImageRgba8 large;
-      const SceneView large_view = (*scene)->view(*pose, n * w, n * h);
-      renderer.render(pieces, (*scene)->lights(*pose, large_view), large_view.view, large_view.projection, look,
-                      n * w, n * h, large);
-      kiosk_frame = downsample(large, n);
-    }
-  }
+  auto kiosk = kiosk_frame(**scene, *pose, view, *size, *map_size, *supersample, pool);
+  if (!kiosk) return fail(kiosk.error());
+  auto trace = read_trace_options(*args);
+  if (!trace) return fail(trace.error());
+  auto traced = trace_truth(**scene, *pose, view, *size, *trace, pool);
+  if (!traced) return fail(traced.error());
+  const FidelityReport report = measure_fidelity(*kiosk, traced->picture, traced->surface);
 
-  auto trace_options = read_trace_options(*args);
-  if (!trace_options) return fail(trace_options.error());
-  const TraceOptions trace = *trace_options;
-  const auto start = std::chrono::steady_clock::now();
-  auto tracer = MakieTracer::make((*scene)->trace_scene(*pose, view), pool);
-  if (!tracer) return fail(Error{"urushi fidelity: " + tracer.error().message});
-  ImageRgbaF radiance;
-  {
-    const std::size_t tiles = static_cast<std::size_t>((w + kRayTileSize - 1) / kRayTileSize) *
-                              static_cast<std::size_t>((h + kRayTileSize - 1) / kRayTileSize);
-    Progress progress("tracing", tiles);
-    radiance = (*tracer)->render(view.view, view.projection, w, h, trace, pool,
-                                 [&](std::size_t, std::size_t) { progress.advance(); });
-  }
-  const double trace_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ImageRgba8 traced = tone_map(radiance, look.tone);
-  const ImageRgbaF surface = (*tracer)->surface_at_pixel_centres(view.view, view.projection, w, h, pool);
-  const FidelityReport report = measure_fidelity(kiosk_frame, traced, surface);
-
-  const std::string title = "ray traced, " + std::to_string(trace.spp) + " spp" + approximations_named(trace);
   const fs::path dir(*out);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return fail(error_at(dir.string(), "cannot create the folder: " + ec.message()));
-  nlohmann::json doc;
-  doc["format"] = "urushi-fidelity 1";
-  doc["exhibit"] = args->text("exhibit").value_or("builtin");
-  doc["pose"] = {{"yaw", pose->yaw}, {"pitch", pose->pitch}, {"distance", pose->distance},
-                 {"light_yaw", pose->light_yaw}, {"light_pitch", pose->light_pitch}};
-  if (auto lights = args->text("lights")) doc["lights"] = *lights;
-  if (auto lights = args->text("room-lights")) doc["room_lights"] = *lights;
-  doc["size"] = {w, h};
-  doc["spp"] = trace.spp;
-  doc["tracer"] = {{"shadows", trace.shadows}, {"coat_transmission", trace.coat_transmission},
-                   {"distant_lights", trace.distant_lights}, {"sphere_map_shading", trace.sphere_map_shading}};
-  doc["sphere_map_size"] = *map_size;
-  doc["kiosk_supersample"] = *supersample;
-  doc["delta_e"] = {{"metal", to_json(report.metal)}, {"lacquer", to_json(report.lacquer)}, {"all", to_json(report.all)}};
-  doc["trace_seconds"] = trace_s;
-  const std::string json = doc.dump(2) + "\n";
-  for (const auto& [name, picture] : {std::pair<const char*, ImageRgba8>{"kiosk.png", kiosk_frame},
-                                      {"traced.png", traced},
-                                      {"delta_e.png", delta_e_heat_map(report, w, h)},
-                                      {"fidelity.png", fidelity_picture(kiosk_frame, traced, report, title)}})
+  const std::string title = "ray traced, " + std::to_string(trace->spp) + " spp" + approximations_named(*trace);
+  const std::string json =
+      fidelity_json(*args, *pose, *size, *trace, *map_size, *supersample, report, traced->seconds).dump(2) + "\n";
+  for (const auto& [name, picture] : {std::pair<const char*, ImageRgba8>{"kiosk.png", *kiosk},
+                                      {"traced.png", traced->picture},
+                                      {"delta_e.png", delta_e_heat_map(report, size->x, size->y)},
+                                      {"fidelity.png", fidelity_picture(*kiosk, traced->picture, report, title)}})
     if (Status s = write_png(dir / name, picture); !s) return fail(s.error());
-  if (Status s = write_file_atomically(dir / "fidelity.json", std::as_bytes(std::span(json.data(), json.size()))); !s)
+  if (Status s = write_file_atomically(dir / "fidelity.json", std::as_bytes(std::span(json.data(), json.size())));
+      !s)
     return fail(s.error());
   std::printf("%s\n", summary_line(report).c_str());
-  std::fprintf(stderr, "urushi fidelity: wrote %s/{kiosk,traced,delta_e,fidelity}.png and fidelity.json (traced in %.2f s)\n",
-               dir.string().c_str(), trace_s);
+  std::fprintf(stderr,
+               "urushi fidelity: wrote %s/{kiosk,traced,delta_e,fidelity}.png and fidelity.json (traced in %.2f s)\n",
+               dir.string().c_str(), traced->seconds);
   return 0;
 }
 

@@ -109,6 +109,113 @@ Result<std::vector<SphereLight>> parse_lights(const std::string& text) {
   return lights;
 }
 
+namespace {
+
+// What `urushi spheremap` was asked for, checked, with the BRDF loaded and the lights read.
+struct SpheremapOptions {
+  bool fast = false, compare = false;
+  std::string out, overlay;
+  int size = 256, threads = 0, frames = 0, warmup = 0;
+  BrdfPtr brdf;
+  std::vector<SphereLight> lights;
+  SphereMapMeshOptions mesh;
+};
+
+Result<SpheremapOptions> read_spheremap_options(const std::string& command, const Args& args) {
+  SpheremapOptions o;
+  o.fast = args.flag("fast");
+  o.compare = args.flag("compare");
+  o.out = args.text("out").value_or("");
+  o.overlay = args.text("mesh-overlay").value_or("");
+  auto size = args.integer("size", 256, 1, kMaxSphereMapSize);
+  auto threads = args.integer("threads", 0, 0, 256);
+  auto frames = args.integer("frames", 0, 0, 100000);
+  auto warmup = args.integer("warmup", 0, 0, 100000);
+  auto spread = args.integer("spread", 0, 0, 1000);
+  auto rings = args.integer("rings", SphereMapMeshOptions{}.rings, 1, 1000);
+  auto min_segments = args.integer("min-segments", SphereMapMeshOptions{}.min_segments, 3, 10000);
+  auto edge = args.number("edge", SphereMapMeshOptions{}.edge, 1e-3f, 2.0f);
+  for (const Error* e : {size.ok() ? nullptr : &size.error(), threads.ok() ? nullptr : &threads.error(),
+                         frames.ok() ? nullptr : &frames.error(), warmup.ok() ? nullptr : &warmup.error(),
+                         spread.ok() ? nullptr : &spread.error(), rings.ok() ? nullptr : &rings.error(),
+                         min_segments.ok() ? nullptr : &min_segments.error(), edge.ok() ? nullptr : &edge.error()})
+    if (e) return *e;
+  o.size = *size;
+  o.threads = *threads;
+  o.frames = *frames;
+  o.warmup = *warmup;
+  if (o.out.empty() && o.frames == 0 && !o.compare) return Error{command + ": --out FILE is required"};
+  if (!o.out.empty() && !ends_with(o.out, ".exr") && !ends_with(o.out, ".png"))
+    return args.error("out", "'" + o.out + "' must end in .exr or .png");
+  if (!o.overlay.empty() && !o.fast) return args.error("mesh-overlay", "needs --fast (the mesh is the fast path's)");
+  if (o.compare && !o.fast) return args.error("compare", "needs --fast");
+
+  auto brdf = load_brdf(args.text("brdf").value_or("gold-metallic-paint"));
+  if (!brdf) return error_at(command + ": --brdf", brdf.error().message);
+  o.brdf = *brdf;
+  if (*spread > 0) {
+    if (args.text("lights")) return args.error("spread", "give either --lights or --spread");
+    o.lights = spread_lights(*spread);
+  } else {
+    auto parsed = parse_lights(args.text("lights").value_or("directional 0.4,0.5,0.8 intensity 3"));
+    if (!parsed) return error_at(command + ": --lights", parsed.error().message);
+    o.lights = std::move(*parsed);
+  }
+  o.mesh.rings = *rings;
+  o.mesh.edge = *edge;
+  o.mesh.min_segments = *min_segments;
+  if (auto path = args.text("path")) {
+    if (*path == "auto") o.mesh.path = SphereMapMeshOptions::Path::kAuto;
+    else if (*path == "shared") o.mesh.path = SphereMapMeshOptions::Path::kShared;
+    else if (*path == "per-light") o.mesh.path = SphereMapMeshOptions::Path::kPerLight;
+    else return args.error("path", "expects auto, shared or per-light, got '" + *path + "'");
+  }
+  return o;
+}
+
+// The map, by the fast path or per pixel, after the warm-up renders and timed --frames times (at least once);
+// the median time in ms, printed as median_ms=... with --frames.
+double render_timed(const SpheremapOptions& o, FastSphereMap& fast_map, ImageRgbaF& map, ThreadPool& pool) {
+  Framebuffer target(o.size, o.size, Framebuffer::Format::kRgbaF);
+  auto render = [&] {
+    if (o.fast) fast_map.render(*o.brdf, o.lights, target);
+    else map = render_reference_sphere_map(*o.brdf, o.lights, o.size, pool);
+  };
+  // A first render measures the BRDF's lobe and grows every buffer; --compare's one timed render comes after it.
+  const int warmups = o.warmup > 0 || o.frames > 0 || !o.compare ? o.warmup : 1;
+  for (int i = 0; i < warmups; ++i) render();
+  std::vector<double> times;
+  for (int i = 0; i < std::max(1, o.frames); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    render();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  const double median = times.size() % 2 ? times[times.size() / 2]
+                                         : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  if (o.frames > 0) std::printf("median_ms=%.3f\n", median);
+  if (o.fast) map = FastSphereMap::image(target);
+  return median;
+}
+
+// --compare: the per-pixel reference's time and the fast map's error against it, and the meshes' size.
+void print_comparison(const SpheremapOptions& o, const FastSphereMap& fast_map, const ImageRgbaF& map,
+                      double fast_ms, ThreadPool& pool) {
+  const auto start = std::chrono::steady_clock::now();
+  const ImageRgbaF reference = render_reference_sphere_map(*o.brdf, o.lights, o.size, pool);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const SphereMapError e = compare_sphere_maps(reference, map);
+  std::size_t vertices = 0, triangles = 0;
+  for (const LightMesh& m : fast_map.meshes()) {
+    vertices += m.positions.size();
+    triangles += m.triangles.size();
+  }
+  std::printf("fast_ms=%.3f reference_ms=%.3f rms=%.5f max=%.5f max_in_highlight=%.5f vertices=%zu triangles=%zu\n",
+              fast_ms, ms, e.rms, e.max, e.max_in_highlight, vertices, triangles);
+}
+
+}  // namespace
+
 int run_spheremap(const std::vector<std::string>& argv) {
   const std::string command = "urushi spheremap";
   if (asks_for_help(argv)) {
@@ -120,98 +227,28 @@ int run_spheremap(const std::vector<std::string>& argv) {
                            "exposure", "threads", "frames", "warmup", "out"},
                           {"fast", "compare"});
   if (!args) return fail(args.error());
-  const bool fast = args->flag("fast");
-  const std::string out = args->text("out").value_or("");
-  const std::string overlay = args->text("mesh-overlay").value_or("");
-  auto size = args->integer("size", 256, 1, kMaxSphereMapSize);
-  auto threads = args->integer("threads", 0, 0, 256);
-  auto frames = args->integer("frames", 0, 0, 100000);
-  auto warmup = args->integer("warmup", 0, 0, 100000);
-  auto spread = args->integer("spread", 0, 0, 1000);
-  auto rings = args->integer("rings", SphereMapMeshOptions{}.rings, 1, 1000);
-  auto min_segments = args->integer("min-segments", SphereMapMeshOptions{}.min_segments, 3, 10000);
-  auto edge = args->number("edge", SphereMapMeshOptions{}.edge, 1e-3f, 2.0f);
-  for (const Error* e : {size.ok() ? nullptr : &size.error(), threads.ok() ? nullptr : &threads.error(),
-                         frames.ok() ? nullptr : &frames.error(), warmup.ok() ? nullptr : &warmup.error(),
-                         spread.ok() ? nullptr : &spread.error(), rings.ok() ? nullptr : &rings.error(),
-                         min_segments.ok() ? nullptr : &min_segments.error(), edge.ok() ? nullptr : &edge.error()})
-    if (e) return fail(*e);
-  if (out.empty() && *frames == 0 && !args->flag("compare")) return fail(Error{command + ": --out FILE is required"});
-  if (!out.empty() && !ends_with(out, ".exr") && !ends_with(out, ".png"))
-    return fail(args->error("out", "'" + out + "' must end in .exr or .png"));
-  if (!overlay.empty() && !fast) return fail(args->error("mesh-overlay", "needs --fast (the mesh is the fast path's)"));
-  if (args->flag("compare") && !fast) return fail(args->error("compare", "needs --fast"));
+  auto options = read_spheremap_options(command, *args);
+  if (!options) return fail(options.error());
+  const SpheremapOptions& o = *options;
 
-  auto brdf = load_brdf(args->text("brdf").value_or("gold-metallic-paint"));
-  if (!brdf) return fail(error_at(command + ": --brdf", brdf.error().message));
-  std::vector<SphereLight> lights;
-  if (*spread > 0) {
-    if (args->text("lights")) return fail(args->error("spread", "give either --lights or --spread"));
-    lights = spread_lights(*spread);
-  } else {
-    auto parsed = parse_lights(args->text("lights").value_or("directional 0.4,0.5,0.8 intensity 3"));
-    if (!parsed) return fail(error_at(command + ": --lights", parsed.error().message));
-    lights = std::move(*parsed);
-  }
-
-  ThreadPool pool(static_cast<unsigned>(*threads));
-  SphereMapMeshOptions options;
-  options.rings = *rings;
-  options.edge = *edge;
-  options.min_segments = *min_segments;
-  if (auto path = args->text("path")) {
-    if (*path == "auto") options.path = SphereMapMeshOptions::Path::kAuto;
-    else if (*path == "shared") options.path = SphereMapMeshOptions::Path::kShared;
-    else if (*path == "per-light") options.path = SphereMapMeshOptions::Path::kPerLight;
-    else return fail(args->error("path", "expects auto, shared or per-light, got '" + *path + "'"));
-  }
-  FastSphereMap fast_map(pool, options);
-  Framebuffer target(*size, *size, Framebuffer::Format::kRgbaF);
+  ThreadPool pool(static_cast<unsigned>(o.threads));
+  FastSphereMap fast_map(pool, o.mesh);
   ImageRgbaF map;
-  auto render = [&] {
-    if (fast) fast_map.render(**brdf, lights, target);
-    else map = render_reference_sphere_map(**brdf, lights, *size, pool);
-  };
-  // A first render measures the BRDF's lobe and grows every buffer; --compare's one timed render comes after it.
-  const int warmups = *warmup > 0 || *frames > 0 || !args->flag("compare") ? *warmup : 1;
-  for (int i = 0; i < warmups; ++i) render();
-  std::vector<double> times;
-  for (int i = 0; i < std::max(1, *frames); ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    render();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  const double median = times.size() % 2 ? times[times.size() / 2]
-                                         : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
-  if (*frames > 0) std::printf("median_ms=%.3f\n", median);
-  if (fast) map = FastSphereMap::image(target);
-
-  if (args->flag("compare")) {
-    const auto start = std::chrono::steady_clock::now();
-    const ImageRgbaF reference = render_reference_sphere_map(**brdf, lights, *size, pool);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const SphereMapError e = compare_sphere_maps(reference, map);
-    std::size_t vertices = 0, triangles = 0;
-    for (const LightMesh& m : fast_map.meshes()) {
-      vertices += m.positions.size();
-      triangles += m.triangles.size();
-    }
-    std::printf("fast_ms=%.3f reference_ms=%.3f rms=%.5f max=%.5f max_in_highlight=%.5f vertices=%zu triangles=%zu\n",
-                median, ms, e.rms, e.max, e.max_in_highlight, vertices, triangles);
-  }
+  const double median = render_timed(o, fast_map, map, pool);
+  if (o.compare) print_comparison(o, fast_map, map, median, pool);
 
   auto exposure = args->number("exposure", -std::log2(std::max(peak_luminance(map), 1e-20f)), -64.0f, 64.0f);
   if (!exposure) return fail(exposure.error());
-  if (!overlay.empty()) {
-    if (Status s = write_png(overlay, draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes())); !s)
+  if (!o.overlay.empty()) {
+    if (Status s = write_png(o.overlay, draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes()));
+        !s)
       return fail(s.error());
   }
-  if (!out.empty()) {
-    Status s = ends_with(out, ".exr") ? write_exr(out, map) : write_png(out, sphere_map_picture(map, *exposure));
+  if (!o.out.empty()) {
+    Status s = ends_with(o.out, ".exr") ? write_exr(o.out, map) : write_png(o.out, sphere_map_picture(map, *exposure));
     if (!s) return fail(s.error());
-    std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu lights, %s, %.2f ms, %u threads)\n", command.c_str(), out.c_str(),
-                 *size, *size, lights.size(), fast ? "fast" : "reference", median, pool.size());
+    std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu lights, %s, %.2f ms, %u threads)\n", command.c_str(),
+                 o.out.c_str(), o.size, o.size, o.lights.size(), o.fast ? "fast" : "reference", median, pool.size());
   }
   return 0;
 }
