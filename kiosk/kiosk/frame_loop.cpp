@@ -84,8 +84,10 @@ class FrameLoop {
         const InteractionFrame& state = interaction_->update(now, events);
         if (state.quit_requested) break;
         if (state.overlay_toggled) overlay_ = !overlay_;
-        watch_file(now);
-        show(state.pose, frame_ms, now);
+        // A copy: `state` lives in the interaction, which a reload replaces; a new exhibit starts at its home.
+        Pose pose = state.pose;
+        if (watch_file(now)) pose = interaction_->pose();
+        show(pose, frame_ms, now);
       } catch (const std::exception& e) {  // a bad frame is logged and skipped; the kiosk carries on
         log(now, "frame " + std::to_string(frame) + ": " + e.what());
       }
@@ -103,12 +105,12 @@ class FrameLoop {
   }
 
   // A changed exhibit file is read again (at most once per reload_check_s); a broken one keeps the error card
-  // up, and each new problem is logged once.
-  void watch_file(double now) {
-    if (o_.exhibit.empty() || now - last_check_ < k_.reload_check_s) return;
+  // up, and each new problem is logged once. Whether a stage was loaded, with a fresh interaction.
+  bool watch_file(double now) {
+    if (o_.exhibit.empty() || now - last_check_ < k_.reload_check_s) return false;
     last_check_ = now;
     const auto t = stamp_of(o_.exhibit);
-    if (!t || (stamp_ && *t == *stamp_)) return;
+    if (!t || (stamp_ && *t == *stamp_)) return false;
     stamp_ = t;
     auto reloaded = source_.load();
     if (reloaded) {
@@ -116,11 +118,14 @@ class FrameLoop {
       load_error_.clear();
       interaction_ = fresh_interaction(now);
       std::fprintf(stderr, "urushi-kiosk: %s: loaded\n", o_.exhibit.string().c_str());
-    } else if (reloaded.error().message != load_error_) {
+      return true;
+    }
+    if (reloaded.error().message != load_error_) {
       load_error_ = reloaded.error().message;
       stage_.reset();
       std::fprintf(stderr, "urushi-kiosk: %s\n", load_error_.c_str());
     }
+    return false;
   }
 
   // The stage's frame, or the error card, presented.
