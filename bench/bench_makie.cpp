@@ -24,9 +24,7 @@ const ImageRgbaF& photo() {
     for (int y = 0; y < kHeight; ++y)
       for (int x = 0; x < kWidth; ++x) {
         const float metal = static_cast<float>((x * 7 + y * 3) % 101) / 100.0f;
-        const glm::vec3 c = (x / 500 + y / 500) % 3 == 0   ? kRed
-                            : (x / 500 + y / 500) % 3 == 1 ? kGreen
-                                                           : kWhite;
+        const glm::vec3 c = (x / 500 + y / 500) % 3 == 0 ? kRed : (x / 500 + y / 500) % 3 == 1 ? kGreen : kWhite;
         const glm::vec3 t = metal * kGold + (1.0f - metal) * c;
         p.at(x, y) = {t.x, t.y, t.z, 1.0f};
       }

@@ -31,8 +31,7 @@ bool in_box(const Superellipsoid& flake, const Ray& ray) {
   float t0 = ray.t_min, t1 = ray.t_max;
   for (int i = 0; i < 3; ++i) {
     const float inv = 1.0f / ray.direction[i];
-    float near = (-flake.half_axes[i] - ray.origin[i]) * inv,
-          far = (flake.half_axes[i] - ray.origin[i]) * inv;
+    float near = (-flake.half_axes[i] - ray.origin[i]) * inv, far = (flake.half_axes[i] - ray.origin[i]) * inv;
     if (near > far) std::swap(near, far);
     t0 = std::max(t0, near);
     t1 = std::min(t1, far);
@@ -82,9 +81,8 @@ void BM_Flake(benchmark::State& state) {
     benchmark::DoNotOptimize(sum);
   }
   state.counters["hit%"] = 100.0 * static_cast<double>(hits) / kRays;
-  state.counters["ns/ray"] =
-      benchmark::Counter(static_cast<double>(kRays),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/ray"] = benchmark::Counter(
+      static_cast<double>(kRays), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Gauge(benchmark::State& state) {
@@ -92,16 +90,14 @@ void BM_Gauge(benchmark::State& state) {
   std::vector<glm::vec3> points;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
-  for (int i = 0; i < kRays; ++i)
-    points.push_back(glm::vec3(unit(rng), unit(rng), unit(rng)) * flake.half_axes);
+  for (int i = 0; i < kRays; ++i) points.push_back(glm::vec3(unit(rng), unit(rng), unit(rng)) * flake.half_axes);
   for (auto _ : state) {
     float sum = 0.0f;
     for (const glm::vec3& p : points) sum += superellipsoid_gauge(flake, p);
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/point"] =
-      benchmark::Counter(static_cast<double>(kRays),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/point"] = benchmark::Counter(
+      static_cast<double>(kRays), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // Args: {exponent (0: e = 0.1, 1: e = 1), rays (1: hitting, 0: missing in the box)}.

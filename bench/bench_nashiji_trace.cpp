@@ -22,10 +22,9 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <memory>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/nashiji/builtin_nashiji.h"
 #include "core/nashiji/distribution.h"
@@ -36,8 +35,9 @@
 #include "core/raytrace/tiles.h"
 
 #if defined(URUSHI_HAVE_EMBREE)
-#include <atomic>
 #include <embree3/rtcore.h>
+
+#include <atomic>
 #endif
 
 namespace urushi {
@@ -87,9 +87,9 @@ const Lid& lid(std::size_t target) {
   const glm::mat4 view = nashiji_view(l.scene, 0.0f, l.scene.pitch_deg, l.scene.distance);
   StereoRig rig;
   rig.convergence_m = l.scene.distance;
-  const auto [left, right] = stereo_views(view, l.scene.fov_deg, float(kWidth) / kHeight,
-                                          std::max(0.005f, l.scene.distance * 0.2f), l.scene.distance * 4.0f + 1.0f,
-                                          rig);
+  const auto [left, right] =
+      stereo_views(view, l.scene.fov_deg, float(kWidth) / kHeight, std::max(0.005f, l.scene.distance * 0.2f),
+                   l.scene.distance * 4.0f + 1.0f, rig);
   l.eyes[0] = left;
   l.eyes[1] = right;
   return l;
@@ -139,8 +139,7 @@ void counters(benchmark::State& state, const Lid& l, PairCount count) {
   state.counters["coat rays"] = static_cast<double>(count.coat);
   state.counters["hits"] = static_cast<double>(count.hits);
   state.counters["pairs/s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["rays/s"] =
-      benchmark::Counter(2.0 * kWidth * kHeight, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] = benchmark::Counter(2.0 * kWidth * kHeight, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // A render of both eyes, `pixel_hit` giving each pixel centre's room ray the hit's t (> 0), 0 for a ray into the
@@ -186,9 +185,9 @@ void BM_TracerPairSized(benchmark::State& state) {
   const glm::mat4 view = nashiji_view(l.scene, 0.0f, l.scene.pitch_deg, l.scene.distance);
   StereoRig rig;
   rig.convergence_m = l.scene.distance;
-  const auto [left, right] = stereo_views(view, l.scene.fov_deg, float(width) / float(height),
-                                          std::max(0.005f, l.scene.distance * 0.2f), l.scene.distance * 4.0f + 1.0f,
-                                          rig);
+  const auto [left, right] =
+      stereo_views(view, l.scene.fov_deg, float(width) / float(height), std::max(0.005f, l.scene.distance * 0.2f),
+                   l.scene.distance * 4.0f + 1.0f, rig);
   NashijiOptions options;
   options.spp = spp;
   auto tracer = NashijiTracer::make_with_flakes(l.scene.panel, l.flakes, l.scene.lights, options);
@@ -203,7 +202,8 @@ void BM_TracerPairSized(benchmark::State& state) {
     }
   }
   state.counters["pairs/s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["rays/s"] = benchmark::Counter(2.0 * width * height * spp, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(2.0 * width * height * spp, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_FieldPair(benchmark::State& state) {

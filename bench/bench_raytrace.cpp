@@ -58,9 +58,8 @@ const BenchScene& bench_scene() {
         camera.target + camera.home_distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
                                                          std::cos(pitch) * std::cos(yaw));
     s.view = glm::lookAt(eye, camera.target, glm::vec3(0, 1, 0));
-    s.projection =
-        glm::perspective(glm::radians(camera.fov_deg), static_cast<float>(kWidth) / kHeight,
-                         std::max(0.01f, camera.home_distance * 0.2f), camera.home_distance * 4.0f + 2.0f);
+    s.projection = glm::perspective(glm::radians(camera.fov_deg), static_cast<float>(kWidth) / kHeight,
+                                    std::max(0.01f, camera.home_distance * 0.2f), camera.home_distance * 4.0f + 2.0f);
     for (const ExhibitLight& light : loaded->exhibit.lights) {
       if (light.kind == ExhibitLight::Kind::kDirectional && light.frame == ExhibitLight::Frame::kRoom) {
         s.light = glm::normalize(light.direction);
@@ -136,8 +135,8 @@ void BM_OwnPrimary(benchmark::State& state) {
     for (const RgbaF& p : image.pixels()) hits += p.a > 0.0f;
   }
   state.counters["hits"] = static_cast<double>(hits);
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(kWidth * kHeight),
-                                                benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(kWidth * kHeight), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_OwnShadow(benchmark::State& state) {
@@ -206,15 +205,15 @@ struct EmbreeScene {
     scene = rtcNewScene(device);
     for (const Mesh& mesh : bench_scene().meshes) {
       RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-          geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            3 * sizeof(float), mesh.positions.size()));
       for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         v[3 * i] = mesh.positions[i].x;
         v[3 * i + 1] = mesh.positions[i].y;
         v[3 * i + 2] = mesh.positions[i].z;
       }
-      auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-          geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+      auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), mesh.triangles.size()));
       for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
         t[3 * i] = mesh.triangles[i].x;
         t[3 * i + 1] = mesh.triangles[i].y;
@@ -275,8 +274,8 @@ void BM_EmbreePrimary1(benchmark::State& state) {
     for (const RgbaF& p : image.pixels()) hits += p.a > 0.0f;
   }
   state.counters["hits"] = static_cast<double>(hits);
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(kWidth * kHeight),
-                                                benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(kWidth * kHeight), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // Packets of 8 horizontally adjacent pixel centres, rows split over the pool.
@@ -318,8 +317,8 @@ void BM_EmbreePrimary8(benchmark::State& state) {
   std::size_t hits = 0;
   for (std::uint32_t n : row_hits) hits += n;
   state.counters["hits"] = static_cast<double>(hits);
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(kWidth * kHeight),
-                                                benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(kWidth * kHeight), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_EmbreeShadow1(benchmark::State& state) {
@@ -348,18 +347,8 @@ void BM_EmbreeShadow1(benchmark::State& state) {
 }
 
 BENCHMARK(BM_EmbreeBuild)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EmbreePrimary1)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_EmbreePrimary8)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_EmbreePrimary1)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreePrimary8)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EmbreeShadow1)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 #endif

@@ -3,8 +3,8 @@
 // 2 threads, with gold-metallic-paint as its analytic Lafortune fit (table:0) and as the paper's specular-frame
 // table of it (table:1, 490 entries, as `urushi brdf tabulate --budget 500` makes it): the reference evaluates the
 // BRDF at every pixel, the fast path only at the mesh's vertices, either with one disc mesh shared by all lights
-// and a lobe mesh per light (shared:1, the default from two lights on) or with one whole mesh per light (shared:0). The fast path's
-// error against the reference of the same BRDF is a counter of the same run.
+// and a lobe mesh per light (shared:1, the default from two lights on) or with one whole mesh per light (shared:0). The
+// fast path's error against the reference of the same BRDF is a counter of the same run.
 //   bench_spheremap --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

@@ -50,3 +50,7 @@ if(CMAKE_GENERATOR STREQUAL "Ninja")
 else()
   message(STATUS "link check: only with the Ninja generator (the presets use it)")
 endif()
+
+# The house's C++ format (.clang-format, clang-format 14): fails naming every file that differs.
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)

@@ -6,17 +6,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=$(command -v clang-format-14 || command -v clang-format || true)
 [ -n "$tool" ] || { echo "format.sh: clang-format 14 is missing (tools/install-deps.sh installs it)" >&2; exit 2; }
+# The files git tracks; outside a git checkout (a source tarball) there is nothing to check: exit 77, which ctest
+# reports as skipped.
+git rev-parse --is-inside-work-tree >/dev/null 2>&1 || { echo "format.sh: not a git checkout" >&2; exit 77; }
 mapfile -t files < <(git ls-files '*.h' '*.cpp')
-[ ${#files[@]} -gt 0 ] || { echo "format.sh: no C++ files found (not a git checkout?)" >&2; exit 2; }
 case "${1:-}" in
   "") "$tool" -i "${files[@]}" ;;
   --check)
-    bad=()
-    for f in "${files[@]}"; do
-      "$tool" --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-    done
-    if [ ${#bad[@]} -gt 0 ]; then
-      printf 'format.sh: %s is not formatted (run tools/format.sh)\n' "${bad[@]}" >&2
+    # One run over every file (a run per file costs a second per 15 files); its messages start "FILE:LINE:COL:".
+    if ! report=$("$tool" --dry-run -Werror "${files[@]}" 2>&1); then
+      printf '%s\n' "$report" | grep -o '^[^:]*\.\(h\|cpp\)' | sort -u |
+        sed 's/$/ is not formatted (run tools\/format.sh)/; s/^/format.sh: /' >&2
       exit 1
     fi
     echo "format.sh: ${#files[@]} files formatted as .clang-format says" ;;

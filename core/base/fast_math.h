@@ -24,9 +24,7 @@ inline float atan2_poly(float y, float x) {
   const float num = upper ? lo - hi : lo, den = upper ? lo + hi : hi;
   const float t = den > 0.0f ? num / den : num;  // 0/0 → 0
   const float z = t * t;
-  float a = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) *
-                z * t +
-            t;
+  float a = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * t + t;
   if (upper) a += 0.25f * kPi;
   if (ay > ax) a = 0.5f * kPi - a;
   if (std::signbit(x)) a = kPi - a;
@@ -57,9 +55,8 @@ inline simd::f32x4 atan2_lanes(simd::f32x4 y, simd::f32x4 x) {
   const simd::f32x4 num = upper ? lo - hi : lo, den = upper ? lo + hi : hi;
   const simd::f32x4 t = den > zero ? num / den : num;  // 0/0 → 0
   const simd::f32x4 z = t * t;
-  simd::f32x4 a = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) *
-                     z * t +
-                 t;
+  simd::f32x4 a =
+      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * t + t;
   a = upper ? a + 0.25f * kPi : a;
   a = ay > ax ? 0.5f * kPi - a : a;
   a = (bits(x) & sign) != 0 ? kPi - a : a;
@@ -78,7 +75,7 @@ inline simd::f32x4 exp_lanes(simd::f32x4 x) {
   x = x < 88.0f ? x : simd::f32x4{} + 88.0f;
   const simd::f32x4 scaled = x * std::numbers::log2e_v<float> + 0.5f;
   simd::i32x4 n = __builtin_convertvector(scaled, simd::i32x4);  // toward zero, then down to the floor
-  n += __builtin_convertvector(n, simd::f32x4) > scaled;  // a true comparison is −1
+  n += __builtin_convertvector(n, simd::f32x4) > scaled;         // a true comparison is −1
   const simd::f32x4 fn = __builtin_convertvector(n, simd::f32x4);
   const simd::f32x4 r = x - fn * 0.693359375f + fn * 2.12194440e-4f;  // ln 2 in two parts: n ln 2 exact
   simd::f32x4 y = r * 1.9875691500e-4f + 1.3981999507e-3f;

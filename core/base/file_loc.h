@@ -24,6 +24,8 @@ struct FileLoc {
 };
 
 // "file:line:column: problem".
-inline Error error_at(const FileLoc& where, const std::string& problem) { return error_at(where.text(), problem); }
+inline Error error_at(const FileLoc& where, const std::string& problem) {
+  return error_at(where.text(), problem);
+}
 
 }  // namespace urushi

@@ -72,8 +72,7 @@ Result<std::string> read_input_text(const fs::path& path, std::uintmax_t max_byt
   return read_checked<std::string>(path, max_bytes, what);
 }
 
-Result<std::vector<std::byte>> read_input_bytes(const fs::path& path, std::uintmax_t max_bytes,
-                                                std::string_view what) {
+Result<std::vector<std::byte>> read_input_bytes(const fs::path& path, std::uintmax_t max_bytes, std::string_view what) {
   return read_checked<std::vector<std::byte>>(path, max_bytes, what);
 }
 

@@ -26,8 +26,7 @@ inline constexpr std::uintmax_t kAnyFileSize = std::numeric_limits<std::uintmax_
 
 // `path` whole, after the checks above; `what` names the format in the too-large message ("an exhibit file").
 // Other failures: "cannot open: <reason>", "read error".
-Result<std::string> read_input_text(const std::filesystem::path& path, std::uintmax_t max_bytes,
-                                    std::string_view what);
+Result<std::string> read_input_text(const std::filesystem::path& path, std::uintmax_t max_bytes, std::string_view what);
 Result<std::vector<std::byte>> read_input_bytes(const std::filesystem::path& path, std::uintmax_t max_bytes,
                                                 std::string_view what);
 

@@ -130,8 +130,7 @@ inline std::uint32_t narrow_low4(u16x8 v) {
 #elif defined(__ARM_NEON)
   return vget_lane_u32(vreinterpret_u32_u8(vmovn_u16(v)), 0);
 #else
-  return std::uint32_t{v[0]} | (std::uint32_t{v[1]} << 8) | (std::uint32_t{v[2]} << 16) |
-         (std::uint32_t{v[3]} << 24);
+  return std::uint32_t{v[0]} | (std::uint32_t{v[1]} << 8) | (std::uint32_t{v[2]} << 16) | (std::uint32_t{v[3]} << 24);
 #endif
 }
 

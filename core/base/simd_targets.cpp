@@ -1,7 +1,8 @@
 #include "core/base/simd_targets.h"
 
-#include <cstdlib>
 #include <strings.h>
+
+#include <cstdlib>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/base/simd_targets.cpp"
@@ -12,7 +13,9 @@ HWY_BEFORE_NAMESPACE();
 namespace urushi::simd {
 namespace HWY_NAMESPACE {
 
-std::int64_t ThisTarget() { return HWY_TARGET; }
+std::int64_t ThisTarget() {
+  return HWY_TARGET;
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace urushi::simd
@@ -46,14 +49,22 @@ std::vector<std::int64_t> available_targets() {
   return {targets.rbegin(), targets.rend()};
 }
 
-std::int64_t baseline_target() { return HWY_STATIC_TARGET; }
+std::int64_t baseline_target() {
+  return HWY_STATIC_TARGET;
+}
 
-const char* target_name(std::int64_t target) { return hwy::TargetName(target); }
+const char* target_name(std::int64_t target) {
+  return hwy::TargetName(target);
+}
 
-std::int64_t dispatched_target() { return HWY_DYNAMIC_DISPATCH(ThisTarget)(); }
+std::int64_t dispatched_target() {
+  return HWY_DYNAMIC_DISPATCH(ThisTarget)();
+}
 
 // Both reset Highway's chosen target, so the next dispatch of any kernel chooses again.
-void force_target(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
+void force_target(std::int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+}
 
 void allow_wide_vectors(bool allowed) {
   hwy::DisableTargets(allowed ? capped : HWY_TARGETS & ~HWY_STATIC_TARGET);

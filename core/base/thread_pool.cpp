@@ -64,8 +64,8 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
   loop_count_.store(count, std::memory_order_relaxed);
   const std::size_t threads = shares_.size();
   for (std::size_t w = 0; w < threads; ++w)  // each store publishes body_ (seq_cst)
-    shares_[w].range.store(range(static_cast<std::uint32_t>(count * w / threads),
-                                 static_cast<std::uint32_t>(count * (w + 1) / threads)));
+    shares_[w].range.store(
+        range(static_cast<std::uint32_t>(count * w / threads), static_cast<std::uint32_t>(count * (w + 1) / threads)));
   // A worker that is falling asleep either sees a share's work or is counted here and woken (both seq_cst).
   if (sleepers_.load() > 0) {
     std::lock_guard lock(mutex_);

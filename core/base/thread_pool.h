@@ -46,9 +46,7 @@ class ThreadPool {
   struct alignas(64) Share {
     std::atomic<std::uint64_t> range{0};
   };
-  static std::uint64_t range(std::uint32_t next, std::uint32_t end) {
-    return (std::uint64_t{next} << 32) | end;
-  }
+  static std::uint64_t range(std::uint32_t next, std::uint32_t end) { return (std::uint64_t{next} << 32) | end; }
   static bool has_work(std::uint64_t r) { return (r >> 32) < (r & 0xFFFFFFFFu); }
   bool any_work(std::memory_order order) const;
   // Claims an item: from the front of `worker`'s share, else from the back of another's; false when none is

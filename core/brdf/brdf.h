@@ -13,10 +13,9 @@
 // the vertices of a mesh (spheremap/fast_spheremap.h).
 #pragma once
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
-
-#include <glm/glm.hpp>
 
 namespace urushi {
 
@@ -33,6 +32,8 @@ class Brdf {
 using BrdfPtr = std::shared_ptr<const Brdf>;
 
 // The mirror direction of ω about the normal (0, 0, 1): the specular direction s of the paper's Fig. 3.
-inline glm::vec3 mirror(const glm::vec3& w) { return {-w.x, -w.y, w.z}; }
+inline glm::vec3 mirror(const glm::vec3& w) {
+  return {-w.x, -w.y, w.z};
+}
 
 }  // namespace urushi

@@ -32,8 +32,8 @@ Result<BrdfPtr> load_brdf(const std::string& spec) {
   // Anything else is no BRDF file at all, which says more than the MERL reader's complaint about absurd
   // dimensions would.
   if (!looks_like_merl(start))
-    return error_at(spec, "not a BRDF file: neither a specular-frame table (first line '" +
-                              std::string(kTableMagic) + " 1') nor MERL binary (int32 dimensions 90, 90, 180)");
+    return error_at(spec, "not a BRDF file: neither a specular-frame table (first line '" + std::string(kTableMagic) +
+                              " 1') nor MERL binary (int32 dimensions 90, 90, 180)");
   auto merl = read_merl(spec);
   if (!merl) return merl.error();
   return BrdfPtr(*merl);

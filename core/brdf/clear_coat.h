@@ -29,6 +29,8 @@ BrdfPtr make_clear_coat_brdf(const ClearCoat& coat);
 
 // Schlick's Fresnel reflectance of the coat at incidence cos θ, and what passes through: 1 − F.
 float coat_reflectance(float ior, float cos_theta);
-inline float coat_transmittance(float ior, float cos_theta) { return 1.0f - coat_reflectance(ior, cos_theta); }
+inline float coat_transmittance(float ior, float cos_theta) {
+  return 1.0f - coat_reflectance(ior, cos_theta);
+}
 
 }  // namespace urushi

@@ -103,8 +103,8 @@ std::vector<Layout> splits(int budget, MakeLayout make_layout) {
 
 NormalFrameGrid NormalFrameGrid::build(const Brdf& source, const NormalFrameLayout& layout) {
   const GridShape shape = normal_shape(layout);
-  return NormalFrameGrid(
-      layout, TableGrid(shape, layout.options, sample_grid(shape, source, normal_node_pair)), source.name());
+  return NormalFrameGrid(layout, TableGrid(shape, layout.options, sample_grid(shape, source, normal_node_pair)),
+                         source.name());
 }
 
 Rgb NormalFrameGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
@@ -114,8 +114,7 @@ Rgb NormalFrameGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 }
 
 std::string NormalFrameGrid::name() const {
-  return "normal-frame grid " + dims(layout_.n_theta_i, layout_.n_theta_o, layout_.n_phi) + " of " +
-         source_name_;
+  return "normal-frame grid " + dims(layout_.n_theta_i, layout_.n_theta_o, layout_.n_phi) + " of " + source_name_;
 }
 
 HalfDifferenceCoordinates half_difference_coordinates(const glm::vec3& wi, const glm::vec3& wo) {
@@ -140,8 +139,8 @@ DirectionPair half_difference_directions(float theta_h, float theta_d, float phi
 
 HalfDifferenceGrid HalfDifferenceGrid::build(const Brdf& source, const HalfDifferenceLayout& layout) {
   const GridShape shape = half_shape(layout);
-  return HalfDifferenceGrid(
-      layout, TableGrid(shape, layout.options, sample_grid(shape, source, half_node_pair)), source.name());
+  return HalfDifferenceGrid(layout, TableGrid(shape, layout.options, sample_grid(shape, source, half_node_pair)),
+                            source.name());
 }
 
 Rgb HalfDifferenceGrid::eval(const glm::vec3& wi, const glm::vec3& wo) const {
@@ -162,8 +161,7 @@ Result<NormalFrameGrid> tabulate_normal_frame(const Brdf& source, int budget, Ta
   });
   std::vector<GridShape> shapes;
   for (const auto& l : layouts) shapes.push_back(normal_shape(l));
-  const std::size_t best =
-      GridSearch(source, options, normal_frame_coordinates, normal_node_pair).choose(shapes);
+  const std::size_t best = GridSearch(source, options, normal_frame_coordinates, normal_node_pair).choose(shapes);
   return NormalFrameGrid::build(source, layouts[best]);
 }
 

@@ -20,8 +20,7 @@ Rgb directional_albedo(const Brdf& brdf, float theta_i, int theta_steps, int phi
     const double st = std::sin(theta), ct = std::cos(theta);
     for (int j = 0; j < phi_steps; ++j) {
       const double phi = 2.0 * pi * (j + 0.5) / phi_steps;
-      const glm::vec3 wo = glm::normalize(static_cast<float>(ct) * s +
-                                          static_cast<float>(st * std::cos(phi)) * t +
+      const glm::vec3 wo = glm::normalize(static_cast<float>(ct) * s + static_cast<float>(st * std::cos(phi)) * t +
                                           static_cast<float>(st * std::sin(phi)) * b);
       if (wo.z <= 0.0f) continue;
       sum += glm::dvec3(brdf.eval(wi, wo)) * (static_cast<double>(wo.z) * weight);

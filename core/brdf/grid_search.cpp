@@ -10,8 +10,7 @@ struct GridSearch::Pass {
   std::vector<glm::vec3> coordinates;
 };
 
-GridSearch::GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates,
-                       NodeDirections node_pair)
+GridSearch::GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates, NodeDirections node_pair)
     : source_(source), options_(options), node_pair_(std::move(node_pair)) {
   auto make_pass = [&](int per_incidence) {
     auto pass = std::make_unique<Pass>();

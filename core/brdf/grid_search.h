@@ -30,15 +30,12 @@ std::span<const int> candidate_counts();
 
 inline constexpr int kCoarseTrainingPairsPerIncidence = 80;
 inline constexpr int kFinalists = 8;
-using TableCoordinates =
-    std::function<glm::vec3(const DirectionPair&)>;  // a pair's coordinates in the axes' units
-using NodeDirections =
-    std::function<DirectionPair(float, float, float)>;  // a node's directions (sample_grid)
+using TableCoordinates = std::function<glm::vec3(const DirectionPair&)>;   // a pair's coordinates in the axes' units
+using NodeDirections = std::function<DirectionPair(float, float, float)>;  // a node's directions (sample_grid)
 
 class GridSearch {
  public:
-  GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates,
-             NodeDirections node_pair);
+  GridSearch(const Brdf& source, TableOptions options, TableCoordinates coordinates, NodeDirections node_pair);
   ~GridSearch();
   GridSearch(const GridSearch&) = delete;
   GridSearch& operator=(const GridSearch&) = delete;

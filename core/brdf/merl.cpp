@@ -86,10 +86,8 @@ std::pair<glm::vec3, glm::vec3> directions_from_half_diff(double theta_h, double
   double dz = std::cos(theta_d);
   double c = std::cos(theta_h);
   double s = std::sin(theta_h);
-  glm::vec3 wi(static_cast<float>(c * dx + s * dz), static_cast<float>(dy),
-               static_cast<float>(-s * dx + c * dz));
-  glm::vec3 wo(static_cast<float>(-c * dx + s * dz), static_cast<float>(-dy),
-               static_cast<float>(s * dx + c * dz));
+  glm::vec3 wi(static_cast<float>(c * dx + s * dz), static_cast<float>(dy), static_cast<float>(-s * dx + c * dz));
+  glm::vec3 wo(static_cast<float>(-c * dx + s * dz), static_cast<float>(-dy), static_cast<float>(s * dx + c * dz));
   return {wi, wo};
 }
 
@@ -220,9 +218,8 @@ Result<std::shared_ptr<const MerlBrdf>> read_merl(const std::string& path) {
                               std::to_string(bytes.size()));
   }
   if (bytes.size() > kFileBytes) {
-    return error_at(path, std::to_string(bytes.size() - kFileBytes) +
-                              " trailing bytes after the MERL data (expected " + std::to_string(kFileBytes) +
-                              " bytes, found " + std::to_string(bytes.size()) + ")");
+    return error_at(path, std::to_string(bytes.size() - kFileBytes) + " trailing bytes after the MERL data (expected " +
+                              std::to_string(kFileBytes) + " bytes, found " + std::to_string(bytes.size()) + ")");
   }
 
   auto bins = std::make_shared<std::vector<Rgb>>(kMerlBinCount);
@@ -242,8 +239,8 @@ Result<std::shared_ptr<const MerlBrdf>> read_merl(const std::string& path) {
     if (stored < 0.0 && !(value < 0.0f)) value = static_cast<float>(-kMerlScale[channel]);
     (*bins)[k % kMerlBinCount][static_cast<int>(channel)] = value;
   }
-  return std::shared_ptr<const MerlBrdf>(std::make_shared<const MerlBrdf>(
-      std::move(bins), "merl " + std::filesystem::path(path).filename().string()));
+  return std::shared_ptr<const MerlBrdf>(
+      std::make_shared<const MerlBrdf>(std::move(bins), "merl " + std::filesystem::path(path).filename().string()));
 }
 
 Status write_merl(const std::string& path, const MerlBrdf& brdf) {
@@ -256,8 +253,7 @@ Status write_merl(const std::string& path, const MerlBrdf& brdf) {
     const std::size_t channel = k / kMerlBinCount;
     const float value = bins[k % kMerlBinCount][static_cast<int>(channel)];
     if (!std::isfinite(value)) {
-      return error_at(path,
-                      "cannot write " + brdf.name() + ": value " + number(value) + " at " + bin_name(k));
+      return error_at(path, "cannot write " + brdf.name() + ": value " + number(value) + " at " + bin_name(k));
     }
     store_le(data + 8 * k, std::bit_cast<std::uint64_t>(static_cast<double>(value) / kMerlScale[channel]), 8);
   }

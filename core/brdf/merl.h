@@ -52,8 +52,7 @@ enum class MerlLookup {
 class MerlBrdf final : public Brdf {
  public:
   // `bins` holds kMerlBinCount scaled RGB values at bin_index(); a negative channel is not measured.
-  MerlBrdf(std::shared_ptr<const std::vector<Rgb>> bins, std::string name,
-           MerlLookup lookup = MerlLookup::kTrilinear);
+  MerlBrdf(std::shared_ptr<const std::vector<Rgb>> bins, std::string name, MerlLookup lookup = MerlLookup::kTrilinear);
 
   // By lookup(). Zero when either direction is below the horizon.
   Rgb eval(const glm::vec3& wi, const glm::vec3& wo) const override;
@@ -74,9 +73,7 @@ class MerlBrdf final : public Brdf {
     return phi_d + kMerlPhiDBins * (theta_d + kMerlThetaDBins * theta_h);
   }
   // Scaled values of one bin, negative channels unmeasured.
-  const Rgb& bin(int theta_h, int theta_d, int phi_d) const {
-    return (*bins_)[bin_index(theta_h, theta_d, phi_d)];
-  }
+  const Rgb& bin(int theta_h, int theta_d, int phi_d) const { return (*bins_)[bin_index(theta_h, theta_d, phi_d)]; }
   const std::vector<Rgb>& bins() const { return *bins_; }
 
  private:

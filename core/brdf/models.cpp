@@ -9,7 +9,9 @@ namespace {
 
 constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 
-bool above(const glm::vec3& wi, const glm::vec3& wo) { return wi.z > 0.0f && wo.z > 0.0f; }
+bool above(const glm::vec3& wi, const glm::vec3& wo) {
+  return wi.z > 0.0f && wo.z > 0.0f;
+}
 
 }  // namespace
 

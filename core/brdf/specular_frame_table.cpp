@@ -55,8 +55,7 @@ SpecularFrameTable::SpecularFrameTable(const SpecularFrameLayout& layout, std::v
       source_name_(std::move(source_name)) {}
 
 SpecularFrameTable SpecularFrameTable::build(const Brdf& source, const SpecularFrameLayout& layout) {
-  return SpecularFrameTable(layout, sample_grid(grid_shape(layout), source, specular_frame_node_pair),
-                            source.name());
+  return SpecularFrameTable(layout, sample_grid(grid_shape(layout), source, specular_frame_node_pair), source.name());
 }
 
 DirectionPair specular_frame_node_pair(float psi, float theta, float phi) {
@@ -80,8 +79,8 @@ Rgb SpecularFrameTable::eval(const glm::vec3& wi, const glm::vec3& wo) const {
 }
 
 std::string SpecularFrameTable::name() const {
-  return "specular-frame table " + std::to_string(layout_.n_psi) + "x" + std::to_string(layout_.n_theta) +
-         "x" + std::to_string(layout_.n_phi) + " of " + source_name_;
+  return "specular-frame table " + std::to_string(layout_.n_psi) + "x" + std::to_string(layout_.n_theta) + "x" +
+         std::to_string(layout_.n_phi) + " of " + source_name_;
 }
 
 SpecularFrameCoordinates SpecularFrameTable::node(int i_psi, int i_theta, int i_phi) const {
@@ -105,13 +104,11 @@ Result<SpecularFrameTable> tabulate(const Brdf& source, int budget, TableOptions
         return glm::vec3(c.psi, c.theta, c.phi);
       },
       specular_frame_node_pair);
-  auto layouts_of = [&](int n_psi, int n_phi, std::span<const float> gradings,
-                        std::span<const bool> centrings) {
+  auto layouts_of = [&](int n_psi, int n_phi, std::span<const float> gradings, std::span<const bool> centrings) {
     std::vector<SpecularFrameLayout> out;
     const int n_theta = budget / (n_psi * n_phi);
     for (bool centred : centrings)
-      for (float grading : gradings)
-        out.push_back({n_psi, n_theta, n_phi, kHalfPi, grading, centred, options});
+      for (float grading : gradings) out.push_back({n_psi, n_theta, n_phi, kHalfPi, grading, centred, options});
     return out;
   };
   auto shapes_of = [](const std::vector<SpecularFrameLayout>& layouts) {

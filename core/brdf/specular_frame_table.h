@@ -61,7 +61,7 @@ struct SpecularFrameLayout {
   int n_phi = 4;
   float theta_max = 3.14159265f;  // θ of the last node; the table is constant in θ beyond it
   float theta_grading = 2.0f;     // γ
-  bool psi_centred = true;  // ψ nodes at cell centres, (j + ½)·90°/Nψ, or on both ends, j·90°/(Nψ − 1)
+  bool psi_centred = true;        // ψ nodes at cell centres, (j + ½)·90°/Nψ, or on both ends, j·90°/(Nψ − 1)
   TableOptions options;
   int entries() const { return n_psi * n_theta * n_phi; }
 };

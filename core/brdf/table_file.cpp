@@ -54,8 +54,8 @@ Status write_table(const std::filesystem::path& path, const SpecularFrameTable& 
   std::string text = std::string(kTableMagic) + " " + std::to_string(kTableVersion) + "\n";
   text += "source " + source + "\n";
   text += "psi " + std::to_string(l.n_psi) + (l.psi_centred ? " centred" : " ends") + "\n";
-  text += "theta " + std::to_string(l.n_theta) + " " + format_float(l.theta_max) + " " +
-          format_float(l.theta_grading) + "\n";
+  text += "theta " + std::to_string(l.n_theta) + " " + format_float(l.theta_max) + " " + format_float(l.theta_grading) +
+          "\n";
   text += "phi " + std::to_string(l.n_phi) + "\n";
   text += std::string("interpolation ") + interpolation_word(l.options.interpolation) + "\n";
   text += std::string("values ") + values_word(l.options.values) + "\n";
@@ -84,15 +84,14 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   auto header = [&](const char* key, std::vector<std::string_view>& values) -> std::optional<Error> {
     if (!reader.next(line)) return fail(std::string("file ends before the '") + key + "' line");
     std::vector<std::string_view> w = split_words(line);
-    if (w.empty() || w[0] != key)
-      return fail(std::string("expected '") + key + " ...', got " + quote_token(line));
+    if (w.empty() || w[0] != key) return fail(std::string("expected '") + key + " ...', got " + quote_token(line));
     values.assign(w.begin() + 1, w.end());
     return std::nullopt;
   };
   auto count = [&](const char* key, std::string_view value, int& out) -> std::optional<Error> {
     if (!parse_int(value, out) || out < 1 || out > kMaxNodes)
-      return fail(std::string(key) + " count must be a whole number from 1 to " + std::to_string(kMaxNodes) +
-                  ", got " + quote_token(value));
+      return fail(std::string(key) + " count must be a whole number from 1 to " + std::to_string(kMaxNodes) + ", got " +
+                  quote_token(value));
     return std::nullopt;
   };
 
@@ -126,8 +125,7 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
   if (auto e = count("theta", v[0], layout.n_theta)) return *e;
   if (!parse_float(v[1], layout.theta_max) || !(layout.theta_max > 0.0f && layout.theta_max <= kPi))
     return fail("theta_max must be in (0, pi], got " + quote_token(v[1]));
-  if (!parse_float(v[2], layout.theta_grading) ||
-      !(layout.theta_grading >= 0.25f && layout.theta_grading <= 16.0f))
+  if (!parse_float(v[2], layout.theta_grading) || !(layout.theta_grading >= 0.25f && layout.theta_grading <= 16.0f))
     return fail("theta grading must be in [0.25, 16], got " + quote_token(v[2]));
   if (auto e = header("phi", v)) return *e;
   if (v.size() != 1) return fail("expected 'phi COUNT', got " + quote_token(line));
@@ -154,10 +152,8 @@ Result<SpecularFrameTable> read_table(const std::filesystem::path& path) {
                                 std::to_string(layout.n_phi) + " = " + std::to_string(grid);
   if (grid > kMaxEntries) return fail("grid " + grid_text + " is larger than " + std::to_string(kMaxEntries));
   int declared = 0;
-  if (v.size() != 1 || !parse_int(v[0], declared))
-    return fail("expected 'entries COUNT', got " + quote_token(line));
-  if (declared != grid)
-    return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
+  if (v.size() != 1 || !parse_int(v[0], declared)) return fail("expected 'entries COUNT', got " + quote_token(line));
+  if (declared != grid) return fail("entries " + std::to_string(declared) + ", but the grid has " + grid_text);
 
   std::vector<Rgb> entries;
   entries.reserve(static_cast<std::size_t>(grid));

@@ -120,7 +120,8 @@ simd::f32x4 sum_taps(const Taps& t0, const Taps& t1, const Taps& t2, const simd:
     for (int b = 0; b < count1; ++b) {
       const bool flip = t0.pole[a] != t1.pole[b];  // crossing two poles turns the azimuth by 2π
       const simd::f32x4* row = &stored[(static_cast<std::size_t>(t0.index[a]) * static_cast<std::size_t>(n1) +
-                                  static_cast<std::size_t>(t1.index[b])) * static_cast<std::size_t>(n2)];
+                                        static_cast<std::size_t>(t1.index[b])) *
+                                       static_cast<std::size_t>(n2)];
       const int* k = flip ? flipped : t2.index;
       simd::f32x4 along{0.0f, 0.0f, 0.0f, 0.0f};
       for (int c = 0; c < count2; ++c) along += t2.weight[c] * row[k[c]];
@@ -211,14 +212,13 @@ Rgb TableGrid::lookup(float x0, float x1, float x2) const {
     const CubicTapLanes t = cubic_taps(cubic_, simd::f32x4{x0, x1, x2, x2}, kGhosts);
     const std::size_t stride0 = static_cast<std::size_t>(padded1_) * static_cast<std::size_t>(padded2_);
     const std::size_t stride1 = static_cast<std::size_t>(padded2_);
-    const simd::f32x4* block = &padded_[static_cast<std::size_t>(t.first[0]) * stride0 +
-                                        static_cast<std::size_t>(t.first[1]) * stride1 +
-                                        static_cast<std::size_t>(t.first[2])];
+    const simd::f32x4* block =
+        &padded_[static_cast<std::size_t>(t.first[0]) * stride0 + static_cast<std::size_t>(t.first[1]) * stride1 +
+                 static_cast<std::size_t>(t.first[2])];
     simd::f32x4 sum{0.0f, 0.0f, 0.0f, 0.0f};
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
-        const simd::f32x4* row =
-            block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
+        const simd::f32x4* row = block + static_cast<std::size_t>(a) * stride0 + static_cast<std::size_t>(b) * stride1;
         simd::f32x4 along{0.0f, 0.0f, 0.0f, 0.0f};
         for (int c = 0; c < 4; ++c) along += t.weight[c][2] * row[c];
         sum += (t.weight[a][0] * t.weight[b][1]) * along;
@@ -251,8 +251,7 @@ std::vector<Rgb> sample_grid(const GridShape& shape, const Brdf& source,
   for (int i = 0; i < shape.axes[0].count; ++i) {
     for (int j = 0; j < shape.axes[1].count; ++j) {
       for (int k = 0; k < shape.axes[2].count; ++k) {
-        const DirectionPair p =
-            node_pair(shape.axes[0].node(i), shape.axes[1].node(j), shape.axes[2].node(k));
+        const DirectionPair p = node_pair(shape.axes[0].node(i), shape.axes[1].node(j), shape.axes[2].node(k));
         out.push_back(sanitize(source.eval(lift_above_horizon(p.wi), lift_above_horizon(p.wo))));
       }
     }

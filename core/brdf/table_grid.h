@@ -37,7 +37,7 @@ namespace urushi {
 inline constexpr float kHorizonZ = 1e-3f;
 
 enum class Interpolation { kMultilinear, kCubic };  // cubic = Catmull–Rom, C1, in each axis's graded index
-enum class ValueSpace { kLinear, kLog };  // interpolate f, or log(f + ε) with ε = 1e-6 of the top entry
+enum class ValueSpace { kLinear, kLog };            // interpolate f, or log(f + ε) with ε = 1e-6 of the top entry
 
 struct TableOptions {
   Interpolation interpolation = Interpolation::kCubic;
@@ -62,8 +62,8 @@ struct GradedAxis {
 enum class AxisEnd {
   kClamp,   // the end node repeats
   kMirror,  // f is even about the end node: an azimuth at 0 or π, ψ at 0 (ψ → −ψ is ωi turned by π)
-  kPole,  // the lower end is the pole of a polar angle whose azimuth is axis 2 (uniform on [0, π], folded):
-          // crossing the pole at azimuth φ arrives at azimuth π − φ
+  kPole,    // the lower end is the pole of a polar angle whose azimuth is axis 2 (uniform on [0, π], folded):
+            // crossing the pole at azimuth φ arrives at azimuth π − φ
 };
 
 struct GridShape {
@@ -90,7 +90,7 @@ class TableGrid {
  private:
   GridShape shape_;
   TableOptions options_;
-  std::vector<Rgb> entries_;  // f at the nodes, as tabulated and stored in files
+  std::vector<Rgb> entries_;            // f at the nodes, as tabulated and stored in files
   Rgb value_of(simd::f32x4 sum) const;  // f from an interpolated sum of stored values
   // What is interpolated: f, or log(f + ε), as four floats per node (RGB and a zero), so that a tap is one
   // vector multiply-add. Released once padded_ below holds the values.
@@ -106,7 +106,7 @@ class TableGrid {
   // lane 3 a copy of axis 2): GradedAxis::position's arithmetic lane by lane.
   struct CubicAxes {
     float lo[4], span[4], count[4], last[4], inverse_grading[4];  // span = hi − lo, last = count − 1
-    std::int32_t last_cell[4], centred[4], graded[4];  // count − 2; −1 (true) or 0
+    std::int32_t last_cell[4], centred[4], graded[4];             // count − 2; −1 (true) or 0
     bool any_graded = false;
   };
   CubicAxes cubic_{};

@@ -45,7 +45,7 @@ namespace {
 
 constexpr glm::vec3 kBlack{0.010f, 0.008f, 0.007f};  // linear reflectance of roiro and shu urushi
 constexpr glm::vec3 kRed{0.32f, 0.018f, 0.012f};
-constexpr glm::vec3 kGold{0.90f, 0.62f, 0.22f};       // the gold powder's apparent reflectance under the light
+constexpr glm::vec3 kGold{0.90f, 0.62f, 0.22f};  // the gold powder's apparent reflectance under the light
 
 // The pattern at texel (x, y): how much red urushi lies under it (the rest is black) and the gold's coverage p.
 struct PatternTexel {

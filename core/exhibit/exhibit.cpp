@@ -25,7 +25,8 @@ std::vector<ExhibitLight> default_lights() {
 }
 
 const std::vector<std::string>& exhibit_shape_names() {
-  static const std::vector<std::string> names = {"bowl", "box", "box-body", "box-lid", "cup", "natsume", "tray", "sphere", "quad"};
+  static const std::vector<std::string> names = {"bowl",    "box",  "box-body", "box-lid", "cup",
+                                                 "natsume", "tray", "sphere",   "quad"};
   return names;
 }
 

@@ -10,10 +10,9 @@
 #pragma once
 
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace urushi {
 
@@ -33,9 +32,9 @@ inline constexpr int kMaxLights = 8;
 // Where a piece sits in the room (the exhibit's world space, +y up, the viewer's home side is +z):
 // model = translate(position) · Rz · Ry · Rx · scale, i.e. scaled, then turned about x, then y, then z.
 struct Placement {
-  glm::vec3 position{0.0f};       // metres, each |coordinate| <= 100
-  glm::vec3 rotation_deg{0.0f};   // degrees about x, y, z, each in [-360, 360]
-  glm::vec3 scale{1.0f};          // each in [1e-4, 1e4]; a number in the file means the same on all axes
+  glm::vec3 position{0.0f};      // metres, each |coordinate| <= 100
+  glm::vec3 rotation_deg{0.0f};  // degrees about x, y, z, each in [-360, 360]
+  glm::vec3 scale{1.0f};         // each in [1e-4, 1e4]; a number in the file means the same on all axes
   bool operator==(const Placement&) const = default;
 };
 
@@ -49,13 +48,13 @@ enum class TextureKind {
 };
 
 struct Piece {
-  std::string name;               // for messages and the overlay; default "piece N" (1-based)
+  std::string name;  // for messages and the overlay; default "piece N" (1-based)
   // Exactly one of shape and mesh: a built-in shape name (exhibit_shape_names()) or an OBJ file.
   std::string shape;
   std::filesystem::path mesh;
   Placement placement;
   TextureKind texture = TextureKind::kBuiltin;
-  std::filesystem::path texture_file;  // for kFile
+  std::filesystem::path texture_file;        // for kFile
   glm::vec3 urushi{0.010f, 0.009f, 0.008f};  // linear RGB in [0, 1]; the colour of a kNone piece (roiro black)
   // Handed to load_brdf (core/brdf): a preset name as is, or a table or MERL file (path resolved).
   std::string brdf = "gold-metallic-paint";
@@ -74,9 +73,9 @@ struct Piece {
 // strength, reflecting the second (mirror) sphere map. tint is the coat's transmittance, applied to what lies
 // beneath (the residual texture and the metal): the "transparent and yellowish" top varnish.
 struct Coat {
-  float ior = 1.5f;         // [1, 3]; 1.5 gives F(0) = 4 %, the usual value for lacquer and varnish
-  float strength = 1.0f;    // [0, 1]; 0 turns the coat's reflection off
-  glm::vec3 tint{1.0f};     // linear RGB in [0, 1]
+  float ior = 1.5f;       // [1, 3]; 1.5 gives F(0) = 4 %, the usual value for lacquer and varnish
+  float strength = 1.0f;  // [0, 1]; 0 turns the coat's reflection off
+  glm::vec3 tint{1.0f};   // linear RGB in [0, 1]
   bool operator==(const Coat&) const = default;
 };
 
@@ -96,11 +95,11 @@ struct ExhibitLight {
 // The camera orbits `target`; yaw turns about +y (0 = looking from +z towards -z), pitch raises the eye
 // above the target's horizon. The orbit and zoom limits bound what a visitor can reach.
 struct Camera {
-  float fov_deg = 30.0f;                    // vertical field of view, [5, 120]
-  glm::vec3 target{0.0f, 0.04f, 0.0f};      // metres
-  float home_yaw_deg = 0.0f;                // in the yaw limits
-  float home_pitch_deg = 25.0f;             // in the pitch limits
-  float home_distance = 0.65f;              // metres from the target, in the distance limits
+  float fov_deg = 30.0f;                      // vertical field of view, [5, 120]
+  glm::vec3 target{0.0f, 0.04f, 0.0f};        // metres
+  float home_yaw_deg = 0.0f;                  // in the yaw limits
+  float home_pitch_deg = 25.0f;               // in the pitch limits
+  float home_distance = 0.65f;                // metres from the target, in the distance limits
   glm::vec2 yaw_limits_deg{-180.0f, 180.0f};  // within [-180, 180]; the full circle means no limit (it wraps)
   glm::vec2 pitch_limits_deg{-10.0f, 75.0f};  // within [-89, 89]
   glm::vec2 distance_limits{0.3f, 1.5f};      // the zoom limits, metres, within [0.01, 100]
@@ -133,8 +132,8 @@ struct Kiosk {
   glm::ivec2 frame_size{1280, 720};  // pixels, width in [64, 7680], height in [64, 4320]
   bool fullscreen = true;
   bool frame_time_overlay = false;
-  int texture_budget_mb = 256;       // [1, 16384]: all textures together, with their mip chains
-  KeyChord quit;                     // default ctrl+alt+shift+q
+  int texture_budget_mb = 256;  // [1, 16384]: all textures together, with their mip chains
+  KeyChord quit;                // default ctrl+alt+shift+q
   bool operator==(const Kiosk&) const = default;
 };
 
@@ -144,10 +143,10 @@ struct Exhibit {
   std::string caption;           // at most 2000 bytes; may hold line breaks
   std::vector<Piece> pieces;     // one to 64
   Coat coat;
-  std::vector<ExhibitLight> lights;     // one to kMaxLights; default_lights() when the file has none
+  std::vector<ExhibitLight> lights;  // one to kMaxLights; default_lights() when the file has none
   Camera camera;
   glm::vec3 background{0.004f, 0.004f, 0.005f};  // linear RGB in [0, 1]
-  float exposure_ev = 0.0f;      // [-10, 10]: radiance × 2^EV before tone mapping
+  float exposure_ev = 0.0f;                      // [-10, 10]: radiance × 2^EV before tone mapping
   ToneMapping tone_mapping = ToneMapping::kAces;
   Attract attract;
   Kiosk kiosk;

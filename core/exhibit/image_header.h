@@ -5,7 +5,6 @@
 #pragma once
 
 #include <filesystem>
-
 #include <glm/glm.hpp>
 
 #include "core/base/result.h"

@@ -5,11 +5,10 @@
 // which makes it (and decomposes it) at kBuiltinMakieTextureSize.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 #include "core/brdf/brdf.h"

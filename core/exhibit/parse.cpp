@@ -4,9 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/base/read_file.h"
 #include "core/brdf/presets.h"
@@ -21,14 +20,13 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format",   "title",   "caption",    "pieces",       "coat",
-                                           "lights",   "camera",  "background", "exposure",     "tone_mapping",
-                                           "attract",  "kiosk"};
+const std::vector<std::string> kTopKeys = {"format", "title",      "caption",  "pieces",       "coat",    "lights",
+                                           "camera", "background", "exposure", "tone_mapping", "attract", "kiosk"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
-                                             "scale", "texture", "urushi", "brdf", "nashiji"};
+                                             "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
-const std::vector<std::string> kLightKeys = {"type",      "fixed_to", "direction", "position",
-                                             "colour",    "intensity", "falloff"};
+const std::vector<std::string> kLightKeys = {"type",   "fixed_to",  "direction", "position",
+                                             "colour", "intensity", "falloff"};
 const std::vector<std::string> kCameraKeys = {"fov", "target", "home", "yaw_limits", "pitch_limits", "distance_limits"};
 const std::vector<std::string> kHomeKeys = {"yaw", "pitch", "distance"};
 const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay", "spin_ramp", "idle_timeout",
@@ -97,9 +95,12 @@ void read_piece(JsonReader& r, const Json& value, const std::string& path, std::
   read_placement(r, o, path, piece.placement);
   if (const Json* t = JsonReader::member(o, "texture")) {
     const std::string where = JsonReader::child(path, "texture");
-    if (t->is_string() && *t == "builtin") piece.texture = TextureKind::kBuiltin;
-    else if (t->is_string() && *t == "none") piece.texture = TextureKind::kNone;
-    else if (!t->is_string()) r.fail(where, "expected \"builtin\", \"none\" or a PNG/JPEG path, got " + json_described(*t));
+    if (t->is_string() && *t == "builtin")
+      piece.texture = TextureKind::kBuiltin;
+    else if (t->is_string() && *t == "none")
+      piece.texture = TextureKind::kNone;
+    else if (!t->is_string())
+      r.fail(where, "expected \"builtin\", \"none\" or a PNG/JPEG path, got " + json_described(*t));
     else {
       piece.texture = TextureKind::kFile;
       r.file_value(*t, where, "a texture", piece.texture_file);
@@ -111,9 +112,13 @@ void read_piece(JsonReader& r, const Json& value, const std::string& path, std::
   // that exists or an object.
   if (const Json* n = JsonReader::member(o, "nashiji"); n && !r.failed()) {
     const std::string where = JsonReader::child(path, "nashiji");
-    if (n->is_object()) piece.nashiji_inline = n->dump();
-    else if (n->is_string()) r.file_value(*n, where, "a nashiji coat", piece.nashiji_file);
-    else r.fail(where, "expected a nashiji coat file (docs/nashiji_file.md) or a coat object {...}, got " + json_described(*n));
+    if (n->is_object())
+      piece.nashiji_inline = n->dump();
+    else if (n->is_string())
+      r.file_value(*n, where, "a nashiji coat", piece.nashiji_file);
+    else
+      r.fail(where,
+             "expected a nashiji coat file (docs/nashiji_file.md) or a coat object {...}, got " + json_described(*n));
   }
 }
 
@@ -150,8 +155,7 @@ void read_light(JsonReader& r, const Json& value, const std::string& path, Exhib
 void read_limits(JsonReader& r, const Json* o, const std::string& path, const std::string& key, double min, double max,
                  glm::vec2& out) {
   r.numbers(o, path, key, {min, max}, out, kPair);
-  if (!r.failed() && out.x > out.y)
-    r.fail(JsonReader::child(path, key), "the first limit is above the second");
+  if (!r.failed() && out.x > out.y) r.fail(JsonReader::child(path, key), "the first limit is above the second");
 }
 
 void within(JsonReader& r, const std::string& path, float value, glm::vec2 limits, const std::string& limit_key) {
@@ -204,28 +208,31 @@ void read_chord(JsonReader& r, const Json* o, const std::string& path, KeyChord&
   const Json* v = JsonReader::member(o, "quit_chord");
   if (!v || r.failed()) return;
   const std::string where = JsonReader::child(path, "quit_chord");
-  if (!v->is_string()) return r.fail(where, "expected a key chord such as \"ctrl+alt+shift+q\", got " + json_described(*v));
+  if (!v->is_string())
+    return r.fail(where, "expected a key chord such as \"ctrl+alt+shift+q\", got " + json_described(*v));
   std::string text = v->get<std::string>();
   std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
   std::vector<std::string> parts;
   std::stringstream in(text);
   for (std::string part; std::getline(in, part, '+');) parts.push_back(part);
-  if (parts.empty() || text.back() == '+') return r.fail(where, "'" + v->get<std::string>() + "' has no key after its modifiers");
+  if (parts.empty() || text.back() == '+')
+    return r.fail(where, "'" + v->get<std::string>() + "' has no key after its modifiers");
   KeyChord out{false, false, false, false, parts.back()};
   int modifiers = 0;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     bool* flag = parts[i] == "ctrl" || parts[i] == "control" ? &out.control
-                 : parts[i] == "alt"                          ? &out.alt
-                 : parts[i] == "shift"                        ? &out.shift
-                 : parts[i] == "super"                        ? &out.super
-                                                              : nullptr;
+                 : parts[i] == "alt"                         ? &out.alt
+                 : parts[i] == "shift"                       ? &out.shift
+                 : parts[i] == "super"                       ? &out.super
+                                                             : nullptr;
     if (!flag) return r.fail(where, "'" + parts[i] + "' is not a modifier (ctrl, alt, shift, super)");
     if (*flag) return r.fail(where, "'" + parts[i] + "' appears twice");
     *flag = true;
     ++modifiers;
   }
   if (std::find(kChordKeys.begin(), kChordKeys.end(), out.key) == kChordKeys.end())
-    return r.fail(where, "'" + out.key + "' is not a key the chord can end with (a letter, a digit, escape, f1 ... f12)");
+    return r.fail(where,
+                  "'" + out.key + "' is not a key the chord can end with (a letter, a digit, escape, f1 ... f12)");
   if (modifiers < 2) return r.fail(where, "needs at least two modifiers, so that no visitor can quit by accident");
   chord = out;
 }
@@ -285,8 +292,8 @@ void check_textures(JsonReader& r, const Exhibit& e) {
     const std::uintmax_t bytes = texture_bytes(size.x, size.y);
     total += bytes;
     if (total > budget)
-      return r.fail(where, what + " (" + std::to_string(size.x) + "x" + std::to_string(size.y) + ", " + megabytes(bytes) +
-                               " with mipmaps) brings the textures to " + megabytes(total) +
+      return r.fail(where, what + " (" + std::to_string(size.x) + "x" + std::to_string(size.y) + ", " +
+                               megabytes(bytes) + " with mipmaps) brings the textures to " + megabytes(total) +
                                ", over kiosk.texture_budget_mb = " + std::to_string(e.kiosk.texture_budget_mb));
   }
 }
@@ -316,7 +323,8 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
   r.text(top, "", "caption", kCaptionBytes, false, e.caption);
 
   const Json* pieces = JsonReader::member(top, "pieces");
-  if (!pieces) r.fail("pieces", "missing: an exhibit needs at least one piece");
+  if (!pieces)
+    r.fail("pieces", "missing: an exhibit needs at least one piece");
   else if (r.array_value(*pieces, "pieces", 1, kMaxPieces, "pieces")) {
     e.pieces.resize(pieces->size());
     for (std::size_t i = 0; i < pieces->size(); ++i)
@@ -337,8 +345,10 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
       read_light(r, (*lights)[i], JsonReader::element("lights", i), e.lights[i]);
   }
 
-  if (const Json* camera = JsonReader::member(top, "camera")) read_camera(r, *camera, "camera", e.camera);
-  else read_camera(r, Json::object(), "camera", e.camera);  // the defaults still meet the limits' checks
+  if (const Json* camera = JsonReader::member(top, "camera"))
+    read_camera(r, *camera, "camera", e.camera);
+  else
+    read_camera(r, Json::object(), "camera", e.camera);  // the defaults still meet the limits' checks
   r.colour(top, "", "background", e.background, kXyz);
   r.number(top, "", "exposure", {-10.0, 10.0}, e.exposure_ev);
   int tone = 0;
@@ -377,8 +387,12 @@ Json numbers(const float* v, int n) {
   for (int i = 0; i < n; ++i) a.push_back(decimal(v[i]));
   return a;
 }
-Json numbers(const glm::vec3& v) { return numbers(&v[0], 3); }
-Json numbers(const glm::vec2& v) { return numbers(&v[0], 2); }
+Json numbers(const glm::vec3& v) {
+  return numbers(&v[0], 3);
+}
+Json numbers(const glm::vec2& v) {
+  return numbers(&v[0], 2);
+}
 
 Json colour(const glm::vec3& c) {
   if (auto hex = exact_srgb_hex(c)) return *hex;
@@ -413,8 +427,10 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
   for (const Piece& p : e.pieces) {
     Out o;
     o["name"] = p.name;
-    if (!p.shape.empty()) o["shape"] = p.shape;
-    else o["mesh"] = path_from(p.mesh, folder);
+    if (!p.shape.empty())
+      o["shape"] = p.shape;
+    else
+      o["mesh"] = path_from(p.mesh, folder);
     o["position"] = numbers(p.placement.position);
     o["rotation"] = numbers(p.placement.rotation_deg);
     const glm::vec3& s = p.placement.scale;
@@ -425,8 +441,10 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
     o["urushi"] = colour(p.urushi);
     const bool is_file = p.brdf.find_first_of("/.") != std::string::npos;
     o["brdf"] = is_file ? path_from(p.brdf, folder) : p.brdf;
-    if (!p.nashiji_file.empty()) o["nashiji"] = path_from(p.nashiji_file, folder);
-    else if (!p.nashiji_inline.empty()) o["nashiji"] = Out::parse(p.nashiji_inline);
+    if (!p.nashiji_file.empty())
+      o["nashiji"] = path_from(p.nashiji_file, folder);
+    else if (!p.nashiji_inline.empty())
+      o["nashiji"] = Out::parse(p.nashiji_inline);
     pieces.push_back(o);
   }
   doc["pieces"] = pieces;
@@ -437,8 +455,10 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
     const bool directional = l.kind == ExhibitLight::Kind::kDirectional;
     o["type"] = directional ? "directional" : "point";
     o["fixed_to"] = l.frame == ExhibitLight::Frame::kRoom ? "room" : "camera";
-    if (directional) o["direction"] = numbers(l.direction);
-    else o["position"] = numbers(l.position);
+    if (directional)
+      o["direction"] = numbers(l.direction);
+    else
+      o["position"] = numbers(l.position);
     o["colour"] = colour(l.colour);
     o["intensity"] = decimal(l.intensity);
     if (!directional) o["falloff"] = numbers(l.falloff);
@@ -448,8 +468,10 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
   const Camera& c = e.camera;
   doc["camera"] = {{"fov", decimal(c.fov_deg)},
                    {"target", numbers(c.target)},
-                   {"home", {{"yaw", decimal(c.home_yaw_deg)}, {"pitch", decimal(c.home_pitch_deg)},
-                             {"distance", decimal(c.home_distance)}}},
+                   {"home",
+                    {{"yaw", decimal(c.home_yaw_deg)},
+                     {"pitch", decimal(c.home_pitch_deg)},
+                     {"distance", decimal(c.home_distance)}}},
                    {"yaw_limits", numbers(c.yaw_limits_deg)},
                    {"pitch_limits", numbers(c.pitch_limits_deg)},
                    {"distance_limits", numbers(c.distance_limits)}};
@@ -457,12 +479,16 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
   doc["exposure"] = decimal(e.exposure_ev);
   doc["tone_mapping"] = kToneNames[static_cast<std::size_t>(e.tone_mapping)];
   const Attract& a = e.attract;
-  doc["attract"] = {{"turntable_speed", decimal(a.turntable_speed_deg_s)}, {"resume_delay", decimal(a.resume_delay_s)},
-                    {"spin_ramp", decimal(a.spin_ramp_s)},               {"idle_timeout", decimal(a.idle_timeout_s)},
+  doc["attract"] = {{"turntable_speed", decimal(a.turntable_speed_deg_s)},
+                    {"resume_delay", decimal(a.resume_delay_s)},
+                    {"spin_ramp", decimal(a.spin_ramp_s)},
+                    {"idle_timeout", decimal(a.idle_timeout_s)},
                     {"return_duration", decimal(a.return_duration_s)}};
   const Kiosk& k = e.kiosk;
-  doc["kiosk"] = {{"frame_size", {k.frame_size.x, k.frame_size.y}}, {"fullscreen", k.fullscreen},
-                  {"frame_time_overlay", k.frame_time_overlay},     {"texture_budget_mb", k.texture_budget_mb},
+  doc["kiosk"] = {{"frame_size", {k.frame_size.x, k.frame_size.y}},
+                  {"fullscreen", k.fullscreen},
+                  {"frame_time_overlay", k.frame_time_overlay},
+                  {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
   return inline_short_arrays(doc.dump(2)) + "\n";
 }

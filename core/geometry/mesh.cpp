@@ -59,12 +59,12 @@ Status validate(const Mesh& mesh, std::string_view where) {
   const std::string name(where);
   const std::size_t n = mesh.positions.size();
   if (mesh.normals.size() != n) {
-    return error_at(name, std::to_string(mesh.normals.size()) + " normals for " + std::to_string(n) +
-                              " positions (must be equal)");
+    return error_at(
+        name, std::to_string(mesh.normals.size()) + " normals for " + std::to_string(n) + " positions (must be equal)");
   }
   if (mesh.uvs.size() != n) {
-    return error_at(name, std::to_string(mesh.uvs.size()) + " uvs for " + std::to_string(n) +
-                              " positions (must be equal)");
+    return error_at(name,
+                    std::to_string(mesh.uvs.size()) + " uvs for " + std::to_string(n) + " positions (must be equal)");
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!finite(mesh.positions[i])) return error_at(name, "position " + std::to_string(i) + " is not finite");

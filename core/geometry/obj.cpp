@@ -136,8 +136,7 @@ class ObjParser {
     lines_.continue_with(text);
     for (std::string_view line; lines_.next(line);) {
       if (!content_) content_ = line.find_first_not_of(" \t\r\v\f") != std::string_view::npos;
-      if (std::optional<std::string> problem = parse_line(line, lines_.line_number()))
-        return lines_.error(*problem);
+      if (std::optional<std::string> problem = parse_line(line, lines_.line_number())) return lines_.error(*problem);
     }
     return std::nullopt;
   }
@@ -146,8 +145,7 @@ class ObjParser {
     if (faces_.empty()) {
       const int last = std::max(lines_.line_number(), 1);
       if (!content_) return error(last, "no triangles: the file is empty");
-      return error(
-          last, "no triangles: the file has " + std::to_string(positions_.size()) + " vertices but no faces");
+      return error(last, "no triangles: the file has " + std::to_string(positions_.size()) + " vertices but no faces");
     }
     return build();
   }
@@ -168,8 +166,8 @@ class ObjParser {
                          "shadow_obj", "trace_obj", "bevel", "c_interp", "d_interp"})) {
       return std::nullopt;
     }
-    if (one_of(keyword, {"cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole",
-                         "scrv", "sp", "end", "con"})) {
+    if (one_of(keyword, {"cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp",
+                         "end", "con"})) {
       return "free-form geometry (" + quote_token(keyword) + ") is not supported; export the model as polygons";
     }
     return "unknown statement " + quote_token(keyword);
@@ -222,8 +220,8 @@ class ObjParser {
   }
 
   // One index field of a face corner: 1-based, or negative counting back from the latest definition.
-  std::optional<std::string> parse_index(std::string_view field, std::string_view corner, int kind,
-                                         std::size_t defined, std::uint32_t& out) {
+  std::optional<std::string> parse_index(std::string_view field, std::string_view corner, int kind, std::size_t defined,
+                                         std::uint32_t& out) {
     long long value = 0;
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
     if (ec == std::errc::result_out_of_range) {
@@ -274,8 +272,7 @@ class ObjParser {
     const std::size_t count = corners_.size() - first;
     if (count < 3) {
       corners_.resize(first);
-      return "face has " + std::to_string(count) + (count == 1 ? " corner" : " corners") +
-             ", needs at least 3";
+      return "face has " + std::to_string(count) + (count == 1 ? " corner" : " corners") + ", needs at least 3";
     }
     faces_.push_back({first, static_cast<std::uint32_t>(line)});
     return std::nullopt;
@@ -290,10 +287,10 @@ class ObjParser {
         const std::uint32_t indices[3] = {corners_[c].v, corners_[c].vt, corners_[c].vn};
         for (int kind = 0; kind < 3; ++kind) {
           if (indices[kind] != kMissing && indices[kind] >= counts[kind]) {
-            return error(static_cast<int>(faces_[f].line),
-                         "face " + std::string(kind_name(kind)) + " index " +
-                             std::to_string(std::uint64_t{indices[kind]} + 1) + " out of range (file has " +
-                             std::to_string(counts[kind]) + " " + plural[kind] + ")");
+            return error(static_cast<int>(faces_[f].line), "face " + std::string(kind_name(kind)) + " index " +
+                                                               std::to_string(std::uint64_t{indices[kind]} + 1) +
+                                                               " out of range (file has " +
+                                                               std::to_string(counts[kind]) + " " + plural[kind] + ")");
           }
         }
       }
@@ -367,8 +364,7 @@ class ObjParser {
       const std::size_t end = f + 1 < faces_.size() ? faces_[f + 1].first_corner : corners_.size();
       const std::size_t before = mesh.triangles.size();
       if (end - first == 3) {
-        mesh.triangles.emplace_back(vertex_of_corner[first], vertex_of_corner[first + 1],
-                                    vertex_of_corner[first + 2]);
+        mesh.triangles.emplace_back(vertex_of_corner[first], vertex_of_corner[first + 1], vertex_of_corner[first + 2]);
       } else {
         polygon.clear();
         local.clear();
@@ -383,8 +379,8 @@ class ObjParser {
       glm::vec3 area(0.0f);
       for (std::size_t t = before; t < mesh.triangles.size(); ++t) {
         const glm::uvec3& tri = mesh.triangles[t];
-        area += glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                           mesh.positions[tri.z] - mesh.positions[tri.x]);
+        area +=
+            glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x], mesh.positions[tri.z] - mesh.positions[tri.x]);
       }
       for (std::size_t c = first; c < end; ++c) sums[corners_[c].v] += area;
     }
@@ -493,8 +489,7 @@ Result<Mesh> load_obj(const std::filesystem::path& path) {
     }
     total += got;
     if (total > kMaxObjFileBytes) {
-      return error_at(
-          name, "file grew past the " + std::to_string(kMaxObjFileBytes >> 20) + " MB limit while reading");
+      return error_at(name, "file grew past the " + std::to_string(kMaxObjFileBytes >> 20) + " MB limit while reading");
     }
     held += got;
     const bool end = got == 0;

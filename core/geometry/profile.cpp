@@ -260,8 +260,7 @@ Mesh revolve(std::span<const ProfileStrip> strips, int segments, double total_le
       for (unsigned j = 0; j <= seg; ++j) {
         const unsigned a = j % seg;  // the seam repeats angle 0 exactly, so welding by position is exact
         out.vertex({s.point.x * sines[a], s.point.y, s.point.x * cosines[a]},
-                   {s.normal.x * sines[a], s.normal.y, s.normal.x * cosines[a]},
-                   {static_cast<double>(j) / seg, v});
+                   {s.normal.x * sines[a], s.normal.y, s.normal.x * cosines[a]}, {static_cast<double>(j) / seg, v});
       }
     }
     for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
@@ -328,8 +327,7 @@ std::vector<PlanSample> plan_samples(const RoundedRectPath& path, std::span<cons
 }  // namespace
 
 Mesh sweep(std::span<const ProfileStrip> strips, const RoundedRectPath& path) {
-  assert(path.intervals_x >= 2 && path.intervals_x % 2 == 0 && path.intervals_z >= 1 &&
-         path.corner_segments >= 1);
+  assert(path.intervals_x >= 2 && path.intervals_x % 2 == 0 && path.intervals_z >= 1 && path.corner_segments >= 1);
   std::vector<double> xs(path.intervals_x + 1), zs(path.intervals_z + 1);
   for (int i = 0; i <= path.intervals_x; ++i) xs[i] = -path.half_x + 2.0 * path.half_x * i / path.intervals_x;
   for (int k = 0; k <= path.intervals_z; ++k) zs[k] = -path.half_z + 2.0 * path.half_z * k / path.intervals_z;

@@ -49,8 +49,8 @@ class Profile {
   // (a convex edge), < 0 clockwise (a concave fillet).
   void arc(glm::dvec2 center, double sweep, ProfileJoin join, ProfileUv uv = ProfileUv::kWrap);
   // A general curve for t in [0, 1] with point(0) at the current end; `tangent` need not be unit length.
-  void curve(std::function<glm::dvec2(double)> point, std::function<glm::dvec2(double)> tangent,
-             ProfileJoin join, ProfileUv uv = ProfileUv::kWrap);
+  void curve(std::function<glm::dvec2(double)> point, std::function<glm::dvec2(double)> tangent, ProfileJoin join,
+             ProfileUv uv = ProfileUv::kWrap);
 
   std::size_t piece_count() const { return pieces_.size(); }
   double length(std::size_t piece) const { return pieces_[piece].lengths.back(); }

@@ -60,8 +60,7 @@ std::array<glm::dvec2, 4> outer_wall(const BowlDims& d) {
   const glm::dvec2 p3(d.radius, d.height - 0.5 * d.thickness);
   // Leaving the foot horizontally makes the inner wall (its offset) meet the flat inner floor smoothly;
   // arriving vertically makes the lip a half circle tangent to both walls.
-  return {p0, p0 + glm::dvec2(d.fullness * (p3.x - p0.x), 0.0),
-          p3 - glm::dvec2(0.0, d.fullness * (p3.y - p0.y)), p3};
+  return {p0, p0 + glm::dvec2(d.fullness * (p3.x - p0.x), 0.0), p3 - glm::dvec2(0.0, d.fullness * (p3.y - p0.y)), p3};
 }
 
 // Smallest radius of curvature of the outer wall: the inner wall is its offset by the thickness, which
@@ -87,8 +86,8 @@ BowlDims bowl_dims(const BowlShape& s) {
   d.height = sane(s.height, defaults.height, 0.2 * d.radius, 5.0 * d.radius);
   d.foot_radius = sane(s.foot_radius, defaults.foot_radius, 0.15 * d.radius, 0.85 * d.radius);
   d.foot_height = sane(s.foot_height, defaults.foot_height, 0.01 * d.height, 0.3 * d.height);
-  d.foot_inner = d.foot_radius -
-                 sane(s.foot_thickness, defaults.foot_thickness, 0.01 * d.foot_radius, 0.6 * d.foot_radius);
+  d.foot_inner =
+      d.foot_radius - sane(s.foot_thickness, defaults.foot_thickness, 0.01 * d.foot_radius, 0.6 * d.foot_radius);
   d.fullness = sane(s.fullness, defaults.fullness, 0.1, 0.9);
   d.thickness = sane(s.wall_thickness, defaults.wall_thickness, 0.002 * d.radius,
                      std::min({0.3 * (d.radius - d.foot_radius), 0.2 * (d.height - d.foot_height)}));
@@ -136,8 +135,8 @@ std::vector<int> bowl_intervals(const Profile& profile, int total) {
   for (std::size_t i = 0; i < n; ++i) {
     counts[i] = kBowlMinimum[i];
     left -= counts[i];
-    share[i] = ((1.0 - kBowlTurningShare) * profile.length(i) / length +
-                kBowlTurningShare * profile.turning(i) / turning);
+    share[i] =
+        ((1.0 - kBowlTurningShare) * profile.length(i) / length + kBowlTurningShare * profile.turning(i) / turning);
   }
   // Largest remainder, so the counts add up to `total` exactly and the triangle count is predictable.
   std::vector<double> remainder(n);
@@ -149,8 +148,7 @@ std::vector<int> bowl_intervals(const Profile& profile, int total) {
     remainder[i] = exact - std::floor(exact);
   }
   for (; given < left; ++given) {
-    const auto i =
-        static_cast<std::size_t>(std::max_element(remainder.begin(), remainder.end()) - remainder.begin());
+    const auto i = static_cast<std::size_t>(std::max_element(remainder.begin(), remainder.end()) - remainder.begin());
     ++counts[i];
     remainder[i] = -1.0;
   }
@@ -175,8 +173,7 @@ std::vector<int> swept_intervals(const Profile& profile, double spacing, int arc
   return counts;
 }
 
-RoundedRectPath rounded_rect(double half_x, double half_z, double reference_rho, double spacing,
-                             int arc_segments) {
+RoundedRectPath rounded_rect(double half_x, double half_z, double reference_rho, double spacing, int arc_segments) {
   RoundedRectPath path;
   path.half_x = half_x;
   path.half_z = half_z;
@@ -204,8 +201,8 @@ BowlShape BowlShape::with_triangle_budget(std::size_t triangles) {
   // fit than rounding the ideal one alone.
   BowlShape best;
   double best_error = 1e300;
-  for (int segments = std::max(kMinBowlSegments, ideal - 4);
-       segments <= std::max(kMinBowlSegments, ideal + 4); ++segments) {
+  for (int segments = std::max(kMinBowlSegments, ideal - 4); segments <= std::max(kMinBowlSegments, ideal + 4);
+       ++segments) {
     BowlShape shape;
     shape.segments = segments;
     shape.profile_segments =
@@ -244,8 +241,7 @@ BoxMeshes make_box(const BoxShape& s) {
   const double width = sane(s.width, defaults.width, 0.01, 10.0);
   const double depth = sane(s.depth, defaults.depth, 0.01, 10.0);
   const double height = sane(s.height, defaults.height, 0.01, 10.0);
-  const double t =
-      sane(s.wall_thickness, defaults.wall_thickness, 0.0005, 0.1 * std::min({width, depth, height}));
+  const double t = sane(s.wall_thickness, defaults.wall_thickness, 0.0005, 0.1 * std::min({width, depth, height}));
   const double e = sane(s.edge_radius, defaults.edge_radius, 0.0001, 0.4 * t);
   const double rc = sane(s.corner_radius, defaults.corner_radius, t + 2.0 * e, 0.45 * std::min(width, depth));
   const double lid_height = sane(s.lid_height, defaults.lid_height, 3.0 * t, height - 3.0 * t);
@@ -319,8 +315,7 @@ Mesh make_tray(const TrayShape& s) {
   const double e = sane(s.edge_radius, defaults.edge_radius, 0.0001, std::min(0.45 * rim, 0.45 * floor));
   const double fillet = sane(s.floor_fillet, defaults.floor_fillet, 0.0001,
                              std::min(height - floor - 0.5 * rim, 0.3 * std::min(width, depth)) * 0.9);
-  const double rc =
-      sane(s.corner_radius, defaults.corner_radius, rim + fillet + 1e-4, 0.45 * std::min(width, depth));
+  const double rc = sane(s.corner_radius, defaults.corner_radius, rim + fillet + 1e-4, 0.45 * std::min(width, depth));
   const double spacing = sane(s.spacing, defaults.spacing, 1e-4, 1.0);
   const int arcs = std::clamp(s.arc_segments, 1, 64);
 

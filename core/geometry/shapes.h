@@ -111,13 +111,13 @@ Mesh make_tray(const TrayShape& shape = {});
 // over the shoulder to the centre of the top, v = 1), so |dP/dv| is the profile's length everywhere and
 // |dP/du| = 2pi times the radius.
 struct NatsumeShape {
-  float radius = 0.034f;          // at the foot and the shoulder
+  float radius = 0.034f;  // at the foot and the shoulder
   float height = 0.072f;
-  float bulge = 0.0025f;          // how far the wall's middle stands out beyond radius
-  float foot_radius = 0.004f;     // the rounding of the foot's edge
-  float shoulder_radius = 0.009f; // the rounding from the wall into the top
-  int segments = 256;             // around the axis
-  float spacing = 0.0012f;        // target edge length along the profile
+  float bulge = 0.0025f;           // how far the wall's middle stands out beyond radius
+  float foot_radius = 0.004f;      // the rounding of the foot's edge
+  float shoulder_radius = 0.009f;  // the rounding from the wall into the top
+  int segments = 256;              // around the axis
+  float spacing = 0.0012f;         // target edge length along the profile
 };
 
 Mesh make_natsume(const NatsumeShape& shape = {});

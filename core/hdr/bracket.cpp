@@ -95,8 +95,7 @@ Status add_shot(Bracket& bracket, const fs::path& path, double exposure) {
 }  // namespace
 
 Status validate_bracket(const Bracket& b) {
-  if (b.shots() < 2)
-    return error_at(b.source, "a bracket needs at least two shots, got " + std::to_string(b.shots()));
+  if (b.shots() < 2) return error_at(b.source, "a bracket needs at least two shots, got " + std::to_string(b.shots()));
   if (b.codes.size() != b.shots() || b.files.size() != b.shots())
     return error_at(b.source, "shots, files and exposures disagree in number");
   if (b.levels < 2 || b.levels > 65536) return error_at(b.source, "levels must be 2 … 65536");

@@ -27,10 +27,10 @@ inline constexpr int kLevels16 = 1024;
 struct Bracket {
   int width = 0;
   int height = 0;
-  int levels = kLevels8;               // codes run 0 … levels−1
-  std::string source;                  // the sidecar (or first JPEG), for messages
-  std::vector<std::string> files;      // one per shot, for messages
-  std::vector<double> exposures;       // seconds, strictly increasing
+  int levels = kLevels8;                          // codes run 0 … levels−1
+  std::string source;                             // the sidecar (or first JPEG), for messages
+  std::vector<std::string> files;                 // one per shot, for messages
+  std::vector<double> exposures;                  // seconds, strictly increasing
   std::vector<std::vector<std::uint16_t>> codes;  // per shot: width·height·3 codes, RGB interleaved, rows top first
 
   std::size_t shots() const { return exposures.size(); }

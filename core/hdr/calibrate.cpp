@@ -11,8 +11,8 @@ namespace urushi {
 namespace {
 
 constexpr int kStrata = 16;
-constexpr int kCells = 8;    // the frame is split kCells × kCells for spreading a stratum's samples
-constexpr int kWindow = 2;   // the smoothness window is (2·kWindow + 1)² pixels
+constexpr int kCells = 8;   // the frame is split kCells × kCells for spreading a stratum's samples
+constexpr int kWindow = 2;  // the smoothness window is (2·kWindow + 1)² pixels
 constexpr int kCandidatesPerSample = 16;
 
 struct Candidate {
@@ -162,9 +162,8 @@ std::vector<std::size_t> select_samples(const Bracket& br, int count) {
     }
   }
   if (all.empty()) return {};
-  const auto [lo_it, hi_it] = std::minmax_element(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
-    return a.brightness < b.brightness;
-  });
+  const auto [lo_it, hi_it] = std::minmax_element(
+      all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.brightness < b.brightness; });
   const double lo = lo_it->brightness, range = std::max(hi_it->brightness - lo, 1e-9);
   std::vector<std::vector<Candidate>> strata(kStrata);
   for (const Candidate& c : all)

@@ -31,9 +31,9 @@
 namespace urushi {
 
 struct CalibrationOptions {
-  int samples = 1000;   // pixels; the solve's cost does not grow with them, only the (cheap) system building
-  double lambda = 10;   // smoothness λ, as in Debevec & Malik and OpenCV's default, for 70 samples (the
-                        // smoothness term is scaled by samples/70, so λ means the same at any sample count)
+  int samples = 1000;  // pixels; the solve's cost does not grow with them, only the (cheap) system building
+  double lambda = 10;  // smoothness λ, as in Debevec & Malik and OpenCV's default, for 70 samples (the
+                       // smoothness term is scaled by samples/70, so λ means the same at any sample count)
   std::optional<FrameRect> neutral;  // a grey card in the frame
 };
 

@@ -15,11 +15,13 @@ namespace {
 
 // Code → linear value for every code of the depth, so a picture costs one lookup per channel.
 std::vector<float> table(int levels, const TransferCurve& t) {
-  if (levels == 256 && t.srgb) return {srgb8_to_linear_table().begin(), srgb8_to_linear_table().end()};  // the exact one
+  if (levels == 256 && t.srgb)
+    return {srgb8_to_linear_table().begin(), srgb8_to_linear_table().end()};  // the exact one
   std::vector<float> out(levels);
   for (int k = 0; k < levels; ++k) {
     const double v = static_cast<double>(k) / (levels - 1);
-    out[k] = t.srgb ? srgb_to_linear(static_cast<float>(v)) : static_cast<float>(std::pow(v, static_cast<double>(t.gamma)));
+    out[k] =
+        t.srgb ? srgb_to_linear(static_cast<float>(v)) : static_cast<float>(std::pow(v, static_cast<double>(t.gamma)));
   }
   return out;
 }
@@ -48,8 +50,12 @@ Result<TransferCurve> parse_transfer_curve(const std::string& where, const std::
   return TransferCurve{false, g};
 }
 
-ImageRgbaF apply_transfer(const ImageRgba8& image, const TransferCurve& transfer) { return apply(image, 256, transfer); }
-ImageRgbaF apply_transfer(const ImageRgba16& image, const TransferCurve& transfer) { return apply(image, 65536, transfer); }
+ImageRgbaF apply_transfer(const ImageRgba8& image, const TransferCurve& transfer) {
+  return apply(image, 256, transfer);
+}
+ImageRgbaF apply_transfer(const ImageRgba16& image, const TransferCurve& transfer) {
+  return apply(image, 65536, transfer);
+}
 
 Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const TransferCurve& transfer) {
   auto format = detect_image_format(path);

@@ -23,8 +23,8 @@ struct MergeTables {
       for (std::size_t j = 0; j < shots; ++j)
         for (int z = 0; z < levels; ++z)
           log_exposure[c][j * levels + z] = static_cast<float>(r.g[c][z] - std::log(br.exposures[j]));
-      bright_bound[c] = log_exposure[c][levels - 1];                 // top code of the shortest shot
-      dark_bound[c] = log_exposure[c][(shots - 1) * levels + 0];     // code 0 of the longest shot
+      bright_bound[c] = log_exposure[c][levels - 1];              // top code of the shortest shot
+      dark_bound[c] = log_exposure[c][(shots - 1) * levels + 0];  // code 0 of the longest shot
     }
   }
 

@@ -24,11 +24,11 @@
 namespace urushi {
 
 struct MergedRadiance {
-  ImageRgbaF radiance;        // linear, relative to the response's balance; alpha 0 where flagged
-  ImageRgba8 mask;            // R, G, B = 255 where that channel is flagged (clipped or black in every shot)
-  std::size_t flagged_pixels = 0;   // pixels with at least one flagged channel
-  std::size_t bright_flags = 0;     // flagged channels, clipped even in the shortest shot
-  std::size_t dark_flags = 0;       // flagged channels, black even in the longest shot
+  ImageRgbaF radiance;             // linear, relative to the response's balance; alpha 0 where flagged
+  ImageRgba8 mask;                 // R, G, B = 255 where that channel is flagged (clipped or black in every shot)
+  std::size_t flagged_pixels = 0;  // pixels with at least one flagged channel
+  std::size_t bright_flags = 0;    // flagged channels, clipped even in the shortest shot
+  std::size_t dark_flags = 0;      // flagged channels, black even in the longest shot
 };
 
 // Error if the response's levels do not match the bracket's codes.

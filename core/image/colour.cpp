@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace urushi {
@@ -85,8 +85,8 @@ const std::array<std::uint8_t, kOneKey>& srgb8_interval_codes() {
     std::array<std::uint8_t, kOneKey> c{};
     for (std::uint32_t key = 0; key < kOneKey; ++key) {
       const float lower = std::bit_cast<float>(key << kIntervalShift);
-      c[key] = static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), lower) -
-                                         thresholds.begin());
+      c[key] =
+          static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), lower) - thresholds.begin());
     }
     return c;
   }();

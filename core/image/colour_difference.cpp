@@ -16,8 +16,12 @@ double lab_f(double t) {
   return t > kDelta * kDelta * kDelta ? std::cbrt(t) : t / (3 * kDelta * kDelta) + 4.0 / 29.0;
 }
 
-double degrees(double radians) { return radians * 180.0 / kPi; }
-double radians(double degrees) { return degrees * kPi / 180.0; }
+double degrees(double radians) {
+  return radians * 180.0 / kPi;
+}
+double radians(double degrees) {
+  return degrees * kPi / 180.0;
+}
 
 // Hue angle in [0, 360); 0 for a neutral colour (Sharma et al.'s note 1).
 double hue(double b, double a) {
@@ -53,16 +57,20 @@ double ciede2000(const Lab& x, const Lab& y) {
   double dh = 0;
   if (cp1 * cp2 != 0) {
     dh = hp2 - hp1;
-    if (dh > 180) dh -= 360;
-    else if (dh < -180) dh += 360;
+    if (dh > 180)
+      dh -= 360;
+    else if (dh < -180)
+      dh += 360;
   }
   const double dH = 2 * std::sqrt(cp1 * cp2) * std::sin(radians(dh / 2));
 
   const double l_mean = (x.l + y.l) / 2, cp_mean = (cp1 + cp2) / 2;
   double h_mean = hp1 + hp2;
   if (cp1 * cp2 != 0) {
-    if (std::abs(hp1 - hp2) <= 180) h_mean /= 2;
-    else h_mean = h_mean < 360 ? (h_mean + 360) / 2 : (h_mean - 360) / 2;
+    if (std::abs(hp1 - hp2) <= 180)
+      h_mean /= 2;
+    else
+      h_mean = h_mean < 360 ? (h_mean + 360) / 2 : (h_mean - 360) / 2;
   }
   const double t = 1 - 0.17 * std::cos(radians(h_mean - 30)) + 0.24 * std::cos(radians(2 * h_mean)) +
                    0.32 * std::cos(radians(3 * h_mean + 6)) - 0.20 * std::cos(radians(4 * h_mean - 63));

@@ -7,9 +7,8 @@
 // (0.95047, 1, 1.08883), Y = 1 for code 255 white.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "core/image/image.h"
 

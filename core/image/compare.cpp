@@ -16,12 +16,10 @@ int pixel_difference(const Rgba8& p, const Rgba8& q) {
 std::string ImageDiff::summary() const {
   char text[200];
   if (!same_size()) {
-    std::snprintf(text, sizeof text, "sizes differ: %dx%d vs %dx%d", width, height, other_width,
-                  other_height);
+    std::snprintf(text, sizeof text, "sizes differ: %dx%d vs %dx%d", width, height, other_width, other_height);
   } else {
     long total = static_cast<long>(width) * height;
-    std::snprintf(text, sizeof text,
-                  "%ld of %ld pixels differ by more than %d (largest difference %d; %.2f%% within)",
+    std::snprintf(text, sizeof text, "%ld of %ld pixels differ by more than %d (largest difference %d; %.2f%% within)",
                   pixels_over, total, tolerance, max_channel_diff, 100.0 * fraction_within);
   }
   return text;

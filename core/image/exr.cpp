@@ -30,8 +30,7 @@ constexpr unsigned char kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
 // is how a truncated file is told from a corrupt one.
 class MemoryInput : public Imf::IStream {
  public:
-  MemoryInput(const std::vector<std::byte>& bytes, const std::string& name)
-      : IStream(name.c_str()), bytes_(bytes) {}
+  MemoryInput(const std::vector<std::byte>& bytes, const std::string& name) : IStream(name.c_str()), bytes_(bytes) {}
 
   bool isMemoryMapped() const override { return true; }
   bool read(char c[], int n) override {
@@ -119,8 +118,7 @@ Result<ImageRgbaF> read_data_window(Imf::InputFile& file, const std::string& whe
   if (!rgb && !luminance) return error_at(where, "OpenEXR file has no R, G, B or Y channel");
   for (auto it = channels.begin(); it != channels.end(); ++it) {
     if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
-      return error_at(where,
-                      std::string("subsampled OpenEXR channels are not supported (") + it.name() + ")");
+      return error_at(where, std::string("subsampled OpenEXR channels are not supported (") + it.name() + ")");
     }
   }
   if (!file.isComplete()) return error_at(where, "truncated OpenEXR file (pixel data missing)");
@@ -149,8 +147,7 @@ Result<ImageRgbaF> read_data_window(Imf::InputFile& file, const std::string& whe
 }
 
 // Places the data window's pixels in an image the size of the display window.
-ImageRgbaF place_in_display_window(const ImageRgbaF& pixels, const Imath::Box2i& data,
-                                   const Imath::Box2i& display) {
+ImageRgbaF place_in_display_window(const ImageRgbaF& pixels, const Imath::Box2i& data, const Imath::Box2i& display) {
   ImageRgbaF image(static_cast<int>(window_width(display)), static_cast<int>(window_height(display)));
   const int x0 = std::max(data.min.x, display.min.x), x1 = std::min(data.max.x, display.max.x);
   const int y0 = std::max(data.min.y, display.min.y), y1 = std::min(data.max.y, display.max.y);

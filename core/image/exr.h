@@ -21,7 +21,6 @@ enum class ExrPixelType { Half, Float };
 Result<ImageRgbaF> read_exr(const std::filesystem::path& path);
 
 // RGBA channels of the given type, ZIP compression. Half overflows to infinity above 65504.
-Status write_exr(const std::filesystem::path& path, const ImageRgbaF& image,
-                 ExrPixelType type = ExrPixelType::Half);
+Status write_exr(const std::filesystem::path& path, const ImageRgbaF& image, ExrPixelType type = ExrPixelType::Half);
 
 }  // namespace urushi

@@ -60,9 +60,7 @@ class Image {
   const Pixel& at(int x, int y) const { return pixels_[index(x, y)]; }
 
   std::span<Pixel> row(int y) { return {pixels_.data() + row_start(y), static_cast<std::size_t>(width_)}; }
-  std::span<const Pixel> row(int y) const {
-    return {pixels_.data() + row_start(y), static_cast<std::size_t>(width_)};
-  }
+  std::span<const Pixel> row(int y) const { return {pixels_.data() + row_start(y), static_cast<std::size_t>(width_)}; }
 
   Pixel* data() { return pixels_.data(); }
   const Pixel* data() const { return pixels_.data(); }

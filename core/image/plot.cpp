@@ -108,8 +108,7 @@ std::string power_label(int mantissa, int exponent) {
     for (int i = 0; i < exponent - 3 * group; ++i) shown *= 10;
     return group == 0 ? std::to_string(shown) : std::to_string(shown) + "kMGT"[group - 1];
   }
-  if (exponent >= -3 && exponent < 0)
-    return "0." + std::string(-exponent - 1, '0') + std::to_string(mantissa);
+  if (exponent >= -3 && exponent < 0) return "0." + std::string(-exponent - 1, '0') + std::to_string(mantissa);
   return std::to_string(mantissa) + "e" + std::to_string(exponent);
 }
 
@@ -198,8 +197,7 @@ double degenerate_half_span(double t, bool log) {
   return t != 0 ? std::abs(t) * 0.1 : 1.0;
 }
 
-Range choose_range(std::span<const double> values, std::optional<double> min, std::optional<double> max,
-                   bool log) {
+Range choose_range(std::span<const double> values, std::optional<double> min, std::optional<double> max, bool log) {
   std::optional<double> lo, hi;
   if (min && plottable(*min, log)) lo = to_axis(*min, log);
   if (max && plottable(*max, log)) hi = to_axis(*max, log);
@@ -247,8 +245,7 @@ int widest_label(const std::vector<PlotTick>& ticks, int scale) {
 }
 
 int label_count(const std::vector<PlotTick>& ticks) {
-  return static_cast<int>(
-      std::count_if(ticks.begin(), ticks.end(), [](const PlotTick& t) { return t.major(); }));
+  return static_cast<int>(std::count_if(ticks.begin(), ticks.end(), [](const PlotTick& t) { return t.major(); }));
 }
 
 Layout make_layout(const PlotSpec& spec, int width, int height) {
@@ -267,8 +264,8 @@ Layout make_layout(const PlotSpec& spec, int width, int height) {
     }
   }
   const Range x_range = choose_range(xs, spec.x_min, spec.x_max, spec.log_x);
-  const bool x_limited = (spec.x_min && plottable(*spec.x_min, spec.log_x)) ||
-                         (spec.x_max && plottable(*spec.x_max, spec.log_x));
+  const bool x_limited =
+      (spec.x_min && plottable(*spec.x_min, spec.log_x)) || (spec.x_max && plottable(*spec.x_max, spec.log_x));
   std::vector<double> ys;
   for (const PlotSeries& series : spec.series) {
     for (glm::dvec2 p : series.points) {
@@ -320,8 +317,7 @@ Layout make_layout(const PlotSpec& spec, int width, int height) {
     int max_x_labels = std::max(2, area_width / (kXLabelSpacing * s));
     for (;;) {
       layout.x_ticks = plot_ticks(frame.x_lo, frame.x_hi, spec.log_x, max_x_labels);
-      const int needed =
-          label_count(layout.x_ticks) * (widest_label(layout.x_ticks, s) + kXLabelClearance * s);
+      const int needed = label_count(layout.x_ticks) * (widest_label(layout.x_ticks, s) + kXLabelClearance * s);
       if (needed <= area_width || max_x_labels <= 2) break;
       --max_x_labels;
     }
@@ -365,8 +361,7 @@ void draw_text_upwards(ImageRgba8& image, int x, int y, std::string_view text, R
 enum class Marker { circle, square, diamond, triangle };
 
 Marker marker_for(std::size_t series_index) {
-  constexpr std::array<Marker, 4> kCycle = {Marker::circle, Marker::square, Marker::diamond,
-                                            Marker::triangle};
+  constexpr std::array<Marker, 4> kCycle = {Marker::circle, Marker::square, Marker::diamond, Marker::triangle};
   return kCycle[series_index % kCycle.size()];
 }
 
@@ -375,8 +370,7 @@ Marker marker_for(std::size_t series_index) {
 void draw_marker(ImageRgba8& image, glm::dvec2 centre, Marker marker, double r, Rgba8 colour) {
   if (!std::isfinite(centre.x) || !std::isfinite(centre.y)) return;
   const double reach = 1.6 * r + 1;
-  if (centre.x < -reach || centre.y < -reach || centre.x > image.width() + reach ||
-      centre.y > image.height() + reach) {
+  if (centre.x < -reach || centre.y < -reach || centre.x > image.width() + reach || centre.y > image.height() + reach) {
     return;
   }
   const double sqrt3_2 = std::sqrt(3.0) / 2;
@@ -398,10 +392,8 @@ void draw_marker(ImageRgba8& image, glm::dvec2 centre, Marker marker, double r, 
     }
     return 0.0;
   };
-  const int x0 = static_cast<int>(std::floor(centre.x - reach)),
-            x1 = static_cast<int>(std::ceil(centre.x + reach));
-  const int y0 = static_cast<int>(std::floor(centre.y - reach)),
-            y1 = static_cast<int>(std::ceil(centre.y + reach));
+  const int x0 = static_cast<int>(std::floor(centre.x - reach)), x1 = static_cast<int>(std::ceil(centre.x + reach));
+  const int y0 = static_cast<int>(std::floor(centre.y - reach)), y1 = static_cast<int>(std::ceil(centre.y + reach));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const double coverage = std::clamp(0.5 - distance(x - centre.x, y - centre.y), 0.0, 1.0);
@@ -465,11 +457,10 @@ void draw_legend(ImageRgba8& area, const PlotSpec& spec,
   box.width = pad + sample + pad + widest + pad;
   box.height = pad + static_cast<int>(shown.size()) * row - (row - kGlyphCapHeight * s) + pad;
   const int inset = kLegendInset * s;
-  const std::array<glm::ivec2, 4> corners = {
-      {{area.width() - inset - box.width, inset},
-       {inset, inset},
-       {area.width() - inset - box.width, area.height() - inset - box.height},
-       {inset, area.height() - inset - box.height}}};
+  const std::array<glm::ivec2, 4> corners = {{{area.width() - inset - box.width, inset},
+                                              {inset, inset},
+                                              {area.width() - inset - box.width, area.height() - inset - box.height},
+                                              {inset, area.height() - inset - box.height}}};
   int best = std::numeric_limits<int>::max();
   for (glm::ivec2 corner : corners) {
     Box candidate = box;
@@ -543,13 +534,11 @@ ImageRgba8 plot_lines(const PlotSpec& spec, int width, int height) {
   for (bool major : {false, true}) {
     for (const PlotTick& tick : layout.x_ticks) {
       if (tick.major() != major) continue;
-      fill_rect(area, static_cast<int>(x_at(tick.value)) - frame.left, 0, s, area.height(),
-                major ? kGrid : kMinorGrid);
+      fill_rect(area, static_cast<int>(x_at(tick.value)) - frame.left, 0, s, area.height(), major ? kGrid : kMinorGrid);
     }
     for (const PlotTick& tick : layout.y_ticks) {
       if (tick.major() != major) continue;
-      fill_rect(area, 0, static_cast<int>(y_at(tick.value)) - frame.top, area.width(), s,
-                major ? kGrid : kMinorGrid);
+      fill_rect(area, 0, static_cast<int>(y_at(tick.value)) - frame.top, area.width(), s, major ? kGrid : kMinorGrid);
     }
   }
 
@@ -610,16 +599,16 @@ ImageRgba8 plot_lines(const PlotSpec& spec, int width, int height) {
     const int length = (tick.major() ? kTickLength : kMinorTickLength) * s;
     fill_rect(image, x, frame.bottom + s, s, length, frame_ink);
     if (!tick.major()) continue;
-    draw_text(image, x - (text_width(tick.label, s) - s) / 2,
-              frame.bottom + s + kTickLength * s + kTickLabelGap * s, tick.label, kLabelInk, s);
+    draw_text(image, x - (text_width(tick.label, s) - s) / 2, frame.bottom + s + kTickLength * s + kTickLabelGap * s,
+              tick.label, kLabelInk, s);
   }
   for (const PlotTick& tick : layout.y_ticks) {
     const int y = static_cast<int>(y_at(tick.value));
     const int length = (tick.major() ? kTickLength : kMinorTickLength) * s;
     fill_rect(image, frame.left - length, y, length, s, frame_ink);
     if (!tick.major()) continue;
-    draw_text(image, frame.left - kTickLength * s - kTickLabelGap * s - text_width(tick.label, s),
-              y - (cap - s) / 2, tick.label, kLabelInk, s);
+    draw_text(image, frame.left - kTickLength * s - kTickLabelGap * s - text_width(tick.label, s), y - (cap - s) / 2,
+              tick.label, kLabelInk, s);
   }
 
   // Titles, centred on the plot area rather than the picture, as the eye takes the frame for the plot.
@@ -633,8 +622,8 @@ ImageRgba8 plot_lines(const PlotSpec& spec, int width, int height) {
     draw_text(image, x, pad, spec.title, kTitleInk, ts);
   }
   if (!spec.x_label.empty()) {
-    draw_text(image, middle_x - text_width(spec.x_label, s) / 2, height - pad - text_height(s), spec.x_label,
-              kLabelInk, s);
+    draw_text(image, middle_x - text_width(spec.x_label, s) / 2, height - pad - text_height(s), spec.x_label, kLabelInk,
+              s);
   }
   if (!spec.y_label.empty()) {
     draw_text_upwards(image, pad, middle_y - text_width(spec.y_label, s) / 2, spec.y_label, kLabelInk, s);

@@ -126,9 +126,7 @@ Pixel pixel_from(const png_byte* p, int bit_depth) {
   auto big_endian = [](const png_byte* q) { return static_cast<unsigned>(q[0] << 8 | q[1]); };
   if constexpr (std::is_same_v<Pixel, Rgba8>) {
     // v * 255 / 65535 to nearest; never exactly halfway, since 65535 is odd and 2 * v * 255 is even.
-    auto narrow = [&](const png_byte* q) {
-      return static_cast<std::uint8_t>((big_endian(q) * 255 + 32767) / 65535);
-    };
+    auto narrow = [&](const png_byte* q) { return static_cast<std::uint8_t>((big_endian(q) * 255 + 32767) / 65535); };
     return {narrow(p), narrow(p + 2), narrow(p + 4), narrow(p + 6)};
   } else {
     auto same = [&](const png_byte* q) { return static_cast<std::uint16_t>(big_endian(q)); };
@@ -228,8 +226,7 @@ class PngWriter {
 };
 
 // The only setjmp on the writing side; same rules as read_layout().
-bool encode(png_structp png, png_infop info, png_uint_32 width, png_uint_32 height, int bit_depth,
-            png_bytepp rows) {
+bool encode(png_structp png, png_infop info, png_uint_32 width, png_uint_32 height, int bit_depth, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_set_IHDR(png, info, width, height, bit_depth, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

@@ -232,8 +232,8 @@ int text_height(int scale) {
 }
 
 int text_width(std::string_view text, int scale) {
-  const int cells = static_cast<int>(std::count_if(
-      text.begin(), text.end(), [](char c) { return takes_cell(static_cast<unsigned char>(c)); }));
+  const int cells = static_cast<int>(
+      std::count_if(text.begin(), text.end(), [](char c) { return takes_cell(static_cast<unsigned char>(c)); }));
   return cells == 0 ? 0 : (cells * kGlyphAdvance - 1) * std::max(scale, 1);
 }
 
@@ -289,8 +289,8 @@ void draw_line(ImageRgba8& image, double x0, double y0, double x1, double y1, Rg
       const double px = column - x0, py = row - y0;
       const double t = length_squared > 0 ? std::clamp((px * dx + py * dy) / length_squared, 0.0, 1.0) : 0.0;
       const double distance = std::hypot(px - t * dx, py - t * dy);
-      const double coverage = square_area_below(distance + half, along_x, along_y) -
-                              square_area_below(distance - half, along_x, along_y);
+      const double coverage =
+          square_area_below(distance + half, along_x, along_y) - square_area_below(distance - half, along_x, along_y);
       if (coverage > 0) blend_pixel(image, column, row, colour, static_cast<float>(coverage));
     }
   }

@@ -14,8 +14,7 @@ constexpr float kMinSeparationPx = 8.0f;
 }  // namespace
 
 int Gestures::pointers_down() const {
-  return static_cast<int>(
-      std::count_if(pointers_.begin(), pointers_.end(), [](const Pointer& p) { return p.down; }));
+  return static_cast<int>(std::count_if(pointers_.begin(), pointers_.end(), [](const Pointer& p) { return p.down; }));
 }
 
 bool Gestures::anything_held() const {
@@ -23,8 +22,7 @@ bool Gestures::anything_held() const {
 }
 
 void Gestures::zoom(const InteractionSettings& s, Pose& pose, double log_factor) {
-  pose.distance =
-      std::clamp(pose.distance * std::exp(log_factor), s.limits.min_distance, s.limits.max_distance);
+  pose.distance = std::clamp(pose.distance * std::exp(log_factor), s.limits.min_distance, s.limits.max_distance);
 }
 
 void Gestures::apply(const InteractionSettings& s, const InputEvent& event, double t, Pose& pose) {

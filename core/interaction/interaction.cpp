@@ -162,8 +162,8 @@ double Interaction::next_deadline() const {
     case InteractionState::kReturning:
       return glide_end;
     case InteractionState::kInteractive: {
-      const double timer = gestures_.anything_held() ? last_input_ + settings_.idle_timeout_s
-                                                     : last_input_ + settings_.resume_delay_s;
+      const double timer =
+          gestures_.anything_held() ? last_input_ + settings_.idle_timeout_s : last_input_ + settings_.resume_delay_s;
       return glide_.active ? std::min(glide_end, timer) : timer;
     }
   }
@@ -246,8 +246,7 @@ void Interaction::apply(const InputEvent& event, double t) {
   if (event.kind == InputEvent::Kind::kKeyDown) {
     const QuitChord& chord = settings_.quit;
     const unsigned held = event.modifiers & (kShift | kControl | kAlt | kSuper);
-    if (event.key == chord.key && (chord.key != Key::kOther || event.code == chord.code) &&
-        held == chord.modifiers) {
+    if (event.key == chord.key && (chord.key != Key::kOther || event.code == chord.code) && held == chord.modifiers) {
       frame_.quit_requested = true;
       return;
     }

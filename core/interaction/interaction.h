@@ -49,8 +49,8 @@ struct StateChange {
 struct InteractionFrame {
   Pose pose;
   InteractionState state = InteractionState::kAttract;
-  double auto_yaw_velocity = 0;  // °/s of the spin or glide now; 0 while the visitor is in control
-  bool light_moved = false;  // the light's offset differs from the previous frame's (sphere maps are stale)
+  double auto_yaw_velocity = 0;      // °/s of the spin or glide now; 0 while the visitor is in control
+  bool light_moved = false;          // the light's offset differs from the previous frame's (sphere maps are stale)
   bool quit_requested = false;       // the operator's chord was pressed
   bool close_requested = false;      // the window manager asked to close (a locked kiosk ignores it)
   bool overlay_toggled = false;      // the frame-time overlay key was pressed (odd count: toggle)

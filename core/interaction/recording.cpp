@@ -145,8 +145,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
       if (f.size() != 2 || f[0] != kHeader || !parse_number(f[1], version))
         return fail("not an urushi input recording (the first line must be \"urushi-input 1\")");
       if (version != kVersion)
-        return fail("recording format version " + std::string(f[1]) +
-                    " is not supported (this urushi reads 1)");
+        return fail("recording format version " + std::string(f[1]) + " is not supported (this urushi reads 1)");
       header_seen = true;
       continue;
     }
@@ -166,9 +165,8 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
 
     const auto expect = [&](std::size_t n, const char* fields) -> Status {
       if (f.size() != n + 2)
-        return fail(std::string(f.size() < n + 2 ? "too few" : "too many") + " fields for " +
-                    std::string(f[1]) + " (expected: time " + std::string(f[1]) + (n ? " " : "") + fields +
-                    ")");
+        return fail(std::string(f.size() < n + 2 ? "too few" : "too many") + " fields for " + std::string(f[1]) +
+                    " (expected: time " + std::string(f[1]) + (n ? " " : "") + fields + ")");
       return {};
     };
     const auto coordinate = [&](std::string_view field, float& value, const char* what) -> Status {
@@ -183,8 +181,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
       case InputEvent::Kind::kPointerUp:
         if (!(status = expect(3, "pointer x y"))) return status.error();
         if (!parse_number(f[2], e.pointer) || e.pointer < 0 || e.pointer > kMaxPointer)
-          return fail("bad pointer \"" + std::string(f[2]) + "\" (an integer 0.." +
-                      std::to_string(kMaxPointer) + ")");
+          return fail("bad pointer \"" + std::string(f[2]) + "\" (an integer 0.." + std::to_string(kMaxPointer) + ")");
         if (!(status = coordinate(f[3], e.x, "x"))) return status.error();
         if (!(status = coordinate(f[4], e.y, "y"))) return status.error();
         break;
@@ -243,8 +240,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
     }
     events.push_back(e);
   }
-  if (!header_seen)
-    return error_at(name, "empty: not an urushi input recording (no \"urushi-input 1\" line)");
+  if (!header_seen) return error_at(name, "empty: not an urushi input recording (no \"urushi-input 1\" line)");
   return events;
 }
 
@@ -252,13 +248,11 @@ Result<std::vector<InputEvent>> read_recording(const std::filesystem::path& path
   Result<std::vector<std::byte>> bytes = read_file(path);
   if (!bytes) return bytes.error();
   const std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
-  if (text.find('\0') != std::string_view::npos)
-    return error_at(path.string(), "binary data, not a text recording");
+  if (text.find('\0') != std::string_view::npos) return error_at(path.string(), "binary data, not a text recording");
   return parse_recording(text, path.string());
 }
 
-ReplaySource::ReplaySource(std::vector<InputEvent> events, double time_offset_s)
-    : recorded_(std::move(events)) {
+ReplaySource::ReplaySource(std::vector<InputEvent> events, double time_offset_s) : recorded_(std::move(events)) {
   restart(time_offset_s);
 }
 

@@ -21,8 +21,7 @@ double wrap_degrees(double degrees) {
 }
 
 Pose clamp_pose(Pose pose, const PoseLimits& limits) {
-  pose.yaw =
-      limits.yaw_limited ? std::clamp(pose.yaw, limits.min_yaw, limits.max_yaw) : wrap_degrees(pose.yaw);
+  pose.yaw = limits.yaw_limited ? std::clamp(pose.yaw, limits.min_yaw, limits.max_yaw) : wrap_degrees(pose.yaw);
   pose.pitch = std::clamp(pose.pitch, limits.min_pitch, limits.max_pitch);
   pose.distance = std::clamp(pose.distance, limits.min_distance, limits.max_distance);
   pose.light_yaw = std::clamp(pose.light_yaw, -limits.max_light_yaw, limits.max_light_yaw);
@@ -68,10 +67,8 @@ Status check_settings(const InteractionSettings& s) {
     return bad("yaw limits", "must lie in [-180, 180] (leave yaw unlimited for a turntable)");
   if (!(l.min_pitch <= l.max_pitch) || l.min_pitch < -89 || l.max_pitch > 89)
     return bad("pitch limits", "need -89 <= min <= max <= 89");
-  if (!(0 < l.min_distance && l.min_distance <= l.max_distance))
-    return bad("distance limits", "need 0 < min <= max");
-  if (!(0 <= l.max_light_yaw && l.max_light_yaw <= 180))
-    return bad("light yaw limit", "must lie in [0, 180]");
+  if (!(0 < l.min_distance && l.min_distance <= l.max_distance)) return bad("distance limits", "need 0 < min <= max");
+  if (!(0 <= l.max_light_yaw && l.max_light_yaw <= 180)) return bad("light yaw limit", "must lie in [0, 180]");
   if (!(l.min_light_pitch <= l.max_light_pitch) || l.min_light_pitch < -89 || l.max_light_pitch > 89)
     return bad("light pitch limits", "need -89 <= min <= max <= 89");
   // Exact comparison: the idle reset restores home bit for bit, so home must be a pose the limits allow.
@@ -80,21 +77,19 @@ Status check_settings(const InteractionSettings& s) {
 
   if (s.spin_ease_in_s < 0) return bad("spin ease-in", "must be >= 0 s");
   if (s.resume_delay_s < 0) return bad("resume delay", "must be >= 0 s");
-  if (!(s.idle_timeout_s > s.resume_delay_s))
-    return bad("idle timeout", "must be longer than the resume delay");
+  if (!(s.idle_timeout_s > s.resume_delay_s)) return bad("idle timeout", "must be longer than the resume delay");
   if (s.return_duration_s < 0) return bad("return duration", "must be >= 0 s");
-  if (s.drag_deg_per_px < 0 || s.light_deg_per_px < 0 || s.wheel_zoom_per_notch < 0 ||
-      s.pinch_zoom_exponent < 0 || s.key_turn_deg_s < 0 || s.key_zoom_per_s < 0 || s.button_zoom_step < 0 ||
-      s.button_repeat_delay_s < 0 || s.button_zoom_per_s < 0)
+  if (s.drag_deg_per_px < 0 || s.light_deg_per_px < 0 || s.wheel_zoom_per_notch < 0 || s.pinch_zoom_exponent < 0 ||
+      s.key_turn_deg_s < 0 || s.key_zoom_per_s < 0 || s.button_zoom_step < 0 || s.button_repeat_delay_s < 0 ||
+      s.button_zoom_per_s < 0)
     return bad("gesture sensitivities", "must be >= 0");
   for (const ZoomButton& b : s.zoom_buttons)
-    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !(b.width > 0) || !(b.height > 0) ||
-        !std::isfinite(b.width) || !std::isfinite(b.height))
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !(b.width > 0) || !(b.height > 0) || !std::isfinite(b.width) ||
+        !std::isfinite(b.height))
       return bad("zoom button", "needs a finite position and a positive width and height");
   if ((s.quit.modifiers & (kControl | kAlt | kSuper)) == 0)
     return bad("quit chord", "needs Control, Alt or Super, so that a visitor's keyboard cannot quit");
-  if (s.quit.modifiers & ~(kShift | kControl | kAlt | kSuper))
-    return bad("quit chord", "has unknown modifier bits");
+  if (s.quit.modifiers & ~(kShift | kControl | kAlt | kSuper)) return bad("quit chord", "has unknown modifier bits");
   return {};
 }
 

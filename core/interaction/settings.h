@@ -66,13 +66,13 @@ struct InteractionSettings {
   double return_duration_s = 3.0;  // the eased glide home (also the Home key's); half a turn peaks at 90°/s
 
   // Gestures.
-  double drag_deg_per_px = 0.25;      // primary drag: piece yaw and pitch
-  double light_deg_per_px = 0.25;     // secondary or two-finger drag: the light
-  double wheel_zoom_per_notch = 0.1;  // each notch in divides the distance by 1 + this
-  double pinch_zoom_exponent = 1.0;   // distance scales as (finger separation ratio)^-this
-  double key_turn_deg_s = 60;         // arrows held: piece (or light, after L)
-  double key_zoom_per_s = 0.7;        // +/- held: distance scales by e^(∓this) per second
-  double button_zoom_step = 0.15;  // a zoom-button tap: distance divided (in) or multiplied (out) by 1+this
+  double drag_deg_per_px = 0.25;       // primary drag: piece yaw and pitch
+  double light_deg_per_px = 0.25;      // secondary or two-finger drag: the light
+  double wheel_zoom_per_notch = 0.1;   // each notch in divides the distance by 1 + this
+  double pinch_zoom_exponent = 1.0;    // distance scales as (finger separation ratio)^-this
+  double key_turn_deg_s = 60;          // arrows held: piece (or light, after L)
+  double key_zoom_per_s = 0.7;         // +/- held: distance scales by e^(∓this) per second
+  double button_zoom_step = 0.15;      // a zoom-button tap: distance divided (in) or multiplied (out) by 1+this
   double button_repeat_delay_s = 0.4;  // then, while held longer than this, zooming continues...
   double button_zoom_per_s = 0.7;      // ...at e^(∓this) per second
   std::vector<ZoomButton> zoom_buttons;

@@ -70,7 +70,8 @@ const Json* JsonReader::document(const Json& doc, const std::string& what, const
   }
   const Json* top = object(doc, "", allowed);
   const Json* given = member(top, "format");
-  if (top && !given) fail("format", "missing: " + what + " starts with \"format\": \"" + format + "\"");
+  if (top && !given)
+    fail("format", "missing: " + what + " starts with \"format\": \"" + format + "\"");
   else if (top && *given != format)
     fail("format", json_shown(*given) + " is not a format this urushi reads (\"" + format + "\")");
   return failed() ? nullptr : top;
@@ -104,8 +105,8 @@ const Json* JsonReader::array(const Json* object, const std::string& path, const
   return v && array_value(*v, child(path, key), min_count, max_count, what) ? v : nullptr;
 }
 
-bool JsonReader::array_value(const Json& value, const std::string& path, std::size_t min_count,
-                             std::size_t max_count, const std::string& what) {
+bool JsonReader::array_value(const Json& value, const std::string& path, std::size_t min_count, std::size_t max_count,
+                             const std::string& what) {
   if (failed()) return false;
   if (!value.is_array() || value.size() < min_count || value.size() > max_count)
     fail(path, "expected an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) + " " + what +

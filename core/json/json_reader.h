@@ -20,14 +20,13 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
 
 #include "core/base/result.h"
 #include "core/json/json_text.h"
@@ -114,8 +113,8 @@ class JsonReader {
                int& out);
   void boolean(const Json* object, const std::string& path, const std::string& key, bool& out);
   // A string of at most `max_bytes`; with `one_line`, without line breaks.
-  void text(const Json* object, const std::string& path, const std::string& key, std::size_t max_bytes,
-            bool one_line, std::string& out);
+  void text(const Json* object, const std::string& path, const std::string& key, std::size_t max_bytes, bool one_line,
+            std::string& out);
   // One of `names` (a string), stored as its index.
   void choice(const Json* object, const std::string& path, const std::string& key,
               const std::vector<std::string>& names, int& out);

@@ -5,13 +5,12 @@
 // problems alike; json_reader.h reads a document against its schema with them.
 #pragma once
 
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
 
 namespace urushi {
 

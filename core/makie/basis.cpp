@@ -77,23 +77,20 @@ float condition_number(const glm::mat3& m) {
   return static_cast<float>(std::sqrt(largest / smallest));
 }
 
-Result<MakieBasis> make_makie_basis(const MakieColours& colours, float max_condition,
-                                    const std::string& where) {
+Result<MakieBasis> make_makie_basis(const MakieColours& colours, float max_condition, const std::string& where) {
   const int n = static_cast<int>(colours.urushi.size());
   if (n < 1 || n > 3) return error_at(where, "needs one to three urushi colours, got " + std::to_string(n));
   for (int l = 0; l < n; ++l)
     if (!valid_colour(colours.urushi[l]))
-      return error_at(where,
-                      urushi_name(l, colours.urushi[l]) + " must be finite, not negative and not black");
+      return error_at(where, urushi_name(l, colours.urushi[l]) + " must be finite, not negative and not black");
   if (!valid_colour(colours.metal))
-    return error_at(where,
-                    "metal " + colour_text(colours.metal) + " must be finite, not negative and not black");
+    return error_at(where, "metal " + colour_text(colours.metal) + " must be finite, not negative and not black");
 
   char number[32];
   auto refuse_pair = [&](double condition, const std::string& a, const std::string& b) {
     std::snprintf(number, sizeof number, "%.3g", condition);
-    return error_at(where, a + " and " + b + " are too alike to separate (condition number " + number +
-                               " > " + std::to_string(static_cast<int>(max_condition)) + ")");
+    return error_at(where, a + " and " + b + " are too alike to separate (condition number " + number + " > " +
+                               std::to_string(static_cast<int>(max_condition)) + ")");
   };
 
   glm::dvec3 column[3];
@@ -147,8 +144,8 @@ Result<MakieBasis> make_makie_basis(const MakieColours& colours, float max_condi
   // one-colour basis): its ratio would be noise over noise.
   const double largest = std::max({metal_prime.x, metal_prime.y, metal_prime.z});
   if (!(largest > 0))
-    return error_at(where, "metal " + colour_text(colours.metal) +
-                               " has no positive component in the basis of the urushi colours");
+    return error_at(
+        where, "metal " + colour_text(colours.metal) + " has no positive component in the basis of the urushi colours");
   for (int l = 0; l < 3; ++l) {
     const bool carries_metal = metal_prime[l] > 1e-4 * largest;
     basis.used[l] = carries_metal;

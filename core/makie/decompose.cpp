@@ -15,8 +15,7 @@ constexpr float kUnusedRatio = 2.0f;
 
 void decompose_makie(const ImageRgbaF& photo, const MakieBasis& basis, ImageRgbaF& out, ThreadPool& pool,
                      const std::function<void(std::size_t rows)>& rows_done) {
-  if (out.width() != photo.width() || out.height() != photo.height())
-    out = ImageRgbaF(photo.width(), photo.height());
+  if (out.width() != photo.width() || out.height() != photo.height()) out = ImageRgbaF(photo.width(), photo.height());
   const int width = photo.width(), height = photo.height();
   const std::size_t bands = static_cast<std::size_t>((height + kBandRows - 1) / kBandRows);
   // Eq. 3 and 4 folded into one matrix: ratio_l = Σ_k (A⁻¹)_lk T_k / m′_l.

@@ -31,8 +31,7 @@ Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const Tr
     auto image = read_exr(path);
     if (!image) return image.error();
     for (RgbaF& p : image->pixels()) {
-      const bool finite =
-          std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a);
+      const bool finite = std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a);
       if (!finite || p.r < 0 || p.g < 0 || p.b < 0) {
         p.r = std::isfinite(p.r) ? std::max(p.r, 0.0f) : 0.0f;
         p.g = std::isfinite(p.g) ? std::max(p.g, 0.0f) : 0.0f;
@@ -58,16 +57,13 @@ Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const Tr
   return linearise(codes, transfer);
 }
 
-Result<glm::vec3> robust_mean(const ImageRgbaF& image, const std::optional<PixelRect>& rect,
-                              const std::string& where) {
+Result<glm::vec3> robust_mean(const ImageRgbaF& image, const std::optional<PixelRect>& rect, const std::string& where) {
   const PixelRect r = rect.value_or(PixelRect{0, 0, image.width(), image.height()});
-  if (r.width < 1 || r.height < 1 || r.x < 0 || r.y < 0 ||
-      static_cast<long long>(r.x) + r.width > image.width() ||
+  if (r.width < 1 || r.height < 1 || r.x < 0 || r.y < 0 || static_cast<long long>(r.x) + r.width > image.width() ||
       static_cast<long long>(r.y) + r.height > image.height())
     return error_at(where, "rectangle " + std::to_string(r.x) + "," + std::to_string(r.y) + "," +
-                               std::to_string(r.width) + "," + std::to_string(r.height) +
-                               " is not inside the " + std::to_string(image.width()) + "x" +
-                               std::to_string(image.height()) + " picture");
+                               std::to_string(r.width) + "," + std::to_string(r.height) + " is not inside the " +
+                               std::to_string(image.width()) + "x" + std::to_string(image.height()) + " picture");
   std::vector<float> channel[3];
   for (int y = r.y; y < r.y + r.height; ++y)
     for (int x = r.x; x < r.x + r.width; ++x) {

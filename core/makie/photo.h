@@ -1,10 +1,9 @@
 // The photos the decomposition reads (paper §4.1): the item and the colour samples, as linear radiance.
 // OpenEXR files (the HDR merge's output) are linear already; 8- and 16-bit PNG and JPEG files are linearised
-// by the sRGB curve or a plain power law (core/hdr/linearise.h) (the paper: "simple gamma transformation is enough" when nothing is
-// too bright or too dark). Pixels that carry no trustworthy radiance get alpha 0: in an EXR the HDR merge
-// marks them so; in an 8/16-bit file a channel at the top code is clipped and so is flagged, as is a
-// transparent PNG pixel; non-finite or negative EXR values are flagged and set to 0 so that they cannot
-// poison Eq. 4.
+// by the sRGB curve or a plain power law (core/hdr/linearise.h) (the paper: "simple gamma transformation is enough"
+// when nothing is too bright or too dark). Pixels that carry no trustworthy radiance get alpha 0: in an EXR the HDR
+// merge marks them so; in an 8/16-bit file a channel at the top code is clipped and so is flagged, as is a transparent
+// PNG pixel; non-finite or negative EXR values are flagged and set to 0 so that they cannot poison Eq. 4.
 //
 // Colours are taken from samples by a robust mean: per channel, the mean of the middle half of the unflagged
 // values (the interquartile mean). It ignores up to a quarter of outliers at either end (dust, a platelet in
@@ -38,7 +37,6 @@ ImageRgbaF linearise(const ImageRgba16& codes, const TransferCurve& transfer);
 
 // Interquartile mean per channel of the unflagged pixels in `rect` (the whole image if empty). Errors,
 // prefixed with `where`: the rectangle not inside the image, fewer than kMinSamplePixels unflagged pixels.
-Result<glm::vec3> robust_mean(const ImageRgbaF& image, const std::optional<PixelRect>& rect,
-                              const std::string& where);
+Result<glm::vec3> robust_mean(const ImageRgbaF& image, const std::optional<PixelRect>& rect, const std::string& where);
 
 }  // namespace urushi

@@ -1,9 +1,8 @@
 #include "core/nashiji/builtin_nashiji.h"
 
 #include <cmath>
-#include <memory>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <memory>
 
 #include "core/brdf/presets.h"
 #include "core/geometry/shapes.h"
@@ -104,7 +103,7 @@ NashijiScene natsume_scene() {
   const auto clear = top_band(1.0 - (moon + 0.0015) / length, true);
   for (NashijiLayer& layer : natsume.coat.layers) {
     layer.density_map = DensityMapSource{clear, {1.0, 1.0}};  // the extent is the chart's
-    layer.density_per_m2 *= 0.4;  // as the lid: separate sparkles in deep amber
+    layer.density_per_m2 *= 0.4;                              // as the lid: separate sparkles in deep amber
   }
   s.surfaces.push_back(std::move(natsume));
   // A key light above and to the right in front, so that its mirror band runs down the wall beside the
@@ -124,7 +123,9 @@ constexpr std::string_view kPieceNames[] = {"lid", "natsume"};
 
 }  // namespace
 
-std::span<const std::string_view> builtin_nashiji_piece_names() { return kPieceNames; }
+std::span<const std::string_view> builtin_nashiji_piece_names() {
+  return kPieceNames;
+}
 
 Result<NashijiScene> builtin_nashiji_piece(std::string_view name) {
   if (name == "lid") return builtin_nashiji_scene();

@@ -4,11 +4,10 @@
 // with the lights and the camera it is shown with.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <span>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/nashiji/nashiji_tracer.h"
 

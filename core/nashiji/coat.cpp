@@ -41,12 +41,11 @@ struct Checks {
   Status status() const { return problem.empty() ? Status{} : Status{error_at(where, problem)}; }
 };
 
-void check_absorption_and_index(Checks& checks, const std::string& prefix, glm::vec3 absorption,
-                                double index) {
+void check_absorption_and_index(Checks& checks, const std::string& prefix, glm::vec3 absorption, double index) {
   checks.require(finite(absorption) && absorption.x >= 0 && absorption.y >= 0 && absorption.z >= 0,
                  prefix + ".absorption_per_m",
-                 "must be ≥ 0 per channel, got (" + number(absorption.x) + ", " + number(absorption.y) +
-                     ", " + number(absorption.z) + ")");
+                 "must be ≥ 0 per channel, got (" + number(absorption.x) + ", " + number(absorption.y) + ", " +
+                     number(absorption.z) + ")");
   checks.require(index >= 1.0 && index <= 3.0, prefix + ".index_of_refraction",
                  "must be in [1, 3] (urushi ≈ 1.5), got " + number(index));
 }
@@ -78,14 +77,13 @@ void check_layer(Checks& checks, const NashijiLayer& layer, std::size_t index) {
                  "must be b/a in (0, 1], got " + number(size.aspect));
   checks.require(size.thickness_ratio > 0 && size.thickness_ratio <= 1, p + ".size.thickness_ratio",
                  "must be c/a in (0, 1], got " + number(size.thickness_ratio));
-  checks.require(layer.tilt.sigma_rad >= 0 && layer.tilt.sigma_rad <= std::numbers::pi / 2,
-                 p + ".tilt.sigma_rad", "must be in [0, π/2], got " + number(layer.tilt.sigma_rad));
+  checks.require(layer.tilt.sigma_rad >= 0 && layer.tilt.sigma_rad <= std::numbers::pi / 2, p + ".tilt.sigma_rad",
+                 "must be in [0, π/2], got " + number(layer.tilt.sigma_rad));
   const AlloyMix& mix = layer.alloy;
-  checks.require(mix.gold >= 0 && mix.silver >= 0 && mix.electrum >= 0 &&
-                     std::isfinite(mix.gold + mix.silver + mix.electrum),
-                 p + ".alloy", "weights must be ≥ 0");
-  checks.require(mix.gold + mix.silver + mix.electrum > 0, p + ".alloy",
-                 "weights are all 0: no metal to sprinkle");
+  checks.require(
+      mix.gold >= 0 && mix.silver >= 0 && mix.electrum >= 0 && std::isfinite(mix.gold + mix.silver + mix.electrum),
+      p + ".alloy", "weights must be ≥ 0");
+  checks.require(mix.gold + mix.silver + mix.electrum > 0, p + ".alloy", "weights are all 0: no metal to sprinkle");
   checks.require(std::isfinite(layer.shape.e1) && layer.shape.e1 > 0, p + ".shape.e1",
                  "must be > 0, got " + number(layer.shape.e1));
   checks.require(std::isfinite(layer.shape.e2) && layer.shape.e2 > 0, p + ".shape.e2",
@@ -97,15 +95,13 @@ void check_layer(Checks& checks, const NashijiLayer& layer, std::size_t index) {
   const double tail_a = size.median_half_width_m * std::exp(kSizeTailQuantileSigmas * size.sigma_ln);
   const double tail_thickness = 2 * size.thickness_ratio * tail_a;
   checks.require(tail_thickness <= layer.thickness_m, p + ".thickness_m",
-                 millimetres(layer.thickness_m) +
-                     " is thinner than its largest flakes (99.9th percentile, a = " + millimetres(tail_a) +
-                     ", are " + millimetres(tail_thickness) + " thick)");
+                 millimetres(layer.thickness_m) + " is thinner than its largest flakes (99.9th percentile, a = " +
+                     millimetres(tail_a) + ", are " + millimetres(tail_thickness) + " thick)");
   const double a = size.median_half_width_m;
   const double height = 2 * tilted_half_height(a, size.thickness_ratio * a, layer.tilt.sigma_rad);
   checks.require(height <= layer.thickness_m, p + ".thickness_m",
-                 millimetres(layer.thickness_m) + " cannot hold flakes of median half-width " +
-                     millimetres(a) + " tilted by " + degrees(layer.tilt.sigma_rad) + " (they stand " +
-                     millimetres(height) + " high)");
+                 millimetres(layer.thickness_m) + " cannot hold flakes of median half-width " + millimetres(a) +
+                     " tilted by " + degrees(layer.tilt.sigma_rad) + " (they stand " + millimetres(height) + " high)");
 }
 
 }  // namespace
@@ -159,10 +155,9 @@ double DensityMap::at(double x_m, double y_m) const {
 }
 
 Result<DensityMap> load_density_map(const DensityMapSource& source, const std::string& where) {
-  if (!(source.extent_m.x > 0 && source.extent_m.y > 0 &&
-        std::isfinite(source.extent_m.x + source.extent_m.y)))
-    return error_at(where + ".extent_m", "must be > 0 in both directions, got (" + number(source.extent_m.x) +
-                                             ", " + number(source.extent_m.y) + ")");
+  if (!(source.extent_m.x > 0 && source.extent_m.y > 0 && std::isfinite(source.extent_m.x + source.extent_m.y)))
+    return error_at(where + ".extent_m", "must be > 0 in both directions, got (" + number(source.extent_m.x) + ", " +
+                                             number(source.extent_m.y) + ")");
   ImageRgbaF loaded;
   const ImageRgbaF* image = nullptr;
   if (const auto* path = std::get_if<std::filesystem::path>(&source.image)) {
@@ -181,8 +176,7 @@ Result<DensityMap> load_density_map(const DensityMapSource& source, const std::s
       const float g = (p.r + p.g + p.b) / 3.0f;
       if (!std::isfinite(g) || g < 0)
         return error_at(where, "has a negative or non-finite grey value at pixel (" +
-                                   std::to_string(&p - image->row(y).data()) + ", " + std::to_string(y) +
-                                   ")");
+                                   std::to_string(&p - image->row(y).data()) + ", " + std::to_string(y) + ")");
       grey.push_back(g);
     }
   }
@@ -197,12 +191,10 @@ double expected_flake_count(const NashijiLayer& layer, double area_m2, double ma
 
 Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budget) {
   Checks checks;
-  checks.require(!coat.layers.empty(), "nashiji layers",
-                 "none given: a nashiji coat needs at least one layer");
+  checks.require(!coat.layers.empty(), "nashiji layers", "none given: a nashiji coat needs at least one layer");
   checks.require(coat.layers.size() <= kMaxNashijiLayers, "nashiji layers",
                  std::to_string(coat.layers.size()) + " given, at most " + std::to_string(kMaxNashijiLayers));
-  checks.require(std::isfinite(area_m2) && area_m2 > 0, "nashiji area",
-                 "must be > 0 m², got " + number(area_m2));
+  checks.require(std::isfinite(area_m2) && area_m2 > 0, "nashiji area", "must be > 0 m², got " + number(area_m2));
   checks.require(std::isfinite(coat.patch_side_m) && coat.patch_side_m > 0, "nashiji patch_side_m",
                  "must be > 0, got " + number(coat.patch_side_m));
   if (!checks.problem.empty()) return checks.status();
@@ -214,9 +206,9 @@ Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budge
   check_absorption_and_index(checks, "nashiji varnish", coat.varnish.absorption_per_m,
                              coat.varnish.index_of_refraction);
   const glm::vec3 g = coat.ground_colour;
-  checks.require(finite(g) && glm::all(glm::greaterThanEqual(g, glm::vec3(0))) &&
-                     glm::all(glm::lessThanEqual(g, glm::vec3(1))),
-                 "nashiji ground_colour", "must be a linear albedo in [0, 1] per channel");
+  checks.require(
+      finite(g) && glm::all(glm::greaterThanEqual(g, glm::vec3(0))) && glm::all(glm::lessThanEqual(g, glm::vec3(1))),
+      "nashiji ground_colour", "must be a linear albedo in [0, 1] per channel");
   for (std::size_t i = 0; i < coat.layers.size(); ++i) check_layer(checks, coat.layers[i], i);
   if (!checks.problem.empty()) return checks.status();
 
@@ -233,12 +225,11 @@ Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budge
     expected += expected_flake_count(layer, area_m2, mean);
   }
   if (expected > static_cast<double>(flake_budget))
-    return error_at("nashiji",
-                    "about " + number(expected) + " flakes expected over " + number(area_m2) +
-                        " m² (density × area × map mean, summed over layers), over the budget of " +
-                        number(static_cast<double>(flake_budget)) + " flakes (" +
-                        number(static_cast<double>(flake_budget) * kBytesPerFlake / 1e9) + " GB at " +
-                        std::to_string(kBytesPerFlake) + " bytes per flake with the tracer's index)");
+    return error_at("nashiji", "about " + number(expected) + " flakes expected over " + number(area_m2) +
+                                   " m² (density × area × map mean, summed over layers), over the budget of " +
+                                   number(static_cast<double>(flake_budget)) + " flakes (" +
+                                   number(static_cast<double>(flake_budget) * kBytesPerFlake / 1e9) + " GB at " +
+                                   std::to_string(kBytesPerFlake) + " bytes per flake with the tracer's index)");
   return {};
 }
 

@@ -44,8 +44,7 @@ namespace urushi {
 // y) is density_per_m2 × map(x, y): white keeps the full density, black sprinkles nothing (values above 1,
 // from OpenEXR, multiply it).
 struct DensityMapSource {
-  std::variant<std::filesystem::path, std::shared_ptr<const ImageRgbaF>>
-      image;                      // a file or a picture in memory
+  std::variant<std::filesystem::path, std::shared_ptr<const ImageRgbaF>> image;  // a file or a picture in memory
   glm::dvec2 extent_m{0.1, 0.1};  // metres of slab covered by the whole image, both > 0
 };
 
@@ -89,8 +88,8 @@ struct AlloyMix {
 
 // One clear layer of urushi with the flakes sprinkled into it.
 struct NashijiLayer {
-  double thickness_m = 0.25e-3;   // > 0; hand-applied nashiji layers are 0.1–0.3 mm
-  double density_per_m2 = 4.0e6;  // flakes per m² of surface (4 per mm²), ≥ 0 (0: a clear layer)
+  double thickness_m = 0.25e-3;                 // > 0; hand-applied nashiji layers are 0.1–0.3 mm
+  double density_per_m2 = 4.0e6;                // flakes per m² of surface (4 per mm²), ≥ 0 (0: a clear layer)
   std::optional<DensityMapSource> density_map;  // none: density_per_m2 everywhere
   DepthDistribution depth;
   FlakeSize size;

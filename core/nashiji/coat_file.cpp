@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <span>
 #include <vector>
-
-#include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include "core/base/atomic_file.h"
 #include "core/base/read_file.h"
@@ -31,10 +30,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr Range kPositive{0, kInf, true};
 constexpr Range kNonNegative{0, kInf};
 constexpr Range kFraction{0, 1};
-constexpr Range kRatio{0, 1, true};          // (0, 1]
-constexpr Range kIndex{1, 3};                 // cured urushi ≈ 1.5
-constexpr Range kPanelSide{0, 10, true};      // metres: a lid, a tray, a screen panel
-constexpr Range kPatchSide{0, 1, true};       // metres
+constexpr Range kRatio{0, 1, true};       // (0, 1]
+constexpr Range kIndex{1, 3};             // cured urushi ≈ 1.5
+constexpr Range kPanelSide{0, 10, true};  // metres: a lid, a tray, a screen panel
+constexpr Range kPatchSide{0, 1, true};   // metres
 constexpr Range kSigmaLn{0, 2};
 constexpr Range kTiltDeg{0, 90};
 
@@ -46,8 +45,8 @@ const std::string kWh = "[w, h]", kRgb = "[r, g, b]";
 const std::vector<std::string> kTopKeys = {"format", "panel", "varnish", "ground", "layers"};
 const std::vector<std::string> kPanelKeys = {"size", "motif", "motif_brdf", "seed", "patch_side"};
 const std::vector<std::string> kVarnishKeys = {"thickness", "absorption", "ior"};
-const std::vector<std::string> kLayerKeys = {"thickness", "density", "density_map", "depth", "size",  "tilt",
-                                             "alloy",     "shape",   "absorption",  "ior"};
+const std::vector<std::string> kLayerKeys = {"thickness", "density", "density_map", "depth",      "size",
+                                             "tilt",      "alloy",   "shape",       "absorption", "ior"};
 const std::vector<std::string> kMapKeys = {"image", "extent"};
 const std::vector<std::string> kDepthKeys = {"model", "mean", "spread"};
 const std::vector<std::string> kSizeKeys = {"median_half_width", "sigma_ln", "aspect", "thickness_ratio"};
@@ -58,8 +57,7 @@ const std::vector<std::string> kDepthModels = {"uniform", "truncated_normal"};
 
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
-void read_layer(JsonReader& r, const Json& value, const std::string& path, glm::dvec2 panel_size,
-                NashijiLayer& layer) {
+void read_layer(JsonReader& r, const Json& value, const std::string& path, glm::dvec2 panel_size, NashijiLayer& layer) {
   const Json* o = r.object(value, path, kLayerKeys);
   if (!o) return;
   r.number(o, path, "thickness", kPositive, layer.thickness_m);
@@ -82,8 +80,7 @@ void read_layer(JsonReader& r, const Json& value, const std::string& path, glm::
     // A mean or spread given to the uniform model would be ignored: most likely the model was forgotten.
     for (const char* key : {"mean", "spread"})
       if (layer.depth.model == DepthModel::kUniform && JsonReader::member(d, key))
-        return r.fail(JsonReader::child(depth_path, key),
-                      "only the truncated_normal model has one (model is uniform)");
+        return r.fail(JsonReader::child(depth_path, key), "only the truncated_normal model has one (model is uniform)");
     r.number(d, depth_path, "mean", kFraction, layer.depth.mean);
     r.number(d, depth_path, "spread", kPositive, layer.depth.spread);
   }
@@ -145,9 +142,13 @@ Error in_file_terms(const fs::path& file, const Error& e) {
 
 using Out = nlohmann::ordered_json;
 
-Out decimal(float v) { return shortest_decimal(v); }
+Out decimal(float v) {
+  return shortest_decimal(v);
+}
 
-Out triple(glm::vec3 v) { return Out::array({decimal(v.x), decimal(v.y), decimal(v.z)}); }
+Out triple(glm::vec3 v) {
+  return Out::array({decimal(v.x), decimal(v.y), decimal(v.z)});
+}
 
 Out colour(glm::vec3 c) {
   if (auto hex = exact_srgb_hex(c)) return *hex;
@@ -189,8 +190,10 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
     r.file(panel, "panel", "motif", "a motif PNG", d.motif_file);
     if (!d.motif_file.empty() && !r.failed()) {
       Result<ImageRgbaF> motif = read_image_float(d.motif_file);
-      if (!motif) r.fail("panel.motif", motif.error().message);
-      else d.motif = std::make_shared<const ImageRgbaF>(std::move(motif).value());
+      if (!motif)
+        r.fail("panel.motif", motif.error().message);
+      else
+        d.motif = std::make_shared<const ImageRgbaF>(std::move(motif).value());
     }
     if (JsonReader::member(panel, "motif_brdf") && !JsonReader::member(panel, "motif"))
       r.fail("panel.motif_brdf", "there is no motif to draw with it (give panel.motif)");
@@ -199,8 +202,10 @@ Result<NashijiDescription> parse_nashiji(std::string_view text, const fs::path& 
     r.choice(panel, "panel", "motif_brdf", presets, preset);
     if (!r.failed()) d.motif_brdf = presets.at(static_cast<std::size_t>(preset));
     if (const Json* seed = JsonReader::member(panel, "seed"); seed && !r.failed()) {
-      if (!seed->is_number_unsigned()) r.fail("panel.seed", "expected a whole number >= 0, got " + json_described(*seed));
-      else d.coat.seed = seed->get<std::uint64_t>();
+      if (!seed->is_number_unsigned())
+        r.fail("panel.seed", "expected a whole number >= 0, got " + json_described(*seed));
+      else
+        d.coat.seed = seed->get<std::uint64_t>();
     }
     r.number(panel, "panel", "patch_side", kPatchSide, d.coat.patch_side_m);
   }
@@ -248,8 +253,8 @@ Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
   panel["patch_side"] = d.coat.patch_side_m;
   doc["panel"] = panel;
   const TopVarnish& v = d.coat.varnish;
-  doc["varnish"] = {{"thickness", v.thickness_m}, {"absorption", triple(v.absorption_per_m)},
-                    {"ior", v.index_of_refraction}};
+  doc["varnish"] = {
+      {"thickness", v.thickness_m}, {"absorption", triple(v.absorption_per_m)}, {"ior", v.index_of_refraction}};
   doc["ground"] = colour(d.coat.ground_colour);
   Out layers = Out::array();
   std::map<const ImageRgbaF*, fs::path> written;  // layers sharing a picture share its file
@@ -264,7 +269,8 @@ Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
       } else {
         const ImageRgbaF* picture = std::get<std::shared_ptr<const ImageRgbaF>>(layer.density_map->image).get();
         if (!picture) return error_at(file.string(), "a layer's density map is an empty picture");
-        auto [it, added] = written.try_emplace(picture, folder / (stem + "-density-" + std::to_string(written.size()) + ".png"));
+        auto [it, added] =
+            written.try_emplace(picture, folder / (stem + "-density-" + std::to_string(written.size()) + ".png"));
         if (added)
           if (Status s = write_picture(it->second, *picture); !s) return s;
         image = it->second;

@@ -15,11 +15,10 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
 #include <string_view>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 #include "core/image/image.h"
@@ -39,8 +38,8 @@ inline constexpr std::uintmax_t kMaxNashijiFileBytes = std::uintmax_t{1} << 20;
 struct NashijiDescription {
   glm::dvec2 size_m{0.10, 0.06};
   NashijiCoat coat = default_nashiji_coat();
-  std::filesystem::path motif_file;           // as read (resolved); empty when there is none or it is in memory
-  std::shared_ptr<const ImageRgbaF> motif;    // alpha = the metal's coverage p (NashijiPanel::motif); may be null
+  std::filesystem::path motif_file;                // as read (resolved); empty when there is none or it is in memory
+  std::shared_ptr<const ImageRgbaF> motif;         // alpha = the metal's coverage p (NashijiPanel::motif); may be null
   std::string motif_brdf = "gold-metallic-paint";  // a core/brdf preset
 };
 

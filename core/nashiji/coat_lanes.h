@@ -6,9 +6,8 @@
 #pragma once
 
 #include <cmath>
-#include <numbers>
-
 #include <glm/glm.hpp>
+#include <numbers>
 
 #include "core/base/simd.h"
 
@@ -17,7 +16,9 @@ namespace urushi::coat_lanes {
 using simd::f32x4;
 using simd::i32x4;
 
-inline f32x4 splat(float v) { return f32x4{v, v, v, v}; }  // not {} + v, which turns −0 into +0
+inline f32x4 splat(float v) {
+  return f32x4{v, v, v, v};
+}  // not {} + v, which turns −0 into +0
 
 // Lane k of each member is ray k's.
 struct Vec3 {
@@ -33,29 +34,51 @@ struct Vec3 {
   }
 };
 
-inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator*(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-inline Vec3 operator*(f32x4 s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline Vec3 operator/(const Vec3& a, f32x4 s) { return {a.x / s, a.y / s, a.z / s}; }
+inline Vec3 operator-(const Vec3& a) {
+  return {-a.x, -a.y, -a.z};
+}
+inline Vec3 operator+(const Vec3& a, const Vec3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec3 operator-(const Vec3& a, const Vec3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Vec3 operator*(const Vec3& a, const Vec3& b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+inline Vec3 operator*(f32x4 s, const Vec3& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline Vec3 operator/(const Vec3& a, f32x4 s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
 inline Vec3 select(i32x4 mask, const Vec3& a, const Vec3& b) {
   return {mask ? a.x : b.x, mask ? a.y : b.y, mask ? a.z : b.z};
 }
 
 // std::max, std::min and std::clamp lane for lane (their comparisons, so their answers for ties and signed zeros).
-inline f32x4 max(f32x4 a, f32x4 b) { return a < b ? b : a; }
-inline f32x4 min(f32x4 a, f32x4 b) { return b < a ? b : a; }
+inline f32x4 max(f32x4 a, f32x4 b) {
+  return a < b ? b : a;
+}
+inline f32x4 min(f32x4 a, f32x4 b) {
+  return b < a ? b : a;
+}
 inline f32x4 clamp(f32x4 v, float lo, float hi) {
   const f32x4 l = splat(lo), h = splat(hi);
   return v < l ? l : (h < v ? h : v);
 }
 
 // glm::dot: (x·x' + y·y') + z·z'.
-inline f32x4 dot(const Vec3& a, const Vec3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+inline f32x4 dot(const Vec3& a, const Vec3& b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
 // glm::length and glm::normalize (v times 1/√(v·v)).
-inline f32x4 length(const Vec3& v) { return simd::sqrt(dot(v, v)); }
-inline Vec3 normalize(const Vec3& v) { return (1.0f / simd::sqrt(dot(v, v))) * v; }
+inline f32x4 length(const Vec3& v) {
+  return simd::sqrt(dot(v, v));
+}
+inline Vec3 normalize(const Vec3& v) {
+  return (1.0f / simd::sqrt(dot(v, v))) * v;
+}
 
 // glm::refract(i, (0, 0, 1), eta), the normal's zeros multiplied as glm multiplies them.
 inline Vec3 refract_up(const Vec3& i, float eta) {

@@ -17,7 +17,9 @@ constexpr float kPi = std::numbers::pi_v<float>;
 // at +5 EV is 0).
 constexpr float kInvisibleRadiance = 1e-5f;
 
-simd::f32x4 lanes(const glm::vec3& v) { return simd::f32x4{v.x, v.y, v.z, 0.0f}; }
+simd::f32x4 lanes(const glm::vec3& v) {
+  return simd::f32x4{v.x, v.y, v.z, 0.0f};
+}
 
 RgbaF sample_motif(const ImageRgbaF& image, float u, float v) {
   const float x = std::clamp(u, 0.0f, 1.0f) * static_cast<float>(image.width()) - 0.5f;
@@ -181,8 +183,7 @@ Rgb CoatSlab::shade(const glm::vec3& p, const glm::vec3& d, const glm::mat2& to_
 }
 
 template Rgb CoatSlab::shade<true>(const glm::vec3&, const glm::vec3&, const glm::mat2&, bool,
-                                   std::span<const TraceLight>, std::span<const Directional>,
-                                   const SlabShading&) const;
+                                   std::span<const TraceLight>, std::span<const Directional>, const SlabShading&) const;
 template Rgb CoatSlab::shade<false>(const glm::vec3&, const glm::vec3&, const glm::mat2&, bool,
                                     std::span<const TraceLight>, std::span<const Directional>,
                                     const SlabShading&) const;
@@ -221,8 +222,7 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
     const f32x4 sum_length = length(sum);
     const Vec3 h = sum / sum_length;
     const f32x4 fresnel = gloss.f0 + (1.0f - gloss.f0) * schlick_weight(dot(l, h));
-    const f32x4 reflected =
-        gloss.strength * fresnel * ggx_distribution(gloss.alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
+    const f32x4 reflected = gloss.strength * fresnel * ggx_distribution(gloss.alpha, h.z) * g1_l * g1_v / (4.0f * v.z);
     const i32x4 lit = (l.z > 0.0f) & ~(sum_length <= 1e-7f);
     radiance = radiance + select(lit, reflected * e, Vec3{zero, zero, zero});
   }
@@ -260,8 +260,8 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
     for (unsigned lanes = live & ~on_flake; lanes != 0; lanes &= lanes - 1) {
       const int k = std::countr_zero(lanes);
       p_metal[k] = std::clamp(
-          sample_motif(*motif, q.x[k] / static_cast<float>(size_m.x), q.y[k] / static_cast<float>(size_m.y)).a,
-          0.0f, 1.0f);
+          sample_motif(*motif, q.x[k] / static_cast<float>(size_m.x), q.y[k] / static_cast<float>(size_m.y)).a, 0.0f,
+          1.0f);
     }
   const float offset = 1e-3f * field->cell_size();
   const Vec3 lift = splat(offset) * n;  // off the flake (n is the ground's up elsewhere), in the field
@@ -297,8 +297,7 @@ void CoatSlab::shade_lanes(const coat_lanes::Vec3& p, const coat_lanes::Vec3& d,
     const Vec3 h = normalize(l_in + v_in);
     const f32x4 dist = beckmann_distribution(shading.flake_roughness, dot(n, h));
     const f32x4 scale = dist * beckmann_smith_g1(shading.flake_roughness, nl) *
-                        beckmann_smith_g1(shading.flake_roughness, nv) /
-                        (4.0f * nl * nv);
+                        beckmann_smith_g1(shading.flake_roughness, nv) / (4.0f * nl * nv);
     const i32x4 mirrors = ~(nl <= 0.0f) & ~(nv <= 0.0f) & ~(dist <= 0.0f);
     const Vec3 glint = select(mirrors, alloy_fresnel(dot(h, v_in)) * Vec3{scale, scale, scale}, Vec3{zero, zero, zero});
     Vec3 f = select(flake, glint, diffuse);

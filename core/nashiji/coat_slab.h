@@ -12,12 +12,11 @@
 // lane, in the same order — for the same bits.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <span>
 #include <utility>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/simd.h"
 #include "core/brdf/brdf.h"
@@ -69,7 +68,6 @@ struct CoatSlab {
   };
   std::vector<Band> bands;  // every layer and the varnish, bottom up
   float hemispherical_transmittance = 1.0f;
-
 
   CoatSlab(const NashijiCoat& coat, std::vector<Flake> flakes, bool exact);
 

@@ -96,55 +96,50 @@ double standard_normal_quantile(double u) {
   return x - step / (1 + x * step / 2);
 }
 
-Result<FlakeDistribution> FlakeDistribution::create(const NashijiCoat& coat, double area_m2,
-                                                    std::size_t flake_budget) {
+Result<FlakeDistribution> FlakeDistribution::create(const NashijiCoat& coat, double area_m2, std::size_t flake_budget) {
   if (Status valid = validate(coat, area_m2, flake_budget); !valid) return valid.error();
   FlakeDistribution distribution;
   distribution.coat_ = coat;
   for (std::size_t i = 0; i < coat.layers.size(); ++i) {
     std::optional<DensityMap>& map = distribution.maps_.emplace_back();
     if (!coat.layers[i].density_map) continue;
-    Result<DensityMap> loaded = load_density_map(*coat.layers[i].density_map,
-                                                 "nashiji layers[" + std::to_string(i) + "].density_map");
+    Result<DensityMap> loaded =
+        load_density_map(*coat.layers[i].density_map, "nashiji layers[" + std::to_string(i) + "].density_map");
     if (!loaded) return loaded.error();  // the file changed since validate read it
     map = std::move(loaded).value();
   }
   return distribution;
 }
 
-std::uint64_t FlakeDistribution::patch_count_before_thinning(std::size_t layer, std::int64_t i,
-                                                             std::int64_t j) const {
+std::uint64_t FlakeDistribution::patch_count_before_thinning(std::size_t layer, std::int64_t i, std::int64_t j) const {
   assert(layer < coat_.layers.size());
   const NashijiLayer& l = coat_.layers[layer];
   const double side = coat_.patch_side_m;
   const double mean = l.density_per_m2 * (maps_[layer] ? maps_[layer]->max() : 1.0) * side * side;
   if (mean <= 0) return 0;
-  const std::uint64_t patch =
-      combine(combine(combine(combine(coat_.seed, layer), static_cast<std::uint64_t>(i)),
-                      static_cast<std::uint64_t>(j)),
-              kCountKey);
+  const std::uint64_t patch = combine(
+      combine(combine(combine(coat_.seed, layer), static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(j)),
+      kCountKey);
   // A sum of independent Poisson variables is Poisson with the summed mean, so equal chunks keep it exact.
   const auto chunks = static_cast<std::uint64_t>(std::ceil(mean / kPoissonChunkMean));
   const double chunk_mean = mean / static_cast<double>(chunks);
   std::uint64_t count = 0;
-  for (std::uint64_t c = 0; c < chunks; ++c)
-    count += poisson_quantile(chunk_mean, open_uniform(combine(patch, c)));
+  for (std::uint64_t c = 0; c < chunks; ++c) count += poisson_quantile(chunk_mean, open_uniform(combine(patch, c)));
   return count;
 }
 
-void FlakeDistribution::generate_patch(std::size_t layer, std::int64_t i, std::int64_t j,
-                                       const glm::dvec4* rectangle, std::vector<Flake>& out) const {
+void FlakeDistribution::generate_patch(std::size_t layer, std::int64_t i, std::int64_t j, const glm::dvec4* rectangle,
+                                       std::vector<Flake>& out) const {
   const NashijiLayer& l = coat_.layers[layer];
   const std::optional<DensityMap>& map = maps_[layer];
   const double side = coat_.patch_side_m;
   const double thickness = l.thickness_m, bottom = layer_bottom_m(coat_, layer);
   const std::uint64_t n = patch_count_before_thinning(layer, i, j);
-  const std::uint64_t patch = combine(combine(combine(coat_.seed, layer), static_cast<std::uint64_t>(i)),
-                                      static_cast<std::uint64_t>(j));
+  const std::uint64_t patch =
+      combine(combine(combine(coat_.seed, layer), static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(j));
   // The half-normal tilt truncated at 90°: θ = σ Φ⁻¹(½ + ½ u F(90°)), F(θ) = erf(θ / (σ√2)) its CDF.
   const double sigma_tilt = l.tilt.sigma_rad;
-  const double tilt_cdf_90 =
-      sigma_tilt > 0 ? std::erf(std::numbers::pi / 2 / (sigma_tilt * std::numbers::sqrt2)) : 0;
+  const double tilt_cdf_90 = sigma_tilt > 0 ? std::erf(std::numbers::pi / 2 / (sigma_tilt * std::numbers::sqrt2)) : 0;
   // The truncated normal depth: f = μ + s Φ⁻¹(Φ(α) + u (Φ(β) − Φ(α))), α = −μ/s, β = (1 − μ)/s; μ ∈ [0, 1]
   // keeps α ≤ 0 ≤ β, where Φ is accurate at both ends.
   const DepthDistribution& depth = l.depth;
@@ -159,14 +154,12 @@ void FlakeDistribution::generate_patch(std::size_t layer, std::int64_t i, std::i
     const double y = (static_cast<double>(j) + uniform(kY)) * side;
     if (map && uniform(kKeep) * map->max() >= map->at(x, y)) continue;
     const glm::vec2 centre_xy(static_cast<float>(x), static_cast<float>(y));
-    if (rectangle && !(centre_xy.x >= rectangle->x && centre_xy.x < rectangle->z &&
-                       centre_xy.y >= rectangle->y && centre_xy.y < rectangle->w))
+    if (rectangle && !(centre_xy.x >= rectangle->x && centre_xy.x < rectangle->z && centre_xy.y >= rectangle->y &&
+                       centre_xy.y < rectangle->w))
       continue;
 
-    double a =
-        l.size.median_half_width_m * std::exp(l.size.sigma_ln * standard_normal_quantile(uniform(kSize)));
-    double tilt =
-        sigma_tilt > 0 ? sigma_tilt * normal_quantile_of(0.5 + 0.5 * uniform(kTilt) * tilt_cdf_90) : 0;
+    double a = l.size.median_half_width_m * std::exp(l.size.sigma_ln * standard_normal_quantile(uniform(kSize)));
+    double tilt = sigma_tilt > 0 ? sigma_tilt * normal_quantile_of(0.5 + 0.5 * uniform(kTilt) * tilt_cdf_90) : 0;
     const double azimuth = 2 * std::numbers::pi * uniform(kAzimuth);
     const double spin = 2 * std::numbers::pi * uniform(kSpin);
 
@@ -184,8 +177,7 @@ void FlakeDistribution::generate_patch(std::size_t layer, std::int64_t i, std::i
 
     double f = uniform(kDepth);
     if (normal_depth)
-      f = std::clamp(depth.mean + depth.spread * normal_quantile_of(depth_lo + f * (depth_hi - depth_lo)),
-                     0.0, 1.0);
+      f = std::clamp(depth.mean + depth.spread * normal_quantile_of(depth_lo + f * (depth_hi - depth_lo)), 0.0, 1.0);
     const double z = bottom + half_height + f * (thickness - 2 * half_height);
 
     // Tilt about the horizontal axis perpendicular to the azimuth takes the flake's normal to (sin θ cos φ,
@@ -201,8 +193,7 @@ void FlakeDistribution::generate_patch(std::size_t layer, std::int64_t i, std::i
   }
 }
 
-void FlakeDistribution::append_patch(std::size_t layer, std::int64_t i, std::int64_t j,
-                                     std::vector<Flake>& out) const {
+void FlakeDistribution::append_patch(std::size_t layer, std::int64_t i, std::int64_t j, std::vector<Flake>& out) const {
   assert(layer < coat_.layers.size());
   generate_patch(layer, i, j, nullptr, out);
 }
@@ -213,8 +204,7 @@ void FlakeDistribution::append_flakes_in(std::size_t layer, double x0, double y0
   if (!(x1 > x0 && y1 > y0)) return;
   // Membership is decided on the float centre, which may round across a patch border: widen the patch range
   // by a few float ulps of the coordinates so a flake is found from any rectangle that contains it.
-  const double slack =
-      4 * 0x1.0p-24 * std::max({std::abs(x0), std::abs(x1), std::abs(y0), std::abs(y1), 1e-3});
+  const double slack = 4 * 0x1.0p-24 * std::max({std::abs(x0), std::abs(x1), std::abs(y0), std::abs(y1), 1e-3});
   const double side = coat_.patch_side_m;
   const auto first_i = static_cast<std::int64_t>(std::floor((x0 - slack) / side));
   const auto last_i = static_cast<std::int64_t>(std::floor((x1 + slack) / side));
@@ -225,8 +215,7 @@ void FlakeDistribution::append_flakes_in(std::size_t layer, double x0, double y0
     for (std::int64_t i = first_i; i <= last_i; ++i) generate_patch(layer, i, j, &rectangle, out);
 }
 
-std::vector<Flake> FlakeDistribution::flakes_in(std::size_t layer, double x0, double y0, double x1,
-                                                double y1) const {
+std::vector<Flake> FlakeDistribution::flakes_in(std::size_t layer, double x0, double y0, double x1, double y1) const {
   std::vector<Flake> flakes;
   append_flakes_in(layer, x0, y0, x1, y1, flakes);
   return flakes;
@@ -244,8 +233,7 @@ Result<PieceFlakes> flakes_of_rectangle(const NashijiCoat& coat, glm::dvec2 size
   std::vector<std::vector<Flake>> parts(coat.layers.size() * rows);
   auto make_part = [&](std::size_t item, unsigned) {
     const std::size_t layer = item / rows, row = item % rows;
-    const double y0 = static_cast<double>(row) * side,
-                 y1 = std::min(size_m.y, static_cast<double>(row + 1) * side);
+    const double y0 = static_cast<double>(row) * side, y1 = std::min(size_m.y, static_cast<double>(row + 1) * side);
     distribution->append_flakes_in(layer, 0, y0, size_m.x, y1, parts[item]);
   };
   if (pool) {
@@ -257,8 +245,7 @@ Result<PieceFlakes> flakes_of_rectangle(const NashijiCoat& coat, glm::dvec2 size
   for (const std::vector<Flake>& part : parts) total += part.size();
   PieceFlakes piece;
   piece.flakes.reserve(total);
-  for (const std::vector<Flake>& part : parts)
-    piece.flakes.insert(piece.flakes.end(), part.begin(), part.end());
+  for (const std::vector<Flake>& part : parts) piece.flakes.insert(piece.flakes.end(), part.begin(), part.end());
   piece.bytes = piece.flakes.capacity() * sizeof(Flake);
   return piece;
 }

@@ -54,8 +54,7 @@ class FlakeDistribution {
   // The flakes of `layer` whose centre (as stored, in float) lies in [x0, x1) × [y0, y1), slab metres, in the
   // order of the header comment. The same flake comes out identical from any rectangle that contains it.
   std::vector<Flake> flakes_in(std::size_t layer, double x0, double y0, double x1, double y1) const;
-  void append_flakes_in(std::size_t layer, double x0, double y0, double x1, double y1,
-                        std::vector<Flake>& out) const;
+  void append_flakes_in(std::size_t layer, double x0, double y0, double x1, double y1, std::vector<Flake>& out) const;
 
   // All flakes of patch (i, j) of `layer` — the square [iP, (i+1)P) × [jP, (j+1)P) — in k order, and the
   // Poisson count before thinning by the map (equal to the flakes' number without a map).
@@ -81,8 +80,7 @@ struct PieceFlakes {
   std::size_t bytes = 0;
 };
 Result<PieceFlakes> flakes_of_rectangle(const NashijiCoat& coat, glm::dvec2 size_m,
-                                        std::size_t flake_budget = kDefaultFlakeBudget,
-                                        ThreadPool* pool = nullptr);
+                                        std::size_t flake_budget = kDefaultFlakeBudget, ThreadPool* pool = nullptr);
 
 // Φ⁻¹, the standard normal quantile, to full double precision for u in (0, 1) (Acklam's rational
 // approximation refined by one Halley step on erfc); the generation's normals all come from it.

@@ -1,8 +1,7 @@
 #include "core/nashiji/exhibit_nashiji.h"
 
-#include <string>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <string>
 
 #include "core/brdf/presets.h"
 #include "core/exhibit/parse.h"
@@ -53,7 +52,8 @@ Result<NashijiExhibit> nashiji_exhibit(const LoadedExhibit& loaded) {
     }
     NashijiSurface surface;
     // The chart's errors (a mesh without UVs) name the piece's mesh.
-    surface.name = file + ": " + key + (piece.shape.empty() ? ".mesh: " + piece.mesh.string() : ".shape: " + piece.shape);
+    surface.name =
+        file + ": " + key + (piece.shape.empty() ? ".mesh: " + piece.mesh.string() : ".shape: " + piece.shape);
     surface.mesh = loaded.pieces[i].mesh;
     surface.model = loaded.pieces[i].model;
     surface.coat = description->coat;

@@ -7,8 +7,8 @@
 // Errors are one line in the exhibit's terms — the file, the piece's key, the problem:
 //   "hall.json: pieces[0].nashiji: coats/cup.json: layers[1].density: must be >= 0, got -3"   (a coat file)
 //   "hall.json: pieces[0].nashiji.layers[1].density: must be >= 0, got -3"                     (an inline coat)
-//   "hall.json: pieces[0].mesh: cup.obj: the mesh has no texture coordinates, and a nashiji coat is laid over its UV map"
-//   "hall.json: pieces: no piece has a nashiji coat"
+//   "hall.json: pieces[0].mesh: cup.obj: the mesh has no texture coordinates, and a nashiji coat is laid over its UV
+//   map" "hall.json: pieces: no piece has a nashiji coat"
 #pragma once
 
 #include <filesystem>

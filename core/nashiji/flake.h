@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -25,11 +24,11 @@ struct FlakeShape {
 enum class Alloy : std::uint8_t { kGold, kSilver, kElectrum };
 
 struct Flake {
-  glm::vec3 centre{0.0f};                 // slab frame, metres
-  glm::quat orientation{1, 0, 0, 0};      // flake frame → slab frame
+  glm::vec3 centre{0.0f};                    // slab frame, metres
+  glm::quat orientation{1, 0, 0, 0};         // flake frame → slab frame
   glm::vec3 half_axes{1e-4f, 1e-4f, 2e-6f};  // a, b in the platelet's plane, c ≪ a across it, metres
   Alloy alloy = Alloy::kGold;
-  std::uint8_t layer = 0;                 // index into the coat's layers, bottom first
+  std::uint8_t layer = 0;  // index into the coat's layers, bottom first
 };
 
 }  // namespace urushi

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
-#include "core/nashiji/superellipsoid.h"
 #include "core/base/simd.h"
+#include "core/nashiji/superellipsoid.h"
 
 namespace urushi {
 namespace {
@@ -66,11 +66,15 @@ FlakeField::FlakeField(std::vector<Flake> flakes, std::span<const FlakeShape> sh
 
   auto cells_of = [&](const Flake& f, auto&& visit) {
     const glm::vec2 half = footprint_half_extent(f);
-    const glm::vec2 a = (glm::vec2(f.centre) - half - origin_) * inv_cell_, b = (glm::vec2(f.centre) + half - origin_) * inv_cell_;
-    const int x0 = std::clamp(static_cast<int>(std::floor(a.x)), 0, nx_ - 1), x1 = std::clamp(static_cast<int>(std::floor(b.x)), 0, nx_ - 1);
-    const int y0 = std::clamp(static_cast<int>(std::floor(a.y)), 0, ny_ - 1), y1 = std::clamp(static_cast<int>(std::floor(b.y)), 0, ny_ - 1);
+    const glm::vec2 a = (glm::vec2(f.centre) - half - origin_) * inv_cell_,
+                    b = (glm::vec2(f.centre) + half - origin_) * inv_cell_;
+    const int x0 = std::clamp(static_cast<int>(std::floor(a.x)), 0, nx_ - 1),
+              x1 = std::clamp(static_cast<int>(std::floor(b.x)), 0, nx_ - 1);
+    const int y0 = std::clamp(static_cast<int>(std::floor(a.y)), 0, ny_ - 1),
+              y1 = std::clamp(static_cast<int>(std::floor(b.y)), 0, ny_ - 1);
     for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) visit(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x));
+      for (int x = x0; x <= x1; ++x)
+        visit(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x));
   };
   // Each cell's flakes, then laid into its blocks from the highest flake down (ties in the order given).
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
@@ -152,8 +156,12 @@ bool FlakeField::test_exact(std::uint32_t index, const glm::vec3& origin, const 
 struct FlakeField::RayLanes {
   simd::f32x4 ox, oy, oz, dx, dy, dz;
   explicit RayLanes(const glm::vec3& o, const glm::vec3& d)
-      : ox{o.x, o.x, o.x, o.x}, oy{o.y, o.y, o.y, o.y}, oz{o.z, o.z, o.z, o.z}, dx{d.x, d.x, d.x, d.x},
-        dy{d.y, d.y, d.y, d.y}, dz{d.z, d.z, d.z, d.z} {}
+      : ox{o.x, o.x, o.x, o.x},
+        oy{o.y, o.y, o.y, o.y},
+        oz{o.z, o.z, o.z, o.z},
+        dx{d.x, d.x, d.x, d.x},
+        dy{d.y, d.y, d.y, d.y},
+        dz{d.z, d.z, d.z, d.z} {}
 };
 
 template <bool kAny>
@@ -294,7 +302,8 @@ bool FlakeField::walk(const glm::vec3& origin, const glm::vec3& direction, float
     iy += along_x ? 0 : step_y;
     next_x = along_x ? next_x + delta_x : next_x;
     next_y = along_x ? next_y : next_y + delta_y;
-    if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx_) || static_cast<unsigned>(iy) >= static_cast<unsigned>(ny_))
+    if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx_) ||
+        static_cast<unsigned>(iy) >= static_cast<unsigned>(ny_))
       break;
   }
   return found;

@@ -20,10 +20,9 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <span>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/nashiji/flake.h"
 
@@ -31,9 +30,9 @@ namespace urushi {
 
 struct FlakeFieldHit {
   float t = 0.0f;
-  std::uint32_t flake = 0;  // index into the flakes given to the field
+  std::uint32_t flake = 0;             // index into the flakes given to the field
   glm::vec3 normal{0.0f, 0.0f, 1.0f};  // slab frame, unit, facing the ray's origin
-  Alloy alloy = Alloy::kGold;  // the flake's, kept in the index: shading needs no trip to the flake list
+  Alloy alloy = Alloy::kGold;          // the flake's, kept in the index: shading needs no trip to the flake list
 };
 
 class FlakeField {

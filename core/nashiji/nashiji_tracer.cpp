@@ -79,8 +79,10 @@ struct NashijiTracer::Impl {
     lights.clear();
     directional.clear();
     for (TraceLight l : room_lights) {
-      if (l.kind == TraceLight::Kind::kPoint) l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
-      else l.direction = glm::normalize(to_slab * l.direction);
+      if (l.kind == TraceLight::Kind::kPoint)
+        l.position = glm::vec3(room_to_slab * glm::vec4(l.position, 1.0f));
+      else
+        l.direction = glm::normalize(to_slab * l.direction);
       lights.push_back(l);
       directional.push_back(l.kind == TraceLight::Kind::kPoint ? Directional{} : panel->directional(l));
     }
@@ -138,9 +140,9 @@ struct NashijiTracer::Impl {
     const glm::vec2 uv = b0 * mesh.uvs[tri.x] + hit.b1 * mesh.uvs[tri.y] + hit.b2 * mesh.uvs[tri.z];
     const double j = piece.chart->area_ratio(uv.x * lengths.x, uv.y * lengths.y);
     const bool flakes = j > 0.0 && std::abs(det) > 0.0f;
-    const glm::mat2 k = flakes ? glm::mat2(static_cast<float>(lengths.x), 0.0f, 0.0f, static_cast<float>(lengths.y)) *
-                                     glm::inverse(m)
-                               : glm::mat2(1.0f);
+    const glm::mat2 k =
+        flakes ? glm::mat2(static_cast<float>(lengths.x), 0.0f, 0.0f, static_cast<float>(lengths.y)) * glm::inverse(m)
+               : glm::mat2(1.0f);
     auto local = [&](const glm::vec3& w) {
       return glm::vec3(glm::dot(w, tangent), glm::dot(w, bitangent), glm::dot(w, n));
     };
@@ -294,8 +296,8 @@ ImageRgbaF NashijiTracer::render(const glm::mat4& view, const glm::mat4& project
       int hits = 0, taken = 0;
       for (std::size_t first = 0; first < samples.size(); first += 4) {
         const int count = static_cast<int>(std::min<std::size_t>(4, samples.size() - first));
-        glm::vec3 room[4] = {glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f),
-                             glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f)};
+        glm::vec3 room[4] = {glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f), glm::vec3(0.0f, 0.0f, -1.0f),
+                             glm::vec3(0.0f, 0.0f, -1.0f)};
         camera.directions(samples.data() + first, count, room);
         auto p = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, coat.top));
         auto d = coat_lanes::Vec3::splat(glm::vec3(0.0f, 0.0f, -1.0f));
@@ -350,7 +352,11 @@ std::size_t NashijiTracer::memory_bytes() const {
   for (const CoatedPiece& piece : impl_->pieces) n += piece.coat->field->memory_bytes();
   return n;
 }
-const NashijiOptions& NashijiTracer::options() const { return impl_->options; }
-void NashijiTracer::set_samples_per_pixel(int spp) { impl_->options.spp = std::max(1, spp); }
+const NashijiOptions& NashijiTracer::options() const {
+  return impl_->options;
+}
+void NashijiTracer::set_samples_per_pixel(int spp) {
+  impl_->options.spp = std::max(1, spp);
+}
 
 }  // namespace urushi

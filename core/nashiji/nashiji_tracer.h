@@ -29,12 +29,11 @@
 // test) unless `exact_flakes`.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 #include "core/base/thread_pool.h"
@@ -80,7 +79,7 @@ inline constexpr std::size_t kMaxNashijiLights = 16;
 
 struct NashijiOptions {
   int spp = 1;
-  bool exact_flakes = false;     // superellipsoids instead of platelets
+  bool exact_flakes = false;      // superellipsoids instead of platelets
   float flake_roughness = 0.08f;  // Beckmann RMS slope of a flake's face: beaten metal is nearly a mirror
   Rgb ambient{0.02f};             // radiance of the room around, reflected by the flakes and the coat
   RgbaF background{0.02f, 0.02f, 0.022f, 1.0f};

@@ -11,9 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-
 #include <glm/glm.hpp>
+#include <numbers>
 
 #include "core/brdf/brdf.h"
 #include "core/brdf/clear_coat.h"
@@ -27,9 +26,12 @@ namespace urushi {
 // the "faint bluish green tinge" of §2.2).
 inline Rgb alloy_f0(Alloy alloy) {
   switch (alloy) {
-    case Alloy::kGold: return {1.00f, 0.77f, 0.34f};
-    case Alloy::kSilver: return {0.96f, 0.93f, 0.88f};
-    case Alloy::kElectrum: return {0.86f, 0.86f, 0.60f};
+    case Alloy::kGold:
+      return {1.00f, 0.77f, 0.34f};
+    case Alloy::kSilver:
+      return {0.96f, 0.93f, 0.88f};
+    case Alloy::kElectrum:
+      return {0.86f, 0.86f, 0.60f};
   }
   return Rgb(1.0f);
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/image/colour.h"
@@ -34,10 +33,10 @@ ImageRgba8 side_by_side(const ImageRgba8& left, const ImageRgba8& right, bool cr
 
 ImageRgba8 anaglyph(const ImageRgba8& left, const ImageRgba8& right) {
   // Dubois (2001), red–cyan: the least-squares projection of the two eyes' colours onto what the glasses pass.
-  static const glm::mat3 kLeft = glm::transpose(glm::mat3(0.456f, 0.500f, 0.176f, -0.040f, -0.038f, -0.016f,
-                                                          -0.015f, -0.021f, -0.005f));
-  static const glm::mat3 kRight = glm::transpose(glm::mat3(-0.043f, -0.088f, -0.002f, 0.378f, 0.734f, -0.018f,
-                                                           -0.072f, -0.113f, 1.226f));
+  static const glm::mat3 kLeft =
+      glm::transpose(glm::mat3(0.456f, 0.500f, 0.176f, -0.040f, -0.038f, -0.016f, -0.015f, -0.021f, -0.005f));
+  static const glm::mat3 kRight =
+      glm::transpose(glm::mat3(-0.043f, -0.088f, -0.002f, 0.378f, 0.734f, -0.018f, -0.072f, -0.113f, 1.226f));
   ImageRgba8 out(std::min(left.width(), right.width()), std::min(left.height(), right.height()));
   for (int y = 0; y < out.height(); ++y)
     for (int x = 0; x < out.width(); ++x) {

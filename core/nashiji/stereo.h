@@ -8,9 +8,8 @@
 // two eyes' linear colours onto what each filter of the glasses passes.
 #pragma once
 
-#include <utility>
-
 #include <glm/glm.hpp>
+#include <utility>
 
 #include "core/image/image.h"
 
@@ -24,8 +23,8 @@ struct StereoRig {
   float convergence_m = 0.5f;
 };
 // {view, projection} for the left eye, then the right, about the cyclopean `view`.
-std::pair<EyeView, EyeView> stereo_views(const glm::mat4& view, float fov_y_deg, float aspect, float near,
-                                         float far, const StereoRig& rig);
+std::pair<EyeView, EyeView> stereo_views(const glm::mat4& view, float fov_y_deg, float aspect, float near, float far,
+                                         const StereoRig& rig);
 
 // The pair in one picture, as wide as both.
 ImageRgba8 side_by_side(const ImageRgba8& left, const ImageRgba8& right, bool cross_eyed);

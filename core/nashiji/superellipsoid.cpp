@@ -26,10 +26,8 @@ struct PNormExponent {
   explicit PNormExponent(float e)
       : p_minus_1(2.0f / e - 1.0f),
         inv_p(0.5f * e),
-        squarings(p_minus_1 >= 1.0f ? static_cast<int>(std::bit_cast<std::uint32_t>(p_minus_1) >> 23) - 127
-                                    : -1),
-        integer_power(p_minus_1 <= 64.0f && p_minus_1 == std::floor(p_minus_1) ? static_cast<int>(p_minus_1)
-                                                                               : -1),
+        squarings(p_minus_1 >= 1.0f ? static_cast<int>(std::bit_cast<std::uint32_t>(p_minus_1) >> 23) - 127 : -1),
+        integer_power(p_minus_1 <= 64.0f && p_minus_1 == std::floor(p_minus_1) ? static_cast<int>(p_minus_1) : -1),
         quadratic(e == 1.0f) {}
 };
 
@@ -65,8 +63,7 @@ PNorm p_norm(float x, float y, PNormExponent e) {
   if (e.squarings >= 0 && bound < 0x1p-24f) {
     return {big, x_big ? std::copysign(1.0f, x) : 0.0f, x_big ? 0.0f : std::copysign(1.0f, y)};
   }
-  const float ratio_pm1 =
-      e.integer_power >= 0 ? integer_power(ratio, e.integer_power) : std::pow(ratio, e.p_minus_1);
+  const float ratio_pm1 = e.integer_power >= 0 ? integer_power(ratio, e.integer_power) : std::pow(ratio, e.p_minus_1);
   const float sum = 1.0f + ratio_pm1 * ratio;
   const float q = e.quadratic ? std::sqrt(sum) : std::pow(sum, e.inv_p);
   const float w_big = q / sum, w_small = ratio_pm1 * w_big;
@@ -178,8 +175,7 @@ bool intersect_platelet(const Superellipsoid& flake, const Ray& ray, FlakeHit& h
   if (u + v > 1.0f) {
     const float e2 = flake.shape.e2, r2 = u * u + v * v;
     const auto inside_outline = [&] { return std::pow(u, 2.0f / e2) + std::pow(v, 2.0f / e2) <= 1.0f; };
-    const bool inside =
-        e2 < 1.0f ? r2 <= 1.0f || inside_outline() : r2 <= 1.0f && (e2 == 1.0f || inside_outline());
+    const bool inside = e2 < 1.0f ? r2 <= 1.0f || inside_outline() : r2 <= 1.0f && (e2 == 1.0f || inside_outline());
     if (!inside) return false;
   }
   hit.t = t;

@@ -30,7 +30,8 @@ Result<SurfaceChart> SurfaceChart::make(const Mesh& mesh, const glm::mat4& model
   if (mesh.uvs.size() != mesh.positions.size() || mesh.positions.empty())
     return error_at(where, "the mesh has no texture coordinates, and a nashiji coat is laid over its UV map");
   for (const glm::vec2& uv : mesh.uvs)
-    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return error_at(where, "the mesh has a texture coordinate that is not finite");
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+      return error_at(where, "the mesh has a texture coordinate that is not finite");
   SurfaceChart chart;
   const std::size_t n = mesh.triangles.size();
   chart.dp_du_.assign(n, glm::vec3(0.0f));
@@ -39,8 +40,8 @@ Result<SurfaceChart> SurfaceChart::make(const Mesh& mesh, const glm::mat4& model
   double uv_area = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const glm::uvec3 tri = mesh.triangles[i];
-    const glm::dvec3 p0(model * glm::vec4(mesh.positions[tri.x], 1.0f)), p1(model * glm::vec4(mesh.positions[tri.y], 1.0f)),
-        p2(model * glm::vec4(mesh.positions[tri.z], 1.0f));
+    const glm::dvec3 p0(model * glm::vec4(mesh.positions[tri.x], 1.0f)),
+        p1(model * glm::vec4(mesh.positions[tri.y], 1.0f)), p2(model * glm::vec4(mesh.positions[tri.z], 1.0f));
     const glm::dvec2 w0(mesh.uvs[tri.x]), w1(mesh.uvs[tri.y]), w2(mesh.uvs[tri.z]);
     const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
     const glm::dvec2 d1 = w1 - w0, d2 = w2 - w0;
@@ -55,8 +56,9 @@ Result<SurfaceChart> SurfaceChart::make(const Mesh& mesh, const glm::mat4& model
     lv.push_back({glm::length(pv), area});
   }
   if (!(uv_area > 0.0) || lu.empty())
-    return error_at(where, "the mesh's texture coordinates are all the same point (no UV map), and a nashiji coat is "
-                           "laid over its UV map");
+    return error_at(where,
+                    "the mesh's texture coordinates are all the same point (no UV map), and a nashiji coat is "
+                    "laid over its UV map");
   chart.lengths_ = {weighted_quantile(lu, 0.99), weighted_quantile(lv, 0.99)};
   if (!(chart.lengths_.x > 0.0 && chart.lengths_.y > 0.0))
     return error_at(where, "the mesh's UV map has no extent on the surface");
@@ -66,15 +68,20 @@ Result<SurfaceChart> SurfaceChart::make(const Mesh& mesh, const glm::mat4& model
   chart.grid_.assign(static_cast<std::size_t>(g) * g, 0.0f);
   const double lu_lv = chart.lengths_.x * chart.lengths_.y;
   for (std::size_t i = 0; i < n; ++i) {
-    const double j = static_cast<double>(glm::length(glm::cross(glm::dvec3(chart.dp_du_[i]), glm::dvec3(chart.dp_dv_[i])))) / lu_lv;
+    const double j =
+        static_cast<double>(glm::length(glm::cross(glm::dvec3(chart.dp_du_[i]), glm::dvec3(chart.dp_dv_[i])))) / lu_lv;
     if (!(j >= kMinChartAreaRatio)) continue;
     const glm::uvec3 tri = mesh.triangles[i];
     const glm::dvec2 w[3] = {glm::dvec2(mesh.uvs[tri.x]) * double(g), glm::dvec2(mesh.uvs[tri.y]) * double(g),
                              glm::dvec2(mesh.uvs[tri.z]) * double(g)};
     const glm::dvec2 lo = glm::min(w[0], glm::min(w[1], w[2])), hi = glm::max(w[0], glm::max(w[1], w[2]));
-    const int x0 = std::max(0, static_cast<int>(std::floor(lo.x - 0.5))), x1 = std::min(g - 1, static_cast<int>(std::ceil(hi.x)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(lo.y - 0.5))), y1 = std::min(g - 1, static_cast<int>(std::ceil(hi.y)));
-    auto edge = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); };
+    const int x0 = std::max(0, static_cast<int>(std::floor(lo.x - 0.5))),
+              x1 = std::min(g - 1, static_cast<int>(std::ceil(hi.x)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(lo.y - 0.5))),
+              y1 = std::min(g - 1, static_cast<int>(std::ceil(hi.y)));
+    auto edge = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
+      return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+    };
     const double area2 = edge(w[0], w[1], w[2]);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
@@ -85,7 +92,8 @@ Result<SurfaceChart> SurfaceChart::make(const Mesh& mesh, const glm::mat4& model
       }
     chart.j_max_ = std::max(chart.j_max_, j);
   }
-  if (!(chart.j_max_ > 0.0)) return error_at(where, "the mesh's UV map is degenerate everywhere (no area on the surface)");
+  if (!(chart.j_max_ > 0.0))
+    return error_at(where, "the mesh's UV map is degenerate everywhere (no area on the surface)");
 
   // A wrap in u: a position carried by one vertex at u = 0 and another at u = 1 (the seam of a turned piece).
   std::map<std::tuple<float, float, float>, float> edge_u;
@@ -108,8 +116,8 @@ double SurfaceChart::area_ratio(double s, double t) const {
 }
 
 bool kept_by_chart(const SurfaceChart& chart, std::uint64_t seed, std::size_t layer, const glm::vec3& centre) {
-  const std::uint64_t key = (std::uint64_t{std::bit_cast<std::uint32_t>(centre.x)} << 32) |
-                            std::bit_cast<std::uint32_t>(centre.y);
+  const std::uint64_t key =
+      (std::uint64_t{std::bit_cast<std::uint32_t>(centre.x)} << 32) | std::bit_cast<std::uint32_t>(centre.y);
   // The flake's stored centre (its float bits) is hashed rather than its indices, so that the thinning's uniform
   // does not correlate with the generator's own streams.
   const std::uint64_t h = mix64(mix64(seed ^ 0x6e6173686a69ull) ^ mix64(key + 0x9e3779b97f4a7c15ull * (layer + 1)));

@@ -105,8 +105,8 @@ std::size_t add_gouraud_rows(const TriangleCoverage& tri, TriangleAttributes att
 // add light by light). Without textures nothing needs a 2×2 quad, so each row's exact span (row_spans) is shaded
 // four pixels at a time; colours are exactly those of shade_quad (the same plane arithmetic per pixel), blended
 // pixel by pixel in submission order. Small triangles only (32-bit edges); returns the fragments shaded.
-std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
-                          int y0, int x1, int y1, Framebuffer& fb) {
+std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0,
+                          int x1, int y1, Framebuffer& fb) {
   {
     const Plane p0 = attr.plane(0);
     if (fb.format() == Framebuffer::Format::kRgbaF && state.blend == Blend::kAdditive && !state.depth_test &&

@@ -24,7 +24,7 @@ void write_pixel(Framebuffer& fb, Blend blend, int x, int y, const float c[4]);
 
 // The blended fragments of an untextured triangle (small triangles only): see blend.cpp. Returns the fragments
 // shaded.
-std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0,
-                          int y0, int x1, int y1, Framebuffer& fb);
+std::size_t blend_gouraud(const DrawState& state, const TriangleCoverage& tri, TriangleAttributes attr, int x0, int y0,
+                          int x1, int y1, Framebuffer& fb);
 
 }  // namespace urushi::raster

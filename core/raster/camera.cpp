@@ -1,7 +1,6 @@
 #include "core/raster/camera.h"
 
 #include <algorithm>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace urushi {
@@ -13,8 +12,8 @@ glm::mat4 model_view_matrix(const ViewSpec& view) {
 }
 
 glm::mat4 projection_matrix(const ViewSpec& view, int width, int height) {
-  return glm::perspective(glm::radians(view.fov_y_degrees),
-                          static_cast<float>(width) / static_cast<float>(height), view.near, view.far);
+  return glm::perspective(glm::radians(view.fov_y_degrees), static_cast<float>(width) / static_cast<float>(height),
+                          view.near, view.far);
 }
 
 void fit_depth_range(ViewSpec& view, glm::vec3 centre, float radius) {

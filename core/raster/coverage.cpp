@@ -24,8 +24,8 @@ constexpr bool kMaskedStores = false;
 
 // Edges in int64, one pixel at a time: for triangles whose edge values do not fit 32 bits.
 template <DepthFunc func, bool test, bool write>
-void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
-                 Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {  // ids: the slot of pixel (x0, y0)
+void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, Framebuffer& fb,
+                 std::uint32_t* ids, std::uint32_t id) {  // ids: the slot of pixel (x0, y0)
   const std::int64_t sx0 = std::int64_t{tri.a[0]} * kSubpixelOne, sx1 = std::int64_t{tri.a[1]} * kSubpixelOne,
                      sx2 = std::int64_t{tri.a[2]} * kSubpixelOne;
   const std::int64_t sy0 = std::int64_t{tri.b[0]} * kSubpixelOne, sy1 = std::int64_t{tri.b[1]} * kSubpixelOne,
@@ -75,8 +75,7 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
   const auto lanef = hn::Iota(df, 0.0f), zx = hn::Set(df, tri.z.ax), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
   const auto id_lanes = hn::Set(du, id);
   for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
-    VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1),
-       e2 = hn::Add(hn::Set(di, r2), step2);
+    VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1), e2 = hn::Add(hn::Set(di, r2), step2);
     float* depth = fb.depth_row(y) + x0;
     std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
     const auto z_row = hn::Set(df, tri.z.a0 + tri.z.ay * static_cast<float>(y));
@@ -131,9 +130,12 @@ CoverFn select_cover(bool test, bool write) {
 
 CoverFn SelectCover(const DrawState& s) {
   switch (s.depth_func) {
-    case DepthFunc::kLess: return select_cover<DepthFunc::kLess>(s.depth_test, s.depth_write);
-    case DepthFunc::kLequal: return select_cover<DepthFunc::kLequal>(s.depth_test, s.depth_write);
-    case DepthFunc::kAlways: return select_cover<DepthFunc::kAlways>(s.depth_test, s.depth_write);
+    case DepthFunc::kLess:
+      return select_cover<DepthFunc::kLess>(s.depth_test, s.depth_write);
+    case DepthFunc::kLequal:
+      return select_cover<DepthFunc::kLequal>(s.depth_test, s.depth_write);
+    case DepthFunc::kAlways:
+      return select_cover<DepthFunc::kAlways>(s.depth_test, s.depth_write);
   }
   return nullptr;
 }
@@ -147,7 +149,9 @@ namespace urushi::raster {
 
 HWY_EXPORT(SelectCover);
 
-CoverFn select_cover(const DrawState& state) { return HWY_DYNAMIC_DISPATCH(SelectCover)(state); }
+CoverFn select_cover(const DrawState& state) {
+  return HWY_DYNAMIC_DISPATCH(SelectCover)(state);
+}
 
 }  // namespace urushi::raster
 #endif

@@ -17,14 +17,19 @@ namespace urushi::raster {
 
 inline bool depth_passes(DepthFunc func, float z, float stored) {
   switch (func) {
-    case DepthFunc::kLess: return z < stored;
-    case DepthFunc::kLequal: return z <= stored;
-    case DepthFunc::kAlways: return true;
+    case DepthFunc::kLess:
+      return z < stored;
+    case DepthFunc::kLequal:
+      return z <= stored;
+    case DepthFunc::kAlways:
+      return true;
   }
   return true;
 }
 
-inline float clamp_depth(float z) { return z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f; }  // NaN → 0
+inline float clamp_depth(float z) {
+  return z > 0.0f ? (z < 1.0f ? z : 1.0f) : 0.0f;
+}  // NaN → 0
 
 // Window z at pixel (x, y), in this association so that a row can hoist a0 + ay·y.
 inline float depth_at(const Plane& z, int x, int y) {
@@ -56,7 +61,9 @@ struct Walk {
   std::int32_t bound, rest, step, carry, a;  // rest ∈ [0, a): the remainder of the division
 };
 
-inline std::int32_t floor_div(std::int32_t n, std::int32_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); }
+inline std::int32_t floor_div(std::int32_t n, std::int32_t d) {
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
 
 // One row down, without a branch on the remainder's carry (which is taken at random).
 template <int direction>

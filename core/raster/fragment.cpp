@@ -79,7 +79,9 @@ std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, c
 
 }  // namespace
 
-ShadeVisibleFn SelectShadeVisible() { return &shade_visible; }
+ShadeVisibleFn SelectShadeVisible() {
+  return &shade_visible;
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace urushi::raster
@@ -108,8 +110,8 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
     if (pairs) {
       const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
       if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
-        units[k - 1].sample_pair = sampling::select_pair_sampler(
-            *previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
+        units[k - 1].sample_pair =
+            sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
       taken = units[k - 1].sample_pair != nullptr;
     }
   }

@@ -22,7 +22,7 @@ namespace urushi::raster {
 struct UnitProgram {
   const Texture* texture;
   sampling::SampleQuadFn sample;
-  sampling::SampleQuad8Fn sample8;  // RGBA8 textures only
+  sampling::SampleQuad8Fn sample8;     // RGBA8 textures only
   sampling::SamplePairFn sample_pair;  // samples this unit and the next one together, when set
   TexEnv env;
   int plane;  // of s/w; t/w follows
@@ -39,8 +39,8 @@ struct FragmentProgram {
   AttributeLayout layout;
   CoverFn cover;
   UnitProgram units[kMaxTextureUnits]{};
-  bool eight_bit = false;  // shade_quad8 computes this draw's colours exactly
-  bool clamp_fragments;    // the texture environment clamps (FIXED_ONLY: 8-bit targets)
+  bool eight_bit = false;                      // shade_quad8 computes this draw's colours exactly
+  bool clamp_fragments;                        // the texture environment clamps (FIXED_ONLY: 8-bit targets)
   bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
   ShadeVisibleFn shade_visible;  // the deferred pass's second phase (fragment.cpp), for the dispatched target
 };
@@ -107,8 +107,8 @@ struct QuadPlanes {
 };
 
 // Colours of the pixels of `mask` in the quad whose lower-left pixel is (qx, qy).
-[[gnu::always_inline]] inline void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx,
-                                             int qy, unsigned mask, QuadColour& out) {
+[[gnu::always_inline]] inline void shade_quad(const FragmentProgram& program, TriangleAttributes attr, int qx, int qy,
+                                              unsigned mask, QuadColour& out) {
   const QuadPlanes planes(attr, qx, qy);
   if (program.layout.colour) {
     out = {planes[1], planes[2], planes[3], planes[4]};
@@ -150,8 +150,8 @@ inline std::uint64_t interpolate8(std::uint32_t t0, std::uint32_t t1, std::uint3
 }
 
 // shade_quad for FragmentProgram::eight_bit draws: the packed RGBA8 colours of the lanes of `mask`.
-[[gnu::always_inline]] inline simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr,
-                                                      int qx, int qy, unsigned mask) {
+[[gnu::always_inline]] inline simd::u32x4 shade_quad8(const FragmentProgram& program, TriangleAttributes attr, int qx,
+                                                      int qy, unsigned mask) {
   const QuadPlanes planes(attr, qx, qy);
   simd::u32x4 residual, metal;
   const UnitProgram& u0 = program.units[0];

@@ -1,12 +1,11 @@
 #include "core/raster/framebuffer.h"
 
-#include "core/image/colour.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "core/base/simd.h"
+#include "core/image/colour.h"
 
 namespace urushi {
 namespace {
@@ -26,8 +25,7 @@ void fill_rgbaf(RgbaF* first, RgbaF* last, const RgbaF& c) {
 
 }  // namespace
 
-Framebuffer::Framebuffer(int width, int height, Format format)
-    : width_(width), height_(height), format_(format) {
+Framebuffer::Framebuffer(int width, int height, Format format) : width_(width), height_(height), format_(format) {
   std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (format == Format::kRgba8)
     colour8_.assign(n, 0);
@@ -43,7 +41,9 @@ void Framebuffer::clear_colour(const RgbaF& c) {
     std::fill(colourf_.begin(), colourf_.end(), c);
 }
 
-void Framebuffer::clear_depth(float depth) { std::fill(depth_.begin(), depth_.end(), depth); }
+void Framebuffer::clear_depth(float depth) {
+  std::fill(depth_.begin(), depth_.end(), depth);
+}
 
 void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
   const std::size_t begin = static_cast<std::size_t>(y0) * width_, end = static_cast<std::size_t>(y1) * width_;
@@ -76,12 +76,13 @@ ImageRgba8 Framebuffer::to_image() const {
     for (int x = 0; x < width_; ++x) {
       if (format_ == Format::kRgba8) {
         std::uint32_t p = colour8_row(y)[x];
-        dst[static_cast<std::size_t>(x)] = Rgba8{static_cast<std::uint8_t>(p), static_cast<std::uint8_t>(p >> 8),
-                                                 static_cast<std::uint8_t>(p >> 16),
-                                                 static_cast<std::uint8_t>(p >> 24)};
+        dst[static_cast<std::size_t>(x)] =
+            Rgba8{static_cast<std::uint8_t>(p), static_cast<std::uint8_t>(p >> 8), static_cast<std::uint8_t>(p >> 16),
+                  static_cast<std::uint8_t>(p >> 24)};
       } else {
         const RgbaF& p = colourf_row(y)[x];
-        dst[static_cast<std::size_t>(x)] = Rgba8{float_to_unorm8(p.r), float_to_unorm8(p.g), float_to_unorm8(p.b), float_to_unorm8(p.a)};
+        dst[static_cast<std::size_t>(x)] =
+            Rgba8{float_to_unorm8(p.r), float_to_unorm8(p.g), float_to_unorm8(p.b), float_to_unorm8(p.a)};
       }
     }
   }

@@ -24,18 +24,22 @@ struct Rasterizer::Impl {
   ThreadPool& pool;
   std::vector<ClipVertex> vertices;
   std::vector<std::size_t> vertex_base, chunk_base;  // per batch of a draw, and one past the last
-  std::vector<raster::Chunk> chunks;  // kept between draws to reuse their memory
+  std::vector<raster::Chunk> chunks;                 // kept between draws to reuse their memory
   std::size_t active_chunks = 0;
   std::vector<std::vector<std::uint32_t>> tile_ids;  // per worker
   std::vector<std::size_t> shaded;                   // per worker
   Statistics statistics;
 };
 
-void allow_wide_vectors(bool allowed) { simd::allow_wide_vectors(allowed); }
+void allow_wide_vectors(bool allowed) {
+  simd::allow_wide_vectors(allowed);
+}
 
 Rasterizer::Rasterizer(ThreadPool& pool) : impl_(std::make_unique<Impl>(pool)) {}
 Rasterizer::~Rasterizer() = default;
-const Rasterizer::Statistics& Rasterizer::last_draw() const { return impl_->statistics; }
+const Rasterizer::Statistics& Rasterizer::last_draw() const {
+  return impl_->statistics;
+}
 
 void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
   constexpr int kBand = 32;  // rows per work item
@@ -46,8 +50,7 @@ void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
   });
 }
 
-void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target,
-                      const ClearValues* clear_first) {
+void Rasterizer::draw(const Mesh& mesh, const DrawState& state, Framebuffer& target, const ClearValues* clear_first) {
   VertexArrays arrays;
   arrays.positions = mesh.positions;
   arrays.normals = mesh.normals;
@@ -77,13 +80,12 @@ void Rasterizer::draw(std::span<const VertexArrays> batches, const DrawState& st
 }
 
 void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_per_item,
-                              std::span<const std::uint32_t> placement, const DrawState& state,
-                              Framebuffer& target, const ClearValues* clear_first) {
+                              std::span<const std::uint32_t> placement, const DrawState& state, Framebuffer& target,
+                              const ClearValues* clear_first) {
   Impl& m = *impl_;
   m.statistics = {};
   for (const VertexArrays& in : batches) m.statistics.triangles_in += in.triangles.size();
-  if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport ||
-      target.height() > kMaxViewport)
+  if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport || target.height() > kMaxViewport)
     return;
   if (m.statistics.triangles_in == 0) {
     if (clear_first) clear(target, clear_first->colour, clear_first->depth);

@@ -55,8 +55,7 @@ class Rasterizer {
   // extra pass over memory.
   void draw(const VertexArrays& vertices, const DrawState& state, Framebuffer& target,
             const ClearValues* clear_first = nullptr);
-  void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target,
-            const ClearValues* clear_first = nullptr);
+  void draw(const Mesh& mesh, const DrawState& state, Framebuffer& target, const ClearValues* clear_first = nullptr);
   // Several small vertex arrays drawn with one state as one draw: the same pixels, blended in the same order,
   // as one draw of their concatenation. Each array's vertex stage and setup run on one thread, one array per
   // work item, so that arrays built on the pool (a sphere map's light meshes, §3.3) are set up by the thread

@@ -205,8 +205,8 @@ template <Filter filter, Wrap ws, Wrap wt, Texture::Format format>
 }
 
 template <Wrap ws, Wrap wt>
-[[gnu::always_inline]] inline void sample_pair_bilinear(const Texture& ta, const Texture& tb,
-                                                        const QuadCoords& q, QuadTexels& a, QuadTexels& b) {
+[[gnu::always_inline]] inline void sample_pair_bilinear(const Texture& ta, const Texture& tb, const QuadCoords& q,
+                                                        QuadTexels& a, QuadTexels& b) {
   const Texture::Level &la = ta.level(0), &lb = tb.level(0);
   const BilinearTapsF<ws, wt> taps(la, q);  // the same for lb: same size, same coordinates
   f32x4 pa[4], pb[4];
@@ -307,7 +307,9 @@ SampleQuad8Fn SelectSampler8(Filter filter, Wrap wrap_s, Wrap wrap_t) {
 SampleQuadFn SelectSampler(Texture::Format format, Filter filter, Wrap wrap_s, Wrap wrap_t) {
   return sampler<Kernels>(format, filter, wrap_s, wrap_t);
 }
-SamplePairFn SelectPairSampler(Wrap wrap_s, Wrap wrap_t) { return pair_sampler<Kernels>(wrap_s, wrap_t); }
+SamplePairFn SelectPairSampler(Wrap wrap_s, Wrap wrap_t) {
+  return pair_sampler<Kernels>(wrap_s, wrap_t);
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace urushi::sampling
@@ -327,8 +329,8 @@ SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s
 }
 
 SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filter, Wrap wrap_s, Wrap wrap_t) {
-  const bool linear = filter == Filter::kLinear || (filter == Filter::kLinearMipmapLinear && a.level_count() == 1 &&
-                                                    b.level_count() == 1);
+  const bool linear = filter == Filter::kLinear ||
+                      (filter == Filter::kLinearMipmapLinear && a.level_count() == 1 && b.level_count() == 1);
   if (!linear || a.format() != Texture::Format::kRgbaF || b.format() != Texture::Format::kRgbaF ||
       a.width() != b.width() || a.height() != b.height())
     return nullptr;

@@ -15,19 +15,24 @@ enum ClipPlane : unsigned { kRight, kLeft, kTop, kBottom, kNear, kFar, kPlaneCou
 // Signed distance of a clip-space point to a plane: negative outside.
 float distance(const glm::vec4& c, unsigned plane) {
   switch (plane) {
-    case kRight: return c.w - c.x;
-    case kLeft: return c.x + c.w;
-    case kTop: return c.w - c.y;
-    case kBottom: return c.y + c.w;
-    case kNear: return c.z + c.w;
-    default: return c.w - c.z;
+    case kRight:
+      return c.w - c.x;
+    case kLeft:
+      return c.x + c.w;
+    case kTop:
+      return c.w - c.y;
+    case kBottom:
+      return c.y + c.w;
+    case kNear:
+      return c.z + c.w;
+    default:
+      return c.w - c.z;
   }
 }
 
 bool finite(const glm::vec4& c) {
   return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
 }
-
 
 ClipVertex lerp(const ClipVertex& from, const ClipVertex& to, float t) {
   ClipVertex v;
@@ -42,8 +47,12 @@ std::int32_t snap(float window) {
 }
 
 // ⌊a/256⌋ and ⌈a/256⌉ (C++20's >> on a negative value is an arithmetic shift, which floors).
-std::int32_t floor_pixel(std::int32_t a) { return a >> kSubpixelBits; }
-std::int32_t ceil_pixel(std::int32_t a) { return -((-a) >> kSubpixelBits); }
+std::int32_t floor_pixel(std::int32_t a) {
+  return a >> kSubpixelBits;
+}
+std::int32_t ceil_pixel(std::int32_t a) {
+  return -((-a) >> kSubpixelBits);
+}
 
 // WindowVertex::plane_values of `v` (its window z and 1/w set), zero beyond the layout's last vector.
 void set_plane_values(WindowVertex& w, const ClipVertex& v, const AttributeLayout& layout) {
@@ -159,8 +168,7 @@ void emit_window(const WindowVertex* const w[3], const SetupTarget& target, cons
 }
 
 // A triangle of the clipped polygon: its vertices are new, so they are projected here.
-void emit_clipped(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout,
-                  SetupOutput& out) {
+void emit_clipped(const ClipVertex* v[3], const SetupTarget& target, const AttributeLayout& layout, SetupOutput& out) {
   WindowVertex clipped[3];
   for (int i = 0; i < 3; ++i) {
     clipped[i] = to_window(v[i]->clip, target.width, target.height);

@@ -49,7 +49,7 @@ struct alignas(64) TriangleCoverage {
   std::int32_t k0[3];           // K at (x0, y0), when small
   std::int16_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
   Plane z;
-  std::uint32_t large;          // kSmall, or where SetupOutput keeps the 64-bit edge constants
+  std::uint32_t large;  // kSmall, or where SetupOutput keeps the 64-bit edge constants
   bool small() const { return large == kSmall; }
 };
 static_assert(sizeof(TriangleCoverage) == 64);
@@ -84,8 +84,8 @@ struct TriangleAttributes {
 // arithmetic on the same bits, so their planes would be equal (the kiosk's metal and coat maps).
 struct AttributeLayout {
   explicit AttributeLayout(const DrawState& state);
-  bool colour;                     // the primary colour is read (MODULATE, DECAL, ADD, no texture…)
-  int units[kMaxTextureUnits];     // enabled units in order
+  bool colour;                  // the primary colour is read (MODULATE, DECAL, ADD, no texture…)
+  int units[kMaxTextureUnits];  // enabled units in order
   int unit_count;
   int coordinate_plane[kMaxTextureUnits];  // per enabled unit, the plane of its s/w (t/w follows)
   int coordinate_units[kMaxTextureUnits];  // the unit whose coordinates each pair of planes interpolates
@@ -156,7 +156,8 @@ unsigned clip_codes(const glm::vec4& clip);
 // vertex is projected once, not once per triangle that uses it.
 void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout& layout);
 
-// Sets up one triangle, clipping it first if it leaves the view volume; appends zero to seven triangles. The vertices' clip_codes must be set.
+// Sets up one triangle, clipping it first if it leaves the view volume; appends zero to seven triangles. The vertices'
+// clip_codes must be set.
 void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, const SetupTarget& target,
                     const AttributeLayout& layout, SetupOutput& out);
 

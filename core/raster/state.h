@@ -5,9 +5,8 @@
 
 #include <array>
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 namespace urushi {
 
@@ -80,13 +79,13 @@ enum class Blend : std::uint8_t {
 struct DrawState {
   glm::mat4 model_view{1.0f};
   glm::mat4 projection{1.0f};
-  bool normalize = false;                // GL_NORMALIZE
-  glm::vec4 colour{1, 1, 1, 1};          // glColor, used when lighting is off
-  bool clamp_vertex_colour = true;       // GL_CLAMP_VERTEX_COLOR; off lets HDR colours reach a float target
+  bool normalize = false;           // GL_NORMALIZE
+  glm::vec4 colour{1, 1, 1, 1};     // glColor, used when lighting is off
+  bool clamp_vertex_colour = true;  // GL_CLAMP_VERTEX_COLOR; off lets HDR colours reach a float target
   Lighting lighting;
   std::array<TextureUnit, kMaxTextureUnits> units{};
   CullFace cull = CullFace::kNone;
-  bool front_ccw = true;                 // glFrontFace(GL_CCW)
+  bool front_ccw = true;  // glFrontFace(GL_CCW)
   bool depth_test = false;
   DepthFunc depth_func = DepthFunc::kLess;
   bool depth_write = true;

@@ -48,8 +48,7 @@ RgbaF averagef(const RgbaF& a, const RgbaF& b, const RgbaF& c, const RgbaF& d) {
 }
 
 template <class Texel>
-void build_chain(std::vector<Texture::Level>& levels, std::vector<Texel> Texture::Level::*texels,
-                 bool mipmapped) {
+void build_chain(std::vector<Texture::Level>& levels, std::vector<Texel> Texture::Level::*texels, bool mipmapped) {
   while (mipmapped) {
     const Texture::Level& last = levels.back();
     if (last.width == 1 && last.height == 1) break;
@@ -106,8 +105,8 @@ Result<Texture> Texture::from_texels(int width, int height, std::vector<RgbaF> t
                                      const std::string& where) {
   if (Status s = check_size(width, height, where); !s) return s.error();
   if (texels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
-    return error_at(where, "has " + std::to_string(texels.size()) + " texels for " + std::to_string(width) +
-                               "x" + std::to_string(height));
+    return error_at(where, "has " + std::to_string(texels.size()) + " texels for " + std::to_string(width) + "x" +
+                               std::to_string(height));
   Texture texture;
   texture.format_ = Format::kRgbaF;
   Level base;

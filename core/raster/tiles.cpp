@@ -81,8 +81,8 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
   }
 
   if (deferred) {
-    shaded_here += program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1,
-                                         dirty_y1, fb);
+    shaded_here +=
+        program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
     for (int y = dirty_y0; y <= dirty_y1; ++y) {
       std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
       std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);

@@ -6,7 +6,9 @@
 namespace urushi {
 namespace {
 
-glm::vec4 clamp01(const glm::vec4& c) { return glm::clamp(c, glm::vec4(0.0f), glm::vec4(1.0f)); }
+glm::vec4 clamp01(const glm::vec4& c) {
+  return glm::clamp(c, glm::vec4(0.0f), glm::vec4(1.0f));
+}
 
 // OpenGL 1.3 §2.13.1, front face, no specular term, no colour material.
 glm::vec4 light_vertex(const VertexProgram& program, const glm::vec3& eye, const glm::vec3& normal) {

@@ -76,8 +76,8 @@ class Builder {
 
   // Writes the subtree of order_[begin, end) into nodes[slot], appending its descendants to `nodes`; subtrees
   // of at most `defer_below` triangles are not built but listed in `deferred`.
-  void build(std::vector<BinaryNode>& nodes, std::uint32_t slot, std::uint32_t begin, std::uint32_t end,
-             int depth, std::uint32_t defer_below, std::vector<Task>* deferred) const {
+  void build(std::vector<BinaryNode>& nodes, std::uint32_t slot, std::uint32_t begin, std::uint32_t end, int depth,
+             std::uint32_t defer_below, std::vector<Task>* deferred) const {
     if (deferred != nullptr && end - begin <= defer_below) {
       deferred->push_back({slot, begin, end, depth});
       return;
@@ -163,8 +163,7 @@ class Builder {
     return best;
   }
 
-  std::uint32_t partition(std::uint32_t begin, std::uint32_t end, const Split& split,
-                          const Box& centres) const {
+  std::uint32_t partition(std::uint32_t begin, std::uint32_t end, const Split& split, const Box& centres) const {
     const float scale = bin_scale(centres, split.axis);
     const float lower = centres.lower[split.axis];
     auto* first = order_.data() + begin;
@@ -187,7 +186,6 @@ f32x4 min4(f32x4 a, f32x4 b) {
 f32x4 max4(f32x4 a, f32x4 b) {
   return a > b ? a : b;
 }
-
 
 // The ray's slab test against a node's four child boxes, with the far distances widened by 2γ₃ = 6u/(1 − 3u)
 // (u = 2⁻²⁴): the three roundings of (bound − origin)·(1/direction) cannot make a box the ray touches look

@@ -14,8 +14,7 @@ RayCamera::RayCamera(const glm::mat4& view, const glm::mat4& projection, int wid
   // the whole map is affine in (px, py): three vectors, worked out once.
   const glm::dmat3 eye_to_world(inverse_view);
   auto direction = [&](double px, double py) {
-    const glm::dvec4 h =
-        inverse_projection * glm::dvec4(2.0 * px / width - 1.0, 2.0 * py / height - 1.0, -1.0, 1.0);
+    const glm::dvec4 h = inverse_projection * glm::dvec4(2.0 * px / width - 1.0, 2.0 * py / height - 1.0, -1.0, 1.0);
     return eye_to_world * (glm::dvec3(h) / h.w);
   };
   at_origin_ = direction(0.0, 0.0);

@@ -76,8 +76,7 @@ struct MakieTracer::Impl {
     const glm::vec3 p1 = glm::vec3(piece.model * glm::vec4(mesh.positions[tri.y], 1.0f));
     const glm::vec3 p2 = glm::vec3(piece.model * glm::vec4(mesh.positions[tri.z], 1.0f));
     s.geometric_normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
-    const glm::vec3 n =
-        b0 * mesh.normals[tri.x] + hit.b1 * mesh.normals[tri.y] + hit.b2 * mesh.normals[tri.z];
+    const glm::vec3 n = b0 * mesh.normals[tri.x] + hit.b1 * mesh.normals[tri.y] + hit.b2 * mesh.normals[tri.z];
     s.shading_normal = glm::normalize(normal_matrices[hit.instance] * n);
     s.uv = b0 * mesh.uvs[tri.x] + hit.b1 * mesh.uvs[tri.y] + hit.b2 * mesh.uvs[tri.z];
     return s;
@@ -206,8 +205,7 @@ Result<std::unique_ptr<MakieTracer>> MakieTracer::make(MakieScene scene, ThreadP
 }
 
 ImageRgbaF MakieTracer::render(const glm::mat4& view, const glm::mat4& projection, int width, int height,
-                               const TraceOptions& options, ThreadPool& pool,
-                               const TileProgress& progress) const {
+                               const TraceOptions& options, ThreadPool& pool, const TileProgress& progress) const {
   const Impl& m = *impl_;
   const RayCamera camera(view, projection, width, height);
   // The eye's +z in the room: the direction back towards the camera along its axis.
@@ -234,8 +232,8 @@ ImageRgbaF MakieTracer::render(const glm::mat4& view, const glm::mat4& projectio
       progress);
 }
 
-ImageRgbaF MakieTracer::surface_at_pixel_centres(const glm::mat4& view, const glm::mat4& projection,
-                                                 int width, int height, ThreadPool& pool) const {
+ImageRgbaF MakieTracer::surface_at_pixel_centres(const glm::mat4& view, const glm::mat4& projection, int width,
+                                                 int height, ThreadPool& pool) const {
   const Impl& m = *impl_;
   const RayCamera camera(view, projection, width, height);
   return render_tiles(pool, width, height, 1, [&](int, int, std::span<const glm::vec2> samples, unsigned) {

@@ -39,8 +39,8 @@ struct TraceLight {
   Kind kind = Kind::kDirectional;
   glm::vec3 direction{0.0f, 1.0f, 0.0f};  // directional: towards the light, unit length
   glm::vec3 position{0.0f, 2.0f, 0.0f};   // point
-  Rgb irradiance{1.0f};  // colour · intensity: E on a surface facing the light, before falloff
-  glm::vec3 falloff{1.0f, 0.0f, 0.0f};  // point: E / (kc + kl·d + kq·d²)
+  Rgb irradiance{1.0f};                   // colour · intensity: E on a surface facing the light, before falloff
+  glm::vec3 falloff{1.0f, 0.0f, 0.0f};    // point: E / (kc + kl·d + kq·d²)
 };
 
 struct TracePiece {
@@ -89,8 +89,8 @@ class MakieTracer {
                     const TraceOptions& options, ThreadPool& pool, const TileProgress& progress = {}) const;
 
   // What lies at each pixel centre, for masks: r = the metal fraction p there, a = 1 where a piece is hit.
-  ImageRgbaF surface_at_pixel_centres(const glm::mat4& view, const glm::mat4& projection, int width,
-                                      int height, ThreadPool& pool) const;
+  ImageRgbaF surface_at_pixel_centres(const glm::mat4& view, const glm::mat4& projection, int width, int height,
+                                      ThreadPool& pool) const;
 
   struct Counts {
     std::size_t triangles = 0, bvh_bytes = 0;

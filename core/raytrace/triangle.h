@@ -48,8 +48,8 @@ struct TriangleHit {
 
 // Whether the ray hits the triangle (p0, p1, p2) at some t in [ray.t_min, t_max]; t_max is passed apart so
 // that a traversal can shrink it to the closest hit so far.
-inline bool intersect_triangle(const ShearedRay& ray, const glm::vec3& p0, const glm::vec3& p1,
-                               const glm::vec3& p2, float t_max, TriangleHit& hit) {
+inline bool intersect_triangle(const ShearedRay& ray, const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2,
+                               float t_max, TriangleHit& hit) {
   const glm::vec3 a = p0 - ray.origin, b = p1 - ray.origin, c = p2 - ray.origin;
   const float ax = a[ray.kx] - ray.sx * a[ray.kz], ay = a[ray.ky] - ray.sy * a[ray.kz];
   const float bx = b[ray.kx] - ray.sx * b[ray.kz], by = b[ray.ky] - ray.sy * b[ray.kz];

@@ -90,7 +90,9 @@ ExhibitRenderer::ExhibitRenderer(ThreadPool& pool, int sphere_map_size, ClearCoa
     : impl_(std::make_unique<Impl>(pool, sphere_map_size, coat)) {}
 ExhibitRenderer::~ExhibitRenderer() = default;
 
-const RenderTimes& ExhibitRenderer::last_times() const { return impl_->times; }
+const RenderTimes& ExhibitRenderer::last_times() const {
+  return impl_->times;
+}
 
 const Texture* ExhibitRenderer::sphere_map(const Brdf* brdf) const {
   auto it = impl_->maps.find(brdf);
@@ -106,8 +108,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   std::vector<const Brdf*> brdfs;
   if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
   for (const RenderPiece& piece : pieces)
-    if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end())
-      brdfs.push_back(piece.metal);
+    if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
   m.update_maps(brdfs, lights);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;

@@ -17,12 +17,11 @@
 #pragma once
 
 #include <chrono>
+#include <glm/glm.hpp>
 #include <memory>
 #include <optional>
 #include <span>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/thread_pool.h"
 #include "core/brdf/brdf.h"
@@ -43,8 +42,8 @@ struct RenderPiece {
   const Texture* residual = nullptr;  // linear RGB reflectance, alpha = p; float or 8-bit
   const Brdf* metal = nullptr;        // nullptr: no metal on this piece (unit 1 off)
   glm::mat4 model{1.0f};
-  bool closed = false;                // a closed, consistently wound mesh (is_closed): its back faces are culled
-  std::optional<Bounds> bounds{};     // of the mesh (geometry's bounds()), if the caller keeps them; else found
+  bool closed = false;             // a closed, consistently wound mesh (is_closed): its back faces are culled
+  std::optional<Bounds> bounds{};  // of the mesh (geometry's bounds()), if the caller keeps them; else found
 };
 
 struct RenderLook {

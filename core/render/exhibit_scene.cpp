@@ -1,9 +1,8 @@
 #include "core/render/exhibit_scene.h"
 
 #include <algorithm>
-#include <map>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <map>
 
 #include "core/demo/demo_assets.h"
 #include "core/image/colour.h"
@@ -33,9 +32,12 @@ Key chord_key(const std::string& key, int& code) {
   if (key == "escape") return Key::kEscape;
   // Other letters, digits and function keys arrive as kOther with the platform's code: GLFW's codes are the
   // ASCII capitals and digits, and 290 + n for F(n+1).
-  if (key.size() == 1 && key[0] >= 'a' && key[0] <= 'z') code = key[0] - 'a' + 'A';
-  else if (key.size() == 1 && key[0] >= '0' && key[0] <= '9') code = key[0];
-  else if (key.size() >= 2 && key[0] == 'f') code = 289 + std::stoi(key.substr(1));
+  if (key.size() == 1 && key[0] >= 'a' && key[0] <= 'z')
+    code = key[0] - 'a' + 'A';
+  else if (key.size() == 1 && key[0] >= '0' && key[0] <= '9')
+    code = key[0];
+  else if (key.size() >= 2 && key[0] == 'f')
+    code = 289 + std::stoi(key.substr(1));
   return Key::kOther;
 }
 
@@ -103,8 +105,8 @@ InteractionSettings ExhibitScene::interaction_settings() const {
   s.return_duration_s = e.attract.return_duration_s;
   const KeyChord& q = e.kiosk.quit;
   s.quit.key = chord_key(q.key, s.quit.code);
-  s.quit.modifiers = (q.control ? kControl : 0u) | (q.alt ? kAlt : 0u) | (q.shift ? kShift : 0u) |
-                     (q.super ? kSuper : 0u);
+  s.quit.modifiers =
+      (q.control ? kControl : 0u) | (q.alt ? kAlt : 0u) | (q.shift ? kShift : 0u) | (q.super ? kSuper : 0u);
   return s;
 }
 

@@ -11,10 +11,9 @@
 // vertical (light yaw) and tilts them towards or away from the viewer (light pitch).
 #pragma once
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 #include "core/base/thread_pool.h"
@@ -54,8 +53,8 @@ class ExhibitScene {
   explicit ExhibitScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
   LoadedExhibit loaded_;
   std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
-  std::vector<bool> closed_;                               // per piece: is_closed(mesh), for back-face culling
-  std::vector<Bounds> bounds_;                             // per piece: its mesh's, to draw the nearest first
+  std::vector<bool> closed_;                              // per piece: is_closed(mesh), for back-face culling
+  std::vector<Bounds> bounds_;                            // per piece: its mesh's, to draw the nearest first
 };
 
 }  // namespace urushi

@@ -48,8 +48,8 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
     return s;
   }
   if (o.spheremap.empty()) {
-    auto t = Texture::from_image(make_demo_sphere_map(o.spheremap_size, {-0.45f, 0.6f, 0.65f}), true,
-                                 "built-in sphere map");
+    auto t =
+        Texture::from_image(make_demo_sphere_map(o.spheremap_size, {-0.45f, 0.6f, 0.65f}), true, "built-in sphere map");
     if (!t) return t.error();
     pass.spheremap = std::move(*t);
   } else if (o.spheremap != "none") {

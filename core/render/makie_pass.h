@@ -25,9 +25,9 @@ namespace urushi {
 
 // What the pass draws and how: `urushi render --help` describes each as an option.
 struct MakiePassOptions {
-  std::string mesh = "bowl";     // an OBJ path or a built-in shape name
-  std::string texture;           // empty: the built-in makie pattern
-  std::string spheremap;         // empty: the built-in gold sphere map; "none": no metal
+  std::string mesh = "bowl";  // an OBJ path or a built-in shape name
+  std::string texture;        // empty: the built-in makie pattern
+  std::string spheremap;      // empty: the built-in gold sphere map; "none": no metal
   int width = 1280, height = 720;
   std::optional<glm::vec3> eye;  // absent: framed from the mesh's bounds
   std::optional<glm::vec3> target;
@@ -46,7 +46,7 @@ struct MakiePass {
   Texture texture;
   Texture spheremap;  // empty: no metal
   ViewSpec view;
-  DrawState state;    // points into texture and spheremap: a MakiePass is not copied or moved once prepared
+  DrawState state;  // points into texture and spheremap: a MakiePass is not copied or moved once prepared
   int width = 0, height = 0;
   RgbaF background;
 };

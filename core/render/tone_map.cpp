@@ -6,9 +6,9 @@
 #include <cstring>
 #include <limits>
 
+#include "core/base/simd.h"
 #include "core/image/colour.h"
 #include "core/raster/framebuffer.h"
-#include "core/base/simd.h"
 
 namespace urushi {
 
@@ -21,9 +21,12 @@ Result<ToneCurve> parse_tone_curve(const std::string& where, const std::string& 
 
 const char* tone_curve_name(ToneCurve curve) {
   switch (curve) {
-    case ToneCurve::kClamp: return "none";
-    case ToneCurve::kReinhard: return "reinhard";
-    case ToneCurve::kAces: return "aces";
+    case ToneCurve::kClamp:
+      return "none";
+    case ToneCurve::kReinhard:
+      return "reinhard";
+    case ToneCurve::kAces:
+      return "aces";
   }
   return "none";
 }
@@ -31,8 +34,10 @@ const char* tone_curve_name(ToneCurve curve) {
 double apply_tone_curve(ToneCurve curve, double x) {
   if (!(x > 0.0)) return 0.0;  // also NaN
   switch (curve) {
-    case ToneCurve::kClamp: return std::min(1.0, x);
-    case ToneCurve::kReinhard: return std::isinf(x) ? 1.0 : x / (1.0 + x);
+    case ToneCurve::kClamp:
+      return std::min(1.0, x);
+    case ToneCurve::kReinhard:
+      return std::isinf(x) ? 1.0 : x / (1.0 + x);
     case ToneCurve::kAces: {
       // Narkowicz 2015, "ACES Filmic Tone Mapping Curve".
       const double a = 2.51, b = 0.03, c = 2.43, d = 0.59, e = 0.14;
@@ -65,7 +70,7 @@ void ToneMapper::map_row(const RgbaF* in, Rgba8* out, int width) const {
   const u32x4 zero_key = u32x4{} + kKeys;
   for (int x = 0; x < width; ++x) {
     simd::f32x4 v;
-    std::memcpy(&v, &in[x].r, sizeof v);  // four packed floats
+    std::memcpy(&v, &in[x].r, sizeof v);                       // four packed floats
     const u32x4 positive = reinterpret_cast<u32x4>(v > 0.0f);  // false for NaN
     const u32x4 keys = ((reinterpret_cast<u32x4>(v) >> kShift) & positive) | (zero_key & ~positive);
     out[x] = {table_[keys[0]], table_[keys[1]], table_[keys[2]], 255};

@@ -35,7 +35,8 @@ RingFrame ring_frame(const glm::vec3& l) {
   f.l = l;
   f.theta_t = std::acos(std::clamp(-l.z, -1.0f, 1.0f));
   glm::vec3 towards = -v + l.z * l;  // −V without its component along l
-  if (glm::length(towards) < 1e-6f) towards = glm::cross(l, std::abs(l.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
+  if (glm::length(towards) < 1e-6f)
+    towards = glm::cross(l, std::abs(l.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
   f.e1 = glm::normalize(towards);
   f.e2 = glm::cross(l, f.e1);
   return f;
@@ -117,9 +118,7 @@ void trace_ring(const Ring& ring, float max_chord, std::vector<RingSample>& out)
 // highlight (where the lobe changes over w) and near the terminator, whose rings run along the rim of the lit
 // side: there the view grazes the sphere and the radiance changes within a few pixels of the rim.
 std::vector<float> ring_angles(float theta_last, float width, int count) {
-  auto g = [&](float theta) {
-    return std::log1p(theta / width) - std::log1p((theta_last - theta) / kRimWidth);
-  };
+  auto g = [&](float theta) { return std::log1p(theta / width) - std::log1p((theta_last - theta) / kRimWidth); };
   const float g0 = g(0.0f), g1 = g(theta_last);
   std::vector<float> thetas(static_cast<std::size_t>(count) + 1);
   thetas.front() = 0.0f;
@@ -132,7 +131,10 @@ std::vector<float> ring_angles(float theta_last, float width, int count) {
     float lo = theta, hi = theta_last;
     for (int i = 0; i < 8; ++i) {
       const float value = g(theta) - target;
-      if (value < 0.0f) lo = theta; else hi = theta;
+      if (value < 0.0f)
+        lo = theta;
+      else
+        hi = theta;
       const float slope = 1.0f / (width + theta) + 1.0f / (kRimWidth + theta_last - theta);
       float next = theta - value / slope;
       if (!(next > lo && next < hi)) next = 0.5f * (lo + hi);
@@ -298,7 +300,7 @@ LightMesh ring_mesh(const Brdf& brdf, const SphereLight& light, const RingFrame&
   std::vector<RingSample> curve;
   std::vector<unsigned> previous{0u}, current;
   const std::vector<float> thetas = plan.lobe ? lobe_ring_angles(plan.theta_last, width, plan.rings)
-                                             : ring_angles(plan.theta_last, width, plan.rings);
+                                              : ring_angles(plan.theta_last, width, plan.rings);
   for (int k = 1; k <= plan.rings; ++k) {
     const float theta = thetas[static_cast<std::size_t>(k)];
     const Ring ring(frame, theta);
@@ -350,7 +352,9 @@ glm::vec3 light_direction(const SphereLight& light) {
 }
 
 // Stop a hair inside the terminator, where the radiance is zero anyway: on it R = −V has no one normal.
-float last_ring_angle(const RingFrame& frame) { return frame.theta_t * (1.0f - 1e-4f); }
+float last_ring_angle(const RingFrame& frame) {
+  return frame.theta_t * (1.0f - 1e-4f);
+}
 
 // The shared disc mesh: a polar grid in disc coordinates, `rings` circles at normals uniformly spaced in the
 // polar angle α of N (r = sin α, which crowds them in r towards the rim, where the view grazes the sphere and
@@ -361,8 +365,8 @@ struct DiscMesh {
   int size = 0, rings = 0, sectors = 0;  // what it was built for
   std::vector<float> radii;              // of each circle as drawn, the centre's 0 first
   std::vector<glm::vec2> positions;
-  std::vector<SpherePoint> points;       // where each vertex is shaded, with its shading frame
-  std::vector<glm::vec3> reflections;    // the view ray reflected there: θ of a light is its angle to the light
+  std::vector<SpherePoint> points;     // where each vertex is shaded, with its shading frame
+  std::vector<glm::vec3> reflections;  // the view ray reflected there: θ of a light is its angle to the light
   std::vector<glm::uvec3> triangles;
 
   unsigned vertex(int ring, int sector) const {
@@ -406,8 +410,8 @@ struct DiscMesh {
   // (between a circle's chord and its arc, the plane of the triangle inside, extended by at most a sagitta).
   Rgb interpolate(const std::vector<Rgb>& values, glm::vec2 p) const {
     const float r = glm::length(p);
-    const int band = std::clamp(static_cast<int>(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin()) - 1,
-                                0, rings - 1);
+    const int band =
+        std::clamp(static_cast<int>(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin()) - 1, 0, rings - 1);
     float phi = atan2_poly(p.y, p.x);
     if (phi < 0.0f) phi += 2.0f * kPi;
     const int j = std::min(static_cast<int>(phi * static_cast<float>(sectors) / (2.0f * kPi)), sectors - 1);
@@ -440,8 +444,8 @@ LightMesh whole_light_mesh(const Brdf& brdf, const SphereLight& light, float wid
     if (shade_later) shade_later->clear();
     return {};
   }
-  return ring_mesh(brdf, light, frame, {theta_last, std::max(1, options.rings), false, options.min_segments, 0.0f}, width, map_size,
-                   options, nullptr, shade_later);
+  return ring_mesh(brdf, light, frame, {theta_last, std::max(1, options.rings), false, options.min_segments, 0.0f},
+                   width, map_size, options, nullptr, shade_later);
 }
 
 }  // namespace
@@ -513,8 +517,8 @@ struct FastSphereMap::Impl {
     if (!whole) {
       const float cos_start = std::cos(kBlendStart * cap), cos_cap = std::cos(cap);
       for (std::size_t v = 0; v < values.size(); ++v) {
-        const float c = glm::dot(disc.reflections[v], frame.l);  // cos θ
-        if (c >= cos_start) continue;  // s = 0
+        const float c = glm::dot(disc.reflections[v], frame.l);      // cos θ
+        if (c >= cos_start) continue;                                // s = 0
         const Rgb f = sphere_radiance(brdf, light, disc.points[v]);  // 0 where unlit
         float beta = 1.0f;
         if (c > cos_cap) {
@@ -539,7 +543,9 @@ FastSphereMap::FastSphereMap(ThreadPool& pool, SphereMapMeshOptions options)
     : impl_(std::make_unique<Impl>(pool, options)) {}
 FastSphereMap::~FastSphereMap() = default;
 
-const std::vector<LightMesh>& FastSphereMap::meshes() const { return impl_->meshes; }
+const std::vector<LightMesh>& FastSphereMap::meshes() const {
+  return impl_->meshes;
+}
 
 void FastSphereMap::render(const Brdf& brdf, std::span<const SphereLight> lights, Framebuffer& target) {
   Impl& m = *impl_;
@@ -653,31 +659,28 @@ Texture FastSphereMap::texture(const Framebuffer& target, ThreadPool& pool, cons
   const int size = target.width();
   std::vector<RgbaF> texels(static_cast<std::size_t>(size) * static_cast<std::size_t>(target.height()));
   constexpr int kBand = 32;
-  pool.parallel_for(
-      static_cast<std::size_t>((target.height() + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
-        const int y0 = static_cast<int>(band) * kBand, y1 = std::min(target.height(), y0 + kBand);
-        for (int y = y0; y < y1; ++y) {
-          const RgbaF* in = target.colourf_row(y);
-          RgbaF* out = &texels[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)];
-          // As image(): radiance is never negative.
-          for (int x = 0; x < size; ++x)
-            out[x] = {std::max(in[x].r, 0.0f) * tint.r, std::max(in[x].g, 0.0f) * tint.g,
-                      std::max(in[x].b, 0.0f) * tint.b, in[x].a};
-        }
-      });
+  pool.parallel_for(static_cast<std::size_t>((target.height() + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
+    const int y0 = static_cast<int>(band) * kBand, y1 = std::min(target.height(), y0 + kBand);
+    for (int y = y0; y < y1; ++y) {
+      const RgbaF* in = target.colourf_row(y);
+      RgbaF* out = &texels[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)];
+      // As image(): radiance is never negative.
+      for (int x = 0; x < size; ++x)
+        out[x] = {std::max(in[x].r, 0.0f) * tint.r, std::max(in[x].g, 0.0f) * tint.g, std::max(in[x].b, 0.0f) * tint.b,
+                  in[x].a};
+    }
+  });
   extend_rim(texels, size, true);
   // A map made from valid lights and a finite BRDF is a valid texture of its size.
   return *Texture::from_texels(size, target.height(), std::move(texels), false, "sphere map");
 }
 
 ImageRgba8 draw_mesh_overlay(const ImageRgba8& picture, std::span<const LightMesh> meshes) {
-  static constexpr Rgba8 kColours[] = {{80, 220, 255, 200}, {255, 120, 200, 200}, {160, 255, 120, 200},
-                                       {255, 220, 90, 200}, {190, 150, 255, 200}};
+  static constexpr Rgba8 kColours[] = {
+      {80, 220, 255, 200}, {255, 120, 200, 200}, {160, 255, 120, 200}, {255, 220, 90, 200}, {190, 150, 255, 200}};
   ImageRgba8 out = picture;
   const double half = 0.5 * picture.width();
-  auto to_pixel = [&](const glm::vec2& p) {
-    return glm::dvec2((p.x + 1.0) * half - 0.5, (1.0 - p.y) * half - 0.5);
-  };
+  auto to_pixel = [&](const glm::vec2& p) { return glm::dvec2((p.x + 1.0) * half - 0.5, (1.0 - p.y) * half - 0.5); };
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     const Rgba8 colour = kColours[i % std::size(kColours)];
     for (const glm::uvec3& t : meshes[i].triangles) {

@@ -22,7 +22,8 @@
 // - Vertices on the rim are shaded at the outermost pixel centre and pushed slightly outside the disc, so that
 //   the chords between them leave no pixel of the disc uncovered; pixels outside the disc are overwritten by
 //   extend_rim() afterwards.
-// - The shared path (SphereMapMeshOptions::path, the default from two lights on): one light's mesh covers the whole lit half of the
+// - The shared path (SphereMapMeshOptions::path, the default from two lights on): one light's mesh covers the whole lit
+// half of the
 //   disc, so ten lights drew every lit pixel about six times, in slivers. Instead one disc mesh — a polar grid in
 //   disc coordinates, circles uniform in the normal's polar angle (crowding towards the rim) — is drawn once for
 //   all lights, its vertices shaded with the sum of the lights' smooth parts, and each light adds a lobe mesh of
@@ -52,21 +53,21 @@
 namespace urushi {
 
 struct SphereMapMeshOptions {
-  int rings = 20;          // curves of constant θ between the highlight centre and the terminator
-  float edge = 0.15f;      // target distance between neighbours on a ring, in disc units (the disc is 2 wide)
-  int min_segments = 24;   // vertices on the shortest ring
-  int max_segments = 96;   // vertices on the longest ring
+  int rings = 20;         // curves of constant θ between the highlight centre and the terminator
+  float edge = 0.15f;     // target distance between neighbours on a ring, in disc units (the disc is 2 wide)
+  int min_segments = 24;  // vertices on the shortest ring
+  int max_segments = 96;  // vertices on the longest ring
   // Which meshes (see above): one disc mesh for all lights plus a lobe mesh per light (kShared), or every light's
   // whole mesh as §3.3 draws it (kPerLight; the rings, edge and segment counts above are the whole meshes'); kAuto
   // shares from two lights on (for one light the disc mesh costs more than the half disc it saves) if the BRDF's
   // lobe has ended (fallen to 1 % of its height) at lobe_extent widths: not for a long GGX tail like the coat's.
   enum class Path { kAuto, kShared, kPerLight };
   Path path = Path::kAuto;
-  int disc_rings = 10;       // circles of the disc mesh, the rim included
-  int disc_sectors = 16;     // vertices on each circle
-  float lobe_extent = 3.0f;  // lobe meshes reach θ = lobe_extent · the BRDF's lobe width
-  int lobe_rings = 8;        // rings of a lobe mesh that stops short of the terminator
-  int lobe_min_segments = 8;    // vertices on its shortest ring
+  int disc_rings = 10;               // circles of the disc mesh, the rim included
+  int disc_sectors = 16;             // vertices on each circle
+  float lobe_extent = 3.0f;          // lobe meshes reach θ = lobe_extent · the BRDF's lobe width
+  int lobe_rings = 8;                // rings of a lobe mesh that stops short of the terminator
+  int lobe_min_segments = 8;         // vertices on its shortest ring
   float lobe_chord_error = 0.0045f;  // chords along its rings err by at most this share of the peak
 };
 

@@ -16,7 +16,9 @@
 namespace urushi {
 namespace {
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // An orthonormal tangent frame at n; which one does not matter for an isotropic BRDF.
 void tangent_frame(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
@@ -53,7 +55,7 @@ std::vector<SphereLight> spread_lights(int count, float intensity) {
   std::vector<SphereLight> lights(static_cast<std::size_t>(std::max(0, count)));
   for (int i = 0; i < count; ++i) {
     const float z = 1.0f - 1.6f * (static_cast<float>(i) + 0.5f) / static_cast<float>(count);  // down to −0.6
-    const float r = std::sqrt(1.0f - z * z), a = 2.39996323f * static_cast<float>(i);     // golden angle
+    const float r = std::sqrt(1.0f - z * z), a = 2.39996323f * static_cast<float>(i);          // golden angle
     lights[static_cast<std::size_t>(i)].direction = {r * std::cos(a), r * std::sin(a), z};
     lights[static_cast<std::size_t>(i)].intensity = intensity / static_cast<float>(count);
   }
@@ -178,8 +180,8 @@ ImageRgba8 sphere_map_picture(const ImageRgbaF& map, float exposure) {
   ImageRgba8 picture(map.width(), map.height());
   for (std::size_t i = 0; i < map.size(); ++i) {
     const RgbaF& p = map.pixels()[i];
-    picture.pixels()[i] = {linear_to_srgb8(p.r * scale), linear_to_srgb8(p.g * scale),
-                           linear_to_srgb8(p.b * scale), 255};
+    picture.pixels()[i] = {linear_to_srgb8(p.r * scale), linear_to_srgb8(p.g * scale), linear_to_srgb8(p.b * scale),
+                           255};
   }
   return picture;
 }

@@ -79,8 +79,12 @@ void extend_rim(ImageRgbaF& map);
 void extend_rim(std::span<RgbaF> pixels, int size, bool bottom_up);
 
 // Rec. 709 luminance of linear RGB: what the error measures and the picture's exposure are taken on.
-inline float luminance(const Rgb& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-inline float luminance(const RgbaF& p) { return luminance(Rgb(p.r, p.g, p.b)); }
+inline float luminance(const Rgb& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+inline float luminance(const RgbaF& p) {
+  return luminance(Rgb(p.r, p.g, p.b));
+}
 
 // The largest luminance of a map.
 float peak_luminance(const ImageRgbaF& map);

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 
 namespace urushi::cli {
 namespace {
@@ -62,8 +62,8 @@ Result<int> Args::integer(const std::string& name, int fallback, int min, int ma
   const char* end = value->data() + value->size();
   auto [ptr, ec] = std::from_chars(value->data(), end, out);
   if (ec != std::errc() || ptr != end || out < min || out > max)
-    return error(name, "expects a whole number from " + std::to_string(min) + " to " + std::to_string(max) +
-                           ", got '" + *value + "'");
+    return error(name, "expects a whole number from " + std::to_string(min) + " to " + std::to_string(max) + ", got '" +
+                           *value + "'");
   return out;
 }
 
@@ -72,8 +72,8 @@ Result<float> Args::number(const std::string& name, float fallback, float min, f
   if (!value) return fallback;
   float out = 0;
   if (!parse_float(*value, out) || out < min || out > max)
-    return error(name, "expects a number from " + std::to_string(min) + " to " + std::to_string(max) +
-                           ", got '" + *value + "'");
+    return error(
+        name, "expects a number from " + std::to_string(min) + " to " + std::to_string(max) + ", got '" + *value + "'");
   return out;
 }
 

@@ -3,13 +3,12 @@
 // (`urushi`, `urushi-kiosk`) and the llvmpipe tools read their command lines with it (urushi::common).
 #pragma once
 
+#include <glm/glm.hpp>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 

@@ -6,9 +6,8 @@
 // Conventions: sizes in pixels, times in seconds unless the name says otherwise, distances in metres.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "core/interaction/settings.h"
 
@@ -17,9 +16,9 @@ namespace urushi {
 // The two on-screen zoom buttons (for touch panels that cannot pinch), stacked at the frame's right edge,
 // centred vertically: "+" above "−".
 struct ZoomButtonLayout {
-  int min_side = 24;           // a fingertip, on the smallest frames
+  int min_side = 24;               // a fingertip, on the smallest frames
   int frame_height_per_side = 12;  // otherwise a side is the frame's height divided by this
-  float side_per_gap = 3.0f;   // the gap to the edge and between the buttons is a side divided by this
+  float side_per_gap = 3.0f;       // the gap to the edge and between the buttons is a side divided by this
 };
 
 // Where the visitor may move the nashiji piece (pitch in degrees, distance in metres): the built-in lid is seen
@@ -40,10 +39,10 @@ struct KioskSettings {
   int nashiji_refined_samples = 16;
   NashijiLimits nashiji_limits;
 
-  int headless_frames = 300;      // a headless run without --frames
-  double reload_check_s = 1.0;    // a changed exhibit file is read again within this
-  double log_interval_s = 1.0;    // a failure repeating every frame is logged at most once per this
-  int error_card_pause_ms = 50;   // in a window, the error card is redrawn this often (a card, not an animation)
+  int headless_frames = 300;     // a headless run without --frames
+  double reload_check_s = 1.0;   // a changed exhibit file is read again within this
+  double log_interval_s = 1.0;   // a failure repeating every frame is logged at most once per this
+  int error_card_pause_ms = 50;  // in a window, the error card is redrawn this often (a card, not an animation)
 
   // --benchmark: frames timed after a warm-up, the turntable's turn per frame (the attract speed at 60 frames a
   // second) and, in the second run, the light gesture's swing.

@@ -43,8 +43,8 @@ int benchmark(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene
     std::printf(
         "%s: %dx%d, %d frames, median %.2f ms (%.1f fps), sphere maps %.2f ms, raster %.2f ms, tone %.2f ms, "
         "%u threads\n",
-        moving ? "light moving" : "lights still", size.x, size.y, frames, median(ms), 1000.0 / median(ms),
-        median(maps), median(raster), median(tone), pool.size());
+        moving ? "light moving" : "lights still", size.x, size.y, frames, median(ms), 1000.0 / median(ms), median(maps),
+        median(raster), median(tone), pool.size());
   }
   return 0;
 }

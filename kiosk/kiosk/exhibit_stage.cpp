@@ -24,7 +24,9 @@ Result<std::unique_ptr<ExhibitScene>> read_exhibit_scene(const std::filesystem::
 ExhibitStage::ExhibitStage(std::unique_ptr<ExhibitScene> scene, ThreadPool& pool, const KioskSettings& settings)
     : scene_(std::move(scene)), renderer_(pool, settings.sphere_map_size, scene_->coat()) {}
 
-StageWindow ExhibitStage::window() const { return window_of(scene_->exhibit()); }
+StageWindow ExhibitStage::window() const {
+  return window_of(scene_->exhibit());
+}
 
 InteractionSettings ExhibitStage::interaction_settings() const {
   InteractionSettings settings = scene_->interaction_settings();

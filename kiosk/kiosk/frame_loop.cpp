@@ -58,8 +58,15 @@ class FrameLoop {
  public:
   FrameLoop(const KioskOptions& o, const KioskSettings& k, const StageSource& source, Presenter& presenter,
             bool headless, std::unique_ptr<Stage> stage, std::string load_error, bool overlay)
-      : o_(o), k_(k), source_(source), presenter_(presenter), headless_(headless), stage_(std::move(stage)),
-        load_error_(std::move(load_error)), overlay_(overlay), size_(presenter.size()),
+      : o_(o),
+        k_(k),
+        source_(source),
+        presenter_(presenter),
+        headless_(headless),
+        stage_(std::move(stage)),
+        load_error_(std::move(load_error)),
+        overlay_(overlay),
+        size_(presenter.size()),
         stamp_(stamp_of(o.exhibit)) {}
 
   // Frames until the operator's chord, the window's end or --frames; then the recording, if asked for.
@@ -70,8 +77,7 @@ class FrameLoop {
     double frame_ms = 0;
     for (int frame = 0; o_.frames == 0 || frame < o_.frames; ++frame) {
       const auto frame_start = std::chrono::steady_clock::now();
-      const double now = headless_ ? frame / o_.fps
-                                   : std::chrono::duration<double>(frame_start - start).count();
+      const double now = headless_ ? frame / o_.fps : std::chrono::duration<double>(frame_start - start).count();
       try {
         std::vector<InputEvent> events = presenter_.poll(now);
         for (const InputEvent& e : replay.take_until(now)) events.push_back(e);

@@ -1,9 +1,8 @@
 #include "kiosk/kiosk/nashiji_stage.h"
 
 #include <algorithm>
-#include <optional>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <optional>
 
 #include "core/nashiji/exhibit_nashiji.h"
 #include "core/nashiji/stereo.h"
@@ -72,13 +71,12 @@ struct NashijiStage::Impl {
   }
 };
 
-Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings,
-                                                         bool stereo) {
+Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings, bool stereo) {
   return make(pool, settings, stereo, builtin_nashiji_scene(), 0.0f, settings.nashiji_frame_size);
 }
 
-Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings,
-                                                         bool stereo, NashijiScene scene, float home_yaw_deg,
+Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const KioskSettings& settings, bool stereo,
+                                                         NashijiScene scene, float home_yaw_deg,
                                                          glm::ivec2 frame_size) {
   std::unique_ptr<NashijiStage> stage(new NashijiStage);
   stage->impl_ = std::make_unique<Impl>();
@@ -98,7 +96,9 @@ Result<std::unique_ptr<NashijiStage>> NashijiStage::make(ThreadPool& pool, const
 
 NashijiStage::~NashijiStage() = default;
 
-StageWindow NashijiStage::window() const { return {impl_->frame_size, "urushi: nashiji", true, false}; }
+StageWindow NashijiStage::window() const {
+  return {impl_->frame_size, "urushi: nashiji", true, false};
+}
 
 InteractionSettings NashijiStage::interaction_settings() const {
   const NashijiLimits& limits = impl_->settings.nashiji_limits;
@@ -126,8 +126,12 @@ void NashijiStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay&, 
   frame(pose, size, impl_->stereo_asked, static_cast<long>(size.x) * size.y / 2, image);
 }
 
-int NashijiStage::level() const { return impl_->level; }
-bool NashijiStage::refined() const { return impl_->level > 2; }
+int NashijiStage::level() const {
+  return impl_->level;
+}
+bool NashijiStage::refined() const {
+  return impl_->level > 2;
+}
 
 void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long samples_per_frame, ImageRgba8& out) {
   Impl& m = *impl_;

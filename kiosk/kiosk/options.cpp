@@ -35,10 +35,9 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
   std::vector<std::string> rest;
   KioskOptions o;
   for (const std::string& a : argv) {
-    if (!a.starts_with("--") && o.exhibit.empty() && (rest.empty() || !rest.back().starts_with("--") ||
-                                                      rest.back() == "--windowed" || rest.back() == "--headless" ||
-                                                      rest.back() == "--overlay" || rest.back() == "--benchmark" ||
-                                                      rest.back() == "--nashiji")) {
+    if (!a.starts_with("--") && o.exhibit.empty() &&
+        (rest.empty() || !rest.back().starts_with("--") || rest.back() == "--windowed" || rest.back() == "--headless" ||
+         rest.back() == "--overlay" || rest.back() == "--benchmark" || rest.back() == "--nashiji")) {
       o.exhibit = a;
       continue;
     }

@@ -55,8 +55,7 @@ void draw_overlays(ImageRgba8& frame, const Exhibit& e, const std::vector<ZoomBu
     char line[160];
     std::snprintf(line, sizeof line, "%.1f ms  (sphere maps %.1f, raster %.1f, tone %.1f)", frame_ms,
                   times.sphere_maps_ms, times.raster_ms, times.tone_ms);
-    fill_rect(frame, 0, 0, text_width(line, scale) + 16 * scale, text_height(scale) + 12 * scale,
-              Rgba8{0, 0, 0, 255});
+    fill_rect(frame, 0, 0, text_width(line, scale) + 16 * scale, text_height(scale) + 12 * scale, Rgba8{0, 0, 0, 255});
     draw_text(frame, 8 * scale, 6 * scale, line, Rgba8{120, 255, 140, 255}, scale);
   }
 }

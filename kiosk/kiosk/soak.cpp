@@ -42,17 +42,18 @@ int soak(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene, Thr
     for (const StateChange& c : state.changes) cycles += c.to == InteractionState::kAttract;
     try {
       const SceneView v = scene.view(state.pose, size.x, size.y);
-      renderer.render(scene.pieces(state.pose), scene.lights(state.pose, v), v.view, v.projection, look, size.x,
-                      size.y, image);
+      renderer.render(scene.pieces(state.pose), scene.lights(state.pose, v), v.view, v.projection, look, size.x, size.y,
+                      image);
     } catch (const std::exception& e) {
       ++errors;
       std::fprintf(stderr, "urushi-kiosk: soak frame %d: %s\n", frame, e.what());
     }
     if (frame == k.soak_baseline_frame) start_mb = resident_mb();  // the first frames allocate what they keep
   }
-  std::printf("soak: %d frames of %dx%d, %d returns to attract, %d errors, resident memory %.1f MB after %d "
-              "frames, %.1f MB at the end\n",
-              o.soak, size.x, size.y, cycles, errors, start_mb, k.soak_baseline_frame, resident_mb());
+  std::printf(
+      "soak: %d frames of %dx%d, %d returns to attract, %d errors, resident memory %.1f MB after %d "
+      "frames, %.1f MB at the end\n",
+      o.soak, size.x, size.y, cycles, errors, start_mb, k.soak_baseline_frame, resident_mb());
   return errors == 0 ? 0 : 1;
 }
 

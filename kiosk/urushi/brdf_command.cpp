@@ -11,8 +11,8 @@
 #include "core/brdf/brdf_source.h"
 #include "core/brdf/comparison_tables.h"
 #include "core/brdf/specular_frame_table.h"
-#include "core/brdf/table_file.h"
 #include "core/brdf/table_error.h"
+#include "core/brdf/table_file.h"
 #include "core/image/plot.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
@@ -82,8 +82,7 @@ Result<std::vector<int>> read_budgets(const Args& args) {
     int v = 0;
     auto [ptr, ec] = std::from_chars(text.data() + start, text.data() + comma, v);
     if (comma == start || ec != std::errc() || ptr != text.data() + comma || v < 16 || v > 1000000)
-      return args.error("budgets",
-                        "expects whole numbers from 16 to 1000000 separated by commas, got '" + text + "'");
+      return args.error("budgets", "expects whole numbers from 16 to 1000000 separated by commas, got '" + text + "'");
     out.push_back(v);
     start = comma + 1;
   }
@@ -102,9 +101,8 @@ Result<std::vector<std::string>> read_tables(const Args& args) {
     if (comma == std::string::npos) comma = text->size();
     const std::string kind = text->substr(start, comma - start);
     if (std::find(std::begin(kTableKinds), std::end(kTableKinds), kind) == std::end(kTableKinds))
-      return args.error(
-          "tables",
-          "expects names from specular-frame,normal-frame,half-diff,half-diff-sqrt, got '" + *text + "'");
+      return args.error("tables",
+                        "expects names from specular-frame,normal-frame,half-diff,half-diff-sqrt, got '" + *text + "'");
     out.push_back(kind);
     start = comma + 1;
   }
@@ -151,11 +149,10 @@ int run_tabulate(const std::vector<std::string>& argv) {
   if (Status s = write_table(*out, *table); !s) return fail(s.error());
   const SpecularFrameLayout& l = table->layout();
   const TableError e = validation_error(*table, **source);
-  std::fprintf(
-      stderr,
-      "%s: wrote %s (%s = %d entries, theta_max %.4g, grading %.3g; validation error rms %s, max %s)\n",
-      command.c_str(), out->c_str(), grid_text(l.n_psi, l.n_theta, l.n_phi).c_str(), l.entries(), l.theta_max,
-      l.theta_grading, percent(e.rms).c_str(), percent(e.max).c_str());
+  std::fprintf(stderr,
+               "%s: wrote %s (%s = %d entries, theta_max %.4g, grading %.3g; validation error rms %s, max %s)\n",
+               command.c_str(), out->c_str(), grid_text(l.n_psi, l.n_theta, l.n_phi).c_str(), l.entries(), l.theta_max,
+               l.theta_grading, percent(e.rms).c_str(), percent(e.max).c_str());
   return 0;
 }
 
@@ -196,8 +193,7 @@ PlotSpec error_plot(const std::string& brdf, const std::vector<ReportRow>& rows)
 
 int run_report(const std::vector<std::string>& argv) {
   const std::string command = "urushi brdf report";
-  auto args =
-      Args::parse(command, argv, {"brdf", "budgets", "tables", "csv", "plot", "interpolation", "values"}, {});
+  auto args = Args::parse(command, argv, {"brdf", "budgets", "tables", "csv", "plot", "interpolation", "values"}, {});
   if (!args) return fail(args.error());
   auto spec = args->text("brdf");
   if (!spec) return fail(Error{command + ": --brdf SPEC is required"});
@@ -218,9 +214,8 @@ int run_report(const std::vector<std::string>& argv) {
 
   const DirectionSet validation = validation_directions();
   const ErrorReference reference = make_reference(**source, validation);
-  std::printf(
-      "%s: relative error on the validation directions (%d incidences x %d), floor %.0f%% of the peak\n",
-      (*source)->name().c_str(), kIncidences, kValidationPairsPerIncidence, 100.0 * kErrorFloor);
+  std::printf("%s: relative error on the validation directions (%d incidences x %d), floor %.0f%% of the peak\n",
+              (*source)->name().c_str(), kIncidences, kValidationPairsPerIncidence, 100.0 * kErrorFloor);
   std::printf("%-8s %-16s %8s %-12s %10s %10s\n", "budget", "table", "entries", "grid", "rms", "max");
   std::vector<ReportRow> rows;
   auto add = [&](int budget, const char* kind, int entries, std::string grid, const Brdf& table) {
@@ -230,9 +225,7 @@ int run_report(const std::vector<std::string>& argv) {
                 percent(r.error.rms).c_str(), percent(r.error.max).c_str());
     std::fflush(stdout);
   };
-  auto wanted = [&](const char* kind) {
-    return std::find(tables->begin(), tables->end(), kind) != tables->end();
-  };
+  auto wanted = [&](const char* kind) { return std::find(tables->begin(), tables->end(), kind) != tables->end(); };
   for (int budget : *budgets) {
     if (wanted("specular-frame")) {
       auto s = tabulate(**source, budget, *options);
@@ -264,8 +257,8 @@ int run_report(const std::vector<std::string>& argv) {
     const std::string brdf = (*source)->name();
     for (const ReportRow& r : rows) {
       char line[512];
-      std::snprintf(line, sizeof line, "\"%s\",%d,%s,%d,%s,%.6g,%.6g\n", brdf.c_str(), r.budget,
-                    r.table.c_str(), r.entries, r.grid.c_str(), r.error.rms, r.error.max);
+      std::snprintf(line, sizeof line, "\"%s\",%d,%s,%d,%s,%.6g,%.6g\n", brdf.c_str(), r.budget, r.table.c_str(),
+                    r.entries, r.grid.c_str(), r.error.rms, r.error.max);
       text += line;
     }
     if (Status s = write_file_atomically(*csv, std::as_bytes(std::span(text.data(), text.size()))); !s)

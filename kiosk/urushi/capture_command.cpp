@@ -66,8 +66,10 @@ double since(std::chrono::steady_clock::time_point t) {
 
 std::string exposure_text(double s) {
   char b[32];
-  if (s < 1) std::snprintf(b, sizeof b, "1/%.4g s", 1 / s);
-  else std::snprintf(b, sizeof b, "%.4g s", s);
+  if (s < 1)
+    std::snprintf(b, sizeof b, "1/%.4g s", 1 / s);
+  else
+    std::snprintf(b, sizeof b, "%.4g s", s);
   return b;
 }
 
@@ -77,9 +79,12 @@ std::string format_text(const FrameFormat& f) {
 
 int list() {
   const std::vector<CameraInfo> cameras = list_cameras();
-  if (!libcamera_built()) std::printf("libcamera: not built in\n");
-  else if (auto lc = list_libcamera_cameras_checked(); !lc) std::printf("%s\n", lc.error().message.c_str());
-  else std::printf("libcamera %s: %zu cameras\n", libcamera_version().c_str(), lc->size());
+  if (!libcamera_built())
+    std::printf("libcamera: not built in\n");
+  else if (auto lc = list_libcamera_cameras_checked(); !lc)
+    std::printf("%s\n", lc.error().message.c_str());
+  else
+    std::printf("libcamera %s: %zu cameras\n", libcamera_version().c_str(), lc->size());
   if (cameras.empty()) std::printf("no camera found (a fixture folder works too: --camera fixture:DIR)\n");
   for (const CameraInfo& c : cameras) {
     std::printf("%s  (%s, %s)\n", c.id.c_str(), c.name.c_str(), c.backend.c_str());
@@ -102,9 +107,9 @@ std::vector<std::string> split(const std::string& text) {
 }
 
 bool good_name(const std::string& n) {
-  return !n.empty() && n != "." && n != ".." &&
-         std::all_of(n.begin(), n.end(),
-                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+  return !n.empty() && n != "." && n != ".." && std::all_of(n.begin(), n.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
 }
 
 // What `urushi capture` was asked for, checked.
@@ -151,9 +156,9 @@ Result<CaptureOptions> read_capture_options(const std::string& command, const Ar
   auto gain = args.number("gain", 1.0f, 0.01f, 1000.0f);
   auto threads = args.integer("threads", 0, 0, 256);
   auto size = args.size("size", {0, 0}, 65535);
-  for (const Error* e : {shots ? nullptr : &shots.error(), stops ? nullptr : &stops.error(),
-                         middle ? nullptr : &middle.error(), gain ? nullptr : &gain.error(),
-                         threads ? nullptr : &threads.error(), size ? nullptr : &size.error()})
+  for (const Error* e :
+       {shots ? nullptr : &shots.error(), stops ? nullptr : &stops.error(), middle ? nullptr : &middle.error(),
+        gain ? nullptr : &gain.error(), threads ? nullptr : &threads.error(), size ? nullptr : &size.error()})
     if (e) return *e;
   o.bracket.shots = *shots;
   o.bracket.stops = *stops;
@@ -169,8 +174,8 @@ Result<CaptureOptions> read_capture_options(const std::string& command, const Ar
   const std::vector<std::string>& samples = o.samples;
   if (o.makie) {
     if (samples.size() < 2) return args.error("makie", "needs --samples with one to three urushi and a metal");
-    o.metal = args.text("metal").value_or(std::find(samples.begin(), samples.end(), "gold") != samples.end()
-                                              ? "gold" : samples.back());
+    o.metal = args.text("metal").value_or(
+        std::find(samples.begin(), samples.end(), "gold") != samples.end() ? "gold" : samples.back());
     if (std::find(samples.begin(), samples.end(), o.metal) == samples.end())
       return args.error("metal", "'" + o.metal + "' is not among --samples");
     if (samples.size() > 4) return args.error("samples", "one to three urushi and a metal for --makie");
@@ -247,8 +252,7 @@ Result<std::size_t> take_brackets(const std::string& command, const CaptureOptio
 // Every bracket merged to radiance (subject order), each written as DIR/<name>.exr, with the response given
 // or calibrated from the item's bracket. The brackets are read back from disk, so what is merged is exactly
 // what was saved.
-Result<std::vector<ImageRgbaF>> merge_brackets(const std::string& command, const CaptureOptions& o,
-                                               ThreadPool& pool) {
+Result<std::vector<ImageRgbaF>> merge_brackets(const std::string& command, const CaptureOptions& o, ThreadPool& pool) {
   const std::vector<std::string> subjects = o.subjects();
   std::vector<Bracket> brackets;
   for (const std::string& name : subjects) {
@@ -284,16 +288,17 @@ Result<std::vector<ImageRgbaF>> merge_brackets(const std::string& command, const
 }
 
 // The makie texture DIR/texture.png from the item's radiance, the samples' mean colours as the basis (Eq. 3).
-Status write_makie_texture(const std::string& command, const CaptureOptions& o,
-                           const std::vector<ImageRgbaF>& radiance, ThreadPool& pool,
-                           std::chrono::steady_clock::time_point start) {
+Status write_makie_texture(const std::string& command, const CaptureOptions& o, const std::vector<ImageRgbaF>& radiance,
+                           ThreadPool& pool, std::chrono::steady_clock::time_point start) {
   const std::vector<std::string> subjects = o.subjects();
   MakieColours colours;
   for (std::size_t i = 1; i < subjects.size(); ++i) {
     auto c = robust_mean(radiance[i], std::nullopt, (fs::path(o.out) / (subjects[i] + ".exr")).string());
     if (!c) return c.error();
-    if (subjects[i] == o.metal) colours.metal = *c;
-    else colours.urushi.push_back(*c);
+    if (subjects[i] == o.metal)
+      colours.metal = *c;
+    else
+      colours.urushi.push_back(*c);
   }
   auto basis = make_makie_basis(colours, kMaxMakieCondition, command + ": --samples");
   if (!basis) return basis.error();
@@ -328,8 +333,7 @@ int run_capture(const std::vector<std::string>& argv) {
 
   auto shots = take_brackets(command, o);
   if (!shots) return fail(shots.error());
-  std::printf("%s: %zu brackets, %zu shots in %.3f s\n", command.c_str(), o.subjects().size(), *shots,
-              since(start));
+  std::printf("%s: %zu brackets, %zu shots in %.3f s\n", command.c_str(), o.subjects().size(), *shots, since(start));
   if (!o.merge) return 0;
 
   ThreadPool pool(static_cast<unsigned>(o.threads));

@@ -8,8 +8,8 @@
 namespace urushi::cli {
 
 const std::set<std::string>& exhibit_view_option_names() {
-  static const std::set<std::string> names = {"exhibit", "lights", "room-lights", "yaw", "pitch", "distance",
-                                              "light-yaw", "light-pitch"};
+  static const std::set<std::string> names = {"exhibit", "lights",   "room-lights", "yaw",
+                                              "pitch",   "distance", "light-yaw",   "light-pitch"};
   return names;
 }
 
@@ -55,7 +55,8 @@ Result<Pose> read_pose(const Args& args, const ExhibitScene& scene) {
   const InteractionSettings settings = scene.interaction_settings();
   const PoseLimits& limits = settings.limits;
   Pose pose = settings.home;
-  auto yaw = args.number("yaw", static_cast<float>(pose.yaw), limits.yaw_limited ? static_cast<float>(limits.min_yaw) : -360.0f,
+  auto yaw = args.number("yaw", static_cast<float>(pose.yaw),
+                         limits.yaw_limited ? static_cast<float>(limits.min_yaw) : -360.0f,
                          limits.yaw_limited ? static_cast<float>(limits.max_yaw) : 360.0f);
   if (!yaw) return yaw.error();
   auto pitch = args.number("pitch", static_cast<float>(pose.pitch), static_cast<float>(limits.min_pitch),
@@ -113,6 +114,8 @@ std::string approximations_named(const TraceOptions& o) {
   return s;
 }
 
-ImageRgba8 tone_map(const ImageRgbaF& radiance, const ToneMapper& tone) { return tone.apply(radiance); }
+ImageRgba8 tone_map(const ImageRgbaF& radiance, const ToneMapper& tone) {
+  return tone.apply(radiance);
+}
 
 }  // namespace urushi::cli

@@ -146,8 +146,8 @@ ImageRgba8 fidelity_picture(const ImageRgba8& kiosk, const ImageRgba8& traced, c
 std::string summary_line(const FidelityReport& r) {
   auto part = [](const char* name, const DeltaEStats& s) {
     char text[160];
-    std::snprintf(text, sizeof text, "%s mean=%.3f p99=%.3f over5=%.2f%% n=%ld", name, s.mean, s.p99, 100 * s.share_over,
-                  s.pixels);
+    std::snprintf(text, sizeof text, "%s mean=%.3f p99=%.3f over5=%.2f%% n=%ld", name, s.mean, s.p99,
+                  100 * s.share_over, s.pixels);
     return std::string(text);
   };
   return part("metal", r.metal) + " | " + part("lacquer", r.lacquer) + " | " + part("all", r.all);

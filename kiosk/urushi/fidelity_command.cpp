@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "core/base/atomic_file.h"
@@ -81,8 +80,8 @@ Result<ImageRgba8> kiosk_frame(const ExhibitScene& scene, const Pose& pose, cons
   }
   ImageRgba8 large;
   const SceneView large_view = scene.view(pose, n * w, n * h);
-  renderer.render(pieces, scene.lights(pose, large_view), large_view.view, large_view.projection, look, n * w,
-                  n * h, large);
+  renderer.render(pieces, scene.lights(pose, large_view), large_view.view, large_view.projection, look, n * w, n * h,
+                  large);
   return downsample(large, n);
 }
 
@@ -121,14 +120,19 @@ nlohmann::json fidelity_json(const Args& args, const Pose& pose, glm::ivec2 size
   nlohmann::json doc;
   doc["format"] = "urushi-fidelity 1";
   doc["exhibit"] = args.text("exhibit").value_or("builtin");
-  doc["pose"] = {{"yaw", pose.yaw}, {"pitch", pose.pitch}, {"distance", pose.distance},
-                 {"light_yaw", pose.light_yaw}, {"light_pitch", pose.light_pitch}};
+  doc["pose"] = {{"yaw", pose.yaw},
+                 {"pitch", pose.pitch},
+                 {"distance", pose.distance},
+                 {"light_yaw", pose.light_yaw},
+                 {"light_pitch", pose.light_pitch}};
   if (auto lights = args.text("lights")) doc["lights"] = *lights;
   if (auto lights = args.text("room-lights")) doc["room_lights"] = *lights;
   doc["size"] = {size.x, size.y};
   doc["spp"] = trace.spp;
-  doc["tracer"] = {{"shadows", trace.shadows}, {"coat_transmission", trace.coat_transmission},
-                   {"distant_lights", trace.distant_lights}, {"sphere_map_shading", trace.sphere_map_shading}};
+  doc["tracer"] = {{"shadows", trace.shadows},
+                   {"coat_transmission", trace.coat_transmission},
+                   {"distant_lights", trace.distant_lights},
+                   {"sphere_map_shading", trace.sphere_map_shading}};
   doc["sphere_map_size"] = map_size;
   doc["kiosk_supersample"] = supersample;
   doc["delta_e"] = {
@@ -142,8 +146,10 @@ nlohmann::json fidelity_json(const Args& args, const Pose& pose, glm::ivec2 size
 int run_fidelity(const std::vector<std::string>& argv) {
   if (asks_for_help(argv)) {
     std::fputs(kUsage, stdout);
-    std::fputs("Give the tracer the kiosk's approximations, one by one: what is left of the difference is what the\n"
-               "others cost.\n", stdout);
+    std::fputs(
+        "Give the tracer the kiosk's approximations, one by one: what is left of the difference is what the\n"
+        "others cost.\n",
+        stdout);
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
@@ -188,8 +194,7 @@ int run_fidelity(const std::vector<std::string>& argv) {
                                       {"delta_e.png", delta_e_heat_map(report, size->x, size->y)},
                                       {"fidelity.png", fidelity_picture(*kiosk, traced->picture, report, title)}})
     if (Status s = write_png(dir / name, picture); !s) return fail(s.error());
-  if (Status s = write_file_atomically(dir / "fidelity.json", std::as_bytes(std::span(json.data(), json.size())));
-      !s)
+  if (Status s = write_file_atomically(dir / "fidelity.json", std::as_bytes(std::span(json.data(), json.size()))); !s)
     return fail(s.error());
   std::printf("%s\n", summary_line(report).c_str());
   std::fprintf(stderr,

@@ -41,7 +41,8 @@ constexpr const char* kUsage =
     "\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
     "\n"
-    "A sidecar is JSON: {\"format\": \"urushi-bracket 1\", \"shots\": [{\"file\": \"a.png\", \"exposure_s\": 0.002}, ...]}\n"
+    "A sidecar is JSON: {\"format\": \"urushi-bracket 1\", \"shots\": [{\"file\": \"a.png\", \"exposure_s\": 0.002}, "
+    "...]}\n"
     "with file names relative to it and exposures strictly increasing. 8-bit shots have 256 codes, 16-bit PNG\n"
     "shots are binned to 1024. With --jpegs the exposures come from EXIF and the files may be in any order.\n";
 
@@ -53,8 +54,7 @@ Result<FrameRect> parse_rect(const Args& args, const std::string& name, const st
   FrameRect r;
   char c1 = 0, c2 = 0, c3 = 0;
   std::istringstream in(text);
-  if (!(in >> r.x >> c1 >> r.y >> c2 >> r.width >> c3 >> r.height) || c1 != ',' || c2 != ',' || c3 != ',' ||
-      !in.eof())
+  if (!(in >> r.x >> c1 >> r.y >> c2 >> r.width >> c3 >> r.height) || c1 != ',' || c2 != ',' || c3 != ',' || !in.eof())
     return args.error(name, "expects x,y,w,h in pixels, got '" + text + "'");
   return r;
 }
@@ -145,9 +145,10 @@ int merge(const std::vector<std::string>& argv) {
       std::filesystem::remove(out);  // all or nothing
       return fail(s.error());
     }
-  std::fprintf(stderr, "%s: wrote %s (%zu shots, %dx%d, %zu flagged pixels: %zu clipped and %zu black channels, %.3f s)\n",
-               command.c_str(), out.c_str(), bracket->shots(), bracket->width, bracket->height,
-               merged->flagged_pixels, merged->bright_flags, merged->dark_flags, seconds_since(start));
+  std::fprintf(stderr,
+               "%s: wrote %s (%zu shots, %dx%d, %zu flagged pixels: %zu clipped and %zu black channels, %.3f s)\n",
+               command.c_str(), out.c_str(), bracket->shots(), bracket->width, bracket->height, merged->flagged_pixels,
+               merged->bright_flags, merged->dark_flags, seconds_since(start));
   return 0;
 }
 

@@ -1,5 +1,5 @@
-// `urushi hdr calibrate|merge`: camera response recovery (Debevec & Malik) and bracket merging to radiance (paper §4.1).
-// Errors are one line on stderr, a non-zero exit, and no output file.
+// `urushi hdr calibrate|merge`: camera response recovery (Debevec & Malik) and bracket merging to radiance (paper
+// §4.1). Errors are one line on stderr, a non-zero exit, and no output file.
 #pragma once
 
 #include <string>

@@ -88,16 +88,16 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
-  double median = times.size() % 2 ? times[times.size() / 2]
-                                    : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  double median =
+      times.size() % 2 ? times[times.size() / 2] : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
   if (options->frames > 0) std::printf("median_ms=%.3f\n", median);
 
   if (!options->out.empty()) {
     if (Status s = write_png(options->out, to_picture(framebuffer)); !s) return fail(s.error());
     const auto& stats = rasterizer.last_draw();
     std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu triangles, %zu drawn, %.1f ms, %u threads)\n", command.c_str(),
-                 options->out.c_str(), scene.width, scene.height, stats.triangles_in, stats.triangles_set_up,
-                 median, pool.size());
+                 options->out.c_str(), scene.width, scene.height, stats.triangles_in, stats.triangles_set_up, median,
+                 pool.size());
   }
   return 0;
 }

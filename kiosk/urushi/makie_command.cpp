@@ -27,7 +27,6 @@ namespace {
 // an HDR photo comes without one.
 constexpr float kMetalReflectance = 0.9f;
 
-
 constexpr const char* kUsage =
     "usage: urushi makie --photo FILE (--urushi… ) (--metal… ) --out TEXTURE.png [options]\n"
     "\n"
@@ -75,9 +74,9 @@ struct ColourSource {
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
+  return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(), [](char a, char b) {
+           return std::tolower(static_cast<unsigned char>(b)) == a;
+         });
 }
 
 // Comma-separated numbers; nullopt unless exactly `count` finite ones.
@@ -189,8 +188,7 @@ Result<MakieOptions> read_makie_options(const std::string& command, const std::v
     for (const std::string& form : {name, name + "-sample", name + "-rect"})
       if (auto v = args->text(form)) {
         if (found)
-          return Error{command + ": give only one of --" + name + ", --" + name + "-sample, --" + name +
-                       "-rect"};
+          return Error{command + ": give only one of --" + name + ", --" + name + "-sample, --" + name + "-rect"};
         found = ColourSource{form, *v};
       }
     if (!found && required)
@@ -233,8 +231,7 @@ struct MeasuredColours {
   glm::vec3 scale{1.0f};
 };
 
-Result<MeasuredColours> measure_colours(const std::string& command, const MakieOptions& o,
-                                        const ImageRgbaF& photo) {
+Result<MeasuredColours> measure_colours(const std::string& command, const MakieOptions& o, const ImageRgbaF& photo) {
   const Loader loader{command, o.transfer, &photo, o.photo};
   MeasuredColours m;
   for (const ColourSource& s : o.urushi) {
@@ -303,8 +300,7 @@ void report(const std::string& command, const MakieOptions& o, const MakieColour
   std::string used;
   auto append = [&](const std::string& name, glm::vec3 c) {
     char buffer[96];
-    std::snprintf(buffer, sizeof buffer, "%s%s=%.4g,%.4g,%.4g", used.empty() ? "" : " ", name.c_str(), c.x,
-                  c.y, c.z);
+    std::snprintf(buffer, sizeof buffer, "%s%s=%.4g,%.4g,%.4g", used.empty() ? "" : " ", name.c_str(), c.x, c.y, c.z);
     used += buffer;
   };
   // Appended, not "c" + to_string(…): GCC 12 warns falsely (-Wrestrict, its bug 105329) on a literal + string.
@@ -320,8 +316,7 @@ void report(const std::string& command, const MakieOptions& o, const MakieColour
     cone += std::to_string(l + 1);
   }
   if (!cone.empty()) cone = " metal outside the urushi cone (m'<=0 for c" + cone + ": left out of Eq. 4)";
-  const double total_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::fprintf(stderr,
                "%s: wrote %s (%dx%d, %s, condition %.3g, metal on %.1f%% of texels,%s decomposition %.1f ms, "
                "total %.0f ms, %u threads)\n",

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/image/exr.h"
@@ -99,11 +98,11 @@ Result<NashijiRun> read_nashiji_run(const Args& args) {
   auto density = args.number("density-scale", 1.0f, 0.0f, 1000.0f);
   if (!density) return density.error();
   auto threads = args.integer("threads", 0, 0, 256);
-  for (const Error* e : {size.ok() ? nullptr : &size.error(), spp.ok() ? nullptr : &spp.error(),
-                         yaw.ok() ? nullptr : &yaw.error(), pitch.ok() ? nullptr : &pitch.error(),
-                         distance.ok() ? nullptr : &distance.error(), iod.ok() ? nullptr : &iod.error(),
-                         seed.ok() ? nullptr : &seed.error(), exposure.ok() ? nullptr : &exposure.error(),
-                         threads.ok() ? nullptr : &threads.error()})
+  for (const Error* e :
+       {size.ok() ? nullptr : &size.error(), spp.ok() ? nullptr : &spp.error(), yaw.ok() ? nullptr : &yaw.error(),
+        pitch.ok() ? nullptr : &pitch.error(), distance.ok() ? nullptr : &distance.error(),
+        iod.ok() ? nullptr : &iod.error(), seed.ok() ? nullptr : &seed.error(),
+        exposure.ok() ? nullptr : &exposure.error(), threads.ok() ? nullptr : &threads.error()})
     if (e) return *e;
   r.stereo = args.text("stereo").value_or("none");
   const std::string& stereo = r.stereo;

@@ -8,8 +8,11 @@
 namespace urushi::cli {
 
 Progress::Progress(std::string label, std::size_t total)
-    : label_(std::move(label)), total_(std::max<std::size_t>(total, 1)), start_(std::chrono::steady_clock::now()),
-      last_draw_(start_), terminal_(isatty(STDERR_FILENO) != 0) {}
+    : label_(std::move(label)),
+      total_(std::max<std::size_t>(total, 1)),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_),
+      terminal_(isatty(STDERR_FILENO) != 0) {}
 
 Progress::~Progress() {
   if (drawn_) {

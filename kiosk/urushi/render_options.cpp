@@ -5,9 +5,9 @@
 namespace urushi::cli {
 
 const std::set<std::string>& render_option_names() {
-  static const std::set<std::string> names = {"mesh", "texture", "spheremap", "size", "eye", "target", "up",
-                                              "fov", "yaw", "pitch", "filter", "background", "threads", "out",
-                                              "frames", "warmup"};
+  static const std::set<std::string> names = {"mesh",    "texture", "spheremap", "size",  "eye",    "target",
+                                              "up",      "fov",     "yaw",       "pitch", "filter", "background",
+                                              "threads", "out",     "frames",    "warmup"};
   return names;
 }
 
@@ -49,10 +49,14 @@ Result<RenderOptions> read_render_options(const Args& args) {
   o.yaw = *yaw;
   o.pitch = *pitch;
   if (auto f = args.text("filter")) {
-    if (*f == "nearest") o.filter = Filter::kNearest;
-    else if (*f == "bilinear") o.filter = Filter::kLinear;
-    else if (*f == "trilinear") o.filter = Filter::kLinearMipmapLinear;
-    else return args.error("filter", "expects nearest, bilinear or trilinear, got '" + *f + "'");
+    if (*f == "nearest")
+      o.filter = Filter::kNearest;
+    else if (*f == "bilinear")
+      o.filter = Filter::kLinear;
+    else if (*f == "trilinear")
+      o.filter = Filter::kLinearMipmapLinear;
+    else
+      return args.error("filter", "expects nearest, bilinear or trilinear, got '" + *f + "'");
   }
   auto bg = args.vec3("background", {o.background.r, o.background.g, o.background.b});
   if (!bg) return bg.error();

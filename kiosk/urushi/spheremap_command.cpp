@@ -46,17 +46,17 @@ constexpr const char* kUsage =
     "  --out FILE            .exr (linear float radiance) or .png\n";
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
+  return s.size() >= suffix.size() && std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(), [](char a, char b) {
+           return std::tolower(static_cast<unsigned char>(b)) == a;
+         });
 }
 
 Result<glm::vec3> parse_triple(const std::string& text, const std::string& where) {
   glm::vec3 v;
   char c1 = 0, c2 = 0;
   std::istringstream in(text);
-  if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
-      !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+  if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() || !std::isfinite(v.x) ||
+      !std::isfinite(v.y) || !std::isfinite(v.z))
     return error_at(where, "expected three numbers X,Y,Z, got '" + text + "'");
   return v;
 }
@@ -73,9 +73,12 @@ Result<std::vector<SphereLight>> parse_light_list(const std::string& text) {
     if (!(words >> kind)) continue;
     const std::string where = "light " + std::to_string(lights.size() + 1);
     SphereLight light;
-    if (kind == "directional") light.kind = SphereLight::Kind::kDirectional;
-    else if (kind == "point") light.kind = SphereLight::Kind::kPoint;
-    else return error_at(where, "expected 'directional' or 'point', got '" + kind + "'");
+    if (kind == "directional")
+      light.kind = SphereLight::Kind::kDirectional;
+    else if (kind == "point")
+      light.kind = SphereLight::Kind::kPoint;
+    else
+      return error_at(where, "expected 'directional' or 'point', got '" + kind + "'");
     std::string where_to;
     if (!(words >> where_to)) return error_at(where, "missing X,Y,Z after '" + kind + "'");
     auto v = parse_triple(where_to, where);
@@ -165,10 +168,14 @@ Result<SpheremapOptions> read_spheremap_options(const std::string& command, cons
   o.mesh.edge = *edge;
   o.mesh.min_segments = *min_segments;
   if (auto path = args.text("path")) {
-    if (*path == "auto") o.mesh.path = SphereMapMeshOptions::Path::kAuto;
-    else if (*path == "shared") o.mesh.path = SphereMapMeshOptions::Path::kShared;
-    else if (*path == "per-light") o.mesh.path = SphereMapMeshOptions::Path::kPerLight;
-    else return args.error("path", "expects auto, shared or per-light, got '" + *path + "'");
+    if (*path == "auto")
+      o.mesh.path = SphereMapMeshOptions::Path::kAuto;
+    else if (*path == "shared")
+      o.mesh.path = SphereMapMeshOptions::Path::kShared;
+    else if (*path == "per-light")
+      o.mesh.path = SphereMapMeshOptions::Path::kPerLight;
+    else
+      return args.error("path", "expects auto, shared or per-light, got '" + *path + "'");
   }
   return o;
 }
@@ -178,8 +185,10 @@ Result<SpheremapOptions> read_spheremap_options(const std::string& command, cons
 double render_timed(const SpheremapOptions& o, FastSphereMap& fast_map, ImageRgbaF& map, ThreadPool& pool) {
   Framebuffer target(o.size, o.size, Framebuffer::Format::kRgbaF);
   auto render = [&] {
-    if (o.fast) fast_map.render(*o.brdf, o.lights, target);
-    else map = render_reference_sphere_map(*o.brdf, o.lights, o.size, pool);
+    if (o.fast)
+      fast_map.render(*o.brdf, o.lights, target);
+    else
+      map = render_reference_sphere_map(*o.brdf, o.lights, o.size, pool);
   };
   // A first render measures the BRDF's lobe and grows every buffer; --compare's one timed render comes after it.
   const int warmups = o.warmup > 0 || o.frames > 0 || !o.compare ? o.warmup : 1;
@@ -191,16 +200,16 @@ double render_timed(const SpheremapOptions& o, FastSphereMap& fast_map, ImageRgb
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
-  const double median = times.size() % 2 ? times[times.size() / 2]
-                                         : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  const double median =
+      times.size() % 2 ? times[times.size() / 2] : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
   if (o.frames > 0) std::printf("median_ms=%.3f\n", median);
   if (o.fast) map = FastSphereMap::image(target);
   return median;
 }
 
 // --compare: the per-pixel reference's time and the fast map's error against it, and the meshes' size.
-void print_comparison(const SpheremapOptions& o, const FastSphereMap& fast_map, const ImageRgbaF& map,
-                      double fast_ms, ThreadPool& pool) {
+void print_comparison(const SpheremapOptions& o, const FastSphereMap& fast_map, const ImageRgbaF& map, double fast_ms,
+                      ThreadPool& pool) {
   const auto start = std::chrono::steady_clock::now();
   const ImageRgbaF reference = render_reference_sphere_map(*o.brdf, o.lights, o.size, pool);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -240,15 +249,14 @@ int run_spheremap(const std::vector<std::string>& argv) {
   auto exposure = args->number("exposure", -std::log2(std::max(peak_luminance(map), 1e-20f)), -64.0f, 64.0f);
   if (!exposure) return fail(exposure.error());
   if (!o.overlay.empty()) {
-    if (Status s = write_png(o.overlay, draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes()));
-        !s)
+    if (Status s = write_png(o.overlay, draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes())); !s)
       return fail(s.error());
   }
   if (!o.out.empty()) {
     Status s = ends_with(o.out, ".exr") ? write_exr(o.out, map) : write_png(o.out, sphere_map_picture(map, *exposure));
     if (!s) return fail(s.error());
-    std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu lights, %s, %.2f ms, %u threads)\n", command.c_str(),
-                 o.out.c_str(), o.size, o.size, o.lights.size(), o.fast ? "fast" : "reference", median, pool.size());
+    std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu lights, %s, %.2f ms, %u threads)\n", command.c_str(), o.out.c_str(),
+                 o.size, o.size, o.lights.size(), o.fast ? "fast" : "reference", median, pool.size());
   }
   return 0;
 }

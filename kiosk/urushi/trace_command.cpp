@@ -54,7 +54,8 @@ Result<Texture> linear_copy(const Texture& srgb) {
   if (srgb.format() == Texture::Format::kRgbaF) {
     ImageRgbaF image(level.width, level.height);
     for (int y = 0; y < level.height; ++y)
-      for (int x = 0; x < level.width; ++x) image.at(x, level.height - 1 - y) = level.texelsf[static_cast<std::size_t>(y) * level.width + x];
+      for (int x = 0; x < level.width; ++x)
+        image.at(x, level.height - 1 - y) = level.texelsf[static_cast<std::size_t>(y) * level.width + x];
     return Texture::from_image(image, false, "texture");
   }
   ImageRgba8 image(level.width, level.height);
@@ -148,8 +149,8 @@ int run_trace(const std::vector<std::string>& argv) {
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
-  std::set<std::string> options = {"mesh", "texture", "size", "eye", "target", "up", "fov", "background",
-                                   "brdf", "spp", "threads", "out"};
+  std::set<std::string> options = {"mesh", "texture",    "size", "eye", "target",  "up",
+                                   "fov",  "background", "brdf", "spp", "threads", "out"};
   options.insert(exhibit_view_option_names().begin(), exhibit_view_option_names().end());
   auto args = Args::parse("urushi trace", argv, options, trace_flag_names());
   if (!args) return fail(args.error());
@@ -181,8 +182,8 @@ int run_trace(const std::vector<std::string>& argv) {
                                  [&](std::size_t, std::size_t) { progress.advance(); });
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const Status written = is_exr(*out) ? write_exr(*out, radiance, ExrPixelType::Float)
-                                      : write_png(*out, tone_map(radiance, job.tone));
+  const Status written =
+      is_exr(*out) ? write_exr(*out, radiance, ExrPixelType::Float) : write_png(*out, tone_map(radiance, job.tone));
   if (!written) return fail(written.error());
   std::fprintf(stderr, "urushi trace: wrote %s (%dx%d, %d spp, %zu triangles, %.2f s, %u threads)\n", out->c_str(),
                job.width, job.height, trace.spp, (*tracer)->counts().triangles, seconds, pool.size());

@@ -4,10 +4,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <system_error>
-
-#include <nlohmann/json.hpp>
 
 #include "core/base/atomic_file.h"
 #include "core/image/png.h"
@@ -53,8 +52,10 @@ std::optional<double> log2_brightness_ratio(const ImageRgba8& frame, const Image
 
 std::string seconds(double s) {
   char buffer[32];
-  if (s < 1) std::snprintf(buffer, sizeof buffer, "1/%.4g s", 1 / s);
-  else std::snprintf(buffer, sizeof buffer, "%.4g s", s);
+  if (s < 1)
+    std::snprintf(buffer, sizeof buffer, "1/%.4g s", 1 / s);
+  else
+    std::snprintf(buffer, sizeof buffer, "%.4g s", s);
   return buffer;
 }
 
@@ -89,8 +90,7 @@ bool bracket_incomplete(const fs::path& sidecar) {
   auto bytes = read_file(sidecar);
   if (!bytes) return false;
   const auto doc = nlohmann::json::parse(reinterpret_cast<const char*>(bytes->data()),
-                                         reinterpret_cast<const char*>(bytes->data() + bytes->size()), nullptr,
-                                         false);
+                                         reinterpret_cast<const char*>(bytes->data() + bytes->size()), nullptr, false);
   return doc.is_object() && doc.contains("complete") && doc["complete"].is_boolean() && !doc["complete"].get<bool>();
 }
 
@@ -129,7 +129,8 @@ Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options
       continue;
     }
     const double old_s = previous_setting ? previous_setting->exposure_s : 0;
-    const double expected_log2 = result.shots.empty() ? 0 : std::log2(setting->exposure_s / result.shots.back().exposure_s);
+    const double expected_log2 =
+        result.shots.empty() ? 0 : std::log2(setting->exposure_s / result.shots.back().exposure_s);
     const int min_drops = camera.queue_depth() + 2;
     const auto start = std::chrono::steady_clock::now();
     int dropped = 0;
@@ -160,8 +161,10 @@ Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options
         if (!reference.empty() && expected_log2 > 0)
           if (auto moved = log2_brightness_ratio(frame->image, reference)) fresh = *moved > expected_log2 / 2;
       }
-      if (fresh) chosen = std::move(*frame);
-      else ++dropped;
+      if (fresh)
+        chosen = std::move(*frame);
+      else
+        ++dropped;
     }
 
     Shot shot;

@@ -44,13 +44,13 @@ struct BracketOptions {
 std::vector<double> bracket_exposures(const BracketOptions& options);
 
 struct Shot {
-  std::string file;         // name inside the folder
-  double requested_s = 0;   // what was asked for
-  double exposure_s = 0;    // what was recorded: read back or accepted
+  std::string file;        // name inside the folder
+  double requested_s = 0;  // what was asked for
+  double exposure_s = 0;   // what was recorded: read back or accepted
   double gain = 1;
-  bool confirmed = false;   // exposure_s came from the frame's metadata
-  bool clamped = false;     // the camera could not give what was asked
-  int dropped = 0;          // stale frames dropped before this shot
+  bool confirmed = false;  // exposure_s came from the frame's metadata
+  bool clamped = false;    // the camera could not give what was asked
+  int dropped = 0;         // stale frames dropped before this shot
 };
 
 struct BracketResult {
@@ -64,8 +64,8 @@ using ShotCallback = std::function<void(const Shot&, int, int)>;
 
 // Takes the bracket into `folder` (created if missing) from a configured camera. The error is one line naming
 // the camera or file and saying how many shots were kept in `folder`.
-Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options,
-                                   const std::filesystem::path& folder, const ShotCallback& on_shot = {});
+Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options, const std::filesystem::path& folder,
+                                   const ShotCallback& on_shot = {});
 
 // Whether `sidecar` was written by take_bracket and marked incomplete.
 bool bracket_incomplete(const std::filesystem::path& sidecar);

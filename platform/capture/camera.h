@@ -41,9 +41,9 @@ struct ExposureSetting {
 };
 
 struct Frame {
-  ImageRgba8 image;          // converted to sRGB-encoded RGB (the device's colorimetry applied), top-down
-  double exposure_s = 0;     // the exposure this frame was taken with: read back (metadata) where the device
-                             // reports it, else the last setting the device accepted
+  ImageRgba8 image;       // converted to sRGB-encoded RGB (the device's colorimetry applied), top-down
+  double exposure_s = 0;  // the exposure this frame was taken with: read back (metadata) where the device
+                          // reports it, else the last setting the device accepted
   double gain = 1;
   bool exposure_confirmed = false;  // exposure_s came from the frame's own metadata
   std::uint64_t sequence = 0;       // the device's frame counter

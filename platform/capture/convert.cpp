@@ -65,8 +65,7 @@ inline std::uint8_t clamp_code(std::int32_t fixed_value) {
 // same loop reads YUYV's interleaved bytes and NV12's CbCr pairs). Kept free of branches and aliasing
 // (__restrict) so the compiler can vectorise it.
 inline void convert_pairs(int pairs, const std::uint8_t* __restrict y, int y_step, const std::uint8_t* __restrict cb,
-                          const std::uint8_t* __restrict cr, int c_step, const FixedMatrix& m,
-                          Rgba8* __restrict out) {
+                          const std::uint8_t* __restrict cr, int c_step, const FixedMatrix& m, Rgba8* __restrict out) {
   for (int i = 0; i < pairs; ++i) {
     const std::int32_t u = cb[i * c_step] - 128;
     const std::int32_t v = cr[i * c_step] - 128;
@@ -142,7 +141,8 @@ bool encode(jpeg_compress_struct& cinfo, JpegErrors& errors, const ImageRgba8& i
   jpeg_set_quality(&cinfo, quality, TRUE);
   jpeg_start_compress(&cinfo, TRUE);
   while (cinfo.next_scanline < cinfo.image_height) {
-    auto row = const_cast<JSAMPROW>(reinterpret_cast<const JSAMPLE*>(image.row(static_cast<int>(cinfo.next_scanline)).data()));
+    auto row =
+        const_cast<JSAMPROW>(reinterpret_cast<const JSAMPLE*>(image.row(static_cast<int>(cinfo.next_scanline)).data()));
     jpeg_write_scanlines(&cinfo, &row, 1);
   }
   jpeg_finish_compress(&cinfo);
@@ -173,7 +173,9 @@ YcbcrF rgb_to_ycbcr(const Rgba8& p, Colorimetry c) {
   if (c.full_range) return {l, 128 + pb, 128 + pr};
   return {16 + l * 219.0 / 255.0, 128 + pb * 224.0 / 255.0, 128 + pr * 224.0 / 255.0};
 }
-std::uint8_t code(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L)); }
+std::uint8_t code(double v) {
+  return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+}
 }  // namespace
 
 std::vector<std::uint8_t> rgba_to_yuyv(const ImageRgba8& image, Colorimetry colorimetry) {
@@ -194,8 +196,7 @@ std::vector<std::uint8_t> rgba_to_nv12(const ImageRgba8& image, Colorimetry colo
   const std::size_t w = image.width(), h = image.height();
   std::vector<std::uint8_t> out(w * h + w * (h / 2));
   for (std::size_t y = 0; y < h; ++y)
-    for (std::size_t x = 0; x < w; ++x)
-      out[y * w + x] = code(rgb_to_ycbcr(image.at(int(x), int(y)), colorimetry).y);
+    for (std::size_t x = 0; x < w; ++x) out[y * w + x] = code(rgb_to_ycbcr(image.at(int(x), int(y)), colorimetry).y);
   for (std::size_t y = 0; y + 1 < h; y += 2)
     for (std::size_t x = 0; x + 1 < w; x += 2) {
       double cb = 0, cr = 0;

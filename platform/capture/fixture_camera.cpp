@@ -13,8 +13,7 @@ namespace {
 
 class FixtureCamera final : public Camera {
  public:
-  FixtureCamera(CameraInfo info, FixtureOptions options, std::vector<ImageRgba8> shots,
-                std::vector<double> exposures)
+  FixtureCamera(CameraInfo info, FixtureOptions options, std::vector<ImageRgba8> shots, std::vector<double> exposures)
       : info_(std::move(info)), options_(options), shots_(std::move(shots)), exposures_(std::move(exposures)) {}
 
   const CameraInfo& info() const override { return info_; }
@@ -22,8 +21,7 @@ class FixtureCamera final : public Camera {
   std::vector<FrameFormat> formats() override { return {native()}; }
 
   std::vector<ControlRange> controls() override {
-    return {{"exposure_s", exposures_.front(), exposures_.back(), 0, exposures_[current_]},
-            {"gain", 1, 1, 0, 1}};
+    return {{"exposure_s", exposures_.front(), exposures_.back(), 0, exposures_[current_]}, {"gain", 1, 1, 0, 1}};
   }
 
   Status configure(const FrameFormat& format) override {
@@ -118,12 +116,14 @@ Result<std::pair<std::filesystem::path, FixtureOptions>> parse_fixture_id(const 
       const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
       int v = 0;
       const bool number = parse_int(value, v);
-      if (key == "stale" && number && v >= 0 && v <= 64) options.stale_frames = v;
-      else if (key == "metadata" && number && (v == 0 || v == 1)) options.metadata = v == 1;
-      else if (key == "vanish" && number && v >= 0) options.vanish_after = v;
+      if (key == "stale" && number && v >= 0 && v <= 64)
+        options.stale_frames = v;
+      else if (key == "metadata" && number && (v == 0 || v == 1))
+        options.metadata = v == 1;
+      else if (key == "vanish" && number && v >= 0)
+        options.vanish_after = v;
       else
-        return Error{"fixture:" + id + ": bad option '" + item +
-                     "' (stale=0..64, metadata=0|1, vanish=N frames)"};
+        return Error{"fixture:" + id + ": bad option '" + item + "' (stale=0..64, metadata=0|1, vanish=N frames)"};
     }
   }
   return std::pair{std::filesystem::path(folder), options};

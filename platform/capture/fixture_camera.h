@@ -29,7 +29,6 @@ struct FixtureOptions {
 // "DIR?stale=N&metadata=0|1&vanish=N" → the folder and its options; errors name the id and the bad option.
 Result<std::pair<std::filesystem::path, FixtureOptions>> parse_fixture_id(const std::string& id);
 
-Result<std::unique_ptr<Camera>> open_fixture_camera(const std::filesystem::path& folder,
-                                                    const FixtureOptions& options);
+Result<std::unique_ptr<Camera>> open_fixture_camera(const std::filesystem::path& folder, const FixtureOptions& options);
 
 }  // namespace urushi::capture

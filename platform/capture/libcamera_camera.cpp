@@ -7,6 +7,7 @@
 // request to a queue under a mutex, and capture() waits on it, converts the buffer and re-queues the request with
 // the current controls — so a change of exposure reaches the sensor a few requests late, as queue_depth() says,
 // and the frame's metadata (ExposureTime, AnalogueGain) tells which setting it really carries.
+#include <libcamera/libcamera.h>
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -17,8 +18,6 @@
 #include <cstring>
 #include <deque>
 #include <mutex>
-
-#include <libcamera/libcamera.h>
 
 #include "platform/capture/camera.h"
 #include "platform/capture/libcamera_backend.h"
@@ -45,7 +44,8 @@ Result<std::shared_ptr<lc::CameraManager>> manager() {
     p->stop();
     delete p;
   });
-  if (int r = m->start(); r < 0) return Error{"libcamera: the camera manager did not start: " + std::string(std::strerror(-r))};
+  if (int r = m->start(); r < 0)
+    return Error{"libcamera: the camera manager did not start: " + std::string(std::strerror(-r))};
   shared_manager = m;
   return m;
 }
@@ -88,8 +88,8 @@ class LibcameraCamera final : public Camera {
     std::vector<ControlRange> out;
     const lc::ControlInfoMap& map = camera_->controls();
     if (auto it = map.find(&lc::controls::ExposureTime); it != map.end())
-      out.push_back({"exposure_s", it->second.min().get<int32_t>() * 1e-6, it->second.max().get<int32_t>() * 1e-6,
-                     1e-6, exposure_s_});
+      out.push_back({"exposure_s", it->second.min().get<int32_t>() * 1e-6, it->second.max().get<int32_t>() * 1e-6, 1e-6,
+                     exposure_s_});
     if (auto it = map.find(&lc::controls::AnalogueGain); it != map.end())
       out.push_back({"gain", it->second.min().get<float>(), it->second.max().get<float>(), 0, gain_});
     return out;
@@ -99,8 +99,9 @@ class LibcameraCamera final : public Camera {
     if (started_) return error_at(info_.id, "already configured");
     const lc::PixelFormat pixel = lc::PixelFormat::fromString(format.fourcc);
     if (!ctl::convertible(pixel))
-      return error_at(info_.id, "format " + format.fourcc + " is not one urushi's libcamera backend converts "
-                                "(BGR888, RGB888, XBGR8888, XRGB8888)");
+      return error_at(info_.id, "format " + format.fourcc +
+                                    " is not one urushi's libcamera backend converts "
+                                    "(BGR888, RGB888, XBGR8888, XRGB8888)");
     config_ = camera_->generateConfiguration({lc::StreamRole::StillCapture});
     if (!config_ || config_->empty()) return error_at(info_.id, "offers no still-capture configuration");
     lc::StreamConfiguration& stream = config_->at(0);
@@ -112,12 +113,12 @@ class LibcameraCamera final : public Camera {
 #else
     config_->transform = lc::Transform::Identity;
 #endif
-    if (config_->validate() != lc::CameraConfiguration::Valid ||
-        stream.pixelFormat != pixel || stream.size.width != static_cast<unsigned>(format.width) ||
+    if (config_->validate() != lc::CameraConfiguration::Valid || stream.pixelFormat != pixel ||
+        stream.size.width != static_cast<unsigned>(format.width) ||
         stream.size.height != static_cast<unsigned>(format.height))
       return error_at(info_.id, "format " + format.fourcc + " " + std::to_string(format.width) + "x" +
-                                    std::to_string(format.height) + " not offered (it suggests " +
-                                    stream.toString() + ")");
+                                    std::to_string(format.height) + " not offered (it suggests " + stream.toString() +
+                                    ")");
     if (int r = camera_->configure(config_.get()); r < 0) return errno_error("configure", r);
     allocator_ = std::make_unique<lc::FrameBufferAllocator>(camera_);
     if (int r = allocator_->allocate(stream.stream()); r < 0) return errno_error("allocate buffers", r);
@@ -168,8 +169,8 @@ class LibcameraCamera final : public Camera {
     const lc::FrameBuffer& buffer = *request->buffers().begin()->second;
     frame.sequence = buffer.metadata().sequence;
     const bool damaged = buffer.metadata().status != lc::FrameMetadata::FrameSuccess;
-    auto image = damaged ? Result<ImageRgba8>(error_at(info_.id, "the camera returned a damaged frame"))
-                         : convert(buffer);
+    auto image =
+        damaged ? Result<ImageRgba8>(error_at(info_.id, "the camera returned a damaged frame")) : convert(buffer);
     request->reuse(lc::Request::ReuseBuffers);
     if (int r = queue(request); r < 0) return errno_error("re-queue a request", r);
     if (!image) return image.error();
@@ -177,7 +178,9 @@ class LibcameraCamera final : public Camera {
     return frame;
   }
 
-  int queue_depth() const override { return static_cast<int>(requests_.size()); }
+  int queue_depth() const override {
+    return static_cast<int>(requests_.size());
+  }
 
  private:
   Error errno_error(const std::string& what, int r) const {
@@ -228,9 +231,13 @@ class LibcameraCamera final : public Camera {
 
 }  // namespace
 
-bool libcamera_built() { return true; }
+bool libcamera_built() {
+  return true;
+}
 
-std::string libcamera_version() { return lc::CameraManager::version(); }
+std::string libcamera_version() {
+  return lc::CameraManager::version();
+}
 
 Result<std::vector<CameraInfo>> list_libcamera_cameras_checked() {
   auto m = manager();
@@ -252,7 +259,8 @@ Result<std::unique_ptr<Camera>> open_libcamera_camera(const std::string& camera_
   std::shared_ptr<lc::Camera> camera = (*m)->get(camera_id);
   if (!camera) {
     const std::size_t n = (*m)->cameras().size();
-    return error_at(id, "no such camera (libcamera sees " + (n == 0 ? std::string("no camera") : std::to_string(n) + " other cameras") + ")");
+    return error_at(id, "no such camera (libcamera sees " +
+                            (n == 0 ? std::string("no camera") : std::to_string(n) + " other cameras") + ")");
   }
   if (int r = camera->acquire(); r < 0)
     return error_at(id, r == -EBUSY ? "busy: another program is using the camera" : std::strerror(-r));

@@ -1,11 +1,11 @@
 #include "platform/capture/libcamera_controls.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <libcamera/control_ids.h>
 #include <libcamera/formats.h>
 #include <libcamera/version.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace urushi::capture::libcamera_controls {
 namespace {
@@ -75,7 +75,9 @@ ReadBack read_metadata(const lc::ControlList& metadata, double requested_exposur
   return r;
 }
 
-bool convertible(const lc::PixelFormat& format) { return layout_of(format) != nullptr; }
+bool convertible(const lc::PixelFormat& format) {
+  return layout_of(format) != nullptr;
+}
 
 Result<ImageRgba8> frame_to_image(const std::uint8_t* bytes, std::size_t length, int width, int height, int stride,
                                   const lc::PixelFormat& format, const std::string& id) {
@@ -83,8 +85,8 @@ Result<ImageRgba8> frame_to_image(const std::uint8_t* bytes, std::size_t length,
   if (!layout) return error_at(id, "frames in " + format.toString() + " are not converted");
   if (width <= 0 || height <= 0 || stride < width * layout->bytes ||
       static_cast<std::size_t>(stride) * (height - 1) + static_cast<std::size_t>(width) * layout->bytes > length)
-    return error_at(id, "frame of " + std::to_string(length) + " bytes is smaller than " + std::to_string(width) +
-                            "x" + std::to_string(height) + " " + format.toString() + " (wrong frame size)");
+    return error_at(id, "frame of " + std::to_string(length) + " bytes is smaller than " + std::to_string(width) + "x" +
+                            std::to_string(height) + " " + format.toString() + " (wrong frame size)");
   ImageRgba8 image(width, height);
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* row = bytes + static_cast<std::size_t>(y) * stride;

@@ -4,12 +4,12 @@
 // the tests, on machines without a camera, run exactly the code a real camera would.
 #pragma once
 
+#include <libcamera/controls.h>
+#include <libcamera/pixel_format.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
-
-#include <libcamera/controls.h>
-#include <libcamera/pixel_format.h>
 
 #include "core/base/result.h"
 #include "platform/capture/camera.h"

@@ -60,7 +60,8 @@ struct Interval {
 
 class V4l2Camera final : public Camera {
  public:
-  V4l2Camera(std::shared_ptr<V4l2Io> io, int fd, CameraInfo info) : io_(std::move(io)), fd_(fd), info_(std::move(info)) {
+  V4l2Camera(std::shared_ptr<V4l2Io> io, int fd, CameraInfo info)
+      : io_(std::move(io)), fd_(fd), info_(std::move(info)) {
     v4l2_control control{V4L2_CID_EXPOSURE_ABSOLUTE, 0};
     if (call(VIDIOC_G_CTRL, &control) >= 0) exposure_s_ = control.value * kExposureUnit_s;
   }
@@ -113,7 +114,8 @@ class V4l2Camera final : public Camera {
     if (std::find(offered.begin(), offered.end(), fourcc) == offered.end()) {
       std::string list;
       for (std::uint32_t f : offered) list += (list.empty() ? "" : ", ") + fourcc_name(f);
-      return error("does not offer the " + format.fourcc + " format (it offers " + (list.empty() ? "none" : list) + ")");
+      return error("does not offer the " + format.fourcc + " format (it offers " + (list.empty() ? "none" : list) +
+                   ")");
     }
     v4l2_format f{};
     f.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -123,9 +125,11 @@ class V4l2Camera final : public Camera {
     f.fmt.pix.field = V4L2_FIELD_NONE;
     if (int r = call(VIDIOC_S_FMT, &f); r < 0) return fail(-r, "cannot set the " + format.fourcc + " format");
     // Drivers pick the nearest size they have instead of refusing: a different size is our error to give.
-    if (f.fmt.pix.pixelformat != fourcc || int(f.fmt.pix.width) != format.width || int(f.fmt.pix.height) != format.height)
-      return error("does not offer " + size_name(format.width, format.height) + " in " + format.fourcc + " (nearest: " +
-                   size_name(int(f.fmt.pix.width), int(f.fmt.pix.height)) + " " + fourcc_name(f.fmt.pix.pixelformat) + ")");
+    if (f.fmt.pix.pixelformat != fourcc || int(f.fmt.pix.width) != format.width ||
+        int(f.fmt.pix.height) != format.height)
+      return error("does not offer " + size_name(format.width, format.height) + " in " + format.fourcc +
+                   " (nearest: " + size_name(int(f.fmt.pix.width), int(f.fmt.pix.height)) + " " +
+                   fourcc_name(f.fmt.pix.pixelformat) + ")");
     if (fourcc != V4L2_PIX_FMT_MJPEG && (format.width % 2 || format.height % 2))
       return error("odd frame size " + size_name(format.width, format.height) + " in " + format.fourcc);
     fourcc_ = fourcc;
@@ -207,7 +211,9 @@ class V4l2Camera final : public Camera {
         continue;
       }
       if (r < 0) return fail(-r, "cannot dequeue a frame");
-      if (b.index >= buffers_.size()) return error("the driver returned buffer " + std::to_string(b.index) + " of " + std::to_string(buffers_.size()));
+      if (b.index >= buffers_.size())
+        return error("the driver returned buffer " + std::to_string(b.index) + " of " +
+                     std::to_string(buffers_.size()));
       buffers_[b.index].queued = false;
       Result<Frame> frame = convert(b);
       if (int q = queue(b.index); q < 0 && frame.ok()) (void)q;  // the next capture reports a vanished device
@@ -318,7 +324,8 @@ class V4l2Camera final : public Camera {
         break;
       }
     }
-    std::sort(result.begin(), result.end(), [](const Interval& a, const Interval& b) { return a.seconds() < b.seconds(); });
+    std::sort(result.begin(), result.end(),
+              [](const Interval& a, const Interval& b) { return a.seconds() < b.seconds(); });
     return result;
   }
   // The fastest frame interval that leaves room for the exposure, else the slowest there is.
@@ -328,7 +335,8 @@ class V4l2Camera final : public Camera {
     return intervals_.empty() ? Interval{} : intervals_.back();
   }
   Status set_interval(Interval interval) {
-    if (!interval.numerator || (interval.numerator == interval_.numerator && interval.denominator == interval_.denominator))
+    if (!interval.numerator ||
+        (interval.numerator == interval_.numerator && interval.denominator == interval_.denominator))
       return {};
     const bool was_streaming = streaming_;
     if (was_streaming) stop_streaming();
@@ -345,7 +353,8 @@ class V4l2Camera final : public Camera {
     std::uint32_t encoding = pix.ycbcr_enc;
     if (encoding == V4L2_YCBCR_ENC_DEFAULT) encoding = V4L2_MAP_YCBCR_ENC_DEFAULT(colorspace);
     std::uint32_t quantization = pix.quantization;
-    if (quantization == V4L2_QUANTIZATION_DEFAULT) quantization = V4L2_MAP_QUANTIZATION_DEFAULT(false, colorspace, encoding);
+    if (quantization == V4L2_QUANTIZATION_DEFAULT)
+      quantization = V4L2_MAP_QUANTIZATION_DEFAULT(false, colorspace, encoding);
     return {encoding == V4L2_YCBCR_ENC_709 ? YcbcrMatrix::kBt709 : YcbcrMatrix::kBt601,
             quantization == V4L2_QUANTIZATION_FULL_RANGE};
   }
@@ -356,7 +365,8 @@ class V4l2Camera final : public Camera {
     request.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     request.memory = V4L2_MEMORY_MMAP;
     if (int r = call(VIDIOC_REQBUFS, &request); r < 0) return fail(-r, "cannot allocate frame buffers");
-    if (request.count < 2) return error("the driver gave " + std::to_string(request.count) + " frame buffer(s), 2 are needed");
+    if (request.count < 2)
+      return error("the driver gave " + std::to_string(request.count) + " frame buffer(s), 2 are needed");
     buffers_.resize(request.count);
     for (std::uint32_t i = 0; i < request.count; ++i) {
       v4l2_buffer b{};
@@ -424,13 +434,14 @@ class V4l2Camera final : public Camera {
       const std::size_t expected = fourcc_ == V4L2_PIX_FMT_YUYV ? std::size_t(bytes_per_line_) * height_
                                                                 : std::size_t(bytes_per_line_) * height_ * 3 / 2;
       if (used < expected)
-        return error(frame_name + " has " + std::to_string(used) + " bytes, " + std::to_string(expected) + " expected for " +
-                     size_name(width_, height_) + " " + fourcc_name(fourcc_) + " (wrong frame size)");
+        return error(frame_name + " has " + std::to_string(used) + " bytes, " + std::to_string(expected) +
+                     " expected for " + size_name(width_, height_) + " " + fourcc_name(fourcc_) +
+                     " (wrong frame size)");
       if (fourcc_ == V4L2_PIX_FMT_YUYV)
         yuyv_to_rgba(data, bytes_per_line_, colorimetry_, frame.image);
       else
-        nv12_to_rgba(data, bytes_per_line_, data + std::size_t(bytes_per_line_) * height_, bytes_per_line_, colorimetry_,
-                     frame.image);
+        nv12_to_rgba(data, bytes_per_line_, data + std::size_t(bytes_per_line_) * height_, bytes_per_line_,
+                     colorimetry_, frame.image);
     }
     frame.exposure_s = exposure_s_;
     frame.gain = gain_;
@@ -465,11 +476,14 @@ int query_capabilities(V4l2Io& io, int fd, Capabilities& out) {
   // A UVC camera also has metadata nodes; only the node that streams video counts.
   const std::uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
   out.capture = (caps & V4L2_CAP_VIDEO_CAPTURE) && (caps & V4L2_CAP_STREAMING);
-  out.card.assign(reinterpret_cast<const char*>(cap.card), strnlen(reinterpret_cast<const char*>(cap.card), sizeof cap.card));
+  out.card.assign(reinterpret_cast<const char*>(cap.card),
+                  strnlen(reinterpret_cast<const char*>(cap.card), sizeof cap.card));
   return 0;
 }
 
-std::string without_prefix(const std::string& id) { return id.rfind("v4l2:", 0) == 0 ? id.substr(5) : id; }
+std::string without_prefix(const std::string& id) {
+  return id.rfind("v4l2:", 0) == 0 ? id.substr(5) : id;
+}
 
 }  // namespace
 
@@ -499,7 +513,9 @@ Result<std::unique_ptr<Camera>> open_v4l2_camera(std::shared_ptr<V4l2Io> io, con
   return std::unique_ptr<Camera>(new V4l2Camera(io, fd, {id, caps.card, "v4l2"}));
 }
 
-std::vector<CameraInfo> list_v4l2_cameras() { return list_v4l2_cameras(*kernel_v4l2_io()); }
+std::vector<CameraInfo> list_v4l2_cameras() {
+  return list_v4l2_cameras(*kernel_v4l2_io());
+}
 Result<std::unique_ptr<Camera>> open_v4l2_camera(const std::string& device_path) {
   return open_v4l2_camera(kernel_v4l2_io(), device_path);
 }

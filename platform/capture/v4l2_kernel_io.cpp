@@ -1,5 +1,3 @@
-#include "platform/capture/v4l2_io.h"
-
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/ioctl.h>
@@ -9,6 +7,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <filesystem>
+
+#include "platform/capture/v4l2_io.h"
 
 namespace urushi::capture {
 namespace {
@@ -51,6 +51,8 @@ class KernelV4l2Io final : public V4l2Io {
 
 }  // namespace
 
-std::shared_ptr<V4l2Io> kernel_v4l2_io() { return std::make_shared<KernelV4l2Io>(); }
+std::shared_ptr<V4l2Io> kernel_v4l2_io() {
+  return std::make_shared<KernelV4l2Io>();
+}
 
 }  // namespace urushi::capture

@@ -3,7 +3,9 @@
 
 namespace urushi::capture {
 
-std::vector<CameraInfo> list_v4l2_cameras() { return {}; }
+std::vector<CameraInfo> list_v4l2_cameras() {
+  return {};
+}
 Result<std::unique_ptr<Camera>> open_v4l2_camera(const std::string& device_path) {
   return error_at(device_path, "V4L2 support is not built in (configure with -DURUSHI_WITH_V4L2=ON on Linux)");
 }

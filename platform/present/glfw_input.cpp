@@ -6,21 +6,33 @@ namespace urushi::glfw_input {
 
 Key key_from_glfw(int glfw_key) {
   switch (glfw_key) {
-    case GLFW_KEY_LEFT: return Key::kLeft;
-    case GLFW_KEY_RIGHT: return Key::kRight;
-    case GLFW_KEY_UP: return Key::kUp;
-    case GLFW_KEY_DOWN: return Key::kDown;
+    case GLFW_KEY_LEFT:
+      return Key::kLeft;
+    case GLFW_KEY_RIGHT:
+      return Key::kRight;
+    case GLFW_KEY_UP:
+      return Key::kUp;
+    case GLFW_KEY_DOWN:
+      return Key::kDown;
     // '+' is Shift+'=' on most layouts; GLFW reports the physical key, so '=' is zoom-in with or without Shift.
     case GLFW_KEY_EQUAL:
-    case GLFW_KEY_KP_ADD: return Key::kPlus;
+    case GLFW_KEY_KP_ADD:
+      return Key::kPlus;
     case GLFW_KEY_MINUS:
-    case GLFW_KEY_KP_SUBTRACT: return Key::kMinus;
-    case GLFW_KEY_L: return Key::kLight;
-    case GLFW_KEY_HOME: return Key::kHome;
-    case GLFW_KEY_F: return Key::kOverlay;
-    case GLFW_KEY_ESCAPE: return Key::kEscape;
-    case GLFW_KEY_Q: return Key::kQ;
-    default: return Key::kOther;
+    case GLFW_KEY_KP_SUBTRACT:
+      return Key::kMinus;
+    case GLFW_KEY_L:
+      return Key::kLight;
+    case GLFW_KEY_HOME:
+      return Key::kHome;
+    case GLFW_KEY_F:
+      return Key::kOverlay;
+    case GLFW_KEY_ESCAPE:
+      return Key::kEscape;
+    case GLFW_KEY_Q:
+      return Key::kQ;
+    default:
+      return Key::kOther;
   }
 }
 

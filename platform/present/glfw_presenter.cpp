@@ -10,7 +10,7 @@
 // Key repeats are not reported: a held key is the time between its kKeyDown and kKeyUp.
 //
 // GLFW is process-global and must be used from the main thread: the presenters share one glfwInit, counted.
-#include "platform/present/presenter.h"
+#include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,9 +18,8 @@
 #include <cstdlib>
 #include <string>
 
-#include <GLFW/glfw3.h>
-
 #include "platform/present/glfw_input.h"
+#include "platform/present/presenter.h"
 #include "platform/present/window_testing.h"
 
 #if URUSHI_HAVE_X11
@@ -39,7 +38,9 @@ namespace {
 std::string g_glfw_error;  // GLFW's last complaint, for our one-line errors
 int g_open_windows = 0;
 
-void remember_glfw_error(int, const char* description) { g_glfw_error = description ? description : "unknown"; }
+void remember_glfw_error(int, const char* description) {
+  g_glfw_error = description ? description : "unknown";
+}
 
 std::string display_name() {
   const char* display = std::getenv("DISPLAY");
@@ -77,16 +78,14 @@ class GlfwPresenter final : public Presenter {
     npot_ = major >= 2;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_);
 
-    glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int width, int height) {
-      self(w).on_framebuffer_size(width, height);
-    });
+    glfwSetFramebufferSizeCallback(
+        window_, [](GLFWwindow* w, int width, int height) { self(w).on_framebuffer_size(width, height); });
     glfwSetWindowCloseCallback(window_, [](GLFWwindow* w) {
       glfwSetWindowShouldClose(w, GLFW_FALSE);  // the kiosk decides (it ignores the request unless unlocked)
       self(w).push({.kind = InputEvent::Kind::kClose});
     });
-    glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int mods) {
-      self(w).on_button(button, action, mods);
-    });
+    glfwSetMouseButtonCallback(
+        window_, [](GLFWwindow* w, int button, int action, int mods) { self(w).on_button(button, action, mods); });
     glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) { self(w).on_cursor(x, y); });
     glfwSetScrollCallback(window_, [](GLFWwindow* w, double x, double y) {
       self(w).push({.kind = InputEvent::Kind::kScroll, .x = float(x), .y = float(y)});
@@ -191,8 +190,8 @@ class GlfwPresenter final : public Presenter {
     if (width > max_texture_ || height > max_texture_)
       return Error{"window: the frame is " + std::to_string(width) + "x" + std::to_string(height) +
                    ", larger than this OpenGL's largest texture (" + std::to_string(max_texture_) + ")"};
-    const glm::ivec2 needed = npot_ ? glm::ivec2(width, height)
-                                    : glm::ivec2(next_power_of_two(width), next_power_of_two(height));
+    const glm::ivec2 needed =
+        npot_ ? glm::ivec2(width, height) : glm::ivec2(next_power_of_two(width), next_power_of_two(height));
     if (texture_ && needed == texture_size_) return {};
     if (!texture_) glGenTextures(1, &texture_);
     glBindTexture(GL_TEXTURE_2D, texture_);
@@ -277,15 +276,18 @@ class GlfwPresenter final : public Presenter {
   ImageRgba8 captured_;
 };
 
-GlfwPresenter* as_window(Presenter& presenter) { return dynamic_cast<GlfwPresenter*>(&presenter); }
+GlfwPresenter* as_window(Presenter& presenter) {
+  return dynamic_cast<GlfwPresenter*>(&presenter);
+}
 
-Error not_a_window() { return Error{"window testing: this presenter is not a GLFW window"}; }
+Error not_a_window() {
+  return Error{"window testing: this presenter is not a GLFW window"};
+}
 
 }  // namespace
 
 Result<std::unique_ptr<Presenter>> open_window_presenter(const WindowOptions& options) {
-  if (!has_display())
-    return Error{"window: no display (DISPLAY and WAYLAND_DISPLAY are unset); use headless output"};
+  if (!has_display()) return Error{"window: no display (DISPLAY and WAYLAND_DISPLAY are unset); use headless output"};
   glfwSetErrorCallback(remember_glfw_error);
   g_glfw_error.clear();
   if (g_open_windows == 0 && !glfwInit())
@@ -451,12 +453,24 @@ Status send_x11_key(Presenter& presenter, bool press, unsigned long keysym, unsi
 
 #else
 
-Error no_x11() { return Error{"window testing: built without Xlib (libx11-dev)"}; }
-Result<ImageRgba8> x11_screenshot(Presenter&) { return no_x11(); }
-Status send_close_request(Presenter&) { return no_x11(); }
-Status move_x11_pointer(Presenter&, int, int) { return no_x11(); }
-Status send_x11_button(Presenter&, bool, unsigned) { return no_x11(); }
-Status send_x11_key(Presenter&, bool, unsigned long, unsigned) { return no_x11(); }
+Error no_x11() {
+  return Error{"window testing: built without Xlib (libx11-dev)"};
+}
+Result<ImageRgba8> x11_screenshot(Presenter&) {
+  return no_x11();
+}
+Status send_close_request(Presenter&) {
+  return no_x11();
+}
+Status move_x11_pointer(Presenter&, int, int) {
+  return no_x11();
+}
+Status send_x11_button(Presenter&, bool, unsigned) {
+  return no_x11();
+}
+Status send_x11_key(Presenter&, bool, unsigned long, unsigned) {
+  return no_x11();
+}
 
 #endif
 

@@ -1,12 +1,11 @@
 // The headless presenter: the do-nothing backend that lets the kiosk run whole in CI, in previews and in video
 // recordings. Each frame becomes DIR/frame_NNNNNN.png, written atomically by write_png, so a reader polling the
 // folder (a video encoder, a test) never sees half a picture.
-#include "platform/present/presenter.h"
-
 #include <cstdio>
 #include <system_error>
 
 #include "core/image/png.h"
+#include "platform/present/presenter.h"
 
 namespace urushi {
 namespace {

@@ -5,11 +5,10 @@
 #pragma once
 
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/base/result.h"
 #include "core/image/image.h"

@@ -62,8 +62,7 @@ TEST(ThreadPool, EveryLoopRunsItsOwnItemsOnceWhetherThreadsPollOrSleep) {
       if (round % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
       hits[i].fetch_add(1);
     });
-    for (std::size_t i = 0; i < count; ++i)
-      ASSERT_EQ(hits[i].load(), 1) << "round " << round << " item " << i;
+    for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << "round " << round << " item " << i;
     if (round % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));
   }
 }

@@ -35,8 +35,8 @@ int index_of(int ih, int id, int ip) {
 // An empty folder named after the running test, under the build's test-output folder.
 std::filesystem::path test_folder() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto folder = std::filesystem::path(URUSHI_TEST_OUTPUT) / "brdf" /
-                (std::string(info->test_suite_name()) + "." + info->name());
+  auto folder =
+      std::filesystem::path(URUSHI_TEST_OUTPUT) / "brdf" / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
@@ -74,8 +74,7 @@ std::vector<std::byte> merl_bytes(std::int32_t d0, std::int32_t d1, std::int32_t
   put_le(&bytes[8], static_cast<std::uint32_t>(d2), 4);
   for (int c = 0; c < 3; ++c) {
     for (int i = 0; i < kBins; ++i) {
-      put_le(&bytes[12 + 8 * (static_cast<std::size_t>(c) * kBins + i)],
-             std::bit_cast<std::uint64_t>(stored(c, i)), 8);
+      put_le(&bytes[12 + 8 * (static_cast<std::size_t>(c) * kBins + i)], std::bit_cast<std::uint64_t>(stored(c, i)), 8);
     }
   }
   return bytes;
@@ -100,8 +99,8 @@ Pair pair_at(double uh, double ud, double up, double phi_h) {
   glm::dvec3 h(std::sin(theta_h) * std::cos(phi_h), std::sin(theta_h) * std::sin(phi_h), std::cos(theta_h));
   glm::dvec3 t(std::cos(theta_h) * std::cos(phi_h), std::cos(theta_h) * std::sin(phi_h), -std::sin(theta_h));
   glm::dvec3 b(-std::sin(phi_h), std::cos(phi_h), 0.0);
-  glm::dvec3 wi = std::sin(theta_d) * std::cos(phi_d) * t + std::sin(theta_d) * std::sin(phi_d) * b +
-                  std::cos(theta_d) * h;
+  glm::dvec3 wi =
+      std::sin(theta_d) * std::cos(phi_d) * t + std::sin(theta_d) * std::sin(phi_d) * b + std::cos(theta_d) * h;
   glm::dvec3 wo = 2.0 * glm::dot(wi, h) * h - wi;
   return {glm::vec3(wi), glm::vec3(wo), wi.z > 1e-4 && wo.z > 1e-4};
 }
@@ -176,8 +175,7 @@ std::shared_ptr<const std::vector<Rgb>> counting_bins() {
 }
 
 std::string one_line_error_naming(const std::string& message, const std::filesystem::path& path) {
-  if (message.find('\n') != std::string::npos || message.find('\r') != std::string::npos)
-    return "not one line";
+  if (message.find('\n') != std::string::npos || message.find('\r') != std::string::npos) return "not one line";
   if (message.rfind(path.string() + ": ", 0) != 0) return "does not start with the path";
   if (message.size() <= path.string().size() + 2) return "names no problem";
   return "";
@@ -217,12 +215,10 @@ TEST(MerlRead, HandWrittenFileIsLookedUpAtEveryBinCentre) {
         const Rgb& got = merl.bin(ih, id, ip);
         for (int c = 0; c < 3; ++c) {
           // Unmeasured is all a negative value says.
-          bool same = synthetic_stored(c, i) < 0
-                          ? got[c] < 0
-                          : std::abs(got[c] - expected[c]) <= 1e-6f * std::abs(expected[c]);
+          bool same =
+              synthetic_stored(c, i) < 0 ? got[c] < 0 : std::abs(got[c] - expected[c]) <= 1e-6f * std::abs(expected[c]);
           if (!same) {
-            if (++wrong_bins <= 5)
-              ADD_FAILURE() << "bin " << ih << " " << id << " " << ip << " channel " << c;
+            if (++wrong_bins <= 5) ADD_FAILURE() << "bin " << ih << " " << id << " " << ip << " channel " << c;
           }
         }
         // A different half-vector azimuth at each bin: the lookup must not see φh.
@@ -245,8 +241,8 @@ TEST(MerlRead, HandWrittenFileIsLookedUpAtEveryBinCentre) {
         Rgb want = glm::max(expected, Rgb(0.0f));
         if (glm::any(glm::greaterThan(glm::abs(f - want), 1e-6f * want))) {
           if (++wrong_lookups <= 5) {
-            ADD_FAILURE() << "lookup at centre of bin " << ih << " " << id << " " << ip << ": " << f.r << " "
-                          << f.g << " " << f.b << ", expected " << want.r << " " << want.g << " " << want.b;
+            ADD_FAILURE() << "lookup at centre of bin " << ih << " " << id << " " << ip << ": " << f.r << " " << f.g
+                          << " " << f.b << ", expected " << want.r << " " << want.g << " " << want.b;
           }
         }
       }
@@ -291,8 +287,7 @@ TEST(MerlRoundTrip, TabulateWriteReadKeepsEveryValue) {
 
   auto path = folder / "smooth.binary";
   ASSERT_TRUE(write_merl(path.string(), *table).ok());
-  auto entries =
-      std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator());
+  auto entries = std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator());
   EXPECT_EQ(entries, 1);  // no temporary left beside it
 
   // The bytes, by the test's own decoder.
@@ -306,8 +301,7 @@ TEST(MerlRoundTrip, TabulateWriteReadKeepsEveryValue) {
     for (int c = 0; c < 3; ++c) {
       double want = table->bins()[i][c] / kScale[c];
       if (std::abs(stored_in(bytes, c, i) - want) > 1e-12 * std::abs(want) && ++wrong_stored <= 5) {
-        ADD_FAILURE() << "stored value " << c << " " << i << ": " << stored_in(bytes, c, i) << ", expected "
-                      << want;
+        ADD_FAILURE() << "stored value " << c << " " << i << ": " << stored_in(bytes, c, i) << ", expected " << want;
       }
     }
   }
@@ -448,8 +442,7 @@ TEST(MerlLookup, UnmeasuredBinsAreLeftOut) {
   EXPECT_GT(green_zero, 1000);
   EXPECT_GT(green_half, 1000);
   // Within the one measured blue bin's reach, the renormalised interpolation is that bin's value.
-  for (glm::dvec3 u :
-       {glm::dvec3(40.5, 40.5, 90.5), glm::dvec3(40.8, 40.3, 90.9), glm::dvec3(40.1, 41.2, 89.7)}) {
+  for (glm::dvec3 u : {glm::dvec3(40.5, 40.5, 90.5), glm::dvec3(40.8, 40.3, 90.9), glm::dvec3(40.1, 41.2, 89.7)}) {
     Pair p = pair_at(u.x, u.y, u.z, 2.0);
     EXPECT_NEAR(merl.eval(p.wi, p.wo).b, 0.25f, 1e-6f) << u.x << " " << u.y << " " << u.z;
   }

@@ -1,19 +1,19 @@
+#include "core/brdf/models.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
-#include <random>
-
 #include <filesystem>
 #include <fstream>
+#include <numbers>
+#include <random>
 
 #include "core/brdf/brdf_source.h"
 #include "core/brdf/furnace.h"
 #include "core/brdf/merl.h"
+#include "core/brdf/presets.h"
 #include "core/brdf/specular_frame_table.h"
 #include "core/brdf/table_file.h"
-#include "core/brdf/models.h"
-#include "core/brdf/presets.h"
 
 namespace urushi {
 namespace {

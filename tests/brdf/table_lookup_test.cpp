@@ -40,7 +40,9 @@ std::uint64_t add(std::uint64_t h, float v) {
   return mix64(h ^ bits);
 }
 
-std::uint64_t add(std::uint64_t h, const Rgb& f) { return add(add(add(h, f.r), f.g), f.b); }
+std::uint64_t add(std::uint64_t h, const Rgb& f) {
+  return add(add(add(h, f.r), f.g), f.b);
+}
 
 // Every value `brdf` gives on a fixed sweep of pairs, some below the horizon, some grazing, some at the pole.
 std::uint64_t sweep(const Brdf& brdf, std::uint64_t h = 1) {
@@ -52,8 +54,7 @@ std::uint64_t sweep(const Brdf& brdf, std::uint64_t h = 1) {
       const float theta_o = 1.6f * static_cast<float>(j) / 16.0f;
       for (int k = 0; k <= 9; ++k) {
         const float phi_o = 2.0f * kPi * static_cast<float>(k) / 9.0f + 0.1f;
-        const glm::vec3 wo(std::sin(theta_o) * std::cos(phi_o), std::sin(theta_o) * std::sin(phi_o),
-                           std::cos(theta_o));
+        const glm::vec3 wo(std::sin(theta_o) * std::cos(phi_o), std::sin(theta_o) * std::sin(phi_o), std::cos(theta_o));
         h = add(h, brdf.eval(wi, wo));
       }
     }

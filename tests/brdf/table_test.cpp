@@ -69,8 +69,7 @@ TEST(SpecularFrame, CoordinatesRoundTrip) {
     }
   }
   // φ = 0 leans towards the normal: with ωi in the xz-plane, ωo at φ = 0 is higher than at φ = π.
-  EXPECT_GT(specular_frame_directions(0.8f, 0.3f, 0.0f).wo.z,
-            specular_frame_directions(0.8f, 0.3f, kPi).wo.z);
+  EXPECT_GT(specular_frame_directions(0.8f, 0.3f, 0.0f).wo.z, specular_frame_directions(0.8f, 0.3f, kPi).wo.z);
   // The pole is the mirror direction.
   const glm::vec3 wi = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
   EXPECT_NEAR(specular_frame_coordinates(wi, mirror(wi)).theta, 0.0f, 1e-6f);
@@ -80,8 +79,7 @@ TEST(SpecularFrame, TableEqualsSourceAtNodes) {
   const BrdfPtr source = preset("gold-metallic-paint3");
   for (const TableOptions& options : kAllOptions) {
     for (bool centred : {true, false}) {
-      const SpecularFrameTable table =
-          SpecularFrameTable::build(*source, {6, 14, 5, kPi, 2.5f, centred, options});
+      const SpecularFrameTable table = SpecularFrameTable::build(*source, {6, 14, 5, kPi, 2.5f, centred, options});
       int checked = 0;
       for (int i = 0; i < 6; ++i) {
         for (int j = 0; j < 14; ++j) {
@@ -157,8 +155,8 @@ TEST(Tables, SymmetricAboutThePlaneOfIncidenceAndIsotropic) {
           const glm::vec3 reflected = wo - 2.0f * glm::dot(wo, b) * b;
           const float turn = 0.77f;
           auto rotate = [&](const glm::vec3& w) {
-            return glm::vec3(std::cos(turn) * w.x - std::sin(turn) * w.y,
-                             std::sin(turn) * w.x + std::cos(turn) * w.y, w.z);
+            return glm::vec3(std::cos(turn) * w.x - std::sin(turn) * w.y, std::sin(turn) * w.x + std::cos(turn) * w.y,
+                             w.z);
           };
           for (const Brdf* brdf : brdfs) {
             const Rgb f = brdf->eval(wi, wo);
@@ -244,8 +242,8 @@ TEST(Tables, BadBudgetIsAnError) {
 TEST(TableFile, RoundTripIsBitExact) {
   const BrdfPtr source = preset("gold-metallic-paint2");
   for (const TableOptions& options : kAllOptions) {
-    const SpecularFrameTable table = SpecularFrameTable::build(
-        *source, {5, 17, 3, 2.0f, 2.5f, options.values == ValueSpace::kLog, options});
+    const SpecularFrameTable table =
+        SpecularFrameTable::build(*source, {5, 17, 3, 2.0f, 2.5f, options.values == ValueSpace::kLog, options});
     const fs::path path = output_dir() / "table.txt";
     ASSERT_TRUE(write_table(path, table).ok());
     auto read = read_table(path);
@@ -261,8 +259,7 @@ TEST(TableFile, RoundTripIsBitExact) {
     EXPECT_EQ(a.options.interpolation, b.options.interpolation);
     EXPECT_EQ(a.options.values, b.options.values);
     ASSERT_EQ(table.entries().size(), read->entries().size());
-    EXPECT_EQ(
-        std::memcmp(table.entries().data(), read->entries().data(), table.entries().size() * sizeof(Rgb)), 0);
+    EXPECT_EQ(std::memcmp(table.entries().data(), read->entries().data(), table.entries().size() * sizeof(Rgb)), 0);
     EXPECT_EQ(read->name(), table.name());
     const glm::vec3 wi = direction(0.7f, 0.2f), wo = direction(0.75f, 3.2f);
     const Rgb x = table.eval(wi, wo), y = read->eval(wi, wo);
@@ -296,8 +293,7 @@ TEST(TableFile, BadFilesGiveOneLineErrors) {
     const char* expect;  // in the message, after "path:line: "
   };
   const Case cases[] = {
-      {"version", replace("urushi-specular-frame-table 1", "urushi-specular-frame-table 2"),
-       ":1: table version 2"},
+      {"version", replace("urushi-specular-frame-table 1", "urushi-specular-frame-table 2"), ":1: table version 2"},
       {"nan", replace(first_entry_line, "nan 0.1 0.1"), ":9: entry 'nan' is not finite"},
       {"inf", replace(first_entry_line, "0.1 inf 0.1"), ":9: entry 'inf' is not finite"},
       {"negative", replace(first_entry_line, "0.1 0.1 -0.5"), ":9: entry '-0.5' is negative"},
@@ -348,14 +344,12 @@ TEST(Tables, EvalIsFiniteAndNonNegativeEverywhere) {
       for (bool centred : {true, false}) {
         tables.push_back(std::make_unique<SpecularFrameTable>(
             SpecularFrameTable::build(*source, {5, 20, 3, kPi, 3.0f, centred, o})));
+        tables.push_back(std::make_unique<NormalFrameGrid>(NormalFrameGrid::build(*source, {6, 6, 5, centred, o})));
         tables.push_back(
-            std::make_unique<NormalFrameGrid>(NormalFrameGrid::build(*source, {6, 6, 5, centred, o})));
-        tables.push_back(std::make_unique<HalfDifferenceGrid>(
-            HalfDifferenceGrid::build(*source, {6, 6, 5, 2.0f, centred, o})));
+            std::make_unique<HalfDifferenceGrid>(HalfDifferenceGrid::build(*source, {6, 6, 5, 2.0f, centred, o})));
       }
     }
-    const float thetas[] = {0.0f,    1e-4f,   0.02f,   0.3f, 0.8f, 1.2f, 1.5f,
-                            1.5697f, 1.5707f, kPi / 2, 1.6f, 2.5f, kPi};
+    const float thetas[] = {0.0f, 1e-4f, 0.02f, 0.3f, 0.8f, 1.2f, 1.5f, 1.5697f, 1.5707f, kPi / 2, 1.6f, 2.5f, kPi};
     for (const auto& table : tables) {
       int nonzero = 0;
       for (float ti : thetas) {

@@ -1,11 +1,11 @@
-#include "platform/capture/bracketing.h"
+#include "core/hdr/bracket.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "core/hdr/bracket.h"
 #include "core/image/png.h"
+#include "platform/capture/bracketing.h"
 
 namespace urushi::capture {
 namespace {
@@ -139,7 +139,8 @@ TEST(Bracket, VanishingCameraKeepsTheShotsAndTheirSidecar) {
 // pipeline): the shot is refused with both sizes named, and the shots of the right size stay.
 class ResizingCamera final : public Camera {
  public:
-  ResizingCamera(std::unique_ptr<Camera> inner, int resize_from_frame) : inner_(std::move(inner)), from_(resize_from_frame) {}
+  ResizingCamera(std::unique_ptr<Camera> inner, int resize_from_frame)
+      : inner_(std::move(inner)), from_(resize_from_frame) {}
   const CameraInfo& info() const override { return inner_->info(); }
   std::vector<FrameFormat> formats() override { return inner_->formats(); }
   std::vector<ControlRange> controls() override { return inner_->controls(); }

@@ -59,8 +59,8 @@ TEST(CaptureCli, BracketMergeAndMakieEndToEnd) {
 TEST(CaptureCli, UnpluggedMidBracketKeepsShotsAndMergesNothing) {
   const fs::path dir = fresh("vanish");
   const fs::path out = dir / "out";
-  const std::string args = "capture --camera 'fixture:" + kFixtures + "/makie?stale=2&vanish=20' --out " +
-                           out.string() + " --merge";
+  const std::string args =
+      "capture --camera 'fixture:" + kFixtures + "/makie?stale=2&vanish=20' --out " + out.string() + " --merge";
   auto r = run_urushi(args, dir);
   expect_one_line_failure(r, args, "4 of 9 shots kept", out / "item.exr");
   EXPECT_TRUE(capture::bracket_incomplete(out / "item" / "bracket.json"));
@@ -96,9 +96,9 @@ TEST(CaptureCli, BadInputsAreOneLine) {
 
 TEST(CaptureCli, OutOfRangeExposureClampedAndReported) {
   const fs::path dir = fresh("clamp");
-  auto r = run_urushi("capture --camera fixture:" + kFixtures + "/makie --out " + (dir / "out").string() +
-                          " --middle 2 --shots 7",
-                      dir);
+  auto r = run_urushi(
+      "capture --camera fixture:" + kFixtures + "/makie --out " + (dir / "out").string() + " --middle 2 --shots 7",
+      dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("outside the camera's range, used 1/2 s"), std::string::npos) << r.out;
   auto b = read_bracket(dir / "out" / "item" / "bracket.json");

@@ -81,7 +81,9 @@ double EmulatedV4l2::frame_interval_s() const {
   const auto& [n, d] = config_.intervals[interval_index_];
   return double(n) / d;
 }
-int EmulatedV4l2::interval_units() const { return static_cast<int>(std::floor(frame_interval_s() / 100e-6 + 1e-9)); }
+int EmulatedV4l2::interval_units() const {
+  return static_cast<int>(std::floor(frame_interval_s() / 100e-6 + 1e-9));
+}
 
 int EmulatedV4l2::control_value(std::uint32_t id) const {
   for (auto& [cid, value] : controls_)
@@ -157,7 +159,8 @@ int EmulatedV4l2::ioctl_checked(int fd, unsigned long request, void* arg) {
       if (d.type != capture_type || d.index >= config_.fourccs.size()) return -EINVAL;
       d.pixelformat = code_of(config_.fourccs[d.index]);
       d.flags = d.pixelformat == V4L2_PIX_FMT_MJPEG ? V4L2_FMT_FLAG_COMPRESSED : 0;
-      std::snprintf(reinterpret_cast<char*>(d.description), sizeof d.description, "%s", config_.fourccs[d.index].c_str());
+      std::snprintf(reinterpret_cast<char*>(d.description), sizeof d.description, "%s",
+                    config_.fourccs[d.index].c_str());
       return 0;
     }
     case VIDIOC_ENUM_FRAMESIZES: {
@@ -208,9 +211,9 @@ int EmulatedV4l2::ioctl_checked(int fd, unsigned long request, void* arg) {
       pix.pixelformat = fourcc_;
       pix.field = V4L2_FIELD_NONE;
       pix.bytesperline = fourcc_ == V4L2_PIX_FMT_YUYV ? width_ * 2 : fourcc_ == V4L2_PIX_FMT_NV12 ? width_ : 0;
-      pix.sizeimage = fourcc_ == V4L2_PIX_FMT_MJPEG ? width_ * height_ * 4 + 4096
+      pix.sizeimage = fourcc_ == V4L2_PIX_FMT_MJPEG  ? width_ * height_ * 4 + 4096
                       : fourcc_ == V4L2_PIX_FMT_YUYV ? width_ * height_ * 2
-                                                    : width_ * height_ * 3 / 2;
+                                                     : width_ * height_ * 3 / 2;
       if (fourcc_ == V4L2_PIX_FMT_MJPEG) {
         pix.colorspace = V4L2_COLORSPACE_JPEG;
       } else {
@@ -231,9 +234,9 @@ int EmulatedV4l2::ioctl_checked(int fd, unsigned long request, void* arg) {
       if (p.type != capture_type) return -EINVAL;
       if (request == VIDIOC_S_PARM) {
         if (streaming_ || owned_by_other(fd)) return -EBUSY;
-        const double wanted = p.parm.capture.timeperframe.denominator
-                                  ? double(p.parm.capture.timeperframe.numerator) / p.parm.capture.timeperframe.denominator
-                                  : 0;
+        const double wanted = p.parm.capture.timeperframe.denominator ? double(p.parm.capture.timeperframe.numerator) /
+                                                                            p.parm.capture.timeperframe.denominator
+                                                                      : 0;
         std::size_t best = 0;
         for (std::size_t i = 0; i < config_.intervals.size(); ++i) {
           const double s = double(config_.intervals[i].first) / config_.intervals[i].second;
@@ -246,7 +249,8 @@ int EmulatedV4l2::ioctl_checked(int fd, unsigned long request, void* arg) {
       }
       p.parm.capture = {};
       p.parm.capture.capability = V4L2_CAP_TIMEPERFRAME;
-      p.parm.capture.timeperframe = {config_.intervals[interval_index_].first, config_.intervals[interval_index_].second};
+      p.parm.capture.timeperframe = {config_.intervals[interval_index_].first,
+                                     config_.intervals[interval_index_].second};
       p.parm.capture.readbuffers = 0;
       return 0;
     }
@@ -261,7 +265,8 @@ int EmulatedV4l2::ioctl_checked(int fd, unsigned long request, void* arg) {
           break;
         case V4L2_CID_EXPOSURE_AUTO_PRIORITY:
         case V4L2_CID_AUTO_WHITE_BALANCE:
-          q.type = V4L2_CTRL_TYPE_BOOLEAN, q.minimum = 0, q.maximum = 1, q.step = 1, q.default_value = id == V4L2_CID_AUTO_WHITE_BALANCE;
+          q.type = V4L2_CTRL_TYPE_BOOLEAN, q.minimum = 0, q.maximum = 1, q.step = 1,
+          q.default_value = id == V4L2_CID_AUTO_WHITE_BALANCE;
           break;
         case V4L2_CID_EXPOSURE_ABSOLUTE:
           q.type = V4L2_CTRL_TYPE_INTEGER, q.minimum = config_.exposure_min, q.maximum = config_.exposure_max;

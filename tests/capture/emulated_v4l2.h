@@ -31,7 +31,7 @@ namespace urushi::capture {
 struct EmulatedV4l2Config {
   std::string path = "/dev/video0";
   std::string card = "Emulated UVC camera";
-  ImageRgba8 scene;               // offered at its size and at half its size (both even)
+  ImageRgba8 scene;                // offered at its size and at half its size (both even)
   double scene_exposure_s = 0.01;  // the exposure × gain at which a frame is the scene itself
   std::vector<std::string> fourccs = {"YUYV", "MJPG", "NV12"};
   Colorimetry yuv_colorimetry;  // reported for YUYV/NV12 (BT.601 limited is reported as "default")
@@ -56,13 +56,13 @@ class EmulatedV4l2 final : public V4l2Io {
   int poll(int fd, short events, int timeout_ms) override;
 
   // Faults, consumed as they happen.
-  int eintr_next = 0;                               // the next N poll/ioctl calls fail with EINTR
-  int eagain_next = 0;                              // the next N DQBUFs find nothing (EAGAIN)
-  std::optional<std::uint64_t> damaged_sequence;    // that frame comes back with V4L2_BUF_FLAG_ERROR
-  std::optional<std::uint64_t> vanish_after;        // unplugged after this many frames were dequeued
-  std::optional<std::uint32_t> short_frame_bytes;   // every frame's bytesused (a wrong-size frame)
-  bool busy_elsewhere = false;                      // another program streams: S_FMT/REQBUFS give EBUSY
-  bool stalled = false;                             // no frame ever arrives
+  int eintr_next = 0;                              // the next N poll/ioctl calls fail with EINTR
+  int eagain_next = 0;                             // the next N DQBUFs find nothing (EAGAIN)
+  std::optional<std::uint64_t> damaged_sequence;   // that frame comes back with V4L2_BUF_FLAG_ERROR
+  std::optional<std::uint64_t> vanish_after;       // unplugged after this many frames were dequeued
+  std::optional<std::uint32_t> short_frame_bytes;  // every frame's bytesused (a wrong-size frame)
+  bool busy_elsewhere = false;                     // another program streams: S_FMT/REQBUFS give EBUSY
+  bool stalled = false;                            // no frame ever arrives
 
   // What happened, for the tests.
   struct Taken {

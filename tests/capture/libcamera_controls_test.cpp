@@ -3,11 +3,10 @@
 #include "platform/capture/libcamera_controls.h"
 
 #include <gtest/gtest.h>
-
-#include <vector>
-
 #include <libcamera/control_ids.h>
 #include <libcamera/formats.h>
+
+#include <vector>
 
 namespace urushi::capture::libcamera_controls {
 namespace {

@@ -1,6 +1,6 @@
-#include "platform/capture/libcamera_backend.h"
-
 #include <gtest/gtest.h>
+
+#include "platform/capture/libcamera_backend.h"
 
 namespace urushi::capture {
 namespace {

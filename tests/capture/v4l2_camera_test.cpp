@@ -1,11 +1,12 @@
 // The V4L2 Camera over the emulated device (emulated_v4l2.h): formats, frames against the fixture scene,
 // exposure control, the frame rate, stale frames, retried EINTR/EAGAIN, and every error as one line.
+#include "platform/capture/v4l2_camera.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/image/png.h"
-#include "platform/capture/v4l2_camera.h"
 #include "tests/capture/emulated_v4l2.h"
 
 namespace urushi::capture {
@@ -105,9 +106,10 @@ TEST(V4l2Camera, EachFormatsFrameIsTheFixture) {
     double mean;
     int p99;
   };
-  for (const Case& c : {Case{"YUYV", {YcbcrMatrix::kBt601, false}, 1.5, 8}, Case{"YUYV", {YcbcrMatrix::kBt709, true}, 1.5, 8},
-                        Case{"NV12", {YcbcrMatrix::kBt601, false}, 2.0, 12}, Case{"NV12", {YcbcrMatrix::kBt709, false}, 2.0, 12},
-                        Case{"MJPG", {}, 3.0, 40}}) {
+  for (const Case& c :
+       {Case{"YUYV", {YcbcrMatrix::kBt601, false}, 1.5, 8}, Case{"YUYV", {YcbcrMatrix::kBt709, true}, 1.5, 8},
+        Case{"NV12", {YcbcrMatrix::kBt601, false}, 2.0, 12}, Case{"NV12", {YcbcrMatrix::kBt709, false}, 2.0, 12},
+        Case{"MJPG", {}, 3.0, 40}}) {
     EmulatedV4l2Config cfg = config();
     cfg.yuv_colorimetry = c.colorimetry;
     auto device = std::make_shared<EmulatedV4l2>(cfg);

@@ -11,10 +11,14 @@
 namespace urushi::capture {
 namespace {
 
-const Colorimetry kAll[] = {{YcbcrMatrix::kBt601, false}, {YcbcrMatrix::kBt601, true},
-                            {YcbcrMatrix::kBt709, false}, {YcbcrMatrix::kBt709, true}};
+const Colorimetry kAll[] = {{YcbcrMatrix::kBt601, false},
+                            {YcbcrMatrix::kBt601, true},
+                            {YcbcrMatrix::kBt709, false},
+                            {YcbcrMatrix::kBt709, true}};
 
-int reference_code(float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 255.0f))); }
+int reference_code(float v) {
+  return static_cast<int>(std::lround(std::clamp(v, 0.0f, 255.0f)));
+}
 
 TEST(Convert, YuyvIsWithinOneCodeOfTheFloatFormulaForEveryCode) {
   for (const Colorimetry c : kAll) {

@@ -31,9 +31,13 @@ fs::path scratch() {
   return dir;
 }
 
-CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
+CommandResult urushi(const std::string& args) {
+  return testing::run_urushi(args, scratch());
+}
 
-std::string fixture(const std::string& name) { return std::string(URUSHI_FIXTURES) + "/" + name; }
+std::string fixture(const std::string& name) {
+  return std::string(URUSHI_FIXTURES) + "/" + name;
+}
 
 void expect_one_line_failure(const std::string& args, const std::string& must_mention, const fs::path& output) {
   testing::expect_one_line_failure(urushi(args), args, must_mention, output);
@@ -90,8 +94,10 @@ TEST(Spheremap, WritesTheMapTheOverlayAndTheError) {
   auto picture = read_png(overlay);
   ASSERT_TRUE(picture.ok()) << picture.error().message;
   EXPECT_EQ(picture->width(), 64);
-  r = urushi("spheremap --brdf silver-metallic-paint --lights \"directional 0,1,1 colour 1,0.9,0.8 intensity 2; "
-             "point 3,3,8 intensity 40 falloff 1,0,0.01\" --size 48 --out " + png.string());
+  r = urushi(
+      "spheremap --brdf silver-metallic-paint --lights \"directional 0,1,1 colour 1,0.9,0.8 intensity 2; "
+      "point 3,3,8 intensity 40 falloff 1,0,0.01\" --size 48 --out " +
+      png.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(png));
 }

@@ -31,7 +31,9 @@ fs::path scratch() {
   return d;
 }
 
-CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
+CommandResult urushi(const std::string& args) {
+  return testing::run_urushi(args, scratch());
+}
 
 // "27313" from "... 27313 flakes in 15.2 MB ...", the command's report.
 std::string flakes_reported(const std::string& err) {
@@ -46,7 +48,8 @@ double middle_mean(const ImageRgba8& p) {
   double sum = 0;
   int n = 0;
   for (int y = p.height() / 4; y < p.height() * 3 / 4; ++y)
-    for (int x = p.width() / 4; x < p.width() * 3 / 4; ++x, ++n) sum += (p.at(x, y).r + p.at(x, y).g + p.at(x, y).b) / 3.0;
+    for (int x = p.width() / 4; x < p.width() * 3 / 4; ++x, ++n)
+      sum += (p.at(x, y).r + p.at(x, y).g + p.at(x, y).b) / 3.0;
   return sum / n;
 }
 

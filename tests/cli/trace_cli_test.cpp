@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "core/image/exr.h"
@@ -29,7 +28,9 @@ fs::path scratch() {
   return d;
 }
 
-CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
+CommandResult urushi(const std::string& args) {
+  return testing::run_urushi(args, scratch());
+}
 
 // A smooth, fully gilded sphere under one room light: nothing the kiosk approximates beyond its model can go wrong
 // there except the sphere map's own resolution and mesh.
@@ -68,20 +69,20 @@ TEST(TraceCli, TheKioskMatchesTheTracerGivenTheKiosksApproximations) {
   const fs::path exhibit = gold_sphere_exhibit();
   auto delta = [&](const std::string& flags, const std::string& name) {
     const fs::path dir = scratch() / name;
-    CommandResult r = urushi("fidelity --exhibit " + exhibit.string() + " --size 128x128 --spp 4 " + flags +
-                             " --out " + dir.string());
+    CommandResult r = urushi("fidelity --exhibit " + exhibit.string() + " --size 128x128 --spp 4 " + flags + " --out " +
+                             dir.string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("metal mean="), std::string::npos) << r.out;
     const auto doc = nlohmann::json::parse(testing::slurp(dir / "fidelity.json"));
     for (const char* picture : {"kiosk.png", "traced.png", "delta_e.png", "fidelity.png"})
       EXPECT_TRUE(fs::exists(dir / picture)) << picture;
-    EXPECT_EQ(doc["delta_e"]["lacquer"]["pixels"], 0);  // all gold
+    EXPECT_EQ(doc["delta_e"]["lacquer"]["pixels"], 0);              // all gold
     EXPECT_GT(doc["delta_e"]["metal"]["pixels"].get<int>(), 3000);  // the sphere fills a fifth of the frame
     return doc["delta_e"]["metal"]["mean"].get<double>();
   };
   const double model = delta("--kiosk-model", "model"), truth = delta("", "truth");
-  EXPECT_LT(model, 0.5);     // below a just-noticeable difference
-  EXPECT_GT(truth, model);   // the distant viewer costs something even here
+  EXPECT_LT(model, 0.5);    // below a just-noticeable difference
+  EXPECT_GT(truth, model);  // the distant viewer costs something even here
 }
 
 TEST(TraceCli, BadInputIsOneLineAndWritesNothing) {

@@ -155,12 +155,16 @@ const BadCase kBadCases[] = {
     {"missing_mesh.json", "pieces[0].mesh: ", "no such file '../assets/nothing.obj'"},
     {"missing_texture.json", "pieces[0].texture: ", "no such file '../assets/nothing.png'"},
     {"missing_brdf.json", "pieces[0].brdf: ", "no such file '../assets/gold.table'"},
-    {"unknown_preset.json", "pieces[0].brdf: ", "unknown BRDF preset 'gold-metalic-paint' (did you mean 'gold-metallic-paint'?)"},
+    {"unknown_preset.json",
+     "pieces[0].brdf: ", "unknown BRDF preset 'gold-metalic-paint' (did you mean 'gold-metallic-paint'?)"},
     {"over_budget.json", "pieces[0].texture: ",
-     "'header_4096.png' (4096x4096, 85.3 MB with mipmaps) brings the textures to 85.3 MB, over kiosk.texture_budget_mb = 64"},
+     "'header_4096.png' (4096x4096, 85.3 MB with mipmaps) brings the textures to 85.3 MB, over kiosk.texture_budget_mb "
+     "= 64"},
     // The same file twice counts once; the built-in pattern (1024², 5.3 MB) is what takes 85.3 MB over 88.
-    {"over_budget_together.json", "pieces[2].texture: ", "the built-in pattern (1024x1024, 5.3 MB with mipmaps) brings the textures to 90.7 MB"},
-    {"texture_too_wide.json", "pieces[0].texture: ", "'header_20000.png' is 20000x64, larger than the renderer's 16384"},
+    {"over_budget_together.json",
+     "pieces[2].texture: ", "the built-in pattern (1024x1024, 5.3 MB with mipmaps) brings the textures to 90.7 MB"},
+    {"texture_too_wide.json",
+     "pieces[0].texture: ", "'header_20000.png' is 20000x64, larger than the renderer's 16384"},
     {"not_an_image.json", "pieces[0].texture: ", "not_an_image.png: not a PNG or JPEG file"},
     {"wrong_version.json", "format: ", "\"urushi-exhibit 2\" is not a format this urushi reads (\"urushi-exhibit 1\")"},
     {"missing_format.json", "format: ", "missing"},
@@ -202,26 +206,28 @@ TEST(Read, RefusesAFolderAndAnOversizedFileUnread) {
   const fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "exhibit" / "unread";
   fs::remove_all(dir);
   fs::create_directories(dir / "folder.json");
-  EXPECT_EQ(read_exhibit(dir / "folder.json").error().message,
-            (dir / "folder.json").string() + ": not a regular file");
+  EXPECT_EQ(read_exhibit(dir / "folder.json").error().message, (dir / "folder.json").string() + ": not a regular file");
   std::ofstream(dir / "big.json") << "{\"format\": \"urushi-exhibit 1\"}" << std::string(kMaxExhibitFileBytes, ' ');
   EXPECT_EQ(read_exhibit(dir / "big.json").error().message,
             (dir / "big.json").string() + ": too large for an exhibit file (1048606 bytes, at most 1048576)");
 }
 
 TEST(Parse, UnknownKeyFarFromAnyListsTheAllowedOnes) {
-  auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "camera": {"zzz": 1}})", "x.json");
+  auto e =
+      parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "camera": {"zzz": 1}})", "x.json");
   ASSERT_FALSE(e.ok());
-  EXPECT_EQ(e.error().message,
-            "x.json: camera.zzz: unknown key 'zzz' (allowed: fov, target, home, yaw_limits, pitch_limits, distance_limits)");
+  EXPECT_EQ(
+      e.error().message,
+      "x.json: camera.zzz: unknown key 'zzz' (allowed: fov, target, home, yaw_limits, pitch_limits, distance_limits)");
 }
 
 TEST(Parse, BudgetCountsMipChains) {
   EXPECT_EQ(texture_bytes(1, 1), 4u);
-  EXPECT_EQ(texture_bytes(4, 2), 4u * (8 + 2 + 1));      // 4x2, 2x1, 1x1
-  EXPECT_EQ(texture_bytes(1024, 1024), 5592404u);       // 4 · (4^11 − 1) / 3
+  EXPECT_EQ(texture_bytes(4, 2), 4u * (8 + 2 + 1));  // 4x2, 2x1, 1x1
+  EXPECT_EQ(texture_bytes(1024, 1024), 5592404u);    // 4 · (4^11 − 1) / 3
   // The budget is inclusive: exactly at it passes, one megabyte less fails. 4096² with mips is 85.33 MB.
-  const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl", "texture": "assets/header_4096.png"}], )";
+  const std::string head =
+      R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl", "texture": "assets/header_4096.png"}], )";
   EXPECT_TRUE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 86}})", kFixtures / "x.json").ok());
   EXPECT_FALSE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 85}})", kFixtures / "x.json").ok());
 }
@@ -269,9 +275,9 @@ TEST(Load, SharedFilesAreLoadedOnce) {
   EXPECT_EQ(first.texture->width(), 8);
   EXPECT_FALSE(first.builtin_texture);
   EXPECT_EQ(first.brdf->name(), "lafortune silver-metallic-paint");
-  EXPECT_EQ(loaded->pieces[1].texture, nullptr);       // "none"
+  EXPECT_EQ(loaded->pieces[1].texture, nullptr);  // "none"
   EXPECT_FALSE(loaded->pieces[1].builtin_texture);
-  EXPECT_TRUE(loaded->pieces[3].builtin_texture);      // "builtin" stays a flag
+  EXPECT_TRUE(loaded->pieces[3].builtin_texture);  // "builtin" stays a flag
   EXPECT_EQ(loaded->pieces[3].texture, nullptr);
   // placement: scale 0.05, then x, y, z turns, then the move: the cube's corner lands where the matrix says.
   const glm::vec4 corner = first.model * glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
@@ -310,7 +316,9 @@ TEST(Builtin, IsTheBoxAndCupOnATrayInBlackRedAndGold) {
   EXPECT_EQ(e.pieces[1].brdf, "gold-metallic-paint");
   EXPECT_GT(e.pieces[0].urushi.r, 5.0f * e.pieces[0].urushi.g);  // a red tray
   // Room lights, so that a turning piece moves relative to them and the gold shifts colour.
-  EXPECT_GE(std::count_if(e.lights.begin(), e.lights.end(), [](const ExhibitLight& l) { return l.frame == ExhibitLight::Frame::kRoom; }), 1);
+  EXPECT_GE(std::count_if(e.lights.begin(), e.lights.end(),
+                          [](const ExhibitLight& l) { return l.frame == ExhibitLight::Frame::kRoom; }),
+            1);
   auto loaded = load_exhibit(e);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   // Box and cup stand on the tray's floor and within its rim, clear of each other.

@@ -29,9 +29,7 @@ struct EdgeReport {
   std::size_t overused = 0;     // used by more than two
   std::size_t misoriented = 0;  // used twice in the same direction
   std::size_t collapsed = 0;    // triangles with two corners at one position
-  bool closed_manifold() const {
-    return edges > 0 && open == 0 && overused == 0 && misoriented == 0 && collapsed == 0;
-  }
+  bool closed_manifold() const { return edges > 0 && open == 0 && overused == 0 && misoriented == 0 && collapsed == 0; }
 };
 
 inline EdgeReport edge_report(const Mesh& mesh) {

@@ -195,8 +195,7 @@ TEST(Obj, MoreBadInputs) {
   };
   const Case cases[] = {
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2/1 3/1\n", 5, "texture coordinate index 2 out of range"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", 4,
-       "normal index 1 out of range (file has 0 normals)"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", 4, "normal index 1 out of range (file has 0 normals)"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999999\n", 4, "out of range"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/\xff\n", 4, "cannot parse face corner '3/?'"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/1/1/1\n", 4, "too many"},
@@ -273,7 +272,6 @@ TEST(Obj, LoadsALargeFileCompletely) {
   EXPECT_EQ(triangle_count(*back), triangle_count(bowl));
   EXPECT_EQ(back->positions.size(), bowl.positions.size());
 }
-
 
 // load_obj reads a file in pieces of about a megabyte; the line count runs on across them, for an error found
 // as a line is read and for a face whose index is checked only at the end, with LF or CRLF endings.

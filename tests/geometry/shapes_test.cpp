@@ -25,9 +25,8 @@ void expect_good_solid(const Mesh& m, const std::string& name, float max_uv_step
   ASSERT_GT(triangle_count(m), 0u);
 
   const EdgeReport edges = edge_report(m);
-  EXPECT_TRUE(edges.closed_manifold())
-      << "open " << edges.open << ", overused " << edges.overused << ", misoriented " << edges.misoriented
-      << ", collapsed " << edges.collapsed;
+  EXPECT_TRUE(edges.closed_manifold()) << "open " << edges.open << ", overused " << edges.overused << ", misoriented "
+                                       << edges.misoriented << ", collapsed " << edges.collapsed;
   EXPECT_GT(signed_volume(m), 0.0);
 
   for (const glm::vec3& n : m.normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-5f);
@@ -49,8 +48,7 @@ void expect_good_solid(const Mesh& m, const std::string& name, float max_uv_step
     ASSERT_LE(uv.y, 1.0f);
   }
   for (const glm::uvec3& t : m.triangles) {
-    for (int k = 0; k < 3; ++k)
-      worst_step = std::max(worst_step, glm::length(m.uvs[t[k]] - m.uvs[t[(k + 1) % 3]]));
+    for (int k = 0; k < 3; ++k) worst_step = std::max(worst_step, glm::length(m.uvs[t[k]] - m.uvs[t[(k + 1) % 3]]));
   }
   EXPECT_LT(worst_step, max_uv_step) << "a triangle spans a uv seam or is badly stretched";
 }
@@ -92,8 +90,7 @@ TEST(Bowl, TriangleBudget) {
     const BowlShape shape = BowlShape::with_triangle_budget(budget);
     const Mesh bowl = make_bowl(shape);
     EXPECT_EQ(triangle_count(bowl), shape.triangle_count());
-    EXPECT_NEAR(static_cast<double>(triangle_count(bowl)), static_cast<double>(budget), 0.05 * budget)
-        << budget;
+    EXPECT_NEAR(static_cast<double>(triangle_count(bowl)), static_cast<double>(budget), 0.05 * budget) << budget;
   }
   expect_good_solid(make_bowl(BowlShape::with_triangle_budget(10'000)), "bowl 10k");
 }
@@ -102,8 +99,7 @@ TEST(Bowl, CreasesOnlyAtTheFoot) {
   const BowlShape shape;
   const std::vector<glm::vec3> creases = crease_positions(make_bowl(shape));
   EXPECT_FALSE(creases.empty());
-  for (const glm::vec3& p : creases)
-    ASSERT_LE(p.y, shape.foot_height + 1e-6f) << p.x << " " << p.y << " " << p.z;
+  for (const glm::vec3& p : creases) ASSERT_LE(p.y, shape.foot_height + 1e-6f) << p.x << " " << p.y << " " << p.z;
 }
 
 TEST(Bowl, VIsArcLengthAlongTheProfile) {

@@ -1,12 +1,13 @@
 // Reading brackets from sidecars: good ones load as the codes that were written, and every bad one is refused
 // with one line naming the file and the problem.
+#include "core/hdr/bracket.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "core/hdr/bracket.h"
 #include "core/image/png.h"
 #include "tests/hdr/synthetic_bracket.h"
 
@@ -25,8 +26,9 @@ fs::path folder(const std::string& name) {
 ImageRgba8 shot_image(const Bracket& b, std::size_t j) {
   ImageRgba8 image(b.width, b.height);
   for (std::size_t i = 0; i < b.pixels(); ++i)
-    image.pixels()[i] = Rgba8{static_cast<std::uint8_t>(b.codes[j][i * 3]), static_cast<std::uint8_t>(b.codes[j][i * 3 + 1]),
-                              static_cast<std::uint8_t>(b.codes[j][i * 3 + 2]), 255};
+    image.pixels()[i] =
+        Rgba8{static_cast<std::uint8_t>(b.codes[j][i * 3]), static_cast<std::uint8_t>(b.codes[j][i * 3 + 1]),
+              static_cast<std::uint8_t>(b.codes[j][i * 3 + 2]), 255};
   return image;
 }
 
@@ -42,8 +44,8 @@ fs::path write_bracket(const fs::path& dir, const Bracket& b, const std::string&
 std::string shots(const std::vector<double>& t) {
   std::string s;
   for (std::size_t j = 0; j < t.size(); ++j)
-    s += (j ? ", " : "") + std::string("{ \"file\": \"shot_") + std::to_string(j) + ".png\", \"exposure_s\": " +
-         std::to_string(t[j]) + " }";
+    s += (j ? ", " : "") + std::string("{ \"file\": \"shot_") + std::to_string(j) +
+         ".png\", \"exposure_s\": " + std::to_string(t[j]) + " }";
   return s;
 }
 
@@ -101,17 +103,23 @@ TEST(Bracket, BadSidecarsAreOneLineErrors) {
   expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}]})"), "bracket.json", "at least two shots");
   expect_error(rewrite(head + R"({"file": "shot_0.png"}, {"file": "shot_1.png", "exposure_s": 0.2}]})"), "shot_0.png",
                "exposure_s missing");
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": "fast"}, {"file": "shot_1.png", "exposure_s": 0.2}]})"),
-               "shot_0.png", "not a number");
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
-               "shot_1.png", "duplicates");
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.2}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
-               "shot_1.png", "shorter than the previous");
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
-               "shot_0.png", "not a positive");
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "gone.png", "exposure_s": 0.2}]})"),
-               "gone.png", "");
-  expect_error(rewrite(R"({"format": "urushi-bracket 2", "shots": []})"), "bracket.json", "is not \"urushi-bracket 1\"");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": "fast"}, {"file": "shot_1.png", "exposure_s": 0.2}]})"),
+      "shot_0.png", "not a number");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
+      "shot_1.png", "duplicates");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.2}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
+      "shot_1.png", "shorter than the previous");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0}, {"file": "shot_1.png", "exposure_s": 0.1}]})"),
+      "shot_0.png", "not a positive");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "gone.png", "exposure_s": 0.2}]})"),
+      "gone.png", "");
+  expect_error(rewrite(R"({"format": "urushi-bracket 2", "shots": []})"), "bracket.json",
+               "is not \"urushi-bracket 1\"");
   expect_error(rewrite("{ not json"), "bracket.json:1:4: ", "syntax error while parsing object key");
   expect_error(dir / "nothing.json", "nothing.json", "no such file");
   // A folder and a pipe are refused before anything opens them (reading a pipe would wait for a writer).
@@ -122,21 +130,25 @@ TEST(Bracket, BadSidecarsAreOneLineErrors) {
 
   // Different sizes.
   ASSERT_TRUE(write_png(dir / "small.png", ImageRgba8(8, 8, Rgba8{50, 50, 50, 255})).ok());
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "small.png", "exposure_s": 0.2}]})"),
-               "small.png", "8x8, but the first shot is 24x16");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "small.png", "exposure_s": 0.2}]})"),
+      "small.png", "8x8, but the first shot is 24x16");
   // An unreadable image.
   std::ofstream(dir / "broken.png") << "\x89PNG\r\n\x1a\n garbage";
-  expect_error(rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "broken.png", "exposure_s": 0.2}]})"),
-               "broken.png", "");
+  expect_error(
+      rewrite(head + R"({"file": "shot_0.png", "exposure_s": 0.1}, {"file": "broken.png", "exposure_s": 0.2}]})"),
+      "broken.png", "");
   // All black, all white.
   ASSERT_TRUE(write_png(dir / "black0.png", ImageRgba8(8, 8, Rgba8{0, 0, 0, 255})).ok());
   ASSERT_TRUE(write_png(dir / "black1.png", ImageRgba8(8, 8, Rgba8{0, 0, 0, 255})).ok());
-  expect_error(rewrite(head + R"({"file": "black0.png", "exposure_s": 0.1}, {"file": "black1.png", "exposure_s": 0.2}]})"),
-               "bracket.json", "every shot is black");
+  expect_error(
+      rewrite(head + R"({"file": "black0.png", "exposure_s": 0.1}, {"file": "black1.png", "exposure_s": 0.2}]})"),
+      "bracket.json", "every shot is black");
   ASSERT_TRUE(write_png(dir / "white0.png", ImageRgba8(8, 8, Rgba8{255, 255, 255, 255})).ok());
   ASSERT_TRUE(write_png(dir / "white1.png", ImageRgba8(8, 8, Rgba8{255, 255, 255, 255})).ok());
-  expect_error(rewrite(head + R"({"file": "white0.png", "exposure_s": 0.1}, {"file": "white1.png", "exposure_s": 0.2}]})"),
-               "bracket.json", "every shot is white");
+  expect_error(
+      rewrite(head + R"({"file": "white0.png", "exposure_s": 0.1}, {"file": "white1.png", "exposure_s": 0.2}]})"),
+      "bracket.json", "every shot is white");
 }
 
 TEST(Bracket, JpegsWithoutExifExposureAreRefused) {

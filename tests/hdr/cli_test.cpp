@@ -28,7 +28,9 @@ fs::path scratch() {
   return d;
 }
 
-CommandResult urushi(const std::string& args) { return testing::run_urushi(args, scratch()); }
+CommandResult urushi(const std::string& args) {
+  return testing::run_urushi(args, scratch());
+}
 
 void expect_one_line_failure(const std::string& args, const std::string& must_mention, const fs::path& output) {
   testing::expect_one_line_failure(urushi(args), args, must_mention, output);
@@ -36,13 +38,15 @@ void expect_one_line_failure(const std::string& args, const std::string& must_me
 
 // A small 5-shot bracket on disk; the sidecar's path.
 fs::path write_bracket(const fs::path& dir) {
-  const Bracket b = synthetic::shoot(synthetic::lacquer_scene(64, 48), synthetic::CameraModel{}, synthetic::stops(9), 5);
+  const Bracket b =
+      synthetic::shoot(synthetic::lacquer_scene(64, 48), synthetic::CameraModel{}, synthetic::stops(9), 5);
   std::string shots;
   for (std::size_t j = 0; j < b.shots(); ++j) {
     ImageRgba8 image(b.width, b.height);
     for (std::size_t i = 0; i < b.pixels(); ++i)
-      image.pixels()[i] = Rgba8{static_cast<std::uint8_t>(b.codes[j][i * 3]), static_cast<std::uint8_t>(b.codes[j][i * 3 + 1]),
-                                static_cast<std::uint8_t>(b.codes[j][i * 3 + 2]), 255};
+      image.pixels()[i] =
+          Rgba8{static_cast<std::uint8_t>(b.codes[j][i * 3]), static_cast<std::uint8_t>(b.codes[j][i * 3 + 1]),
+                static_cast<std::uint8_t>(b.codes[j][i * 3 + 2]), 255};
     const std::string name = "shot_" + std::to_string(j) + ".png";
     EXPECT_TRUE(write_png(dir / name, image).ok());
     char exposure[64];
@@ -60,8 +64,8 @@ TEST(HdrCli, CalibratesAndMerges) {
   fs::remove(response);
   fs::remove(radiance);
   const FrameRect card = synthetic::patch_rect(synthetic::kGreyCard, 64, 48);
-  const std::string neutral = std::to_string(card.x) + "," + std::to_string(card.y) + "," +
-                              std::to_string(card.width) + "," + std::to_string(card.height);
+  const std::string neutral = std::to_string(card.x) + "," + std::to_string(card.y) + "," + std::to_string(card.width) +
+                              "," + std::to_string(card.height);
   CommandResult r = urushi("hdr calibrate --bracket " + sidecar.string() + " --samples 300 --neutral " + neutral +
                            " --out " + response.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -100,14 +104,15 @@ TEST(HdrCli, BadInputIsOneLineAndNoOutput) {
   expect_one_line_failure("hdr", "calibrate, merge or linearise", out);
   expect_one_line_failure("hdr bake", "bake", out);
   expect_one_line_failure("hdr calibrate --out " + out.string(), "--bracket", out);
-  expect_one_line_failure("hdr calibrate --bracket /nonexistent/b.json --out " + out.string(), "/nonexistent/b.json", out);
+  expect_one_line_failure("hdr calibrate --bracket /nonexistent/b.json --out " + out.string(), "/nonexistent/b.json",
+                          out);
   expect_one_line_failure(c + " --samples 0", "--samples", out);
   expect_one_line_failure(c + " --lambda -1", "--lambda", out);
   expect_one_line_failure(c + " --neutral 1,2,3", "--neutral", out);
   expect_one_line_failure(c + " --neutral 60,40,10,10", "not inside", out);
   expect_one_line_failure(c + " --jpegs a.jpg,b.jpg", "alternatives", out);
-  expect_one_line_failure("hdr calibrate --jpegs " + (dir / "shot_0.png").string() + "," + (dir / "shot_1.png").string() +
-                              " --out " + out.string(),
+  expect_one_line_failure("hdr calibrate --jpegs " + (dir / "shot_0.png").string() + "," +
+                              (dir / "shot_1.png").string() + " --out " + out.string(),
                           "shot_0.png: not a JPEG", out);
   expect_one_line_failure(c + " --bogus 1", "--bogus", out);
 

@@ -50,7 +50,9 @@ std::array<std::vector<double>, 3> radiance_errors(const ImageRgbaF& merged, con
   return errors;
 }
 
-float channel(const RgbaF& p, int c) { return c == 0 ? p.r : c == 1 ? p.g : p.b; }
+float channel(const RgbaF& p, int c) {
+  return c == 0 ? p.r : c == 1 ? p.g : p.b;
+}
 
 struct Fixture {
   CameraModel camera;
@@ -80,8 +82,10 @@ TEST(Calibrate, RecoversEachChannelsResponse) {
   // The channels' curves really differ, so a single shared curve would have failed the bound above (green's
   // curve is off red's by 0.57 stops at worst and blue's by 0.87).
   for (int c : {0, 2}) {
-    const double shared = response_error(CameraResponse{256, {cal->response.g[1], cal->response.g[1], cal->response.g[1]}},
-                                         fixture().truth, c).worst_stops;
+    const double shared =
+        response_error(CameraResponse{256, {cal->response.g[1], cal->response.g[1], cal->response.g[1]}},
+                       fixture().truth, c)
+            .worst_stops;
     EXPECT_GT(shared, 0.3) << "channel " << c;
   }
 }
@@ -276,8 +280,7 @@ TEST(ResponseFile, RoundTripsAndRejectsNonsense) {
   auto back = read_response(file);
   ASSERT_TRUE(back.ok()) << back.error().message;
   for (int c = 0; c < 3; ++c)
-    for (int z = 0; z < 256; ++z)
-      EXPECT_EQ(back->g[c][z], cal->response.g[c][z]);
+    for (int z = 0; z < 256; ++z) EXPECT_EQ(back->g[c][z], cal->response.g[c][z]);
   EXPECT_EQ(back->balance, cal->response.balance);
   // Merging with the file's response gives the same picture as with the in-memory one.
   auto a = merge_bracket(fixture().bracket, cal->response, pool);

@@ -55,8 +55,7 @@ const JpegBracket& jpeg_bracket() {
       // 1/256 … 1/1 s as EXIF rationals, in both byte orders.
       const auto denominator = static_cast<std::uint32_t>(std::lround(1.0 / j.shots.exposures[shot]));
       const fs::path file = dir / ("IMG_" + std::to_string(1000 + k) + ".jpg");
-      EXPECT_TRUE(
-          testing::write_jpeg(file, image, kQuality, fixtures::exif_tiff(k % 2 == 0, 1, denominator)).ok());
+      EXPECT_TRUE(testing::write_jpeg(file, image, kQuality, fixtures::exif_tiff(k % 2 == 0, 1, denominator)).ok());
       j.files.push_back(file);
     }
     return j;
@@ -73,8 +72,7 @@ TEST(JpegBracket, ExifExposuresAreExactAndSorted) {
   EXPECT_EQ(read->width, j.shots.width);
   for (std::size_t s = 0; s < read->shots(); ++s) {
     EXPECT_EQ(read->exposures[s], j.shots.exposures[s]) << "shot " << s;  // 1/2^k: exact in a double
-    const std::size_t k =
-        static_cast<std::size_t>(std::find(kShuffle.begin(), kShuffle.end(), s) - kShuffle.begin());
+    const std::size_t k = static_cast<std::size_t>(std::find(kShuffle.begin(), kShuffle.end(), s) - kShuffle.begin());
     EXPECT_EQ(read->files[s], j.files[k].string()) << "shot " << s;
   }
   // What compression did to the codes: at quality 100 and 4:4:4, a few codes at worst, a third on average.
@@ -122,8 +120,7 @@ TEST(JpegBracket, CalibrationRecoversTheResponseThroughCompression) {
   fs::remove(out);
   std::string list;
   for (const fs::path& f : j.files) list += (list.empty() ? "" : ",") + f.string();
-  const testing::CommandResult r =
-      testing::run_urushi("hdr calibrate --jpegs " + list + " --out " + out.string(), dir);
+  const testing::CommandResult r = testing::run_urushi("hdr calibrate --jpegs " + list + " --out " + out.string(), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("9 shots"), std::string::npos) << r.err;
   auto file = read_response(out);

@@ -35,8 +35,7 @@ inline bool in_region(int x, int y, int width, int height, const std::array<doub
 }
 // The pixels of a patch, for --neutral.
 inline FrameRect patch_rect(const std::array<double, 4>& r, int width, int height) {
-  const int x0 = static_cast<int>(std::ceil(r[0] * width - 0.5)),
-            x1 = static_cast<int>(std::ceil(r[1] * width - 0.5));
+  const int x0 = static_cast<int>(std::ceil(r[0] * width - 0.5)), x1 = static_cast<int>(std::ceil(r[1] * width - 0.5));
   const int y0 = static_cast<int>(std::ceil(r[2] * height - 0.5)),
             y1 = static_cast<int>(std::ceil(r[3] * height - 0.5));
   return {x0, y0, x1 - x0, y1 - y0};
@@ -74,9 +73,8 @@ inline std::vector<double> stops(int count = 9, double longest = 1.0) {
 
 // One shot's codes as a Bracket holds them: 8-bit codes as they are, 16-bit ones binned to kLevels16 like
 // read_bracket does with 16-bit PNGs.
-inline std::vector<std::uint16_t> shot_codes(const CameraModel& camera, const ImageRgbaF& scene,
-                                             double exposure, std::uint64_t seed, std::uint64_t shot,
-                                             int levels) {
+inline std::vector<std::uint16_t> shot_codes(const CameraModel& camera, const ImageRgbaF& scene, double exposure,
+                                             std::uint64_t seed, std::uint64_t shot, int levels) {
   std::vector<std::uint16_t> codes;
   codes.reserve(scene.size() * 3);
   if (levels == kLevels8) {
@@ -86,9 +84,8 @@ inline std::vector<std::uint16_t> shot_codes(const CameraModel& camera, const Im
     const int shift = 16 - static_cast<int>(std::log2(levels));
     const ImageRgba16 image = synth::shoot16(camera, scene, exposure, seed, shot);
     for (const Rgba16& p : image.pixels())
-      codes.insert(codes.end(),
-                   {static_cast<std::uint16_t>(p.r >> shift), static_cast<std::uint16_t>(p.g >> shift),
-                    static_cast<std::uint16_t>(p.b >> shift)});
+      codes.insert(codes.end(), {static_cast<std::uint16_t>(p.r >> shift), static_cast<std::uint16_t>(p.g >> shift),
+                                 static_cast<std::uint16_t>(p.b >> shift)});
   }
   return codes;
 }
@@ -122,8 +119,7 @@ inline CameraResponse true_response(const CameraModel& camera, int levels = kLev
   for (int c = 0; c < 3; ++c)
     for (int z = 0; z < levels; ++z) {
       const double code16 = std::clamp(z * bin + (bin - 1) / 2, bin - 0.5, 65535 - bin + 0.5);
-      truth.g[c].push_back(
-          std::log(camera.saturation_exposure[c] * camera.response[c].exposure(code16 / 65535.0)));
+      truth.g[c].push_back(std::log(camera.saturation_exposure[c] * camera.response[c].exposure(code16 / 65535.0)));
     }
   return truth;
 }

@@ -136,8 +136,7 @@ TEST(BadInput, FailedRenameLeavesNoTemporary) {
     destinations.insert(path.filename());
     Status status = w.write(path);
     EXPECT_TRUE(fails_naming(status, path)) << w.name;
-    EXPECT_EQ(folder_entries(folder), std::vector<std::string>(destinations.begin(), destinations.end()))
-        << w.name;
+    EXPECT_EQ(folder_entries(folder), std::vector<std::string>(destinations.begin(), destinations.end())) << w.name;
     EXPECT_EQ(folder_entries(path), std::vector<std::string>{"keep"}) << w.name;
   }
 }

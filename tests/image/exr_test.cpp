@@ -29,8 +29,7 @@ ImageRgbaF read_ok(const std::filesystem::path& path) {
 
 // An EXR with the given float channels (each a plane of the data window), written with OpenEXR directly.
 void write_channels(const std::filesystem::path& path, const Imath::Box2i& display, const Imath::Box2i& data,
-                    Imf::PixelType type,
-                    const std::vector<std::pair<const char*, std::vector<float>>>& planes) {
+                    Imf::PixelType type, const std::vector<std::pair<const char*, std::vector<float>>>& planes) {
   Imf::Header header(display, data);
   Imf::FrameBuffer frame;
   const int width = data.max.x - data.min.x + 1;
@@ -40,8 +39,7 @@ void write_channels(const std::filesystem::path& path, const Imath::Box2i& displ
     header.channels().insert(name, Imf::Channel(type));
     if (type == Imf::HALF) {
       halves.emplace_back(plane.begin(), plane.end());
-      frame.insert(name,
-                   Imf::Slice::Make(type, halves.back().data(), data, sizeof(half), sizeof(half) * width));
+      frame.insert(name, Imf::Slice::Make(type, halves.back().data(), data, sizeof(half), sizeof(half) * width));
     } else {
       frame.insert(name, Imf::Slice::Make(type, plane.data(), data, sizeof(float), sizeof(float) * width));
     }
@@ -88,8 +86,7 @@ TEST(Exr, RoundTripsFloatExactly) {
   for (int y = 0; y < 3; ++y) {
     for (int x = 0; x < 7; ++x) {
       float v = static_cast<float>(x - 3) * std::pow(10.0f, static_cast<float>(y * 12 - 12)) / 3.0f;
-      image.at(x, y) = {v, -v, 1e30f * static_cast<float>(x),
-                        std::numeric_limits<float>::denorm_min() * (y + 1)};
+      image.at(x, y) = {v, -v, 1e30f * static_cast<float>(x), std::numeric_limits<float>::denorm_min() * (y + 1)};
     }
   }
   image.at(0, 0).r = std::numeric_limits<float>::infinity();

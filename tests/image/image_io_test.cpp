@@ -69,8 +69,7 @@ TEST(ImageIo, ReadsEverythingAsFloatWithoutTransferCurve) {
   ASSERT_TRUE(write_png16(folder / "w.png", ImageRgba16(1, 1, Rgba16{0, 1, 32768, 65535})).ok());
   auto wide = read_image_float(folder / "w.png");
   ASSERT_TRUE(wide.ok());
-  EXPECT_EQ(wide->at(0, 0),
-            (RgbaF{0.0f, 1.0f / 65535.0f, 32768.0f / 65535.0f, 1.0f}));  // full 16-bit precision
+  EXPECT_EQ(wide->at(0, 0), (RgbaF{0.0f, 1.0f / 65535.0f, 32768.0f / 65535.0f, 1.0f}));  // full 16-bit precision
 }
 
 TEST(ImageIo, WritesPngByExtension) {

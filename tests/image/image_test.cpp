@@ -48,8 +48,7 @@ TEST(Image, FlipsVertically) {
 TEST(Image, SizeCheckRefusesNothingAndAbsurdSizes) {
   EXPECT_TRUE(check_image_size("a.png", 1, 1).ok());
   EXPECT_TRUE(check_image_size("a.png", kMaxImageSide, kMaxImageSide).ok());
-  for (auto [w, h] :
-       {std::pair{0LL, 5LL}, {5, 0}, {-1, 5}, {5, -3}, {kMaxImageSide + 1, 1}, {1, 1LL << 40}}) {
+  for (auto [w, h] : {std::pair{0LL, 5LL}, {5, 0}, {-1, 5}, {5, -3}, {kMaxImageSide + 1, 1}, {1, 1LL << 40}}) {
     Status status = check_image_size("a.png", w, h);
     EXPECT_TRUE(testing::fails_naming(status, "a.png")) << w << "x" << h;
   }

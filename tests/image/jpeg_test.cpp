@@ -73,13 +73,12 @@ TEST(Jpeg, ReadsExposureTimeFromTheFixture) {
 }
 
 // Markers only, no image: enough for read_jpeg_exposure_time, which stops at the image data.
-std::vector<std::byte> jpeg_with_segments(
-    const std::vector<std::pair<int, std::vector<std::byte>>>& segments) {
+std::vector<std::byte> jpeg_with_segments(const std::vector<std::pair<int, std::vector<std::byte>>>& segments) {
   std::vector<std::byte> out = {std::byte{0xFF}, std::byte{0xD8}};
   for (const auto& [marker, payload] : segments) {
     std::size_t length = payload.size() + 2;
-    out.insert(out.end(), {std::byte{0xFF}, static_cast<std::byte>(marker),
-                           static_cast<std::byte>(length >> 8), static_cast<std::byte>(length & 0xff)});
+    out.insert(out.end(), {std::byte{0xFF}, static_cast<std::byte>(marker), static_cast<std::byte>(length >> 8),
+                           static_cast<std::byte>(length & 0xff)});
     out.insert(out.end(), payload.begin(), payload.end());
   }
   out.insert(out.end(), {std::byte{0xFF}, std::byte{0xD9}});

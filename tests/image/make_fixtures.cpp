@@ -43,9 +43,8 @@ std::vector<std::byte> contents(const std::filesystem::path& path) {
 // Quality 95 with 4:4:4 sampling, so the tiny gradient survives closely.
 constexpr int kJpegQuality = 95;
 
-void write_jpeg(const std::filesystem::path& path, int width, int height, int components,
-                J_COLOR_SPACE colour_space, const std::vector<unsigned char>& samples,
-                const std::vector<std::byte>& exif_tiff) {
+void write_jpeg(const std::filesystem::path& path, int width, int height, int components, J_COLOR_SPACE colour_space,
+                const std::vector<unsigned char>& samples, const std::vector<std::byte>& exif_tiff) {
   check(urushi::testing::write_jpeg(path, width, height, components, colour_space, samples, kJpegQuality, exif_tiff));
 }
 
@@ -115,10 +114,9 @@ int main(int argc, char** argv) {
   check(write_exr(folder / "radiance.exr", fixtures::radiance_pattern(), ExrPixelType::Half));
   write_corrupt_exr(folder / "radiance.exr", folder / "corrupt.exr");
 
-  for (const char* name : {"checker.png", "truncated.png", "gradient.jpg", "gray.jpg", "cmyk.jpg",
-                           "radiance.exr", "corrupt.exr"}) {
-    std::printf("%-14s %6ju bytes\n", name,
-                static_cast<std::uintmax_t>(std::filesystem::file_size(folder / name)));
+  for (const char* name :
+       {"checker.png", "truncated.png", "gradient.jpg", "gray.jpg", "cmyk.jpg", "radiance.exr", "corrupt.exr"}) {
+    std::printf("%-14s %6ju bytes\n", name, static_cast<std::uintmax_t>(std::filesystem::file_size(folder / name)));
   }
   return 0;
 }

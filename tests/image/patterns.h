@@ -29,8 +29,7 @@ inline ImageRgba8 gradient_pattern() {
   ImageRgba8 image(16, 16);
   for (int y = 0; y < 16; ++y) {
     for (int x = 0; x < 16; ++x) {
-      image.at(x, y) = {static_cast<std::uint8_t>(x * 16 + 8), static_cast<std::uint8_t>(y * 16 + 8), 128,
-                        255};
+      image.at(x, y) = {static_cast<std::uint8_t>(x * 16 + 8), static_cast<std::uint8_t>(y * 16 + 8), 128, 255};
     }
   }
   return image;
@@ -67,8 +66,8 @@ inline ImageRgbaF radiance_pattern() {
 
 // A TIFF structure as found after "Exif\0\0" in a JPEG's APP1 segment, holding ExposureTime
 // numerator/denominator either in an Exif sub-IFD (as cameras write it) or directly in IFD0.
-inline std::vector<std::byte> exif_tiff(bool little_endian, std::uint32_t numerator,
-                                        std::uint32_t denominator, bool in_exif_ifd = true) {
+inline std::vector<std::byte> exif_tiff(bool little_endian, std::uint32_t numerator, std::uint32_t denominator,
+                                        bool in_exif_ifd = true) {
   std::vector<std::byte> out;
   auto put = [&](std::uint32_t value, int size) {
     for (int i = 0; i < size; ++i) {

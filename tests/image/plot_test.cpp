@@ -110,8 +110,8 @@ TEST(Text, EveryPrintableGlyphIsInkedAndDistinct) {
       }
     }
     for (std::size_t other = 0; other < glyphs.size(); ++other) {
-      EXPECT_NE(glyphs[other], cell) << "'" << static_cast<char>(c) << "' looks like '"
-                                     << static_cast<char>(32 + other) << "'";
+      EXPECT_NE(glyphs[other], cell) << "'" << static_cast<char>(c) << "' looks like '" << static_cast<char>(32 + other)
+                                     << "'";
     }
     glyphs.push_back(cell);
   }
@@ -425,8 +425,7 @@ TEST(Plot, SkipsNaNAndNonPositiveValuesOnLogAxes) {
   const double nan = std::nan("");
   PlotSpec spec;
   spec.log_x = spec.log_y = true;
-  spec.series.push_back(
-      {"data", {{-1, 5}, {0, 5}, {1, nan}, {2, 3}, {5, -4}, {10, 30}, {nan, 1}}, plot_colour(0)});
+  spec.series.push_back({"data", {{-1, 5}, {0, 5}, {1, nan}, {2, 3}, {5, -4}, {10, 30}, {nan, 1}}, plot_colour(0)});
   const PlotFrame frame = plot_frame(spec);
   // Only (2, 3) and (10, 30) count: five percent of the decades beyond them.
   const double x_pad = 0.05 * std::log10(5.0), y_pad = 0.05;

@@ -102,8 +102,7 @@ TEST(Png, RoundTripsSixteenBit) {
   for (int y = 0; y < 4; ++y) {
     for (int x = 0; x < 5; ++x) {
       auto v = static_cast<std::uint16_t>(x * 13107 + y * 251 + 1);
-      image.at(x, y) = {v, static_cast<std::uint16_t>(65535 - v), static_cast<std::uint16_t>(v ^ 0x5a5a),
-                        0x8001};
+      image.at(x, y) = {v, static_cast<std::uint16_t>(65535 - v), static_cast<std::uint16_t>(v ^ 0x5a5a), 0x8001};
     }
   }
   ASSERT_TRUE(write_png16(folder / "a.png", image).ok());
@@ -136,9 +135,8 @@ TEST(Png, ExpandsGreyToRgba) {
 
 TEST(Png, ExpandsOneBitGrey) {
   auto folder = test_folder();
-  write_raw_png(
-      folder / "g.png",
-      {.width = 10, .height = 1, .colour_type = PNG_COLOR_TYPE_GRAY, .bit_depth = 1, .rows = {{0xA0, 0x40}}});
+  write_raw_png(folder / "g.png",
+                {.width = 10, .height = 1, .colour_type = PNG_COLOR_TYPE_GRAY, .bit_depth = 1, .rows = {{0xA0, 0x40}}});
   ImageRgba8 image = read_ok(folder / "g.png");
   ASSERT_EQ(image.width(), 10);
   EXPECT_EQ(image.at(0, 0), (Rgba8{255, 255, 255, 255}));
@@ -150,9 +148,8 @@ TEST(Png, ExpandsOneBitGrey) {
 
 TEST(Png, ExpandsGreyWithAlpha) {
   auto folder = test_folder();
-  write_raw_png(
-      folder / "ga.png",
-      {.width = 2, .height = 1, .colour_type = PNG_COLOR_TYPE_GRAY_ALPHA, .rows = {{10, 20, 30, 40}}});
+  write_raw_png(folder / "ga.png",
+                {.width = 2, .height = 1, .colour_type = PNG_COLOR_TYPE_GRAY_ALPHA, .rows = {{10, 20, 30, 40}}});
   ImageRgba8 image = read_ok(folder / "ga.png");
   ASSERT_EQ(image.width(), 2);
   EXPECT_EQ(image.at(0, 0), (Rgba8{10, 10, 10, 20}));
@@ -208,8 +205,8 @@ TEST(Png, DeinterlacesAdam7) {
   for (int y = 0; y < 11; ++y) {
     std::vector<png_byte> row;
     for (int x = 0; x < 13; ++x) {
-      Rgba8 p{static_cast<std::uint8_t>(x * 19), static_cast<std::uint8_t>(y * 23),
-              static_cast<std::uint8_t>(x + y), static_cast<std::uint8_t>(200 + x)};
+      Rgba8 p{static_cast<std::uint8_t>(x * 19), static_cast<std::uint8_t>(y * 23), static_cast<std::uint8_t>(x + y),
+              static_cast<std::uint8_t>(200 + x)};
       expected.at(x, y) = p;
       row.insert(row.end(), {p.r, p.g, p.b, p.a});
     }
@@ -221,9 +218,8 @@ TEST(Png, DeinterlacesAdam7) {
 
 TEST(Png, IgnoresGamma) {
   auto folder = test_folder();
-  write_raw_png(
-      folder / "gamma.png",
-      {.width = 1, .height = 1, .colour_type = PNG_COLOR_TYPE_RGB, .gamma = 1.0, .rows = {{50, 100, 150}}});
+  write_raw_png(folder / "gamma.png",
+                {.width = 1, .height = 1, .colour_type = PNG_COLOR_TYPE_RGB, .gamma = 1.0, .rows = {{50, 100, 150}}});
   EXPECT_EQ(read_ok(folder / "gamma.png").at(0, 0), (Rgba8{50, 100, 150, 255}));
 }
 
@@ -342,8 +338,7 @@ TEST(PngBadInput, SizeTheFileCannotHoldIsRefusedBeforeAllocating) {
   ASSERT_TRUE(fails_naming(image, folder / "claims.png"));
   EXPECT_EQ(image.error().message,
             (folder / "claims.png").string() + ": truncated PNG (file too short for 30000x30000 pixels)");
-  write_bytes(folder / "wider.png",
-              with_header_size(bytes, 9, 8));  // plausible size, wrong data: libpng says so
+  write_bytes(folder / "wider.png", with_header_size(bytes, 9, 8));  // plausible size, wrong data: libpng says so
   EXPECT_TRUE(fails_naming(read_png(folder / "wider.png"), folder / "wider.png"));
 }
 

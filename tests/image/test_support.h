@@ -23,8 +23,8 @@ inline std::filesystem::path fixture(const std::string& name) {
 // An empty folder named after the running test, under the build's test-output folder.
 inline std::filesystem::path test_folder() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto folder = std::filesystem::path(URUSHI_TEST_OUTPUT) / "image" /
-                (std::string(info->test_suite_name()) + "." + info->name());
+  auto folder =
+      std::filesystem::path(URUSHI_TEST_OUTPUT) / "image" / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
@@ -45,8 +45,7 @@ inline void write_bytes(const std::filesystem::path& path, const std::vector<std
 
 inline std::vector<std::string> folder_entries(const std::filesystem::path& folder) {
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(folder))
-    names.push_back(entry.path().filename());
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) names.push_back(entry.path().filename());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -58,8 +57,8 @@ inline ::testing::AssertionResult is_error_naming(const Error& error, const std:
     return ::testing::AssertionFailure() << "message is not one line: \"" << message << "\"";
   }
   if (message.rfind(path.string() + ": ", 0) != 0) {
-    return ::testing::AssertionFailure()
-           << "message does not start with \"" << path.string() << ": \": \"" << message << "\"";
+    return ::testing::AssertionFailure() << "message does not start with \"" << path.string() << ": \": \"" << message
+                                         << "\"";
   }
   if (message.size() <= path.string().size() + 2) {
     return ::testing::AssertionFailure() << "message names no problem: \"" << message << "\"";

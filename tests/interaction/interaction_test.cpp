@@ -83,8 +83,7 @@ class FakeClock {
 };
 
 bool within_limits(const Pose& p, const PoseLimits& l) {
-  const bool yaw_ok =
-      l.yaw_limited ? (p.yaw >= l.min_yaw && p.yaw <= l.max_yaw) : (p.yaw >= -180 && p.yaw < 180);
+  const bool yaw_ok = l.yaw_limited ? (p.yaw >= l.min_yaw && p.yaw <= l.max_yaw) : (p.yaw >= -180 && p.yaw < 180);
   return yaw_ok && p.pitch >= l.min_pitch && p.pitch <= l.max_pitch && p.distance >= l.min_distance &&
          p.distance <= l.max_distance && std::abs(p.light_yaw) <= l.max_light_yaw &&
          p.light_pitch >= l.min_light_pitch && p.light_pitch <= l.max_light_pitch;
@@ -225,9 +224,8 @@ TEST(Cycles, ThirtyVisitorsEachLeaveNothingBehind) {
     // The recording pauses twice for longer than the resume delay (13.2–18 s and after the Home key,
     // 20.1–24 s), so the spin resumes and the visitor interrupts it twice; the last pause runs into the idle
     // timeout.
-    const std::vector<S> expected = {S::kAttract,     S::kInteractive, S::kSpinning,
-                                     S::kInteractive, S::kSpinning,    S::kInteractive,
-                                     S::kSpinning,    S::kReturning,   S::kAttract};
+    const std::vector<S> expected = {S::kAttract,     S::kInteractive, S::kSpinning,  S::kInteractive, S::kSpinning,
+                                     S::kInteractive, S::kSpinning,    S::kReturning, S::kAttract};
     EXPECT_EQ(visited, expected) << "cycle " << cycle;
   }
   EXPECT_EQ(resets, 30);
@@ -377,8 +375,7 @@ TEST(Resume, SpinResumesAndHandsOverWithoutAJump) {
     // No jump: each millisecond's step is what the reported velocity predicts (trapezoid rule), through the
     // resume, the handover to the return, and the arrival home.
     const double step = wrap_degrees(f.pose.yaw - previous_yaw);
-    worst_mismatch =
-        std::max(worst_mismatch, std::abs(step - 0.5 * (f.auto_yaw_velocity + previous_velocity) * dt));
+    worst_mismatch = std::max(worst_mismatch, std::abs(step - 0.5 * (f.auto_yaw_velocity + previous_velocity) * dt));
     worst_velocity_step = std::max(worst_velocity_step, std::abs(f.auto_yaw_velocity - previous_velocity));
     if (f.state == S::kSpinning) {
       EXPECT_GE(f.auto_yaw_velocity, previous_velocity - 1e-12);  // rises monotonically to full speed
@@ -424,8 +421,7 @@ TEST(Resume, TheVisitorTakesThePieceWhereItIs) {
     const InteractionFrame& before = untouched.update(c.touch, {});
     ASSERT_EQ(before.state, c.state);
     ASSERT_NE(before.auto_yaw_velocity, 0.0);
-    const InteractionFrame& f =
-        machine.update(c.touch + 5.0, std::vector{pointer(K::kPointerDown, c.touch, 0, 9, 9)});
+    const InteractionFrame& f = machine.update(c.touch + 5.0, std::vector{pointer(K::kPointerDown, c.touch, 0, 9, 9)});
     EXPECT_EQ(f.pose, before.pose) << c.touch;
     EXPECT_EQ(f.state, S::kInteractive);
     EXPECT_EQ(f.auto_yaw_velocity, 0.0);
@@ -460,8 +456,7 @@ TEST(Zoom, PinchFollowsTheSeparationRatioWithinLimits) {
   EXPECT_EQ(p.yaw, s.home.yaw);  // a pinch does not rotate
   EXPECT_EQ(p.pitch, s.home.pitch);
   // Pinching back to 100 px restores the distance; closing to 10 px stops at the far limit.
-  EXPECT_NEAR(machine.update(1.2, std::vector{pointer(K::kPointerMove, 1.2, 1, 600, 300)}).pose.distance, d0,
-              1e-9);
+  EXPECT_NEAR(machine.update(1.2, std::vector{pointer(K::kPointerMove, 1.2, 1, 600, 300)}).pose.distance, d0, 1e-9);
   EXPECT_EQ(machine.update(1.3, std::vector{pointer(K::kPointerMove, 1.3, 1, 510, 300)}).pose.distance,
             s.limits.max_distance);
   // Lift one finger: the other does nothing until it lifts too.
@@ -481,9 +476,8 @@ TEST(Zoom, ButtonsStepOnATapAndZoomWhileHeld) {
   EXPECT_EQ(p.yaw, s.home.yaw);
   // Held 1 s more: continuous zoom for the part past the repeat delay.
   p = machine.update(2.0, {}).pose;
-  EXPECT_NEAR(
-      p.distance,
-      d0 / (1 + s.button_zoom_step) * std::exp(-s.button_zoom_per_s * (1.0 - s.button_repeat_delay_s)), 1e-9);
+  EXPECT_NEAR(p.distance,
+              d0 / (1 + s.button_zoom_step) * std::exp(-s.button_zoom_per_s * (1.0 - s.button_repeat_delay_s)), 1e-9);
   machine.update(2.0, std::vector{pointer(K::kPointerUp, 2.0, 0, 1250, 660)});
   // The zoom-out button held for a long time stops at the far limit.
   machine.update(3.0, std::vector{pointer(K::kPointerDown, 3.0, 0, 1200, 540)});
@@ -549,8 +543,8 @@ TEST(Quit, OnlyTheOperatorChordAsksToQuit) {
   Interaction machine(s, 0.0);
   const unsigned chord = kControl | kAlt | kShift;
   const InputEvent not_quit[] = {key(K::kKeyDown, 1, Key::kQ), key(K::kKeyDown, 1, Key::kQ, kControl),
-                                 key(K::kKeyDown, 1, Key::kQ, chord | kSuper),
-                                 key(K::kKeyDown, 1, Key::kEscape, chord), key(K::kKeyDown, 1, Key::kEscape)};
+                                 key(K::kKeyDown, 1, Key::kQ, chord | kSuper), key(K::kKeyDown, 1, Key::kEscape, chord),
+                                 key(K::kKeyDown, 1, Key::kEscape)};
   for (const InputEvent& e : not_quit) EXPECT_FALSE(machine.update(1, std::span(&e, 1)).quit_requested);
   InputEvent close;
   close.kind = K::kClose;
@@ -590,8 +584,8 @@ std::vector<InputEvent> every_kind() {
   events.push_back(scroll(1.5, -0.333333f));
   events.push_back(key(K::kKeyDown, 2, Key::kQ, kControl | kAlt | kShift | kSuper));
   events.push_back(key(K::kKeyUp, 2, Key::kOther, kAlt, -17));
-  for (Key k : {Key::kLeft, Key::kRight, Key::kUp, Key::kDown, Key::kPlus, Key::kMinus, Key::kLight,
-                Key::kHome, Key::kOverlay, Key::kEscape})
+  for (Key k : {Key::kLeft, Key::kRight, Key::kUp, Key::kDown, Key::kPlus, Key::kMinus, Key::kLight, Key::kHome,
+                Key::kOverlay, Key::kEscape})
     events.push_back(key(K::kKeyDown, 3, k, kShift));
   InputEvent close;
   close.kind = K::kClose;
@@ -640,8 +634,7 @@ TEST(Recording, RoundTripIsExact) {
 }
 
 TEST(Recording, CommentsBlankLinesAndCrLfAreAccepted) {
-  const std::string text =
-      "# made by hand\r\n\r\nurushi-input 1\r\n  # a pause\r\n0.5\tdown 0 10 20\r\n1 close\r\n";
+  const std::string text = "# made by hand\r\n\r\nurushi-input 1\r\n  # a pause\r\n0.5\tdown 0 10 20\r\n1 close\r\n";
   Result<std::vector<InputEvent>> events = parse_recording(text, "hand.txt");
   ASSERT_TRUE(events.ok()) << events.error().message;
   ASSERT_EQ(events->size(), 2u);

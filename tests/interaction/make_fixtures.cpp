@@ -53,8 +53,8 @@ struct Session {
     pointer(K::kPointerUp, t + duration + 0.01, id, x + dx, y + dy);
   }
   // Two fingers: each end moves by its own offset over `duration`.
-  void two_fingers(double t, float x0, float y0, float x1, float y1, float dx0, float dy0, float dx1,
-                   float dy1, double duration) {
+  void two_fingers(double t, float x0, float y0, float x1, float y1, float dx0, float dy0, float dx1, float dy1,
+                   double duration) {
     pointer(K::kPointerDown, t, 0, x0, y0);
     pointer(K::kPointerDown, t + 0.03, 1, x1, y1);
     const int steps = static_cast<int>(duration * 60);

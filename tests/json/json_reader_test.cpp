@@ -14,7 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Json doc(const std::string& text) { return *parse_json(text, "t.json"); }
+Json doc(const std::string& text) {
+  return *parse_json(text, "t.json");
+}
 
 TEST(ParseJson, SyntaxErrorsNameLineAndColumn) {
   const auto e = parse_json("{\n  \"a\": 1\n  \"b\": 2\n}\n", "dir/t.json");
@@ -22,8 +24,7 @@ TEST(ParseJson, SyntaxErrorsNameLineAndColumn) {
   EXPECT_EQ(e.error().message,
             "dir/t.json:3:5: syntax error while parsing object - unexpected string literal; expected '}'");
   const auto end = parse_json("", "t.json");
-  EXPECT_EQ(end.error().message.rfind("t.json:1:1: syntax error while parsing value - unexpected end of input", 0),
-            0u);
+  EXPECT_EQ(end.error().message.rfind("t.json:1:1: syntax error while parsing value - unexpected end of input", 0), 0u);
 }
 
 TEST(Range, TextAndInterval) {

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -90,8 +90,8 @@ TEST(KioskCli, NashijiRefinesWhileStillAndShowsStereoSideBySide) {
   EXPECT_GT(final_rows, 30);
   EXPECT_LT(final_rows, 110);
 
-  const auto stereo = kiosk("--nashiji --stereo side-by-side --headless --frames 3 --size 160x120 --out " +
-                                (d / "stereo").string(), d);
+  const auto stereo =
+      kiosk("--nashiji --stereo side-by-side --headless --frames 3 --size 160x120 --out " + (d / "stereo").string(), d);
   ASSERT_EQ(stereo.exit_code, 0) << stereo.err;
   auto pair = read_png(d / "stereo" / "frame_000002.png");
   ASSERT_TRUE(pair.ok());
@@ -108,13 +108,16 @@ TEST(KioskCli, NashijiRefinesWhileStillAndShowsStereoSideBySide) {
 TEST(KioskCli, NashijiShowsAnExhibitsNashijiPieces) {
   const fs::path d = scratch();
   const fs::path exhibit = fs::path(URUSHI_FIXTURES).parent_path() / "exhibits" / "nashiji_cup.json";
-  const auto r = kiosk(exhibit.string() + " --nashiji --headless --frames 3 --size 96x64 --out " + (d / "frames").string(), d);
+  const auto r =
+      kiosk(exhibit.string() + " --nashiji --headless --frames 3 --size 96x64 --out " + (d / "frames").string(), d);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto fast = read_png(d / "frames" / "frame_000000.png"), next = read_png(d / "frames" / "frame_000002.png");
   ASSERT_TRUE(fast.ok() && next.ok());
   EXPECT_GT(compare(*fast, *next, 0).pixels_over, 50) << "refined after the fast pass";
-  std::ofstream(d / "bad.json") << R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "natsume", "nashiji": {"format": "urushi-nashiji 1", "layers": [{"thickness": -1}]}}]})";
-  const auto bad = kiosk((d / "bad.json").string() + " --nashiji --headless --frames 2 --out " + (d / "bad").string(), d);
+  std::ofstream(d / "bad.json")
+      << R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "natsume", "nashiji": {"format": "urushi-nashiji 1", "layers": [{"thickness": -1}]}}]})";
+  const auto bad =
+      kiosk((d / "bad.json").string() + " --nashiji --headless --frames 2 --out " + (d / "bad").string(), d);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("pieces[0].nashiji.layers[0].thickness"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;

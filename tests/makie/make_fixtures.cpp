@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path dir = argv[1];
-  const auto item = testing::make_item(testing::kFixtureWidth, testing::kFixtureHeight,
-                                       {testing::kFixtureRed, testing::kFixtureGreen, testing::kFixtureWhite},
-                                       testing::kFixtureGold);
+  const auto item =
+      testing::make_item(testing::kFixtureWidth, testing::kFixtureHeight,
+                         {testing::kFixtureRed, testing::kFixtureGreen, testing::kFixtureWhite}, testing::kFixtureGold);
   auto check = [](const Status& s) {
     if (!s) {
       std::fprintf(stderr, "%s\n", s.error().message.c_str());

@@ -25,8 +25,7 @@ using testing::slurp;
 
 fs::path scratch() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path d =
-      fs::path(URUSHI_TEST_OUTPUT) / "makie" / (std::string(info->test_suite_name()) + "." + info->name());
+  fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "makie" / (std::string(info->test_suite_name()) + "." + info->name());
   fs::create_directories(d);
   return d;
 }
@@ -35,7 +34,9 @@ std::string fixture(const std::string& name) {
   return std::string(URUSHI_FIXTURES) + "/decompose/" + name;
 }
 
-CommandResult makie(const std::string& args) { return testing::run_urushi("makie " + args, scratch()); }
+CommandResult makie(const std::string& args) {
+  return testing::run_urushi("makie " + args, scratch());
+}
 
 const std::string kSamples = " --urushi-sample " + fixture("red_sample.png") + " --urushi-sample " +
                              fixture("green_sample.png") + " --urushi-sample " + fixture("white_sample.png");
@@ -52,9 +53,10 @@ TEST(MakieCli, ScalesAnHdrPhotoByTheMetal) {
       image.at(x, y) = {t.x, t.y, t.z, 1.0f};
     }
   ASSERT_TRUE(write_exr(photo, image, ExrPixelType::Float).ok());
-  const CommandResult r = makie("--photo " + photo.string() + " --urushi 400,60,30 --urushi 20,400,40 --urushi "
-                                "30,40,400 --metal 2000,1500,700 --out " + out.string() + " --exr " +
-                                exr.string());
+  const CommandResult r = makie("--photo " + photo.string() +
+                                " --urushi 400,60,30 --urushi 20,400,40 --urushi "
+                                "30,40,400 --metal 2000,1500,700 --out " +
+                                out.string() + " --exr " + exr.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto linear = read_exr(exr);
   ASSERT_TRUE(linear.ok()) << linear.error().message;
@@ -65,8 +67,10 @@ TEST(MakieCli, ScalesAnHdrPhotoByTheMetal) {
   EXPECT_NEAR(linear->at(0, 0).a, 0.0f, 1e-6f);
   EXPECT_NEAR(linear->at(7, 0).a, 1.0f, 1e-5f);
   // --exposure overrides it: 2^0 leaves the camera's units.
-  ASSERT_EQ(makie("--photo " + photo.string() + " --urushi 400,60,30 --urushi 20,400,40 --urushi 30,40,400 "
-                  "--metal 2000,1500,700 --exposure 0 --out " + out.string() + " --exr " + exr.string())
+  ASSERT_EQ(makie("--photo " + photo.string() +
+                  " --urushi 400,60,30 --urushi 20,400,40 --urushi 30,40,400 "
+                  "--metal 2000,1500,700 --exposure 0 --out " +
+                  out.string() + " --exr " + exr.string())
                 .exit_code,
             0);
   linear = read_exr(exr);
@@ -75,12 +79,11 @@ TEST(MakieCli, ScalesAnHdrPhotoByTheMetal) {
 }
 
 TEST(MakieCli, DecomposesTheFixture) {
-  const fs::path out = scratch() / "texture.png", exr = scratch() / "texture.exr",
-                 preview = scratch() / "preview.png";
+  const fs::path out = scratch() / "texture.png", exr = scratch() / "texture.exr", preview = scratch() / "preview.png";
   fs::remove(out), fs::remove(exr), fs::remove(preview);
   const CommandResult r =
-      makie("--photo " + fixture("item.png") + kSamples + " --metal-rect " + testing::kFixtureGoldRect +
-            " --out " + out.string() + " --exr " + exr.string() + " --preview " + preview.string());
+      makie("--photo " + fixture("item.png") + kSamples + " --metal-rect " + testing::kFixtureGoldRect + " --out " +
+            out.string() + " --exr " + exr.string() + " --preview " + preview.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("96x64"), std::string::npos) << r.err;
@@ -90,9 +93,9 @@ TEST(MakieCli, DecomposesTheFixture) {
   auto linear = read_exr(exr);
   ASSERT_TRUE(linear.ok()) << linear.error().message;
   ASSERT_TRUE(read_png(preview).ok());
-  const auto truth = testing::make_item(
-      testing::kFixtureWidth, testing::kFixtureHeight,
-      {testing::kFixtureRed, testing::kFixtureGreen, testing::kFixtureWhite}, testing::kFixtureGold);
+  const auto truth =
+      testing::make_item(testing::kFixtureWidth, testing::kFixtureHeight,
+                         {testing::kFixtureRed, testing::kFixtureGreen, testing::kFixtureWhite}, testing::kFixtureGold);
   // The photo is 8-bit sRGB and the colours come from 16×16 samples with 2 % noise: p within a few codes.
   double error = 0;
   for (std::size_t k = 0; k < truth.p.size(); ++k) {
@@ -107,10 +110,9 @@ TEST(MakieCli, DecomposesTheFixture) {
 TEST(MakieCli, TypedColoursAndOneUrushiRect) {
   const fs::path out = scratch() / "texture.png";
   fs::remove(out);
-  const CommandResult r =
-      makie("--photo " + fixture("item.png") + " --urushi-rect " + testing::kFixtureRedRect +
-            " --urushi 0.04,0.22,0.03 --urushi 0.55,0.53,0.48 --metal 0.85,0.62,0.22 --out " + out.string() +
-            " --threads 1");
+  const CommandResult r = makie("--photo " + fixture("item.png") + " --urushi-rect " + testing::kFixtureRedRect +
+                                " --urushi 0.04,0.22,0.03 --urushi 0.55,0.53,0.48 --metal 0.85,0.62,0.22 --out " +
+                                out.string() + " --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
 }
@@ -136,10 +138,8 @@ TEST(MakieCli, BadInputIsOneLineAndNoOutput) {
   expect_one_line_failure(photo + " --urushi nan,0.2,0.3" + metal, {"--urushi nan,0.2,0.3", "finite"});
   expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal inf,1,1", {"--metal inf,1,1"});
   expect_one_line_failure(photo + " --urushi 0.4,0.1" + metal, {"--urushi 0.4,0.1"});
-  expect_one_line_failure(" --photo " + fixture("truncated.png") + " --urushi 0.4,0.1,0.1" + metal,
-                          {"truncated.png"});
-  expect_one_line_failure(" --photo /nonexistent/item.png --urushi 0.4,0.1,0.1" + metal,
-                          {"/nonexistent/item.png"});
+  expect_one_line_failure(" --photo " + fixture("truncated.png") + " --urushi 0.4,0.1,0.1" + metal, {"truncated.png"});
+  expect_one_line_failure(" --photo /nonexistent/item.png --urushi 0.4,0.1,0.1" + metal, {"/nonexistent/item.png"});
   expect_one_line_failure(photo + " --urushi-sample " + fixture("truncated.png") + metal,
                           {"--urushi-sample", "truncated.png"});
   expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal-rect 90,60,10,10",
@@ -149,8 +149,7 @@ TEST(MakieCli, BadInputIsOneLineAndNoOutput) {
                           {"urushi 1", "urushi 2", "condition number"});
   expect_one_line_failure(photo + metal, {"one to three urushi"});
   expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1", {"metal"});
-  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal 1,1,1 --metal-rect 1,1,9,9",
-                          {"only one of --metal"});
+  expect_one_line_failure(photo + " --urushi 0.4,0.1,0.1 --metal 1,1,1 --metal-rect 1,1,9,9", {"only one of --metal"});
 }
 
 }  // namespace

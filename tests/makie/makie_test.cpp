@@ -68,15 +68,13 @@ TEST(Basis, Equation3ChangesTheBasis) {
 
 TEST(Basis, ConditionNumberIsTheSingularValueRatio) {
   EXPECT_NEAR(condition_number(glm::mat3(1.0f)), 1.0f, 1e-6f);
-  EXPECT_NEAR(condition_number(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 2, 0), glm::vec3(0, 0, 4))), 4.0f,
-              1e-5f);
+  EXPECT_NEAR(condition_number(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 2, 0), glm::vec3(0, 0, 4))), 4.0f, 1e-5f);
   // A rotation times diag(1, 3, 9) has the same singular values.
   const float c = std::cos(0.7f), s = std::sin(0.7f);
   const glm::mat3 rotation(glm::vec3(c, s, 0), glm::vec3(-s, c, 0), glm::vec3(0, 0, 1));
   const glm::mat3 diag(glm::vec3(1, 0, 0), glm::vec3(0, 3, 0), glm::vec3(0, 0, 9));
   EXPECT_NEAR(condition_number(rotation * diag), 9.0f, 1e-4f);
-  EXPECT_TRUE(
-      std::isinf(condition_number(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(2, 0, 0), glm::vec3(0, 0, 1)))));
+  EXPECT_TRUE(std::isinf(condition_number(glm::mat3(glm::vec3(1, 0, 0), glm::vec3(2, 0, 0), glm::vec3(0, 0, 1)))));
 }
 
 // Exact colours: Eq. 4 is exact wherever some used component has q = 0, i.e. everywhere except texels where
@@ -84,8 +82,7 @@ TEST(Basis, ConditionNumberIsTheSingularValueRatio) {
 TEST(Decompose, ThreeColoursRoundTrip) {
   const auto item = make_item(240, 160, {kRed, kGreen, kWhite}, kGold);
   ThreadPool pool(2);
-  const Errors e =
-      measure(item, decompose_makie(item.radiance, basis_of({kRed, kGreen, kWhite}, kGold), pool));
+  const Errors e = measure(item, decompose_makie(item.radiance, basis_of({kRed, kGreen, kWhite}, kGold), pool));
   EXPECT_LT(e.p_mean, 1e-4);
   EXPECT_LT(e.p_p99, 1e-5);
   EXPECT_LT(e.residual_mean, 1e-4);
@@ -141,8 +138,7 @@ TEST(Decompose, EstimatedColoursFromNoisySamples) {
     std::mt19937 rng(5);
     std::normal_distribution<float> gauss(0.0f, 0.01f);
     ImageRgbaF noisy = item.radiance;
-    for (RgbaF& p : noisy.pixels())
-      p = {p.r * (1 + gauss(rng)), p.g * (1 + gauss(rng)), p.b * (1 + gauss(rng)), 1};
+    for (RgbaF& p : noisy.pixels()) p = {p.r * (1 + gauss(rng)), p.g * (1 + gauss(rng)), p.b * (1 + gauss(rng)), 1};
     return noisy;
   }();
   ThreadPool pool(2);
@@ -230,8 +226,7 @@ TEST(Decompose, SameBitsAtOneAndTwoThreads) {
   const auto item = make_item(333, 217, {kRed, kGreen, kWhite}, kGold);  // bands that do not divide evenly
   const MakieBasis basis = basis_of({kRed, kGreen, kWhite}, kGold);
   ThreadPool one(1), two(2);
-  const ImageRgbaF a = decompose_makie(item.radiance, basis, one),
-                   b = decompose_makie(item.radiance, basis, two);
+  const ImageRgbaF a = decompose_makie(item.radiance, basis, one), b = decompose_makie(item.radiance, basis, two);
   EXPECT_TRUE(a == b);
   ImageRgbaF in_place = item.radiance;
   decompose_makie(in_place, basis, in_place, two);

@@ -39,8 +39,7 @@ inline float true_p(double u, double v) {
                             (0.75 + 0.25 * std::sin(23.0 * u) * std::sin(17.0 * v)));
 }
 
-inline SyntheticItem make_item(int width, int height, const std::vector<glm::vec3>& colours,
-                               glm::vec3 metal) {
+inline SyntheticItem make_item(int width, int height, const std::vector<glm::vec3>& colours, glm::vec3 metal) {
   constexpr int kSub = 4;  // sub-texels per side deciding the patch shares
   SyntheticItem item;
   item.radiance = ImageRgbaF(width, height);

@@ -9,9 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <map>
 
 #include "core/exhibit/parse.h"
 #include "core/geometry/shapes.h"
@@ -26,7 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-float luminance(const RgbaF& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float luminance(const RgbaF& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 NashijiScene natsume() {
   auto scene = builtin_nashiji_piece("natsume");
@@ -105,8 +106,9 @@ TEST(NashijiCurved, FlakesFollowTheDensityPerAreaOfTheRealSurface) {
   // The 0.1 % critical value of χ² with k degrees of freedom, by Wilson–Hilferty.
   const double k = static_cast<double>(bands), z = 3.09;
   const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3.0);
-  std::printf("natsume: %zu flakes over %.5f m² (expected %.0f), %zu bands: chi2 %.1f (critical %.1f), per UV area %.1f\n",
-              counted, total_area, 4e6 * total_area, bands, chi2, critical, chi2_uv);
+  std::printf(
+      "natsume: %zu flakes over %.5f m² (expected %.0f), %zu bands: chi2 %.1f (critical %.1f), per UV area %.1f\n",
+      counted, total_area, 4e6 * total_area, bands, chi2, critical, chi2_uv);
   EXPECT_LT(chi2, critical);
   EXPECT_GT(chi2_uv, critical);
   EXPECT_NEAR(static_cast<double>(counted), 4e6 * total_area, 4.0 * std::sqrt(4e6 * total_area));
@@ -143,8 +145,9 @@ TEST(NashijiCurved, AZoomedRegionOfTheNatsumeShowsTheSameFlakesInTheSamePlaces) 
       if (std::abs(la - lb) > 0.01f * std::max(lb, 0.01f)) ++differ;
       if (lb > 0.05f) ++sparkles;
     }
-  std::printf("zoom on the natsume: %d of %d pixels differ by more than 1 %%, %d sparkle\n", differ, kZw * kZh, sparkles);
-  EXPECT_GT(sparkles, 20);  // the region holds flakes to compare
+  std::printf("zoom on the natsume: %d of %d pixels differ by more than 1 %%, %d sparkle\n", differ, kZw * kZh,
+              sparkles);
+  EXPECT_GT(sparkles, 20);             // the region holds flakes to compare
   EXPECT_LE(differ, kZw * kZh / 200);  // 0.5 %
 }
 
@@ -236,7 +239,8 @@ TEST(NashijiCurved, TheNashijiExhibitExampleParsesAndRenders) {
   options.spp = 1;
   auto tracer = make_nashiji_tracer(exhibit->scene, options, pool);
   ASSERT_TRUE(tracer.ok()) << tracer.error().message;
-  const glm::mat4 view = nashiji_view(exhibit->scene, exhibit->home_yaw_deg, exhibit->scene.pitch_deg, exhibit->scene.distance);
+  const glm::mat4 view =
+      nashiji_view(exhibit->scene, exhibit->home_yaw_deg, exhibit->scene.pitch_deg, exhibit->scene.distance);
   const ImageRgbaF picture = (*tracer)->render(view, projection_of(exhibit->scene, 96, 60), 96, 60, pool);
   int covered = 0, sparkles = 0;
   for (int y = 0; y < 60; ++y)
@@ -266,15 +270,17 @@ TEST(NashijiCurved, BadInputIsOneLineNamingTheFileAndTheProblem) {
     return m;
   };
   const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [)";
-  const fs::path no_uv = write("no_uv.json", head + R"({"mesh": "no_uv.obj", "nashiji": {"format": "urushi-nashiji 1"}}]})");
+  const fs::path no_uv =
+      write("no_uv.json", head + R"({"mesh": "no_uv.obj", "nashiji": {"format": "urushi-nashiji 1"}}]})");
   EXPECT_EQ(message(no_uv), no_uv.string() + ": pieces[0].mesh: " + (dir / "no_uv.obj").string() +
                                 ": the mesh's texture coordinates are all the same point (no UV map), and a nashiji "
                                 "coat is laid over its UV map");
   const fs::path missing = write("missing.json", head + R"({"shape": "natsume", "nashiji": "coat.json"}]})");
   EXPECT_EQ(message(missing), missing.string() + ": pieces[0].nashiji: no such file 'coat.json' (looked for " +
                                   (dir / "coat.json").string() + ")");
-  const fs::path bad_inline = write(
-      "bad_inline.json", head + R"({"shape": "natsume", "nashiji": {"format": "urushi-nashiji 1", "layers": [{"density": -3}]}}]})");
+  const fs::path bad_inline =
+      write("bad_inline.json",
+            head + R"({"shape": "natsume", "nashiji": {"format": "urushi-nashiji 1", "layers": [{"density": -3}]}}]})");
   EXPECT_EQ(message(bad_inline), bad_inline.string() + ": pieces[0].nashiji.layers[0].density: must be >= 0, got -3");
   write("bad_coat.json", R"({"format": "urushi-nashiji 1", "layers": [{"densty": 3}]})");
   const fs::path bad_file = write("bad_file.json", head + R"({"shape": "natsume", "nashiji": "bad_coat.json"}]})");

@@ -3,11 +3,11 @@
 // triangulated back into the room. The nashiji tracer's claim is that each eye sees a flake where refraction
 // puts it, so the triangulated depth must be the flake's apparent depth — not the surface, where a glint
 // texture would draw it.
-#include "tools/nashiji/depth_rig.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "tools/nashiji/depth_rig.h"
 
 namespace urushi {
 namespace {

@@ -121,8 +121,7 @@ Binned bin(const std::vector<double>& values, const std::vector<double>& edges,
       binned.observed[static_cast<std::size_t>(it - edges.begin()) - 1] += 1;
   }
   const double span = cdf(edges.back()) - cdf(edges.front());
-  for (std::size_t b = 0; b < bins; ++b)
-    binned.probability.push_back((cdf(edges[b + 1]) - cdf(edges[b])) / span);
+  for (std::size_t b = 0; b < bins; ++b) binned.probability.push_back((cdf(edges[b + 1]) - cdf(edges[b])) / span);
   return binned;
 }
 
@@ -176,13 +175,12 @@ double tilt_of(const Flake& f) {
 // The tilted bounding box's half-height, from the stored flake (coat.h's fitting rule).
 double half_height_of(const Flake& f) {
   const glm::dmat3 r = glm::mat3_cast(glm::dquat(f.orientation));
-  return std::abs(r[0][2]) * f.half_axes.x + std::abs(r[1][2]) * f.half_axes.y +
-         std::abs(r[2][2]) * f.half_axes.z;
+  return std::abs(r[0][2]) * f.half_axes.x + std::abs(r[1][2]) * f.half_axes.y + std::abs(r[2][2]) * f.half_axes.z;
 }
 
 bool same_flake(const Flake& a, const Flake& b) {
-  return a.centre == b.centre && a.orientation == b.orientation && a.half_axes == b.half_axes &&
-         a.alloy == b.alloy && a.layer == b.layer;
+  return a.centre == b.centre && a.orientation == b.orientation && a.half_axes == b.half_axes && a.alloy == b.alloy &&
+         a.layer == b.layer;
 }
 
 TEST(NormalQuantile, InvertsTheNormalCdfToDoublePrecision) {
@@ -191,8 +189,7 @@ TEST(NormalQuantile, InvertsTheNormalCdfToDoublePrecision) {
     const double x = standard_normal_quantile(u);
     EXPECT_NEAR(normal_cdf(x) / u, 1.0, 1e-13) << "u = " << u;
     if (u >= 1e-6) {  // 1 − u is exact enough in double only there
-      EXPECT_NEAR(standard_normal_quantile(1 - u), -x, 1e-9 * std::max(1.0, std::abs(x)))
-          << "symmetry at u = " << u;
+      EXPECT_NEAR(standard_normal_quantile(1 - u), -x, 1e-9 * std::max(1.0, std::abs(x))) << "symmetry at u = " << u;
     }
   }
 }
@@ -206,9 +203,7 @@ TEST(FlakeDistribution, TiltIsHalfNormal) {
   for (const Flake& f : flakes) tilts.push_back(tilt_of(f));
   auto edges = linear_edges(0, 3 * sigma, 15);
   edges.push_back(std::numbers::pi / 2);
-  auto half_normal = [](double s) {
-    return [s](double t) { return std::erf(t / (s * std::numbers::sqrt2)); };
-  };
+  auto half_normal = [](double s) { return [s](double t) { return std::erf(t / (s * std::numbers::sqrt2)); }; };
   const ChiSquare right = test_against(tilts, edges, half_normal(sigma));
   EXPECT_GT(right.p, kPass) << right.text();
   const ChiSquare wrong = test_against(tilts, edges, half_normal(1.2 * sigma));
@@ -220,8 +215,7 @@ TEST(FlakeDistribution, TiltIsHalfNormal) {
     return 1 - std::exp(-s * s / 2);
   });
   EXPECT_LT(rayleigh.p, kRejected) << "a Rayleigh tilt must fail: " << rayleigh.text();
-  std::printf("tilt, half-normal σ = %.3f rad: %s; σ × 1.2: %s\n", sigma, right.text().c_str(),
-              wrong.text().c_str());
+  std::printf("tilt, half-normal σ = %.3f rad: %s; σ × 1.2: %s\n", sigma, right.text().c_str(), wrong.text().c_str());
 }
 
 TEST(FlakeDistribution, TiltTruncatesAtNinetyDegrees) {
@@ -279,8 +273,7 @@ TEST(FlakeDistribution, DepthIsUniformWithinTheLayer) {
   const ChiSquare right = test_against(f, edges, [](double x) { return x; });
   EXPECT_GT(right.p, kPass) << right.text();
   const ChiSquare wrong = test_against(f, edges, truncated_normal_cdf(0.5, 0.5));
-  EXPECT_LT(wrong.p, kRejected) << "a broad normal (edges at 61 % of the centre) is not uniform: "
-                                << wrong.text();
+  EXPECT_LT(wrong.p, kRejected) << "a broad normal (edges at 61 % of the centre) is not uniform: " << wrong.text();
   std::printf("depth, uniform: %s\n", right.text().c_str());
 }
 
@@ -290,8 +283,7 @@ TEST(FlakeDistribution, DepthIsTruncatedNormalWithinTheLayer) {
   coat.layers[1].depth = {DepthModel::kTruncatedNormal, 0.15, 0.2};  // settling flakes, cut off at the bottom
   const std::vector<Flake> flakes = make(coat).flakes_in(1, 0, 0, 0.04, 0.05);
   for (const Flake& flake : flakes) ASSERT_EQ(flake.layer, 1);
-  const std::vector<double> f =
-      depth_fractions(flakes, coat.layers[0].thickness_m, coat.layers[1].thickness_m);
+  const std::vector<double> f = depth_fractions(flakes, coat.layers[0].thickness_m, coat.layers[1].thickness_m);
   auto edges = linear_edges(0, 0.75, 15);
   edges.push_back(1.0);
   const ChiSquare right = test_against(f, edges, truncated_normal_cdf(0.15, 0.2));
@@ -311,20 +303,17 @@ TEST(FlakeDistribution, AzimuthAndSpinAreUniform) {
     azimuths.push_back(azimuth);
     // The platelet's long axis, turned back by the measured tilt, gives the in-plane rotation ψ.
     const glm::dvec3 axis = glm::dquat(f.orientation) * glm::dvec3(1, 0, 0);
-    const glm::dquat untilt =
-        glm::angleAxis(-tilt_of(f), glm::dvec3(-std::sin(azimuth), std::cos(azimuth), 0.0));
+    const glm::dquat untilt = glm::angleAxis(-tilt_of(f), glm::dvec3(-std::sin(azimuth), std::cos(azimuth), 0.0));
     const glm::dvec3 flat = untilt * axis;
     spins.push_back(std::atan2(flat.y, flat.x) + (flat.y < 0 ? 2 * std::numbers::pi : 0));
   }
   const ChiSquare azimuth =
       test_against(azimuths, linear_edges(0, 2 * std::numbers::pi, 24), [](double x) { return x; });
   EXPECT_GT(azimuth.p, kPass) << azimuth.text();
-  const ChiSquare wrong = test_against(azimuths, linear_edges(0, 2 * std::numbers::pi, 24), [](double x) {
-    return x + 0.1 * std::sin(x);
-  });  // density ∝ 1 + 0.1 cos φ
+  const ChiSquare wrong = test_against(azimuths, linear_edges(0, 2 * std::numbers::pi, 24),
+                                       [](double x) { return x + 0.1 * std::sin(x); });  // density ∝ 1 + 0.1 cos φ
   EXPECT_LT(wrong.p, kRejected) << "a 10 % cosine ripple must fail: " << wrong.text();
-  const ChiSquare spin =
-      test_against(spins, linear_edges(0, 2 * std::numbers::pi, 24), [](double x) { return x; });
+  const ChiSquare spin = test_against(spins, linear_edges(0, 2 * std::numbers::pi, 24), [](double x) { return x; });
   EXPECT_GT(spin.p, kPass) << spin.text();
   std::printf("azimuth: %s; in-plane rotation: %s\n", azimuth.text().c_str(), spin.text().c_str());
 }
@@ -334,8 +323,7 @@ double poisson_pmf(double mean, int k) {
   return std::exp(k * std::log(mean) - mean - std::lgamma(k + 1.0));
 }
 
-ChiSquare counts_against_poisson(const std::vector<std::uint64_t>& counts, double mean, int lo, int hi,
-                                 int width) {
+ChiSquare counts_against_poisson(const std::vector<std::uint64_t>& counts, double mean, int lo, int hi, int width) {
   // Bins: (−∞, lo), [lo, lo + width), …, [hi, ∞).
   std::vector<double> observed, probability;
   std::vector<int> starts;
@@ -376,8 +364,7 @@ TEST(FlakeDistribution, CountsPerPatchArePoisson) {
   EXPECT_GT(right.p, kPass) << right.text();
   const ChiSquare wrong = counts_against_poisson(counts, 6.0, 1, 11, 1);
   EXPECT_LT(wrong.p, kRejected) << "mean 20 % off must fail: " << wrong.text();
-  std::printf("count per patch, Poisson(5): %s; Poisson(6): %s\n", right.text().c_str(),
-              wrong.text().c_str());
+  std::printf("count per patch, Poisson(5): %s; Poisson(6): %s\n", right.text().c_str(), wrong.text().c_str());
 }
 
 // Means above kPoissonChunkMean are sums of chunks: still Poisson, same variance as mean.
@@ -472,8 +459,7 @@ TEST(FlakeDistribution, ZoomShowsTheSameFlakes) {
     for (const auto& r : rectangles) {
       std::vector<Flake> expected;
       for (const Flake& f : full)
-        if (f.centre.x >= r[0] && f.centre.x < r[2] && f.centre.y >= r[1] && f.centre.y < r[3])
-          expected.push_back(f);
+        if (f.centre.x >= r[0] && f.centre.x < r[2] && f.centre.y >= r[1] && f.centre.y < r[3]) expected.push_back(f);
       const std::vector<Flake> zoomed = distribution.flakes_in(layer, r[0], r[1], r[2], r[3]);
       ASSERT_EQ(zoomed.size(), expected.size()) << "layer " << layer << ", rectangle from x = " << r[0];
       for (std::size_t k = 0; k < zoomed.size(); ++k)
@@ -518,15 +504,13 @@ TEST(FlakeDistribution, ThreadsGetTheSameFlakes) {
   for (std::thread& t : threads) t.join();
   for (int r = 0; r < kRows; ++r) {
     ASSERT_EQ(serial[r].size(), parallel[r].size());
-    EXPECT_EQ(std::memcmp(serial[r].data(), parallel[r].data(), serial[r].size() * sizeof(Flake)), 0)
-        << "row " << r;
+    EXPECT_EQ(std::memcmp(serial[r].data(), parallel[r].data(), serial[r].size() * sizeof(Flake)), 0) << "row " << r;
   }
 }
 
 TEST(FlakeDistribution, EveryFlakeFitsItsLayer) {
   NashijiCoat coat = default_nashiji_coat();
-  for (NashijiLayer& layer : coat.layers)
-    layer.tilt.sigma_rad = 0.35;  // 20°: steep enough that some lie flatter
+  for (NashijiLayer& layer : coat.layers) layer.tilt.sigma_rad = 0.35;  // 20°: steep enough that some lie flatter
   const FlakeDistribution distribution = make(coat);
   std::size_t flattened = 0, count = 0;
   for (std::size_t layer = 0; layer < 3; ++layer) {
@@ -563,8 +547,7 @@ TEST(FlakeDistribution, BoxLidAndItsMemory) {
   const double expected = (3e6 + 4e6 + 6e6) * 0.006;
   EXPECT_NEAR(static_cast<double>(lid->flakes.size()), expected, 5 * std::sqrt(expected));
   EXPECT_EQ(lid->bytes, lid->flakes.capacity() * sizeof(Flake));
-  for (std::size_t k = 1; k < lid->flakes.size(); ++k)
-    ASSERT_LE(lid->flakes[k - 1].layer, lid->flakes[k].layer);
+  for (std::size_t k = 1; k < lid->flakes.size(); ++k) ASSERT_LE(lid->flakes[k - 1].layer, lid->flakes[k].layer);
   std::printf(
       "box lid 10 × 6 cm: %zu flakes, %.2f MB; %zu bytes per flake, %.1f MB per million (%zu MB with the "
       "tracer's index)\n",
@@ -574,17 +557,14 @@ TEST(FlakeDistribution, BoxLidAndItsMemory) {
 TEST(FlakeDistribution, PieceIsTheSameAtAnyThreadCount) {
   Result<PieceFlakes> serial = flakes_of_rectangle(default_nashiji_coat(), {0.03, 0.02});
   ThreadPool pool(3);
-  Result<PieceFlakes> parallel =
-      flakes_of_rectangle(default_nashiji_coat(), {0.03, 0.02}, kDefaultFlakeBudget, &pool);
+  Result<PieceFlakes> parallel = flakes_of_rectangle(default_nashiji_coat(), {0.03, 0.02}, kDefaultFlakeBudget, &pool);
   ASSERT_TRUE(serial && parallel);
   ASSERT_EQ(serial->flakes.size(), parallel->flakes.size());
-  EXPECT_EQ(
-      std::memcmp(serial->flakes.data(), parallel->flakes.data(), serial->flakes.size() * sizeof(Flake)), 0);
+  EXPECT_EQ(std::memcmp(serial->flakes.data(), parallel->flakes.data(), serial->flakes.size() * sizeof(Flake)), 0);
   // And it is the layers' flakes_in over the whole piece, flake for flake.
   const FlakeDistribution distribution = make(default_nashiji_coat());
   std::size_t count = 0;
-  for (std::size_t layer = 0; layer < 3; ++layer)
-    count += distribution.flakes_in(layer, 0, 0, 0.03, 0.02).size();
+  for (std::size_t layer = 0; layer < 3; ++layer) count += distribution.flakes_in(layer, 0, 0, 0.03, 0.02).size();
   EXPECT_EQ(count, serial->flakes.size());
 }
 
@@ -605,15 +585,12 @@ TEST(NashijiCoat, ErrorsNameTheLayerAndTheSetting) {
     std::string expected_start;
   };
   const std::vector<Case> cases = {
-      {[](NashijiCoat& c) { c.layers[1].thickness_m = 0; },
-       "nashiji layers[1].thickness_m: must be > 0, got 0"},
+      {[](NashijiCoat& c) { c.layers[1].thickness_m = 0; }, "nashiji layers[1].thickness_m: must be > 0, got 0"},
       {[](NashijiCoat& c) { c.layers[2].thickness_m = -1e-4; }, "nashiji layers[2].thickness_m: must be > 0"},
-      {[](NashijiCoat& c) { c.layers[0].density_per_m2 = -5; },
-       "nashiji layers[0].density_per_m2: must be ≥ 0"},
+      {[](NashijiCoat& c) { c.layers[0].density_per_m2 = -5; }, "nashiji layers[0].density_per_m2: must be ≥ 0"},
       {[](NashijiCoat& c) { c.layers[2].shape.e1 = 0; }, "nashiji layers[2].shape.e1: must be > 0"},
       {[](NashijiCoat& c) { c.layers[1].shape.e2 = -0.5f; }, "nashiji layers[1].shape.e2: must be > 0"},
-      {[](NashijiCoat& c) { c.layers[1].size.median_half_width_m = 0; },
-       "nashiji layers[1].size.median_half_width_m"},
+      {[](NashijiCoat& c) { c.layers[1].size.median_half_width_m = 0; }, "nashiji layers[1].size.median_half_width_m"},
       {[](NashijiCoat& c) { c.layers[0].tilt.sigma_rad = -0.1; }, "nashiji layers[0].tilt.sigma_rad"},
       {[](NashijiCoat& c) {
          c.layers[1].depth = {DepthModel::kTruncatedNormal, 0.5, 0};
@@ -623,8 +600,7 @@ TEST(NashijiCoat, ErrorsNameTheLayerAndTheSetting) {
          c.layers[1].alloy = {0, 0, 0};
        },
        "nashiji layers[1].alloy: weights are all 0"},
-      {[](NashijiCoat& c) { c.layers[0].index_of_refraction = 0.8; },
-       "nashiji layers[0].index_of_refraction"},
+      {[](NashijiCoat& c) { c.layers[0].index_of_refraction = 0.8; }, "nashiji layers[0].index_of_refraction"},
       {[](NashijiCoat& c) { c.varnish.absorption_per_m.g = -1; }, "nashiji varnish.absorption_per_m"},
       // 0.2 mm flakes tilted 12°: 0.1 mm high, in a 0.05 mm layer.
       {[](NashijiCoat& c) { c.layers[0].thickness_m = 0.05e-3; },

@@ -18,7 +18,9 @@
 namespace urushi {
 namespace {
 
-float uniform(std::uint32_t i, std::uint32_t stream) { return static_cast<float>(hash2(i, stream) >> 8) * 0x1p-24f; }
+float uniform(std::uint32_t i, std::uint32_t stream) {
+  return static_cast<float>(hash2(i, stream) >> 8) * 0x1p-24f;
+}
 
 std::vector<Flake> coat_flakes(glm::dvec2 size) {
   NashijiCoat coat = default_nashiji_coat();
@@ -82,8 +84,12 @@ void expect_same_as_brute_force(bool exact, int rays) {
   EXPECT_GT(misses, rays / 20);
 }
 
-TEST(FlakeField, PlateletsMatchALinearScan) { expect_same_as_brute_force(false, 3000); }
-TEST(FlakeField, SuperellipsoidsMatchALinearScan) { expect_same_as_brute_force(true, 600); }
+TEST(FlakeField, PlateletsMatchALinearScan) {
+  expect_same_as_brute_force(false, 3000);
+}
+TEST(FlakeField, SuperellipsoidsMatchALinearScan) {
+  expect_same_as_brute_force(true, 600);
+}
 
 TEST(FlakeField, EmptyAndOutsideMissAndMemoryIsCounted) {
   const FlakeField empty({}, {}, false);
@@ -130,7 +136,8 @@ TEST(NashijiTracer, ClearCoatOverTheGroundFollowsTheRadiometry) {
     return static_cast<float>(t);
   };
   for (int ch = 0; ch < 3; ++ch) {
-    const float ground = 0.5f / std::numbers::pi_v<float> * 2.0f * (1.0f - fresnel(cos_l)) * cos_l / cos_l_in * cos_l_in;
+    const float ground =
+        0.5f / std::numbers::pi_v<float> * 2.0f * (1.0f - fresnel(cos_l)) * cos_l / cos_l_in * cos_l_in;
     const float through = (1.0f - fresnel(1.0f)) / (n * n) * std::exp(-tau(ch) * (1.0f + 1.0f / cos_l_in));
     ClearCoat top;
     top.ior = n;
@@ -177,7 +184,7 @@ TEST(NashijiTracer, FlakesShadowTheGroundAndSparkleOnlyNearTheirMirrorDirection)
       darkest = std::min(darkest, off.at(x, y).r);
       brightest = std::max(brightest, off.at(x, y).r);
     }
-  EXPECT_LT(darkest, 0.2f * off.at(2, 2).r);  // the flake or its shadow
+  EXPECT_LT(darkest, 0.2f * off.at(2, 2).r);    // the flake or its shadow
   EXPECT_LT(brightest, 2.0f * off.at(2, 2).r);  // no sparkle
 }
 
@@ -192,7 +199,8 @@ TEST(NashijiTracer, TheSamePictureAtAnyThreadCountAndErrorsBeforeRendering) {
   auto a = NashijiTracer::make(panel, {light}, options, one);
   auto b = NashijiTracer::make(panel, {light}, options, three);
   ASSERT_TRUE(a.ok() && b.ok());
-  const glm::mat4 view = glm::lookAt(glm::vec3(0.005f, -0.05f, 0.08f), glm::vec3(0.005f, 0.005f, 0.0f), glm::vec3(0, 0, 1));
+  const glm::mat4 view =
+      glm::lookAt(glm::vec3(0.005f, -0.05f, 0.08f), glm::vec3(0.005f, 0.005f, 0.0f), glm::vec3(0, 0, 1));
   const glm::mat4 projection = glm::perspective(glm::radians(12.0f), 1.5f, 0.01f, 1.0f);
   const ImageRgbaF x = (*a)->render(view, projection, 48, 32, one), y = (*b)->render(view, projection, 48, 32, three);
   for (std::size_t i = 0; i < x.pixels().size(); ++i) ASSERT_EQ(x.pixels()[i], y.pixels()[i]) << "pixel " << i;
@@ -225,7 +233,8 @@ TEST(NashijiTracer, RayPacketsGiveTheBitsOfOneRayAtATime) {
     ASSERT_TRUE(a.ok() && b.ok());
     for (const auto& [yaw, pitch] : {std::pair{0.0f, lid.pitch_deg}, std::pair{50.0f, 25.0f}}) {
       const glm::mat4 view = nashiji_view(lid, yaw, pitch, lid.distance);
-      const ImageRgbaF x = (*a)->render(view, projection, kW, kH, pool), y = (*b)->render(view, projection, kW, kH, pool);
+      const ImageRgbaF x = (*a)->render(view, projection, kW, kH, pool),
+                       y = (*b)->render(view, projection, kW, kH, pool);
       int lit = 0;
       for (std::size_t i = 0; i < x.pixels().size(); ++i) {
         ASSERT_EQ(x.pixels()[i], y.pixels()[i]) << "pixel " << i << ", spp " << spp << ", yaw " << yaw;

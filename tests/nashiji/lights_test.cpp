@@ -5,10 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <glm/gtc/matrix_transform.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/nashiji/builtin_nashiji.h"
 

@@ -3,17 +3,17 @@
 // cos θ_l is the clear coat's BRDF (clear_coat.h) times cos θ_l. The two differ from the general BRDFs only in
 // rounding (h by glm::normalize, the products grouped for directional lights' shared G1), so they agree to the
 // ulps below, over directions drawn with a fixed seed.
+#include "core/nashiji/optics.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
-
 #include <glm/glm.hpp>
+#include <random>
 
 #include "core/brdf/clear_coat.h"
 #include "core/brdf/models.h"
-#include "core/nashiji/optics.h"
 
 namespace urushi {
 namespace {

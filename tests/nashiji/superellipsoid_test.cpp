@@ -223,8 +223,7 @@ std::vector<Case> random_cases(int count, std::uint32_t seed) {
       // flake, or pass it, by a controlled depth — at the rim for half of them.
       const double eta =
           unit(rng) < 0.5 ? uniform(-0.3, 0.3) : uniform(-0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
-      const double omega = uniform(-std::numbers::pi, std::numbers::pi), e1 = c.flake.shape.e1,
-                   e2 = c.flake.shape.e2;
+      const double omega = uniform(-std::numbers::pi, std::numbers::pi), e1 = c.flake.shape.e1, e2 = c.flake.shape.e2;
       auto signed_pow = [](double x, double e) { return std::copysign(std::pow(std::fabs(x), e), x); };
       const glm::dvec3 p(a * signed_pow(std::cos(eta), e1) * signed_pow(std::cos(omega), e2),
                          b * signed_pow(std::cos(eta), e1) * signed_pow(std::sin(omega), e2),
@@ -237,12 +236,10 @@ std::vector<Case> random_cases(int count, std::uint32_t seed) {
     } else {
       if (c.family == 1) {
         // A point of the outline |u|^(2/e2) + |v|^(2/e2) = 1, moved in or out by up to 3%, at any height.
-        const double theta = uniform(0.0, 2.0 * std::numbers::pi), e2 = c.flake.shape.e2,
-                     scale = uniform(0.97, 1.03);
-        target =
-            glm::dvec3(scale * a * std::copysign(std::pow(std::fabs(std::cos(theta)), e2), std::cos(theta)),
-                       scale * b * std::copysign(std::pow(std::fabs(std::sin(theta)), e2), std::sin(theta)),
-                       uniform(-1.0, 1.0) * thickness);
+        const double theta = uniform(0.0, 2.0 * std::numbers::pi), e2 = c.flake.shape.e2, scale = uniform(0.97, 1.03);
+        target = glm::dvec3(scale * a * std::copysign(std::pow(std::fabs(std::cos(theta)), e2), std::cos(theta)),
+                            scale * b * std::copysign(std::pow(std::fabs(std::sin(theta)), e2), std::sin(theta)),
+                            uniform(-1.0, 1.0) * thickness);
         const double z = uniform(-1.0, 1.0), r = std::sqrt(1.0 - z * z);
         direction = {r * std::cos(phi), r * std::sin(phi), z};
       } else {
@@ -362,9 +359,8 @@ Comparison compare_with_reference(const std::vector<Case>& cases) {
     }
     if (found != ref.hit) {
       ++result.wrong;
-      ADD_FAILURE() << "case " << i << " family " << c.family << " e " << c.flake.shape.e1 << " "
-                    << c.flake.shape.e2 << ": reference " << ref.hit << " exact " << found << " min N "
-                    << ref.min_gauge;
+      ADD_FAILURE() << "case " << i << " family " << c.family << " e " << c.flake.shape.e1 << " " << c.flake.shape.e2
+                    << ": reference " << ref.hit << " exact " << found << " min N " << ref.min_gauge;
       continue;
     }
     if (!found) {
@@ -374,12 +370,11 @@ Comparison compare_with_reference(const std::vector<Case>& cases) {
     ++result.clear_hits;
     // Positions in units of the flake's half axes: an error of 1e-6 is a millionth of its thickness.
     const glm::dvec3 scaled_direction = glm::dvec3(c.ray.direction) / glm::dvec3(c.flake.half_axes);
-    const double scale = std::max(
-        {std::fabs(scaled_direction.x), std::fabs(scaled_direction.y), std::fabs(scaled_direction.z)});
+    const double scale =
+        std::max({std::fabs(scaled_direction.x), std::fabs(scaled_direction.y), std::fabs(scaled_direction.z)});
     double naive_t;
     for (int b = 0; b < 3; ++b) {
-      if (!naive_newton<float>(c.flake, c.ray, naive_t, 10 << b) ||
-          std::fabs(naive_t - ref.t) * scale > 1e-3) {
+      if (!naive_newton<float>(c.flake, c.ray, naive_t, 10 << b) || std::fabs(naive_t - ref.t) * scale > 1e-3) {
         ++result.naive_missed[b];
       }
     }
@@ -395,9 +390,9 @@ Comparison compare_with_reference(const std::vector<Case>& cases) {
     // exceed it only by rounding t to float.
     const glm::dvec3 o(c.ray.origin), d(c.ray.direction);
     const double dt = 1e-9 * ref.t;
-    const double slope = std::fabs(reference_gauge(c.flake, o + (ref.t + dt) * d) -
-                                   reference_gauge(c.flake, o + (ref.t - dt) * d)) /
-                         (2.0 * dt);
+    const double slope =
+        std::fabs(reference_gauge(c.flake, o + (ref.t + dt) * d) - reference_gauge(c.flake, o + (ref.t - dt) * d)) /
+        (2.0 * dt);
     const double ulp = std::nextafter(static_cast<float>(ref.t), 1e30f) - static_cast<float>(ref.t);
     const double gauge_error = std::fabs(hit.t - ref.t) * slope;
     result.worst_gauge_error = std::max(result.worst_gauge_error, gauge_error);
@@ -407,8 +402,7 @@ Comparison compare_with_reference(const std::vector<Case>& cases) {
     }
     const glm::dvec3 p = glm::dvec3(c.ray.origin) + ref.t * glm::dvec3(c.ray.direction);
     const glm::dvec3 expected = finite_difference_normal(c.flake, p);
-    result.worst_normal_error =
-        std::max(result.worst_normal_error, 1.0 - glm::dot(glm::dvec3(hit.normal), expected));
+    result.worst_normal_error = std::max(result.worst_normal_error, 1.0 - glm::dot(glm::dvec3(hit.normal), expected));
     EXPECT_TRUE(finite(hit.normal)) << i;
   }
   return result;
@@ -448,8 +442,7 @@ TEST(Superellipsoid, PlateletAgreesWithTheExactFlakeAwayFromTheRim) {
   double worst_excess = 0.0;  // of the t difference over c/cos θ
   for (int i = 0; i < 20000; ++i) {
     Superellipsoid flake;
-    const double a = kWidth, b = kWidth * uniform(0.5, 1.0),
-                 c = a * std::exp(uniform(std::log(0.01), std::log(0.1)));
+    const double a = kWidth, b = kWidth * uniform(0.5, 1.0), c = a * std::exp(uniform(std::log(0.01), std::log(0.1)));
     flake.half_axes = glm::vec3(glm::dvec3(a, b, c));
     flake.shape.e1 = static_cast<float>(std::exp(uniform(std::log(0.05), 0.0)));
     flake.shape.e2 = static_cast<float>(std::exp(uniform(std::log(0.05), 0.0)));
@@ -459,12 +452,10 @@ TEST(Superellipsoid, PlateletAgreesWithTheExactFlakeAwayFromTheRim) {
                          (i % 2 ? 1.0 : -1.0) * std::cos(theta));
     const glm::dvec3 crossing(uniform(-1.2, 1.2) * a, uniform(-1.2, 1.2) * b, 0.0);
     direction *= uniform(0.5, 2.0);
-    const Ray ray =
-        make_ray(glm::vec3(crossing - 3.0 * a / glm::length(direction) * direction), glm::vec3(direction));
+    const Ray ray = make_ray(glm::vec3(crossing - 3.0 * a / glm::length(direction) * direction), glm::vec3(direction));
     const double e2 = flake.shape.e2;
     const double outline = std::pow(
-        std::pow(std::fabs(crossing.x / a), 2.0 / e2) + std::pow(std::fabs(crossing.y / b), 2.0 / e2),
-        0.5 * e2);
+        std::pow(std::fabs(crossing.x / a), 2.0 / e2) + std::pow(std::fabs(crossing.y / b), 2.0 / e2), 0.5 * e2);
     const double margin = 2.0 * c * std::tan(theta) / b + 1e-4;
     FlakeHit exact, platelet;
     const bool exact_found = intersect_superellipsoid(flake, ray, exact);
@@ -527,13 +518,13 @@ TEST(Superellipsoid, SpecialRaysGiveFiniteAnswers) {
   const glm::vec3 corner(a, b, c);
   std::vector<Ray> rays;
   for (float sz : {-1.0f, 1.0f}) {
-    rays.push_back(make_ray({0, 0, 3 * sz * c}, {0, 0, -sz}));   // down the z axis
-    rays.push_back(make_ray({3 * sz * a, 0, 0}, {-sz, 0, 0}));   // along the x axis
-    rays.push_back(make_ray({0, 3 * sz * b, 0}, {0, -sz, 0}));   // along the y axis
-    rays.push_back(make_ray(2.0f * sz * corner, -sz * corner));  // through the centre from a corner
+    rays.push_back(make_ray({0, 0, 3 * sz * c}, {0, 0, -sz}));                // down the z axis
+    rays.push_back(make_ray({3 * sz * a, 0, 0}, {-sz, 0, 0}));                // along the x axis
+    rays.push_back(make_ray({0, 3 * sz * b, 0}, {0, -sz, 0}));                // along the y axis
+    rays.push_back(make_ray(2.0f * sz * corner, -sz * corner));               // through the centre from a corner
     rays.push_back(make_ray(sz * corner + glm::vec3(0, 0, c), {0, 0, -sz}));  // down a vertical edge
     rays.push_back(make_ray({-2 * a, sz * b, sz * c}, {1, 0, 0}));            // along a box edge
-    rays.push_back(make_ray({-2 * a, 0, sz * c}, {1, 0, 0}));  // along a face, tangent at its centre
+    rays.push_back(make_ray({-2 * a, 0, sz * c}, {1, 0, 0}));                 // along a face, tangent at its centre
     rays.push_back(make_ray({0, -2 * b, sz * c}, {0, 1, 0}));
     rays.push_back(make_ray({sz * a, sz * b, 2 * c}, {0, 0, -1}));  // at the box's vertical corner
     rays.push_back(make_ray({0, 0, 0}, {sz, 0, 0}));                // from the centre
@@ -543,9 +534,8 @@ TEST(Superellipsoid, SpecialRaysGiveFiniteAnswers) {
     rays.push_back(make_ray({0, 0.5f * b, 3 * c}, {sz * a, 0, -c}));  // in the plane x = 0, oblique
     rays.push_back(make_ray({0, 0, 3 * c}, {0, 0, 0}));               // no direction
   }
-  const Superellipsoid flakes[] = {{{a, b, c}, {0.05f, 0.05f}}, {{a, b, c}, {0.05f, 1.0f}},
-                                   {{a, b, c}, {1.0f, 0.05f}},  {{a, b, c}, {0.3f, 0.6f}},
-                                   {{a, b, c}, {1.0f, 1.0f}},   {{a, b, c}, {2.0f, 2.0f}}};
+  const Superellipsoid flakes[] = {{{a, b, c}, {0.05f, 0.05f}}, {{a, b, c}, {0.05f, 1.0f}}, {{a, b, c}, {1.0f, 0.05f}},
+                                   {{a, b, c}, {0.3f, 0.6f}},   {{a, b, c}, {1.0f, 1.0f}},  {{a, b, c}, {2.0f, 2.0f}}};
   for (const Superellipsoid& flake : flakes) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const Ray& ray = rays[i];

@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/nashiji/builtin_nashiji.h"
@@ -24,11 +23,13 @@
 namespace urushi {
 namespace {
 
-constexpr int kFullW = 640, kFullH = 480;  // the full view at 4× the zoom's pixel pitch ...
-constexpr int kZoomW = 160, kZoomH = 120;  // ... and the zoom: a quarter of its width and height
+constexpr int kFullW = 640, kFullH = 480;      // the full view at 4× the zoom's pixel pitch ...
+constexpr int kZoomW = 160, kZoomH = 120;      // ... and the zoom: a quarter of its width and height
 constexpr float kNear = 0.044f, kFar = 1.88f;  // as `urushi nashiji` at the home distance 0.22 m
 
-float luminance(const RgbaF& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float luminance(const RgbaF& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 struct Lid {
   NashijiScene scene = builtin_nashiji_scene();
@@ -70,7 +71,8 @@ TEST(NashijiZoom, AWindowOfTheProjectionWithRegeneratedFlakesIsACropOfTheFullVie
   const RayCamera camera(lid.view, window, kZoomW, kZoomH);
   glm::vec2 lo(1e9f), hi(-1e9f);
   const glm::mat4 to_slab = glm::inverse(lid.scene.panel.placement);
-  for (const glm::vec2 corner : {glm::vec2(0, 0), glm::vec2(kZoomW, 0), glm::vec2(0, kZoomH), glm::vec2(kZoomW, kZoomH)}) {
+  for (const glm::vec2 corner :
+       {glm::vec2(0, 0), glm::vec2(kZoomW, 0), glm::vec2(0, kZoomH), glm::vec2(kZoomW, kZoomH)}) {
     const Ray ray = camera.primary(corner.x, corner.y);
     const glm::vec3 o(to_slab * glm::vec4(ray.origin, 1.0f)), d(glm::mat3(to_slab) * ray.direction);
     const glm::vec2 p = glm::vec2(o + ((lid.top - o.z) / d.z) * d);
@@ -79,7 +81,8 @@ TEST(NashijiZoom, AWindowOfTheProjectionWithRegeneratedFlakesIsACropOfTheFullVie
   }
   lo -= 3e-3f;
   hi += 3e-3f;
-  auto distribution = FlakeDistribution::create(lid.scene.panel.coat, lid.scene.panel.size_m.x * lid.scene.panel.size_m.y);
+  auto distribution =
+      FlakeDistribution::create(lid.scene.panel.coat, lid.scene.panel.size_m.x * lid.scene.panel.size_m.y);
   ASSERT_TRUE(distribution.ok()) << distribution.error().message;
   std::vector<Flake> region;
   for (std::size_t layer = 0; layer < lid.scene.panel.coat.layers.size(); ++layer)

@@ -95,7 +95,11 @@ TEST(Headless, AFailedWriteLeavesNoHalfWrittenFileAndTheNumberIsRetried) {
 TEST(Headless, BadFolderOrSizeIsOneLine) {
   const auto folder = fresh_folder("bad");
   std::filesystem::create_directories(folder);
-  { std::FILE* file = std::fopen((folder / "a_file").c_str(), "w"); ASSERT_TRUE(file); std::fclose(file); }
+  {
+    std::FILE* file = std::fopen((folder / "a_file").c_str(), "w");
+    ASSERT_TRUE(file);
+    std::fclose(file);
+  }
   const auto through_file = open_headless_presenter(folder / "a_file" / "frames", {8, 8});
   ASSERT_FALSE(through_file.ok());
   expect_one_line(through_file.error());

@@ -6,6 +6,8 @@
 // and with no display, or an unreachable one, opening fails with one line. Each test starts its own Xvfb (ctest
 // runs each test in its own process) and skips when the binary is missing.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
@@ -16,9 +18,6 @@
 #include <iterator>
 #include <optional>
 #include <thread>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "core/image/png.h"
 #include "platform/present/presenter.h"
@@ -44,12 +43,16 @@ class ScopedEnv {
  public:
   ScopedEnv(const char* name, const char* value) : name_(name) {
     if (const char* old = std::getenv(name)) old_ = old;
-    if (value) ::setenv(name, value, 1);
-    else ::unsetenv(name);
+    if (value)
+      ::setenv(name, value, 1);
+    else
+      ::unsetenv(name);
   }
   ~ScopedEnv() {
-    if (old_) ::setenv(name_, old_->c_str(), 1);
-    else ::unsetenv(name_);
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
   }
 
  private:
@@ -230,8 +233,10 @@ TEST_F(Window, ASmallerFrameIsLetterboxedKeepingItsAspect) {
   for (int y = 0; y < 200; ++y)
     for (int x = 0; x < 320; ++x) {
       const Rgba8 p = shown->at(x, y);
-      if (x < 60 || x >= 260) wrong_bar += p.r || p.g || p.b;
-      else wrong_picture += p.r != colour.r || p.g != colour.g || p.b != colour.b;
+      if (x < 60 || x >= 260)
+        wrong_bar += p.r || p.g || p.b;
+      else
+        wrong_picture += p.r != colour.r || p.g != colour.g || p.b != colour.b;
     }
   EXPECT_EQ(wrong_bar, 0);
   EXPECT_EQ(wrong_picture, 0);

@@ -51,7 +51,8 @@ Result<std::unique_ptr<Xvfb>> Xvfb::start(const std::string& binary, int width, 
   std::string number;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (number.empty() || number.back() != '\n') {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     pollfd waiting{pipe_fds[0], POLLIN, 0};
     if (left.count() <= 0 || ::poll(&waiting, 1, int(left.count())) <= 0) break;
     char c;

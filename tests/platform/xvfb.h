@@ -3,9 +3,10 @@
 // test must not leave servers behind).
 #pragma once
 
+#include <sys/types.h>
+
 #include <memory>
 #include <string>
-#include <sys/types.h>
 
 #include "core/base/result.h"
 

@@ -44,7 +44,9 @@ std::vector<GoldenCase> golden_cases() {
   return cases;
 }
 
-void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.scene << "-" << c.label; }
+void PrintTo(const GoldenCase& c, std::ostream* os) {
+  *os << c.scene << "-" << c.label;
+}
 
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
@@ -103,8 +105,8 @@ TEST_P(Golden, MatchesLlvmpipe) {
     (void)write_png(dir / (name + "-urushi.png"), picture);
     (void)write_png(dir / (name + "-diff.png"), diff_image(picture, *golden, tolerance));
   }
-  EXPECT_GE(fraction, goal) << name << ": " << within << " of " << covered << " covered pixels within "
-                            << tolerance << "/255 of llvmpipe";
+  EXPECT_GE(fraction, goal) << name << ": " << within << " of " << covered << " covered pixels within " << tolerance
+                            << "/255 of llvmpipe";
 }
 
 std::string case_name(const ::testing::TestParamInfo<GoldenCase>& param) {

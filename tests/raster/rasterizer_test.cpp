@@ -43,7 +43,9 @@ DrawState counting_state() {
   return s;
 }
 
-int red(const Framebuffer& fb, int x, int y) { return static_cast<int>(fb.colour8_row(y)[x] & 255u); }
+int red(const Framebuffer& fb, int x, int y) {
+  return static_cast<int>(fb.colour8_row(y)[x] & 255u);
+}
 
 TEST(Coverage, TieRuleIncludesLeftAndBottomEdgesOnly) {
   const int w = 8, h = 8;
@@ -144,8 +146,8 @@ TEST(Clipping, HugeTriangleCoversTheScreenOnce) {
 TEST(Clipping, HugeTriangleIsDrawnByTheDeferredPass) {
   const int w = 96, h = 80;
   Geometry g;
-  g.positions = {{-1e5f, -1e5f, 0.5f}, {1e5f, -1e5f, 0.5f}, {0.0f, 1e5f, 0.5f}, window(10, 10, w, h),
-                 window(30, 10, w, h), window(10, 30, w, h)};
+  g.positions = {{-1e5f, -1e5f, 0.5f}, {1e5f, -1e5f, 0.5f},  {0.0f, 1e5f, 0.5f},
+                 window(10, 10, w, h), window(30, 10, w, h), window(10, 30, w, h)};
   g.colours = {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}};
   g.positions[3].z = g.positions[4].z = g.positions[5].z = 0.9f;  // behind the huge one
   g.triangles = {{0, 1, 2}, {3, 4, 5}};
@@ -195,8 +197,8 @@ TEST(Clipping, FloorCrossingTheNearPlaneStaysBelowTheHorizon) {
   Framebuffer fb(w, h);
   rasterizer.draw(g.arrays(), s, fb);
   for (int x = 0; x < w; ++x) {
-    EXPECT_EQ(red(fb, x, 0), 1) << "bottom row, x = " << x;      // the floor right below the camera
-    EXPECT_EQ(red(fb, x, h - 1), 0) << "top row, x = " << x;     // the sky
+    EXPECT_EQ(red(fb, x, 0), 1) << "bottom row, x = " << x;   // the floor right below the camera
+    EXPECT_EQ(red(fb, x, h - 1), 0) << "top row, x = " << x;  // the sky
     EXPECT_EQ(red(fb, x, h / 2 + 1), 0) << "above the horizon";
   }
 }
@@ -329,7 +331,9 @@ TEST(Determinism, PictureIsBitIdenticalWhateverTheThreadCount) {
   }
 }
 
-TEST(Determinism, DeferredShadingEqualsShadingInOrder) { render_bowl(2, true); }
+TEST(Determinism, DeferredShadingEqualsShadingInOrder) {
+  render_bowl(2, true);
+}
 
 // The coverage pass, the deferred fragment pass and the samplers give the same bits on every instruction set
 // they are compiled for that this processor supports (SSSE3 to AVX-512 here, say) as on the baseline: every
@@ -350,8 +354,7 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
           const Texture::Level& l = scene.spheremap.level(0);
           std::vector<RgbaF> texels;
           for (std::uint32_t p : l.texels8)
-            texels.push_back({static_cast<float>(p & 255u) / 255.0f,
-                              static_cast<float>((p >> 8) & 255u) / 255.0f,
+            texels.push_back({static_cast<float>(p & 255u) / 255.0f, static_cast<float>((p >> 8) & 255u) / 255.0f,
                               static_cast<float>((p >> 16) & 255u) / 255.0f, 1.0f});
           map_f = *Texture::from_texels(l.width, l.height, std::move(texels), false);
           scene.state.units[1].texture = &map_f;
@@ -376,8 +379,7 @@ TEST(Determinism, WideVectorsGiveTheSamePicture) {
             ASSERT_EQ(simd::dispatched_target(), target) << simd::target_name(target);
             const ImageRgbaF wide = render();
             ASSERT_EQ(wide.pixels().size(), baseline.pixels().size());
-            EXPECT_TRUE(
-                std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
+            EXPECT_TRUE(std::memcmp(wide.pixels().data(), baseline.pixels().data(), wide.pixels().size_bytes()) == 0)
                 << simd::target_name(target) << ": filter " << static_cast<int>(filter) << ", light " << light
                 << ", float maps " << float_maps << ", float target " << (format == Framebuffer::Format::kRgbaF);
           }
@@ -414,9 +416,9 @@ namespace urushi {
 namespace {
 
 // Untextured blended triangles take their own row-by-row paths (blend_gouraud, and add_gouraud_rows for the
-// orthographic sphere-map meshes); their colours must be exactly those the quad pipeline computes. A non-overlapping jittered mesh in perspective, with
-// random vertex colours, drawn once with blending off (deferred quads) and once adding onto black (rows): every
-// pixel gets one fragment, so the two pictures must be bit-identical.
+// orthographic sphere-map meshes); their colours must be exactly those the quad pipeline computes. A non-overlapping
+// jittered mesh in perspective, with random vertex colours, drawn once with blending off (deferred quads) and once
+// adding onto black (rows): every pixel gets one fragment, so the two pictures must be bit-identical.
 void expect_blended_rows_equal_quad_shading(bool perspective) {
   const int w = 211, h = 149, n = 23;
   std::mt19937 rng(99);
@@ -437,8 +439,10 @@ void expect_blended_rows_equal_quad_shading(bool perspective) {
       g.triangles.push_back({a, d, c});
     }
   DrawState s;
-  if (perspective) s.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(w) / h, 0.5f, 10.0f);
-  else for (glm::vec3& p : g.positions) p = glm::vec3(p.x / -p.z, p.y / -p.z, 0.0f);  // 1/w ≡ 1: the sphere maps' rows
+  if (perspective)
+    s.projection = glm::perspective(glm::radians(60.0f), static_cast<float>(w) / h, 0.5f, 10.0f);
+  else
+    for (glm::vec3& p : g.positions) p = glm::vec3(p.x / -p.z, p.y / -p.z, 0.0f);  // 1/w ≡ 1: the sphere maps' rows
   s.clamp_vertex_colour = false;
   ThreadPool pool(2);
   Rasterizer rasterizer(pool);
@@ -459,8 +463,12 @@ void expect_blended_rows_equal_quad_shading(bool perspective) {
   EXPECT_GT(lit, w * h / 2);  // the mesh really covers the picture
 }
 
-TEST(Interpolation, BlendedRowsEqualQuadShading) { expect_blended_rows_equal_quad_shading(true); }
-TEST(Interpolation, OrthographicAdditiveRowsEqualQuadShading) { expect_blended_rows_equal_quad_shading(false); }
+TEST(Interpolation, BlendedRowsEqualQuadShading) {
+  expect_blended_rows_equal_quad_shading(true);
+}
+TEST(Interpolation, OrthographicAdditiveRowsEqualQuadShading) {
+  expect_blended_rows_equal_quad_shading(false);
+}
 
 }  // namespace
 }  // namespace urushi

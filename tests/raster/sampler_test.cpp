@@ -18,9 +18,13 @@ Texture make_texture(int w, int h, auto texel, bool mipmapped = false) {
   return std::move(Texture::from_image(image, mipmapped).value());
 }
 
-QuadCoords flat_quad(float s, float t) { return QuadCoords{{s, s, s, s}, {t, t, t, t}}; }
+QuadCoords flat_quad(float s, float t) {
+  return QuadCoords{{s, s, s, s}, {t, t, t, t}};
+}
 
-int red8(const QuadTexels& c, int k = 0) { return static_cast<int>(std::lrint(c.r[k] * 255.0f)); }
+int red8(const QuadTexels& c, int k = 0) {
+  return static_cast<int>(std::lrint(c.r[k] * 255.0f));
+}
 
 TEST(Sampler, NearestPicksTheUpperTexelOnAnExactBoundary) {
   Texture t = make_texture(4, 1, [](int x, int) { return Rgba8{static_cast<std::uint8_t>(10 * x), 0, 0, 255}; });
@@ -80,9 +84,12 @@ TEST(Sampler, LevelOfDetailUsesThePiecewiseLinearLog) {
 
 TEST(Sampler, TrilinearBlendsTwoLevelsWithAQuantisedWeight) {
   // Level 0 all 0, so level 1 is 0 too; use a 2×2 texture whose level 1 is the average.
-  Texture t = make_texture(2, 2, [](int x, int y) {
-    return Rgba8{static_cast<std::uint8_t>((x + y) % 2 ? 200 : 0), 0, 0, 255};
-  }, true);
+  Texture t = make_texture(
+      2, 2,
+      [](int x, int y) {
+        return Rgba8{static_cast<std::uint8_t>((x + y) % 2 ? 200 : 0), 0, 0, 255};
+      },
+      true);
   ASSERT_EQ(t.level_count(), 2);
   EXPECT_EQ(t.level(1).texels8[0] & 255u, 100u);  // (0 + 200 + 200 + 0 + 2) >> 2
   auto sample = sampling::select_sampler(t, Filter::kLinearMipmapLinear, Wrap::kRepeat, Wrap::kRepeat);
@@ -105,7 +112,8 @@ TEST(Sampler, FloatTexturesFilterInFloat) {
   EXPECT_NEAR(out.r[0], 7.0f, 1e-5f);
 }
 
-// The 16-bit-lane filter against docs/fixed_function.md's formula (§10), over random texels and every weight pair class.
+// The 16-bit-lane filter against docs/fixed_function.md's formula (§10), over random texels and every weight pair
+// class.
 TEST(Sampler, VectorFilterMatchesTheScalarFormula) {
   auto lerp = [](int a, int b, int w) { return (a * (256 - w) + b * w + 128) >> 8; };
   std::uint32_t state = 1;
@@ -139,8 +147,7 @@ TEST(Texture, FromTexelsRefusesAWrongCountOrSize) {
   auto short_by_one = Texture::from_texels(4, 4, std::vector<RgbaF>(15), false, "sphere map");
   ASSERT_FALSE(short_by_one.ok());
   EXPECT_NE(short_by_one.error().message.find("sphere map"), std::string::npos) << short_by_one.error().message;
-  EXPECT_NE(short_by_one.error().message.find("15 texels for 4x4"), std::string::npos)
-      << short_by_one.error().message;
+  EXPECT_NE(short_by_one.error().message.find("15 texels for 4x4"), std::string::npos) << short_by_one.error().message;
   EXPECT_FALSE(Texture::from_texels(0, 4, {}, false, "sphere map").ok());
   auto fine = Texture::from_texels(2, 1, {RgbaF{1, 0, 0, 1}, RgbaF{0, 1, 0, 1}}, true);
   ASSERT_TRUE(fine.ok());

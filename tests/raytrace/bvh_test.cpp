@@ -25,12 +25,10 @@ std::vector<Piece> test_pieces() {
   std::vector<Piece> pieces;
   pieces.push_back({make_bowl(BowlShape::with_triangle_budget(6000)), glm::mat4(1.0f)});
   BoxMeshes box = make_box();
-  const glm::mat4 box_model =
-      glm::rotate(glm::translate(glm::mat4(1.0f), {0.15f, 0.0f, -0.05f}), 0.6f, {0, 1, 0});
+  const glm::mat4 box_model = glm::rotate(glm::translate(glm::mat4(1.0f), {0.15f, 0.0f, -0.05f}), 0.6f, {0, 1, 0});
   pieces.push_back({box.body, box_model});
   pieces.push_back({box.lid, glm::translate(box_model, {0.0f, 0.03f, 0.0f})});
-  const glm::mat4 sphere_model =
-      glm::scale(glm::translate(glm::mat4(1.0f), {-0.1f, 0.05f, 0.04f}), glm::vec3(0.04f));
+  const glm::mat4 sphere_model = glm::scale(glm::translate(glm::mat4(1.0f), {-0.1f, 0.05f, 0.04f}), glm::vec3(0.04f));
   pieces.push_back({make_sphere(1.0f, 32, 16), sphere_model});
   pieces.push_back({make_sphere(1.0f, 32, 16), sphere_model});
   return pieces;
@@ -57,8 +55,7 @@ bool linear_scan(const std::vector<Piece>& pieces, const Ray& ray, Hit& hit) {
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const glm::uvec3 tri = mesh.triangles[t];
       TriangleHit h;
-      if (intersect_triangle(sheared, world(tri.x), world(tri.y), world(tri.z), found ? hit.t : ray.t_max,
-                             h) &&
+      if (intersect_triangle(sheared, world(tri.x), world(tri.y), world(tri.z), found ? hit.t : ray.t_max, h) &&
           (!found || h.t < hit.t)) {
         hit = {h.t, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t), h.b1, h.b2};
         found = true;
@@ -118,10 +115,8 @@ TEST(Bvh, AFlakeSoupEqualsALinearScan) {
     if (i % 50 == 49) {
       for (int k = 0; k < 3; ++k) soup.mesh.positions.push_back(soup.mesh.positions[base - 3 + k]);
     } else {
-      for (int k = 0; k < 3; ++k)
-        soup.mesh.positions.push_back(centre + glm::vec3(flake(rng), flake(rng), flake(rng)));
-      if (i % 97 == 0)
-        soup.mesh.positions.back() = 0.5f * (soup.mesh.positions[base] + soup.mesh.positions[base + 1]);
+      for (int k = 0; k < 3; ++k) soup.mesh.positions.push_back(centre + glm::vec3(flake(rng), flake(rng), flake(rng)));
+      if (i % 97 == 0) soup.mesh.positions.back() = 0.5f * (soup.mesh.positions[base] + soup.mesh.positions[base + 1]);
     }
     soup.mesh.triangles.push_back({base, base + 1, base + 2});
   }

@@ -38,8 +38,7 @@ void expect_registration(const glm::mat4& view, const glm::mat4& projection, int
         Hit hit;
         if (!scene.intersect(ray, hit)) continue;
         ++hits;
-        const glm::dvec2 back =
-            to_window(projection, view, ray.origin + hit.t * ray.direction, width, height);
+        const glm::dvec2 back = to_window(projection, view, ray.origin + hit.t * ray.direction, width, height);
         worst = std::max({worst, std::abs(back.x - p.x), std::abs(back.y - p.y)});
       }
     }

@@ -111,7 +111,8 @@ TEST(MakieTracer, ShadowRaysDarkenWhatAnOccluderHides) {
   const Mesh card = make_quad(0.3f, 0.3f);
   MakieScene scene = stage.scene();
   scene.lights[0].direction = {0.6f, 0.0f, 0.8f};
-  scene.pieces.push_back({&card, glm::translate(glm::mat4(1.0f), {0.225f + 0.01f, 0.0f, 0.3f}), &stage.texture, nullptr});
+  scene.pieces.push_back(
+      {&card, glm::translate(glm::mat4(1.0f), {0.225f + 0.01f, 0.0f, 0.3f}), &stage.texture, nullptr});
   auto tracer = MakieTracer::make(scene, pool);
   ASSERT_TRUE(tracer.ok());
   TraceOptions o = one_sample();

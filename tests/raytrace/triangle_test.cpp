@@ -42,7 +42,7 @@ TEST(Triangle, BackFacesAreHitToo) {
 
 TEST(Triangle, EdgesAndVerticesAreInclusive) {
   TriangleHit hit;
-  for (glm::vec2 p : {glm::vec2(0.5f, 0.0f), glm::vec2(0.0f, 0.5f), glm::vec2(0.5f, 0.5f),  // the three edges
+  for (glm::vec2 p : {glm::vec2(0.5f, 0.0f), glm::vec2(0.0f, 0.5f), glm::vec2(0.5f, 0.5f),     // the three edges
                       glm::vec2(0.0f, 0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f)}) {  // the vertices
     for (float dz : {-1.0f, 1.0f}) {
       EXPECT_TRUE(hits({p.x, p.y, -dz}, {0, 0, dz}, hit)) << p.x << ", " << p.y;
@@ -91,8 +91,7 @@ TEST(Triangle, SharedEdgeOfAQuadNeverLeaks) {
     ray.direction = on_edge - ray.origin;
     const ShearedRay sheared(ray);
     TriangleHit hit;
-    if (!intersect_triangle(sheared, a, b, c, 1e30f, hit) &&
-        !intersect_triangle(sheared, a, c, d, 1e30f, hit)) {
+    if (!intersect_triangle(sheared, a, b, c, 1e30f, hit) && !intersect_triangle(sheared, a, c, d, 1e30f, hit)) {
       ++misses;
     }
   }

@@ -1,4 +1,6 @@
 // How a pose becomes a view and lights (core/render/exhibit_scene.h), on the built-in exhibit.
+#include "core/render/exhibit_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -6,7 +8,6 @@
 #include "core/base/thread_pool.h"
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/load.h"
-#include "core/render/exhibit_scene.h"
 
 namespace urushi {
 namespace {

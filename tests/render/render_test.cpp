@@ -3,10 +3,9 @@
 // metal's through the sphere map, the coat's highlight — on a sphere whose answer is known.
 #include <gtest/gtest.h>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <bit>
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <numbers>
 
 #include "core/brdf/models.h"

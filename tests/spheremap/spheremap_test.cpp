@@ -18,8 +18,8 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-// The two fast paths: one disc mesh shared by all lights plus per-light lobe meshes (the default from two lights on), and one whole
-// mesh per light (§3.3 as the paper draws it).
+// The two fast paths: one disc mesh shared by all lights plus per-light lobe meshes (the default from two lights on),
+// and one whole mesh per light (§3.3 as the paper draws it).
 SphereMapMeshOptions path_options(bool shared) {
   SphereMapMeshOptions options;
   options.path = shared ? SphereMapMeshOptions::Path::kShared : SphereMapMeshOptions::Path::kPerLight;
@@ -163,7 +163,8 @@ TEST(FastSphereMap, NoSeamWhereALobeMeshEnds) {
       double worst = 0.0;
       for (int y = 0; y + 1 < size; ++y)
         for (int x = 0; x + 1 < size; ++x) {
-          if (glm::length(disc_position(x + 1, y + 1, size)) >= 0.97f || glm::length(disc_position(x, y, size)) >= 0.97f)
+          if (glm::length(disc_position(x + 1, y + 1, size)) >= 0.97f ||
+              glm::length(disc_position(x, y, size)) >= 0.97f)
             continue;
           const float t = theta(x, y);
           for (glm::ivec2 o : {glm::ivec2(1, 0), glm::ivec2(0, 1)}) {
@@ -357,8 +358,10 @@ TEST(FastSphereMap, MeshesCoverTheLitPartOfTheDiscOnce) {
         }
       }
     EXPECT_LE(holes, 40) << "light " << i;
-    if (z > -0.3f) EXPECT_EQ(doubled, 0) << "light " << i;
-    else EXPECT_LE(doubled, lit / 25 + 1) << "light " << i;  // measured: up to 2.7 % (light 38)
+    if (z > -0.3f)
+      EXPECT_EQ(doubled, 0) << "light " << i;
+    else
+      EXPECT_LE(doubled, lit / 25 + 1) << "light " << i;  // measured: up to 2.7 % (light 38)
   }
 }
 

@@ -56,8 +56,7 @@ inline Status write_jpeg(const std::filesystem::path& path, int width, int heigh
   }
   jpeg_finish_compress(&cinfo);
   jpeg_destroy_compress(&cinfo);
-  const Status written =
-      write_file_atomically(path, std::span(reinterpret_cast<const std::byte*>(buffer), size));
+  const Status written = write_file_atomically(path, std::span(reinterpret_cast<const std::byte*>(buffer), size));
   std::free(buffer);
   return written;
 }

@@ -1,11 +1,11 @@
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/image/png.h"
 #include "tools/synth/camera.h"
@@ -25,7 +25,9 @@ std::string slurp(const fs::path& path) {
   return s.str();
 }
 
-ImageRgbaF uniform(int size, float value) { return ImageRgbaF(size, size, {value, value, value, 1.0f}); }
+ImageRgbaF uniform(int size, float value) {
+  return ImageRgbaF(size, size, {value, value, value, 1.0f});
+}
 
 TEST(Random, NormalDeviatesPassChiSquare) {
   // 20 equiprobable bins of the standard normal; chi^2 with 19 degrees of freedom stays below 43.8 with
@@ -122,8 +124,9 @@ TEST(Camera, ClipsQuantisesAndIsDeterministicAtAnyThreadCount) {
   for (const Rgba8& p : black.pixels()) {
     const std::uint8_t codes[3] = {p.r, p.g, p.b};
     for (int c = 0; c < 3; ++c)
-      EXPECT_LE(codes[c], camera.expected_code(c, 5 * camera.read_noise / camera.full_well *
-                                                      camera.saturation_exposure[c]) + 0.5);
+      EXPECT_LE(
+          codes[c],
+          camera.expected_code(c, 5 * camera.read_noise / camera.full_well * camera.saturation_exposure[c]) + 0.5);
   }
 
   const MakieItem item = draw_makie_item(MakieDesign{}, 64, 48, 1);
@@ -169,8 +172,7 @@ TEST(MakieItem, FractionsSumToOneAndRadianceIsEquationOne) {
 TEST(MakieItem, BrightestPercentIsSolidGoldAndDarkestIsBlack) {
   const MakieItem item = draw_makie_item(MakieDesign{}, 320, 240, 2);
   std::vector<std::pair<float, std::size_t>> order;
-  for (std::size_t i = 0; i < item.radiance.size(); ++i)
-    order.push_back({item.radiance.pixels()[i].g, i});
+  for (std::size_t i = 0; i < item.radiance.size(); ++i) order.push_back({item.radiance.pixels()[i].g, i});
   std::sort(order.begin(), order.end());
   const std::size_t percent = order.size() / 100;
   for (std::size_t k = 0; k < percent; ++k) {
@@ -184,8 +186,7 @@ TEST(MakieItem, BrightestPercentIsSolidGoldAndDarkestIsBlack) {
 TEST(MakieItem, MetalIsInsideTheUrushiHull) {
   const MakieDesign d;
   auto det = [](const Rgb& a, const Rgb& b, const Rgb& c) {
-    return a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1]) +
-           c[0] * (a[1] * b[2] - a[2] * b[1]);
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1]) + c[0] * (a[1] * b[2] - a[2] * b[1]);
   };
   const Rgb &c1 = d.urushi[0].colour, &c2 = d.urushi[1].colour, &c3 = d.urushi[2].colour, &m = d.metal.colour;
   const double a = det(c1, c2, c3);

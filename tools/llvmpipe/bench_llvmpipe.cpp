@@ -25,8 +25,8 @@
 #include "core/base/thread_pool.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
-#include "kiosk/common/args.h"
 #include "core/render/makie_pass.h"
+#include "kiosk/common/args.h"
 #include "tools/llvmpipe/llvmpipe_worker.h"
 
 namespace urushi::bench {
@@ -87,16 +87,15 @@ struct Options {
   bool tune_malloc = true;
 };
 
-Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& name,
-                                     std::vector<int> fallback, int min) {
+Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& name, std::vector<int> fallback,
+                                     int min) {
   auto text = args.text(name);
   if (!text) return fallback;
   std::vector<int> counts;
   for (const std::string& part : split(*text)) {
     char* end = nullptr;
     long v = std::strtol(part.c_str(), &end, 10);
-    if (*end != '\0' || v < min || v > 64)
-      return args.error(name, "expects a list of counts, got '" + *text + "'");
+    if (*end != '\0' || v < min || v > 64) return args.error(name, "expects a list of counts, got '" + *text + "'");
     counts.push_back(static_cast<int>(v));
   }
   if (counts.empty()) return args.error(name, "is empty");
@@ -104,10 +103,10 @@ Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& n
 }
 
 Result<Options> read_options(const std::vector<std::string>& argv) {
-  auto args = cli::Args::parse(
-      "urushi-bench-llvmpipe", argv,
-      {"texture-size", "sizes", "filters", "threads", "lp-threads", "rounds", "frames", "warmup"},
-      {"help", "default-malloc"});
+  auto args =
+      cli::Args::parse("urushi-bench-llvmpipe", argv,
+                       {"texture-size", "sizes", "filters", "threads", "lp-threads", "rounds", "frames", "warmup"},
+                       {"help", "default-malloc"});
   if (!args) return args.error();
   if (args->flag("help")) return Error{""};
   Options o;
@@ -212,8 +211,7 @@ int run(const std::vector<std::string>& argv) {
   std::printf(
       "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture), %u hardware threads, "
       "%d rounds x %d frames per engine, %s malloc\n\n",
-      o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames,
-      o.tune_malloc ? "tuned" : "default");
+      o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames, o.tune_malloc ? "tuned" : "default");
   std::string table =
       "| size | filter | urushi threads | urushi ms | urushi CPU/wall | llvmpipe LP_NUM_THREADS | llvmpipe "
       "ms "
@@ -288,8 +286,8 @@ int run(const std::vector<std::string>& argv) {
           if (!(n == u->threads || (n == 0 && u->threads == 1))) continue;
           const double um = median(u->ms), lm = median(l.ms);
           char line[400];
-          std::snprintf(line, sizeof line, "| %dx%d | %s | %d | %.2f | %.2f | %d | %.2f | %.2f | %.2f |\n",
-                        width, height, filter_name(filter), u->threads, um, u->cpu_ms / u->wall_ms, n, lm,
+          std::snprintf(line, sizeof line, "| %dx%d | %s | %d | %.2f | %.2f | %d | %.2f | %.2f | %.2f |\n", width,
+                        height, filter_name(filter), u->threads, um, u->cpu_ms / u->wall_ms, n, lm,
                         l.cpu_ms / l.wall_ms, lm / um);
           table += line;
           std::fputs(line, stderr);  // progress; the table goes to stdout at the end

@@ -42,9 +42,8 @@ int fail(const std::string& message) {
   return 1;
 }
 
-
-ImageRgba8 render_urushi(Rasterizer& rasterizer, const VertexArrays& arrays, const DrawState& state,
-                         int width, int height, const RgbaF& clear) {
+ImageRgba8 render_urushi(Rasterizer& rasterizer, const VertexArrays& arrays, const DrawState& state, int width,
+                         int height, const RgbaF& clear) {
   Framebuffer fb(width, height);
   fb.clear_colour(clear);
   fb.clear_depth(1.0f);
@@ -52,8 +51,8 @@ ImageRgba8 render_urushi(Rasterizer& rasterizer, const VertexArrays& arrays, con
   return fb.to_image();
 }
 
-Result<ImageRgba8> render_llvmpipe(llvmpipe::GlReference& gl, const VertexArrays& arrays,
-                                   const DrawState& state, const RgbaF& clear) {
+Result<ImageRgba8> render_llvmpipe(llvmpipe::GlReference& gl, const VertexArrays& arrays, const DrawState& state,
+                                   const RgbaF& clear) {
   if (Status s = gl.draw(arrays, state, clear); !s) return s.error();
   return gl.read_image();
 }
@@ -67,8 +66,8 @@ struct Options {
 
 Result<Options> read_options(int argc, char** argv) {
   std::vector<std::string> words(argv + 1, argv + argc);
-  auto args = cli::Args::parse("urushi-conformance", words,
-                               {"out", "update-goldens", "scene", "threads", "depth-bits"}, {"help"});
+  auto args = cli::Args::parse("urushi-conformance", words, {"out", "update-goldens", "scene", "threads", "depth-bits"},
+                               {"help"});
   if (!args) return args.error();
   if (args->flag("help")) return Error{""};
   Options o;
@@ -92,15 +91,14 @@ Status write_pictures(const Options& o, const std::string& base, const ImageRgba
                       const ImageRgba8& picture_l, int tolerance) {
   if (Status s = write_image(o.out / (base + "-urushi.png"), picture_u); !s) return s;
   if (Status s = write_image(o.out / (base + "-llvmpipe.png"), picture_l); !s) return s;
-  if (Status s = write_image(o.out / (base + "-diff.png"), diff_image(picture_u, picture_l, tolerance)); !s)
-    return s;
+  if (Status s = write_image(o.out / (base + "-diff.png"), diff_image(picture_u, picture_l, tolerance)); !s) return s;
   if (!o.goldens.empty()) return write_image(o.goldens / (base + ".png"), picture_l);
   return {};
 }
 
 // One scene: its coverage once, then its colour with each filter; appends a Comparison per filter.
-Status run_scene(const ConformanceScene& scene, const Options& o, llvmpipe::GlReference& gl,
-                 Rasterizer& rasterizer, std::vector<Comparison>& results) {
+Status run_scene(const ConformanceScene& scene, const Options& o, llvmpipe::GlReference& gl, Rasterizer& rasterizer,
+                 std::vector<Comparison>& results) {
   SceneSetup setup;
   if (Status s = scene.build(setup); !s) return s;
   if (Status s = gl.resize(setup.width, setup.height); !s) return s;
@@ -118,8 +116,7 @@ Status run_scene(const ConformanceScene& scene, const Options& o, llvmpipe::GlRe
     setup.set_filter(filter);
     const std::string label = setup.textured() ? filter_name(filter) : "flat";
     const VertexArrays arrays = setup.arrays();
-    const ImageRgba8 colour_u =
-        render_urushi(rasterizer, arrays, setup.state, setup.width, setup.height, setup.clear);
+    const ImageRgba8 colour_u = render_urushi(rasterizer, arrays, setup.state, setup.width, setup.height, setup.clear);
     auto colour_l = render_llvmpipe(gl, arrays, setup.state, setup.clear);
     if (!colour_l) return colour_l.error();
 

@@ -56,8 +56,7 @@ bool Comparison::passed() const {
   return colour && coverage_interior == 0 && probes_failed == 0;
 }
 
-Comparison compare_renders(const ImageRgba8& cu, const ImageRgba8& cl, const ImageRgba8& vu,
-                           const ImageRgba8& vl) {
+Comparison compare_renders(const ImageRgba8& cu, const ImageRgba8& cl, const ImageRgba8& vu, const ImageRgba8& vl) {
   Comparison r;
   r.width = cl.width();
   r.height = cl.height();
@@ -139,9 +138,9 @@ std::string markdown_details(const std::vector<Comparison>& results) {
       out += "\nCoverage mismatches (255 = covered):\n\n";
       for (const PixelSample& s : r.coverage_mismatches) {
         char line[200];
-        std::snprintf(line, sizeof line, "- (%d, %d) [GL window row %d], %s: urushi %s, llvmpipe %s\n", s.x,
-                      s.y, r.height - 1 - s.y, s.diff ? "interior" : "silhouette",
-                      s.urushi.r ? "covered" : "empty", s.llvmpipe.r ? "covered" : "empty");
+        std::snprintf(line, sizeof line, "- (%d, %d) [GL window row %d], %s: urushi %s, llvmpipe %s\n", s.x, s.y,
+                      r.height - 1 - s.y, s.diff ? "interior" : "silhouette", s.urushi.r ? "covered" : "empty",
+                      s.llvmpipe.r ? "covered" : "empty");
         out += line;
       }
     }

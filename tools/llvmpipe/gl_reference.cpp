@@ -367,8 +367,7 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   if (Status st = check_gl("state"); !st) return st;
 
   if (!v.triangles.empty() && !v.positions.empty())
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(v.triangles.size() * 3), GL_UNSIGNED_INT,
-                   v.triangles.data());
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(v.triangles.size() * 3), GL_UNSIGNED_INT, v.triangles.data());
   glFinish();
   return check_gl("draw");
 }
@@ -382,13 +381,12 @@ ImageRgba8 GlReference::read_image() const {
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
   const std::size_t stride = static_cast<std::size_t>(width_) * 4;
   for (int y = 0; y < height_; ++y)  // GL row y is picture row height − 1 − y
-    std::memcpy(image.row(height_ - 1 - y).data(), rows.data() + static_cast<std::size_t>(y) * stride,
-                stride);
+    std::memcpy(image.row(height_ - 1 - y).data(), rows.data() + static_cast<std::size_t>(y) * stride, stride);
   return image;
 }
 
-Result<ImageRgba8> render_with_llvmpipe(const VertexArrays& vertices, const DrawState& state, int width,
-                                        int height, const RgbaF& clear) {
+Result<ImageRgba8> render_with_llvmpipe(const VertexArrays& vertices, const DrawState& state, int width, int height,
+                                        const RgbaF& clear) {
   auto gl = GlReference::create(width, height);
   if (!gl) return gl.error();
   if (Status s = (*gl)->draw(vertices, state, clear); !s) return s.error();

@@ -66,7 +66,7 @@ class GlReference {
 };
 
 // One picture, with a context made and destroyed for it.
-Result<ImageRgba8> render_with_llvmpipe(const VertexArrays& vertices, const DrawState& state, int width,
-                                        int height, const RgbaF& clear);
+Result<ImageRgba8> render_with_llvmpipe(const VertexArrays& vertices, const DrawState& state, int width, int height,
+                                        const RgbaF& clear);
 
 }  // namespace urushi::llvmpipe

@@ -95,8 +95,8 @@ struct WorkerState {
   bool has_scene = false;
 
   Status configure(const BenchConfig& c) {
-    bool same_scene = has_scene && c.width == config.width && c.height == config.height &&
-                      c.texture_size == config.texture_size;
+    bool same_scene =
+        has_scene && c.width == config.width && c.height == config.height && c.texture_size == config.texture_size;
     if (!same_scene) {
       if (gl) gl->forget_textures();
       scene = std::make_unique<MakiePass>();
@@ -155,8 +155,7 @@ Result<Worker> Worker::start(const std::string& executable, int lp_threads, bool
     setenv("LP_NUM_THREADS", threads.c_str(), 1);
     execl(executable.c_str(), executable.c_str(), "--worker", tune_malloc ? "tuned-malloc" : "default-malloc",
           static_cast<char*>(nullptr));
-    std::fprintf(stderr, "urushi-bench-llvmpipe: cannot run %s: %s\n", executable.c_str(),
-                 std::strerror(errno));
+    std::fprintf(stderr, "urushi-bench-llvmpipe: cannot run %s: %s\n", executable.c_str(), std::strerror(errno));
     _exit(127);
   }
   close(down[0]);

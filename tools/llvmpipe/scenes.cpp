@@ -228,8 +228,7 @@ Status perspective_quad(SceneSetup& scene) {
   view.near = 0.4f;
   view.far = 100;
   set_view(scene, view);
-  scene.state.units[0] = {texture,          TexEnv::kReplace, TexGen::kNone,
-                          Filter::kNearest, Wrap::kRepeat,    Wrap::kRepeat};
+  scene.state.units[0] = {texture, TexEnv::kReplace, TexGen::kNone, Filter::kNearest, Wrap::kRepeat, Wrap::kRepeat};
   scene.state.depth_test = true;
   return {};
 }
@@ -294,8 +293,7 @@ Status additive_sphere(SceneSetup& scene) {
   view.near = 1;
   view.far = 5;
   set_view(scene, view);
-  scene.state.units[0] = {texture,          TexEnv::kModulate, TexGen::kNone,
-                          Filter::kNearest, Wrap::kRepeat,     Wrap::kRepeat};
+  scene.state.units[0] = {texture, TexEnv::kModulate, TexGen::kNone, Filter::kNearest, Wrap::kRepeat, Wrap::kRepeat};
   scene.state.blend = Blend::kAdditive;
   return {};
 }
@@ -320,8 +318,7 @@ Status decal_add(SceneSetup& scene) {
   view.near = 0.5f;
   view.far = 6;
   set_view(scene, view);
-  scene.state.units[0] = {makie,         TexEnv::kDecal, TexGen::kNone, Filter::kNearest,
-                          Wrap::kRepeat, Wrap::kRepeat};
+  scene.state.units[0] = {makie, TexEnv::kDecal, TexGen::kNone, Filter::kNearest, Wrap::kRepeat, Wrap::kRepeat};
   scene.state.units[1] = {dim, TexEnv::kAdd, TexGen::kNone, Filter::kNearest, Wrap::kRepeat, Wrap::kRepeat};
   scene.state.depth_test = true;
   return {};
@@ -340,10 +337,7 @@ std::vector<ConformanceScene> conformance_scenes() {
         {28, 7, {255, 255, 0, 255}},   // middle rows, right: yellow
         {48, 8, {51, 51, 51, 255}},    // right of the quad: clear
         {8, 24, {51, 51, 51, 255}}}},  // below the quad: clear
-      {"fill-rule",
-       "16x16 grid on pixel centres, jittered, additive: every pixel hit exactly once",
-       fill_rule,
-       {}},
+      {"fill-rule", "16x16 grid on pixel centres, jittered, additive: every pixel hit exactly once", fill_rule, {}},
       {"perspective-quad",
        "tiled detail texture on a plane to the horizon (REPEAT, minification)",
        perspective_quad,
@@ -373,10 +367,7 @@ std::vector<ConformanceScene> conformance_scenes() {
        },
        {}},
       {"near-clip", "camera inside the bowl's bounds, the near plane cuts the rim", near_clip, {}},
-      {"additive-sphere",
-       "additive blending, depth test off, vertex colours MODULATE a texture",
-       additive_sphere,
-       {}},
+      {"additive-sphere", "additive blending, depth test off, vertex colours MODULATE a texture", additive_sphere, {}},
       {"decal-add", "two units: DECAL (makie alpha) over vertex colours, then ADD", decal_add, {}},
   };
 }

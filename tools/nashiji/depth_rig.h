@@ -16,10 +16,10 @@
 //
 // Measuring. Each flake's sparkle is the luminance above the picture's background (its median) about the
 // brightest pixel of the flake's band of rows, weighted by luminance (16 samples per pixel, so the rim pixels
-// count by their coverage and the centroid moves smoothly with the flake). The centroids' rays from the two eyes (RayCamera, the renderer's own
-// cameras) are triangulated — the midpoint of their common perpendicular — and the depth is the surface height
-// minus that point's height. Nothing of the rig's formulas (focal length, baseline, convergence) is used, so
-// the triangulation is checked by the shallowest flake, which must come out at ≈ 0.
+// count by their coverage and the centroid moves smoothly with the flake). The centroids' rays from the two eyes
+// (RayCamera, the renderer's own cameras) are triangulated — the midpoint of their common perpendicular — and the depth
+// is the surface height minus that point's height. Nothing of the rig's formulas (focal length, baseline, convergence)
+// is used, so the triangulation is checked by the shallowest flake, which must come out at ≈ 0.
 //
 // The expectation. For each eye, the path from the eye to the flake's centre that refracts at the surface
 // (Snell: sin θ_air = n sin θ_coat) is found by bisection on the crossing point; the two eyes' air rays are
@@ -30,10 +30,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <vector>
 
 #include "core/base/thread_pool.h"
 #include "core/nashiji/nashiji_tracer.h"
@@ -58,15 +57,17 @@ struct Rig {
 
 // The panel is 2 cm square; the pictures look at its centre.
 inline constexpr float kPanelSide = 0.02f;
-inline glm::vec2 centre() { return {kPanelSide / 2, kPanelSide / 2}; }
+inline glm::vec2 centre() {
+  return {kPanelSide / 2, kPanelSide / 2};
+}
 
 struct Result {
-  double depth_m = 0;           // of the flake's centre below the surface
-  double paraxial_m = 0;        // d / n
-  double exact_m = 0;           // the refracted paths' triangulation
-  double measured_m = 0;        // the sparkles' triangulation
-  double disparity_px = 0;      // x_right − x_left of the centroids: > 0 behind the surface (uncrossed)
-  double peak = 0;              // the sparkle's brightest luminance (left eye), for checking it was seen
+  double depth_m = 0;       // of the flake's centre below the surface
+  double paraxial_m = 0;    // d / n
+  double exact_m = 0;       // the refracted paths' triangulation
+  double measured_m = 0;    // the sparkles' triangulation
+  double disparity_px = 0;  // x_right − x_left of the centroids: > 0 behind the surface (uncrossed)
+  double peak = 0;          // the sparkle's brightest luminance (left eye), for checking it was seen
   bool found = false;
 };
 
@@ -133,14 +134,16 @@ inline glm::dvec3 refracted_air_direction(glm::dvec3 eye, glm::dvec3 flake, doub
   return glm::normalize(glm::dvec3(r * along.x, r * along.y, -h));
 }
 
-inline float luminance(const RgbaF& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+inline float luminance(const RgbaF& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 // Window-coordinate centroid (x right, y up, as RayCamera takes it) of the sparkle in rows [row0, row1) of the
 // top-down picture: the luminance above the background, over a square of ±`radius` pixels about the band's
 // brightest pixel. No threshold: the rim pixels count by how much of them the flake covers (16 samples each),
 // so the centroid is the covered area's, not that of a set of whole pixels. False if nothing stands out.
-inline bool sparkle_centroid(const ImageRgbaF& image, int row0, int row1, int radius, float background,
-                             glm::dvec2& out, double& peak) {
+inline bool sparkle_centroid(const ImageRgbaF& image, int row0, int row1, int radius, float background, glm::dvec2& out,
+                             double& peak) {
   row0 = std::max(0, row0);
   row1 = std::min(image.height(), row1);
   float top = background;
@@ -208,21 +211,25 @@ inline std::vector<Result> measure(const Rig& rig, const std::vector<double>& de
     const glm::dvec3 f(placed[k].centre);
     const glm::dvec3 el(l_camera.eye()), er(r_camera.eye());
     r.exact_m = top - triangulate(el, refracted_air_direction(el, f, top, rig.ior), er,
-                                  refracted_air_direction(er, f, top, rig.ior)).z;
+                                  refracted_air_direction(er, f, top, rig.ior))
+                          .z;
     // The flake's band of rows: its centre's row (top-down) in the pictures, which looking straight down does
     // not depend on the eye.
     const float row = (0.5f - (placed[k].centre.y - centre().y) / rig.field_m) * static_cast<float>(rig.size);
     glm::dvec2 cl, cr;
     double peak_r = 0;
-    if (!sparkle_centroid(l_image, static_cast<int>(row) - band, static_cast<int>(row) + band, radius, l_background, cl, r.peak) ||
-        !sparkle_centroid(r_image, static_cast<int>(row) - band, static_cast<int>(row) + band, radius, r_background, cr, peak_r))
+    if (!sparkle_centroid(l_image, static_cast<int>(row) - band, static_cast<int>(row) + band, radius, l_background, cl,
+                          r.peak) ||
+        !sparkle_centroid(r_image, static_cast<int>(row) - band, static_cast<int>(row) + band, radius, r_background, cr,
+                          peak_r))
       continue;
     r.found = true;
     r.disparity_px = cr.x - cl.x;
     const Ray lr = l_camera.primary(static_cast<float>(cl.x), static_cast<float>(cl.y));
     const Ray rr = r_camera.primary(static_cast<float>(cr.x), static_cast<float>(cr.y));
-    r.measured_m = top - triangulate(glm::dvec3(lr.origin), glm::dvec3(lr.direction), glm::dvec3(rr.origin),
-                                     glm::dvec3(rr.direction)).z;
+    r.measured_m =
+        top -
+        triangulate(glm::dvec3(lr.origin), glm::dvec3(lr.direction), glm::dvec3(rr.origin), glm::dvec3(rr.direction)).z;
   }
   return results;
 }

@@ -15,10 +15,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/image/colour_difference.h"
 #include "core/image/png.h"
@@ -33,14 +32,14 @@ namespace {
 void depth_table(ThreadPool& pool) {
   std::printf("## 1. Apparent depth of flakes, measured by stereo triangulation\n\n");
   const depth_rig::Rig rig;
-  std::printf("Rig: one clear layer of %.1f mm, n = %.2f, no absorption; eyes %.0f mm apart, %.0f mm above the\n"
-              "surface, looking straight down, converged on the surface; %d×%d pixels over %.0f mm (%.1f µm per\n"
-              "pixel), %d spp; flat gold flakes of %.2f mm half-width, GGX α = %.1f; light %.0f° from the normal\n"
-              "across the baseline. Expected = the refracted paths from both eyes to the flake's centre, triangulated\n"
-              "(d/n · cos θ_air / cos θ_coat for a flake between the eyes); paraxial = d/n.\n\n",
-              rig.coat_m * 1e3, rig.ior, rig.interocular_m * 1e3, rig.eye_height_m * 1e3, rig.size, rig.size,
-              rig.field_m * 1e3, rig.field_m / rig.size * 1e6, rig.spp, rig.flake_half_width_m * 1e3,
-              rig.flake_roughness, rig.light_tilt_deg);
+  std::printf(
+      "Rig: one clear layer of %.1f mm, n = %.2f, no absorption; eyes %.0f mm apart, %.0f mm above the\n"
+      "surface, looking straight down, converged on the surface; %d×%d pixels over %.0f mm (%.1f µm per\n"
+      "pixel), %d spp; flat gold flakes of %.2f mm half-width, GGX α = %.1f; light %.0f° from the normal\n"
+      "across the baseline. Expected = the refracted paths from both eyes to the flake's centre, triangulated\n"
+      "(d/n · cos θ_air / cos θ_coat for a flake between the eyes); paraxial = d/n.\n\n",
+      rig.coat_m * 1e3, rig.ior, rig.interocular_m * 1e3, rig.eye_height_m * 1e3, rig.size, rig.size, rig.field_m * 1e3,
+      rig.field_m / rig.size * 1e6, rig.spp, rig.flake_half_width_m * 1e3, rig.flake_roughness, rig.light_tilt_deg);
   for (const double ior : {1.5, 1.0}) {
     depth_rig::Rig r = rig;
     r.ior = ior;
@@ -73,8 +72,11 @@ ImageRgba8 tone_map(const ImageRgbaF& radiance, const ToneMapper& tone) {  // as
 // The same flake is split by the angle between the two fields' normals there: the platelet's is the flake's,
 // the superellipsoid's turns over towards its rim (e1 = 0.2 rounds the profile's edge).
 enum Class { kSameFlake, kSameFlakeRim, kOneOnly, kOtherFlake, kGround, kOff, kClasses };
-const char* kClassNames[kClasses] = {"same flake, normals within 1°", "same flake, normals > 1° apart (rim)",
-                                     "a flake in one only (outline)", "different flakes", "ground in both",
+const char* kClassNames[kClasses] = {"same flake, normals within 1°",
+                                     "same flake, normals > 1° apart (rim)",
+                                     "a flake in one only (outline)",
+                                     "different flakes",
+                                     "ground in both",
                                      "off the lid"};
 
 std::vector<Class> classify(const NashijiScene& scene, const std::vector<Flake>& flakes, const glm::mat4& view,
@@ -100,7 +102,7 @@ std::vector<Class> classify(const NashijiScene& scene, const std::vector<Flake>&
       FlakeFieldHit a, b;
       const bool ha = platelet.intersect(p, in, 0.0f, length, a), hb = exact.intersect(p, in, 0.0f, length, b);
       const bool rim = glm::dot(a.normal, b.normal) < std::cos(glm::radians(1.0f));
-      const Class c = ha && hb ? (a.flake == b.flake ? (rim ? kSameFlakeRim : kSameFlake) : kOtherFlake)
+      const Class c = ha && hb   ? (a.flake == b.flake ? (rim ? kSameFlakeRim : kSameFlake) : kOtherFlake)
                       : ha != hb ? kOneOnly
                                  : kGround;
       out[static_cast<std::size_t>(h - 1 - y) * w + x] = c;  // top-down, as the pictures
@@ -119,11 +121,13 @@ void exact_table(ThreadPool& pool, const std::filesystem::path& out_dir) {
   const std::vector<Flake>& flakes = generated->flakes;
   const int w = 640, h = 480;
   const ToneMapper tone(0.0f, ToneCurve::kAces);
-  std::printf("The built-in lid, %zu flakes, ACES tone curve at exposure 0 as `urushi nashiji`; ΔE00 per pixel.\n"
-              "Shares are of the lid's pixels; seconds are one render on the pool. Classes by what the pixel centre's\n"
-              "refracted ray meets in the platelet and the exact field.\n\n",
-              flakes.size());
-  std::printf("| pose | spp | lid pixels | platelet s | exact s | mean ΔE | p99 ΔE | max ΔE | ΔE > 1 | ΔE > 2.3 | ΔE > 5 |\n");
+  std::printf(
+      "The built-in lid, %zu flakes, ACES tone curve at exposure 0 as `urushi nashiji`; ΔE00 per pixel.\n"
+      "Shares are of the lid's pixels; seconds are one render on the pool. Classes by what the pixel centre's\n"
+      "refracted ray meets in the platelet and the exact field.\n\n",
+      flakes.size());
+  std::printf(
+      "| pose | spp | lid pixels | platelet s | exact s | mean ΔE | p99 ΔE | max ΔE | ΔE > 1 | ΔE > 2.3 | ΔE > 5 |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   struct Pose {
     const char* name;
@@ -132,8 +136,9 @@ void exact_table(ThreadPool& pool, const std::filesystem::path& out_dir) {
   std::vector<std::string> where;
   for (const Pose pose : {Pose{"home (pitch 55°)", scene.pitch_deg}, Pose{"grazing (pitch 15°)", 15.0f}}) {
     const glm::mat4 view = nashiji_view(scene, 0.0f, pose.pitch, scene.distance);
-    const glm::mat4 projection = glm::perspective(glm::radians(scene.fov_deg), float(w) / h,
-                                                  std::max(0.005f, scene.distance * 0.2f), scene.distance * 4.0f + 1.0f);
+    const glm::mat4 projection =
+        glm::perspective(glm::radians(scene.fov_deg), float(w) / h, std::max(0.005f, scene.distance * 0.2f),
+                         scene.distance * 4.0f + 1.0f);
     for (const int spp : {1, 4}) {
       ImageRgba8 pictures[2];
       double seconds[2];
@@ -170,9 +175,10 @@ void exact_table(ThreadPool& pool, const std::filesystem::path& out_dir) {
         over[2] += v > 5.0f;
       }
       const double count = static_cast<double>(sorted.size());
-      std::printf("| %s | %d | %zu | %.2f | %.2f | %.3f | %.2f | %.1f | %.2f %% | %.2f %% | %.2f %% |\n", pose.name, spp,
-                  sorted.size(), seconds[0], seconds[1], mean / count, sorted[static_cast<std::size_t>(0.99 * count)], sorted.back(),
-                  100.0 * over[0] / count, 100.0 * over[1] / count, 100.0 * over[2] / count);
+      std::printf("| %s | %d | %zu | %.2f | %.2f | %.3f | %.2f | %.1f | %.2f %% | %.2f %% | %.2f %% |\n", pose.name,
+                  spp, sorted.size(), seconds[0], seconds[1], mean / count,
+                  sorted[static_cast<std::size_t>(0.99 * count)], sorted.back(), 100.0 * over[0] / count,
+                  100.0 * over[1] / count, 100.0 * over[2] / count);
       if (spp == 1) {
         // Where the differences are: the classes at spp 1 (one sample, at the centre the class is of).
         const std::vector<Class> classes = classify(scene, flakes, view, projection, w, h);

@@ -4,7 +4,6 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "core/base/atomic_file.h"
@@ -49,8 +48,8 @@ Image shoot(const CameraModel& camera, const ImageRgbaF& radiance, double exposu
     for (int x = 0; x < width; ++x) {
       const RgbaF& e = radiance.at(x, y);
       const float channels[3] = {e.r, e.g, e.b};
-      const std::uint64_t pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) +
-                                  static_cast<std::uint64_t>(x);
+      const std::uint64_t pixel =
+          static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + static_cast<std::uint64_t>(x);
       double codes[3];
       for (int c = 0; c < 3; ++c) {
         const double relative = std::max(0.0, double(channels[c]) * exposure_s / camera.saturation_exposure[c]);
@@ -108,18 +107,16 @@ std::array<std::vector<double>, 3> CameraModel::true_log_response(int levels) co
 
 ImageRgba8 shoot8(const CameraModel& camera, const ImageRgbaF& radiance, double exposure_s, std::uint64_t seed,
                   std::uint64_t shot, unsigned threads) {
-  return shoot<ImageRgba8>(camera, radiance, exposure_s, seed, shot, threads, 256,
-                           [](Rgba8& p, const double* c) {
-                             p = {std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2]), 255};
-                           });
+  return shoot<ImageRgba8>(camera, radiance, exposure_s, seed, shot, threads, 256, [](Rgba8& p, const double* c) {
+    p = {std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2]), 255};
+  });
 }
 
-ImageRgba16 shoot16(const CameraModel& camera, const ImageRgbaF& radiance, double exposure_s,
-                    std::uint64_t seed, std::uint64_t shot, unsigned threads) {
-  return shoot<ImageRgba16>(camera, radiance, exposure_s, seed, shot, threads, 65536,
-                            [](Rgba16& p, const double* c) {
-                              p = {std::uint16_t(c[0]), std::uint16_t(c[1]), std::uint16_t(c[2]), 65535};
-                            });
+ImageRgba16 shoot16(const CameraModel& camera, const ImageRgbaF& radiance, double exposure_s, std::uint64_t seed,
+                    std::uint64_t shot, unsigned threads) {
+  return shoot<ImageRgba16>(camera, radiance, exposure_s, seed, shot, threads, 65536, [](Rgba16& p, const double* c) {
+    p = {std::uint16_t(c[0]), std::uint16_t(c[1]), std::uint16_t(c[2]), 65535};
+  });
 }
 
 std::vector<double> bracket_exposures(double shortest_s, int count) {

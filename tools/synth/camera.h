@@ -37,8 +37,8 @@ struct ChannelResponse {
   double toe = 0.003;
   double shoulder = 3.0;  // s: smaller = stronger highlight compression
 
-  double signal(double x) const;          // x in [0, 1] -> v in [0, 1]
-  double exposure(double signal) const;   // the inverse: v in [0, 1] -> x in [0, 1]
+  double signal(double x) const;         // x in [0, 1] -> v in [0, 1]
+  double exposure(double signal) const;  // the inverse: v in [0, 1] -> x in [0, 1]
 };
 
 struct CameraModel {
@@ -47,9 +47,9 @@ struct CameraModel {
                                           ChannelResponse{1.8, 0.006, 1.6}};
   // Sensor exposure E*dt (radiance x seconds) that fills the well, per channel.
   std::array<double, 3> saturation_exposure{0.011, 0.010, 0.008};
-  double full_well = 12000;   // electrons at saturation
-  double read_noise = 4.0;    // electrons, standard deviation
-  bool noise = true;          // off: the noise-free expected picture (tests)
+  double full_well = 12000;  // electrons at saturation
+  double read_noise = 4.0;   // electrons, standard deviation
+  bool noise = true;         // off: the noise-free expected picture (tests)
 
   // The noise-free code of channel c (0 = red) at sensor exposure E*dt, as a real number in [0, levels - 1].
   double expected_code(int channel, double sensor_exposure, int levels = 256) const;

@@ -21,8 +21,9 @@ nlohmann::ordered_json camera_json(const CameraModel& camera) {
                         {"toe", camera.response[c].toe},
                         {"shoulder", camera.response[c].shoulder},
                         {"saturation_exposure", camera.saturation_exposure[c]}});
-  return {{"model", "x = E*dt/saturation_exposure; electrons = x*full_well + shot + read noise; clip to [0,1]; "
-                    "v = shoulder(toe_gamma(x)); code = round(v*(levels-1)); see tools/synth/camera.h"},
+  return {{"model",
+           "x = E*dt/saturation_exposure; electrons = x*full_well + shot + read noise; clip to [0,1]; "
+           "v = shoulder(toe_gamma(x)); code = round(v*(levels-1)); see tools/synth/camera.h"},
           {"full_well_electrons", camera.full_well},
           {"read_noise_electrons", camera.read_noise},
           {"channels", channels}};
@@ -40,8 +41,8 @@ Status write_makie_fixtures(const std::filesystem::path& folder, const MakieFixt
   std::vector<Finish> samples = options.design.urushi;
   samples.push_back(options.design.metal);
   for (std::size_t k = 0; k < samples.size(); ++k) {
-    const ImageRgbaF sample = draw_colour_sample(samples[k].colour, options.design.variation, options.sample_size,
-                                                 options.design.seed, k);
+    const ImageRgbaF sample =
+        draw_colour_sample(samples[k].colour, options.design.variation, options.sample_size, options.design.seed, k);
     BracketOptions sample_bracket = bracket;
     sample_bracket.seed = options.seed + 1 + k;  // noise independent of the item's
     if (Status s = write_bracket(folder / "samples" / samples[k].name, options.camera, sample, sample_bracket); !s)
@@ -58,12 +59,14 @@ Status write_makie_fixtures(const std::filesystem::path& folder, const MakieFixt
       {"bracket", "bracket.json"},
       {"exposures_s", exposures},
       {"bits", options.sixteen_bit ? 16 : 8},
-      {"radiance_units", "linear RGB radiance under the shoot's illumination; sensor exposure = radiance * "
-                         "exposure_s"},
+      {"radiance_units",
+       "linear RGB radiance under the shoot's illumination; sensor exposure = radiance * "
+       "exposure_s"},
       {"urushi", urushi},
-      {"metal", {{"name", options.design.metal.name},
-                 {"m", options.design.metal.colour},
-                 {"sample", "samples/" + options.design.metal.name + "/bracket.json"}}},
+      {"metal",
+       {{"name", options.design.metal.name},
+        {"m", options.design.metal.colour},
+        {"sample", "samples/" + options.design.metal.name + "/bracket.json"}}},
       {"colour_variation", options.design.variation},
       {"maps", {{"radiance", "truth_radiance.exr"}, {"p", "truth_p.exr"}, {"q", "truth_q.exr"}}},
       {"response", {{"levels", 256}, {"g_red", g[0]}, {"g_green", g[1]}, {"g_blue", g[2]}}},

@@ -24,8 +24,8 @@ double smoothstep(double edge0, double edge1, double x) {
 }
 
 double lattice(std::int64_t i, std::int64_t j, std::uint64_t seed, std::uint64_t stream) {
-  const std::uint64_t key = random_key(seed, stream, mix64(static_cast<std::uint64_t>(i)) ^
-                                                         static_cast<std::uint64_t>(j) * 0x9e3779b97f4a7c15ull);
+  const std::uint64_t key = random_key(
+      seed, stream, mix64(static_cast<std::uint64_t>(i)) ^ static_cast<std::uint64_t>(j) * 0x9e3779b97f4a7c15ull);
   return 2.0 * uniform_open(key) - 1.0;
 }
 
@@ -49,9 +49,9 @@ struct Ellipse {
 };
 
 // Green urushi leaves: away from the moon, some overlapping the mist band so gold lies on green too.
-constexpr Ellipse kLeaves[] = {{0.62, 0.22, 0.075, 0.030, 0.5},  {0.74, 0.30, 0.070, 0.028, -0.4},
-                               {0.16, 0.50, 0.065, 0.026, 0.9},  {0.42, 0.58, 0.080, 0.030, -0.7},
-                               {1.18, 0.52, 0.075, 0.030, 0.3},  {0.95, 0.60, 0.060, 0.024, 1.2}};
+constexpr Ellipse kLeaves[] = {{0.62, 0.22, 0.075, 0.030, 0.5}, {0.74, 0.30, 0.070, 0.028, -0.4},
+                               {0.16, 0.50, 0.065, 0.026, 0.9}, {0.42, 0.58, 0.080, 0.030, -0.7},
+                               {1.18, 0.52, 0.075, 0.030, 0.3}, {0.95, 0.60, 0.060, 0.024, 1.2}};
 
 int urushi_at(double u, double v) {
   for (const Ellipse& leaf : kLeaves)
@@ -110,8 +110,7 @@ double sprinkles(double u, double v, std::uint64_t seed) {
     for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
       const std::uint64_t cell = mix64(static_cast<std::uint64_t>(i)) ^ static_cast<std::uint64_t>(j);
       const double pu = (static_cast<double>(i) + uniform_open(random_key(seed, kSprinkleStream, cell))) * kCell;
-      const double pv =
-          (static_cast<double>(j) + uniform_open(random_key(seed, kSprinkleStream + 1, cell))) * kCell;
+      const double pv = (static_cast<double>(j) + uniform_open(random_key(seed, kSprinkleStream + 1, cell))) * kCell;
       const double local = 0.55 * (1.0 - smoothstep(0.25, 0.65, pu)) * (1.0 - smoothstep(0.18, 0.34, pv));
       if (uniform_open(random_key(seed, kSprinkleStream + 2, cell)) >= local) continue;
       const double r = 0.0008 + 0.0014 * uniform_open(random_key(seed, kSprinkleStream + 3, cell));
@@ -178,8 +177,7 @@ MakieItem draw_makie_item(const MakieDesign& design, int width, int height, unsi
   return item;
 }
 
-ImageRgbaF draw_colour_sample(const Rgb& colour, double variation, int size, std::uint64_t seed,
-                              std::uint64_t stream) {
+ImageRgbaF draw_colour_sample(const Rgb& colour, double variation, int size, std::uint64_t seed, std::uint64_t stream) {
   ImageRgbaF sample(size, size);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {

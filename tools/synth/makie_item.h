@@ -36,9 +36,8 @@ struct Finish {
 
 struct MakieDesign {
   // c_1, c_2, c_3 in the order of truth_q.exr's R, G, B.
-  std::vector<Finish> urushi{{"black", {0.0012, 0.00115, 0.0011}},
-                             {"red", {0.20, 0.024, 0.012}},
-                             {"green", {0.022, 0.075, 0.030}}};
+  std::vector<Finish> urushi{
+      {"black", {0.0012, 0.00115, 0.0011}}, {"red", {0.20, 0.024, 0.012}}, {"green", {0.022, 0.075, 0.030}}};
   Finish metal{"gold", {3.6, 2.75, 1.45}};
   double variation = 0.02;  // relative amplitude of each colour's smooth variation over the item
   std::uint64_t seed = 1;   // sprinkle placement and colour variation
@@ -55,8 +54,7 @@ MakieItem draw_makie_item(const MakieDesign& design, int width, int height, unsi
 // A colour sample (paper 4.1: a board painted with one urushi, or sprinkled with the metal so densely that no
 // gap remains): `colour` with the same kind of slight smooth variation, size x size texels. `stream` makes each
 // sample's variation its own.
-ImageRgbaF draw_colour_sample(const Rgb& colour, double variation, int size, std::uint64_t seed,
-                              std::uint64_t stream);
+ImageRgbaF draw_colour_sample(const Rgb& colour, double variation, int size, std::uint64_t seed, std::uint64_t stream);
 
 // Smooth value noise in [-1, 1] (two octaves over the item's coordinates); exposed for the tests.
 double smooth_noise(double u, double v, std::uint64_t seed, std::uint64_t stream);
