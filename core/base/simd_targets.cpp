@@ -2,7 +2,9 @@
 
 #include <strings.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/base/simd_targets.cpp"
@@ -39,6 +41,11 @@ const std::int64_t capped = [] {
     hwy::DisableTargets(better);
     return better;
   }
+  // A misspelt cap would silently measure the best target instead: say so, once, and run uncapped.
+  std::string names;
+  for (std::int64_t targets = HWY_TARGETS; targets != 0; targets &= targets - 1)
+    names.append(names.empty() ? "" : ", ").append(hwy::TargetName(targets & -targets));
+  std::fprintf(stderr, "urushi: URUSHI_SIMD=%.40s is not a target of this build (%s); ignored\n", name, names.c_str());
   return std::int64_t{0};
 }();
 

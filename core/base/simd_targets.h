@@ -10,7 +10,7 @@
 //
 // The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2, any case), caps dispatch at that
 // target for the whole run: to measure what a wider one gains, or to keep a processor that throttles off
-// AVX-512. A name that is not a compiled target is ignored.
+// AVX-512. A name that is not a compiled target is ignored, with one line on stderr naming the targets.
 #pragma once
 
 #include <cstdint>

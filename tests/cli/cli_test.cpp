@@ -53,6 +53,20 @@ TEST(Cli, RendersTheBowl) {
   EXPECT_EQ(image->height(), 90);
 }
 
+// URUSHI_SIMD caps the kernels' instruction set (core/base/simd_targets.h); a name this build lacks is said in
+// one line and the run goes on uncapped, a known name silently.
+TEST(Cli, AMisspeltSimdCapIsNamedAndIgnored) {
+  const fs::path out = scratch() / "bowl.png";
+  const std::string args = "render --size 32x18 --out " + out.string();
+  CommandResult r = testing::run_program(std::string("URUSHI_SIMD=avx9 ") + URUSHI_BINARY, args, scratch());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("URUSHI_SIMD=avx9 is not a target of this build ("), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+  r = testing::run_program(std::string("URUSHI_SIMD=scalar ") + URUSHI_BINARY, args, scratch());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("URUSHI_SIMD"), std::string::npos) << r.err;
+}
+
 TEST(Cli, FramesPrintTheMedian) {
   CommandResult r = urushi("render --size 64x36 --frames 3 --warmup 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
