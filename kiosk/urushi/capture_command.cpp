@@ -64,15 +64,6 @@ double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::string exposure_text(double s) {
-  char b[32];
-  if (s < 1)
-    std::snprintf(b, sizeof b, "1/%.4g s", 1 / s);
-  else
-    std::snprintf(b, sizeof b, "%.4g s", s);
-  return b;
-}
-
 std::string format_text(const FrameFormat& f) {
   return f.fourcc + " " + std::to_string(f.width) + "x" + std::to_string(f.height);
 }

@@ -50,15 +50,6 @@ std::optional<double> log2_brightness_ratio(const ImageRgba8& frame, const Image
   return *mid;
 }
 
-std::string seconds(double s) {
-  char buffer[32];
-  if (s < 1)
-    std::snprintf(buffer, sizeof buffer, "1/%.4g s", 1 / s);
-  else
-    std::snprintf(buffer, sizeof buffer, "%.4g s", s);
-  return buffer;
-}
-
 Status write_sidecar(const fs::path& path, const std::vector<Shot>& shots, bool complete, int planned) {
   nlohmann::json doc;
   doc["format"] = "urushi-bracket 1";
@@ -120,12 +111,12 @@ Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options
     auto setting = camera.set_exposure(requested[k], options.gain);
     if (!setting) return kept(setting.error().message);
     if (setting->clamped)
-      result.notes.push_back(id + ": exposure " + seconds(requested[k]) + " gain " + std::to_string(options.gain) +
-                             " outside the camera's range, used " + seconds(setting->exposure_s) + " gain " +
-                             std::to_string(setting->gain));
+      result.notes.push_back(id + ": exposure " + exposure_text(requested[k]) + " gain " +
+                             std::to_string(options.gain) + " outside the camera's range, used " +
+                             exposure_text(setting->exposure_s) + " gain " + std::to_string(setting->gain));
     if (!result.shots.empty() && setting->exposure_s <= result.shots.back().exposure_s * (1 + 1e-6)) {
-      result.notes.push_back(id + ": shot at " + seconds(requested[k]) + " skipped: the camera gave " +
-                             seconds(setting->exposure_s) + ", no longer than the previous shot");
+      result.notes.push_back(id + ": shot at " + exposure_text(requested[k]) + " skipped: the camera gave " +
+                             exposure_text(setting->exposure_s) + ", no longer than the previous shot");
       continue;
     }
     const double old_s = previous_setting ? previous_setting->exposure_s : 0;
@@ -138,8 +129,9 @@ Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options
     while (!chosen) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (dropped > options.max_settle_frames || elapsed > options.settle_timeout_s)
-        return kept(id + ": the exposure change to " + seconds(setting->exposure_s) + " never showed in the frames (" +
-                    std::to_string(dropped) + " frames in " + std::to_string(static_cast<int>(elapsed)) + " s)");
+        return kept(id + ": the exposure change to " + exposure_text(setting->exposure_s) +
+                    " never showed in the frames (" + std::to_string(dropped) + " frames in " +
+                    std::to_string(static_cast<int>(elapsed)) + " s)");
       auto frame = camera.capture(std::max(0.5, options.settle_timeout_s - elapsed));
       if (!frame) return kept(frame.error().message);
       if (width == 0) {
@@ -185,6 +177,15 @@ Result<BracketResult> take_bracket(Camera& camera, const BracketOptions& options
   if (result.shots.size() < 2) return kept(id + ": fewer than 2 distinct exposures within the camera's range");
   if (Status s = write_sidecar(result.sidecar, result.shots, true, planned); !s) return kept(s.error().message);
   return result;
+}
+
+std::string exposure_text(double s) {
+  char buffer[32];
+  if (s < 1)
+    std::snprintf(buffer, sizeof buffer, "1/%.4g s", 1 / s);
+  else
+    std::snprintf(buffer, sizeof buffer, "%.4g s", s);
+  return buffer;
 }
 
 }  // namespace urushi::capture

@@ -43,6 +43,9 @@ struct BracketOptions {
 // The requested exposures, shortest first: middle · 2^(stops·(k − (shots−1)/2)).
 std::vector<double> bracket_exposures(const BracketOptions& options);
 
+// An exposure time as photographers write it: "1/250 s" below a second, "2 s" above.
+std::string exposure_text(double seconds);
+
 struct Shot {
   std::string file;        // name inside the folder
   double requested_s = 0;  // what was asked for
