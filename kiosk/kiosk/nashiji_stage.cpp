@@ -116,21 +116,21 @@ InteractionSettings NashijiStage::interaction_settings() const {
     s.limits.min_distance = limits.curved_min_distance * impl_->scene.distance;
     s.limits.max_distance = limits.curved_max_distance * impl_->scene.distance;
   }
+  // An exhibit's home may lie outside the stage's own orbit (any pitch in [-89, 89] is a valid exhibit): the
+  // limits widen to hold it, so the idle reset can return there.
+  s.limits.min_pitch = std::min(s.limits.min_pitch, s.home.pitch);
+  s.limits.max_pitch = std::max(s.limits.max_pitch, s.home.pitch);
+  s.limits.min_distance = std::min(s.limits.min_distance, s.home.distance);
+  s.limits.max_distance = std::max(s.limits.max_distance, s.home.distance);
   // No turntable: the lid stands still until touched, so that it refines to its full quality; its sparkle
   // changes as the visitor turns it.
   s.attract_speed_deg_s = 0.0;
+  if (!check_settings(s)) s = InteractionSettings{};
   return s;
 }
 
 void NashijiStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay&, ImageRgba8& image) {
   frame(pose, size, impl_->stereo_asked, static_cast<long>(size.x) * size.y / 2, image);
-}
-
-int NashijiStage::level() const {
-  return impl_->level;
-}
-bool NashijiStage::refined() const {
-  return impl_->level > 2;
 }
 
 void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long samples_per_frame, ImageRgba8& out) {

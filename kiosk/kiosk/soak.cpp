@@ -26,6 +26,7 @@ int soak(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene, Thr
          std::vector<InputEvent> visitor) {
   const glm::ivec2 size = o.size.value_or(k.soak_frame_size);
   InteractionSettings settings = scene.interaction_settings();
+  if (!check_settings(settings)) settings = InteractionSettings{};  // as the exhibit stage does
   settings.zoom_buttons = zoom_buttons(size, k.zoom_buttons);
   Interaction interaction(settings, 0.0);
   ExhibitRenderer renderer(pool, k.sphere_map_size, scene.coat());
