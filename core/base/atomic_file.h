@@ -7,7 +7,6 @@
 #include <span>
 #include <vector>
 
-#include "core/base/read_file.h"  // read_file, the other direction, for the files that include this header
 #include "core/base/result.h"
 
 namespace urushi {

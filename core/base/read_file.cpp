@@ -53,7 +53,9 @@ Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::
   Bytes bytes;
   bytes.reserve(static_cast<std::size_t>(size));
   if (Status s = read_all(file->get(), path, max_bytes, bytes); !s) return s.error();
-  if (bytes.size() > max_bytes) return error_at(where, too_large(bytes.size(), max_bytes, what));
+  if (bytes.size() > max_bytes)  // the file grew while it was read
+    return error_at(where, "grew past the limit for " + std::string(what) + " while it was read (at most " +
+                               std::to_string(max_bytes) + " bytes)");
   return bytes;
 }
 

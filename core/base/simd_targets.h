@@ -18,7 +18,8 @@
 
 namespace urushi::simd {
 
-// The targets compiled in and supported by this processor, best last, as Highway's target bits.
+// The targets compiled in and supported by this processor, best last, as Highway's target bits — within what
+// force_target and allow_wide_vectors allow at the moment of the call.
 std::vector<std::int64_t> available_targets();
 
 // The bit of the baseline target, which every processor the binary runs on supports.
@@ -30,10 +31,12 @@ const char* target_name(std::int64_t target);
 // The target the kernels dispatch to now.
 std::int64_t dispatched_target();
 
-// Restricts dispatch to one target (0: the best supported again); for tests and benchmarks, between draws.
+// Restricts dispatch to one target (0: the best supported again); for tests and benchmarks. Not thread-safe:
+// call it only between draws, with no draw in flight, as allow_wide_vectors.
 void force_target(std::int64_t target);
 
-// Whether kernels may take targets beyond the baseline (on by default); off is force_target(baseline).
+// Whether kernels may take targets beyond the baseline (on by default; the URUSHI_SIMD cap stays). Off masks
+// every other target until it is on again, whatever force_target asks. Between draws only, as force_target.
 void allow_wide_vectors(bool allowed);
 
 }  // namespace urushi::simd

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/base/atomic_file.h"
+#include "core/base/read_file.h"
 
 namespace urushi {
 namespace {

@@ -36,9 +36,8 @@ inline float depth_at(const Plane& z, int x, int y) {
   return clamp_depth((z.a0 + z.ay * static_cast<float>(y)) + z.ax * static_cast<float>(x));
 }
 
-// The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
-// `ids` (its slot for pixel (x0, y0); rows kTileSize apart) the triangle whose fragment
-// last passed. Specialised per depth state, so the inner loop carries no state.
+// One pixel of the deferred first pass: the depth test, then the triangle id of the fragment that passed.
+// Specialised per depth state, so the inner loop carries no state.
 template <DepthFunc func, bool test, bool write>
 inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint32_t id) {
   if (test && !depth_passes(func, z, depth)) return;
@@ -48,7 +47,7 @@ inline void cover_pixel(float z, float& depth, std::uint32_t& id_slot, std::uint
 
 // The exact span of covered pixels in each row of a small triangle (32-bit edges, see TriangleCoverage), walked
 // from row to row in integers — for long, thin triangles (add_gouraud_rows, blend_gouraud); for the bowl's small
-// ones, testing the edges four pixels at a time (cover) costs less than the divisions that start the walk.
+// ones, testing the edges a vector of pixels at a time (cover) costs less than the divisions that start the walk.
 // Pixel i = x − x0 is inside edge e when K_e + a_e·i ≥ 0, K_e the edge's value at (x0, y): an edge with a_e > 0
 // bounds the span on the left at ⌈−K_e/a_e⌉, one with a_e < 0 on the right at ⌊K_e/−a_e⌋, and each bound moves
 // by a quotient and a remainder per row (Bresenham's way), since K_e grows by b_e = |a_e|·q + r, 0 ≤ r < |a_e|.

@@ -33,7 +33,7 @@ inline constexpr int kTileSize = 64;
 
 // Whether draws may use the instruction sets beyond the baseline where the processor has them (SSSE3 to AVX-512
 // on x86-64, SVE on ARM64; core/base/simd_targets.h): on by default; the pictures are the same bits either way,
-// which the tests check target by target.
+// which the tests check target by target. Only between draws, with no draw in flight.
 void allow_wide_vectors(bool allowed);
 
 class Rasterizer {

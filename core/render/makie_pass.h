@@ -49,6 +49,10 @@ struct MakiePass {
   DrawState state;  // points into texture and spheremap: a MakiePass is not copied or moved once prepared
   int width = 0, height = 0;
   RgbaF background;
+
+  MakiePass() = default;
+  MakiePass(const MakiePass&) = delete;  // `state` would point into the other pass's textures
+  MakiePass& operator=(const MakiePass&) = delete;
 };
 
 // Loads or makes everything the pass needs; errors name the file and the problem.

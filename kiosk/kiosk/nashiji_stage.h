@@ -41,10 +41,6 @@ class NashijiStage final : public Stage {
   // band of refinement; `samples_per_frame` bounds the work (rays) of one refining frame.
   void frame(const Pose& pose, glm::ivec2 size, bool stereo, long samples_per_frame, ImageRgba8& out);
 
-  // 0 fast pass, 1 full resolution at one sample, 2 refined; and the rows done of the current level.
-  int level() const;
-  bool refined() const;
-
  private:
   NashijiStage() = default;
   struct Impl;

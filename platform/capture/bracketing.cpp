@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "core/base/atomic_file.h"
+#include "core/base/read_file.h"
 #include "core/image/png.h"
 
 namespace urushi::capture {

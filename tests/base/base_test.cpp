@@ -11,6 +11,7 @@
 
 #include "core/base/atomic_file.h"
 #include "core/base/fast_math.h"
+#include "core/base/read_file.h"
 #include "core/base/thread_pool.h"
 
 namespace urushi {

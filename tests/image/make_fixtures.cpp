@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "core/base/read_file.h"
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "tests/image/patterns.h"

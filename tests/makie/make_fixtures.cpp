@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "core/base/read_file.h"
 #include "core/image/colour.h"
 #include "core/image/png.h"
 #include "tests/makie/fixture_colours.h"
