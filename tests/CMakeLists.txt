@@ -35,18 +35,16 @@ add_subdirectory(cli)
 add_subdirectory(raytrace)
 add_subdirectory(nashiji)
 
-# The link graph (issue 19): the rasterizer's tests, the benchmarks and the kiosk link only what they use, never
-# the command-line tool's library. Ninja's link statements list the transitive closure, so the check reads them.
+# The link graph: only the `urushi` program links the command-line tool's library; the rasterizer's tests, the
+# benchmarks, the tools and the kiosk link what they use. Ninja's link statements list the transitive closure, so
+# the check reads them; link.test_raster_without_cli names the case that started it.
 if(CMAKE_GENERATOR STREQUAL "Ninja")
-  set(urushi_without_cli test_raster urushi-kiosk)
-  if(URUSHI_BUILD_BENCHMARKS)
-    list(APPEND urushi_without_cli bench_raster bench_raytrace)
-  endif()
-  foreach(target IN LISTS urushi_without_cli)
-    add_test(NAME link.${target}_without_cli
-             COMMAND ${CMAKE_COMMAND} -DNINJA_FILE=${PROJECT_BINARY_DIR}/build.ninja -DTARGET=${target}
-                     -DFORBIDDEN=$<TARGET_FILE_NAME:urushi_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/link_check.cmake)
-  endforeach()
+  add_test(NAME link.test_raster_without_cli
+           COMMAND ${CMAKE_COMMAND} -DNINJA_FILE=${PROJECT_BINARY_DIR}/build.ninja -DEXECUTABLE=test_raster
+                   -DFORBIDDEN=$<TARGET_FILE_NAME:urushi_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/link_check.cmake)
+  add_test(NAME link.only_urushi_links_the_cli
+           COMMAND ${CMAKE_COMMAND} -DNINJA_FILE=${PROJECT_BINARY_DIR}/build.ninja -DEXECUTABLE=* -DALLOWED=urushi
+                   -DFORBIDDEN=$<TARGET_FILE_NAME:urushi_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/link_check.cmake)
 else()
   message(STATUS "link check: only with the Ninja generator (the presets use it)")
 endif()
