@@ -9,18 +9,62 @@ namespace urushi {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The line and column of byte `at` (0-based) of `text`, both counted from 1.
+FileLoc place(std::string_view text, std::size_t at, const fs::path& file) {
+  FileLoc where{file.string(), 1, 1};
+  for (std::size_t i = 0; i < std::min(at, text.size()); ++i)
+    text[i] == '\n' ? (++where.line, where.column = 1) : ++where.column;
+  return where;
+}
+
+// The first '[' or '{' nested deeper than kMaxJsonDepth, outside strings; npos if none. Checked before nlohmann
+// sees the text, so that no recursive code (printing a value in a message, say) meets a deep document.
+std::size_t too_deep(std::string_view text) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
+}
+
+}  // namespace
+
 Result<Json> parse_json(std::string_view text, const fs::path& file) {
+  if (const std::size_t at = too_deep(text); at != std::string_view::npos)
+    return error_at(place(text, at, file),
+                    "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of [ ] and { }");
   try {
     return Json::parse(text.begin(), text.end());
   } catch (const Json::parse_error& e) {
     // e.byte is 1-based, just past the offending character.
-    const std::size_t at = std::min(text.size(), e.byte == 0 ? 0 : static_cast<std::size_t>(e.byte - 1));
-    FileLoc where{file.string(), 1, 1};
-    for (std::size_t i = 0; i < at; ++i) text[i] == '\n' ? (++where.line, where.column = 1) : ++where.column;
+    const FileLoc where = place(text, e.byte == 0 ? 0 : static_cast<std::size_t>(e.byte - 1), file);
     // nlohmann's "[json.exception.parse_error.101] parse error at line L, column C: " goes: FileLoc says where.
     std::string problem = e.what();
     if (const std::size_t colon = problem.find(": "); colon != std::string::npos) problem = problem.substr(colon + 2);
     return error_at(where, problem.rfind("syntax error", 0) == 0 ? problem : "syntax error: " + problem);
+  } catch (const Json::exception& e) {
+    // A number beyond double's range (1e400) is nlohmann's out_of_range 406: "number overflow parsing '1e400'".
+    std::string problem = e.what();
+    if (const std::size_t bracket = problem.find("] "); bracket != std::string::npos)
+      problem = problem.substr(bracket + 2);
+    return error_at(file.string(), problem.substr(0, 200));
   }
 }
 

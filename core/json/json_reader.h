@@ -35,7 +35,11 @@ namespace urushi {
 
 using Json = nlohmann::json;
 
-// `text` as a JSON document, or "file:line:column: syntax error ..." at the character nlohmann stopped at.
+// How deep arrays and objects may nest in any urushi JSON file; no format of ours needs more than a few levels.
+inline constexpr int kMaxJsonDepth = 64;
+
+// `text` as a JSON document, or "file:line:column: syntax error ..." at the character nlohmann stopped at, or
+// at the bracket that nests deeper than kMaxJsonDepth; a number beyond double's range is an error too.
 Result<Json> parse_json(std::string_view text, const std::filesystem::path& file);
 
 // The numbers a value may take; either end open or closed, the top possibly infinite (non-finite values never

@@ -27,6 +27,25 @@ TEST(ParseJson, SyntaxErrorsNameLineAndColumn) {
   EXPECT_EQ(end.error().message.rfind("t.json:1:1: syntax error while parsing value - unexpected end of input", 0), 0u);
 }
 
+// 100,000 levels of [ once crashed a kiosk reloading its exhibit, in the recursion that prints a value: the
+// depth is refused before nlohmann or any recursive code sees the text, at the bracket that goes too deep.
+TEST(ParseJson, DeepNestingIsRefusedAtTheBracket) {
+  std::string deep = "{\"a\": \"[[[[\", \"b\":\n" + std::string(100000, '[');
+  const auto e = parse_json(deep, "deep.json");
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().message, "deep.json:2:64: nested deeper than 64 levels of [ ] and { }");  // "{" is level 1
+  std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_TRUE(parse_json(ok, "ok.json")) << parse_json(ok, "ok.json").error().message;
+  EXPECT_FALSE(parse_json("[" + ok + "]", "one-more.json"));
+}
+
+// A number beyond double's range was nlohmann's out_of_range, which nothing caught: the program aborted.
+TEST(ParseJson, ANumberBeyondDoubleIsAnError) {
+  const auto e = parse_json("{\"exposure\": 1e400}", "big.json");
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().message, "big.json: number overflow parsing '1e400'");
+}
+
 TEST(Range, TextAndInterval) {
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_EQ((Range{0, inf, true}.text()), "> 0");

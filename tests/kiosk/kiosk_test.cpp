@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "core/image/compare.h"
 #include "core/image/png.h"
@@ -135,6 +136,24 @@ TEST(KioskCli, BadExhibitIsOneLineAndNoFrames) {
   const auto unknown = kiosk("--headless --speed 3", d);
   EXPECT_NE(unknown.exit_code, 0);
   EXPECT_NE(unknown.err.find("--speed"), std::string::npos) << unknown.err;
+}
+
+// Two exhibits that once killed the kiosk: 100,000 levels of [ (a stack overflow printing the value) and a
+// number beyond double's range (an uncaught exception). Each is now one line, naming the file, and no frame.
+TEST(KioskCli, HostileExhibitsAreOneLineAndNoFrames) {
+  const fs::path d = scratch();
+  const std::pair<const char*, std::string> cases[] = {
+      {"deep.json", "{\"format\": \"urushi-exhibit 1\", \"x\": " + std::string(100000, '[') + "}"},
+      {"huge_number.json", "{\"format\": \"urushi-exhibit 1\", \"look\": {\"exposure\": 1e400}}"}};
+  for (const auto& [name, text] : cases) {
+    const fs::path file = d / name;
+    std::ofstream(file) << text;
+    const auto r = kiosk(file.string() + " --headless --frames 2 --out " + (d / "frames").string(), d);
+    EXPECT_EQ(r.exit_code, 1) << name;
+    EXPECT_NE(r.err.find(file.string() + ":"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png")) << name;
+  }
 }
 
 TEST(KioskCli, WithoutADisplayFallsBackToHeadlessFrames) {
