@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/base/quote.h"
+
 namespace urushi::cli {
 namespace {
 
@@ -17,7 +19,7 @@ bool parse_float(const std::string& s, float& out) {
 }  // namespace
 
 int fail(const Error& error) {
-  std::fprintf(stderr, "%s\n", error.message.c_str());
+  std::fprintf(stderr, "%s\n", printable_message(error.message).c_str());
   return 1;
 }
 

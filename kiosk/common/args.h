@@ -14,7 +14,7 @@
 
 namespace urushi::cli {
 
-// A command's failure: the error's one line on stderr, and exit code 1.
+// A command's failure: the error's one line on stderr (through printable_message, core/base/quote.h), exit code 1.
 int fail(const Error& error);
 
 // Whether `--help` is among a command's arguments.
