@@ -2,8 +2,8 @@
 // input recordings): LF or CRLF endings, the last line with or without its end, and the position of the line
 // last read, so that a problem is reported as "file:line: problem" (FileLoc). A reader that streams a large
 // file hands over its text in pieces that end at a line end (continue_with); the line count runs on across
-// them. What a line means — its words, comments, blank lines — is the format's business; split_words() and
-// quote_token() are the two pieces that several formats share.
+// them. What a line means — its words, comments, blank lines — is the format's business; split_words() is the
+// piece that several formats share, and quote_token() (core/base/quote.h) shows a word in a message.
 #pragma once
 
 #include <cstddef>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/base/file_loc.h"
+#include "core/base/quote.h"
 
 namespace urushi {
 
@@ -68,20 +69,6 @@ inline std::vector<std::string_view> split_words(std::string_view line) {
     i = j;
   }
   return words;
-}
-
-// A token for a one-line message, in single quotes: control and non-ASCII bytes (a binary file, a stray CR)
-// shown as '?', and cut after 40 bytes with "...".
-inline std::string quote_token(std::string_view token) {
-  constexpr std::size_t kMax = 40;
-  std::string out("'");
-  for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    out.push_back(c < 0x20 || c >= 0x7f ? '?' : static_cast<char>(c));
-  }
-  if (token.size() > kMax) out.append("...");
-  out.push_back('\'');
-  return out;
 }
 
 }  // namespace urushi

@@ -18,9 +18,15 @@ std::size_t sequence_length(std::string_view text, std::size_t at) {
 
 void append_escaped_byte(std::string& out, unsigned char c) {
   switch (c) {
-    case '\n': out += "\\n"; return;
-    case '\r': out += "\\r"; return;
-    case '\t': out += "\\t"; return;
+    case '\n':
+      out += "\\n";
+      return;
+    case '\r':
+      out += "\\r";
+      return;
+    case '\t':
+      out += "\\t";
+      return;
     default: {
       char buffer[5];
       std::snprintf(buffer, sizeof buffer, "\\x%02x", c);
@@ -29,7 +35,7 @@ void append_escaped_byte(std::string& out, unsigned char c) {
   }
 }
 
-void append_escaped(std::string& out, std::string_view text, std::size_t max_chars, bool escape_quotes) {
+void append_escaped(std::string& out, std::string_view text, std::size_t max_chars, char quote) {
   std::size_t chars = 0;
   for (std::size_t at = 0; at < text.size();) {
     if (chars == max_chars) {
@@ -47,7 +53,7 @@ void append_escaped(std::string& out, std::string_view text, std::size_t max_cha
     } else if (length == 0 || c < 0x20 || c == 0x7F) {
       append_escaped_byte(out, c);
       ++at;
-    } else if (escape_quotes && (c == '"' || c == '\\')) {
+    } else if (quote != '\0' && (c == static_cast<unsigned char>(quote) || c == '\\')) {
       out.push_back('\\');
       out.push_back(static_cast<char>(c));
       ++at;
@@ -61,16 +67,16 @@ void append_escaped(std::string& out, std::string_view text, std::size_t max_cha
 
 }  // namespace
 
-std::string quote_input(std::string_view input, std::size_t max_chars) {
-  std::string out(1, '"');
-  append_escaped(out, input, max_chars, true);
-  out.push_back('"');
+std::string quote_input(std::string_view input, std::size_t max_chars, char quote) {
+  std::string out(1, quote);
+  append_escaped(out, input, max_chars, quote);
+  out.push_back(quote);
   return out;
 }
 
 std::string printable_message(std::string_view message, std::size_t max_chars) {
   std::string out;
-  append_escaped(out, message, max_chars, false);
+  append_escaped(out, message, max_chars, '\0');
   return out;
 }
 

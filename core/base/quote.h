@@ -16,8 +16,13 @@ namespace urushi {
 inline constexpr std::size_t kQuotedInputChars = 80;
 inline constexpr std::size_t kMessageChars = 400;
 
-// "\"text\"", escaped and cut as above.
-std::string quote_input(std::string_view input, std::size_t max_chars = kQuotedInputChars);
+// "\"text\"", escaped and cut as above; `quote` is the quotation mark (and the one escaped inside).
+std::string quote_input(std::string_view input, std::size_t max_chars = kQuotedInputChars, char quote = '"');
+
+// A word of a line-oriented format (OBJ, BRDF tables), in single quotes as those formats' messages show it.
+inline std::string quote_token(std::string_view token) {
+  return quote_input(token, kQuotedInputChars, '\'');
+}
 
 // `message` with control characters escaped (quotes left alone) and cut to `max_chars` code points with "...".
 std::string printable_message(std::string_view message, std::size_t max_chars = kMessageChars);

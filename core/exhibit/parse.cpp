@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/base/quote.h"
 #include "core/base/read_file.h"
 #include "core/brdf/presets.h"
 #include "core/exhibit/image_header.h"
@@ -67,7 +68,7 @@ void read_brdf(JsonReader& r, const Json* o, const std::string& path, std::strin
   // load_brdf's own rule: a name with no '/' or '.' is meant as a preset, anything else as a file.
   if (s.find_first_of("/.") == std::string::npos) {
     const auto guess = nearest_word(s, presets);
-    return r.fail(where, "unknown BRDF preset '" + s + "'" +
+    return r.fail(where, "unknown BRDF preset " + quote_token(s) +
                              (guess ? " (did you mean '" + *guess + "'?)" : " (presets: " + joined(presets) + ")"));
   }
   std::filesystem::path file;
@@ -216,7 +217,7 @@ void read_chord(JsonReader& r, const Json* o, const std::string& path, KeyChord&
   std::stringstream in(text);
   for (std::string part; std::getline(in, part, '+');) parts.push_back(part);
   if (parts.empty() || text.back() == '+')
-    return r.fail(where, "'" + v->get<std::string>() + "' has no key after its modifiers");
+    return r.fail(where, quote_token(v->get<std::string>()) + " has no key after its modifiers");
   KeyChord out{false, false, false, false, parts.back()};
   int modifiers = 0;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -225,14 +226,14 @@ void read_chord(JsonReader& r, const Json* o, const std::string& path, KeyChord&
                  : parts[i] == "shift"                       ? &out.shift
                  : parts[i] == "super"                       ? &out.super
                                                              : nullptr;
-    if (!flag) return r.fail(where, "'" + parts[i] + "' is not a modifier (ctrl, alt, shift, super)");
-    if (*flag) return r.fail(where, "'" + parts[i] + "' appears twice");
+    if (!flag) return r.fail(where, quote_token(parts[i]) + " is not a modifier (ctrl, alt, shift, super)");
+    if (*flag) return r.fail(where, quote_token(parts[i]) + " appears twice");
     *flag = true;
     ++modifiers;
   }
   if (std::find(kChordKeys.begin(), kChordKeys.end(), out.key) == kChordKeys.end())
-    return r.fail(where,
-                  "'" + out.key + "' is not a key the chord can end with (a letter, a digit, escape, f1 ... f12)");
+    return r.fail(
+        where, quote_token(out.key) + " is not a key the chord can end with (a letter, a digit, escape, f1 ... f12)");
   if (modifiers < 2) return r.fail(where, "needs at least two modifiers, so that no visitor can quit by accident");
   chord = out;
 }
@@ -282,7 +283,7 @@ void check_textures(JsonReader& r, const Exhibit& e) {
       auto header = read_image_size(p.texture_file);
       if (!header) return r.fail(where, header.error().message);
       size = *header;
-      what = "'" + p.texture_file.filename().string() + "'";
+      what = quote_token(p.texture_file.filename().string());
       if (size.x > kMaxTextureSide || size.y > kMaxTextureSide)
         return r.fail(where, what + " is " + std::to_string(size.x) + "x" + std::to_string(size.y) +
                                  ", larger than the renderer's " + std::to_string(kMaxTextureSide) + " pixels a side");

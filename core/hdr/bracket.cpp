@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/base/quote.h"
 #include "core/base/read_file.h"
 #include "core/image/image_io.h"
 #include "core/image/jpeg.h"
@@ -136,7 +137,7 @@ Result<Bracket> read_bracket(const fs::path& sidecar) {
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
     return error_at(where, "no \"format\": expected \"urushi-bracket 1\"");
   if (doc["format"] != "urushi-bracket 1")
-    return error_at(where, "format \"" + doc["format"].get<std::string>() + "\" is not \"urushi-bracket 1\"");
+    return error_at(where, "format " + quote_input(doc["format"].get<std::string>()) + " is not \"urushi-bracket 1\"");
   if (!doc.contains("shots") || !doc["shots"].is_array()) return error_at(where, "no \"shots\" array");
 
   Bracket bracket;
@@ -149,8 +150,9 @@ Result<Bracket> read_bracket(const fs::path& sidecar) {
     if (!shot.is_object() || !shot.contains("file") || !shot["file"].is_string())
       return Error{which + ": no \"file\" name"};
     const std::string file = shot["file"].get<std::string>();
-    if (!shot.contains("exposure_s")) return Error{which + " (" + file + "): exposure_s missing"};
-    if (!shot["exposure_s"].is_number()) return Error{which + " (" + file + "): exposure_s is not a number"};
+    const std::string named = which + " (" + printable_message(file, kQuotedInputChars) + ")";
+    if (!shot.contains("exposure_s")) return Error{named + ": exposure_s missing"};
+    if (!shot["exposure_s"].is_number()) return Error{named + ": exposure_s is not a number"};
     if (Status s = add_shot(bracket, folder / file, shot["exposure_s"].get<double>()); !s) return s.error();
   }
   if (Status s = validate_bracket(bracket); !s) return s.error();

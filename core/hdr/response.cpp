@@ -9,6 +9,7 @@
 
 #include "core/base/atomic_file.h"
 #include "core/base/line_reader.h"
+#include "core/base/quote.h"
 #include "core/base/read_file.h"
 
 namespace urushi {
@@ -74,7 +75,7 @@ Result<CameraResponse> read_response(const std::filesystem::path& path) {
   if (!next()) return error_at(where, "empty file, expected \"" + std::string(kMagic) + "\"");
   if (line != kMagic) {
     if (line.rfind("urushi-response ", 0) == 0)
-      return at("unsupported version \"" + line + "\" (this urushi reads \"" + kMagic + "\")");
+      return at("unsupported version " + quote_input(line) + " (this urushi reads \"" + kMagic + "\")");
     return at("not a response file: expected \"" + std::string(kMagic) + "\"");
   }
   if (!next()) return at("missing the \"levels N\" line");
@@ -83,7 +84,7 @@ Result<CameraResponse> read_response(const std::filesystem::path& path) {
     std::string key, rest;
     long long levels = 0;
     if (!(words >> key >> levels) || key != "levels" || (words >> rest) || levels < 2 || levels > 65536)
-      return at("expected \"levels N\" with N from 2 to 65536, got \"" + line + "\"");
+      return at("expected \"levels N\" with N from 2 to 65536, got " + quote_input(line));
     r.levels = static_cast<int>(levels);
   }
   for (auto& g : r.g) g.resize(r.levels);
@@ -94,14 +95,14 @@ Result<CameraResponse> read_response(const std::filesystem::path& path) {
     long long code = -1;
     std::string v[3], rest;
     if (!(words >> code >> v[0] >> v[1] >> v[2]) || (words >> rest))
-      return at("expected \"code g_red g_green g_blue\", got \"" + line + "\"");
+      return at("expected \"code g_red g_green g_blue\", got " + quote_input(line));
     if (code != z) return at("code " + std::to_string(code) + " where " + std::to_string(z) + " was expected");
     for (int c = 0; c < 3; ++c) {
       char* end = nullptr;
       // Rounded to float: the precision the file promises, so a response read back merges to the same bits.
       r.g[c][z] = static_cast<float>(std::strtod(v[c].c_str(), &end));
       if (end == v[c].c_str() || *end != '\0' || !std::isfinite(r.g[c][z]))
-        return at(std::string(kChannel[c]) + " value \"" + v[c] + "\" is not a finite number");
+        return at(std::string(kChannel[c]) + " value " + quote_input(v[c]) + " is not a finite number");
     }
   }
   if (next()) return at("unexpected line after the last code");

@@ -9,6 +9,7 @@
 
 #include "core/base/atomic_file.h"
 #include "core/base/line_reader.h"
+#include "core/base/quote.h"
 #include "core/base/read_file.h"
 
 namespace urushi {
@@ -153,7 +154,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
 
     InputEvent e;
     if (!parse_number(f[0], e.time_s) || !std::isfinite(e.time_s))
-      return fail("bad time \"" + std::string(f[0]) + "\" (seconds, a finite number)");
+      return fail("bad time " + quote_input(f[0]) + " (seconds, a finite number)");
     if (e.time_s < previous_time)
       return fail("time " + std::string(f[0]) + " goes back (events must be in time order)");
     previous_time = e.time_s;
@@ -161,7 +162,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
     const KindName* kind = nullptr;
     for (const KindName& k : kKindNames)
       if (k.name == f[1]) kind = &k;
-    if (!kind) return fail("unknown event kind \"" + std::string(f[1]) + "\"");
+    if (!kind) return fail("unknown event kind " + quote_input(f[1]));
     e.kind = kind->kind;
 
     const auto expect = [&](std::size_t n, const char* fields) -> Status {
@@ -172,7 +173,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
     };
     const auto coordinate = [&](std::string_view field, float& value, const char* what) -> Status {
       if (!parse_number(field, value) || !std::isfinite(value))
-        return fail(std::string("bad ") + what + " \"" + std::string(field) + "\" (a finite number)");
+        return fail(std::string("bad ") + what + " " + quote_input(field) + " (a finite number)");
       return {};
     };
     Status status;
@@ -182,7 +183,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
       case InputEvent::Kind::kPointerUp:
         if (!(status = expect(3, "pointer x y"))) return status.error();
         if (!parse_number(f[2], e.pointer) || e.pointer < 0 || e.pointer > kMaxPointer)
-          return fail("bad pointer \"" + std::string(f[2]) + "\" (an integer 0.." + std::to_string(kMaxPointer) + ")");
+          return fail("bad pointer " + quote_input(f[2]) + " (an integer 0.." + std::to_string(kMaxPointer) + ")");
         if (!(status = coordinate(f[3], e.x, "x"))) return status.error();
         if (!(status = coordinate(f[4], e.y, "y"))) return status.error();
         break;
@@ -211,8 +212,8 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
           constexpr std::string_view kOtherPrefix = "other:";
           if (key.substr(0, kOtherPrefix.size()) != kOtherPrefix ||
               !parse_number(key.substr(kOtherPrefix.size()), e.code))
-            return fail("unknown key \"" + std::string(key) +
-                        "\" (left right up down plus minus light home overlay escape q, or other:<code>)");
+            return fail("unknown key " + quote_input(key) +
+                        " (left right up down plus minus light home overlay escape q, or other:<code>)");
           e.key = Key::kOther;
         }
         if (f[3] != "-") {
@@ -227,8 +228,7 @@ Result<std::vector<InputEvent>> parse_recording(std::string_view text, const std
                 known = true;
               }
             if (!known)
-              return fail("unknown modifier \"" + std::string(m) +
-                          "\" (\"-\" or shift, control, alt, super joined by +)");
+              return fail("unknown modifier " + quote_input(m) + " (\"-\" or shift, control, alt, super joined by +)");
             if (plus == std::string_view::npos) break;
             mods.remove_prefix(plus + 1);
           }

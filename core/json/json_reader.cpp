@@ -1,9 +1,13 @@
 #include "core/json/json_reader.h"
 
 #include <algorithm>
+#include <cctype>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "core/base/file_loc.h"
+#include "core/base/quote.h"
 
 namespace urushi {
 
@@ -44,6 +48,51 @@ std::size_t too_deep(std::string_view text) {
   return std::string_view::npos;
 }
 
+// The key of a well-formed document's object member, raw as between its quotes, decoded: "\u0074itle" is "title".
+std::string decoded_key(std::string_view raw) {
+  if (raw.find('\\') == std::string_view::npos) return std::string(raw);
+  std::string quoted_key(1, '"');
+  quoted_key.append(raw).push_back('"');
+  return Json::parse(quoted_key).get<std::string>();
+}
+
+struct DuplicateKey {
+  std::size_t at;  // the second occurrence's opening quote
+  std::string key;
+};
+
+// The first key that an object of `text` (already parsed, so well-formed) gives twice. nlohmann keeps the last
+// value silently; a file that says "exposure" twice has a mistake in one of the two, and the reader cannot know
+// which.
+std::optional<DuplicateKey> duplicate_key(std::string_view text) {
+  struct Container {
+    bool object;
+    bool expect_key;
+    std::set<std::string> keys;
+  };
+  std::vector<Container> open;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      const std::size_t start = i;
+      for (++i; text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      if (!open.empty() && open.back().object && open.back().expect_key) {
+        open.back().expect_key = false;
+        std::string key = decoded_key(text.substr(start + 1, i - start - 1));
+        if (!open.back().keys.insert(key).second) return DuplicateKey{start, std::move(key)};
+      }
+    } else if (c == '{' || c == '[') {
+      open.push_back({c == '{', c == '{', {}});
+    } else if (c == '}' || c == ']') {
+      open.pop_back();
+    } else if (c == ',' && open.back().object) {
+      open.back().expect_key = true;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Result<Json> parse_json(std::string_view text, const fs::path& file) {
@@ -51,20 +100,24 @@ Result<Json> parse_json(std::string_view text, const fs::path& file) {
     return error_at(place(text, at, file),
                     "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of [ ] and { }");
   try {
-    return Json::parse(text.begin(), text.end());
+    Json doc = Json::parse(text.begin(), text.end());
+    if (const auto twice = duplicate_key(text))
+      return error_at(place(text, twice->at, file), "key " + quote_input(twice->key) + " appears twice in one object");
+    return doc;
   } catch (const Json::parse_error& e) {
     // e.byte is 1-based, just past the offending character.
     const FileLoc where = place(text, e.byte == 0 ? 0 : static_cast<std::size_t>(e.byte - 1), file);
     // nlohmann's "[json.exception.parse_error.101] parse error at line L, column C: " goes: FileLoc says where.
     std::string problem = e.what();
     if (const std::size_t colon = problem.find(": "); colon != std::string::npos) problem = problem.substr(colon + 2);
+    problem = printable_message(problem, kQuotedInputChars * 2);
     return error_at(where, problem.rfind("syntax error", 0) == 0 ? problem : "syntax error: " + problem);
   } catch (const Json::exception& e) {
     // A number beyond double's range (1e400) is nlohmann's out_of_range 406: "number overflow parsing '1e400'".
     std::string problem = e.what();
     if (const std::size_t bracket = problem.find("] "); bracket != std::string::npos)
       problem = problem.substr(bracket + 2);
-    return error_at(file.string(), problem.substr(0, 200));
+    return error_at(file.string(), printable_message(problem, kQuotedInputChars * 2));
   }
 }
 
@@ -87,6 +140,12 @@ void JsonReader::fail(const std::string& path, const std::string& problem) {
 }
 
 std::string JsonReader::child(const std::string& path, const std::string& key) {
+  // A key a schema could name is shown bare ("pieces[0].texture"); any other (a typo with a line break, a
+  // 500 KB key) quoted, escaped and cut as quote_input does, in brackets.
+  const bool plain = !key.empty() && key.size() <= kQuotedInputChars && std::all_of(key.begin(), key.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+  if (!plain) return path + "[" + quote_input(key) + "]";
   return path.empty() ? key : path + "." + key;
 }
 
@@ -130,8 +189,9 @@ const Json* JsonReader::object(const Json& value, const std::string& path, const
   for (const auto& [key, unused] : value.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const auto guess = nearest_word(key, allowed);
-    fail(child(path, key), guess ? "unknown key '" + key + "' (did you mean '" + *guess + "'?)"
-                                 : "unknown key '" + key + "' (allowed: " + joined(allowed) + ")");
+    const std::string shown = quote_input(key, kQuotedInputChars, '\'');
+    fail(child(path, key), guess ? "unknown key " + shown + " (did you mean '" + *guess + "'?)"
+                                 : "unknown key " + shown + " (allowed: " + joined(allowed) + ")");
     return nullptr;
   }
   return &value;
@@ -210,7 +270,8 @@ void JsonReader::choice(const Json* object, const std::string& path, const std::
     return;
   }
   const auto guess = nearest_word(s, names);
-  fail(where, "'" + s + "' is not one of " + joined(names) + (guess ? " (did you mean '" + *guess + "'?)" : ""));
+  fail(where, quote_input(s, kQuotedInputChars, '\'') + " is not one of " + joined(names) +
+                  (guess ? " (did you mean '" + *guess + "'?)" : ""));
 }
 
 void JsonReader::colour(const Json* object, const std::string& path, const std::string& key, glm::vec3& out,
@@ -237,8 +298,10 @@ void JsonReader::file_value(const Json& v, const std::string& path, const std::s
   const fs::path resolved = (given.is_absolute() ? given : folder_ / given).lexically_normal();
   std::error_code ec;
   if (!fs::exists(resolved, ec))
-    return fail(path, "no such file '" + given.string() + "' (looked for " + resolved.string() + ")");
-  if (!fs::is_regular_file(resolved, ec)) return fail(path, "'" + given.string() + "' is not a regular file");
+    return fail(path, "no such file " + quote_input(given.string(), kQuotedInputChars, '\'') + " (looked for " +
+                          printable_message(resolved.string(), 2 * kQuotedInputChars) + ")");
+  if (!fs::is_regular_file(resolved, ec))
+    return fail(path, quote_input(given.string(), kQuotedInputChars, '\'') + " is not a regular file");
   out = resolved;
 }
 

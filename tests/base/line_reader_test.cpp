@@ -75,13 +75,5 @@ TEST(SplitWords, SpacesAndTabsSeparate) {
   EXPECT_EQ(split_words("a\rb"), (Words{"a\rb"}));  // only spaces and tabs separate
 }
 
-TEST(QuoteToken, MasksAndCuts) {
-  EXPECT_EQ(quote_token("x7"), "'x7'");
-  EXPECT_EQ(quote_token(""), "''");
-  EXPECT_EQ(quote_token(std::string_view("a\r\0\x80\x7f", 5)), "'a" + std::string(4, '?') + "'");
-  EXPECT_EQ(quote_token(std::string(40, 'z')), "'" + std::string(40, 'z') + "'");
-  EXPECT_EQ(quote_token(std::string(41, 'z')), "'" + std::string(40, 'z') + "...'");
-}
-
 }  // namespace
 }  // namespace urushi

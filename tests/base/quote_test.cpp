@@ -18,7 +18,9 @@ TEST(Quoted, LineBreaksEscapesAndQuotesAreShownEscaped) {
 }
 
 TEST(Quoted, C1ControlsAndBrokenUtf8AreEscapedButJapaneseIsKept) {
-  EXPECT_EQ(quote_input("\xc2\x9b" "2J"), "\"\\xc2\\x9b2J\"");  // the one-byte CSI, as UTF-8
+  EXPECT_EQ(quote_input("\xc2\x9b"
+                        "2J"),
+            "\"\\xc2\\x9b2J\"");                                                       // the one-byte CSI, as UTF-8
   EXPECT_EQ(quote_input("\xe8\x92\x94\xe7\xb5\xb5"), "\"\xe8\x92\x94\xe7\xb5\xb5\"");  // 蒔絵
   EXPECT_EQ(quote_input("\xe8\x92"), "\"\\xe8\\x92\"");  // a sequence cut short by the file
   EXPECT_EQ(quote_input("\x80"), "\"\\x80\"");
@@ -33,6 +35,14 @@ TEST(Quoted, LongInputIsCutAtTheStatedLengthInCharacters) {
   for (int i = 0; i < 100; ++i) kanji += "\xe6\xbc\x86";  // 漆
   const std::string cut = quote_input(kanji, 3);
   EXPECT_EQ(cut, "\"\xe6\xbc\x86\xe6\xbc\x86\xe6\xbc\x86...\"");
+}
+
+TEST(QuoteToken, SingleQuotesEscapedAndCutAlike) {
+  EXPECT_EQ(quote_token("x7"), "'x7'");
+  EXPECT_EQ(quote_token(""), "''");
+  EXPECT_EQ(quote_token(std::string_view("a\r\0\x80\x7f'", 6)), "'a\\r\\x00\\x80\\x7f\\''");
+  EXPECT_EQ(quote_token(std::string(kQuotedInputChars, 'z')), "'" + std::string(kQuotedInputChars, 'z') + "'");
+  EXPECT_EQ(quote_token(std::string(kQuotedInputChars + 1, 'z')), "'" + std::string(kQuotedInputChars, 'z') + "...'");
 }
 
 TEST(PrintableMessage, EscapesControlsKeepsQuotesAndCapsTheLength) {

@@ -197,7 +197,7 @@ TEST(Obj, MoreBadInputs) {
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2/1 3/1\n", 5, "texture coordinate index 2 out of range"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", 4, "normal index 1 out of range (file has 0 normals)"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999999\n", 4, "out of range"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/\xff\n", 4, "cannot parse face corner '3/?'"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/\xff\n", 4, "cannot parse face corner '3/\\xff'"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/1/1/1\n", 4, "too many"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 /1\n", 4, "no vertex index"},
       {"v 0 0\n", 1, "vertex has 2 coordinates, needs 3"},

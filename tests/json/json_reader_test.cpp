@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include "core/base/quote.h"
+
 namespace urushi {
 namespace {
 
@@ -44,6 +46,34 @@ TEST(ParseJson, ANumberBeyondDoubleIsAnError) {
   const auto e = parse_json("{\"exposure\": 1e400}", "big.json");
   ASSERT_FALSE(e);
   EXPECT_EQ(e.error().message, "big.json: number overflow parsing '1e400'");
+}
+
+// nlohmann keeps the last of two equal keys silently; one of the two values is a mistake.
+TEST(ParseJson, ADuplicateKeyIsAnErrorNamingItAndWhere) {
+  const auto e = parse_json("{\"a\": {\"x\": 1, \"y\": [{\"x\": 2}],\n \"x\": 3}}", "twice.json");
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().message, "twice.json:2:2: key \"x\" appears twice in one object");
+  // The same key written with an escape is the same key.
+  const auto escaped = parse_json(R"({"title": 1, "\u0074itle": 2})", "escaped.json");
+  ASSERT_FALSE(escaped);
+  EXPECT_EQ(escaped.error().message, "escaped.json:1:14: key \"title\" appears twice in one object");
+  // Equal keys in different objects, and keys that are strings inside arrays or values, are fine.
+  EXPECT_TRUE(parse_json(R"({"a": {"k": 1}, "b": {"k": 1}, "c": ["k", "k"], "d": "k", "k": 0})", "ok.json"));
+}
+
+// A key from the file is shown escaped and cut: a message stays one line and a terminal is never driven by it.
+TEST(JsonReader, OddKeysAreQuotedEscapedAndCut) {
+  const Json d = doc("{\"ti\\ntle\\u001b[31mX\": 1}");
+  JsonReader r("odd.json", RangeWording::kMustBe);
+  r.object(d, "", {"title"});
+  ASSERT_TRUE(r.failed());
+  EXPECT_EQ(r.error().message, "odd.json: [\"ti\\ntle\\x1b[31mX\"]: unknown key 'ti\\ntle\\x1b[31mX' (allowed: title)");
+  const Json big = Json::object({{std::string(500'000, 'k'), 1}});
+  JsonReader long_key("big.json", RangeWording::kMustBe);
+  long_key.object(big, "", {"title"});
+  ASSERT_TRUE(long_key.failed());
+  EXPECT_LT(long_key.error().message.size(), 250u);
+  EXPECT_NE(long_key.error().message.find(std::string(kQuotedInputChars, 'k') + "...'"), std::string::npos);
 }
 
 TEST(Range, TextAndInterval) {
