@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/base/quote.h"
 #include "core/interaction/interaction.h"
 #include "core/interaction/recording.h"
 #include "kiosk/common/args.h"
@@ -122,26 +123,32 @@ class FrameLoop {
     if (reloaded) {
       stage_ = std::move(*reloaded);
       load_error_.clear();
+      behind_card_ = ImageRgba8();
       interaction_ = fresh_interaction(now);
       std::fprintf(stderr, "urushi-kiosk: %s: loaded\n", o_.exhibit.string().c_str());
       return true;
     }
     if (reloaded.error().message != load_error_) {
+      if (stage_) behind_card_ = image_;  // the exhibit's last picture, kept behind the card
       load_error_ = reloaded.error().message;
       stage_.reset();
-      std::fprintf(stderr, "urushi-kiosk: %s\n", load_error_.c_str());
+      std::fprintf(stderr, "urushi-kiosk: %s\n", printable_message(load_error_).c_str());
     }
     return false;
   }
 
-  // The stage's frame, or the error card, presented.
+  // The stage's frame, or the error card (over the exhibit's last picture when there is one of this size).
   void show(const Pose& pose, double frame_ms, double now) {
     if (stage_) {
       const std::vector<ZoomButton> buttons = zoom_buttons(size_, k_.zoom_buttons);
       stage_->draw(pose, size_, {buttons, overlay_, frame_ms}, image_);
     } else {
-      if (image_.width() != size_.x || image_.height() != size_.y) image_ = ImageRgba8(size_.x, size_.y);
-      draw_error_card(image_, load_error_);
+      const bool over_exhibit = behind_card_.width() == size_.x && behind_card_.height() == size_.y;
+      if (over_exhibit)
+        image_ = behind_card_;
+      else if (image_.width() != size_.x || image_.height() != size_.y)
+        image_ = ImageRgba8(size_.x, size_.y);
+      draw_error_card(image_, load_error_, over_exhibit);
     }
     if (Status s = presenter_.present(image_); !s) log(now, s.error().message);
     if (!stage_ && !headless_) std::this_thread::sleep_for(std::chrono::milliseconds(k_.error_card_pause_ms));
@@ -149,7 +156,7 @@ class FrameLoop {
 
   void log(double now, const std::string& line) {
     if (now - last_log_ <= k_.log_interval_s) return;
-    std::fprintf(stderr, "urushi-kiosk: %s\n", line.c_str());
+    std::fprintf(stderr, "urushi-kiosk: %s\n", printable_message(line).c_str());
     last_log_ = now;
   }
 
@@ -166,6 +173,7 @@ class FrameLoop {
   std::unique_ptr<Interaction> interaction_;
   std::vector<InputEvent> recorded_;
   ImageRgba8 image_;
+  ImageRgba8 behind_card_;
   double last_check_ = 0, last_log_ = -1e9;
 };
 
@@ -181,7 +189,7 @@ int run_frame_loop(KioskOptions o, const KioskSettings& k, const StageSource& so
   std::unique_ptr<Presenter> presenter = std::move(*opened);
   if (!loaded && headless && !source.card_without_display) return cli::fail(loaded.error());
   std::string load_error = loaded ? "" : loaded.error().message;
-  if (!loaded) std::fprintf(stderr, "urushi-kiosk: %s\n", load_error.c_str());
+  if (!loaded) std::fprintf(stderr, "urushi-kiosk: %s\n", printable_message(load_error).c_str());
   auto replayed = replayed_input(o);
   if (!replayed) return cli::fail(replayed.error());
 

@@ -14,8 +14,10 @@
 
 namespace urushi::kiosk {
 
-// The card shown instead of the exhibit while its file is broken: what is wrong, and that it will be read again.
-void draw_error_card(ImageRgba8& frame, const std::string& message);
+// The card shown while the exhibit's file is broken: what is wrong, and that it will be read again. Over the
+// exhibit's last picture (`over_exhibit`: `frame` holds it, and it stays behind the card, dimmed) when the file
+// broke while the kiosk showed it; on a plain card when there was never a picture.
+void draw_error_card(ImageRgba8& frame, const std::string& message, bool over_exhibit);
 
 // The buttons, the exhibit's title and caption, and with `frame_times` the frame's time and its parts.
 void draw_overlays(ImageRgba8& frame, const Exhibit& e, const std::vector<ZoomButton>& buttons, bool frame_times,

@@ -355,6 +355,32 @@ Status request_window_size(Presenter& presenter, glm::ivec2 size) {
 
 #if URUSHI_HAVE_X11
 
+namespace {
+
+// An XGetImage of `drawable`'s top-left `width` × `height` pixels as RGBA8, whatever the visual's channel masks.
+Result<ImageRgba8> x11_pixels(Display* display, Drawable drawable, int width, int height) {
+  XImage* image = XGetImage(display, drawable, 0, 0, width, height, AllPlanes, ZPixmap);
+  if (!image) return Error{"window testing: XGetImage failed"};
+  auto channel = [](unsigned long pixel, unsigned long mask) {
+    if (!mask) return std::uint8_t(0);
+    int shift = 0;
+    while (!((mask >> shift) & 1)) ++shift;
+    const unsigned long top = mask >> shift;
+    return std::uint8_t(((pixel & mask) >> shift) * 255 / top);
+  };
+  ImageRgba8 pixels(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const unsigned long pixel = XGetPixel(image, x, y);
+      pixels.at(x, y) = {channel(pixel, image->red_mask), channel(pixel, image->green_mask),
+                         channel(pixel, image->blue_mask), 255};
+    }
+  XDestroyImage(image);
+  return pixels;
+}
+
+}  // namespace
+
 Result<ImageRgba8> x11_screenshot(Presenter& presenter) {
   GlfwPresenter* window = as_window(presenter);
   if (!window) return not_a_window();
@@ -365,23 +391,14 @@ Result<ImageRgba8> x11_screenshot(Presenter& presenter) {
   XSync(display, False);
   XWindowAttributes attributes;
   if (!XGetWindowAttributes(display, handle, &attributes)) return Error{"window testing: XGetWindowAttributes failed"};
-  XImage* image = XGetImage(display, handle, 0, 0, attributes.width, attributes.height, AllPlanes, ZPixmap);
-  if (!image) return Error{"window testing: XGetImage failed"};
-  auto channel = [](unsigned long pixel, unsigned long mask) {
-    if (!mask) return std::uint8_t(0);
-    int shift = 0;
-    while (!((mask >> shift) & 1)) ++shift;
-    const unsigned long top = mask >> shift;
-    return std::uint8_t(((pixel & mask) >> shift) * 255 / top);
-  };
-  ImageRgba8 pixels(attributes.width, attributes.height);
-  for (int y = 0; y < attributes.height; ++y)
-    for (int x = 0; x < attributes.width; ++x) {
-      const unsigned long pixel = XGetPixel(image, x, y);
-      pixels.at(x, y) = {channel(pixel, image->red_mask), channel(pixel, image->green_mask),
-                         channel(pixel, image->blue_mask), 255};
-    }
-  XDestroyImage(image);
+  return x11_pixels(display, handle, attributes.width, attributes.height);
+}
+
+Result<ImageRgba8> x11_root_screenshot(const std::string& display_name, glm::ivec2 size) {
+  Display* display = XOpenDisplay(display_name.c_str());
+  if (!display) return Error{"window testing: cannot open display " + display_name};
+  Result<ImageRgba8> pixels = x11_pixels(display, DefaultRootWindow(display), size.x, size.y);
+  XCloseDisplay(display);
   return pixels;
 }
 
@@ -457,6 +474,9 @@ Error no_x11() {
   return Error{"window testing: built without Xlib (libx11-dev)"};
 }
 Result<ImageRgba8> x11_screenshot(Presenter&) {
+  return no_x11();
+}
+Result<ImageRgba8> x11_root_screenshot(const std::string&, glm::ivec2) {
   return no_x11();
 }
 Status send_close_request(Presenter&) {

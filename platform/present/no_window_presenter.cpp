@@ -28,6 +28,9 @@ Result<ImageRgba8> last_captured_present(Presenter&) {
 Result<ImageRgba8> x11_screenshot(Presenter&) {
   return no_window();
 }
+Result<ImageRgba8> x11_root_screenshot(const std::string&, glm::ivec2) {
+  return no_window();
+}
 Status request_window_size(Presenter&, glm::ivec2) {
   return no_window();
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <string>
 
 #include "core/base/result.h"
 #include "core/image/image.h"
@@ -20,6 +21,9 @@ Result<ImageRgba8> last_captured_present(Presenter& window);
 
 // The window's pixels as the X server holds them (XGetImage): a screenshot independent of GL.
 Result<ImageRgba8> x11_screenshot(Presenter& window);
+// The top-left `size` pixels of the screen of X display `display_name` (":99"), windows of other processes
+// included: what a visitor sees of a kiosk that a test started as a program.
+Result<ImageRgba8> x11_root_screenshot(const std::string& display_name, glm::ivec2 size);
 
 // Asks for a new window size (glfwSetWindowSize); the resulting kResize arrives through poll().
 Status request_window_size(Presenter& window, glm::ivec2 size);

@@ -18,6 +18,7 @@
 #include <iterator>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "core/image/png.h"
 #include "platform/present/presenter.h"
@@ -329,51 +330,160 @@ TEST_F(Window, MouseWheelAndKeysBecomeInputEvents) {
   for (const InputEvent& e : events) EXPECT_EQ(e.time_s, 7.0);
 }
 
+namespace fs = std::filesystem;
+
+std::string text_of(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::trunc) << text;
+}
+
+// urushi-kiosk started as a program on the test's X server, its stderr in a file; stopped with SIGTERM at the end.
+class KioskProcess {
+ public:
+  KioskProcess(fs::path log, const std::vector<std::string>& args) : log_(std::move(log)) {
+    std::vector<std::string> argv{"urushi-kiosk"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (std::freopen(log_.c_str(), "w", stderr) == nullptr) ::_exit(126);
+      std::vector<char*> c;
+      for (std::string& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      ::execv(URUSHI_KIOSK_BINARY, c.data());
+      ::_exit(127);
+    }
+  }
+  ~KioskProcess() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+  }
+  KioskProcess(const KioskProcess&) = delete;
+  KioskProcess& operator=(const KioskProcess&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  bool running() {
+    int status = 0;
+    return pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == 0;
+  }
+  std::string log() const { return text_of(log_); }
+  // Whether the log shows `text` within 20 s while the kiosk keeps running.
+  bool shows(const std::string& text) {
+    for (int i = 0; i < 200; ++i) {
+      if (log().find(text) != std::string::npos) return true;
+      if (!running()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+};
+
+// Waits past the file system's clock granularity, so that the next write gives the exhibit a new modification
+// time and the kiosk reads it again.
+void next_modification_time() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+}
+
 // The kiosk in its window, given a broken nashiji exhibit: one line, the error card instead of an exit to the
 // desktop, and the exhibit loaded once the file is fixed (issue 5's lock-down, for --nashiji too).
 TEST_F(Window, KioskKeepsAnErrorCardUpForABrokenNashijiExhibitUntilItIsFixed) {
-  namespace fs = std::filesystem;
   const fs::path folder = fs::path(URUSHI_TEST_OUTPUT) / "platform" / "nashiji_error_card";
   fs::remove_all(folder);
   fs::create_directories(folder);
   fs::copy(fs::path(URUSHI_EXHIBITS) / "assets", folder / "assets", fs::copy_options::recursive);
-  std::ifstream in(fs::path(URUSHI_EXHIBITS) / "nashiji_cup.json");
-  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string good = text_of(fs::path(URUSHI_EXHIBITS) / "nashiji_cup.json");
   std::string bad = good;
   const std::string key = "\"nashiji\": \"assets";
   ASSERT_NE(bad.find(key), std::string::npos);
   bad.replace(bad.find(key), key.size(), "\"nashiji_x\": \"assets");
-  const fs::path exhibit = folder / "cup.json", log = folder / "stderr.txt";
-  auto write = [](const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; };
-  write(exhibit, bad);
+  const fs::path exhibit = folder / "cup.json";
+  write_text(exhibit, bad);
 
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    if (std::freopen(log.c_str(), "w", stderr) == nullptr) ::_exit(126);
-    ::execl(URUSHI_KIOSK_BINARY, "urushi-kiosk", "--nashiji", exhibit.c_str(), "--windowed", "--size", "320x240",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // Whether the kiosk's log shows `text` within 20 s while the kiosk keeps running.
-  auto shows = [&](const std::string& text) {
-    for (int i = 0; i < 200; ++i) {
-      std::ifstream f(log);
-      const std::string seen((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-      if (seen.find(text) != std::string::npos) return true;
-      int status = 0;
-      if (::waitpid(pid, &status, WNOHANG) != 0) return false;  // it left
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return false;
+  KioskProcess kiosk(folder / "stderr.txt", {"--nashiji", exhibit.string(), "--windowed", "--size", "320x240"});
+  ASSERT_TRUE(kiosk.started());
+  EXPECT_TRUE(kiosk.shows("pieces[0].nashiji_x: unknown key 'nashiji_x'"));
+  next_modification_time();
+  write_text(exhibit, good);
+  EXPECT_TRUE(kiosk.shows("cup.json: loaded"));
+}
+
+// Issue 20: every input that once crashed a program, written over the exhibit of a running kiosk, brings up the
+// error card over the exhibit's last picture, dimmed; the kiosk keeps running and loads the file once it is good.
+TEST_F(Window, KioskSurvivesHostileReloadsWithTheCardOverTheLastPicture) {
+  const fs::path folder = fs::path(URUSHI_TEST_OUTPUT) / "platform" / "hostile_reloads";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  fs::copy(fs::path(URUSHI_EXHIBITS) / "assets", folder / "assets", fs::copy_options::recursive);
+  const std::string good = text_of(fs::path(URUSHI_EXHIBITS) / "natsume.json");
+  const std::string background = "\"background\": \"#101010\"";
+  ASSERT_NE(good.find(background), std::string::npos);
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
   };
-  EXPECT_TRUE(shows("pieces[0].nashiji_x: unknown key 'nashiji_x'"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a new modification time, whatever the clock
-  write(exhibit, good);
-  EXPECT_TRUE(shows("cup.json: loaded"));
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  struct Hostile {
+    std::string name, text, logged;
+  };
+  const std::vector<Hostile> hostile = {
+      {"100,000 levels of [", with(background, "\"background\": " + std::string(100000, '[')),
+       "nested deeper than 64 levels"},
+      {"a number beyond double", with(background, "\"background\": 1e400"), "number overflow parsing '1e400'"},
+      {"a key given twice", with(background, background + ", \"title\": \"again\""),
+       "key \"title\" appears twice in one object"},
+      {"a key with a line break and ESC", with(background, background + ", \"ti\\ntle\\u001b[31m\": 1"),
+       "unknown key 'ti\\ntle\\x1b[31m'"},
+  };
+  const fs::path exhibit = folder / "natsume.json";
+  write_text(exhibit, good);
+  KioskProcess kiosk(folder / "stderr.txt", {exhibit.string(), "--windowed", "--size", "320x240"});
+  ASSERT_TRUE(kiosk.started());
+  const glm::ivec2 size{320, 240};
+  // The screen's top-left pixel: the exhibit's background once it shows, that pixel dimmed to 2/5 while the
+  // card is up over it. Each screen is kept as a PNG to look at.
+  int shots = 0;
+  auto corner = [&]() -> Rgba8 {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a frame or two after the log line
+    auto shot = window_testing::x11_root_screenshot(server_->display(), size);
+    EXPECT_TRUE(shot.ok()) << (shot.ok() ? "" : shot.error().message);
+    if (!shot.ok()) return Rgba8{0, 0, 0, 0};
+    EXPECT_TRUE(write_png(folder / ("screen-" + std::to_string(shots++) + ".png"), *shot).ok());
+    return shot->at(1, 1);
+  };
+  auto dimmed = [](Rgba8 p) {
+    return Rgba8{std::uint8_t(p.r * 2 / 5), std::uint8_t(p.g * 2 / 5), std::uint8_t(p.b * 2 / 5), 255};
+  };
+  auto same = [](Rgba8 p, Rgba8 q) { return p.r == q.r && p.g == q.g && p.b == q.b; };
+  ASSERT_TRUE(kiosk.shows("natsume.json: loaded") || kiosk.running());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the first frames drawn
+  const Rgba8 shown = corner();
+  ASSERT_FALSE(same(shown, Rgba8{24, 16, 14, 255}));  // not the card's own colour
+  ASSERT_FALSE(same(shown, dimmed(shown))) << "a background too dark to tell dimmed from not";
+  for (const Hostile& h : hostile) {
+    SCOPED_TRACE(h.name);
+    next_modification_time();
+    write_text(exhibit, h.text);
+    EXPECT_TRUE(kiosk.shows(h.logged)) << kiosk.log();
+    ASSERT_TRUE(kiosk.running()) << kiosk.log();
+    const Rgba8 p = corner();
+    EXPECT_TRUE(same(p, dimmed(shown))) << int(p.r) << "," << int(p.g) << "," << int(p.b);
+  }
+  const std::string log = kiosk.log();
+  EXPECT_EQ(log.find('\x1b'), std::string::npos) << "a raw ESC reached the log";
+  next_modification_time();
+  write_text(exhibit, good);
+  EXPECT_TRUE(kiosk.shows("natsume.json: loaded"));
+  EXPECT_TRUE(same(corner(), shown));
+  EXPECT_TRUE(kiosk.running());
 }
 
 }  // namespace
