@@ -317,6 +317,11 @@ TEST(ResponseFile, RoundTripsAndRejectsNonsense) {
   expect_bad(replace_line("200 ", "200 -5 1 1"), "falls");
   expect_bad("hello\n", "not a response file");
   EXPECT_FALSE(read_response(dir / "missing.response").ok());
+  // A 10 MB line, with an ESC in it, is quoted escaped and cut: the message stays a line a terminal shows.
+  const std::string huge = replace_line("200 ", "200 1 1 \x1b[2J" + std::string(10'000'000, '9'));
+  expect_bad(huge, "blue value \"\\x1b[2J999");
+  std::ofstream(dir / "bad.response") << huge;
+  EXPECT_LT(read_response(dir / "bad.response").error().message.size(), 300u);
 }
 
 TEST(Linearise, SrgbAndGammaCurves) {
