@@ -138,21 +138,28 @@ TEST(KioskCli, BadExhibitIsOneLineAndNoFrames) {
   EXPECT_NE(unknown.err.find("--speed"), std::string::npos) << unknown.err;
 }
 
-// Two exhibits that once killed the kiosk: 100,000 levels of [ (a stack overflow printing the value) and a
-// number beyond double's range (an uncaught exception). Each is now one line, naming the file, and no frame.
+// Exhibits that once killed the kiosk or went through silently (issue 20): 100,000 levels of [ (a stack overflow
+// printing the value), a number beyond double's range (an uncaught exception), a key given twice (one value
+// dropped without a word) and a key with a line break and an ESC (a message over two lines that recoloured the
+// terminal). Each is now one line naming the file and the problem, exit status 1, and no frame.
 TEST(KioskCli, HostileExhibitsAreOneLineAndNoFrames) {
-  const fs::path d = scratch();
-  const std::pair<const char*, std::string> cases[] = {
-      {"deep.json", "{\"format\": \"urushi-exhibit 1\", \"x\": " + std::string(100000, '[') + "}"},
-      {"huge_number.json", "{\"format\": \"urushi-exhibit 1\", \"look\": {\"exposure\": 1e400}}"}};
-  for (const auto& [name, text] : cases) {
-    const fs::path file = d / name;
-    std::ofstream(file) << text;
+  const fs::path d = scratch(), hostile = fs::path(URUSHI_FIXTURES) / "hostile";
+  std::ofstream(d / "deep.json") << "{\"format\": \"urushi-exhibit 1\", \"x\": " + std::string(100000, '[') + "}";
+  const std::pair<fs::path, std::string> cases[] = {
+      {d / "deep.json", "deep.json:1:100: nested deeper than 64 levels of [ ] and { }"},
+      {hostile / "exhibit-number-beyond-double.json", ": number overflow parsing '1e400'"},
+      {hostile / "exhibit-duplicate-key.json", ":1:76: key \"title\" appears twice in one object"},
+      {hostile / "exhibit-key-with-controls.json",
+       ": [\"ti\\ntle\\x1b[31mX\"]: unknown key 'ti\\ntle\\x1b[31mX' (allowed: format, title,"}};
+  for (const auto& [file, problem] : cases) {
+    SCOPED_TRACE(file.string());
     const auto r = kiosk(file.string() + " --headless --frames 2 --out " + (d / "frames").string(), d);
-    EXPECT_EQ(r.exit_code, 1) << name;
-    EXPECT_NE(r.err.find(file.string() + ":"), std::string::npos) << r.err;
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind(file.string() + ":", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png")) << name;
+    EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
   }
 }
 
