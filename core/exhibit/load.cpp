@@ -1,5 +1,7 @@
 #include "core/exhibit/load.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -62,7 +64,11 @@ Result<LoadedExhibit> load_exhibit(const Exhibit& exhibit) {
       if (auto it = textures.find(piece.texture_file); it != textures.end()) {
         out.texture = it->second;
       } else {
-        auto image = read_image_rgba8(piece.texture_file);
+        // The texture budget, not the photo default, bounds what a header may claim: raising
+        // kiosk.texture_budget_mb is how a curator admits a 16k texture.
+        const auto max_pixels = static_cast<std::int64_t>(std::max<std::uintmax_t>(
+            kDefaultPixelBudget, (std::uintmax_t{1} << 20) / 4 * exhibit.kiosk.texture_budget_mb));
+        auto image = read_image_rgba8(piece.texture_file, max_pixels);
         if (!image) return fail(i, "texture", image.error());
         // The parser checked the headers; the decoded sizes are checked again in case a file changed since.
         texture_total += texture_bytes(image->width(), image->height());

@@ -8,6 +8,7 @@ urushi_module(image
     file_input.cpp
     image.cpp
     image_io.cpp
+    image_limits.cpp
     jpeg.cpp
     plot.cpp
     png.cpp

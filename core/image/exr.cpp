@@ -161,7 +161,7 @@ ImageRgbaF place_in_display_window(const ImageRgbaF& pixels, const Imath::Box2i&
 
 }  // namespace
 
-Result<ImageRgbaF> read_exr(const std::filesystem::path& path) {
+Result<ImageRgbaF> read_exr(const std::filesystem::path& path, std::int64_t max_pixels) {
   const std::string where = path.string();
   auto bytes = read_input_file(path);
   if (!bytes.ok()) return bytes.error();
@@ -177,6 +177,15 @@ Result<ImageRgbaF> read_exr(const std::filesystem::path& path) {
       return size.error();
     }
     if (auto size = check_image_size(where, window_width(data), window_height(data)); !size.ok()) {
+      return size.error();
+    }
+    if (auto size = check_pixel_budget(where, window_width(data), window_height(data), max_pixels, "data window of ");
+        !size.ok()) {
+      return size.error();
+    }
+    if (auto size =
+            check_pixel_budget(where, window_width(display), window_height(display), max_pixels, "display window of ");
+        !size.ok()) {
       return size.error();
     }
     auto pixels = read_data_window(file, where);

@@ -13,12 +13,15 @@
 
 #include "core/base/result.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 
 namespace urushi {
 
 enum class ExrPixelType { Half, Float };
 
-Result<ImageRgbaF> read_exr(const std::filesystem::path& path);
+// Both windows are checked against `max_pixels` before any pixel is allocated: the data window is decoded
+// into a buffer of its own and the display window is the returned image (image_limits.h).
+Result<ImageRgbaF> read_exr(const std::filesystem::path& path, std::int64_t max_pixels = kDefaultPixelBudget);
 
 // RGBA channels of the given type, ZIP compression. Half overflows to infinity above 65504.
 Status write_exr(const std::filesystem::path& path, const ImageRgbaF& image, ExrPixelType type = ExrPixelType::Half);

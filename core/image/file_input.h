@@ -2,8 +2,8 @@
 // library gets involved. Inputs are read whole into memory first by core/base's read_input_bytes, so a missing
 // file, a directory or an empty file is reported in plain words before a decoder sees anything, and decoders
 // then work on bytes whose length is known (truncation is detected at the exact byte, not by a stdio error).
-// Images have no size cap: a large photo is a photo. Library messages are flattened to one line because every
-// urushi error message is exactly one line.
+// Files have no byte cap (a large photo is a photo); what a header claims is bounded by image_limits.h.
+// Library messages are flattened to one line because every urushi error message is exactly one line.
 #pragma once
 
 #include <cstddef>

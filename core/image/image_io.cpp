@@ -43,38 +43,38 @@ Result<ImageFormat> detect_image_format(const std::filesystem::path& path) {
   return error_at(path.string(), "not a PNG, JPEG or OpenEXR file");
 }
 
-Result<ImageRgba8> read_image_rgba8(const std::filesystem::path& path) {
+Result<ImageRgba8> read_image_rgba8(const std::filesystem::path& path, std::int64_t max_pixels) {
   auto format = detect_image_format(path);
   if (!format.ok()) return format.error();
   switch (*format) {
     case ImageFormat::Png:
-      return read_png(path);
+      return read_png(path, max_pixels);
     case ImageFormat::Jpeg:
-      return read_jpeg(path);
+      return read_jpeg(path, max_pixels);
     case ImageFormat::OpenExr:
       break;
   }
   return error_at(path.string(), "is an OpenEXR (floating-point) image; it cannot be read as 8-bit");
 }
 
-Result<ImageRgbaF> read_image_float(const std::filesystem::path& path) {
+Result<ImageRgbaF> read_image_float(const std::filesystem::path& path, std::int64_t max_pixels) {
   auto format = detect_image_format(path);
   if (!format.ok()) return format.error();
   switch (*format) {
     case ImageFormat::Png: {
-      auto image = read_png16(path);
+      auto image = read_png16(path, max_pixels);
       if (!image.ok()) return image.error();
       return png16_to_float(*image);
     }
     case ImageFormat::Jpeg: {
-      auto image = read_jpeg(path);
+      auto image = read_jpeg(path, max_pixels);
       if (!image.ok()) return image.error();
       return to_float(*image);
     }
     case ImageFormat::OpenExr:
       break;
   }
-  return read_exr(path);
+  return read_exr(path, max_pixels);
 }
 
 Status write_image(const std::filesystem::path& path, const ImageRgba8& image) {

@@ -9,6 +9,7 @@
 
 #include "core/base/result.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 
 namespace urushi {
 
@@ -18,11 +19,11 @@ enum class ImageFormat { Png, Jpeg, OpenExr };
 // ("x.bin: not a PNG, JPEG or OpenEXR file").
 Result<ImageFormat> detect_image_format(const std::filesystem::path& path);
 
-// PNG or JPEG as RGBA8; OpenEXR is an Error.
-Result<ImageRgba8> read_image_rgba8(const std::filesystem::path& path);
+// PNG or JPEG as RGBA8; OpenEXR is an Error. Both readers refuse a header over `max_pixels` (image_limits.h).
+Result<ImageRgba8> read_image_rgba8(const std::filesystem::path& path, std::int64_t max_pixels = kDefaultPixelBudget);
 
 // OpenEXR as stored; PNG (at full 16-bit precision) and JPEG rescaled to [0, 1] with no transfer curve.
-Result<ImageRgbaF> read_image_float(const std::filesystem::path& path);
+Result<ImageRgbaF> read_image_float(const std::filesystem::path& path, std::int64_t max_pixels = kDefaultPixelBudget);
 
 // By extension, case-insensitively; only ".png" is supported, anything else is an Error naming it.
 Status write_image(const std::filesystem::path& path, const ImageRgba8& image);

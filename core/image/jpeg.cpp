@@ -146,15 +146,16 @@ bool has_jpeg_signature(std::span<const std::byte> bytes) {
 
 }  // namespace
 
-Result<ImageRgba8> read_jpeg(const std::filesystem::path& path) {
+Result<ImageRgba8> read_jpeg(const std::filesystem::path& path, std::int64_t max_pixels) {
   auto bytes = read_input_file(path);
   if (!bytes.ok()) return bytes.error();
   ImageRgba8 image;
-  if (Status s = decode_jpeg(*bytes, path.string(), image); !s) return s.error();
+  if (Status s = decode_jpeg(*bytes, path.string(), image, max_pixels); !s) return s.error();
   return image;
 }
 
-Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& image) {
+Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& image,
+                   std::int64_t max_pixels) {
   if (!has_jpeg_signature(bytes)) return error_at(where, "not a JPEG file (bad signature)");
   if (bytes.size() < 3) return error_at(where, "truncated JPEG (Premature end of JPEG file)");
 
@@ -164,6 +165,10 @@ Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, I
     jpeg_decompress_struct& cinfo = decoder.cinfo();
     if (!read_header(cinfo, errors, bytes)) return decode_failure(where, errors);
     if (auto size = check_image_size(where, cinfo.image_width, cinfo.image_height); !size.ok()) {
+      return size.error();
+    }
+    // Before jpeg_start_decompress: a progressive file's coefficient buffers are as large as its claim.
+    if (auto size = check_pixel_budget(where, cinfo.image_width, cinfo.image_height, max_pixels); !size.ok()) {
       return size.error();
     }
     // Both output layouts are 4 bytes a pixel, so CMYK is decoded into the image and converted in place.

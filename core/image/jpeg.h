@@ -13,15 +13,18 @@
 
 #include "core/base/result.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 
 namespace urushi {
 
-Result<ImageRgba8> read_jpeg(const std::filesystem::path& path);
+// A start of frame claiming more than `max_pixels` is an Error before libjpeg allocates (image_limits.h).
+Result<ImageRgba8> read_jpeg(const std::filesystem::path& path, std::int64_t max_pixels = kDefaultPixelBudget);
 
 // The same decoding of a JPEG held in memory (a camera's MJPEG frame) into `out`, which is reallocated only when
 // its size differs, so that a stream of frames reuses one picture (fresh pages cost more than the decoding on
 // a VM). Errors start with `where`; `out` is then unspecified.
-Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& out);
+Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, ImageRgba8& out,
+                   std::int64_t max_pixels = kDefaultPixelBudget);
 
 // EXIF ExposureTime in seconds from the file's APP1 segment, if the file is a readable JPEG that has one.
 // Only the markers before the image data are read, not the whole file.

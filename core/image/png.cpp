@@ -135,7 +135,7 @@ Pixel pixel_from(const png_byte* p, int bit_depth) {
 }
 
 template <class Pixel>
-Result<Image<Pixel>> read_png_as(const std::filesystem::path& path) {
+Result<Image<Pixel>> read_png_as(const std::filesystem::path& path, std::int64_t max_pixels) {
   const std::string where = path.string();
   auto bytes = read_input_file(path);
   if (!bytes.ok()) return bytes.error();
@@ -161,6 +161,10 @@ Result<Image<Pixel>> read_png_as(const std::filesystem::path& path) {
     if ((layout.file_row_bytes + 1) * layout.height / 1032 > bytes->size()) {
       return error_at(where, "truncated PNG (file too short for " + std::to_string(layout.width) + "x" +
                                  std::to_string(layout.height) + " pixels)");
+    }
+    // A file that can hold its pixels may still inflate past the budget (a bomb of zeros): refused here too.
+    if (auto size = check_pixel_budget(where, layout.width, layout.height, max_pixels); !size.ok()) {
+      return size.error();
     }
 
     Image<Pixel> image(static_cast<int>(layout.width), static_cast<int>(layout.height));
@@ -277,11 +281,11 @@ Status write_png_as(const std::filesystem::path& path, const Image<Pixel>& image
 
 }  // namespace
 
-Result<ImageRgba8> read_png(const std::filesystem::path& path) {
-  return read_png_as<Rgba8>(path);
+Result<ImageRgba8> read_png(const std::filesystem::path& path, std::int64_t max_pixels) {
+  return read_png_as<Rgba8>(path, max_pixels);
 }
-Result<ImageRgba16> read_png16(const std::filesystem::path& path) {
-  return read_png_as<Rgba16>(path);
+Result<ImageRgba16> read_png16(const std::filesystem::path& path, std::int64_t max_pixels) {
+  return read_png_as<Rgba16>(path, max_pixels);
 }
 
 Status write_png(const std::filesystem::path& path, const ImageRgba8& image) {

@@ -3,6 +3,7 @@
 urushi_test(image
   SOURCES
     bad_input_test.cpp
+    budget_test.cpp
     colour_test.cpp
     colour_difference_test.cpp
     compare_test.cpp
@@ -12,7 +13,7 @@ urushi_test(image
     jpeg_test.cpp
     plot_test.cpp
     png_test.cpp
-  DEPENDS urushi::image PNG::PNG OpenEXR::OpenEXR)
+  DEPENDS urushi::image PNG::PNG ZLIB::ZLIB OpenEXR::OpenEXR)
 
 # Regenerates fixtures/image/; see fixtures/image/README.md.
 add_executable(make_image_fixtures EXCLUDE_FROM_ALL make_fixtures.cpp)

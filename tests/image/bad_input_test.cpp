@@ -31,13 +31,15 @@ Reader reader(const char* name, Read read) {
   return {name, [read](const std::filesystem::path& path) { return fails_naming(read(path), path); }};
 }
 
+// Lambdas, not the functions themselves: the readers' pixel budget is a defaulted argument.
 std::vector<Reader> all_readers() {
-  return {reader("read_png", read_png),
-          reader("read_png16", read_png16),
-          reader("read_jpeg", read_jpeg),
-          reader("read_exr", read_exr),
-          reader("read_image_rgba8", read_image_rgba8),
-          reader("read_image_float", read_image_float),
+  using Path = const std::filesystem::path&;
+  return {reader("read_png", [](Path p) { return read_png(p); }),
+          reader("read_png16", [](Path p) { return read_png16(p); }),
+          reader("read_jpeg", [](Path p) { return read_jpeg(p); }),
+          reader("read_exr", [](Path p) { return read_exr(p); }),
+          reader("read_image_rgba8", [](Path p) { return read_image_rgba8(p); }),
+          reader("read_image_float", [](Path p) { return read_image_float(p); }),
           reader("detect_image_format", detect_image_format)};
 }
 
