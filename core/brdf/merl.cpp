@@ -208,11 +208,10 @@ Result<std::shared_ptr<const MerlBrdf>> read_merl(const std::string& path) {
   const std::string dims_text =
       std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
   if (negative) return error_at(path, "negative MERL dimension in " + dims_text);
-  // Each factor bounded first, so that the product cannot overflow.
-  bool fits = dims[0] <= kMerlBinCount && dims[1] <= kMerlBinCount && dims[2] <= kMerlBinCount;
-  if (!fits || static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2] != kMerlBinCount) {
-    return error_at(path, "MERL dimensions " + dims_text +
-                              " do not make 90 x 90 x 180 = " + std::to_string(kMerlBinCount) + " bins");
+  // The exact shape, not only the product: the bins are indexed as theta_h x theta_d x phi_d below, so a
+  // permuted header (180 x 90 x 90) would read every value from the wrong angles.
+  if (dims[0] != kMerlThetaHBins || dims[1] != kMerlThetaDBins || dims[2] != kMerlPhiDBins) {
+    return error_at(path, "MERL dimensions " + dims_text + " are not 90 x 90 x 180 (theta_h x theta_d x phi_d)");
   }
   if (bytes.size() < kFileBytes) {
     return error_at(path, "truncated MERL data: expected " + std::to_string(kFileBytes) + " bytes, found " +

@@ -516,12 +516,18 @@ TEST(MerlBadInput, EveryBadFileIsAOneLineErrorNamingIt) {
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(one_line_error_naming(result.error().message, missing), "") << result.error().message;
 
-  // The reference reader only checks the product of the dimensions; so do we.
+  // The reference reader only checks the product of the dimensions; a permuted header would put every value at
+  // the wrong angles, so the exact shape is required.
   auto permuted = folder / "permuted.binary";
   write_bytes(permuted, merl_bytes(180, 90, 90, ones));
   auto read = read_merl(permuted.string());
-  ASSERT_TRUE(read.ok()) << read.error().message;
-  EXPECT_FLOAT_EQ((*read)->bin(89, 0, 3).g, 1.15f / 1500);
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.error().message,
+            permuted.string() + ": MERL dimensions 180 x 90 x 90 are not 90 x 90 x 180 (theta_h x theta_d x phi_d)");
+  const auto fixture = std::filesystem::path(URUSHI_FIXTURES) / "hostile" / "merl-180x90x90.binary";
+  read = read_merl(fixture.string());
+  ASSERT_FALSE(read.ok());
+  EXPECT_NE(read.error().message.find("180 x 90 x 90 are not 90 x 90 x 180"), std::string::npos);
 }
 
 TEST(MerlBadInput, WritesFailWithAOneLineErrorAndLeaveNothing) {
