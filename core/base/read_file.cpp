@@ -1,5 +1,9 @@
 #include "core/base/read_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,17 +14,6 @@ namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CloseFile {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, CloseFile>;
-
-Result<File> open(const fs::path& path) {
-  File file(std::fopen(path.c_str(), "rb"));
-  if (!file) return error_at(path.string(), std::string("cannot open: ") + std::strerror(errno));
-  return file;
-}
 
 std::string too_large(std::uintmax_t size, std::uintmax_t max_bytes, std::string_view what) {
   return "too large for " + std::string(what) + " (" + std::to_string(size) + " bytes, at most " +
@@ -48,7 +41,7 @@ Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return error_at(where, "cannot read its size");
   if (size > max_bytes) return error_at(where, too_large(size, max_bytes, what));
-  Result<File> file = open(path);
+  Result<InputFile> file = open_input_file(path);
   if (!file) return file.error();
   Bytes bytes;
   bytes.reserve(static_cast<std::size_t>(size));
@@ -60,6 +53,28 @@ Result<Bytes> read_checked(const fs::path& path, std::uintmax_t max_bytes, std::
 }
 
 }  // namespace
+
+Result<InputFile> open_input_file(const fs::path& path) {
+  // Looked at before the open too: opening some devices is itself an action (a tape rewinds, a modem hangs up).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return error_at(path.string(), "not a regular file");
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, forever if none comes.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return error_at(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return error_at(path.string(), "not a regular file");
+  }
+  // Reads of a regular file never wait; the flag is cleared so that stdio sees an ordinary descriptor.
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  InputFile file(::fdopen(fd, "rb"));
+  if (!file) {
+    const int saved_errno = errno;
+    ::close(fd);
+    return error_at(path.string(), std::string("cannot open: ") + std::strerror(saved_errno));
+  }
+  return file;
+}
 
 Status check_input_file(const fs::path& path) {
   std::error_code ec;
@@ -80,7 +95,7 @@ Result<std::vector<std::byte>> read_input_bytes(const fs::path& path, std::uintm
 
 Result<std::vector<std::byte>> read_input_prefix(const fs::path& path, std::size_t count) {
   if (Status s = check_input_file(path); !s) return s.error();
-  Result<File> file = open(path);
+  Result<InputFile> file = open_input_file(path);
   if (!file) return file.error();
   std::vector<std::byte> head(count);
   const std::size_t n = std::fread(head.data(), 1, count, file->get());
@@ -90,7 +105,7 @@ Result<std::vector<std::byte>> read_input_prefix(const fs::path& path, std::size
 }
 
 Result<std::vector<std::byte>> read_file(const fs::path& path) {
-  Result<File> file = open(path);
+  Result<InputFile> file = open_input_file(path);
   if (!file) return file.error();
   std::vector<std::byte> bytes;
   if (Status s = read_all(file->get(), path, kAnyFileSize, bytes); !s) return s.error();

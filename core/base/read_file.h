@@ -6,13 +6,18 @@
 // for an exhibit file (N bytes, at most M)" -- a gigabyte exhibit is a wrong path, and reading it would stall
 // the kiosk. The cap is checked against the size before reading and again while reading, so a file that grows
 // in between is refused too. check_input_file is the look alone, for readers that stream a file (image
-// headers); read_file reads without it, for readers that word their own failures.
+// headers); read_file reads without it, for readers that word their own failures. Whatever the entry, the file is
+// opened without waiting and looked at again through the open descriptor, so a FIFO or a device that appears
+// between the look and the open is still refused ("not a regular file") instead of blocking the reader;
+// open_input_file is that open alone, for readers that stream with stdio (OBJ meshes, a JPEG's EXIF).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,10 +39,18 @@ Result<std::vector<std::byte>> read_input_bytes(const std::filesystem::path& pat
 // "cannot open: <reason>" when the path cannot be looked at).
 Status check_input_file(const std::filesystem::path& path);
 
+struct CloseInputFile {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+using InputFile = std::unique_ptr<std::FILE, CloseInputFile>;
+
+// `path` opened for reading: "cannot open: <reason>" (a missing file too), "not a regular file".
+Result<InputFile> open_input_file(const std::filesystem::path& path);
+
 // At most `count` bytes from the start of the file, after the same checks (a file's head has no cap).
 Result<std::vector<std::byte>> read_input_prefix(const std::filesystem::path& path, std::size_t count);
 
-// A whole file with no checks beyond opening and reading it: "cannot open: <reason>", "read error".
+// A whole file with no checks beyond open_input_file's: "cannot open: <reason>", "not a regular file", "read error".
 Result<std::vector<std::byte>> read_file(const std::filesystem::path& path);
 
 }  // namespace urushi

@@ -1,3 +1,3 @@
 urushi_test(base
-  SOURCES base_test.cpp line_reader_test.cpp quote_test.cpp read_file_test.cpp
+  SOURCES atomic_file_test.cpp base_test.cpp line_reader_test.cpp quote_test.cpp read_file_test.cpp
   DEPENDS urushi::base)

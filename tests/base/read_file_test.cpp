@@ -11,6 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/special_files.h"
+
 namespace urushi {
 namespace {
 
@@ -87,7 +89,32 @@ TEST(ReadFile, NoChecksBeyondOpeningAndReading) {
   EXPECT_EQ(read_file(dir / "none").error().message,
             (dir / "none").string() + ": cannot open: No such file or directory");
   fs::create_directory(dir / "folder");
-  EXPECT_EQ(read_file(dir / "folder").error().message, (dir / "folder").string() + ": read error");
+  EXPECT_EQ(read_file(dir / "folder").error().message, (dir / "folder").string() + ": not a regular file");
+}
+
+// The readers of responses, tables, MERL files and recordings (read_file) and the streaming ones (OBJ, a JPEG's
+// EXIF: open_input_file) hung on a FIFO, waiting for a writer that never came (issue 20).
+TEST(ReadFile, AFifoOrADeviceIsRefusedWithoutWaiting) {
+  const fs::path dir = scratch("special");
+  ASSERT_TRUE(testing::make_fifo(dir / "pipe"));
+  EXPECT_EQ(read_file(dir / "pipe").error().message, (dir / "pipe").string() + ": not a regular file");
+  EXPECT_EQ(open_input_file(dir / "pipe").error().message, (dir / "pipe").string() + ": not a regular file");
+  fs::create_symlink(dir / "pipe", dir / "link-to-pipe");
+  EXPECT_EQ(read_file(dir / "link-to-pipe").error().message, (dir / "link-to-pipe").string() + ": not a regular file");
+  EXPECT_TRUE(testing::is_fifo(dir / "pipe"));
+  if (!testing::make_null_device(dir / "null")) GTEST_SKIP() << "mknod needs root (CAP_MKNOD)";
+  EXPECT_EQ(read_file(dir / "null").error().message, (dir / "null").string() + ": not a regular file");
+  EXPECT_EQ(read_input_prefix(dir / "null", 4).error().message, (dir / "null").string() + ": not a regular file");
+  EXPECT_TRUE(testing::is_char_device(dir / "null"));
+}
+
+TEST(ReadFile, OpenInputFileReadsARegularFile) {
+  const fs::path dir = scratch("open");
+  auto file = open_input_file(write(dir / "a", "xyz"));
+  ASSERT_TRUE(file) << file.error().message;
+  char text[4] = {};
+  EXPECT_EQ(std::fread(text, 1, 3, file->get()), 3u);
+  EXPECT_STREQ(text, "xyz");
 }
 
 }  // namespace
