@@ -1,6 +1,6 @@
 # The programs: `urushi` (command-line tool) and `urushi-kiosk` (the kiosk). What both share — reading a
 # command line, failing with one line — is urushi::common; library code both need lives in core/.
-add_library(urushi_common STATIC common/args.cpp common/kiosk_settings.cpp)
+add_library(urushi_common STATIC common/args.cpp common/exceptions.cpp common/kiosk_settings.cpp)
 add_library(urushi::common ALIAS urushi_common)
 target_include_directories(urushi_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(urushi_common PUBLIC urushi::base urushi::interaction glm::glm PRIVATE urushi::options)

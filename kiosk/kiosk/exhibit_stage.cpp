@@ -2,6 +2,7 @@
 
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/parse.h"
+#include "kiosk/common/exceptions.h"
 #include "kiosk/kiosk/overlays.h"
 
 namespace urushi::kiosk {
@@ -44,10 +45,15 @@ void ExhibitStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay& o
 
 StageSource exhibit_source(const std::filesystem::path& file, ThreadPool& pool, const KioskSettings& settings) {
   StageSource source;
+  // A stage that throws while it is made (a raised texture budget that the machine cannot hold) is a broken
+  // file like any other: the error card, not the end of the kiosk.
   source.load = [file, &pool, &settings]() -> Result<std::unique_ptr<Stage>> {
-    auto scene = read_exhibit_scene(file, pool);
-    if (!scene) return scene.error();
-    return std::unique_ptr<Stage>(std::make_unique<ExhibitStage>(std::move(*scene), pool, settings));
+    return cli::errors_from_exceptions(
+        file.empty() ? "built-in exhibit" : file.string(), [&]() -> Result<std::unique_ptr<Stage>> {
+          auto scene = read_exhibit_scene(file, pool);
+          if (!scene) return scene.error();
+          return std::unique_ptr<Stage>(std::make_unique<ExhibitStage>(std::move(*scene), pool, settings));
+        });
   };
   source.broken = window_of(builtin_exhibit());
   source.card_without_display = true;

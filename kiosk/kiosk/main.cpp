@@ -13,6 +13,7 @@
 #include "core/base/thread_pool.h"
 #include "core/interaction/recording.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/exceptions.h"
 #include "kiosk/common/kiosk_settings.h"
 #include "kiosk/kiosk/benchmark.h"
 #include "kiosk/kiosk/exhibit_stage.h"
@@ -60,5 +61,5 @@ int run(const std::vector<std::string>& argv) {
 }  // namespace urushi::kiosk
 
 int main(int argc, char** argv) {
-  return urushi::kiosk::run(std::vector<std::string>(argv + 1, argv + argc));
+  return urushi::cli::run_catching("urushi-kiosk", [&] { return urushi::kiosk::run({argv + 1, argv + argc}); });
 }

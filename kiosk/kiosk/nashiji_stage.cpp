@@ -7,6 +7,7 @@
 #include "core/nashiji/exhibit_nashiji.h"
 #include "core/nashiji/stereo.h"
 #include "core/render/tone_map.h"
+#include "kiosk/common/exceptions.h"
 
 namespace urushi::kiosk {
 namespace {
@@ -179,14 +180,17 @@ void NashijiStage::frame(const Pose& pose, glm::ivec2 size, bool stereo, long sa
 StageSource nashiji_source(const std::filesystem::path& file, ThreadPool& pool, const KioskSettings& settings,
                            bool stereo) {
   StageSource source;
+  // As exhibit_source: an exception while the stage is made is the error card, not the end of the kiosk.
   source.load = [file, &pool, &settings, stereo]() -> Result<std::unique_ptr<Stage>> {
-    Result<std::unique_ptr<NashijiStage>> stage = [&]() -> Result<std::unique_ptr<NashijiStage>> {
-      if (file.empty()) return NashijiStage::make(pool, settings, stereo);
-      auto exhibit = read_nashiji_exhibit(file);
-      if (!exhibit) return exhibit.error();
-      return NashijiStage::make(pool, settings, stereo, std::move(exhibit->scene), exhibit->home_yaw_deg,
-                                exhibit->exhibit.kiosk.frame_size);
-    }();
+    const std::string where = file.empty() ? "built-in nashiji" : file.string();
+    Result<std::unique_ptr<NashijiStage>> stage =
+        cli::errors_from_exceptions(where, [&]() -> Result<std::unique_ptr<NashijiStage>> {
+          if (file.empty()) return NashijiStage::make(pool, settings, stereo);
+          auto exhibit = read_nashiji_exhibit(file);
+          if (!exhibit) return exhibit.error();
+          return NashijiStage::make(pool, settings, stereo, std::move(exhibit->scene), exhibit->home_yaw_deg,
+                                    exhibit->exhibit.kiosk.frame_size);
+        });
     if (!stage) return stage.error();
     return std::unique_ptr<Stage>(std::move(*stage));
   };

@@ -9,6 +9,7 @@
 #include "core/base/thread_pool.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/exceptions.h"
 #include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/capture_command.h"
 #include "kiosk/urushi/fidelity_command.h"
@@ -105,7 +106,9 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
 }  // namespace
 }  // namespace urushi::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_command(int argc, char** argv) {
   using namespace urushi::cli;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -132,4 +135,12 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "urushi: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
+}
+
+}  // namespace
+
+// Every library exception and std::bad_alloc end here as one line, never as an abort.
+int main(int argc, char** argv) {
+  const std::string program = argc > 1 ? std::string("urushi ") + argv[1] : std::string("urushi");
+  return urushi::cli::run_catching(program, [&] { return run_command(argc, argv); });
 }

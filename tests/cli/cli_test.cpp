@@ -91,6 +91,17 @@ TEST(Cli, BadInputIsOneLineAndNoOutput) {
                           "/nonexistent/dir/x.png");
 }
 
+// std::bad_alloc and library exceptions stop in main() as one line; before, they were an abort (exit 134).
+TEST(Cli, RunningOutOfMemoryIsOneLineNotAnAbort) {
+  const fs::path out = scratch() / "oom.png";
+  const std::string limited = "ulimit -v 300000; MALLOC_ARENA_MAX=1 " + std::string(URUSHI_BINARY);
+  const auto r =
+      testing::run_program(limited, "render --mesh bowl --size 8192x8192 --threads 1 --out " + out.string(), scratch());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, "urushi render: not enough memory (std::bad_alloc)\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Cli, CameraInsideTheMeshStillRenders) {
   fs::path out = scratch() / "inside.png";
   CommandResult r = urushi("render --mesh sphere --eye 0,0,0 --target 0,0,-1 --size 64x64 --out " + out.string());

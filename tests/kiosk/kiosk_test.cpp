@@ -156,6 +156,23 @@ TEST(KioskCli, HostileExhibitsAreOneLineAndNoFrames) {
   }
 }
 
+// A texture the budget admits (kiosk.texture_budget_mb raised) but the machine cannot hold: std::bad_alloc while
+// the stage is made was an abort; it is now the file's one line (headless) or the error card (in a window).
+// The machine is made small by ulimit -v rather than the texture large, so the test stays quick.
+TEST(KioskCli, AStageThatRunsOutOfMemoryIsOneLineNotAnAbort) {
+  const fs::path d = scratch();
+  ASSERT_TRUE(write_png(d / "big.png", ImageRgba8(4096, 4096, Rgba8{90, 40, 20, 255})).ok());
+  const fs::path exhibit = d / "big.json";
+  std::ofstream(exhibit) << R"({"format": "urushi-exhibit 1", "kiosk": {"texture_budget_mb": 4096},
+    "pieces": [{"shape": "bowl", "texture": "big.png"}]})";
+  const std::string limited = "ulimit -v 300000; MALLOC_ARENA_MAX=1 " + std::string(URUSHI_KIOSK_BINARY);
+  const auto r = testing::run_program(
+      limited, exhibit.string() + " --headless --frames 1 --threads 1 --out " + (d / "frames").string(), d);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, exhibit.string() + ": not enough memory (std::bad_alloc)\n");
+  EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
+}
+
 TEST(KioskCli, WithoutADisplayFallsBackToHeadlessFrames) {
   const fs::path d = scratch();
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(URUSHI_KIOSK_BINARY) +
