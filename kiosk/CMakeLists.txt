@@ -8,7 +8,7 @@ target_link_libraries(urushi_common PUBLIC urushi::base urushi::interaction glm:
 add_library(urushi_cli STATIC urushi/brdf_command.cpp urushi/render_options.cpp urushi/spheremap_command.cpp
             urushi/hdr_command.cpp urushi/makie_command.cpp urushi/progress.cpp urushi/capture_command.cpp
             urushi/exhibit_view.cpp urushi/trace_command.cpp urushi/fidelity.cpp urushi/fidelity_command.cpp
-            urushi/nashiji_command.cpp)
+            urushi/nashiji_command.cpp urushi/budgets.cpp)
 add_library(urushi::cli ALIAS urushi_cli)
 target_include_directories(urushi_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(urushi_cli PUBLIC urushi::core urushi::capture urushi::common

@@ -51,30 +51,47 @@ Codes codes_of(const Image<Pixel>& image, int levels, int shift) {
   return c;
 }
 
-Result<Codes> read_shot(const fs::path& path) {
+Result<Codes> read_shot(const fs::path& path, std::int64_t max_pixels) {
   auto format = detect_image_format(path);
   if (!format) return format.error();
   if (*format == ImageFormat::OpenExr)
     return error_at(path.string(), "an OpenEXR file is already radiance; a bracket's shots are PNG or JPEG photos");
   if (*format == ImageFormat::Jpeg) {
-    auto image = read_jpeg(path);
+    auto image = read_jpeg(path, max_pixels);
     if (!image) return image.error();
     return codes_of(*image, kLevels8, 0);
   }
   if (png_bit_depth(path) == 16) {
-    auto image = read_png16(path);
+    auto image = read_png16(path, max_pixels);
     if (!image) return image.error();
     return codes_of(*image, kLevels16, 6);  // 65536 / 1024: keep the top ten bits
   }
-  auto image = read_png(path);
+  auto image = read_png(path, max_pixels);
   if (!image) return image.error();
   return codes_of(*image, kLevels8, 0);
 }
 
-Status add_shot(Bracket& bracket, const fs::path& path, double exposure) {
-  auto codes = read_shot(path);
+Status check_shot_count(const std::string& where, std::size_t shots) {
+  if (shots <= kMaxBracketShots) return {};
+  return error_at(where, std::to_string(shots) + " shots; a bracket has at most " + std::to_string(kMaxBracketShots));
+}
+
+// Once the first shot's size is known, before the others are decoded: all `shots` of that size together.
+Status check_bracket_pixels(const std::string& where, const Codes& first, std::size_t shots, std::int64_t max_pixels) {
+  const long long total = static_cast<long long>(first.width) * first.height * static_cast<long long>(shots);
+  const std::int64_t budget = max_pixels * kBracketPixelFactor;
+  if (total <= budget) return {};
+  return error_at(where, std::to_string(shots) + " shots of " + std::to_string(first.width) + "x" +
+                             std::to_string(first.height) + " make " + megapixels(total) +
+                             " MP, over the bracket's budget of " + megapixels(budget) + " MP");
+}
+
+// `shots` is the bracket's length, for the total's check when the first shot arrives.
+Status add_shot(Bracket& bracket, const fs::path& path, double exposure, std::size_t shots, std::int64_t max_pixels) {
+  auto codes = read_shot(path, max_pixels);
   if (!codes) return codes.error();
   if (bracket.codes.empty()) {
+    if (Status s = check_bracket_pixels(bracket.source, *codes, shots, max_pixels); !s) return s;
     bracket.width = codes->width;
     bracket.height = codes->height;
     bracket.levels = codes->levels;
@@ -125,9 +142,9 @@ Status validate_bracket(const Bracket& b) {
   return error_at(b.source, "every code of every shot is black or clipped: nothing to measure");
 }
 
-Result<Bracket> read_bracket(const fs::path& sidecar) {
+Result<Bracket> read_bracket(const fs::path& sidecar, std::int64_t max_pixels) {
   const std::string where = sidecar.string();
-  // No cap: a sidecar that parsed before is read still, however many shots it lists.
+  // No byte cap: a sidecar that parsed before is read still; what its shots cost is bounded below.
   Result<std::string> text = read_input_text(sidecar, kAnyFileSize, "a bracket sidecar");
   if (!text) return text.error();
   Result<Json> parsed = parse_json(*text, sidecar);
@@ -143,6 +160,7 @@ Result<Bracket> read_bracket(const fs::path& sidecar) {
   bracket.source = where;
   const fs::path folder = sidecar.parent_path();
   const auto& shots = doc["shots"];
+  if (Status s = check_shot_count(where, shots.size()); !s) return s.error();
   for (std::size_t j = 0; j < shots.size(); ++j) {
     const auto& shot = shots[j];
     const std::string which = where + ": shot " + std::to_string(j + 1);
@@ -151,15 +169,17 @@ Result<Bracket> read_bracket(const fs::path& sidecar) {
     const std::string file = shot["file"].get<std::string>();
     if (!shot.contains("exposure_s")) return Error{which + " (" + file + "): exposure_s missing"};
     if (!shot["exposure_s"].is_number()) return Error{which + " (" + file + "): exposure_s is not a number"};
-    if (Status s = add_shot(bracket, folder / file, shot["exposure_s"].get<double>()); !s) return s.error();
+    if (Status s = add_shot(bracket, folder / file, shot["exposure_s"].get<double>(), shots.size(), max_pixels); !s)
+      return s.error();
   }
   if (Status s = validate_bracket(bracket); !s) return s.error();
   return bracket;
 }
 
-Result<Bracket> read_jpeg_bracket(const std::vector<fs::path>& jpegs) {
+Result<Bracket> read_jpeg_bracket(const std::vector<fs::path>& jpegs, std::int64_t max_pixels) {
   Bracket bracket;
   bracket.source = jpegs.empty() ? "--jpegs" : jpegs.front().string();
+  if (Status s = check_shot_count(bracket.source, jpegs.size()); !s) return s.error();
   std::vector<std::pair<double, fs::path>> sorted;
   for (const fs::path& p : jpegs) {
     auto format = detect_image_format(p);
@@ -171,7 +191,7 @@ Result<Bracket> read_jpeg_bracket(const std::vector<fs::path>& jpegs) {
   }
   std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [t, p] : sorted)
-    if (Status s = add_shot(bracket, p, t); !s) return s.error();
+    if (Status s = add_shot(bracket, p, t, sorted.size(), max_pixels); !s) return s.error();
   if (Status s = validate_bracket(bracket); !s) return s.error();
   return bracket;
 }

@@ -57,12 +57,13 @@ ImageRgbaF apply_transfer(const ImageRgba16& image, const TransferCurve& transfe
   return apply(image, 65536, transfer);
 }
 
-Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const TransferCurve& transfer) {
+Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const TransferCurve& transfer,
+                                   std::int64_t max_pixels) {
   auto format = detect_image_format(path);
   if (!format) return format.error();
   if (*format == ImageFormat::OpenExr) return error_at(path.string(), "an OpenEXR file is linear already");
   if (*format == ImageFormat::Jpeg) {
-    auto image = read_jpeg(path);
+    auto image = read_jpeg(path, max_pixels);
     if (!image) return image.error();
     return apply_transfer(*image, transfer);
   }
@@ -71,11 +72,11 @@ Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const Tran
   char header[25] = {};
   const bool sixteen = in.read(header, sizeof header) && static_cast<unsigned char>(header[24]) == 16;
   if (sixteen) {
-    auto image = read_png16(path);
+    auto image = read_png16(path, max_pixels);
     if (!image) return image.error();
     return apply_transfer(*image, transfer);
   }
-  auto image = read_png(path);
+  auto image = read_png(path, max_pixels);
   if (!image) return image.error();
   return apply_transfer(*image, transfer);
 }

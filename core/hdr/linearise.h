@@ -9,6 +9,7 @@
 
 #include "core/base/result.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 
 namespace urushi {
 
@@ -24,6 +25,8 @@ ImageRgbaF apply_transfer(const ImageRgba8& image, const TransferCurve& transfer
 ImageRgbaF apply_transfer(const ImageRgba16& image, const TransferCurve& transfer);
 
 // A PNG (8 or 16 bits) or JPEG photograph, linearised; OpenEXR is refused (it is linear already).
-Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const TransferCurve& transfer);
+// A header over `max_pixels` is refused before decoding (core/image/image_limits.h).
+Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const TransferCurve& transfer,
+                                   std::int64_t max_pixels = kDefaultPixelBudget);
 
 }  // namespace urushi

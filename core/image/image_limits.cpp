@@ -6,7 +6,8 @@ namespace urushi {
 
 std::string megapixels(long long pixels) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.1f", static_cast<double>(pixels) / 1e6);
+  // Small budgets (tests, a cropped sample) keep three digits rather than showing as 0.0.
+  std::snprintf(text, sizeof text, pixels >= 1000000 ? "%.1f" : "%.3g", static_cast<double>(pixels) / 1e6);
   return text;
 }
 

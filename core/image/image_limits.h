@@ -25,7 +25,7 @@ inline constexpr std::int64_t kDefaultPixelBudget = std::int64_t{1} << 26;
 Status check_pixel_budget(const std::string& where, long long width, long long height,
                           std::int64_t max_pixels = kDefaultPixelBudget, const std::string& what = "");
 
-// Megapixels with one decimal, as the messages show them ("67.1").
+// Megapixels with one decimal, as the messages show them ("67.1"); three digits below one ("0.0276").
 std::string megapixels(long long pixels);
 
 }  // namespace urushi

@@ -24,11 +24,12 @@ ImageRgbaF linearise(const ImageRgba16& codes, const TransferCurve& transfer) {
   return out;
 }
 
-Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const TransferCurve& transfer) {
+Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const TransferCurve& transfer,
+                                     std::int64_t max_pixels) {
   auto format = detect_image_format(path);
   if (!format) return format.error();
   if (*format == ImageFormat::OpenExr) {
-    auto image = read_exr(path);
+    auto image = read_exr(path, max_pixels);
     if (!image) return image.error();
     for (RgbaF& p : image->pixels()) {
       const bool finite = std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a);
@@ -42,11 +43,11 @@ Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const Tr
     return image;
   }
   if (*format == ImageFormat::Png) {
-    auto codes = read_png16(path);
+    auto codes = read_png16(path, max_pixels);
     if (!codes) return codes.error();
     return linearise(*codes, transfer);
   }
-  auto jpeg = read_jpeg(path);
+  auto jpeg = read_jpeg(path, max_pixels);
   if (!jpeg) return jpeg.error();
   ImageRgba16 codes(jpeg->width(), jpeg->height());
   for (std::size_t i = 0; i < jpeg->size(); ++i) {

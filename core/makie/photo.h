@@ -18,6 +18,7 @@
 #include "core/base/result.h"
 #include "core/hdr/linearise.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 
 namespace urushi {
 
@@ -30,7 +31,9 @@ struct PixelRect {
 
 // Linear radiance, alpha 1 for good pixels and 0 for flagged ones (an EXR keeps its own alpha, 0 or not).
 // `transfer` applies to PNG and JPEG only; errors name the file.
-Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const TransferCurve& transfer = {});
+// A header over `max_pixels` is refused before decoding (core/image/image_limits.h).
+Result<ImageRgbaF> read_linear_photo(const std::filesystem::path& path, const TransferCurve& transfer = {},
+                                     std::int64_t max_pixels = kDefaultPixelBudget);
 
 // The same on codes already in memory (0–65535): core/hdr's apply_transfer, with the flags above.
 ImageRgbaF linearise(const ImageRgba16& codes, const TransferCurve& transfer);

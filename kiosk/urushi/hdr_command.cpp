@@ -12,6 +12,7 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
+#include "kiosk/urushi/budgets.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {
@@ -40,6 +41,8 @@ constexpr const char* kUsage =
     "  --gamma srgb|G        the camera's curve: exact sRGB (default) or code^G\n"
     "\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --max-megapixels N    the largest photo read, in megapixels (default 67, 2^26 pixels); a bracket's\n"
+    "                        shots together may have 8 times as many, and it has at most 64 shots\n"
     "\n"
     "A sidecar is JSON: {\"format\": \"urushi-bracket 1\", \"shots\": [{\"file\": \"a.png\", \"exposure_s\": 0.002}, "
     "...]}\n"
@@ -60,22 +63,25 @@ Result<FrameRect> parse_rect(const Args& args, const std::string& name, const st
 }
 
 Result<Bracket> load_bracket(const Args& args, const std::string& command) {
+  auto max_pixels = pixel_budget_option(args);
+  if (!max_pixels) return max_pixels.error();
   const auto sidecar = args.text("bracket");
   const auto jpegs = args.text("jpegs");
   if (sidecar && jpegs) return args.error("bracket", "and --jpegs are alternatives: give one");
-  if (sidecar) return read_bracket(*sidecar);
+  if (sidecar) return read_bracket(*sidecar, *max_pixels);
   if (!jpegs) return Error{command + ": --bracket SIDECAR.json or --jpegs A.jpg,B.jpg,... is required"};
   std::vector<std::filesystem::path> files;
   std::stringstream list(*jpegs);
   std::string one;
   while (std::getline(list, one, ','))
     if (!one.empty()) files.emplace_back(one);
-  return read_jpeg_bracket(files);
+  return read_jpeg_bracket(files, *max_pixels);
 }
 
 int calibrate(const std::vector<std::string>& argv) {
   const std::string command = "urushi hdr calibrate";
-  auto args = Args::parse(command, argv, {"bracket", "jpegs", "samples", "lambda", "neutral", "out", "threads"}, {});
+  auto args = Args::parse(command, argv,
+                          {"bracket", "jpegs", "samples", "lambda", "neutral", "out", "threads", "max-megapixels"}, {});
   if (!args) return fail(args.error());
   const std::string out = args->text("out").value_or("");
   if (out.empty()) return fail(Error{command + ": --out camera.response is required"});
@@ -116,7 +122,8 @@ int calibrate(const std::vector<std::string>& argv) {
 
 int merge(const std::vector<std::string>& argv) {
   const std::string command = "urushi hdr merge";
-  auto args = Args::parse(command, argv, {"bracket", "jpegs", "response", "out", "mask", "threads"}, {});
+  auto args =
+      Args::parse(command, argv, {"bracket", "jpegs", "response", "out", "mask", "threads", "max-megapixels"}, {});
   if (!args) return fail(args.error());
   const std::string out = args->text("out").value_or("");
   const std::string mask = args->text("mask").value_or("");
@@ -154,7 +161,7 @@ int merge(const std::vector<std::string>& argv) {
 
 int linearise_command(const std::vector<std::string>& argv) {
   const std::string command = "urushi hdr linearise";
-  auto args = Args::parse(command, argv, {"in", "out", "gamma"}, {});
+  auto args = Args::parse(command, argv, {"in", "out", "gamma", "max-megapixels"}, {});
   if (!args) return fail(args.error());
   const std::string in = args->text("in").value_or("");
   const std::string out = args->text("out").value_or("");
@@ -162,8 +169,10 @@ int linearise_command(const std::vector<std::string>& argv) {
   if (out.empty()) return fail(Error{command + ": --out linear.exr is required"});
   auto transfer = parse_transfer_curve(command + ": --gamma", args->text("gamma").value_or("srgb"));
   if (!transfer) return fail(transfer.error());
+  auto max_pixels = pixel_budget_option(*args);
+  if (!max_pixels) return fail(max_pixels.error());
   const auto start = std::chrono::steady_clock::now();
-  auto image = read_linearised(in, *transfer);
+  auto image = read_linearised(in, *transfer, *max_pixels);
   if (!image) return fail(image.error());
   if (Status s = write_exr(out, *image, ExrPixelType::Float); !s) return fail(s.error());
   char curve[32] = "sRGB";

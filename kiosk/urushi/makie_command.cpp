@@ -18,6 +18,7 @@
 #include "core/makie/photo.h"
 #include "core/makie/texture.h"
 #include "kiosk/common/args.h"
+#include "kiosk/urushi/budgets.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {
@@ -56,6 +57,7 @@ constexpr const char* kUsage =
     "  --exr FILE.exr        also the texture in linear float (same scaled residual, alpha = p)\n"
     "  --preview FILE.png    photo, alpha and residual side by side, labelled, with the colours used\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --max-megapixels N    the largest photo or sample read, in megapixels (default 67, 2^26 pixels)\n"
     "\n"
     "Robust mean: per channel, the mean of the middle half of the sample's pixels, skipping clipped (top "
     "code)\n"
@@ -105,6 +107,7 @@ std::optional<std::vector<T>> parse_list(const std::string& text, std::size_t co
 struct Loader {
   std::string command;
   TransferCurve transfer;
+  std::int64_t max_pixels;
   const ImageRgbaF* photo;
   std::string photo_path;
 
@@ -116,7 +119,7 @@ struct Loader {
   Result<glm::vec3> colour(const ColourSource& s) const {
     const bool sample = ends_with(s.option, "-sample"), rect = ends_with(s.option, "-rect");
     if (sample) {
-      auto image = read_linear_photo(s.value, transfer);
+      auto image = read_linear_photo(s.value, transfer, max_pixels);
       if (!image) return Error{command + ": --" + s.option + " " + image.error().message};
       return robust_mean(*image, std::nullopt, command + ": --" + s.option + " " + s.value);
     }
@@ -147,6 +150,7 @@ struct MakieOptions {
   int threads = 0;
   float max_condition = kMaxMakieCondition;
   TransferCurve transfer;
+  std::int64_t max_pixels = 0;
   ImageFormat format = ImageFormat::Png;
 };
 
@@ -165,11 +169,15 @@ Result<MakieOptions> read_makie_options(const std::string& command, const std::v
     o.urushi.push_back({argv[i].substr(2), argv[i + 1]});
     ++i;
   }
-  auto args = Args::parse(command, rest,
-                          {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample",
-                           "white-rect", "exposure", "max-condition", "out", "exr", "preview", "threads"},
-                          {});
+  auto args =
+      Args::parse(command, rest,
+                  {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample", "white-rect",
+                   "exposure", "max-condition", "out", "exr", "preview", "threads", "max-megapixels"},
+                  {});
   if (!args) return args.error();
+  auto max_pixels = pixel_budget_option(*args);
+  if (!max_pixels) return max_pixels.error();
+  o.max_pixels = *max_pixels;
   o.photo = args->text("photo").value_or("");
   o.out = args->text("out").value_or("");
   o.exr = args->text("exr").value_or("");
@@ -232,7 +240,7 @@ struct MeasuredColours {
 };
 
 Result<MeasuredColours> measure_colours(const std::string& command, const MakieOptions& o, const ImageRgbaF& photo) {
-  const Loader loader{command, o.transfer, &photo, o.photo};
+  const Loader loader{command, o.transfer, o.max_pixels, &photo, o.photo};
   MeasuredColours m;
   for (const ColourSource& s : o.urushi) {
     auto c = loader.colour(s);
@@ -340,7 +348,7 @@ int run_makie(const std::vector<std::string>& argv) {
 
   // Stages weighted by rough cost; reading and writing files dominate big photos.
   Progress progress("makie", 100);
-  auto photo = read_linear_photo(o.photo, o.transfer);
+  auto photo = read_linear_photo(o.photo, o.transfer, o.max_pixels);
   if (!photo) return fail(error_at(command + ": --photo", photo.error().message));
   progress.advance(30);
   auto measured = measure_colours(command, o, *photo);

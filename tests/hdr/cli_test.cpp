@@ -12,6 +12,7 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "tests/hdr/synthetic_bracket.h"
+#include "tests/support/png_bomb.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -132,6 +133,51 @@ TEST(HdrCli, BadInputIsOneLineAndNoOutput) {
   expect_one_line_failure("hdr linearise --in /nonexistent/p.png --out " + exr.string(), "/nonexistent/p.png", exr);
   expect_one_line_failure("hdr linearise --in " + (dir / "shot_0.png").string() + " --gamma x --out " + exr.string(),
                           "--gamma", exr);
+}
+
+// A 0.89 MB PNG that inflates to 16384x14000 was a std::bad_alloc abort in `hdr linearise`; now the header is
+// judged against the pixel budget, and --max-megapixels moves the budget.
+TEST(HdrCli, PngBombIsRefusedByThePixelBudget) {
+  const fs::path dir = scratch();
+  const fs::path bomb = dir / "bomb.png", exr = dir / "bomb.exr";
+  ASSERT_TRUE(testing::write_png_bomb(bomb, 16384, 14000));
+  fs::remove(exr);
+  expect_one_line_failure("hdr linearise --in " + bomb.string() + " --out " + exr.string(),
+                          bomb.string() + ": 16384x14000 pixels (229.4 MP) is over the budget of 67.1 MP", exr);
+  expect_one_line_failure("hdr linearise --in " + bomb.string() + " --max-megapixels 200 --out " + exr.string(),
+                          "over the budget of 200.0 MP", exr);
+  expect_one_line_failure("hdr linearise --in " + bomb.string() + " --max-megapixels 0 --out " + exr.string(),
+                          "--max-megapixels", exr);
+}
+
+// 20,000 shots naming one PNG reached 3.9 GB in calibrate and merge; the count is refused before any shot is read.
+TEST(HdrCli, BracketsAreBoundedBeforeTheirShotsAreRead) {
+  const fs::path dir = scratch();
+  const fs::path sidecar = write_bracket(dir);
+  const fs::path response = dir / "camera.response", radiance = dir / "radiance.exr";
+  fs::remove(response);
+  ASSERT_EQ(urushi("hdr calibrate --bracket " + sidecar.string() + " --out " + response.string()).exit_code, 0);
+  std::string shots;
+  for (int j = 0; j < 20000; ++j)
+    shots += (j ? ", " : "") + std::string("{\"file\": \"shot_0.png\", \"exposure_s\": ") + std::to_string(j + 1) + "}";
+  const fs::path many = dir / "many.json";
+  std::ofstream(many) << "{\"format\": \"urushi-bracket 1\", \"shots\": [" << shots << "]}";
+  const std::string says = many.string() + ": 20000 shots; a bracket has at most 64";
+  const fs::path other = dir / "other.response";
+  expect_one_line_failure("hdr calibrate --bracket " + many.string() + " --out " + other.string(), says, other);
+  expect_one_line_failure(
+      "hdr merge --bracket " + many.string() + " --response " + response.string() + " --out " + radiance.string(), says,
+      radiance);
+
+  // Nine shots each within a budget of 3072 pixels (64x48), but over the bracket's 8 x 3072 together.
+  std::string nine;
+  for (int j = 0; j < 9; ++j)
+    nine += (j ? ", " : "") + std::string("{\"file\": \"shot_0.png\", \"exposure_s\": ") + std::to_string(j + 1) + "}";
+  std::ofstream(dir / "nine.json") << "{\"format\": \"urushi-bracket 1\", \"shots\": [" << nine << "]}";
+  auto read = read_bracket(dir / "nine.json", 64 * 48);
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.error().message,
+            (dir / "nine.json").string() + ": 9 shots of 64x48 make 0.0276 MP, over the bracket's budget of 0.0246 MP");
 }
 
 }  // namespace

@@ -82,7 +82,8 @@ TEST(PixelBudget, ExrDataWindowIsChecked) {
   const auto path = testing::fixture("radiance.exr");  // 4x4
   auto image = read_exr(path, 15);
   ASSERT_TRUE(fails_naming(image, path));
-  EXPECT_EQ(image.error().message, path.string() + ": data window of 4x4 pixels (0.0 MP) is over the budget of 0.0 MP");
+  EXPECT_EQ(image.error().message,
+            path.string() + ": data window of 4x4 pixels (1.6e-05 MP) is over the budget of 1.5e-05 MP");
   EXPECT_TRUE(read_exr(path, 16).ok());
 }
 
