@@ -1,6 +1,7 @@
 #include "kiosk/kiosk/options.h"
 
 #include "kiosk/common/args.h"
+#include "kiosk/common/budgets.h"
 
 namespace urushi::kiosk {
 
@@ -29,7 +30,8 @@ const char* const kUsage =
     "                        that carry a nashiji coat (the others are not drawn)\n"
     "  --stereo side-by-side with --nashiji: the two eyes side by side, each squeezed to half the width, for 3D\n"
     "                        displays\n"
-    "  --threads N           rendering threads, 0 = one per core (default 0)\n";
+    "  --threads N           rendering threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose frame buffers need more memory than this (default 4096)\n";
 
 Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
   std::vector<std::string> rest;
@@ -43,9 +45,10 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
     }
     rest.push_back(a);
   }
-  auto args = cli::Args::parse("urushi-kiosk", rest,
-                               {"out", "frames", "fps", "size", "record", "replay", "threads", "soak", "stereo"},
-                               {"windowed", "headless", "overlay", "benchmark", "nashiji"});
+  auto args = cli::Args::parse(
+      "urushi-kiosk", rest,
+      {"out", "frames", "fps", "size", "record", "replay", "threads", "soak", "stereo", "memory-budget-mb"},
+      {"windowed", "headless", "overlay", "benchmark", "nashiji"});
   if (!args) return args.error();
   o.windowed = args->flag("windowed");
   o.headless = args->flag("headless");
@@ -68,6 +71,10 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
     auto size = args->size("size", {1280, 720}, 7680);
     if (!size) return size.error();
     o.size = *size;
+    auto budget = cli::output_budget_option(*args);
+    if (!budget) return budget.error();
+    const long long bytes = o.nashiji ? cli::kNashijiStereoBytesPerPixel : cli::kKioskBytesPerPixel;
+    if (Status s = cli::check_output_memory("urushi-kiosk", size->x, size->y, bytes, *budget); !s) return s.error();
   }
   if (auto r = args->text("record")) o.record = *r;
   if (auto r = args->text("replay")) o.replay = *r;

@@ -10,6 +10,7 @@
 #include "core/image/png.h"
 #include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_renderer.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/common/kiosk_settings.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/fidelity.h"
@@ -39,6 +40,7 @@ constexpr const char* kUsage =
     "  --kiosk-supersample N render the kiosk's frame N x N times larger and average it down (default 1): the\n"
     "                        kiosk without its texture filtering and aliasing\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --out DIR             the folder to write into (created if missing)\n";
 
 ImageRgba8 downsample(const ImageRgba8& image, int n) {
@@ -153,7 +155,8 @@ int run_fidelity(const std::vector<std::string>& argv) {
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
-  std::set<std::string> options = {"size", "spp", "sphere-map-size", "kiosk-supersample", "threads", "out"};
+  std::set<std::string> options = {"size",    "spp", "sphere-map-size", "kiosk-supersample",
+                                   "threads", "out", "memory-budget-mb"};
   options.insert(exhibit_view_option_names().begin(), exhibit_view_option_names().end());
   auto args = Args::parse("urushi fidelity", argv, options, trace_flag_names());
   if (!args) return fail(args.error());
@@ -167,6 +170,12 @@ int run_fidelity(const std::vector<std::string>& argv) {
   if (!supersample) return fail(supersample.error());
   auto threads = args->integer("threads", 0, 0, 256);
   if (!threads) return fail(threads.error());
+  auto budget = output_budget_option(*args);
+  if (!budget) return fail(budget.error());
+  if (Status s = check_output_memory("urushi fidelity", size->x, size->y, kFidelityBytesPerPixel, *budget, *supersample,
+                                     kFidelitySupersampleBytes);
+      !s)
+    return fail(s.error());
   ThreadPool pool(static_cast<unsigned>(*threads));
   auto scene = load_exhibit_scene(*args, pool);
   if (!scene) return fail(scene.error());

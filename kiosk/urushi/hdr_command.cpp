@@ -12,7 +12,7 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
-#include "kiosk/urushi/budgets.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {

@@ -9,6 +9,7 @@
 #include "core/base/thread_pool.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/common/exceptions.h"
 #include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/capture_command.h"
@@ -61,6 +62,7 @@ constexpr const char* kRenderUsage =
     "  --cull                cull back faces\n"
     "  --light               Gouraud lighting from one directional light\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --out FILE            the PNG to write\n"
     "  --frames N            render N timed frames and print median_ms=... (after --warmup K untimed ones)\n";
 
@@ -74,6 +76,10 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
     if (options->out.empty()) options->out = "demo.png";
   }
   if (options->out.empty() && options->frames == 0) return fail(Error{command + ": --out FILE is required"});
+  auto budget = output_budget_option(*args);
+  if (!budget) return fail(budget.error());
+  if (Status s = check_output_memory(command, options->width, options->height, kRenderBytesPerPixel, *budget); !s)
+    return fail(s.error());
 
   MakiePass scene;
   if (Status s = prepare_makie_pass(*options, scene); !s) return fail(s.error());

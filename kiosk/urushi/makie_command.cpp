@@ -18,7 +18,7 @@
 #include "core/makie/photo.h"
 #include "core/makie/texture.h"
 #include "kiosk/common/args.h"
-#include "kiosk/urushi/budgets.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/urushi/progress.h"
 
 namespace urushi::cli {
@@ -58,6 +58,8 @@ constexpr const char* kUsage =
     "  --preview FILE.png    photo, alpha and residual side by side, labelled, with the colours used\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
     "  --max-megapixels N    the largest photo or sample read, in megapixels (default 67, 2^26 pixels)\n"
+    "  --memory-budget-mb N  refuse a photo whose texture, EXR and preview need more memory than this\n"
+    "                        (default 4096)\n"
     "\n"
     "Robust mean: per channel, the mean of the middle half of the sample's pixels, skipping clipped (top "
     "code)\n"
@@ -151,6 +153,7 @@ struct MakieOptions {
   float max_condition = kMaxMakieCondition;
   TransferCurve transfer;
   std::int64_t max_pixels = 0;
+  int memory_budget_mb = 0;
   ImageFormat format = ImageFormat::Png;
 };
 
@@ -169,15 +172,18 @@ Result<MakieOptions> read_makie_options(const std::string& command, const std::v
     o.urushi.push_back({argv[i].substr(2), argv[i + 1]});
     ++i;
   }
-  auto args =
-      Args::parse(command, rest,
-                  {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample", "white-rect",
-                   "exposure", "max-condition", "out", "exr", "preview", "threads", "max-megapixels"},
-                  {});
+  auto args = Args::parse(
+      command, rest,
+      {"photo", "gamma", "metal", "metal-sample", "metal-rect", "white", "white-sample", "white-rect", "exposure",
+       "max-condition", "out", "exr", "preview", "threads", "max-megapixels", "memory-budget-mb"},
+      {});
   if (!args) return args.error();
   auto max_pixels = pixel_budget_option(*args);
   if (!max_pixels) return max_pixels.error();
   o.max_pixels = *max_pixels;
+  auto budget = output_budget_option(*args);
+  if (!budget) return budget.error();
+  o.memory_budget_mb = *budget;
   o.photo = args->text("photo").value_or("");
   o.out = args->text("out").value_or("");
   o.exr = args->text("exr").value_or("");
@@ -350,6 +356,10 @@ int run_makie(const std::vector<std::string>& argv) {
   Progress progress("makie", 100);
   auto photo = read_linear_photo(o.photo, o.transfer, o.max_pixels);
   if (!photo) return fail(error_at(command + ": --photo", photo.error().message));
+  // The photo is in memory; what the decomposition and the outputs add is judged before they are made.
+  if (Status s = check_output_memory(command, photo->width(), photo->height(), kMakieBytesPerPixel, o.memory_budget_mb);
+      !s)
+    return fail(s.error());
   progress.advance(30);
   auto measured = measure_colours(command, o, *photo);
   if (!measured) return fail(measured.error());

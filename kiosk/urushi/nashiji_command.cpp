@@ -13,6 +13,7 @@
 #include "core/nashiji/stereo.h"
 #include "core/render/tone_map.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/progress.h"
 
@@ -49,6 +50,7 @@ constexpr const char* kUsage =
     "  --density-scale X     every layer's flake density times X (default 1: about 27,000 flakes on the lid)\n"
     "  --exposure EV         radiance x 2^EV before the ACES curve (default 0)\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --out FILE            .png or .exr (linear radiance; with --stereo, the two eyes side by side)\n";
 
 // What `urushi nashiji` was asked for: the scene with its coats read and validated, before any flake is made,
@@ -108,6 +110,10 @@ Result<NashijiRun> read_nashiji_run(const Args& args) {
   const std::string& stereo = r.stereo;
   if (stereo != "none" && stereo != "pair" && stereo != "cross" && stereo != "anaglyph" && stereo != "all")
     return args.error("stereo", "expects none, pair, cross, anaglyph or all, got '" + stereo + "'");
+  auto budget = output_budget_option(args);
+  if (!budget) return budget.error();
+  const long long bytes = stereo == "none" ? kNashijiBytesPerPixel : kNashijiStereoBytesPerPixel;
+  if (Status s = check_output_memory("urushi nashiji", size->x, size->y, bytes, *budget); !s) return s.error();
 
   if (const auto coat = args.text("coat")) {
     auto description = read_nashiji(*coat);
@@ -207,10 +213,11 @@ int run_nashiji(const std::vector<std::string>& argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  auto args = Args::parse("urushi nashiji", argv,
-                          {"coat", "piece", "exhibit", "write-coat", "size", "spp", "yaw", "pitch", "distance",
-                           "stereo", "interocular", "seed", "density-scale", "exposure", "threads", "out"},
-                          {"exact-flakes"});
+  auto args =
+      Args::parse("urushi nashiji", argv,
+                  {"coat", "piece", "exhibit", "write-coat", "size", "spp", "yaw", "pitch", "distance", "stereo",
+                   "interocular", "seed", "density-scale", "exposure", "threads", "out", "memory-budget-mb"},
+                  {"exact-flakes"});
   if (!args) return fail(args.error());
   if (const auto file = args->text("write-coat")) {
     // A starting point for a user's own coat: everything the built-in lid sets, defaults included.

@@ -5,9 +5,10 @@
 namespace urushi::cli {
 
 const std::set<std::string>& render_option_names() {
-  static const std::set<std::string> names = {"mesh",    "texture", "spheremap", "size",  "eye",    "target",
-                                              "up",      "fov",     "yaw",       "pitch", "filter", "background",
-                                              "threads", "out",     "frames",    "warmup"};
+  static const std::set<std::string> names = {
+      "mesh",   "texture", "spheremap",       "size",   "eye",        "target",  "up",
+      "fov",    "yaw",     "pitch",           "filter", "background", "threads", "out",
+      "frames", "warmup",  "memory-budget-mb"};
   return names;
 }
 

@@ -14,6 +14,7 @@
 #include "core/spheremap/fast_spheremap.h"
 #include "core/spheremap/reference.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/budgets.h"
 
 namespace urushi::cli {
 namespace {
@@ -42,6 +43,7 @@ constexpr const char* kUsage =
     "  --compare             with --fast: also render the reference and print the fast path's error\n"
     "  --exposure EV         PNG output: radiance x 2^EV before sRGB encoding (default: the peak maps to white)\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --frames N            render N timed maps and print median_ms=... (after --warmup K untimed ones)\n"
     "  --out FILE            .exr (linear float radiance) or .png\n";
 
@@ -233,12 +235,16 @@ int run_spheremap(const std::vector<std::string>& argv) {
   }
   auto args = Args::parse(command, argv,
                           {"brdf", "lights", "spread", "size", "rings", "edge", "min-segments", "path", "mesh-overlay",
-                           "exposure", "threads", "frames", "warmup", "out"},
+                           "exposure", "threads", "frames", "warmup", "out", "memory-budget-mb"},
                           {"fast", "compare"});
   if (!args) return fail(args.error());
   auto options = read_spheremap_options(command, *args);
   if (!options) return fail(options.error());
   const SpheremapOptions& o = *options;
+  auto budget = output_budget_option(*args);
+  if (!budget) return fail(budget.error());
+  if (Status s = check_output_memory(command, o.size, o.size, kSphereMapBytesPerPixel, *budget); !s)
+    return fail(s.error());
 
   ThreadPool pool(static_cast<unsigned>(o.threads));
   FastSphereMap fast_map(pool, o.mesh);

@@ -8,6 +8,7 @@
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "core/raytrace/makie_tracer.h"
+#include "kiosk/common/budgets.h"
 #include "kiosk/urushi/exhibit_view.h"
 #include "kiosk/urushi/progress.h"
 #include "kiosk/urushi/render_options.h"
@@ -42,6 +43,7 @@ constexpr const char* kUsage =
     "  --size WxH            picture size (default: the exhibit's frame size; 1280x720 for a mesh)\n"
     "  --spp N               samples per pixel, 1 to 4096: a jittered grid when N is a square (default 16)\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --out FILE            .png (tone-mapped as the kiosk shows it) or .exr (linear radiance; alpha = coverage)\n";
 
 bool is_exr(const std::string& path) {
@@ -149,8 +151,8 @@ int run_trace(const std::vector<std::string>& argv) {
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
-  std::set<std::string> options = {"mesh", "texture",    "size", "eye", "target",  "up",
-                                   "fov",  "background", "brdf", "spp", "threads", "out"};
+  std::set<std::string> options = {"mesh", "texture", "size",    "eye", "target",          "up", "fov", "background",
+                                   "brdf", "spp",     "threads", "out", "memory-budget-mb"};
   options.insert(exhibit_view_option_names().begin(), exhibit_view_option_names().end());
   auto args = Args::parse("urushi trace", argv, options, trace_flag_names());
   if (!args) return fail(args.error());
@@ -165,6 +167,10 @@ int run_trace(const std::vector<std::string>& argv) {
   Job job;
   const bool exhibit_mode = args->text("exhibit").has_value();
   if (Status s = exhibit_mode ? prepare_exhibit_job(*args, pool, job) : prepare_mesh_job(*args, job); !s)
+    return fail(s.error());
+  auto budget = output_budget_option(*args);
+  if (!budget) return fail(budget.error());
+  if (Status s = check_output_memory("urushi trace", job.width, job.height, kTraceBytesPerPixel, *budget); !s)
     return fail(s.error());
   auto trace_options = read_trace_options(*args);
   if (!trace_options) return fail(trace_options.error());

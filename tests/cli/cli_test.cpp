@@ -102,6 +102,37 @@ TEST(Cli, RunningOutOfMemoryIsOneLineNotAnAbort) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Output sizes inside a command's range that need more memory than the budget: one line saying how much,
+// before anything is allocated (fidelity at 8192x8192 and supersample 4, nashiji's stereo set at 8192x8192
+// were std::bad_alloc aborts). A lowered --memory-budget-mb shows the same check on every renderer quickly.
+TEST(Cli, OutputsOverTheMemoryBudgetAreOneLineAndNoOutput) {
+  const fs::path d = scratch();
+  const fs::path fid = d / "fid", lid = d / "lid.png", picture = d / "budget.png", map = d / "map.exr";
+  expect_one_line_failure("fidelity --exhibit builtin --size 8192x8192 --kiosk-supersample 4 --out " + fid.string(),
+                          "urushi fidelity: an output of 8192x8192 at supersample 4 needs 26624 MB, over the budget "
+                          "of 4096 MB (--memory-budget-mb raises it)",
+                          fid);
+  expect_one_line_failure("nashiji --size 8192x8192 --stereo all --out " + lid.string(),
+                          "urushi nashiji: an output of 8192x8192 needs 4608 MB, over the budget of 4096 MB", lid);
+  EXPECT_FALSE(fs::exists(d / "lid-parallel.png"));
+  expect_one_line_failure("render --mesh bowl --size 1024x1024 --memory-budget-mb 8 --out " + picture.string(),
+                          "urushi render: an output of 1024x1024 needs 16 MB, over the budget of 8 MB", picture);
+  expect_one_line_failure("trace --exhibit builtin --size 1024x1024 --memory-budget-mb 8 --out " + picture.string(),
+                          "urushi trace: an output of 1024x1024 needs 24 MB, over the budget of 8 MB", picture);
+  expect_one_line_failure("spheremap --size 8192 --memory-budget-mb 100 --out " + map.string(),
+                          "urushi spheremap: an output of 8192x8192 needs 3072 MB, over the budget of 100 MB", map);
+  expect_one_line_failure("makie --photo " + fixture("makie/shot_3.png") +
+                              " --urushi 0.02,0.01,0.01 --metal 0.9,0.7,0.3 --memory-budget-mb 4 --preview " +
+                              (d / "preview.png").string() + " --out " + picture.string(),
+                          "urushi makie: an output of 320x240 needs 5 MB, over the budget of 4 MB", picture);
+  EXPECT_FALSE(fs::exists(d / "preview.png"));
+  expect_one_line_failure("render --mesh bowl --memory-budget-mb 0 --out " + picture.string(), "--memory-budget-mb",
+                          picture);
+  // Raised, the same render is drawn.
+  const auto raised = urushi("render --mesh bowl --size 1024x1024 --memory-budget-mb 16 --out " + picture.string());
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
+}
+
 TEST(Cli, CameraInsideTheMeshStillRenders) {
   fs::path out = scratch() / "inside.png";
   CommandResult r = urushi("render --mesh sphere --eye 0,0,0 --target 0,0,-1 --size 64x64 --out " + out.string());

@@ -173,6 +173,18 @@ TEST(KioskCli, AStageThatRunsOutOfMemoryIsOneLineNotAnAbort) {
   EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
 }
 
+// The kiosk's --size against its frame buffers' memory, raised or lowered by --memory-budget-mb.
+TEST(KioskCli, ASizeOverTheMemoryBudgetIsOneLineAndNoFrames) {
+  const fs::path d = scratch();
+  const auto r =
+      kiosk("--headless --frames 1 --size 1024x1024 --memory-budget-mb 16 --out " + (d / "frames").string(), d);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "urushi-kiosk: an output of 1024x1024 needs 32 MB, over the budget of 16 MB (--memory-budget-mb "
+            "raises it)\n");
+  EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
+}
+
 TEST(KioskCli, WithoutADisplayFallsBackToHeadlessFrames) {
   const fs::path d = scratch();
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(URUSHI_KIOSK_BINARY) +
