@@ -69,8 +69,9 @@ void check_layer(Checks& checks, const NashijiLayer& layer, std::size_t index) {
                    "must be > 0 (a fraction of the layer), got " + number(layer.depth.spread));
   }
   const FlakeSize& size = layer.size;
-  checks.require(std::isfinite(size.median_half_width_m) && size.median_half_width_m > 0,
-                 p + ".size.median_half_width_m", "must be > 0, got " + number(size.median_half_width_m));
+  checks.require(std::isfinite(size.median_half_width_m) && size.median_half_width_m >= kMinFlakeHalfWidth,
+                 p + ".size.median_half_width_m",
+                 "must be ≥ " + number(kMinFlakeHalfWidth) + " m (1 µm), got " + number(size.median_half_width_m));
   checks.require(size.sigma_ln >= 0 && size.sigma_ln <= 2, p + ".size.sigma_ln",
                  "must be in [0, 2] (σ of ln a), got " + number(size.sigma_ln));
   checks.require(size.aspect > 0 && size.aspect <= 1, p + ".size.aspect",
@@ -198,9 +199,12 @@ Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budge
   checks.require(std::isfinite(coat.patch_side_m) && coat.patch_side_m > 0, "nashiji patch_side_m",
                  "must be > 0, got " + number(coat.patch_side_m));
   if (!checks.problem.empty()) return checks.status();
-  // Patches are visited one by one; a side far below the flakes' spacing only wastes time.
-  checks.require(area_m2 / (coat.patch_side_m * coat.patch_side_m) <= 1e9, "nashiji patch_side_m",
-                 millimetres(coat.patch_side_m) + " cuts the piece into over 10⁹ patches");
+  // Patches are visited one by one, in every layer; a side far below the flakes' spacing only wastes time.
+  const double patch_visits =
+      area_m2 / (coat.patch_side_m * coat.patch_side_m) * static_cast<double>(coat.layers.size());
+  checks.require(patch_visits <= kMaxPatchVisits, "nashiji patch_side_m",
+                 millimetres(coat.patch_side_m) + " cuts the piece into " + number(patch_visits) +
+                     " patches over its layers, over the bound of " + number(kMaxPatchVisits));
   checks.require(std::isfinite(coat.varnish.thickness_m) && coat.varnish.thickness_m >= 0,
                  "nashiji varnish.thickness_m", "must be ≥ 0, got " + number(coat.varnish.thickness_m));
   check_absorption_and_index(checks, "nashiji varnish", coat.varnish.absorption_per_m,
@@ -212,17 +216,20 @@ Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budge
   for (std::size_t i = 0; i < coat.layers.size(); ++i) check_layer(checks, coat.layers[i], i);
   if (!checks.problem.empty()) return checks.status();
 
-  double expected = 0;
+  double expected = 0, drawn = 0;
   for (std::size_t i = 0; i < coat.layers.size(); ++i) {
     const NashijiLayer& layer = coat.layers[i];
-    double mean = 1.0;
+    double mean = 1.0, max = 1.0;
     if (layer.density_map) {
       Result<DensityMap> map =
           load_density_map(*layer.density_map, "nashiji layers[" + std::to_string(i) + "].density_map");
       if (!map) return map.error();
       mean = map->mean();
+      max = map->max();
     }
     expected += expected_flake_count(layer, area_m2, mean);
+    // A patch larger than the piece is drawn whole and cut to the piece afterwards.
+    drawn += layer.density_per_m2 * max * std::max(area_m2, coat.patch_side_m * coat.patch_side_m);
   }
   if (expected > static_cast<double>(flake_budget))
     return error_at("nashiji", "about " + number(expected) + " flakes expected over " + number(area_m2) +
@@ -230,6 +237,13 @@ Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budge
                                    number(static_cast<double>(flake_budget)) + " flakes (" +
                                    number(static_cast<double>(flake_budget) * kBytesPerFlake / 1e9) + " GB at " +
                                    std::to_string(kBytesPerFlake) + " bytes per flake with the tracer's index)");
+  const double drawn_budget = kDrawnFlakesPerBudget * static_cast<double>(flake_budget);
+  if (drawn > drawn_budget)
+    return error_at("nashiji", "about " + number(drawn) +
+                                   " flakes drawn before thinning (density × density map maximum × area, or × "
+                                   "patch_side² where a patch is larger than the piece), over " +
+                                   number(drawn_budget) + " (" + number(kDrawnFlakesPerBudget) +
+                                   " times the flake budget)");
   return {};
 }
 

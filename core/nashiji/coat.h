@@ -125,6 +125,18 @@ inline constexpr std::size_t kTracerIndexBytesPerFlake = 352;
 inline constexpr std::size_t kBytesPerFlake = sizeof(Flake) + kTracerIndexBytesPerFlake;
 inline constexpr std::size_t kDefaultFlakeBudget = 5'000'000;  // ≈ 2 GB with the index: a kiosk's share
 
+// Time. Generating the flakes visits every patch of every layer, empty or not, and draws a patch's flakes at the
+// density map's maximum before thinning them to the map (distribution.h): a coat whose flake count is within
+// budget can still ask for days of work through a tiny patch_side (2.5e-6 m cut a panel into 10⁹ patches) or a
+// map that is black but for one pixel. So validate bounds both: at most kMaxPatchVisits patches over all layers
+// (about 0.3 µs each on one core of an x86-64 kiosk: ≈ 3 s at worst), and at most kDrawnFlakesPerBudget times
+// the flake budget drawn before thinning.
+inline constexpr double kMaxPatchVisits = 1e7;
+inline constexpr double kDrawnFlakesPerBudget = 4;
+// The smallest median flake half-width: below it float coordinates cannot place a flake (a 1e-300 m flake is 0
+// as a float and made the tracer's index loop forever); real powders are 50 µm and up.
+inline constexpr double kMinFlakeHalfWidth = 1e-6;
+
 // validate refuses a layer when its flakes at this many σ up the size distribution (the 99.9th percentile,
 // median·e^(3.09σ)) would be thicker than the layer even lying flat: fitting them would distort the sizes.
 inline constexpr double kSizeTailQuantileSigmas = 3.09;
@@ -160,7 +172,8 @@ Result<DensityMap> load_density_map(const DensityMapSource& source, const std::s
 // One-line errors, before any work, naming the layer and the setting: thicknesses ≤ 0, negative densities,
 // distributions out of range, flakes that cannot fit their layer (see the header comment), shape exponents ≤
 // 0, a density map that cannot be read, and an expected flake count over `area_m2` — Σ over layers of density
-// × area × mean(map) — beyond `flake_budget` flakes (kBytesPerFlake each).
+// × area × mean(map) — beyond `flake_budget` flakes (kBytesPerFlake each), and a coat whose generation would take
+// beyond the time bounds above.
 Status validate(const NashijiCoat& coat, double area_m2, std::size_t flake_budget = kDefaultFlakeBudget);
 
 // The expected number of flakes of a layer over `area_m2` whose density map has mean `map_mean` (1 without

@@ -55,6 +55,9 @@ FlakeField::FlakeField(std::vector<Flake> flakes, std::span<const FlakeShape> sh
   }
   // Cells about a flake wide: a ray's path then crosses a few of them, each holding a few flakes.
   cell_ = static_cast<float>(widths / static_cast<double>(flakes_.size()));
+  // Flakes too small for a float (validate refuses them, a coat made in code might not) make the cell 0, and the
+  // doubling below would never end.
+  if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = std::max({hi.x - lo.x, hi.y - lo.y, 1e-6f});
   const glm::vec2 span = glm::max(hi - lo, glm::vec2(cell_));
   while (static_cast<double>(std::ceil(span.x / cell_)) * std::ceil(span.y / cell_) > static_cast<double>(kMaxCells))
     cell_ *= 2.0f;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -245,6 +246,34 @@ TEST(CoatFile, EachBadInputIsOneLineNamingTheFileAndTheKey) {
     EXPECT_NE(m.find(c.problem), std::string::npos) << c.body << "\n" << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
+}
+
+// Coats that hung: a patch_side so small that visiting the patches takes hours, a flake too small for a float
+// (the tracer's index doubled a zero cell size forever), and a patch far larger than the piece, drawn whole
+// at its density. Each is now refused by validate, in well under a second, naming the key.
+TEST(CoatFile, CoatsThatWouldTakeHoursAreRefused) {
+  const struct {
+    const char* file;
+    std::string says;
+  } cases[] = {
+      {"nashiji-patch-side.json",
+       ": panel.patch_side: 0.0025 mm cuts the piece into 2.88e+09 patches over its layers, over the bound of 1e+07"},
+      {"nashiji-tiny-flakes.json", ": layers[0].size.median_half_width: must be ≥ 1e-06 m (1 µm), got 1e-300"},
+      {"nashiji-huge-patch.json", ": layers: about 5e+08 flakes drawn before thinning"},
+  };
+  for (const auto& c : cases) {
+    const fs::path file = fs::path(URUSHI_FIXTURES) / "hostile" / c.file;
+    const auto start = std::chrono::steady_clock::now();
+    auto read = read_nashiji(file);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_FALSE(read.ok()) << c.file;
+    EXPECT_EQ(read.error().message.rfind(file.string() + c.says, 0), 0u) << read.error().message;
+    EXPECT_EQ(read.error().message.find('\n'), std::string::npos);
+    EXPECT_LT(seconds, 1.0) << c.file;
+  }
+  // The bound is on the work, not the key: the built-in panel at 0.05 mm patches is accepted.
+  auto fine = parse_nashiji(R"({"format": "urushi-nashiji 1", "panel": {"patch_side": 5e-5}})", "fine.json");
+  EXPECT_TRUE(fine.ok()) << fine.error().message;
 }
 
 TEST(CoatFile, TheBudgetIsTheCallersAndTheFormatAndSyntaxAreChecked) {
