@@ -9,6 +9,8 @@
 #include "core/base/thread_pool.h"
 #include "core/image/png.h"
 #include "kiosk/common/args.h"
+#include "kiosk/common/budgets.h"
+#include "kiosk/common/exceptions.h"
 #include "kiosk/urushi/brdf_command.h"
 #include "kiosk/urushi/capture_command.h"
 #include "kiosk/urushi/fidelity_command.h"
@@ -60,6 +62,7 @@ constexpr const char* kRenderUsage =
     "  --cull                cull back faces\n"
     "  --light               Gouraud lighting from one directional light\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n"
+    "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
     "  --out FILE            the PNG to write\n"
     "  --frames N            render N timed frames and print median_ms=... (after --warmup K untimed ones)\n";
 
@@ -73,6 +76,10 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
     if (options->out.empty()) options->out = "demo.png";
   }
   if (options->out.empty() && options->frames == 0) return fail(Error{command + ": --out FILE is required"});
+  auto budget = output_budget_option(*args);
+  if (!budget) return fail(budget.error());
+  if (Status s = check_output_memory(command, options->width, options->height, kRenderBytesPerPixel, *budget); !s)
+    return fail(s.error());
 
   MakiePass scene;
   if (Status s = prepare_makie_pass(*options, scene); !s) return fail(s.error());
@@ -105,7 +112,9 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
 }  // namespace
 }  // namespace urushi::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_command(int argc, char** argv) {
   using namespace urushi::cli;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -132,4 +141,12 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "urushi: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
+}
+
+}  // namespace
+
+// Every library exception and std::bad_alloc end here as one line, never as an abort.
+int main(int argc, char** argv) {
+  const std::string program = argc > 1 ? std::string("urushi ") + argv[1] : std::string("urushi");
+  return urushi::cli::run_catching(program, [&] { return run_command(argc, argv); });
 }
