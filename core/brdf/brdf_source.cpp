@@ -1,10 +1,10 @@
 #include "core/brdf/brdf_source.h"
 
-#include <array>
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
+#include <vector>
 
+#include "core/base/read_file.h"
 #include "core/brdf/merl.h"
 #include "core/brdf/presets.h"
 #include "core/brdf/specular_frame_table.h"
@@ -14,16 +14,16 @@ namespace urushi {
 
 Result<BrdfPtr> load_brdf(const std::string& spec) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(spec, ec)) {
+  const std::filesystem::file_status status = std::filesystem::status(spec, ec);
+  if (!std::filesystem::is_regular_file(status)) {
     // Not a file: a preset name, unless it looks like a path the user meant.
-    if (spec.find('/') != std::string::npos || spec.find('.') != std::string::npos)
-      return error_at(spec, "no such file (and not a preset name)");
-    return make_preset(spec);
+    if (spec.find('/') == std::string::npos && spec.find('.') == std::string::npos) return make_preset(spec);
+    if (std::filesystem::exists(status)) return error_at(spec, "not a regular file");  // a FIFO would block
+    return error_at(spec, "no such file (and not a preset name)");
   }
-  std::array<std::byte, 64> head{};
-  std::ifstream in(spec, std::ios::binary);
-  in.read(reinterpret_cast<char*>(head.data()), head.size());
-  const std::span<const std::byte> start(head.data(), static_cast<std::size_t>(in.gcount()));
+  Result<std::vector<std::byte>> head = read_input_prefix(spec, 64);
+  if (!head) return head.error();
+  const std::span<const std::byte> start(*head);
   if (looks_like_table(start)) {
     auto table = read_table(spec);
     if (!table) return table.error();

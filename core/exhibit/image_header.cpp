@@ -2,8 +2,9 @@
 
 #include <array>
 #include <cstdint>
-#include <fstream>
+#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/base/read_file.h"
 
@@ -12,20 +13,13 @@ namespace {
 
 class Bytes {
  public:
-  explicit Bytes(const std::filesystem::path& path) : in_(path, std::ios::binary) {}
-  bool open() const { return in_.is_open(); }
+  explicit Bytes(InputFile file) : file_(std::move(file)) {}
   // False at the end of the file.
-  bool read(std::uint8_t* out, std::size_t count) {
-    in_.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(count));
-    return static_cast<std::size_t>(in_.gcount()) == count;
-  }
-  bool skip(std::size_t count) {
-    in_.seekg(static_cast<std::streamoff>(count), std::ios::cur);
-    return static_cast<bool>(in_);
-  }
+  bool read(std::uint8_t* out, std::size_t count) { return std::fread(out, 1, count, file_.get()) == count; }
+  bool skip(std::size_t count) { return std::fseek(file_.get(), static_cast<long>(count), SEEK_CUR) == 0; }
 
  private:
-  std::ifstream in_;
+  InputFile file_;
 };
 
 std::uint32_t big_endian(const std::uint8_t* p, int bytes) {
@@ -86,8 +80,9 @@ Result<glm::ivec2> jpeg_size(Bytes& in, const std::string& where) {
 Result<glm::ivec2> read_image_size(const std::filesystem::path& path) {
   const std::string where = path.string();
   if (Status s = check_input_file(path); !s) return s.error();
-  Bytes in(path);
-  if (!in.open()) return error_at(where, "cannot open");
+  Result<InputFile> file = open_input_file(path);  // looked at again once open, so a FIFO never blocks it
+  if (!file) return file.error();
+  Bytes in(std::move(*file));
   std::array<std::uint8_t, 2> magic{};
   if (!in.read(magic.data(), 2)) return error_at(where, "not a PNG or JPEG file (too short)");
   if (magic[0] == 0x89 && magic[1] == 'P') return png_size(in, where);

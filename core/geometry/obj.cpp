@@ -19,6 +19,7 @@
 
 #include "core/base/atomic_file.h"
 #include "core/base/line_reader.h"
+#include "core/base/read_file.h"
 #include "core/geometry/polygon.h"
 
 namespace urushi {
@@ -434,26 +435,11 @@ Result<Mesh> parse_obj(std::string_view text, std::string_view name) {
   return parser.finish();
 }
 
-namespace {
-
-class File {
- public:
-  explicit File(const std::filesystem::path& path) : file_(std::fopen(path.c_str(), "rb")) {}
-  ~File() {
-    if (file_) std::fclose(file_);
-  }
-  File(const File&) = delete;
-  File& operator=(const File&) = delete;
-  std::FILE* get() const { return file_; }
-
- private:
-  std::FILE* file_;
-};
-
-}  // namespace
-
 Result<Mesh> load_obj(const std::filesystem::path& path) {
   const std::string name = path.string();
+  // Opened first: only a regular file has a size worth reading, and a FIFO would block the read.
+  Result<InputFile> file = open_input_file(path);
+  if (!file) return file.error();
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) return error_at(name, "cannot open: " + ec.message());
@@ -461,8 +447,6 @@ Result<Mesh> load_obj(const std::filesystem::path& path) {
     return error_at(name, "file is " + std::to_string(size >> 20) + " MB, over the " +
                               std::to_string(kMaxObjFileBytes >> 20) + " MB limit for OBJ meshes");
   }
-  File file(path);
-  if (!file.get()) return error_at(name, std::string("cannot open: ") + std::strerror(errno));
   ObjParser parser(name);
 
   // Streamed through a small buffer rather than read whole: the text is never needed all at once, and on
@@ -471,20 +455,20 @@ Result<Mesh> load_obj(const std::filesystem::path& path) {
   if (size >= 4 * kSampleSlices * kSliceBytes) {
     StatementCounts counts;
     for (std::size_t i = 0; i < kSampleSlices; ++i) {
-      if (std::fseek(file.get(), static_cast<long>(size / kSampleSlices * i), SEEK_SET) != 0) break;
-      const std::size_t got = std::fread(buffer.data(), 1, kSliceBytes, file.get());
+      if (std::fseek(file->get(), static_cast<long>(size / kSampleSlices * i), SEEK_SET) != 0) break;
+      const std::size_t got = std::fread(buffer.data(), 1, kSliceBytes, file->get());
       count_statements(std::string_view(buffer.data(), got), counts);
     }
     parser.reserve(counts, static_cast<double>(size) / (kSampleSlices * kSliceBytes));
-    std::clearerr(file.get());
-    if (std::fseek(file.get(), 0, SEEK_SET) != 0) return error_at(name, "cannot read: seek failed");
+    std::clearerr(file->get());
+    if (std::fseek(file->get(), 0, SEEK_SET) != 0) return error_at(name, "cannot read: seek failed");
   }
 
   std::size_t held = 0;  // bytes in buffer not yet parsed: the start of an unfinished line
   std::uintmax_t total = 0;
   for (;;) {
-    const std::size_t got = std::fread(buffer.data() + held, 1, buffer.size() - held, file.get());
-    if (got == 0 && std::ferror(file.get())) {
+    const std::size_t got = std::fread(buffer.data() + held, 1, buffer.size() - held, file->get());
+    if (got == 0 && std::ferror(file->get())) {
       return error_at(name, std::string("read error: ") + std::strerror(errno));
     }
     total += got;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
 #include <sstream>
 
@@ -27,10 +26,9 @@ std::string seconds(double s) {
 // The bit depth byte of the IHDR chunk (signature 8 + length 4 + type 4 + width 4 + height 4 bytes in).
 // read_png16 scales 8-bit files up, so the depth has to come from the header to choose the binning.
 int png_bit_depth(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  char header[25] = {};
-  if (!in.read(header, sizeof header)) return 0;
-  return static_cast<unsigned char>(header[24]);
+  Result<std::vector<std::byte>> header = read_input_prefix(path, 25);
+  if (!header || header->size() < 25) return 0;
+  return static_cast<int>((*header)[24]);
 }
 
 struct Codes {

@@ -2,9 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <vector>
 
+#include "core/base/read_file.h"
 #include "core/image/colour.h"
 #include "core/image/image_io.h"
 #include "core/image/jpeg.h"
@@ -67,9 +67,8 @@ Result<ImageRgbaF> read_linearised(const std::filesystem::path& path, const Tran
     return apply_transfer(*image, transfer);
   }
   // The IHDR bit depth: 8-bit files go through the 256-entry table, 16-bit ones keep every bit.
-  std::ifstream in(path, std::ios::binary);
-  char header[25] = {};
-  const bool sixteen = in.read(header, sizeof header) && static_cast<unsigned char>(header[24]) == 16;
+  Result<std::vector<std::byte>> header = read_input_prefix(path, 25);
+  const bool sixteen = header && header->size() >= 25 && (*header)[24] == std::byte{16};
   if (sixteen) {
     auto image = read_png16(path);
     if (!image) return image.error();

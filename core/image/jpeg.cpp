@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/read_file.h"
 #include "core/image/exif.h"
 #include "core/image/file_input.h"
 
@@ -180,12 +181,10 @@ Status decode_jpeg(std::span<const std::byte> bytes, const std::string& where, I
 }
 
 std::optional<double> read_jpeg_exposure_time(const std::filesystem::path& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return std::nullopt;
-  struct Closer {
-    std::FILE* file;
-    ~Closer() { std::fclose(file); }
-  } closer{file};
+  // A FIFO or a device has no EXIF to give and would block the read: refused here, and by read_jpeg in words.
+  Result<InputFile> input = open_input_file(path);
+  if (!input) return std::nullopt;
+  std::FILE* file = input->get();
 
   if (std::fgetc(file) != 0xFF || std::fgetc(file) != 0xD8) return std::nullopt;
   std::vector<std::byte> segment;
