@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/base/atomic_file.h"
 #include "core/interaction/interaction.h"
 #include "core/interaction/recording.h"
 #include "kiosk/common/args.h"
@@ -93,7 +94,13 @@ class FrameLoop {
         // A copy: `state` lives in the interaction, which a reload replaces; a new exhibit starts at its home.
         Pose pose = state.pose;
         if (watch_file(now)) pose = interaction_->pose();
-        show(pose, frame_ms, now);
+        if (Status shown = show(pose, frame_ms); !shown) {
+          // Headless, the frames on disk are the whole output: the first that does not get there (a full disk,
+          // a folder gone read-only) ends the run with its name, instead of a count of frames never written.
+          if (headless_) return shown;
+          log(now, shown.error().message);
+        }
+        if (!stage_ && !headless_) std::this_thread::sleep_for(std::chrono::milliseconds(k_.error_card_pause_ms));
       } catch (const std::exception& e) {  // a bad frame is logged and skipped; the kiosk carries on
         log(now, "frame " + std::to_string(frame) + ": " + e.what());
       }
@@ -102,6 +109,9 @@ class FrameLoop {
     if (!o_.record.empty()) return write_recording(o_.record, recorded_);
     return {};
   }
+
+  // The frames the presenter took: headless, those that reached the disk.
+  int frames_presented() const { return presented_; }
 
  private:
   std::unique_ptr<Interaction> fresh_interaction(double now) const {
@@ -135,7 +145,7 @@ class FrameLoop {
   }
 
   // The stage's frame, or the error card, presented.
-  void show(const Pose& pose, double frame_ms, double now) {
+  Status show(const Pose& pose, double frame_ms) {
     if (stage_) {
       const std::vector<ZoomButton> buttons = zoom_buttons(size_, k_.zoom_buttons);
       stage_->draw(pose, size_, {buttons, overlay_, frame_ms}, image_);
@@ -143,8 +153,9 @@ class FrameLoop {
       if (image_.width() != size_.x || image_.height() != size_.y) image_ = ImageRgba8(size_.x, size_.y);
       draw_error_card(image_, load_error_);
     }
-    if (Status s = presenter_.present(image_); !s) log(now, s.error().message);
-    if (!stage_ && !headless_) std::this_thread::sleep_for(std::chrono::milliseconds(k_.error_card_pause_ms));
+    if (Status s = presenter_.present(image_); !s) return s;
+    ++presented_;
+    return {};
   }
 
   void log(double now, const std::string& line) {
@@ -167,6 +178,7 @@ class FrameLoop {
   std::vector<InputEvent> recorded_;
   ImageRgba8 image_;
   double last_check_ = 0, last_log_ = -1e9;
+  int presented_ = 0;
 };
 
 }  // namespace
@@ -174,6 +186,12 @@ class FrameLoop {
 int run_frame_loop(KioskOptions o, const KioskSettings& k, const StageSource& source) {
   Result<std::unique_ptr<Stage>> loaded = source.load();
   if (!loaded && o.headless) return cli::fail(loaded.error());
+  // The other files first, so that a bad one leaves no output folder behind. The recording is written after
+  // the last frame: a destination it could never replace is said before the first.
+  auto replayed = replayed_input(o);
+  if (!replayed) return cli::fail(replayed.error());
+  if (!o.record.empty())
+    if (Result<fs::path> at = output_destination(o.record); !at) return cli::fail(at.error());
   const StageWindow window = loaded ? (*loaded)->window() : source.broken;
   bool headless = false;
   auto opened = open_presenter(o, k, o.size.value_or(window.frame_size), window, headless);
@@ -182,13 +200,12 @@ int run_frame_loop(KioskOptions o, const KioskSettings& k, const StageSource& so
   if (!loaded && headless && !source.card_without_display) return cli::fail(loaded.error());
   std::string load_error = loaded ? "" : loaded.error().message;
   if (!loaded) std::fprintf(stderr, "urushi-kiosk: %s\n", load_error.c_str());
-  auto replayed = replayed_input(o);
-  if (!replayed) return cli::fail(replayed.error());
 
   FrameLoop loop(o, k, source, *presenter, headless, loaded ? std::move(*loaded) : nullptr, load_error,
                  o.overlay || window.frame_time_overlay);
   if (Status s = loop.run(*replayed); !s) return cli::fail(s.error());
-  if (headless) std::fprintf(stderr, "urushi-kiosk: wrote %d frames to %s\n", o.frames, o.out.string().c_str());
+  if (headless)
+    std::fprintf(stderr, "urushi-kiosk: wrote %d frames to %s\n", loop.frames_presented(), o.out.string().c_str());
   return 0;
 }
 
