@@ -236,6 +236,10 @@ Result<NashijiDescription> read_nashiji(const fs::path& file, std::size_t flake_
 Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
   const fs::path folder = file.parent_path();
   const std::string stem = file.stem().string();
+  // The description and its pictures appear together or not at all, the description last so that a kiosk
+  // reloading it never finds a picture missing; a destination that cannot be written is found before any is.
+  if (Result<fs::path> at = output_destination(file); !at) return at.error();
+  AtomicFileSet files;
   Out doc;
   doc["format"] = kNashijiFormat;
   Out panel;
@@ -244,7 +248,7 @@ Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
     fs::path motif = d.motif_file;
     if (motif.empty()) {
       motif = folder / (stem + "-motif.png");
-      if (Status s = write_picture(motif, *d.motif); !s) return s;
+      if (Status s = files.write(motif, [&](const fs::path& at) { return write_picture(at, *d.motif); }); !s) return s;
     }
     panel["motif"] = written_path(motif, folder);
     panel["motif_brdf"] = d.motif_brdf;
@@ -272,7 +276,8 @@ Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
         auto [it, added] =
             written.try_emplace(picture, folder / (stem + "-density-" + std::to_string(written.size()) + ".png"));
         if (added)
-          if (Status s = write_picture(it->second, *picture); !s) return s;
+          if (Status s = files.write(it->second, [&](const fs::path& at) { return write_picture(at, *picture); }); !s)
+            return s;
         image = it->second;
       }
       o["density_map"] = {{"image", written_path(image, folder)},
@@ -295,7 +300,9 @@ Status write_nashiji(const NashijiDescription& d, const fs::path& file) {
   }
   doc["layers"] = layers;
   const std::string text = inline_short_arrays(doc.dump(2)) + "\n";
-  return write_file_atomically(file, std::as_bytes(std::span(text.data(), text.size())));
+  const auto bytes = std::as_bytes(std::span(text.data(), text.size()));
+  if (Status s = files.write(file, [&](const fs::path& at) { return write_file_atomically(at, bytes); }); !s) return s;
+  return files.commit();
 }
 
 NashijiDescription builtin_nashiji_description() {

@@ -252,6 +252,7 @@ int run_report(const std::vector<std::string>& argv) {
   // Both outputs are made before either is written, so that a failure leaves neither.
   ImageRgba8 picture;
   if (plot) picture = plot_lines(error_plot((*source)->name(), rows), 1200, 800);
+  AtomicFileSet files;
   if (csv) {
     std::string text = "brdf,budget,table,entries,grid,rms,max\n";
     const std::string brdf = (*source)->name();
@@ -261,16 +262,15 @@ int run_report(const std::vector<std::string>& argv) {
                     r.entries, r.grid.c_str(), r.error.rms, r.error.max);
       text += line;
     }
-    if (Status s = write_file_atomically(*csv, std::as_bytes(std::span(text.data(), text.size()))); !s)
+    const auto bytes = std::as_bytes(std::span(text.data(), text.size()));
+    if (Status s = files.write(*csv, [&](const std::filesystem::path& at) { return write_file_atomically(at, bytes); });
+        !s)
       return fail(s.error());
   }
-  if (plot) {
-    if (Status s = write_png(*plot, picture); !s) {
-      std::error_code ec;
-      if (csv) std::filesystem::remove(*csv, ec);
+  if (plot)
+    if (Status s = files.write(*plot, [&](const std::filesystem::path& at) { return write_png(at, picture); }); !s)
       return fail(s.error());
-    }
-  }
+  if (Status s = files.commit(); !s) return fail(s.error());
   return 0;
 }
 

@@ -184,18 +184,30 @@ int run_fidelity(const std::vector<std::string>& argv) {
 
   const fs::path dir(*out);
   std::error_code ec;
-  fs::create_directories(dir, ec);
+  const bool created = fs::create_directories(dir, ec);
   if (ec) return fail(error_at(dir.string(), "cannot create the folder: " + ec.message()));
   const std::string title = "ray traced, " + std::to_string(trace->spp) + " spp" + approximations_named(*trace);
   const std::string json =
       fidelity_json(*args, *pose, *size, *trace, *map_size, *supersample, report, traced->seconds).dump(2) + "\n";
-  for (const auto& [name, picture] : {std::pair<const char*, ImageRgba8>{"kiosk.png", *kiosk},
-                                      {"traced.png", traced->picture},
-                                      {"delta_e.png", delta_e_heat_map(report, size->x, size->y)},
-                                      {"fidelity.png", fidelity_picture(*kiosk, traced->picture, report, title)}})
-    if (Status s = write_png(dir / name, picture); !s) return fail(s.error());
-  if (Status s = write_file_atomically(dir / "fidelity.json", std::as_bytes(std::span(json.data(), json.size()))); !s)
+  // The five files appear together or not at all, and a folder made for them goes when they do not come.
+  auto write_all = [&]() -> Status {
+    AtomicFileSet files;
+    for (const auto& [name, picture] : {std::pair<const char*, ImageRgba8>{"kiosk.png", *kiosk},
+                                        {"traced.png", traced->picture},
+                                        {"delta_e.png", delta_e_heat_map(report, size->x, size->y)},
+                                        {"fidelity.png", fidelity_picture(*kiosk, traced->picture, report, title)}})
+      if (Status s = files.write(dir / name, [&](const fs::path& at) { return write_png(at, picture); }); !s) return s;
+    const auto bytes = std::as_bytes(std::span(json.data(), json.size()));
+    if (Status s =
+            files.write(dir / "fidelity.json", [&](const fs::path& at) { return write_file_atomically(at, bytes); });
+        !s)
+      return s;
+    return files.commit();
+  };
+  if (Status s = write_all(); !s) {
+    if (created) fs::remove(dir, ec);
     return fail(s.error());
+  }
   std::printf("%s\n", summary_line(report).c_str());
   std::fprintf(stderr,
                "urushi fidelity: wrote %s/{kiosk,traced,delta_e,fidelity}.png and fidelity.json (traced in %.2f s)\n",

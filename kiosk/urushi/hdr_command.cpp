@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
+#include "core/base/atomic_file.h"
 #include "core/base/thread_pool.h"
 #include "core/hdr/calibrate.h"
 #include "core/hdr/linearise.h"
@@ -139,12 +141,15 @@ int merge(const std::vector<std::string>& argv) {
   }
   if (!merged) return fail(error_at(response_file, merged.error().message));
   // Float, not half: a lacquer scene's gold highlights over its black can exceed half's range and precision.
-  if (Status s = write_exr(out, merged->radiance, ExrPixelType::Float); !s) return fail(s.error());
+  AtomicFileSet files;  // the radiance and its mask: all or nothing
+  if (Status s = files.write(
+          out, [&](const std::filesystem::path& at) { return write_exr(at, merged->radiance, ExrPixelType::Float); });
+      !s)
+    return fail(s.error());
   if (!mask.empty())
-    if (Status s = write_png(mask, merged->mask); !s) {
-      std::filesystem::remove(out);  // all or nothing
+    if (Status s = files.write(mask, [&](const std::filesystem::path& at) { return write_png(at, merged->mask); }); !s)
       return fail(s.error());
-    }
+  if (Status s = files.commit(); !s) return fail(s.error());
   std::fprintf(stderr,
                "%s: wrote %s (%zu shots, %dx%d, %zu flagged pixels: %zu clipped and %zu black channels, %.3f s)\n",
                command.c_str(), out.c_str(), bracket->shots(), bracket->width, bracket->height, merged->flagged_pixels,

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 
+#include "core/base/atomic_file.h"
 #include "core/base/thread_pool.h"
 #include "core/image/exr.h"
 #include "core/image/image_io.h"
@@ -268,28 +269,28 @@ Status write_outputs(const std::string& command, const MakieOptions& o, const Im
                      Progress& progress) {
   struct Output {
     std::string path;
-    std::function<Status()> write;
+    std::function<Status(const std::filesystem::path&)> write;
   };
   const ImageRgba8 texture = makie_texture(decomposition, scale, pool);
-  std::vector<Output> outputs{{o.out, [&] { return write_png(o.out, texture); }}};
+  std::vector<Output> outputs{{o.out, [&](const std::filesystem::path& at) { return write_png(at, texture); }}};
   ImageRgbaF texture_linear;
   if (!o.exr.empty()) {
     texture_linear = makie_texture_linear(decomposition, scale, pool);
-    outputs.push_back({o.exr, [&] { return write_exr(o.exr, texture_linear, ExrPixelType::Float); }});
+    outputs.push_back(
+        {o.exr, [&](const std::filesystem::path& at) { return write_exr(at, texture_linear, ExrPixelType::Float); }});
   }
   ImageRgba8 preview_picture;
   if (!o.preview.empty()) {
     preview_picture = makie_preview(photo, decomposition, basis, scale);
-    outputs.push_back({o.preview, [&] { return write_png(o.preview, preview_picture); }});
+    outputs.push_back({o.preview, [&](const std::filesystem::path& at) { return write_png(at, preview_picture); }});
   }
   progress.advance(15);
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    if (Status s = outputs[i].write(); !s) {
-      for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(outputs[j].path);
-      return error_at(command, s.error().message);
-    }
+  AtomicFileSet files;  // the texture, its EXR and its preview: all or nothing
+  for (const Output& output : outputs) {
+    if (Status s = files.write(output.path, output.write); !s) return error_at(command, s.error().message);
     progress.advance(40 / outputs.size());
   }
+  if (Status s = files.commit(); !s) return error_at(command, s.error().message);
   return {};
 }
 

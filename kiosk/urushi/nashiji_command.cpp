@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/base/atomic_file.h"
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "core/nashiji/builtin_nashiji.h"
@@ -195,9 +196,11 @@ Status write_pictures(const NashijiRun& r, const std::vector<ImageRgbaF>& eyes) 
       pictures.push_back({named_picture(r.out, "anaglyph"), anaglyph(left, right)});
     }
   }
+  // A stereo set appears whole or not at all.
+  AtomicFileSet files;
   for (const auto& [path, picture] : pictures)
-    if (Status s = write_png(path, picture); !s) return s;
-  return {};
+    if (Status s = files.write(path, [&](const fs::path& at) { return write_png(at, picture); }); !s) return s;
+  return files.commit();
 }
 
 }  // namespace
