@@ -1,6 +1,8 @@
 #include "core/render/makie_pass.h"
 
+#include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "core/demo/demo_assets.h"
 #include "core/geometry/obj.h"
@@ -18,18 +20,41 @@ Result<Mesh> load_mesh(const std::string& name) {
 }
 
 Status load_texture(const std::string& path, Texture& texture) {
-  auto image = read_image_rgba8(path);
-  if (!image) {
-    auto hdr = read_image_float(path);  // an OpenEXR sphere map stays in float
-    if (!hdr) return image.error();
+  auto format = detect_image_format(path);
+  if (!format) return format.error();
+  if (*format == ImageFormat::OpenExr) {
+    // An OpenEXR sphere map stays in float, and a broken one is told by the EXR reader: truncated, not an image.
+    auto hdr = read_image_float(path);
+    if (!hdr) return hdr.error();
     auto t = Texture::from_image(*hdr, true, path);
     if (!t) return t.error();
     texture = std::move(*t);
     return {};
   }
+  auto image = read_image_rgba8(path);
+  if (!image) return image.error();
   auto t = Texture::from_image(*image, true, path);
   if (!t) return t.error();
   texture = std::move(*t);
+  return {};
+}
+
+std::string shown(glm::vec3 v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%g,%g,%g", v.x, v.y, v.z);
+  return text;
+}
+
+// gluLookAt divides by |target - eye| and by |view x up|: either zero makes every matrix NaN, which the
+// rasterizer draws as nothing and the tracer first meets as a light's direction, so it is said here, in words.
+// Below a sine of 1e-4 (0.006 degrees) between up and the view the picture's roll rests on float rounding.
+Status check_camera(const ViewSpec& view) {
+  const glm::vec3 forward = view.target - view.eye;
+  if (!(glm::length(forward) > 0.0f))
+    return Error{"camera: the eye " + shown(view.eye) + " is at the target: the camera looks nowhere"};
+  if (!(glm::length(glm::cross(glm::normalize(forward), glm::normalize(view.up))) > 1e-4f))
+    return Error{"camera: up " + shown(view.up) + " is along the view from " + shown(view.eye) + " to " +
+                 shown(view.target) + ": the camera has no up"};
   return {};
 }
 
@@ -65,6 +90,7 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
   pass.view.fov_y_degrees = o.fov;
   pass.view.yaw_degrees = o.yaw;
   pass.view.pitch_degrees = o.pitch;
+  if (Status s = check_camera(pass.view); !s) return s;
   fit_depth_range(pass.view, centre, radius);
   pass.width = o.width;
   pass.height = o.height;
