@@ -63,6 +63,20 @@ TEST(KioskFiles, ARecordingIsNeverWrittenOverAFifoOrADevice) {
   EXPECT_TRUE(testing::is_char_device(d / "null"));
 }
 
+TEST(KioskFiles, AFifoOrADeviceAsTheFrameFolderIsRefused) {
+  const fs::path d = scratch();
+  ASSERT_TRUE(testing::make_fifo(d / "frames"));
+  std::string args = kSmall + "--out " + (d / "frames").string();
+  testing::expect_one_line_failure(kiosk(args, d), args, (d / "frames").string() + ": cannot create the output folder",
+                                   d / "frames" / "frame_000000.png");
+  EXPECT_TRUE(testing::is_fifo(d / "frames"));
+  if (!testing::make_null_device(d / "null")) GTEST_SKIP() << "mknod needs root (CAP_MKNOD)";
+  args = kSmall + "--out " + (d / "null").string();
+  testing::expect_one_line_failure(kiosk(args, d), args, (d / "null").string() + ": cannot create the output folder",
+                                   d / "null" / "frame_000000.png");
+  EXPECT_TRUE(testing::is_char_device(d / "null"));
+}
+
 // A node where the third frame goes: the first two reach the disk, the third is refused and ends the run, and
 // the node is left alone. The kiosk used to replace it with a PNG (a device node too) and say "wrote 3 frames".
 TEST(KioskFiles, AFrameThatCannotBeWrittenEndsTheRunNamingIt) {
