@@ -62,8 +62,9 @@ Status write_file_atomically(const std::filesystem::path& path, std::span<const 
 // Several outputs that appear together or not at all. stage() checks a destination and gives the temporary path
 // to write it at (with any writer: write_png, write_file_atomically, ...); commit() renames every staged file
 // onto its destination, in the order staged. Until then nothing is visible; the destructor removes what was
-// staged and not committed. A rename that fails part-way (it cannot for lack of space: the bytes are written)
-// removes the destinations already renamed, so the set still never appears in part.
+// staged and not committed. A rename never fails for lack of space (the bytes are on disk by then); one that
+// fails otherwise, or finds a node made meanwhile, removes the destinations already renamed, so the set still
+// never appears in part.
 class AtomicFileSet {
  public:
   AtomicFileSet() = default;

@@ -6,10 +6,11 @@
 // for an exhibit file (N bytes, at most M)" -- a gigabyte exhibit is a wrong path, and reading it would stall
 // the kiosk. The cap is checked against the size before reading and again while reading, so a file that grows
 // in between is refused too. check_input_file is the look alone, for readers that stream a file (image
-// headers); read_file reads without it, for readers that word their own failures. Whatever the entry, the file is
-// opened without waiting and looked at again through the open descriptor, so a FIFO or a device that appears
-// between the look and the open is still refused ("not a regular file") instead of blocking the reader;
-// open_input_file is that open alone, for readers that stream with stdio (OBJ meshes, a JPEG's EXIF).
+// headers); read_file has no cap and says a missing file as the system does ("cannot open: No such file or
+// directory"), for readers that word their own failures. Whatever the entry, the file is opened without
+// waiting and looked at again through the open descriptor, so a FIFO or a device, also one that appears between
+// a look and the open, is refused ("not a regular file") instead of blocking the reader; open_input_file is that
+// open alone, for readers that stream with stdio (OBJ meshes, a JPEG's EXIF).
 #pragma once
 
 #include <cstddef>
