@@ -15,11 +15,24 @@ option(URUSHI_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(URUSHI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 # Mesa's llvmpipe (through OSMesa) as the reference for conformance and speed; never a runtime dependency.
 option(URUSHI_WITH_LLVMPIPE "Build the llvmpipe comparison tools (needs libosmesa6-dev)" OFF)
+# The libFuzzer targets of tests/fuzz and the core modules they read with, nothing else (the `fuzz` preset, clang).
+option(URUSHI_BUILD_FUZZERS "Build only the fuzz targets (needs clang and libFuzzer)" OFF)
 
 include(cmake/UrushiWarnings.cmake)
 include(cmake/UrushiDependencies.cmake)
 
+if(URUSHI_BUILD_FUZZERS)
+  # Every object instrumented for libFuzzer's coverage and checked by ASan and UBSan (a UB report ends the run, so
+  # the input is kept); only the fuzz targets link libFuzzer itself (tests/fuzz).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(core)
+if(URUSHI_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(platform)
 add_subdirectory(kiosk)
 add_subdirectory(tools/synth)  # the synthetic camera and makie item behind fixtures/makie

@@ -34,6 +34,7 @@ add_subdirectory(capture)
 add_subdirectory(cli)
 add_subdirectory(raytrace)
 add_subdirectory(nashiji)
+add_subdirectory(fuzz)
 
 # The link graph: only the `urushi` program links the command-line tool's library; the rasterizer's tests, the
 # benchmarks, the tools and the kiosk link what they use. Ninja's link statements list the transitive closure, so

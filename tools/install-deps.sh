@@ -3,11 +3,13 @@
 #   tools/install-deps.sh            build + test dependencies
 #   tools/install-deps.sh --mesa     also Mesa's OSMesa/llvmpipe, for the conformance and speed comparison
 #   tools/install-deps.sh --embree   also Embree 3 (amd64 only), the peer bench_raytrace compares the BVH with
+# clang 14 and libFuzzer are for the `fuzz` preset (tools/fuzz.sh, and tools/test.sh's smoke run of it).
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
           libpng-dev libjpeg62-turbo-dev libopenexr-dev libimath-dev libglm-dev libhwy-dev nlohmann-json3-dev libglfw3-dev xvfb libcamera-dev
-          libgtest-dev libgmock-dev libbenchmark-dev clang-format)
+          libgtest-dev libgmock-dev libbenchmark-dev clang-format
+          clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 for arg in "$@"; do
   case "$arg" in
     --mesa) packages+=(libosmesa6-dev libgl1-mesa-dri) ;;

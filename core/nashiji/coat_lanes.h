@@ -134,7 +134,7 @@ inline f32x4 beckmann_smith_g1(float m, f32x4 cos_theta) {
   const f32x4 tan_theta = simd::sqrt(max(splat(0.0f), 1.0f - cos_theta * cos_theta)) / cos_theta;
   const f32x4 a = 1.0f / (m * tan_theta);
   const f32x4 value = (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
-  return cos_theta <= 0.0f ? splat(0.0f) : (tan_theta == 0.0f) | (a >= 1.6f) ? splat(1.0f) : value;
+  return cos_theta <= 0.0f ? splat(0.0f) : ((tan_theta == 0.0f) | (a >= 1.6f)) ? splat(1.0f) : value;
 }
 
 // max(r, g, b) ≥ threshold, as CoatSlab::shade's visible() asks it of a colour.
