@@ -14,6 +14,13 @@ function(urushi_test name)
 endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
+# The shell prefix that runs one of the project's programs (URUSHI_BINARY, URUSHI_KIOSK_BINARY): empty natively;
+# the emulator when cross-built (tools/arm64.sh), since the tests start them through `sh` and CI has no binfmt
+# handler to run an ARM64 binary by its path.
+string(JOIN " " URUSHI_RUN ${CMAKE_CROSSCOMPILING_EMULATOR})
+if(URUSHI_RUN)
+  string(APPEND URUSHI_RUN " ")
+endif()
 add_subdirectory(base)
 add_subdirectory(json)
 add_subdirectory(image)

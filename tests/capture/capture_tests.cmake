@@ -3,7 +3,7 @@ urushi_test(capture
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixture_camera_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bracket_test.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/libcamera_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli_capture_test.cpp
   DEPENDS urushi::capture urushi::hdr urushi::image)
-target_compile_definitions(test_capture PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
+target_compile_definitions(test_capture PRIVATE URUSHI_BINARY="${URUSHI_RUN}$<TARGET_FILE:urushi>")
 add_dependencies(test_capture urushi)
 # The libcamera backend's control, metadata and frame code, on libcamera's own types without a camera.
 if(URUSHI_WITH_LIBCAMERA)

@@ -11,6 +11,6 @@ urushi_test(window
   DEPENDS urushi::platform
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 # One window test runs the kiosk itself: a broken exhibit keeps its error card up until the file is fixed.
-target_compile_definitions(test_window PRIVATE URUSHI_KIOSK_BINARY="$<TARGET_FILE:urushi-kiosk>"
+target_compile_definitions(test_window PRIVATE URUSHI_KIOSK_BINARY="${URUSHI_RUN}$<TARGET_FILE:urushi-kiosk>"
                                                URUSHI_EXHIBITS="${PROJECT_SOURCE_DIR}/exhibits")
 add_dependencies(test_window urushi-kiosk)

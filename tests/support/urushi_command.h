@@ -1,6 +1,7 @@
 // Running the `urushi` program from a test, as a user runs it from the shell: the tests of tests/cli,
 // tests/hdr and tests/makie check what it prints, what it exits with and which files it leaves.
-// URUSHI_BINARY is the urushi program's path (set per test target in CMake).
+// URUSHI_BINARY is the shell command that starts the urushi program: its path, behind the emulator when
+// cross-built (set per test target in CMake, tests/CMakeLists.txt).
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Cross-builds urushi for ARM64 with g++-aarch64-linux-gnu against Debian's arm64 libraries (multiarch) and runs
+# the test suite under qemu-user-static: the proof that one source gives the same pictures, bit for bit, on x86-64
+# and ARM64 kiosks. The golden tests compare each ARM64 target Highway dispatches to (NEON, SVE, SVE2; qemu
+# emulates SVE) with the images made on x86-64. Installs what it lacks, as root or through sudo, like
+# tools/install-deps.sh, and prints how long each step took.
+#   tools/arm64.sh          install, cross-build, run the whole suite under qemu
+#   tools/arm64.sh --ci     the same, but only the tests labelled arm64-ci (the golden and bit-identity tests)
+#   tools/arm64.sh --no-install   skip the package step (a machine already set up)
+# Extra arguments after -- go to ctest (e.g. tools/arm64.sh -- -R golden).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+install=1 label=() ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --ci) label=(-L arm64-ci) ;;
+    --all) label=() ;;
+    --no-install) install=0 ;;
+    --) shift; ctest_args=("$@"); break ;;
+    *) echo "arm64.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+step_start=$SECONDS
+step_done() {
+  local s=$((SECONDS - step_start))
+  printf 'arm64.sh: %s took %d min %02d s\n' "$1" $((s / 60)) $((s % 60))
+  step_start=$SECONDS
+}
+
+if [ $install = 1 ]; then
+  tools/install-deps.sh
+  # The native glm and nlohmann-json headers serve both architectures; everything that links is taken as :arm64.
+  packages=(g++-aarch64-linux-gnu qemu-user-static
+            libpng-dev:arm64 libjpeg62-turbo-dev:arm64 libopenexr-dev:arm64 libimath-dev:arm64 libhwy-dev:arm64
+            libglfw3-dev:arm64 libgl1-mesa-dri:arm64 libcamera-dev:arm64
+            libgtest-dev:arm64 libgmock-dev:arm64)
+  missing=()
+  for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    sudo=""
+    if [ "$(id -u)" -ne 0 ]; then
+      command -v sudo >/dev/null || { echo "arm64.sh: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+      sudo="sudo"
+    fi
+    echo "arm64.sh: installing ${missing[*]}"
+    dpkg --print-foreign-architectures | grep -qx arm64 || $sudo dpkg --add-architecture arm64
+    # apt may upgrade native packages too, so that both architectures hold the same version of each library.
+    apt=(env DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=600)
+    $sudo "${apt[@]}" update -qq
+    $sudo "${apt[@]}" install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+  step_done install
+fi
+
+cmake --preset arm64 >/dev/null
+cmake --build --preset arm64
+step_done build
+
+# Tests that start a program through `sh` run it through qemu themselves (tests/CMakeLists.txt), so no binfmt
+# handler is needed. Highway's target is the best qemu's CPU offers unless URUSHI_SIMD caps it.
+ctest --preset arm64 -j "$(nproc)" "${label[@]}" "${ctest_args[@]}"
+step_done "tests under qemu"
