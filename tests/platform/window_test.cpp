@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -344,20 +345,32 @@ TEST_F(Window, KioskKeepsAnErrorCardUpForABrokenNashijiExhibitUntilItIsFixed) {
   ASSERT_NE(bad.find(key), std::string::npos);
   bad.replace(bad.find(key), key.size(), "\"nashiji_x\": \"assets");
   const fs::path exhibit = folder / "cup.json", log = folder / "stderr.txt";
-  auto write = [](const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; };
+  // Replaced whole, as an editor saves: a kiosk that read a truncated file would stamp it and, when the rest
+  // arrived within the file system's timestamp granularity, never see it change again.
+  auto write = [](const fs::path& path, const std::string& text) {
+    const fs::path next = path.string() + ".next";
+    std::ofstream(next, std::ios::trunc) << text;
+    fs::rename(next, path);
+  };
   write(exhibit, bad);
 
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     if (std::freopen(log.c_str(), "w", stderr) == nullptr) ::_exit(126);
-    ::execl(URUSHI_KIOSK_BINARY, "urushi-kiosk", "--nashiji", exhibit.c_str(), "--windowed", "--size", "320x240",
-            static_cast<char*>(nullptr));
+    // Through the shell, as URUSHI_KIOSK_BINARY may start with an emulator (tests/CMakeLists.txt); `exec` keeps
+    // the pid the kiosk's, for the SIGTERM below.
+    const std::string command =
+        std::string("exec ") + URUSHI_KIOSK_BINARY + " --nashiji '" + exhibit.string() + "' --windowed --size 320x240";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Whether the kiosk's log shows `text` within 20 s while the kiosk keeps running.
+  // Whether the kiosk's log shows `text` while the kiosk keeps running. Making the nashiji stage takes a second
+  // natively and 10 to 40 times that under qemu beside another test (tools/arm64.sh), so the wait is bounded only
+  // to stay inside ctest's 300 s TIMEOUT, where the kiosk is still stopped below.
   auto shows = [&](const std::string& text) {
-    for (int i = 0; i < 200; ++i) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
       std::ifstream f(log);
       const std::string seen((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
       if (seen.find(text) != std::string::npos) return true;
