@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -136,16 +137,36 @@ TEST(CoatedUrushi, CoatTakesItsShareTwice) {
   EXPECT_GT(a.r, 0.4f * 0.8f);
 }
 
+// How far eval(wi, wo) and eval(wo, wi) may differ, relative to the value, from float rounding alone. A Lafortune
+// lobe is exp(s + n log d) with d = Cxy (xi xo + yi yo) + (Cz zi) zo: swapping the directions rounds the last
+// product in the other order, so d moves by up to 3 ulps (2 products, 1 sum: 3ε of d where the lobe is lit and
+// both terms are positive), which n multiplies; logf's ulp and the rounding of n log d add 3ε n |log d| with
+// |log d| ≤ |log Cmax| < 0.6 for every preset, so 5 n ε bounds both. gold-metallic-paint2 (n = 1220) reaches
+// 1.2e-4 at one of these samples, on x86-64 and ARM64 alike, against 7.3e-4 allowed.
+float reciprocity_tolerance(const Brdf& brdf) {
+  float n = 0.0f;
+  if (const auto* lafortune = dynamic_cast<const Lafortune*>(&brdf))
+    for (int l = 0; l < lafortune->params().lobe_count; ++l) n = std::max(n, lafortune->params().lobes[l].n);
+  return std::max(1e-4f, 5.0f * n * std::numeric_limits<float>::epsilon());
+}
+
 TEST(Brdf, EveryModelIsReciprocalAndZeroBelowTheHorizon) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> theta(0.0f, 0.5f * kPi - 1e-3f), phi(0.0f, 2.0f * kPi);
+  // One draw per statement: the order of a call's arguments is unspecified, and GCC takes them right to left on
+  // x86-64 and left to right on ARM64, which would test other directions on each.
+  auto draw = [&] {
+    const float t = theta(rng);
+    return direction(t, phi(rng));
+  };
   for (const std::string& name : preset_names()) {
     const BrdfPtr brdf = *make_preset(name);
+    const float tolerance = reciprocity_tolerance(*brdf);
     for (int i = 0; i < 200; ++i) {
-      const glm::vec3 wi = direction(theta(rng), phi(rng)), wo = direction(theta(rng), phi(rng));
+      const glm::vec3 wi = draw(), wo = draw();
       const Rgb a = brdf->eval(wi, wo), b = brdf->eval(wo, wi);
       for (int c = 0; c < 3; ++c) {
-        EXPECT_NEAR(a[c], b[c], 1e-4f * std::max(1.0f, a[c])) << name;
+        EXPECT_NEAR(a[c], b[c], tolerance * std::max(1.0f, a[c])) << name;
         EXPECT_TRUE(std::isfinite(a[c]) && a[c] >= 0.0f) << name;
       }
       const glm::vec3 below(wo.x, wo.y, -wo.z);
