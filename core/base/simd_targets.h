@@ -1,16 +1,20 @@
 // The instruction sets urushi's kernels are compiled for, and the one run-time choice among them. A kernel file
 // (core/raster's coverage, fragment and sampler kernels) is compiled once per target by Highway's
-// foreach_target.h — SSSE3, SSE4, AVX2 and AVX-512 on x86-64, NEON and SVE on ARM64, and a baseline that every
-// processor runs — and Highway's dynamic dispatch picks the best target the processor supports, from one
-// CPU-feature check (hwy::SupportedTargets). On x86-64 the baseline is Highway's SCALAR target (its EMU128 is
-// marked broken before GCC 12.3): code written with Highway's ops takes one lane there, while code on simd.h's
-// 4-lane types is plain SSE2 as in the rest of the binary. Every target gives the same bits: the kernels are
-// the same integer and float operations in the same order, and no multiply-add is fused (-ffp-contract=off,
-// and no kernel calls MulAdd), which Determinism.WideVectorsGiveTheSamePicture checks target by target.
+// foreach_target.h — SSSE3, SSE4, AVX2 and AVX-512 on x86-64; NEON, SVE and SVE2 on ARM64, with SVE_256 and
+// SVE2_128 for processors whose vectors are exactly that long — and Highway's dynamic dispatch picks the best
+// target the processor supports, from one CPU-feature check (hwy::SupportedTargets). On x86-64 the baseline is
+// Highway's SCALAR target (its EMU128 is marked broken before GCC 12.3): code written with Highway's ops takes
+// one lane there, while code on simd.h's 4-lane types is plain SSE2 as in the rest of the binary. On ARM64 the
+// baseline is NEON, which every ARM64 processor has, and no SCALAR target is compiled. Every target gives the
+// same bits: the kernels are the same integer and float operations in the same order, and no multiply-add is
+// fused (-ffp-contract=off, and no kernel calls MulAdd), which Determinism.WideVectorsGiveTheSamePicture checks
+// target by target.
 //
-// The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2, any case), caps dispatch at that
-// target for the whole run: to measure what a wider one gains, or to keep a processor that throttles off
-// AVX-512. A name that is not a compiled target is ignored, with one line on stderr naming the targets.
+// The environment variable URUSHI_SIMD, set to a target's name (e.g. AVX2 or SVE, any case), caps dispatch at
+// that target for the whole run: to measure what a wider one gains, or to keep a processor that throttles off
+// AVX-512. Highway orders targets by its bits, so a cap at SVE also excludes SVE2 and the fixed-length SVE_256
+// and SVE2_128. A name that is not a compiled target (SCALAR on ARM64, NEON on x86-64) is ignored, with one
+// line on stderr naming the targets.
 #pragma once
 
 #include <cstdint>

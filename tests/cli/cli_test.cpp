@@ -54,7 +54,13 @@ TEST(Cli, RendersTheBowl) {
 }
 
 // URUSHI_SIMD caps the kernels' instruction set (core/base/simd_targets.h); a name this build lacks is said in
-// one line and the run goes on uncapped, a known name silently.
+// one line and the run goes on uncapped, a known name silently. The known name is the baseline, the one target
+// every build of the architecture has.
+#if defined(__aarch64__)
+constexpr const char* kBaselineTarget = "neon";
+#else
+constexpr const char* kBaselineTarget = "scalar";
+#endif
 TEST(Cli, AMisspeltSimdCapIsNamedAndIgnored) {
   const fs::path out = scratch() / "bowl.png";
   const std::string args = "render --size 32x18 --out " + out.string();
@@ -62,7 +68,7 @@ TEST(Cli, AMisspeltSimdCapIsNamedAndIgnored) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("URUSHI_SIMD=avx9 is not a target of this build ("), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out));
-  r = testing::run_program(std::string("URUSHI_SIMD=scalar ") + URUSHI_BINARY, args, scratch());
+  r = testing::run_program(std::string("URUSHI_SIMD=") + kBaselineTarget + " " + URUSHI_BINARY, args, scratch());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("URUSHI_SIMD"), std::string::npos) << r.err;
 }
