@@ -2,17 +2,28 @@
 # Renders every scene and exhibit with two builds of urushi and compares the files byte for byte: the proof that a
 # change which should move no pixel moved none. Each case runs at 1, 2 and 3 threads, so a result that depends on
 # how work is split shows up as well.
-#   tools/same_bits.sh [--targets "SCALAR SSE4 AVX2 AVX3"] OLD_BUILD NEW_BUILD [OUT_DIR]
+#   tools/same_bits.sh [--targets "SCALAR SSE4 AVX2 AVX3"] [--threads "1 2 3"] [--emulator CMD] OLD_BUILD NEW_BUILD
+#                      [OUT_DIR]
 #   e.g. tools/same_bits.sh /tmp/old/build/release build/release
 # OLD_BUILD and NEW_BUILD are build folders (kiosk/urushi and kiosk/urushi-kiosk inside). With --targets, every
 # case runs once per instruction set named, the new build capped at it (URUSHI_SIMD, core/base/simd_targets.h),
-# against the old build as it dispatches. Prints one line per case and a closing "N passed, N failed" line;
-# exits non-zero if any output differs or fails to render.
+# against the old build as it dispatches. With --emulator, the new build's programs run through CMD: an ARM64
+# build against an x86-64 one, e.g. --targets "NEON SVE SVE2" --emulator "qemu-aarch64-static -L /"
+# build/release build/arm64 (tools/arm64.sh); --threads "2" then saves two thirds of the emulated runs. Prints
+# one line per case and a closing "N passed, N failed" line; exits non-zero if any output differs or fails.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-targets=best
-if [ "${1:-}" = --targets ]; then targets=$2; shift 2; fi
-[ $# -ge 2 ] || { echo "usage: tools/same_bits.sh [--targets LIST] OLD_BUILD NEW_BUILD [OUT_DIR]" >&2; exit 2; }
+targets=best threads="1 2 3" emulator=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --targets) targets=$2; shift 2 ;;
+    --threads) threads=$2; shift 2 ;;
+    --emulator) read -r -a emulator <<<"$2"; shift 2 ;;
+    *) break ;;
+  esac
+done
+usage="usage: tools/same_bits.sh [--targets LIST] [--threads LIST] [--emulator CMD] OLD_BUILD NEW_BUILD [OUT_DIR]"
+[ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
 old=$1 new=$2 out=${3:-$(mktemp -d)}
 for b in "$old" "$new"; do
   for p in urushi urushi-kiosk; do
@@ -34,9 +45,10 @@ case_() {
     rm -rf "$target"
     local args=()
     for a in "$@"; do args+=("${a//@OUT@/$target}"); done
-    local cap=()
+    local cap=() run=()
     [ $side = new ] && [ "$simd" != best ] && cap=(env URUSHI_SIMD="$simd")
-    if ! "${cap[@]}" "$build/kiosk/$program" "${args[@]}" >"$out/$side/$name.log" 2>&1; then
+    [ $side = new ] && run=("${emulator[@]}")
+    if ! "${cap[@]}" "${run[@]}" "$build/kiosk/$program" "${args[@]}" >"$out/$side/$name.log" 2>&1; then
       echo "FAIL $name: the $side build failed ($(tail -n 1 "$out/$side/$name.log"))"
       ok=0
     fi
@@ -55,7 +67,7 @@ case_() {
 for simd in $targets; do
 target_name=""
 [ "$simd" != best ] && target_name="$simd-"
-for t in 1 2 3; do
+for t in $threads; do
   # The makie pass (paper §4.3): every built-in mesh, each filter, lit and unlit, and an odd size.
   for mesh in bowl box tray sphere quad; do
     case_ "render-$mesh-t$t.png" urushi render --mesh "$mesh" --size 640x360 --threads $t --out @OUT@
