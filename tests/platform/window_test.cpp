@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -345,15 +346,14 @@ void write_text(const fs::path& path, const std::string& text) {
 class KioskProcess {
  public:
   KioskProcess(fs::path log, const std::vector<std::string>& args) : log_(std::move(log)) {
-    std::vector<std::string> argv{"urushi-kiosk"};
-    argv.insert(argv.end(), args.begin(), args.end());
+    // Through the shell, as URUSHI_KIOSK_BINARY may start with an emulator (tests/CMakeLists.txt); `exec` keeps
+    // the pid the kiosk's, for the SIGTERM at the end.
+    std::string command = std::string("exec ") + URUSHI_KIOSK_BINARY;
+    for (const std::string& a : args) command += " '" + a + "'";
     pid_ = ::fork();
     if (pid_ == 0) {
       if (std::freopen(log_.c_str(), "w", stderr) == nullptr) ::_exit(126);
-      std::vector<char*> c;
-      for (std::string& a : argv) c.push_back(a.data());
-      c.push_back(nullptr);
-      ::execv(URUSHI_KIOSK_BINARY, c.data());
+      ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
   }
@@ -372,9 +372,12 @@ class KioskProcess {
     return pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == 0;
   }
   std::string log() const { return text_of(log_); }
-  // Whether the log shows `text` within 20 s while the kiosk keeps running.
+  // Whether the log shows `text` while the kiosk keeps running. Making a stage takes a second natively and 10 to
+  // 40 times that under qemu beside another test (tools/arm64.sh), so the wait is bounded only to stay inside
+  // ctest's 300 s TIMEOUT.
   bool shows(const std::string& text) {
-    for (int i = 0; i < 200; ++i) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
       if (log().find(text) != std::string::npos) return true;
       if (!running()) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -452,20 +455,41 @@ TEST_F(Window, KioskSurvivesHostileReloadsWithTheCardOverTheLastPicture) {
   // card is up over it. Each screen is kept as a PNG to look at.
   int shots = 0;
   auto corner = [&]() -> Rgba8 {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a frame or two after the log line
     auto shot = window_testing::x11_root_screenshot(server_->display(), size);
     EXPECT_TRUE(shot.ok()) << (shot.ok() ? "" : shot.error().message);
     if (!shot.ok()) return Rgba8{0, 0, 0, 0};
     EXPECT_TRUE(write_png(folder / ("screen-" + std::to_string(shots++) + ".png"), *shot).ok());
     return shot->at(1, 1);
   };
+  auto same = [](Rgba8 p, Rgba8 q) { return p.r == q.r && p.g == q.g && p.b == q.b; };
+  // Whether the corner becomes `wanted` within the same bound as the log's (a frame may be slow under qemu).
+  auto corner_becomes = [&](Rgba8 wanted) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    for (Rgba8 p = corner(); !same(p, wanted); p = corner()) {
+      if (std::chrono::steady_clock::now() > deadline || !kiosk.running()) {
+        ADD_FAILURE() << "the corner stayed " << int(p.r) << "," << int(p.g) << "," << int(p.b);
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      --shots;  // only the last screen of a wait is kept
+    }
+    return true;
+  };
   auto dimmed = [](Rgba8 p) {
     return Rgba8{std::uint8_t(p.r * 2 / 5), std::uint8_t(p.g * 2 / 5), std::uint8_t(p.b * 2 / 5), 255};
   };
-  auto same = [](Rgba8 p, Rgba8 q) { return p.r == q.r && p.g == q.g && p.b == q.b; };
-  ASSERT_TRUE(kiosk.shows("natsume.json: loaded") || kiosk.running());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the first frames drawn
-  const Rgba8 shown = corner();
+  // The exhibit is up once the corner holds one colour that is not the bare screen's (black, or Xvfb's weave).
+  Rgba8 shown = corner();
+  const auto up_by = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  for (Rgba8 before{0, 0, 0, 255};
+       !same(shown, before) || same(shown, Rgba8{0, 0, 0, 255}) || same(shown, Rgba8{255, 255, 255, 255});) {
+    ASSERT_TRUE(kiosk.running()) << kiosk.log();
+    ASSERT_LT(std::chrono::steady_clock::now(), up_by) << "the exhibit never showed";
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    before = shown;
+    shown = corner();
+    --shots;
+  }
   ASSERT_FALSE(same(shown, Rgba8{24, 16, 14, 255}));  // not the card's own colour
   ASSERT_FALSE(same(shown, dimmed(shown))) << "a background too dark to tell dimmed from not";
   for (const Hostile& h : hostile) {
@@ -474,15 +498,14 @@ TEST_F(Window, KioskSurvivesHostileReloadsWithTheCardOverTheLastPicture) {
     write_text(exhibit, h.text);
     EXPECT_TRUE(kiosk.shows(h.logged)) << kiosk.log();
     ASSERT_TRUE(kiosk.running()) << kiosk.log();
-    const Rgba8 p = corner();
-    EXPECT_TRUE(same(p, dimmed(shown))) << int(p.r) << "," << int(p.g) << "," << int(p.b);
+    EXPECT_TRUE(corner_becomes(dimmed(shown)));
   }
   const std::string log = kiosk.log();
   EXPECT_EQ(log.find('\x1b'), std::string::npos) << "a raw ESC reached the log";
   next_modification_time();
   write_text(exhibit, good);
   EXPECT_TRUE(kiosk.shows("natsume.json: loaded"));
-  EXPECT_TRUE(same(corner(), shown));
+  EXPECT_TRUE(corner_becomes(shown));
   EXPECT_TRUE(kiosk.running());
 }
 
