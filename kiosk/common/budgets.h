@@ -3,7 +3,7 @@
 // renderer's output needs is checked here before anything is allocated: width x height x supersample^2 pixels
 // times the bytes each pixel costs in all the buffers the command holds at once, against --memory-budget-mb
 // (default kDefaultOutputBudgetMb). Sizes inside a command's documented range can still need more memory than
-// the machine has (fidelity at 8192x8192 and supersample 4 needs 26 GB); such a request is one line saying how
+// the machine has (fidelity at 8192x8192 and supersample 4 needs 23 GB); such a request is one line saying how
 // much it needs, never a std::bad_alloc halfway through.
 //
 // The bytes per pixel are the slope of each command's peak resident memory between two output sizes, rounded
@@ -22,11 +22,13 @@ namespace urushi::cli {
 inline constexpr int kDefaultOutputBudgetMb = 4096;
 inline constexpr int kMaxOutputBudgetMb = 1 << 20;  // 1 TiB: beyond it the number is a typo
 
-inline constexpr long long kRenderBytesPerPixel = 16;       // urushi render: 12.5 measured
-inline constexpr long long kTraceBytesPerPixel = 24;        // urushi trace: 17.5
-inline constexpr long long kFidelityBytesPerPixel = 32;     // urushi fidelity, tracer and comparison: 22.5
-inline constexpr long long kFidelitySupersampleBytes = 24;  // and per sample of the kiosk's frame: 17.5
-inline constexpr long long kNashijiBytesPerPixel = 32;      // urushi nashiji, one eye: 25.1
+inline constexpr long long kRenderBytesPerPixel = 16;  // urushi render: 12.5 measured
+inline constexpr long long kTraceBytesPerPixel = 24;   // urushi trace: 17.5
+// urushi fidelity: 22.5 from 512² to 1024², but 41.9 at 8192² (tracer, comparison, heat map and report), and
+// 17.5 per sample of the kiosk's frame.
+inline constexpr long long kFidelityBytesPerPixel = 44;
+inline constexpr long long kFidelitySupersampleBytes = 20;
+inline constexpr long long kNashijiBytesPerPixel = 32;  // urushi nashiji, one eye: 25.1
 // Two eyes and the stereo pictures: 60.8, and the in-memory PNG of the widest picture, written last.
 inline constexpr long long kNashijiStereoBytesPerPixel = 72;
 inline constexpr long long kSphereMapBytesPerPixel = 48;  // urushi spheremap: 38.1

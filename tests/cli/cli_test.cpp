@@ -109,7 +109,7 @@ TEST(Cli, OutputsOverTheMemoryBudgetAreOneLineAndNoOutput) {
   const fs::path d = scratch();
   const fs::path fid = d / "fid", lid = d / "lid.png", picture = d / "budget.png", map = d / "map.exr";
   expect_one_line_failure("fidelity --exhibit builtin --size 8192x8192 --kiosk-supersample 4 --out " + fid.string(),
-                          "urushi fidelity: an output of 8192x8192 at supersample 4 needs 26624 MB, over the budget "
+                          "urushi fidelity: an output of 8192x8192 at supersample 4 needs 23296 MB, over the budget "
                           "of 4096 MB (--memory-budget-mb raises it)",
                           fid);
   expect_one_line_failure("nashiji --size 8192x8192 --stereo all --out " + lid.string(),
