@@ -159,6 +159,9 @@ int run_fidelity(const std::vector<std::string>& argv) {
   if (!args) return fail(args.error());
   const auto out = args->text("out");
   if (!out) return fail(Error{"urushi fidelity: --out DIR is required"});
+  // Said before the trace, which may take minutes, rather than after it.
+  for (const char* name : {"kiosk.png", "traced.png", "delta_e.png", "fidelity.png", "fidelity.json"})
+    if (Result<fs::path> at = output_destination(fs::path(*out) / name); !at) return fail(at.error());
   auto size = args->size("size", {640, 360}, 8192);
   if (!size) return fail(size.error());
   auto map_size = args->integer("sphere-map-size", KioskSettings{}.sphere_map_size, 32, 4096);

@@ -169,6 +169,12 @@ fs::path named_picture(const fs::path& base, const std::string& suffix) {
   return base.parent_path() / (base.stem().string() + "-" + suffix + base.extension().string());
 }
 
+// The files write_pictures makes.
+std::vector<fs::path> output_paths(const NashijiRun& r) {
+  if (r.exr || r.stereo != "all") return {r.out};
+  return {named_picture(r.out, "parallel"), named_picture(r.out, "cross"), named_picture(r.out, "anaglyph")};
+}
+
 // The eyes as the output asks: one EXR of linear radiance (the eyes side by side), or tone-mapped PNGs — one
 // eye, a parallel or cross-eyed pair, an anaglyph, or all three.
 Status write_pictures(const NashijiRun& r, const std::vector<ImageRgbaF>& eyes) {
@@ -226,6 +232,9 @@ int run_nashiji(const std::vector<std::string>& argv) {
   auto run = read_nashiji_run(*args);
   if (!run) return fail(run.error());
   const NashijiRun& r = *run;
+  // Said before the trace, which may take minutes, rather than after it.
+  for (const fs::path& path : output_paths(r))
+    if (Result<fs::path> at = output_destination(path); !at) return fail(at.error());
 
   ThreadPool pool(static_cast<unsigned>(r.threads));
   const auto start = std::chrono::steady_clock::now();

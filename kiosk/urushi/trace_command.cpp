@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "core/base/atomic_file.h"
 #include "core/brdf/brdf_source.h"
 #include "core/image/colour.h"
 #include "core/image/exr.h"
@@ -158,6 +159,8 @@ int run_trace(const std::vector<std::string>& argv) {
   if (!out) return fail(Error{"urushi trace: --out FILE is required"});
   if (!is_exr(*out) && !(out->ends_with(".png") || out->ends_with(".PNG")))
     return fail(args->error("out", "must end in .png or .exr, got '" + *out + "'"));
+  // Said before the trace, which may take minutes, rather than after it.
+  if (Result<std::filesystem::path> at = output_destination(*out); !at) return fail(at.error());
   auto threads = args->integer("threads", 0, 0, 256);
   if (!threads) return fail(threads.error());
   ThreadPool pool(static_cast<unsigned>(*threads));

@@ -198,6 +198,20 @@ TEST(FilesCli, ACoatThatCannotBeWrittenLeavesNoPictures) {
   EXPECT_TRUE(fs::is_empty(out / "lid.json"));
 }
 
+// A picture of the coat that cannot be written, after the motif was: neither the motif nor the description
+// appears (the description is looked at first, the pictures only as the set writes them).
+TEST(FilesCli, ACoatWhosePictureCannotBeWrittenLeavesNothing) {
+  const fs::path d = scratch(), out = d / "out";
+  fs::create_directories(out);
+  ASSERT_TRUE(testing::make_fifo(out / "lid-density-0.png"));
+  const std::string args = "nashiji --write-coat " + (out / "lid.json").string();
+  testing::expect_one_line_failure(urushi(args, d), args,
+                                   (out / "lid-density-0.png").string() + ": not a regular file, not replaced",
+                                   out / "lid.json");
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{"lid-density-0.png"}));
+  EXPECT_TRUE(testing::is_fifo(out / "lid-density-0.png"));
+}
+
 // One picture of a stereo set that cannot be written: none of the three appears.
 TEST(FilesCli, AStereoSetIsWrittenWholeOrNotAtAll) {
   const fs::path d = scratch(), out = d / "out";
