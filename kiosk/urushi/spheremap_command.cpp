@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
+#include "core/base/atomic_file.h"
 #include "core/base/thread_pool.h"
 #include "core/brdf/brdf_source.h"
 #include "core/image/exr.h"
@@ -248,16 +250,22 @@ int run_spheremap(const std::vector<std::string>& argv) {
 
   auto exposure = args->number("exposure", -std::log2(std::max(peak_luminance(map), 1e-20f)), -64.0f, 64.0f);
   if (!exposure) return fail(exposure.error());
+  AtomicFileSet files;  // the map and its mesh overlay: all or nothing
   if (!o.overlay.empty()) {
-    if (Status s = write_png(o.overlay, draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes())); !s)
+    const ImageRgba8 overlay = draw_mesh_overlay(sphere_map_picture(map, *exposure), fast_map.meshes());
+    if (Status s = files.write(o.overlay, [&](const std::filesystem::path& at) { return write_png(at, overlay); }); !s)
       return fail(s.error());
   }
   if (!o.out.empty()) {
-    Status s = ends_with(o.out, ".exr") ? write_exr(o.out, map) : write_png(o.out, sphere_map_picture(map, *exposure));
+    Status s = files.write(o.out, [&](const std::filesystem::path& at) {
+      return ends_with(o.out, ".exr") ? write_exr(at, map) : write_png(at, sphere_map_picture(map, *exposure));
+    });
     if (!s) return fail(s.error());
+  }
+  if (Status s = files.commit(); !s) return fail(s.error());
+  if (!o.out.empty())
     std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu lights, %s, %.2f ms, %u threads)\n", command.c_str(), o.out.c_str(),
                  o.size, o.size, o.lights.size(), o.fast ? "fast" : "reference", median, pool.size());
-  }
   return 0;
 }
 

@@ -168,6 +168,9 @@ TEST(FilesCli, NoWriterReplacesAFifoOrADevice) {
   const fs::path d = scratch();
   expect_not_replaced(d, "bowl.png", "render --size 16x16 --out {}");
   expect_not_replaced(d, "gold.exr", "spheremap --size 16 --out {}");
+  expect_not_replaced(d, "map.png",
+                      "spheremap --fast --size 16 --mesh-overlay " + (d / "overlay.png").string() + " --out {}");
+  EXPECT_FALSE(fs::exists(d / "overlay.png"));
   expect_not_replaced(d, "mesh.png", "spheremap --fast --size 16 --mesh-overlay {} --out " + (d / "map.exr").string());
   EXPECT_FALSE(fs::exists(d / "map.exr"));
   expect_not_replaced(d, "gold.table", "brdf tabulate --brdf gold-metallic-paint --budget 200 --out {}");
