@@ -21,7 +21,7 @@ add_dependencies(test_nashiji_cli urushi)
 # FIFOs and device nodes through every path flag, multi-file outputs written whole or not at all, and messages
 # that name the real problem (issue 20).
 urushi_test(files_cli
-  SOURCES files_cli_test.cpp messages_cli_test.cpp
-  DEPENDS urushi::base)
+  SOURCES files_cli_test.cpp messages_cli_test.cpp readers_test.cpp
+  DEPENDS urushi::geometry urushi::image)
 target_compile_definitions(test_files_cli PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
 add_dependencies(test_files_cli urushi)
