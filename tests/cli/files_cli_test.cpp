@@ -174,6 +174,10 @@ TEST(FilesCli, NoWriterReplacesAFifoOrADevice) {
   expect_not_replaced(d, "mesh.png", "spheremap --fast --size 16 --mesh-overlay {} --out " + (d / "map.exr").string());
   EXPECT_FALSE(fs::exists(d / "map.exr"));
   expect_not_replaced(d, "gold.table", "brdf tabulate --brdf gold-metallic-paint --budget 200 --out {}");
+  const std::string report = "brdf report --brdf gold-metallic-paint --budgets 200";
+  expect_not_replaced(d, "report.csv", report + " --csv {}");
+  expect_not_replaced(d, "plot.png", report + " --csv " + (d / "report.csv").string() + " --plot {}");
+  EXPECT_FALSE(fs::exists(d / "report.csv"));
   expect_not_replaced(d, "camera.response", "hdr calibrate --bracket " + kBracket + " --samples 50 --out {}");
   const std::string merge = "hdr merge --bracket " + kBracket + " --response " + fixture("makie/truth_response.txt");
   expect_not_replaced(d, "item.exr", merge + " --out {}");
@@ -184,6 +188,7 @@ TEST(FilesCli, NoWriterReplacesAFifoOrADevice) {
                             " --urushi 1,0,0 --urushi 0,1,0 --urushi 0,0,1 --metal 1,1,1";
   expect_not_replaced(d, "makie.png", makie + " --out {}");
   expect_not_replaced(d, "check.png", makie + " --out " + (d / "makie.png").string() + " --preview {}");
+  expect_not_replaced(d, "makie.exr", makie + " --out " + (d / "makie.png").string() + " --exr {}");
   EXPECT_FALSE(fs::exists(d / "makie.png"));
   expect_not_replaced(d, "truth.png", "trace --exhibit builtin --size 32x24 --spp 1 --out {}");
   expect_not_replaced(d, "lid.png", "nashiji --size 32x24 --spp 1 --out {}");
