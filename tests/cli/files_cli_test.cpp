@@ -168,9 +168,16 @@ TEST(FilesCli, NoWriterReplacesAFifoOrADevice) {
   const fs::path d = scratch();
   expect_not_replaced(d, "bowl.png", "render --size 16x16 --out {}");
   expect_not_replaced(d, "gold.exr", "spheremap --size 16 --out {}");
+  expect_not_replaced(d, "map.png",
+                      "spheremap --fast --size 16 --mesh-overlay " + (d / "overlay.png").string() + " --out {}");
+  EXPECT_FALSE(fs::exists(d / "overlay.png"));
   expect_not_replaced(d, "mesh.png", "spheremap --fast --size 16 --mesh-overlay {} --out " + (d / "map.exr").string());
   EXPECT_FALSE(fs::exists(d / "map.exr"));
   expect_not_replaced(d, "gold.table", "brdf tabulate --brdf gold-metallic-paint --budget 200 --out {}");
+  const std::string report = "brdf report --brdf gold-metallic-paint --budgets 200";
+  expect_not_replaced(d, "report.csv", report + " --csv {}");
+  expect_not_replaced(d, "plot.png", report + " --csv " + (d / "report.csv").string() + " --plot {}");
+  EXPECT_FALSE(fs::exists(d / "report.csv"));
   expect_not_replaced(d, "camera.response", "hdr calibrate --bracket " + kBracket + " --samples 50 --out {}");
   const std::string merge = "hdr merge --bracket " + kBracket + " --response " + fixture("makie/truth_response.txt");
   expect_not_replaced(d, "item.exr", merge + " --out {}");
@@ -181,6 +188,7 @@ TEST(FilesCli, NoWriterReplacesAFifoOrADevice) {
                             " --urushi 1,0,0 --urushi 0,1,0 --urushi 0,0,1 --metal 1,1,1";
   expect_not_replaced(d, "makie.png", makie + " --out {}");
   expect_not_replaced(d, "check.png", makie + " --out " + (d / "makie.png").string() + " --preview {}");
+  expect_not_replaced(d, "makie.exr", makie + " --out " + (d / "makie.png").string() + " --exr {}");
   EXPECT_FALSE(fs::exists(d / "makie.png"));
   expect_not_replaced(d, "truth.png", "trace --exhibit builtin --size 32x24 --spp 1 --out {}");
   expect_not_replaced(d, "lid.png", "nashiji --size 32x24 --spp 1 --out {}");
@@ -196,6 +204,20 @@ TEST(FilesCli, ACoatThatCannotBeWrittenLeavesNoPictures) {
                                    (out / "lid.json").string() + ": not a regular file, not replaced", d / "none");
   EXPECT_EQ(names_in(out), (std::vector<std::string>{"lid.json"}));
   EXPECT_TRUE(fs::is_empty(out / "lid.json"));
+}
+
+// A picture of the coat that cannot be written, after the motif was: neither the motif nor the description
+// appears (the description is looked at first, the pictures only as the set writes them).
+TEST(FilesCli, ACoatWhosePictureCannotBeWrittenLeavesNothing) {
+  const fs::path d = scratch(), out = d / "out";
+  fs::create_directories(out);
+  ASSERT_TRUE(testing::make_fifo(out / "lid-density-0.png"));
+  const std::string args = "nashiji --write-coat " + (out / "lid.json").string();
+  testing::expect_one_line_failure(urushi(args, d), args,
+                                   (out / "lid-density-0.png").string() + ": not a regular file, not replaced",
+                                   out / "lid.json");
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{"lid-density-0.png"}));
+  EXPECT_TRUE(testing::is_fifo(out / "lid-density-0.png"));
 }
 
 // One picture of a stereo set that cannot be written: none of the three appears.
