@@ -9,12 +9,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool copied = [] {
-    urushi::fuzz::copy_fixtures({"makie/samples/gold/shot_0.png", "makie/samples/gold/shot_1.png",
-                                 "makie/samples/gold/shot_2.png", "makie/samples/gold/shot_3.png",
-                                 "makie/samples/gold/shot_4.png", "makie/samples/gold/shot_5.png",
-                                 "makie/samples/gold/shot_6.png", "makie/samples/gold/shot_7.png",
-                                 "makie/samples/gold/shot_8.png", "image/gradient.jpg", "image/gray.jpg",
-                                 "image/radiance.exr", "image/checker.png"});
+    urushi::fuzz::copy_fixtures(
+        {"makie/samples/gold/shot_0.png", "makie/samples/gold/shot_1.png", "makie/samples/gold/shot_2.png",
+         "makie/samples/gold/shot_3.png", "makie/samples/gold/shot_4.png", "makie/samples/gold/shot_5.png",
+         "makie/samples/gold/shot_6.png", "makie/samples/gold/shot_7.png", "makie/samples/gold/shot_8.png",
+         "image/gradient.jpg", "image/gray.jpg", "image/radiance.exr", "image/checker.png"});
     return true;
   }();
   (void)copied;
