@@ -153,6 +153,9 @@ Result<Image<Pixel>> read_png_as(const std::filesystem::path& path) {
     png_set_read_fn(reader.png(), &source, read_from_memory);
     // Our own size limit below gives a clearer message than libpng's.
     png_set_user_limits(reader.png(), PNG_UINT_31_MAX, PNG_UINT_31_MAX);
+    // Every chunk but IHDR, PLTE, tRNS, IDAT and IEND is skipped unread: urushi ignores them (above), and libpng
+    // would allocate what a text or ICC chunk's length claims before reading it (a 90-byte file, 600 MB).
+    png_set_keep_unknown_chunks(reader.png(), PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
     PngLayout layout;
     if (!read_layout(reader.png(), reader.info(), layout)) return read_failure(where, source, errors);
     if (auto size = check_image_size(where, layout.width, layout.height); !size.ok()) return size.error();
