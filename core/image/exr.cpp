@@ -19,12 +19,47 @@
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "core/base/quote.h"
 #include "core/image/file_input.h"
 
 namespace urushi {
 namespace {
 
 constexpr unsigned char kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+
+// OpenEXR allocates each header attribute at the size the file claims for it before reading a byte of it (1.6 GB
+// for a 500-byte file), so the claims are checked against the bytes that are there first. A header, after the
+// magic number and 4 version bytes, is attributes "name\0type\0", a little-endian int32 size and the value, up to
+// an empty name; a multi-part file (version bit 12) has one header per part and an empty one after the last.
+// Returns the first attribute that runs past the end of the file, described; empty when all fit or the header
+// is too broken to walk, which OpenEXR then reports itself.
+std::string oversized_attribute(const std::vector<std::byte>& file) {
+  const auto byte = [&](std::size_t i) { return std::to_integer<std::uint32_t>(file[i]); };
+  std::size_t at = 8;
+  const auto c_string = [&](std::string& out) {
+    const std::size_t start = at;
+    while (at < file.size() && byte(at) != 0) ++at;
+    if (at == file.size()) return false;
+    out.assign(reinterpret_cast<const char*>(file.data()) + start, at++ - start);
+    return true;
+  };
+  if (file.size() < at) return {};
+  const bool multipart = (byte(5) & 0x10) != 0;
+  do {
+    for (std::string name, type;;) {
+      if (!c_string(name)) return {};
+      if (name.empty()) break;
+      if (!c_string(type) || file.size() - at < 4) return {};
+      const std::uint32_t size = byte(at) | byte(at + 1) << 8 | byte(at + 2) << 16 | byte(at + 3) << 24;
+      at += 4;
+      if (size > file.size() - at)
+        return "header attribute " + quote_input(name) + " claims " + std::to_string(size) + " bytes, " +
+               std::to_string(file.size() - at) + " remain";
+      at += size;
+    }
+  } while (multipart && at < file.size() && byte(at) != 0);
+  return {};
+}
 
 // The file's bytes as an OpenEXR input stream; remembers whether OpenEXR asked for bytes past the end, which
 // is how a truncated file is told from a corrupt one.
@@ -168,6 +203,8 @@ Result<ImageRgbaF> read_exr(const std::filesystem::path& path) {
   if (std::memcmp(bytes->data(), kMagic, std::min<std::size_t>(bytes->size(), 4)) != 0) {
     return error_at(where, "not an OpenEXR file (bad signature)");
   }
+  if (const std::string lie = oversized_attribute(*bytes); !lie.empty())
+    return error_at(where, "corrupt OpenEXR file (" + lie + ")");
   MemoryInput stream(*bytes, where);
   try {
     Imf::InputFile file(stream, Imf::globalThreadCount());

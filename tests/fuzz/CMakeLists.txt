@@ -36,3 +36,8 @@ urushi_fuzz_target(bracket urushi::hdr)
 urushi_fuzz_target(exhibit urushi::exhibit)
 urushi_fuzz_target(nashiji_coat urushi::nashiji)
 urushi_fuzz_target(recording urushi::interaction)
+
+# The findings' messages (the replays above check only that nothing crashes, hangs or over-allocates).
+if(NOT URUSHI_BUILD_FUZZERS)
+  urushi_test(fuzz_findings SOURCES findings_test.cpp DEPENDS urushi::image)
+endif()

@@ -1,0 +1,34 @@
+// What the fuzz targets found, pinned by message: the inputs are in fixtures/fuzz/<reader>/regressions/, and the
+// replay (fuzz.<reader>.replay) checks their time and address space; these cases check what the reader says.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/image/exr.h"
+#include "core/image/png.h"
+
+namespace urushi {
+namespace {
+
+const std::filesystem::path kFuzz = std::filesystem::path(URUSHI_FIXTURES) / "fuzz";
+
+TEST(FuzzFindings, PngTextChunkClaimingHundredsOfMegabytesIsSkippedNotAllocated) {
+  // zTXt claims 637 MB in an 87-byte file; skipped unread, the file fails where its image data should be.
+  const auto path = kFuzz / "png/regressions/slow-unit-ztxt-637mb";
+  auto image = read_png(path);
+  ASSERT_FALSE(image.ok());
+  EXPECT_EQ(image.error().message.find('\n'), std::string::npos);
+  EXPECT_EQ(image.error().message.rfind(path.string() + ": ", 0), 0u) << image.error().message;
+}
+
+TEST(FuzzFindings, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+  const auto path = kFuzz / "exr/regressions/slow-unit-attribute-1600mb";
+  auto image = read_exr(path);
+  ASSERT_FALSE(image.ok());
+  EXPECT_EQ(image.error().message,
+            path.string() + ": corrupt OpenEXR file (header attribute \"ssion\" claims 1677918208 bytes, 232 remain)");
+}
+
+}  // namespace
+}  // namespace urushi
