@@ -47,6 +47,10 @@ std::size_t too_deep(std::string_view text) {
 }  // namespace
 
 Result<Json> parse_json(std::string_view text, const fs::path& file) {
+  // nlohmann takes a NUL byte for the end of the text: "[1]\0anything" would read as [1], the rest unseen by it
+  // but not by the scans of the raw text that trust what it accepted.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    return error_at(place(text, nul, file), "syntax error: a NUL byte, which JSON text cannot hold");
   if (const std::size_t at = too_deep(text); at != std::string_view::npos)
     return error_at(place(text, at, file),
                     "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of [ ] and { }");

@@ -7,6 +7,7 @@
 
 #include "core/image/exr.h"
 #include "core/image/png.h"
+#include "core/json/json_reader.h"
 
 namespace urushi {
 namespace {
@@ -28,6 +29,15 @@ TEST(FuzzFindings, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesI
   ASSERT_FALSE(image.ok());
   EXPECT_EQ(image.error().message,
             path.string() + ": corrupt OpenEXR file (header attribute \"ssion\" claims 1677918208 bytes, 232 remain)");
+}
+
+TEST(FuzzFindings, JsonWithANulByteIsASyntaxErrorNotTheTextBeforeIt) {
+  // nlohmann stopped at the NUL and accepted [1]; the scan for duplicate keys then ran past the end of what it
+  // had accepted (fuzz_exhibit, fuzz_bracket, fuzz_nashiji_coat: a heap overflow and two UBSan reports).
+  const std::string text("[1]\0\0{\"a\": ]", 13);
+  auto doc = parse_json(text, "x.json");
+  ASSERT_FALSE(doc.ok());
+  EXPECT_EQ(doc.error().message, "x.json:1:4: syntax error: a NUL byte, which JSON text cannot hold");
 }
 
 }  // namespace
