@@ -50,14 +50,15 @@ for reader in "${readers[@]}"; do
   log="$logs/$reader.log"
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$' || true)
   edges=$(grep -o ' cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || true)
-  rss=$(grep -o 'stat::peak_rss_mb: [0-9]*' "$log" | grep -o '[0-9]*$' || true)
+  rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
   found=$(wc -l <"$logs/$reader.new")
   printf '%-14s %8s %12s %8s %8s  %s\n' "$reader" "$seconds" "${execs:-?}" "${edges:-?}" "${rss:-?}" "$found"
   if [ "$found" -gt 0 ] || [ -z "$execs" ]; then status=1; fi
 done
 for reader in "${readers[@]}"; do
   while read -r input; do
-    kind=$(grep -a -m1 -o 'ERROR: [A-Za-z]*: [a-z-]*' "$logs/$reader.log" || echo 'see the log')
+    kind=$(grep -a -m1 -o -E '^fuzz: .{0,60}|runtime error: .{0,60}|ERROR: [A-Za-z]+: [a-z-]+|Slowest unit: [0-9]+ s' \
+      "$logs/$reader.log" || echo 'see the log')
     echo "fuzz.sh: $reader: new finding $input ($kind; log $logs/$reader.log)" >&2
   done <"$logs/$reader.new"
   grep -q 'stat::number_of_executed_units' "$logs/$reader.log" ||
