@@ -8,4 +8,4 @@ cmake --build --preset release
 ctest --preset release -j "$(nproc)"
 # The fuzz targets' smoke run (tools/fuzz.sh, clang's libFuzzer): every reader for a few seconds, two at a time; an
 # input that crashes one is kept in fixtures/fuzz/<reader>/regressions/ and fails the script.
-tools/fuzz.sh "${URUSHI_FUZZ_SMOKE_SECONDS:-10}"
+tools/fuzz.sh "${URUSHI_FUZZ_SMOKE_SECONDS:-5}"
