@@ -5,17 +5,23 @@
 # emulates SVE) with the images made on x86-64. Installs what it lacks, as root or through sudo, like
 # tools/install-deps.sh, and prints how long each step took.
 #   tools/arm64.sh          install, cross-build, run the whole suite under qemu
-#   tools/arm64.sh --ci     the same, but only the tests labelled arm64-ci (the golden and bit-identity tests)
+#   tools/arm64.sh --ci     the same, but only the golden and bit-identity tests (arm64_ci below), for a CI
+#                           whose time is short
 #   tools/arm64.sh --no-install   skip the package step (a machine already set up)
+# QEMU_CPU picks the emulated processor, e.g. QEMU_CPU=max,sve-default-vector-length=16 for 128-bit SVE2
+# (Highway's SVE2_128) or =32 for 256-bit SVE (SVE_256); qemu's default has 512-bit SVE2.
 # Extra arguments after -- go to ctest (e.g. tools/arm64.sh -- -R golden).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-install=1 label=() ctest_args=()
+# The tests whose pictures or hashes must be the same bits on every processor: the llvmpipe goldens and the
+# determinism checks draw each scene on every target available (NEON, SVE, SVE2 under qemu).
+arm64_ci='Golden|Determinism|BitForBit|BitIdentical|SameBits|Identical'
+install=1 select=() ctest_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --ci) label=(-L arm64-ci) ;;
-    --all) label=() ;;
+    --ci) select=(-R "$arm64_ci") ;;
+    --all) select=() ;;
     --no-install) install=0 ;;
     --) shift; ctest_args=("$@"); break ;;
     *) echo "arm64.sh: unknown option $1" >&2; exit 2 ;;
@@ -63,5 +69,5 @@ step_done build
 
 # Tests that start a program through `sh` run it through qemu themselves (tests/CMakeLists.txt), so no binfmt
 # handler is needed. Highway's target is the best qemu's CPU offers unless URUSHI_SIMD caps it.
-ctest --preset arm64 -j "$(nproc)" "${label[@]}" "${ctest_args[@]}"
+ctest --preset arm64 -j "$(nproc)" "${select[@]}" "${ctest_args[@]}"
 step_done "tests under qemu"

@@ -6,3 +6,5 @@ tools/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release -j "$(nproc)"
+# The same tests on ARM64: cross-built and run under qemu-user (tools/arm64.sh installs what it needs).
+tools/arm64.sh
