@@ -56,6 +56,13 @@ else()
   message(STATUS "link check: only with the Ninja generator (the presets use it)")
 endif()
 
+# No fused multiply-add anywhere in the project's machine code, the Highway kernels of every target included.
+if(CMAKE_OBJDUMP)
+  add_test(NAME fp.no_fused_multiply_add
+           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fused_multiply_add_check.cmake)
+endif()
+
 # The house's C++ format (.clang-format, clang-format 14): fails naming every file that differs.
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
