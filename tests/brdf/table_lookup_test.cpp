@@ -2,7 +2,9 @@
 // specular-frame table, its two foils and the tables that tabulate() and GridSearch choose, in every
 // interpolation and value space. The hashes were taken before the table's four concepts (grid, search, table,
 // file) moved into files of their own; a refactor that keeps the lookup keeps them. They hold for x86-64
-// (SSE2, glibc's libm, no contraction of a·b + c); elsewhere the sweep's own sin and cos may differ by an ulp.
+// (SSE2, glibc's libm, no contraction of a·b + c), and the specular-frame table's for ARM64 too. The foils'
+// do not hold there: they call glibc's atan2f and acosf, which give another last bit on ARM64 for about 0.1 %
+// and 0.6 % of inputs (sinf, cosf, expf, logf and powf agree on both).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,9 +69,14 @@ std::uint64_t sweep(const Brdf& brdf, std::uint64_t h = 1) {
 #else
 #define URUSHI_SKIP_OFF_X86_64() GTEST_SKIP() << "hashes taken on x86-64"
 #endif
+#if defined(__x86_64__) || defined(__aarch64__)
+#define URUSHI_SKIP_OFF_X86_64_AND_ARM64()
+#else
+#define URUSHI_SKIP_OFF_X86_64_AND_ARM64() GTEST_SKIP() << "hashes taken on x86-64 and ARM64"
+#endif
 
 TEST(TableLookup, SpecularFrameTableBitForBit) {
-  URUSHI_SKIP_OFF_X86_64();
+  URUSHI_SKIP_OFF_X86_64_AND_ARM64();
   const BrdfPtr source = preset("gold-metallic-paint2");
   std::uint64_t h = 1;
   for (const TableOptions& options : kAllOptions) {

@@ -365,9 +365,9 @@ TEST_F(Window, KioskKeepsAnErrorCardUpForABrokenNashijiExhibitUntilItIsFixed) {
     ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Whether the kiosk's log shows `text` while the kiosk keeps running. Making the nashiji stage takes a second
-  // natively and 10 to 40 times that under qemu beside another test (tools/arm64.sh), so the wait is bounded only
-  // to stay inside ctest's 300 s TIMEOUT, where the kiosk is still stopped below.
+  // Whether the kiosk's log shows `text` while the kiosk keeps running. Under qemu beside other tests the whole
+  // test takes ten times as long as natively, past the fixed 20 s it once waited, so the wait is bounded only to
+  // stay inside ctest's 300 s TIMEOUT, where the kiosk is still stopped below.
   auto shows = [&](const std::string& text) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (std::chrono::steady_clock::now() < deadline) {
