@@ -6,6 +6,7 @@
 // through errors_from_exceptions(), which turns the exception into the Error that puts up the error card.
 #pragma once
 
+#include <csignal>
 #include <string>
 
 #include "core/base/result.h"
@@ -29,9 +30,12 @@ auto errors_from_exceptions(const std::string& where, Body&& body) -> decltype(b
 // What run_catching does with an exception: the line on stderr, exit code 1. Inside a catch block only.
 int report_exception(const std::string& program) noexcept;
 
-// body()'s exit code, or the one line "<program>: <problem>" on stderr and exit code 1 if it throws.
+// body()'s exit code, or the one line "<program>: <problem>" on stderr and exit code 1 if it throws. SIGXFSZ is
+// ignored first: a write past the file size limit (ulimit -f) then fails with EFBIG, which every writer reports
+// as "<file>: cannot write file: File too large", instead of the signal killing the program mid-output.
 template <class Body>
 int run_catching(const std::string& program, Body&& body) noexcept {
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return body();
   } catch (...) {

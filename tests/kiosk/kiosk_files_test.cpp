@@ -103,12 +103,13 @@ TEST(KioskFiles, AFolderThatCannotBeMadeIsOneLine) {
 }
 
 // A full disk, as the kiosk meets it: every write fails with an error from the system. A file size limit below
-// one frame fails the write() the same way (EFBIG, with SIGXFSZ ignored as a shell's trap '' leaves it).
+// one frame fails the write() the same way (EFBIG): the kiosk ignores SIGXFSZ itself (run_catching), so the
+// signal's default action, which would end it mid-frame, never comes.
 TEST(KioskFiles, AFullDiskIsANonZeroExitAndNoFrameCounted) {
   const fs::path d = scratch();
   // 512 bytes (sh counts in blocks of 512), a fifth of a 160x90 frame; room enough for the one line on stderr.
   const std::string args = "--headless --frames 3 --size 160x90 --out " + (d / "frames").string();
-  const auto r = kiosk(args, d, "trap '' XFSZ; ulimit -f 1; ");
+  const auto r = kiosk(args, d, "ulimit -f 1; ");
   testing::expect_one_line_failure(
       r, args, (d / "frames" / "frame_000000.png").string() + ": cannot write file: File too large", d / "none");
   EXPECT_EQ(r.err.find("wrote"), std::string::npos) << r.err;
