@@ -19,19 +19,19 @@ Result<Mesh> load_mesh(const std::string& name) {
   return make_builtin_shape(name);
 }
 
-Status load_texture(const std::string& path, Texture& texture) {
+Status load_texture(const std::string& path, std::int64_t max_pixels, Texture& texture) {
   auto format = detect_image_format(path);
   if (!format) return format.error();
   if (*format == ImageFormat::OpenExr) {
     // An OpenEXR sphere map stays in float, and a broken one is told by the EXR reader: truncated, not an image.
-    auto hdr = read_image_float(path);
+    auto hdr = read_image_float(path, max_pixels);
     if (!hdr) return hdr.error();
     auto t = Texture::from_image(*hdr, true, path);
     if (!t) return t.error();
     texture = std::move(*t);
     return {};
   }
-  auto image = read_image_rgba8(path);
+  auto image = read_image_rgba8(path, max_pixels);
   if (!image) return image.error();
   auto t = Texture::from_image(*image, true, path);
   if (!t) return t.error();
@@ -69,7 +69,7 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
     auto t = Texture::from_image(make_demo_makie_texture(o.texture_size), true, "built-in makie texture");
     if (!t) return t.error();
     pass.texture = std::move(*t);
-  } else if (Status s = load_texture(o.texture, pass.texture); !s) {
+  } else if (Status s = load_texture(o.texture, o.max_pixels, pass.texture); !s) {
     return s;
   }
   if (o.spheremap.empty()) {
@@ -78,7 +78,7 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
     if (!t) return t.error();
     pass.spheremap = std::move(*t);
   } else if (o.spheremap != "none") {
-    if (Status s = load_texture(o.spheremap, pass.spheremap); !s) return s;
+    if (Status s = load_texture(o.spheremap, o.max_pixels, pass.spheremap); !s) return s;
   }
 
   auto [lo, hi] = bounds(pass.mesh);

@@ -9,12 +9,14 @@
 // near and far fitted around it (fit_depth_range), so that every shape fills the picture alike.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
 #include "core/base/result.h"
 #include "core/geometry/mesh.h"
 #include "core/image/image.h"
+#include "core/image/image_limits.h"
 #include "core/raster/camera.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
@@ -38,6 +40,7 @@ struct MakiePassOptions {
   bool cull = false;
   bool light = false;
   int texture_size = 1024, spheremap_size = 256;  // of the built-in pictures
+  std::int64_t max_pixels = kDefaultPixelBudget;  // of a --texture or --spheremap file (image_limits.h)
 };
 
 // A prepared pass: the mesh, its two textures, the camera and the draw state.

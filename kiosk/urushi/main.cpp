@@ -63,6 +63,7 @@ constexpr const char* kRenderUsage =
     "  --light               Gouraud lighting from one directional light\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n"
     "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
+    "  --max-megapixels N    the largest --texture or --spheremap file read, in megapixels (default 67)\n"
     "  --out FILE            the PNG to write\n"
     "  --frames N            render N timed frames and print median_ms=... (after --warmup K untimed ones)\n";
 

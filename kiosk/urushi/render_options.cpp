@@ -1,14 +1,29 @@
 #include "kiosk/urushi/render_options.h"
 
 #include "core/raster/setup.h"
+#include "kiosk/common/budgets.h"
 
 namespace urushi::cli {
 
 const std::set<std::string>& render_option_names() {
-  static const std::set<std::string> names = {
-      "mesh",   "texture", "spheremap",       "size",   "eye",        "target",  "up",
-      "fov",    "yaw",     "pitch",           "filter", "background", "threads", "out",
-      "frames", "warmup",  "memory-budget-mb"};
+  static const std::set<std::string> names = {"mesh",
+                                              "texture",
+                                              "spheremap",
+                                              "size",
+                                              "eye",
+                                              "target",
+                                              "up",
+                                              "fov",
+                                              "yaw",
+                                              "pitch",
+                                              "filter",
+                                              "background",
+                                              "threads",
+                                              "out",
+                                              "frames",
+                                              "warmup",
+                                              "memory-budget-mb",
+                                              "max-megapixels"};
   return names;
 }
 
@@ -76,6 +91,9 @@ Result<RenderOptions> read_render_options(const Args& args) {
   o.frames = *frames;
   o.warmup = *warmup;
   if (auto v = args.text("out")) o.out = *v;
+  auto max_pixels = pixel_budget_option(args);
+  if (!max_pixels) return max_pixels.error();
+  o.max_pixels = *max_pixels;
   return o;
 }
 

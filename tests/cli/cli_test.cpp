@@ -139,6 +139,18 @@ TEST(Cli, OutputsOverTheMemoryBudgetAreOneLineAndNoOutput) {
   EXPECT_EQ(raised.exit_code, 0) << raised.err;
 }
 
+// A texture over the photo budget is refused from its header; --max-megapixels raises the budget.
+TEST(Cli, ATextureOverThePixelBudgetIsRefusedUntilRaised) {
+  const fs::path d = scratch();
+  const fs::path texture = d / "wide.png", picture = d / "out.png";
+  ASSERT_TRUE(write_png(texture, ImageRgba8(1200, 1000)).ok());  // 1.2 MP
+  expect_one_line_failure("render --texture " + texture.string() + " --max-megapixels 1 --out " + picture.string(),
+                          texture.string() + ": 1200x1000 pixels (1.2 MP) is over the budget of 1.0 MP", picture);
+  const auto raised =
+      urushi("render --texture " + texture.string() + " --max-megapixels 2 --size 64x64 --out " + picture.string());
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
+}
+
 TEST(Cli, CameraInsideTheMeshStillRenders) {
   fs::path out = scratch() / "inside.png";
   CommandResult r = urushi("render --mesh sphere --eye 0,0,0 --target 0,0,-1 --size 64x64 --out " + out.string());
