@@ -8,6 +8,7 @@
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfVersion.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -207,9 +208,20 @@ Result<ImageRgbaF> read_exr(const std::filesystem::path& path, std::int64_t max_
     return error_at(where, "corrupt OpenEXR file (" + lie + ")");
   MemoryInput stream(*bytes, where);
   try {
-    Imf::InputFile file(stream, Imf::globalThreadCount());
-    const Imath::Box2i data = file.header().dataWindow();
-    const Imath::Box2i display = file.header().displayWindow();
+    // The windows are checked from the header alone, read before InputFile exists: opening an InputFile
+    // allocates line buffers for the claimed data window before any check here could run (a 272-byte file
+    // took 1141 MB, fixtures/fuzz/exr/regressions/exr-data-window-1141mb.exr).
+    if (bytes->size() < 8) return error_at(where, "truncated OpenEXR file (it ends inside its version field)");
+    int version = 0;
+    std::memcpy(&version, bytes->data() + 4, sizeof version);  // little-endian, as EXR and every urushi host
+    if (Imf::getVersion(version) != Imf::EXR_VERSION || !Imf::supportsFlags(Imf::getFlags(version)))
+      return error_at(where, "corrupt OpenEXR file (version field " + std::to_string(version) + ")");
+    Imf::Header header;
+    stream.seekg(8);
+    header.readFrom(stream, version);
+    header.sanityCheck(Imf::isTiled(version));  // what InputFile checks first: empty windows, bad compression …
+    const Imath::Box2i data = header.dataWindow();
+    const Imath::Box2i display = header.displayWindow();
     if (auto size = check_image_size(where, window_width(display), window_height(display)); !size.ok()) {
       return size.error();
     }
@@ -225,6 +237,10 @@ Result<ImageRgbaF> read_exr(const std::filesystem::path& path, std::int64_t max_
         !size.ok()) {
       return size.error();
     }
+    stream.seekg(0);
+    Imf::InputFile file(stream, Imf::globalThreadCount());
+    if (file.header().dataWindow() != data || file.header().displayWindow() != display)
+      return error_at(where, "corrupt OpenEXR file (its header reads two ways)");
     auto pixels = read_data_window(file, where);
     if (!pixels.ok() || data == display) return pixels;
     return place_in_display_window(*pixels, data, display);
