@@ -8,7 +8,7 @@ urushi_test(platform
 # tests run with leak detection off, all other checks on. The ASAN variables mean nothing to other builds.
 urushi_test(window
   SOURCES window_test.cpp xvfb.cpp
-  DEPENDS urushi::platform
+  DEPENDS urushi::platform ZLIB::ZLIB
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 # One window test runs the kiosk itself: a broken exhibit keeps its error card up until the file is fixed.
 target_compile_definitions(test_window PRIVATE URUSHI_KIOSK_BINARY="${URUSHI_RUN}$<TARGET_FILE:urushi-kiosk>"

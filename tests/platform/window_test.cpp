@@ -24,6 +24,7 @@
 #include "core/image/png.h"
 #include "platform/present/presenter.h"
 #include "platform/present/window_testing.h"
+#include "tests/support/png_bomb.h"
 #include "xvfb.h"
 
 #if URUSHI_HAVE_GLFW
@@ -414,6 +415,15 @@ TEST_F(Window, KioskKeepsAnErrorCardUpForABrokenNashijiExhibitUntilItIsFixed) {
   KioskProcess kiosk(folder / "stderr.txt", {"--nashiji", exhibit.string(), "--windowed", "--size", "320x240"});
   ASSERT_TRUE(kiosk.started());
   EXPECT_TRUE(kiosk.shows("pieces[0].nashiji_x: unknown key 'nashiji_x'"));
+  // A coat that once hung the reload (issue 20: 2.9e9 patches) is refused as quickly, and the kiosk runs on.
+  std::string hang = good;
+  const std::string coat = "\"nashiji\": \"assets/nashiji_coat.json\"";
+  ASSERT_NE(hang.find(coat), std::string::npos);
+  hang.replace(hang.find(coat), coat.size(),
+               "\"nashiji\": {\"format\": \"urushi-nashiji 1\", \"panel\": {\"patch_side\": 2.5e-6}}");
+  next_modification_time();
+  write_text(exhibit, hang);
+  EXPECT_TRUE(kiosk.shows("over the bound of 1e+07")) << kiosk.log();
   next_modification_time();
   write_text(exhibit, good);
   EXPECT_TRUE(kiosk.shows("cup.json: loaded"));
@@ -445,7 +455,9 @@ TEST_F(Window, KioskSurvivesHostileReloadsWithTheCardOverTheLastPicture) {
        "key \"title\" appears twice in one object"},
       {"a key with a line break and ESC", with(background, background + ", \"ti\\ntle\\u001b[31m\": 1"),
        "unknown key 'ti\\ntle\\x1b[31m'"},
+      {"a PNG decompression bomb as the texture", with("assets/natsume_makie.png", "bomb.png"), "bomb.png"},
   };
+  ASSERT_TRUE(testing::write_png_bomb(folder / "bomb.png", 16384, 14000));
   const fs::path exhibit = folder / "natsume.json";
   write_text(exhibit, good);
   KioskProcess kiosk(folder / "stderr.txt", {exhibit.string(), "--windowed", "--size", "320x240"});
