@@ -45,6 +45,7 @@ constexpr const char* kUsage =
     "  --spp N               samples per pixel, 1 to 4096: a jittered grid when N is a square (default 16)\n"
     "  --threads N           threads, 0 = one per core (default 0)\n"
     "  --memory-budget-mb N  refuse a --size whose buffers need more memory than this (default 4096)\n"
+    "  --max-megapixels N    the largest --texture read, in megapixels (default 67)\n"
     "  --out FILE            .png (tone-mapped as the kiosk shows it) or .exr (linear radiance; alpha = coverage)\n";
 
 bool is_exr(const std::string& path) {
@@ -152,8 +153,9 @@ int run_trace(const std::vector<std::string>& argv) {
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
-  std::set<std::string> options = {"mesh", "texture", "size",    "eye", "target",          "up", "fov", "background",
-                                   "brdf", "spp",     "threads", "out", "memory-budget-mb"};
+  std::set<std::string> options = {
+      "mesh", "texture",          "size",          "eye", "target", "up", "fov", "background", "brdf", "spp", "threads",
+      "out",  "memory-budget-mb", "max-megapixels"};
   options.insert(exhibit_view_option_names().begin(), exhibit_view_option_names().end());
   auto args = Args::parse("urushi trace", argv, options, trace_flag_names());
   if (!args) return fail(args.error());
