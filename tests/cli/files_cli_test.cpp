@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/support/special_files.h"
+#include "tests/support/test_folder.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -23,11 +24,7 @@ namespace fs = std::filesystem;
 using testing::CommandResult;
 
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "files_cli" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_test_folder("files_cli");
 }
 
 std::string fixture(const std::string& name) {

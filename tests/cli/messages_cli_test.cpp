@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/support/test_folder.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -16,11 +17,7 @@ namespace fs = std::filesystem;
 using testing::CommandResult;
 
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "messages_cli" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_test_folder("messages_cli");
 }
 
 std::string hostile(const std::string& name) {

@@ -9,6 +9,7 @@
 #include "core/geometry/obj.h"
 #include "core/image/jpeg.h"
 #include "tests/support/special_files.h"
+#include "tests/support/test_folder.h"
 
 namespace urushi {
 namespace {
@@ -16,11 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "readers" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_test_folder("readers");
 }
 
 TEST(Readers, AFifoHasNoExifExposureAndIsNoMesh) {

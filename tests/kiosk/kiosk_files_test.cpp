@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/support/special_files.h"
+#include "tests/support/test_folder.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -16,11 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "kiosk_files" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_test_folder("kiosk_files");
 }
 
 // `timeout` so that a regression (a reader that waits on its FIFO) fails the test instead of hanging it.

@@ -12,6 +12,7 @@
 #include "core/image/compare.h"
 #include "core/image/png.h"
 #include "core/interaction/recording.h"
+#include "tests/support/test_folder.h"
 #include "tests/support/urushi_command.h"
 
 namespace urushi {
@@ -20,11 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(URUSHI_TEST_OUTPUT) / "kiosk" / info->name();
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_test_folder("kiosk");
 }
 
 testing::CommandResult kiosk(const std::string& args, const fs::path& folder) {
