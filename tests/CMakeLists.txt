@@ -10,8 +10,17 @@ function(urushi_test name)
     URUSHI_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures"
     URUSHI_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
   gtest_discover_tests(test_${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 ENVIRONMENT "${ARG_ENVIRONMENT}")
+                       PROPERTIES TIMEOUT ${URUSHI_TEST_TIMEOUT} ENVIRONMENT "${ARG_ENVIRONMENT}")
 endfunction()
+
+# A test's TIMEOUT guards against hangs. qemu-user runs float-heavy code up to 80 times slower than the host
+# (Bvh.ClosestHitEqualsALinearScan: 1.4 s of CPU natively, 104 s under qemu), so cross-built tests get 5 times
+# the native 300 s.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(URUSHI_TEST_TIMEOUT 1500)
+else()
+  set(URUSHI_TEST_TIMEOUT 300)
+endif()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 # The shell prefix that runs one of the project's programs (URUSHI_BINARY, URUSHI_KIOSK_BINARY): empty natively;

@@ -39,8 +39,12 @@ step_done() {
 if [ $install = 1 ]; then
   tools/install-deps.sh
   # The native glm and nlohmann-json headers serve both architectures; everything that links is taken as :arm64.
+  # libopenexr-dev is not Multi-Arch: same in Debian 12: its :arm64 package would remove the native one, and
+  # the native build with it. Only OpenEXR's :arm64 runtime is installed; its headers and CMake files come
+  # unpacked into build/arm64-deps (below).
   packages=(g++-aarch64-linux-gnu qemu-user-static
-            libpng-dev:arm64 libjpeg62-turbo-dev:arm64 libopenexr-dev:arm64 libimath-dev:arm64 libhwy-dev:arm64
+            libpng-dev:arm64 libjpeg62-turbo-dev:arm64 libopenexr-3-1-30:arm64 zlib1g-dev:arm64
+            libimath-dev:arm64 libhwy-dev:arm64
             libglfw3-dev:arm64 libgl1-mesa-dri:arm64 libcamera-dev:arm64
             libgtest-dev:arm64 libgmock-dev:arm64)
   missing=()
@@ -63,11 +67,28 @@ if [ $install = 1 ]; then
   step_done install
 fi
 
+# libopenexr-dev:arm64 unpacked beside the build, its library links pointed at the :arm64 runtime's files; the
+# arm64 preset's OpenEXR_DIR names it.
+exr=build/arm64-deps/openexr
+if [ ! -f $exr/usr/lib/aarch64-linux-gnu/cmake/OpenEXR/OpenEXRConfig.cmake ]; then
+  mkdir -p build/arm64-deps
+  deb=$(ls /var/cache/apt/archives/libopenexr-dev_*_arm64.deb 2>/dev/null | tail -n 1)
+  if [ -z "$deb" ]; then
+    (cd build/arm64-deps && apt-get download libopenexr-dev:arm64)
+    deb=$(ls build/arm64-deps/libopenexr-dev_*_arm64.deb | tail -n 1)
+  fi
+  dpkg-deb -x "$deb" $exr
+  ln -sf /usr/lib/aarch64-linux-gnu/lib{Iex,IlmThread,OpenEXR,OpenEXRCore,OpenEXRUtil}-3_1.so.* \
+    $exr/usr/lib/aarch64-linux-gnu/
+fi
+
 cmake --preset arm64 >/dev/null
 cmake --build --preset arm64
 step_done build
 
 # Tests that start a program through `sh` run it through qemu themselves (tests/CMakeLists.txt), so no binfmt
 # handler is needed. Highway's target is the best qemu's CPU offers unless URUSHI_SIMD caps it.
-ctest --preset arm64 -j "$(nproc)" "${select[@]}" "${ctest_args[@]}"
+status=0
+ctest --preset arm64 -j "$(nproc)" "${select[@]}" "${ctest_args[@]}" || status=$?
 step_done "tests under qemu"
+exit $status
