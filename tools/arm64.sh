@@ -15,8 +15,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # The tests whose pictures or hashes must be the same bits on every processor: the llvmpipe goldens and the
-# determinism checks draw each scene on every target available (NEON, SVE, SVE2 under qemu).
-arm64_ci='Golden|Determinism|BitForBit|BitIdentical|SameBits|Identical'
+# determinism checks draw each scene on every target available (NEON, SVE, SVE2 under qemu), and no object may
+# hold a fused multiply-add.
+arm64_ci='Golden|Determinism|BitForBit|BitIdentical|SameBits|Identical|no_fused_multiply_add'
 install=1 select=() ctest_args=()
 while [ $# -gt 0 ]; do
   case "$1" in

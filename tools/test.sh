@@ -6,5 +6,6 @@ tools/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release -j "$(nproc)"
-# The same tests on ARM64: cross-built and run under qemu-user (tools/arm64.sh installs what it needs).
-tools/arm64.sh
+# ARM64: cross-built, and the golden and bit-identity tests under qemu-user (tools/arm64.sh installs what it
+# needs; without --ci it runs the whole suite, too long under emulation for CI's budget).
+tools/arm64.sh --ci
