@@ -9,5 +9,6 @@ ctest --preset release -j "$(nproc)"
 # The fuzz targets' smoke run (tools/fuzz.sh, clang's libFuzzer): every reader for a few seconds, two at a time; an
 # input that crashes one is kept in fixtures/fuzz/<reader>/regressions/ and fails the script.
 tools/fuzz.sh "${URUSHI_FUZZ_SMOKE_SECONDS:-5}"
-# The same tests on ARM64: cross-built and run under qemu-user (tools/arm64.sh installs what it needs).
-tools/arm64.sh
+# ARM64: cross-built, and the golden and bit-identity tests under qemu-user (tools/arm64.sh installs what it
+# needs; without --ci it runs the whole suite, too long under emulation for CI's budget).
+tools/arm64.sh --ci
