@@ -39,5 +39,5 @@ urushi_fuzz_target(recording urushi::interaction)
 
 # The findings' messages (the replays above check only that nothing crashes, hangs or over-allocates).
 if(NOT URUSHI_BUILD_FUZZERS)
-  urushi_test(fuzz_findings SOURCES findings_test.cpp DEPENDS urushi::image urushi::json)
+  urushi_test(fuzz_findings SOURCES findings_test.cpp DEPENDS urushi::image urushi::json urushi::hdr)
 endif()

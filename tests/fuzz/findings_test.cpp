@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/hdr/bracket.h"
 #include "core/image/exr.h"
 #include "core/image/png.h"
 #include "core/json/json_reader.h"
@@ -38,6 +39,14 @@ TEST(FuzzFindings, JsonWithANulByteIsASyntaxErrorNotTheTextBeforeIt) {
   auto doc = parse_json(text, "x.json");
   ASSERT_FALSE(doc.ok());
   EXPECT_EQ(doc.error().message, "x.json:1:4: syntax error: a NUL byte, which JSON text cannot hold");
+}
+
+TEST(FuzzFindings, BracketShotNameWithAControlCharacterIsRefusedByName) {
+  // "sh\x7ft_1.png": the reader's "no such file" quoted the path raw.
+  const auto path = kFuzz / "bracket/regressions/crash-c8987b8ede44b627ecfa2df342a8f0a84e0fd0aa";
+  auto bracket = read_bracket(path);
+  ASSERT_FALSE(bracket.ok());
+  EXPECT_EQ(bracket.error().message, path.string() + ": shot 1: the file name has a control character in it");
 }
 
 }  // namespace
