@@ -19,7 +19,9 @@ function(urushi_fuzz_target reader)
     set(target fuzz_replay_${reader})
     add_executable(${target} ${reader}_fuzz.cpp replay_main.cpp)
     add_test(NAME fuzz.${reader}.replay COMMAND ${target} --timeout 10 ${PROJECT_SOURCE_DIR}/fixtures/fuzz/${reader})
-    set_tests_properties(fuzz.${reader}.replay PROPERTIES TIMEOUT 300 LABELS fuzz)
+    # Scratch files in the build tree: a replay that crashes skips the exit that would remove them.
+    set_tests_properties(fuzz.${reader}.replay PROPERTIES TIMEOUT 300 LABELS fuzz
+                         ENVIRONMENT URUSHI_FUZZ_SCRATCH=${PROJECT_BINARY_DIR}/test-output)
   endif()
   target_link_libraries(${target} PRIVATE ${ARGN} urushi_fuzz_support urushi::options)
   target_compile_definitions(${target} PRIVATE URUSHI_FIXTURES="${PROJECT_SOURCE_DIR}/fixtures")
