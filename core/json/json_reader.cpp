@@ -61,9 +61,10 @@ struct DuplicateKey {
   std::string key;
 };
 
-// The first key that an object of `text` (already parsed, so well-formed) gives twice. nlohmann keeps the last
-// value silently; a file that says "exposure" twice has a mistake in one of the two, and the reader cannot know
-// which.
+// The first key that an object of `text` (already parsed, so well-formed; every step is bounded all the same, so
+// that a text nlohmann read otherwise than this scan does stops the scan instead of overrunning it) gives twice.
+// nlohmann keeps the last value silently; a file that says "exposure" twice has a mistake in one of the two, and the
+// reader cannot know which.
 std::optional<DuplicateKey> duplicate_key(std::string_view text) {
   struct Container {
     bool object;
@@ -75,8 +76,9 @@ std::optional<DuplicateKey> duplicate_key(std::string_view text) {
     const char c = text[i];
     if (c == '"') {
       const std::size_t start = i;
-      for (++i; text[i] != '"'; ++i)
+      for (++i; i < text.size() && text[i] != '"'; ++i)
         if (text[i] == '\\') ++i;
+      if (i >= text.size()) break;
       if (!open.empty() && open.back().object && open.back().expect_key) {
         open.back().expect_key = false;
         std::string key = decoded_key(text.substr(start + 1, i - start - 1));
@@ -85,8 +87,9 @@ std::optional<DuplicateKey> duplicate_key(std::string_view text) {
     } else if (c == '{' || c == '[') {
       open.push_back({c == '{', c == '{', {}});
     } else if (c == '}' || c == ']') {
+      if (open.empty()) break;
       open.pop_back();
-    } else if (c == ',' && open.back().object) {
+    } else if (c == ',' && !open.empty() && open.back().object) {
       open.back().expect_key = true;
     }
   }
