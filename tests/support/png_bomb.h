@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,17 +18,19 @@ namespace urushi::testing {
 
 namespace png_bomb_detail {
 
-inline void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<unsigned char>(v >> shift));
+// Big-endian, as PNG stores its numbers. Written into a buffer of known size rather than pushed onto a vector:
+// GCC 12 for aarch64 mistakes the growth of a small vector for an overflow (-Wstringop-overflow).
+inline void store_u32(unsigned char* out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out[i] = static_cast<unsigned char>(v >> (24 - 8 * i));
 }
 
 inline void write_chunk(std::ofstream& file, const char* type, const std::vector<unsigned char>& data) {
-  std::vector<unsigned char> chunk;
-  put_u32(chunk, static_cast<std::uint32_t>(data.size()));
-  chunk.insert(chunk.end(), type, type + 4);
-  chunk.insert(chunk.end(), data.begin(), data.end());
-  const uLong crc = crc32(crc32(0L, Z_NULL, 0), chunk.data() + 4, static_cast<uInt>(chunk.size() - 4));
-  put_u32(chunk, static_cast<std::uint32_t>(crc));
+  std::vector<unsigned char> chunk(4 + 4 + data.size() + 4);
+  store_u32(chunk.data(), static_cast<std::uint32_t>(data.size()));
+  std::memcpy(chunk.data() + 4, type, 4);
+  if (!data.empty()) std::memcpy(chunk.data() + 8, data.data(), data.size());
+  const uLong crc = crc32(crc32(0L, Z_NULL, 0), chunk.data() + 4, static_cast<uInt>(4 + data.size()));
+  store_u32(chunk.data() + 8 + data.size(), static_cast<std::uint32_t>(crc));
   file.write(reinterpret_cast<const char*>(chunk.data()), static_cast<std::streamsize>(chunk.size()));
 }
 
@@ -39,10 +42,11 @@ inline bool write_png_bomb(const std::filesystem::path& path, std::uint32_t widt
   std::ofstream file(path, std::ios::binary);
   const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   file.write(reinterpret_cast<const char*>(signature), 8);
-  std::vector<unsigned char> header;
-  put_u32(header, width);
-  put_u32(header, height);
-  header.insert(header.end(), {8, 6, 0, 0, 0});  // 8 bits, RGBA, deflate, adaptive filters, not interlaced
+  std::vector<unsigned char> header(13, 0);
+  store_u32(header.data(), width);
+  store_u32(header.data() + 4, height);
+  header[8] = 8;  // bits; then RGBA, deflate, adaptive filters, not interlaced
+  header[9] = 6;
   write_chunk(file, "IHDR", header);
 
   z_stream z{};
