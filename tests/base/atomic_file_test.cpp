@@ -17,18 +17,12 @@
 
 #include "core/base/read_file.h"
 #include "tests/support/special_files.h"
+#include "tests/support/test_folder.h"
 
 namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "base" / "atomic_file" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::vector<std::byte> bytes(const std::string& text) {
   const auto* first = reinterpret_cast<const std::byte*>(text.data());
@@ -50,7 +44,7 @@ std::string refusal(const fs::path& path) {
 }
 
 TEST(AtomicFile, AFifoIsNotReplaced) {
-  const fs::path dir = scratch("fifo");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   ASSERT_TRUE(testing::make_fifo(dir / "out.png"));
   EXPECT_EQ(refusal(dir / "out.png"), (dir / "out.png").string() + ": not a regular file, not replaced");
   EXPECT_TRUE(testing::is_fifo(dir / "out.png"));
@@ -58,7 +52,7 @@ TEST(AtomicFile, AFifoIsNotReplaced) {
 }
 
 TEST(AtomicFile, ADeviceNodeIsNotReplaced) {
-  const fs::path dir = scratch("device");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   if (!testing::make_null_device(dir / "null")) GTEST_SKIP() << "mknod needs root (CAP_MKNOD)";
   EXPECT_EQ(refusal(dir / "null"), (dir / "null").string() + ": not a regular file, not replaced");
   EXPECT_TRUE(testing::is_char_device(dir / "null"));
@@ -70,7 +64,7 @@ TEST(AtomicFile, ADeviceNodeIsNotReplaced) {
 }
 
 TEST(AtomicFile, AFolderIsNotReplaced) {
-  const fs::path dir = scratch("folder");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   fs::create_directory(dir / "out.exr");
   EXPECT_EQ(refusal(dir / "out.exr"), (dir / "out.exr").string() + ": not a regular file, not replaced");
   EXPECT_TRUE(fs::is_directory(dir / "out.exr"));
@@ -80,7 +74,7 @@ TEST(AtomicFile, AFolderIsNotReplaced) {
 // As the shell's `>`: the file at the end of the link is replaced and the link stays, also through a chain of
 // relative links and for a link to nothing yet.
 TEST(AtomicFile, ALinkLeadsToTheFileItNames) {
-  const fs::path dir = scratch("links");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   fs::create_directory(dir / "real");
   std::ofstream(dir / "real" / "out.txt") << "old";
   fs::create_symlink("real/out.txt", dir / "first");
@@ -102,7 +96,7 @@ TEST(AtomicFile, ALinkLeadsToTheFileItNames) {
 // A failed write says so naming the file, whatever stops it: a folder that is a file (as root, the one
 // read-only folder that stays read-only) or a file size limit (a full disk, with the same error path).
 TEST(AtomicFile, AFailedWriteNamesTheFileAndLeavesNothing) {
-  const fs::path dir = scratch("fails");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   std::ofstream(dir / "plain") << "x";
   EXPECT_EQ(refusal(dir / "plain" / "out.png"),
             (dir / "plain" / "out.png").string() + ": cannot create file: Not a directory");
@@ -123,7 +117,7 @@ TEST(AtomicFile, AFailedWriteNamesTheFileAndLeavesNothing) {
 }
 
 TEST(AtomicFileSet, AppearsWholeOnCommit) {
-  const fs::path dir = scratch("set");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   {
     AtomicFileSet set;
     for (const char* name : {"a.txt", "b.txt"}) {
@@ -140,7 +134,7 @@ TEST(AtomicFileSet, AppearsWholeOnCommit) {
 }
 
 TEST(AtomicFileSet, LeavesNothingWhenOneFileCannotBe) {
-  const fs::path dir = scratch("set-fails");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   fs::create_directory(dir / "c.json");
   {
     AtomicFileSet set;
@@ -156,7 +150,7 @@ TEST(AtomicFileSet, LeavesNothingWhenOneFileCannotBe) {
 }
 
 TEST(AtomicFileSet, ANodeMadeWhileWritingIsNotReplacedAndTheSetIsUndone) {
-  const fs::path dir = scratch("set-late");
+  const fs::path dir = testing::fresh_test_folder("base/atomic_file");
   {
     AtomicFileSet set;
     for (const char* name : {"a.txt", "b.txt"}) ASSERT_TRUE(write_file_atomically(*set.stage(dir / name), bytes(name)));

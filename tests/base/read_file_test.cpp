@@ -12,18 +12,12 @@
 #include <string>
 
 #include "tests/support/special_files.h"
+#include "tests/support/test_folder.h"
 
 namespace urushi {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  fs::path dir = fs::path(URUSHI_TEST_OUTPUT) / "base" / "read_file" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 fs::path write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
@@ -36,7 +30,7 @@ std::string refusal(const fs::path& path, std::uintmax_t cap = 16) {
 }
 
 TEST(ReadInput, ReadsTheWholeFileUpToTheCap) {
-  const fs::path dir = scratch("reads");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   EXPECT_EQ(*read_input_text(write(dir / "a", "{\"a\": 1}\n"), 16, "a test file"), "{\"a\": 1}\n");
   EXPECT_EQ(*read_input_text(write(dir / "exact", std::string(16, 'x')), 16, "a test file"), std::string(16, 'x'));
   EXPECT_EQ(*read_input_text(write(dir / "empty", ""), 16, "a test file"), "");
@@ -46,7 +40,7 @@ TEST(ReadInput, ReadsTheWholeFileUpToTheCap) {
 }
 
 TEST(ReadInput, RefusesWhatIsNoInputFileInPlainWords) {
-  const fs::path dir = scratch("refuses");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   EXPECT_EQ(refusal(dir / "missing.json"), (dir / "missing.json").string() + ": no such file");
   EXPECT_EQ(refusal(dir / "missing" / "a.json"), (dir / "missing" / "a.json").string() + ": no such file");
   fs::create_directory(dir / "folder.json");
@@ -60,7 +54,7 @@ TEST(ReadInput, RefusesWhatIsNoInputFileInPlainWords) {
 
 TEST(ReadInput, AFileTheSystemRefusesSaysWhy) {
   if (::geteuid() == 0) GTEST_SKIP() << "root may read any file";
-  const fs::path dir = scratch("refused");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   write(dir / "secret.json", "{}");
   fs::permissions(dir / "secret.json", fs::perms::none);
   EXPECT_EQ(refusal(dir / "secret.json"), (dir / "secret.json").string() + ": cannot open: Permission denied");
@@ -68,7 +62,7 @@ TEST(ReadInput, AFileTheSystemRefusesSaysWhy) {
 }
 
 TEST(ReadInput, SymbolicLinksAreFollowed) {
-  const fs::path dir = scratch("links");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   fs::create_symlink(write(dir / "target", "abc"), dir / "link");
   EXPECT_EQ(*read_input_text(dir / "link", 16, "a test file"), "abc");
   fs::create_symlink(dir / "nowhere", dir / "dangling");
@@ -76,7 +70,7 @@ TEST(ReadInput, SymbolicLinksAreFollowed) {
 }
 
 TEST(ReadInput, PrefixIsAtMostTheCount) {
-  const fs::path dir = scratch("prefix");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   const auto head = read_input_prefix(write(dir / "a", "0123456789"), 4);
   ASSERT_TRUE(head) << head.error().message;
   EXPECT_EQ(head->size(), 4u);
@@ -85,7 +79,7 @@ TEST(ReadInput, PrefixIsAtMostTheCount) {
 }
 
 TEST(ReadFile, NoChecksBeyondOpeningAndReading) {
-  const fs::path dir = scratch("unchecked");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   EXPECT_EQ(read_file(dir / "none").error().message,
             (dir / "none").string() + ": cannot open: No such file or directory");
   fs::create_directory(dir / "folder");
@@ -95,7 +89,7 @@ TEST(ReadFile, NoChecksBeyondOpeningAndReading) {
 // The readers of responses, tables, MERL files and recordings (read_file) and the streaming ones (OBJ, a JPEG's
 // EXIF: open_input_file) hung on a FIFO, waiting for a writer that never came (issue 20).
 TEST(ReadFile, AFifoOrADeviceIsRefusedWithoutWaiting) {
-  const fs::path dir = scratch("special");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   ASSERT_TRUE(testing::make_fifo(dir / "pipe"));
   EXPECT_EQ(read_file(dir / "pipe").error().message, (dir / "pipe").string() + ": not a regular file");
   EXPECT_EQ(open_input_file(dir / "pipe").error().message, (dir / "pipe").string() + ": not a regular file");
@@ -109,7 +103,7 @@ TEST(ReadFile, AFifoOrADeviceIsRefusedWithoutWaiting) {
 }
 
 TEST(ReadFile, OpenInputFileReadsARegularFile) {
-  const fs::path dir = scratch("open");
+  const fs::path dir = testing::fresh_test_folder("base/read_file");
   auto file = open_input_file(write(dir / "a", "xyz"));
   ASSERT_TRUE(file) << file.error().message;
   char text[4] = {};
