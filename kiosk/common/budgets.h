@@ -1,10 +1,10 @@
-// The budgets a user of the two programs can raise. What a photo's header may claim is core/image's pixel
-// budget (image_limits.h), raised by --max-megapixels on the commands that read photos (hdr, makie). What a
-// renderer's output needs is checked here before anything is allocated: width x height x supersample^2 pixels
-// times the bytes each pixel costs in all the buffers the command holds at once, against --memory-budget-mb
-// (default kDefaultOutputBudgetMb). Sizes inside a command's documented range can still need more memory than
-// the machine has (fidelity at 8192x8192 and supersample 4 needs 23 GB); such a request is one line saying how
-// much it needs, never a std::bad_alloc halfway through.
+// The budgets a user of the two programs can raise. What a picture's header may claim is core/image's pixel
+// budget (image_limits.h), raised by --max-megapixels on the commands that read pictures (hdr, makie, render,
+// trace). What a renderer's output needs is checked here before anything is allocated: width x height x
+// supersample^2 pixels times the bytes each pixel costs in all the buffers the command holds at once, against
+// --memory-budget-mb (default kDefaultOutputBudgetMb). Sizes inside a command's documented range can still need
+// more memory than the machine has (fidelity at 8192x8192 and supersample 4 needs 23 GB); such a request is one
+// line saying how much it needs, never a std::bad_alloc halfway through.
 //
 // The bytes per pixel are the slope of each command's peak resident memory between two output sizes, rounded
 // up to leave room for what is allocated but not yet touched (docs/reliability.md has the measurements).
