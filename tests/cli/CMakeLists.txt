@@ -23,5 +23,5 @@ add_dependencies(test_nashiji_cli urushi)
 urushi_test(files_cli
   SOURCES files_cli_test.cpp messages_cli_test.cpp readers_test.cpp
   DEPENDS urushi::geometry urushi::image)
-target_compile_definitions(test_files_cli PRIVATE URUSHI_BINARY="$<TARGET_FILE:urushi>")
+target_compile_definitions(test_files_cli PRIVATE URUSHI_BINARY="${URUSHI_RUN}$<TARGET_FILE:urushi>")
 add_dependencies(test_files_cli urushi)
