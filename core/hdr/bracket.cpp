@@ -163,16 +163,12 @@ Result<Bracket> read_bracket(const fs::path& sidecar, std::int64_t max_pixels) {
   for (std::size_t j = 0; j < shots.size(); ++j) {
     const auto& shot = shots[j];
     const std::string which = where + ": shot " + std::to_string(j + 1);
-    // Every message about a shot names its file, and a message is one printable line.
-    if (shot.is_object() && shot.contains("file") && shot["file"].is_string()) {
-      const auto& name = shot["file"].get_ref<const std::string&>();
-      if (std::any_of(name.begin(), name.end(),
-                      [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
-        return Error{which + ": the file name has a control character in it"};
-    }
     if (!shot.is_object() || !shot.contains("file") || !shot["file"].is_string())
       return Error{which + ": no \"file\" name"};
     const std::string file = shot["file"].get<std::string>();
+    // Every message about a shot names its file, and a message is one printable line.
+    if (std::any_of(file.begin(), file.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+      return Error{which + ": the file name has a control character in it"};
     const std::string named = which + " (" + printable_message(file, kQuotedInputChars) + ")";
     if (!shot.contains("exposure_s")) return Error{named + ": exposure_s missing"};
     if (!shot["exposure_s"].is_number()) return Error{named + ": exposure_s is not a number"};
