@@ -137,6 +137,22 @@ struct Kiosk {
   bool operator==(const Kiosk&) const = default;
 };
 
+// How close to the ray-traced truth the kiosk draws (issue 21; docs/exhibit.md "quality"). Each feature's member
+// is read by parse.cpp and mapped onto core/render's RenderQuality by ExhibitScene::look().
+struct Quality {
+  int samples = 1;     // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 1;  // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  bool operator==(const Quality&) const = default;
+};
+
+// The room's light: an equirectangular HDR picture of the gallery around the piece (issue 21, item 5).
+struct Environment {
+  std::filesystem::path file;  // empty: none
+  float rotation_deg = 0.0f;   // about the room's +y
+  float intensity = 1.0f;
+  bool operator==(const Environment&) const = default;
+};
+
 struct Exhibit {
   std::filesystem::path source;  // the file it was read from; empty for builtin_exhibit()
   std::string title;             // at most 200 bytes, one line
@@ -150,6 +166,8 @@ struct Exhibit {
   ToneMapping tone_mapping = ToneMapping::kAces;
   Attract attract;
   Kiosk kiosk;
+  Quality quality;
+  Environment environment;
   bool operator==(const Exhibit&) const = default;
 };
 

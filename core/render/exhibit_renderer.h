@@ -29,6 +29,7 @@
 #include "core/geometry/mesh.h"
 #include "core/image/image.h"
 #include "core/raster/texture.h"
+#include "core/render/render_quality.h"
 #include "core/render/tone_map.h"
 #include "core/spheremap/sphere_map.h"
 
@@ -50,6 +51,7 @@ struct RenderLook {
   RgbaF background{0.02f, 0.02f, 0.022f, 1.0f};  // linear radiance
   Rgb ambient{0.03f};                            // irradiance added to every urushi texel, like a dim room
   ToneMapper tone;
+  RenderQuality quality;
 };
 
 struct RenderTimes {

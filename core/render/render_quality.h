@@ -1,0 +1,14 @@
+// What the kiosk's frame spends beyond the paper's one pass (issue 21): each member is one fixed-function
+// feature with the semantics of the OpenGL extension llvmpipe implements (docs/fixed_function.md), off by default
+// so that a RenderLook left alone draws exactly the paper's frame.
+#pragma once
+
+namespace urushi {
+
+struct RenderQuality {
+  int samples = 1;     // ARB_multisample: 1 or 4 samples per pixel
+  int anisotropy = 1;  // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
+  bool operator==(const RenderQuality&) const = default;
+};
+
+}  // namespace urushi
