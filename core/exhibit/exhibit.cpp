@@ -24,6 +24,24 @@ std::vector<ExhibitLight> default_lights() {
   return {key, fill};
 }
 
+Quality quality_preset(QualityLevel level) {
+  Quality q;
+  q.level = level;
+  switch (level) {
+    case QualityLevel::kLow:  // the paper's one pass
+      q.samples = 1;
+      q.anisotropy = 1;
+      break;
+    case QualityLevel::kMedium:
+      q.samples = 1;
+      q.anisotropy = 16;
+      break;
+    case QualityLevel::kHigh:
+      break;
+  }
+  return q;
+}
+
 const std::vector<std::string>& exhibit_shape_names() {
   static const std::vector<std::string> names = {"bowl",    "box",  "box-body", "box-lid", "cup",
                                                  "natsume", "tray", "sphere",   "quad"};

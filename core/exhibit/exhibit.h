@@ -137,13 +137,24 @@ struct Kiosk {
   bool operator==(const Kiosk&) const = default;
 };
 
-// How close to the ray-traced truth the kiosk draws (issue 21; docs/exhibit.md "quality"). Each feature's member
-// is read by parse.cpp and mapped onto core/render's RenderQuality by ExhibitScene::look().
+// How close to the ray-traced truth the kiosk draws (issue 21; docs/exhibit.md "Quality"). `level` names a preset
+// of the features below; keys given beside it override the preset's. The features are the top of the governor's
+// ladder: a kiosk that cannot hold target_fps steps them down one by one (core/render/quality_governor.h) when
+// `adaptive`, and back up when it can. Each feature's member is mapped onto core/render's RenderQuality by
+// ExhibitScene::look().
+enum class QualityLevel { kLow, kMedium, kHigh };
+
 struct Quality {
-  int samples = 1;     // 1 or 4: multisampled anti-aliasing
-  int anisotropy = 1;  // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  QualityLevel level = QualityLevel::kHigh;
+  int samples = 4;        // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 16;    // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  float target_fps = 60;  // [10, 240]: the frame rate the governor holds
+  bool adaptive = true;   // the governor on; off, the kiosk draws at this quality whatever it costs
   bool operator==(const Quality&) const = default;
 };
+
+// A level's features (its target_fps and adaptive are Quality's defaults).
+Quality quality_preset(QualityLevel level);
 
 // The room's light: an equirectangular HDR picture of the gallery around the piece (issue 21, item 5).
 struct Environment {

@@ -21,8 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format", "title",      "caption",  "pieces",       "coat",    "lights",
-                                           "camera", "background", "exposure", "tone_mapping", "attract", "kiosk"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
+                                           "lights",  "camera", "background", "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "quality"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
                                              "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -34,6 +35,8 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
+const std::vector<std::string> kQualityKeys = {"level", "samples", "anisotropy", "target_fps", "adaptive"};
+const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
 const std::vector<std::string> kLightFrames = {"room", "camera"};
@@ -254,6 +257,35 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
+// A whole number that must be one of `allowed` (the values the rasterizer implements).
+void read_one_of(JsonReader& r, const Json* o, const std::string& path, const std::string& key,
+                 const std::vector<int>& allowed, int& out) {
+  int value = out;
+  r.integer(o, path, key, allowed.front(), allowed.back(), value);
+  if (r.failed()) return;
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    std::string list;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + std::to_string(allowed[i]);
+    return r.fail(JsonReader::child(path, key), "must be " + list + ", got " + std::to_string(value));
+  }
+  out = value;
+}
+
+// The level first, then the keys that override its preset.
+void read_quality(JsonReader& r, const Json& value, const std::string& path, Quality& q) {
+  const Json* o = r.object(value, path, kQualityKeys);
+  if (!o) return;
+  int level = static_cast<int>(q.level);
+  r.choice(o, path, "level", kQualityLevels, level);
+  if (r.failed()) return;
+  q = quality_preset(static_cast<QualityLevel>(level));
+  read_one_of(r, o, path, "samples", {1, 4}, q.samples);
+  read_one_of(r, o, path, "anisotropy", {1, 2, 4, 8, 16}, q.anisotropy);
+  r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
+  r.boolean(o, path, "adaptive", q.adaptive);
+}
+
 std::string megabytes(std::uintmax_t bytes) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
@@ -360,6 +392,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
     r.fail("attract.idle_timeout",
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
+  if (const Json* quality = JsonReader::member(top, "quality")) read_quality(r, *quality, "quality", e.quality);
 
   if (!r.failed()) check_textures(r, e);
   if (r.failed()) return r.error();
@@ -491,6 +524,12 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                   {"frame_time_overlay", k.frame_time_overlay},
                   {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
+  const Quality& q = e.quality;
+  doc["quality"] = {{"level", kQualityLevels[static_cast<std::size_t>(q.level)]},
+                    {"samples", q.samples},
+                    {"anisotropy", q.anisotropy},
+                    {"target_fps", decimal(q.target_fps)},
+                    {"adaptive", q.adaptive}};
   return inline_short_arrays(doc.dump(2)) + "\n";
 }
 

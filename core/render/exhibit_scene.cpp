@@ -127,6 +127,8 @@ RenderLook ExhibitScene::look() const {
                           : e.tone_mapping == ToneMapping::kReinhard ? ToneCurve::kReinhard
                                                                      : ToneCurve::kClamp;
   look.tone = ToneMapper(e.exposure_ev, curve);
+  look.quality.samples = e.quality.samples;
+  look.quality.anisotropy = e.quality.anisotropy;
   return look;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/render/exhibit_renderer.h"
+#include "core/render/quality_governor.h"
 
 namespace urushi::kiosk {
 namespace {
@@ -42,9 +43,9 @@ int benchmark(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene
     }
     std::printf(
         "%s: %dx%d, %d frames, median %.2f ms (%.1f fps), sphere maps %.2f ms, raster %.2f ms, tone %.2f ms, "
-        "%u threads\n",
+        "%u threads, %s\n",
         moving ? "light moving" : "lights still", size.x, size.y, frames, median(ms), 1000.0 / median(ms), median(maps),
-        median(raster), median(tone), pool.size());
+        median(raster), median(tone), pool.size(), describe(look.quality).c_str());
   }
   return 0;
 }

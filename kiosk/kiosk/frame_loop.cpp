@@ -101,6 +101,9 @@ class FrameLoop {
           if (headless_) return shown;
           log(now, shown.error().message);
         }
+        if (stage_ && !headless_)
+          if (const std::string line = stage_->adapt(now); !line.empty())
+            std::fprintf(stderr, "urushi-kiosk: %s\n", line.c_str());
         if (!stage_ && !headless_) std::this_thread::sleep_for(std::chrono::milliseconds(k_.error_card_pause_ms));
       } catch (const std::exception& e) {  // a bad frame is logged and skipped; the kiosk carries on
         log(now, "frame " + std::to_string(frame) + ": " + e.what());

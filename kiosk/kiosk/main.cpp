@@ -27,7 +27,7 @@ namespace {
 
 // --benchmark or --soak on the makie exhibit; a broken file is one line and exit 1.
 int run_offline(const KioskOptions& o, const KioskSettings& k, ThreadPool& pool) {
-  auto scene = read_exhibit_scene(o.exhibit, pool);
+  auto scene = read_exhibit_scene(o.exhibit, pool, o.quality);
   if (!scene) return cli::fail(scene.error());
   if (o.benchmark) return benchmark(o, k, **scene, pool);
   std::vector<InputEvent> visitor;
@@ -54,7 +54,9 @@ int run(const std::vector<std::string>& argv) {
     return run_frame_loop(o, settings, nashiji_source(o.exhibit, pool, settings, o.stereo));
   }
   if (o.benchmark || o.soak > 0) return run_offline(o, settings, pool);
-  return run_frame_loop(o, settings, exhibit_source(o.exhibit, pool, settings));
+  // Headless frames follow a clock of their own, so they may not depend on how fast this machine is.
+  return run_frame_loop(o, settings,
+                        exhibit_source(o.exhibit, pool, settings, {o.quality, !o.fixed_quality && !o.headless}));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "kiosk/kiosk/options.h"
 
+#include "core/base/quote.h"
 #include "kiosk/common/args.h"
 #include "kiosk/common/budgets.h"
 
@@ -31,6 +32,9 @@ const char* const kUsage =
     "  --stereo side-by-side with --nashiji: the two eyes side by side, each squeezed to half the width, for 3D\n"
     "                        displays\n"
     "  --threads N           rendering threads, 0 = one per core (default 0)\n"
+    "  --quality LEVEL       low, medium or high instead of the exhibit's quality.level (docs/exhibit.md)\n"
+    "  --fixed-quality       draw at the exhibit's quality whatever it costs: no stepping down to hold the frame\n"
+    "                        rate (headless runs and --benchmark never step)\n"
     "  --memory-budget-mb N  refuse a --size whose frame buffers need more memory than this (default 4096)\n";
 
 Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
@@ -39,7 +43,8 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
   for (const std::string& a : argv) {
     if (!a.starts_with("--") && o.exhibit.empty() &&
         (rest.empty() || !rest.back().starts_with("--") || rest.back() == "--windowed" || rest.back() == "--headless" ||
-         rest.back() == "--overlay" || rest.back() == "--benchmark" || rest.back() == "--nashiji")) {
+         rest.back() == "--overlay" || rest.back() == "--benchmark" || rest.back() == "--nashiji" ||
+         rest.back() == "--fixed-quality")) {
       o.exhibit = a;
       continue;
     }
@@ -47,14 +52,21 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
   }
   auto args = cli::Args::parse(
       "urushi-kiosk", rest,
-      {"out", "frames", "fps", "size", "record", "replay", "threads", "soak", "stereo", "memory-budget-mb"},
-      {"windowed", "headless", "overlay", "benchmark", "nashiji"});
+      {"out", "frames", "fps", "size", "record", "replay", "threads", "soak", "stereo", "memory-budget-mb", "quality"},
+      {"windowed", "headless", "overlay", "benchmark", "nashiji", "fixed-quality"});
   if (!args) return args.error();
   o.windowed = args->flag("windowed");
   o.headless = args->flag("headless");
   o.overlay = args->flag("overlay");
   o.benchmark = args->flag("benchmark");
   o.nashiji = args->flag("nashiji");
+  o.fixed_quality = args->flag("fixed-quality");
+  if (auto level = args->text("quality")) {
+    static const char* const kLevels[] = {"low", "medium", "high"};
+    for (int i = 0; i < 3; ++i)
+      if (*level == kLevels[i]) o.quality = static_cast<QualityLevel>(i);
+    if (!o.quality) return args->error("quality", "expects low, medium or high, got " + quote_token(*level));
+  }
   if (auto stereo = args->text("stereo")) {
     if (*stereo != "side-by-side") return args->error("stereo", "expects side-by-side, got '" + *stereo + "'");
     if (!o.nashiji) return args->error("stereo", "needs --nashiji (the makie exhibit is drawn for one eye)");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/base/result.h"
+#include "core/exhibit/exhibit.h"
 
 namespace urushi::kiosk {
 
@@ -24,6 +25,8 @@ struct KioskOptions {
   std::optional<glm::ivec2> size;
   std::filesystem::path record, replay;
   int threads = 0;
+  std::optional<QualityLevel> quality;  // --quality: the level instead of the exhibit's
+  bool fixed_quality = false;           // --fixed-quality: no governor
 };
 
 Result<KioskOptions> read_options(const std::vector<std::string>& argv);

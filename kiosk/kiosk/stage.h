@@ -43,6 +43,9 @@ class Stage {
   virtual InteractionSettings interaction_settings() const = 0;
   // The frame for `pose` at `size`; `image` holds the previous frame, which a progressive stage builds on.
   virtual void draw(const Pose& pose, glm::ivec2 size, const FrameOverlay& overlay, ImageRgba8& image) = 0;
+  // After each frame shown in a window, at `now_s` on the loop's clock: a stage that adapts its quality to hold
+  // the frame rate (exhibit_stage.h) may change it for the next frame, and says so in a line for the log.
+  virtual std::string adapt(double /*now_s*/) { return {}; }
 };
 
 struct StageSource {

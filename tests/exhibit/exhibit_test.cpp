@@ -106,6 +106,8 @@ TEST(Parse, FullFileSetsEveryKey) {
   x.tone_mapping = ToneMapping::kReinhard;
   x.attract = {-10.0f, 5.0f, 2.0f, 120.0f, 4.0f};
   x.kiosk = {{1920, 1080}, false, true, 64, KeyChord{true, false, false, true, "f12"}};
+  // The medium preset (anisotropy 16, one sample) with its samples overridden.
+  x.quality = {QualityLevel::kMedium, 4, 16, 30.0f, false};
   EXPECT_EQ(read_ok(file), x);
 }
 
@@ -177,6 +179,9 @@ const BadCase kBadCases[] = {
     {"idle_before_resume.json", "attract.idle_timeout: ", "must be longer than attract.resume_delay (100 s)"},
     {"fractional_size.json", "kiosk.frame_size[0]: ", "expected a whole number, got a number 1280.5"},
     {"directional_position.json", "lights[0].position: ", "a directional light has a direction"},
+    {"bad_samples.json", "quality.samples: ", "must be 1 or 4, got 2"},
+    {"bad_anisotropy.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got 3"},
+    {"bad_quality_level.json", "quality.level: ", "'ultra' is not one of low, medium, high"},
 };
 
 TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
@@ -194,6 +199,28 @@ TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
     }
     EXPECT_NE(m.find(c.problem), std::string::npos) << c.file << ": " << m;
   }
+}
+
+TEST(Parse, AQualityLevelIsAPresetThatItsKeysOverride) {
+  const auto read = [](const std::string& quality) {
+    auto e = parse_exhibit(
+        R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "quality": )" + quality + "}", "q.json");
+    EXPECT_TRUE(e.ok()) << (e.ok() ? "" : e.error().message);
+    return e.ok() ? e->quality : Quality{};
+  };
+  EXPECT_EQ(Exhibit{}.quality, quality_preset(QualityLevel::kHigh));  // the default is the high level
+  EXPECT_EQ(read(R"({"level": "low"})"), quality_preset(QualityLevel::kLow));
+  EXPECT_EQ(read(R"({"level": "low"})").samples, 1);
+  EXPECT_EQ(read(R"({"level": "low"})").anisotropy, 1);
+  EXPECT_EQ(read(R"({"level": "high"})").samples, 4);
+  EXPECT_EQ(read(R"({"level": "low", "anisotropy": 8})").anisotropy, 8);
+  EXPECT_EQ(read(R"({"anisotropy": 2})").samples, 4);  // no level: the default's preset
+  EXPECT_FALSE(read(R"({"adaptive": false})").adaptive);
+  auto fps = parse_exhibit(
+      R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "quality": {"target_fps": 500}})", "q.json");
+  ASSERT_FALSE(fps.ok());
+  EXPECT_NE(fps.error().message.find("quality.target_fps: 500 is out of range [10, 240]"), std::string::npos)
+      << fps.error().message;
 }
 
 TEST(Parse, SyntaxErrorGivesLineAndColumn) {
