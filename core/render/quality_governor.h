@@ -30,15 +30,15 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top);
 std::string describe(const RenderQuality& quality);
 
 struct GovernorSettings {
-  double target_fps = 60;          // the budget is 1000 / target_fps ms a frame
-  double settle_s = 1.0;            // after a change, not judged
-  double window_s = 2.0;            // judged over this long, and over at least min_frames frames
+  double target_fps = 60;  // the budget is 1000 / target_fps ms a frame
+  double settle_s = 1.0;   // after a change, not judged
+  double window_s = 2.0;   // judged over this long, and over at least min_frames frames
   int min_frames = 10;
   double headroom = 0.85;           // step up only when the rung above is predicted within this share of budget
   double unknown_step_ratio = 2.0;  // a rung never measured is predicted at this times the one below
   double hold_s = 15;               // before a rung that failed is tried again; doubled each failure
   double max_hold_s = 960;
-  double forgive_s = 120;           // a rung that held this long forgets its failures
+  double forgive_s = 120;  // a rung that held this long forgets its failures
 };
 
 // One change of rung, for the kiosk's log.
@@ -68,7 +68,7 @@ class QualityGovernor {
 
  private:
   struct Rung {
-    std::optional<double> cost_ms;        // its last window's 90th percentile
+    std::optional<double> cost_ms;         // its last window's 90th percentile
     std::optional<double> ratio_to_below;  // cost / the rung below's cost, measured next to each other
     int failures = 0;
     double hold_until = -1e300;
@@ -79,7 +79,7 @@ class QualityGovernor {
   GovernorSettings settings_;
   std::vector<Rung> rungs_;
   int rung_ = 0;
-  double since_ = 0;         // when the current rung began
+  double since_ = 0;  // when the current rung began
   bool started_ = false;
   double window_start_ = 0;  // after settling
   std::vector<double> window_;

@@ -189,6 +189,20 @@ TEST(KioskCli, ASizeOverTheMemoryBudgetIsOneLineAndNoFrames) {
   EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
 }
 
+TEST(KioskCli, AQualityLevelIsOneOfThreeAndTheBenchmarkSaysWhichItDrew) {
+  const fs::path d = scratch();
+  const auto bad = kiosk("--headless --frames 1 --quality ultra --out " + (d / "frames").string(), d);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "urushi-kiosk: --quality expects low, medium or high, got 'ultra'\n");
+  EXPECT_FALSE(fs::exists(d / "frames"));
+  const auto low = kiosk("--benchmark --frames 1 --size 160x90 --quality low --threads 1", d);
+  ASSERT_EQ(low.exit_code, 0) << low.err;
+  EXPECT_NE(low.out.find("samples 1, anisotropy 1\n"), std::string::npos) << low.out;
+  const auto high = kiosk("--benchmark --frames 1 --size 160x90 --threads 1", d);  // the default level
+  ASSERT_EQ(high.exit_code, 0) << high.err;
+  EXPECT_NE(high.out.find("samples 4, anisotropy 16\n"), std::string::npos) << high.out;
+}
+
 TEST(KioskCli, WithoutADisplayFallsBackToHeadlessFrames) {
   const fs::path d = scratch();
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(URUSHI_KIOSK_BINARY) +

@@ -24,9 +24,10 @@ struct Simulated {
 
 // Simulates `seconds` of a kiosk whose frame at rung r costs cost_ms[r] · speed(t) · (1 ± jitter); the clock
 // advances by the frame's cost or the display's refresh (60 Hz), whichever is longer.
-Simulated simulate(QualityGovernor& g, const std::vector<double>& cost_ms, double seconds,
-             const std::function<double(double)>& speed = [](double) { return 1.0; }, double jitter = 0.05,
-             double spike_every_s = 0) {
+Simulated simulate(
+    QualityGovernor& g, const std::vector<double>& cost_ms, double seconds,
+    const std::function<double(double)>& speed = [](double) { return 1.0; }, double jitter = 0.05,
+    double spike_every_s = 0) {
   Simulated run;
   std::uint32_t state = 12345;
   double t = 0, next_spike = spike_every_s;
@@ -99,14 +100,16 @@ TEST(QualityGovernor, StepsBackUpWhenTheMachineBecomesFast) {
 TEST(QualityGovernor, ARungJustOverTheBudgetIsNotRetriedOverAndOver) {
   QualityGovernor g(four_rungs(), {});
   // The top misses by 6 % only, with 10 % jitter: a naive governor would flip between the top two forever.
-  const Simulated run = simulate(g, {8, 10, 14, 17.7}, 3600, [](double) { return 1.0; }, 0.10);
+  const Simulated run = simulate(
+      g, {8, 10, 14, 17.7}, 3600, [](double) { return 1.0; }, 0.10);
   EXPECT_EQ(g.rung(), 2);
   EXPECT_LE(run.changes, 3);
 }
 
 TEST(QualityGovernor, OneSlowFrameIsNotATrend) {
   QualityGovernor g(four_rungs(), {});
-  const Simulated run = simulate(g, {4, 5, 7, 10}, 600, [](double) { return 1.0; }, 0.05, 7.0);
+  const Simulated run = simulate(
+      g, {4, 5, 7, 10}, 600, [](double) { return 1.0; }, 0.05, 7.0);
   EXPECT_EQ(run.changes, 0);
 }
 
