@@ -42,6 +42,27 @@ Quality quality_preset(QualityLevel level) {
   return q;
 }
 
+Quality at_level(const Quality& q, QualityLevel level) {
+  Quality out = quality_preset(level);
+  out.target_fps = q.target_fps;
+  out.adaptive = q.adaptive;
+  return out;
+}
+
+namespace {
+constexpr const char* kLevelNames[] = {"low", "medium", "high"};
+}
+
+const char* quality_level_name(QualityLevel level) {
+  return kLevelNames[static_cast<int>(level)];
+}
+
+std::optional<QualityLevel> quality_level_named(const std::string& name) {
+  for (int i = 0; i < 3; ++i)
+    if (name == kLevelNames[i]) return static_cast<QualityLevel>(i);
+  return std::nullopt;
+}
+
 const std::vector<std::string>& exhibit_shape_names() {
   static const std::vector<std::string> names = {"bowl",    "box",  "box-body", "box-lid", "cup",
                                                  "natsume", "tray", "sphere",   "quad"};

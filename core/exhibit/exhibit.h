@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,11 @@ struct Quality {
 
 // A level's features (its target_fps and adaptive are Quality's defaults).
 Quality quality_preset(QualityLevel level);
+// `level`'s features with q's target_fps and adaptive: a command line's level in place of the exhibit's.
+Quality at_level(const Quality& q, QualityLevel level);
+// "low", "medium", "high"; and back (nullopt for any other word).
+const char* quality_level_name(QualityLevel level);
+std::optional<QualityLevel> quality_level_named(const std::string& name);
 
 // The room's light: an equirectangular HDR picture of the gallery around the piece (issue 21, item 5).
 struct Environment {

@@ -20,12 +20,7 @@ Result<std::unique_ptr<ExhibitScene>> read_exhibit_scene(const std::filesystem::
                                                          std::optional<QualityLevel> level) {
   Result<Exhibit> exhibit = file.empty() ? Result<Exhibit>(builtin_exhibit()) : read_exhibit(file);
   if (!exhibit) return exhibit.error();
-  if (level) {
-    Quality q = quality_preset(*level);
-    q.target_fps = exhibit->quality.target_fps;
-    q.adaptive = exhibit->quality.adaptive;
-    exhibit->quality = q;
-  }
+  if (level) exhibit->quality = at_level(exhibit->quality, *level);
   auto loaded = load_exhibit(*exhibit);
   if (!loaded) return loaded.error();
   return ExhibitScene::make(std::move(*loaded), pool);

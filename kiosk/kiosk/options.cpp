@@ -62,9 +62,7 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
   o.nashiji = args->flag("nashiji");
   o.fixed_quality = args->flag("fixed-quality");
   if (auto level = args->text("quality")) {
-    static const char* const kLevels[] = {"low", "medium", "high"};
-    for (int i = 0; i < 3; ++i)
-      if (*level == kLevels[i]) o.quality = static_cast<QualityLevel>(i);
+    o.quality = quality_level_named(*level);
     if (!o.quality) return args->error("quality", "expects low, medium or high, got " + quote_token(*level));
   }
   if (auto stereo = args->text("stereo")) {

@@ -1,5 +1,6 @@
 #include "kiosk/urushi/exhibit_view.h"
 
+#include "core/base/quote.h"
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/load.h"
 #include "core/exhibit/parse.h"
@@ -17,6 +18,11 @@ Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, Threa
   const std::string file = args.text("exhibit").value_or("builtin");
   Result<Exhibit> exhibit = file == "builtin" ? Result<Exhibit>(builtin_exhibit()) : read_exhibit(file);
   if (!exhibit) return exhibit.error();
+  if (auto level = args.text("quality")) {
+    const auto named = quality_level_named(*level);
+    if (!named) return args.error("quality", "expects low, medium or high, got " + quote_token(*level));
+    exhibit->quality = at_level(exhibit->quality, *named);
+  }
   if (args.text("lights") || args.text("room-lights")) {
     exhibit->lights.clear();
     for (const char* option : {"lights", "room-lights"}) {

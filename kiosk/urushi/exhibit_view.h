@@ -21,7 +21,8 @@ namespace urushi::cli {
 // The options these read: exhibit, lights, room-lights, yaw, pitch, distance, light-yaw, light-pitch.
 const std::set<std::string>& exhibit_view_option_names();
 
-// `--exhibit FILE|builtin` (default builtin), and `--lights TEXT` (spheremap_command.h's syntax, in the
+// `--exhibit FILE|builtin` (default builtin), `--quality low|medium|high` in place of the exhibit's level (for the
+// commands that draw the kiosk's picture and accept it), and `--lights TEXT` (spheremap_command.h's syntax, in the
 // camera's frame, point positions in metres) and/or `--room-lights TEXT` (the same, fixed to the room) in place
 // of the exhibit's own lights.
 Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, ThreadPool& pool);

@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "three side by side, with a colour bar and the numbers) and DIR/fidelity.json; prints the numbers on one line.\n"
     "\n"
     "  --exhibit FILE|builtin  the exhibit (default builtin)\n"
+    "  --quality LEVEL       the kiosk's picture at low, medium or high instead of the exhibit's quality.level\n"
     "  --yaw DEG, --pitch DEG, --distance M, --light-yaw DEG, --light-pitch DEG   the pose (default: home)\n"
     "  --lights TEXT, --room-lights TEXT   replace the exhibit's lights, fixed to the camera or to the room\n"
     "                        (see `urushi trace --help`)\n"
@@ -155,8 +156,8 @@ int run_fidelity(const std::vector<std::string>& argv) {
     std::fputs(kTraceFlagsUsage, stdout);
     return 0;
   }
-  std::set<std::string> options = {"size",    "spp", "sphere-map-size", "kiosk-supersample",
-                                   "threads", "out", "memory-budget-mb"};
+  std::set<std::string> options = {"size",    "spp", "sphere-map-size",  "kiosk-supersample",
+                                   "threads", "out", "memory-budget-mb", "quality"};
   options.insert(exhibit_view_option_names().begin(), exhibit_view_option_names().end());
   auto args = Args::parse("urushi fidelity", argv, options, trace_flag_names());
   if (!args) return fail(args.error());

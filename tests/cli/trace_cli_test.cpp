@@ -99,6 +99,8 @@ TEST(TraceCli, BadInputIsOneLineAndWritesNothing) {
   std::ofstream(scratch() / "broken.json") << R"({"format": "urushi-exhibit 1", "pieces": [)";
   refuse("trace --exhibit " + (scratch() / "broken.json").string(), "broken.json");
   refuse("fidelity --exhibit builtin --spp 0", "--spp");
+  refuse("fidelity --exhibit builtin --quality ultra", "--quality expects low, medium or high, got 'ultra'");
+  refuse("trace --exhibit builtin --quality low", "unknown option '--quality'");  // the tracer has no quality
   const fs::path folder = scratch() / "nothing";
   testing::expect_one_line_failure(urushi("fidelity --exhibit builtin --pitch 200 --out " + folder.string()),
                                    "fidelity --pitch 200", "--pitch", folder);
