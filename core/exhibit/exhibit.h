@@ -65,6 +65,9 @@ struct Piece {
   // rasterized kiosk draws the piece with its makie texture as before.
   std::filesystem::path nashiji_file;
   std::string nashiji_inline;
+  // A flat coated piece (the tray) that mirrors the pieces standing on it in its largest flat face looking up
+  // (issue 21; core/geometry/flat_region.h). Loading refuses it on a piece without one.
+  bool mirror = false;
   bool has_nashiji() const { return !nashiji_file.empty() || !nashiji_inline.empty(); }
   bool operator==(const Piece&) const = default;
 };

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 
+#include "core/base/quote.h"
 #include "core/brdf/brdf_source.h"
 #include "core/exhibit/parse.h"
 #include "core/geometry/obj.h"
@@ -79,6 +81,22 @@ Result<LoadedExhibit> load_exhibit(const Exhibit& exhibit) {
       }
     }
     out.builtin_texture = piece.texture == TextureKind::kBuiltin;
+
+    if (piece.mirror) {
+      const std::vector<FlatRegion> regions = flat_regions(*out.mesh, out.model);
+      out.mirror = mirror_face(regions, {0, 1, 0}, kMinMirrorShare);
+      if (!out.mirror) {
+        double largest = 0;
+        for (const FlatRegion& r : regions)
+          if (glm::dot(r.normal, glm::vec3(0, 1, 0)) >= 0.5f) largest = std::max(largest, r.share);
+        char share[96];
+        std::snprintf(share, sizeof share, "its largest is %.0f %% of its surface; a mirror needs %.0f %%",
+                      100 * largest, 100 * kMinMirrorShare);
+        return fail(
+            i, "mirror",
+            Error{quote_token(piece.name) + " has no flat face looking up to mirror the others in (" + share + ")"});
+      }
+    }
 
     if (auto it = brdfs.find(piece.brdf); it != brdfs.end()) {
       out.brdf = it->second;

@@ -7,12 +7,14 @@
 
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
 #include "core/base/result.h"
 #include "core/brdf/brdf.h"
 #include "core/exhibit/exhibit.h"
+#include "core/geometry/flat_region.h"
 #include "core/geometry/mesh.h"
 #include "core/image/image.h"
 
@@ -24,7 +26,12 @@ struct LoadedPiece {
   std::shared_ptr<const ImageRgba8> texture;  // TextureKind::kFile only, rows top-down as the file stores them
   bool builtin_texture = false;               // TextureKind::kBuiltin: the renderer's procedural pattern
   BrdfPtr brdf;                               // the metal's BRDF (load_brdf)
+  std::optional<FlatRegion> mirror;           // Piece::mirror: the face that mirrors, in room space
 };
+
+// The share of a mirror piece's surface its flat face must cover: the tray's floor is 32 %, the bowl's
+// largest flat face (its inside bottom) 5 %.
+inline constexpr double kMinMirrorShare = 0.2;
 
 struct LoadedExhibit {
   Exhibit exhibit;

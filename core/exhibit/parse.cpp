@@ -24,8 +24,8 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
                                            "lights",  "camera", "background", "exposure", "tone_mapping",
                                            "attract", "kiosk",  "quality"};
-const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
-                                             "scale", "texture", "urushi", "brdf",     "nashiji"};
+const std::vector<std::string> kPieceKeys = {"name",    "shape",  "mesh", "position", "rotation", "scale",
+                                             "texture", "urushi", "brdf", "nashiji",  "mirror"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
 const std::vector<std::string> kLightKeys = {"type",   "fixed_to",  "direction", "position",
                                              "colour", "intensity", "falloff"};
@@ -112,6 +112,7 @@ void read_piece(JsonReader& r, const Json& value, const std::string& path, std::
   }
   r.colour(o, path, "urushi", piece.urushi, kXyz);
   read_brdf(r, o, path, piece.brdf);
+  r.boolean(o, path, "mirror", piece.mirror);
   // The coat itself is read by core/nashiji, which the exhibit does not link: here only that it is a file
   // that exists or an object.
   if (const Json* n = JsonReader::member(o, "nashiji"); n && !r.failed()) {
@@ -479,6 +480,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
       o["nashiji"] = path_from(p.nashiji_file, folder);
     else if (!p.nashiji_inline.empty())
       o["nashiji"] = Out::parse(p.nashiji_inline);
+    if (p.mirror) o["mirror"] = true;
     pieces.push_back(o);
   }
   doc["pieces"] = pieces;

@@ -1,3 +1,3 @@
 urushi_module(geometry
-  SOURCES mesh.cpp obj.cpp polygon.cpp profile.cpp shapes.cpp
+  SOURCES mesh.cpp obj.cpp polygon.cpp profile.cpp shapes.cpp flat_region.cpp
   DEPENDS urushi::base glm::glm)

@@ -223,6 +223,24 @@ TEST(Parse, AQualityLevelIsAPresetThatItsKeysOverride) {
       << fps.error().message;
 }
 
+TEST(Load, AMirrorIsAPieceWithAFlatFaceLookingUp) {
+  const auto load = [](const std::string& pieces) {
+    auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": )" + pieces + "}", "m.json");
+    EXPECT_TRUE(e.ok()) << (e.ok() ? "" : e.error().message);
+    return load_exhibit(*e);
+  };
+  auto tray = load(R"([{"shape": "cup"}, {"shape": "tray", "mirror": true, "position": [0, 0.01, 0]}])");
+  ASSERT_TRUE(tray.ok()) << tray.error().message;
+  EXPECT_FALSE(tray->pieces[0].mirror);
+  ASSERT_TRUE(tray->pieces[1].mirror);
+  EXPECT_NEAR(tray->pieces[1].mirror->offset, 0.015f, 1e-6f);  // the floor, 5 mm up, placed 1 cm up
+  auto bowl = load(R"([{"shape": "bowl", "name": "wan", "mirror": true}])");
+  ASSERT_FALSE(bowl.ok());
+  EXPECT_EQ(bowl.error().message,
+            "m.json: pieces[0].mirror: 'wan' has no flat face looking up to mirror the others in (its largest is 5 % "
+            "of its surface; a mirror needs 20 %)");
+}
+
 TEST(Parse, SyntaxErrorGivesLineAndColumn) {
   auto e = parse_exhibit("{\n  \"format\": \"urushi-exhibit 1\",\n  \"pieces\": [}\n", "x.json");
   ASSERT_FALSE(e.ok());

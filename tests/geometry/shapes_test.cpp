@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <numbers>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "core/geometry/flat_region.h"
 #include "mesh_checks.h"
 
 namespace urushi {
@@ -278,6 +280,34 @@ TEST(Builtin, UnknownNameListsTheValidOnes) {
   const Result<Mesh> m = make_builtin_shape("teapot");
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().message, "unknown shape 'teapot' (valid shapes: bowl, box, tray, sphere, quad)");
+}
+
+}  // namespace
+}  // namespace urushi
+
+namespace urushi {
+namespace {
+
+TEST(FlatRegions, TheTraysFloorIsItsMirrorFaceAndTheBowlHasNone) {
+  const auto tray = flat_regions(make_tray());
+  ASSERT_FALSE(tray.empty());
+  const auto floor = mirror_face(tray, {0, 1, 0}, 0.2);
+  ASSERT_TRUE(floor);
+  // The floor's top, 5 mm up, looking up; the underside is larger but looks down.
+  EXPECT_NEAR(floor->offset, 0.005f, 1e-6f);
+  EXPECT_NEAR(floor->normal.y, 1.0f, 1e-6f);
+  EXPECT_GT(tray[0].area, floor->area);
+  EXPECT_LT(tray[0].normal.y, -0.99f);
+  EXPECT_FALSE(mirror_face(flat_regions(make_bowl()), {0, 1, 0}, 0.2));
+  EXPECT_FALSE(mirror_face(flat_regions(make_sphere()), {0, 1, 0}, 0.2));
+  // A quad faces +z: a mirror only once it is laid down, and then its plane is where the placement puts it.
+  EXPECT_FALSE(mirror_face(flat_regions(make_quad()), {0, 1, 0}, 0.2));
+  const glm::mat4 laid = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0.1f, 0)) *
+                         glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1, 0, 0));
+  const auto quad = mirror_face(flat_regions(make_quad(), laid), {0, 1, 0}, 0.2);
+  ASSERT_TRUE(quad);
+  EXPECT_NEAR(quad->offset, 0.1f, 1e-6f);
+  EXPECT_DOUBLE_EQ(quad->share, 1.0);
 }
 
 }  // namespace
