@@ -97,9 +97,11 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
   bool taken = false;  // the previous unit is sampled with the one before it
   for (int k = 0; k < layout.unit_count; ++k) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
+    const bool aniso = unit.max_anisotropy > 1;  // llvmpipe's elliptical filter, in float only
     units[k] = {unit.texture,
-                sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
-                sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                aniso ? sampling::select_aniso_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t)
+                      : sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                aniso ? nullptr : sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
                 nullptr,
                 unit.env,
                 layout.coordinate_plane[k]};
@@ -109,7 +111,8 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
     taken = false;
     if (pairs) {
       const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
-      if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t)
+      if (previous.filter == unit.filter && previous.wrap_s == unit.wrap_s && previous.wrap_t == unit.wrap_t &&
+          previous.max_anisotropy == 1 && unit.max_anisotropy == 1)
         units[k - 1].sample_pair =
             sampling::select_pair_sampler(*previous.texture, *unit.texture, unit.filter, unit.wrap_s, unit.wrap_t);
       taken = units[k - 1].sample_pair != nullptr;

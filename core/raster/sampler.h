@@ -91,4 +91,14 @@ SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filt
 using SampleQuad8Fn = void (*)(const Texture&, const QuadCoords&, unsigned mask, simd::u32x4& out);
 SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
+// A unit's sampler when its maximum anisotropy is above 1 (sampler_aniso.cpp, docs/fixed_function.md §17):
+// llvmpipe's elliptical filter replaces every filter, magnification too, with float results (no 8-bit path);
+// the filter only says whether a mip level is chosen (LINEAR_MIPMAP_LINEAR) or level 0 is read.
+SampleQuadFn select_aniso_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
+// The anisotropic filter's Gaussian weights, exp(−2·i/1023) for i = 0…1023 as llvmpipe tabulates them.
+inline constexpr int kAnisoWeights = 1024;
+const float* aniso_weights();
+// EXT_texture_filter_anisotropic's limit in llvmpipe (PIPE_CAPF_MAX_TEXTURE_ANISOTROPY).
+inline constexpr int kMaxAnisotropy = 16;
+
 }  // namespace urushi::sampling

@@ -117,6 +117,7 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
   residual.texture = &pass.texture;
   residual.env = o.light ? TexEnv::kModulate : TexEnv::kReplace;
   residual.filter = o.filter;
+  residual.max_anisotropy = o.anisotropy;
   if (!pass.spheremap.empty()) {
     TextureUnit& metal = s.units[1];
     metal.texture = &pass.spheremap;

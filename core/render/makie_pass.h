@@ -36,6 +36,7 @@ struct MakiePassOptions {
   glm::vec3 up{0, 1, 0};
   float fov = 40, yaw = 0, pitch = 0;
   Filter filter = Filter::kLinearMipmapLinear;
+  int anisotropy = 1;  // the makie texture's GL_TEXTURE_MAX_ANISOTROPY_EXT (1, 2, 4, 8 or 16)
   RgbaF background{0.08f, 0.08f, 0.09f, 1.0f};
   bool cull = false;
   bool light = false;

@@ -316,6 +316,7 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, gl_filter_mag(unit.filter));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(unit.wrap_s));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(unit.wrap_t));
+    glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, static_cast<GLfloat>(unit.max_anisotropy));
     set_texture_env(unit.env);
     if (unit.texgen == TexGen::kSphereMap) {
       glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);

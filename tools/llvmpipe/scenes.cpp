@@ -324,6 +324,14 @@ Status decal_add(SceneSetup& scene) {
   return {};
 }
 
+// A scene with every texture unit's maximum anisotropy set to n.
+Status with_anisotropy(Status (*build)(SceneSetup&), int n, SceneSetup& scene) {
+  if (Status s = build(scene); !s) return s;
+  for (TextureUnit& unit : scene.state.units)
+    if (unit.texture) unit.max_anisotropy = n;
+  return {};
+}
+
 }  // namespace
 
 std::vector<ConformanceScene> conformance_scenes() {
@@ -363,6 +371,30 @@ std::vector<ConformanceScene> conformance_scenes() {
        [](SceneSetup& s) {
          MakiePassOptions o = bowl_options();
          o.cull = true;
+         return from_render_options(o, s);
+       },
+       {}},
+      {"perspective-quad-aniso4",
+       "perspective-quad with GL_TEXTURE_MAX_ANISOTROPY_EXT 4",
+       [](SceneSetup& s) { return with_anisotropy(perspective_quad, 4, s); },
+       {}},
+      {"perspective-quad-aniso16",
+       "perspective-quad with GL_TEXTURE_MAX_ANISOTROPY_EXT 16",
+       [](SceneSetup& s) { return with_anisotropy(perspective_quad, 16, s); },
+       {}},
+      {"makie-bowl-aniso4",
+       "urushi render --anisotropy 4: the makie texture filtered anisotropically",
+       [](SceneSetup& s) {
+         MakiePassOptions o = bowl_options();
+         o.anisotropy = 4;
+         return from_render_options(o, s);
+       },
+       {}},
+      {"makie-bowl-aniso16",
+       "urushi render --anisotropy 16",
+       [](SceneSetup& s) {
+         MakiePassOptions o = bowl_options();
+         o.anisotropy = 16;
          return from_render_options(o, s);
        },
        {}},
