@@ -21,8 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format", "title",      "caption",  "pieces",       "coat",    "lights",
-                                           "camera", "background", "exposure", "tone_mapping", "attract", "kiosk"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
+                                           "lights",  "camera", "background", "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "quality"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
                                              "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -34,6 +35,7 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
+const std::vector<std::string> kQualityKeys = {"anisotropy"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
 const std::vector<std::string> kLightFrames = {"room", "camera"};
@@ -254,6 +256,19 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
+// EXT_texture_filter_anisotropic's values; llvmpipe draws every one above 1 alike (docs/fixed_function.md §17),
+// the powers of two are the ones GL applications offer.
+void read_quality(JsonReader& r, const Json& value, const std::string& path, Quality& q) {
+  const Json* o = r.object(value, path, kQualityKeys);
+  if (!o) return;
+  if (const Json* v = JsonReader::member(o, "anisotropy"); v && !r.failed()) {
+    const long long n = v->is_number_integer() ? v->get<long long>() : 0;
+    if (n != 1 && n != 2 && n != 4 && n != 8 && n != 16)
+      return r.fail(JsonReader::child(path, "anisotropy"), "expected 1, 2, 4, 8 or 16, got " + json_described(*v));
+    q.anisotropy = static_cast<int>(n);
+  }
+}
+
 std::string megabytes(std::uintmax_t bytes) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
@@ -360,6 +375,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
     r.fail("attract.idle_timeout",
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
+  if (const Json* quality = JsonReader::member(top, "quality")) read_quality(r, *quality, "quality", e.quality);
 
   if (!r.failed()) check_textures(r, e);
   if (r.failed()) return r.error();
@@ -491,6 +507,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                   {"frame_time_overlay", k.frame_time_overlay},
                   {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
+  doc["quality"] = {{"anisotropy", e.quality.anisotropy}};
   return inline_short_arrays(doc.dump(2)) + "\n";
 }
 

@@ -139,6 +139,9 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;
+  // The makie texture is what oblique views blur (the lid's gold waves); the sphere maps are magnified, where
+  // the elliptical filter only widens bilinear's footprint, so they stay isotropic.
+  urushi.max_anisotropy = look.quality.anisotropy;
   TextureUnit& metal = state.units[1];
   metal.env = TexEnv::kCombineInterpolate;
   metal.texgen = TexGen::kSphereMap;

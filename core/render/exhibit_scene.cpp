@@ -127,6 +127,7 @@ RenderLook ExhibitScene::look() const {
                           : e.tone_mapping == ToneMapping::kReinhard ? ToneCurve::kReinhard
                                                                      : ToneCurve::kClamp;
   look.tone = ToneMapper(e.exposure_ev, curve);
+  look.quality.anisotropy = e.quality.anisotropy;
   return look;
 }
 

@@ -58,6 +58,7 @@ constexpr const char* kRenderUsage =
     "  --fov DEG             vertical field of view (default 40)\n"
     "  --yaw DEG, --pitch DEG  turn the mesh: model-view = lookAt * Rx(pitch) * Ry(yaw)\n"
     "  --filter nearest|bilinear|trilinear   texture filtering (default trilinear)\n"
+    "  --anisotropy 1|2|4|8|16  the makie texture's anisotropic filtering (default 1: none)\n"
     "  --background R,G,B    clear colour, each in [0, 1] (default 0.08,0.08,0.09)\n"
     "  --cull                cull back faces\n"
     "  --light               Gouraud lighting from one directional light\n"

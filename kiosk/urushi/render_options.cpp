@@ -17,6 +17,7 @@ const std::set<std::string>& render_option_names() {
                                               "yaw",
                                               "pitch",
                                               "filter",
+                                              "anisotropy",
                                               "background",
                                               "threads",
                                               "out",
@@ -73,6 +74,12 @@ Result<RenderOptions> read_render_options(const Args& args) {
       o.filter = Filter::kLinearMipmapLinear;
     else
       return args.error("filter", "expects nearest, bilinear or trilinear, got '" + *f + "'");
+  }
+  if (auto n = args.text("anisotropy")) {
+    if (*n == "1" || *n == "2" || *n == "4" || *n == "8" || *n == "16")
+      o.anisotropy = std::stoi(*n);
+    else
+      return args.error("anisotropy", "expects 1, 2, 4, 8 or 16, got '" + *n + "'");
   }
   auto bg = args.vec3("background", {o.background.r, o.background.g, o.background.b});
   if (!bg) return bg.error();

@@ -61,6 +61,17 @@ constexpr const char* kBaselineTarget = "neon";
 #else
 constexpr const char* kBaselineTarget = "scalar";
 #endif
+// --anisotropy 16 filters the makie texture anisotropically: a picture, and not the isotropic one.
+TEST(Cli, AnisotropyChangesThePicture) {
+  const fs::path iso = scratch() / "iso.png", aniso = scratch() / "aniso.png";
+  ASSERT_EQ(urushi("render --size 160x90 --pitch 60 --out " + iso.string()).exit_code, 0);
+  CommandResult r = urushi("render --size 160x90 --pitch 60 --anisotropy 16 --out " + aniso.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto a = read_png(iso), b = read_png(aniso);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_FALSE(std::equal(a->pixels().begin(), a->pixels().end(), b->pixels().begin()));
+}
+
 TEST(Cli, AMisspeltSimdCapIsNamedAndIgnored) {
   const fs::path out = scratch() / "bowl.png";
   const std::string args = "render --size 32x18 --out " + out.string();
@@ -91,6 +102,8 @@ TEST(Cli, BadInputIsOneLineAndNoOutput) {
   expect_one_line_failure("render --size 0x10 --out " + out.string(), "--size", out);
   expect_one_line_failure("render --size 100000x10 --out " + out.string(), "--size", out);
   expect_one_line_failure("render --filter cubic" + o, "--filter", out);
+  expect_one_line_failure("render --anisotropy 3" + o, "--anisotropy", out);
+  expect_one_line_failure("render --anisotropy 32" + o, "1, 2, 4, 8 or 16", out);
   expect_one_line_failure("render --eye 1,2" + o, "--eye", out);
   expect_one_line_failure("render --bogus 1" + o, "--bogus", out);
   expect_one_line_failure("render --size 32x32 --out /nonexistent/dir/x.png", "/nonexistent/dir/x.png",

@@ -177,6 +177,9 @@ const BadCase kBadCases[] = {
     {"idle_before_resume.json", "attract.idle_timeout: ", "must be longer than attract.resume_delay (100 s)"},
     {"fractional_size.json", "kiosk.frame_size[0]: ", "expected a whole number, got a number 1280.5"},
     {"directional_position.json", "lights[0].position: ", "a directional light has a direction"},
+    {"anisotropy_three.json", "quality.anisotropy: ", "expected 1, 2, 4, 8 or 16, got a number 3"},
+    {"anisotropy_string.json", "quality.anisotropy: ", "expected 1, 2, 4, 8 or 16, got a string \"16\""},
+    {"quality_unknown_key.json", "quality.anisotropic: ", "unknown key 'anisotropic' (did you mean 'anisotropy'?)"},
 };
 
 TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
@@ -230,6 +233,22 @@ TEST(Parse, BudgetCountsMipChains) {
       R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl", "texture": "assets/header_4096.png"}], )";
   EXPECT_TRUE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 86}})", kFixtures / "x.json").ok());
   EXPECT_FALSE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 85}})", kFixtures / "x.json").ok());
+}
+
+// quality.anisotropy: every value EXT_texture_filter_anisotropic offers is read, written and read back.
+TEST(Parse, QualityAnisotropyTakesThePowersOfTwoToSixteen) {
+  const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], )";
+  EXPECT_EQ(parse_exhibit(head.substr(0, head.size() - 2) + "}", kFixtures / "x.json")->quality.anisotropy, 1);
+  for (int n : {1, 2, 4, 8, 16}) {
+    auto e = parse_exhibit(head + R"("quality": {"anisotropy": )" + std::to_string(n) + "}}", kFixtures / "x.json");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e->quality.anisotropy, n);
+    auto back = parse_exhibit(exhibit_to_json(*e, kFixtures), kFixtures / "x.json");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->quality, e->quality);
+  }
+  for (const char* bad : {"0", "32", "-4", "2.5", "true", "null"})
+    EXPECT_FALSE(parse_exhibit(head + R"("quality": {"anisotropy": )" + bad + "}}", kFixtures / "x.json").ok()) << bad;
 }
 
 TEST(ImageHeader, SizesFromPngAndJpegHeaders) {
