@@ -180,8 +180,10 @@ const BadCase kBadCases[] = {
     {"fractional_size.json", "kiosk.frame_size[0]: ", "expected a whole number, got a number 1280.5"},
     {"directional_position.json", "lights[0].position: ", "a directional light has a direction"},
     {"bad_samples.json", "quality.samples: ", "must be 1 or 4, got 2"},
-    {"bad_anisotropy.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got 3"},
     {"bad_quality_level.json", "quality.level: ", "'ultra' is not one of low, medium, high"},
+    {"anisotropy_three.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got 3"},
+    {"anisotropy_string.json", "quality.anisotropy: ", "expected a whole number, got a string \"16\""},
+    {"quality_unknown_key.json", "quality.anisotropic: ", "unknown key 'anisotropic' (did you mean 'anisotropy'?)"},
 };
 
 TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
@@ -275,6 +277,23 @@ TEST(Parse, BudgetCountsMipChains) {
       R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl", "texture": "assets/header_4096.png"}], )";
   EXPECT_TRUE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 86}})", kFixtures / "x.json").ok());
   EXPECT_FALSE(parse_exhibit(head + R"("kiosk": {"texture_budget_mb": 85}})", kFixtures / "x.json").ok());
+}
+
+// quality.anisotropy: every value EXT_texture_filter_anisotropic offers is read, written and read back.
+TEST(Parse, QualityAnisotropyTakesThePowersOfTwoToSixteen) {
+  const std::string head = R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], )";
+  // Without the key, the default level's (high: 16).
+  EXPECT_EQ(parse_exhibit(head.substr(0, head.size() - 2) + "}", kFixtures / "x.json")->quality.anisotropy, 16);
+  for (int n : {1, 2, 4, 8, 16}) {
+    auto e = parse_exhibit(head + R"("quality": {"anisotropy": )" + std::to_string(n) + "}}", kFixtures / "x.json");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e->quality.anisotropy, n);
+    auto back = parse_exhibit(exhibit_to_json(*e, kFixtures), kFixtures / "x.json");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->quality, e->quality);
+  }
+  for (const char* bad : {"0", "32", "-4", "2.5", "true", "null"})
+    EXPECT_FALSE(parse_exhibit(head + R"("quality": {"anisotropy": )" + bad + "}}", kFixtures / "x.json").ok()) << bad;
 }
 
 TEST(ImageHeader, SizesFromPngAndJpegHeaders) {
