@@ -25,7 +25,13 @@ void fill_rgbaf(RgbaF* first, RgbaF* last, const RgbaF& c) {
 
 }  // namespace
 
-Framebuffer::Framebuffer(int width, int height, Format format) : width_(width), height_(height), format_(format) {
+Framebuffer::Framebuffer(int width, int height, Format format, int samples)
+    : width_(width), height_(height), format_(format), samples_(samples == kMaxSamples ? kMaxSamples : 1) {
+  if (samples_ > 1) {
+    planes_.reserve(static_cast<std::size_t>(samples_));
+    for (int s = 0; s < samples_; ++s) planes_.emplace_back(width, height, format);
+    return;
+  }
   std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (format == Format::kRgba8)
     colour8_.assign(n, 0);
@@ -35,6 +41,7 @@ Framebuffer::Framebuffer(int width, int height, Format format) : width_(width), 
 }
 
 void Framebuffer::clear_colour(const RgbaF& c) {
+  for (Framebuffer& plane : planes_) plane.clear_colour(c);
   if (format_ == Format::kRgba8)
     std::fill(colour8_.begin(), colour8_.end(), pack(c));
   else
@@ -42,10 +49,15 @@ void Framebuffer::clear_colour(const RgbaF& c) {
 }
 
 void Framebuffer::clear_depth(float depth) {
+  for (Framebuffer& plane : planes_) plane.clear_depth(depth);
   std::fill(depth_.begin(), depth_.end(), depth);
 }
 
 void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
+  if (!planes_.empty()) {
+    for (Framebuffer& plane : planes_) plane.clear_rows(y0, y1, c, depth);
+    return;
+  }
   const std::size_t begin = static_cast<std::size_t>(y0) * width_, end = static_cast<std::size_t>(y1) * width_;
   if (format_ == Format::kRgba8) {
     std::fill(colour8_.begin() + static_cast<std::ptrdiff_t>(begin),
@@ -59,6 +71,10 @@ void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
 }
 
 void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, float depth) {
+  if (!planes_.empty()) {
+    for (Framebuffer& plane : planes_) plane.clear_rect(x0, y0, x1, y1, c, depth);
+    return;
+  }
   const std::uint32_t packed = pack(c);
   for (int y = y0; y <= y1; ++y) {
     if (format_ == Format::kRgba8)
@@ -69,7 +85,59 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, flo
   }
 }
 
+Framebuffer Framebuffer::resolve() const {
+  Framebuffer out;
+  resolve_into(out);
+  return out;
+}
+
+void Framebuffer::resolve_into(Framebuffer& out) const {
+  if (!out.is_resolve_target_of(*this)) out = Framebuffer(width_, height_, format_);
+  resolve_rows(0, height_, out);
+}
+
+void Framebuffer::resolve_rows(int y0, int y1, Framebuffer& out) const {
+  const std::size_t begin = static_cast<std::size_t>(y0) * static_cast<std::size_t>(width_);
+  const std::size_t end = static_cast<std::size_t>(y1) * static_cast<std::size_t>(width_);
+  if (planes_.empty()) {
+    if (format_ == Format::kRgba8)
+      std::copy(colour8_.begin() + static_cast<std::ptrdiff_t>(begin),
+                colour8_.begin() + static_cast<std::ptrdiff_t>(end),
+                out.colour8_.begin() + static_cast<std::ptrdiff_t>(begin));
+    else
+      std::copy(colourf_.begin() + static_cast<std::ptrdiff_t>(begin),
+                colourf_.begin() + static_cast<std::ptrdiff_t>(end),
+                out.colourf_.begin() + static_cast<std::ptrdiff_t>(begin));
+  } else if (format_ == Format::kRgba8) {
+    const float weight = 1.0f / static_cast<float>(samples_);
+    for (std::size_t i = begin; i < end; ++i) {
+      float sum[4] = {0, 0, 0, 0};
+      for (const Framebuffer& plane : planes_) {
+        const std::uint32_t p = plane.colour8_[i];
+        for (int c = 0; c < 4; ++c) sum[c] += static_cast<float>((p >> (8 * c)) & 255u) / 255.0f;
+      }
+      out.colour8_[i] = pack(RgbaF{sum[0] * weight, sum[1] * weight, sum[2] * weight, sum[3] * weight});
+    }
+  } else {
+    const float weight = 1.0f / static_cast<float>(samples_);
+    for (std::size_t i = begin; i < end; ++i) {
+      simd::f32x4 sum{0, 0, 0, 0};
+      for (const Framebuffer& plane : planes_) {
+        simd::f32x4 v;
+        std::memcpy(&v, &plane.colourf_[i].r, sizeof v);  // RgbaF is four packed floats
+        sum += v;
+      }
+      sum *= weight;
+      std::memcpy(&out.colourf_[i].r, &sum, sizeof sum);
+    }
+  }
+  const std::vector<float>& depth = planes_.empty() ? depth_ : planes_[0].depth_;
+  std::copy(depth.begin() + static_cast<std::ptrdiff_t>(begin), depth.begin() + static_cast<std::ptrdiff_t>(end),
+            out.depth_.begin() + static_cast<std::ptrdiff_t>(begin));
+}
+
 ImageRgba8 Framebuffer::to_image() const {
+  if (!planes_.empty()) return resolve().to_image();
   ImageRgba8 image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     auto dst = image.row(height_ - 1 - y);
@@ -90,6 +158,7 @@ ImageRgba8 Framebuffer::to_image() const {
 }
 
 ImageRgbaF Framebuffer::to_image_f() const {
+  if (!planes_.empty()) return resolve().to_image_f();
   ImageRgbaF image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     auto dst = image.row(height_ - 1 - y);

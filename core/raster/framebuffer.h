@@ -2,6 +2,11 @@
 // the bottom of the picture); to_image() returns the usual top-down picture. Colour is RGBA8 (what a kiosk shows)
 // or RGBA32F (sphere maps accumulated light by light, paper §3.3, without clamping). Depth is a 32-bit float in
 // [0, 1], at least the 24 bits of precision GL asks for.
+//
+// A multisampled framebuffer (ARB_multisample, 4 samples at llvmpipe's positions: docs/fixed_function.md §17)
+// keeps one single-sample plane per sample, each a whole colour and depth buffer: the tile passes draw sample s
+// into plane s with the same kernels as a single-sample target, and resolve() averages the planes as
+// glBlitFramebuffer from a multisampled FBO does in llvmpipe. Its own rows are empty; read it through resolve().
 #pragma once
 
 #include <cstdint>
@@ -16,11 +21,28 @@ class Framebuffer {
   enum class Format : std::uint8_t { kRgba8, kRgbaF };
 
   Framebuffer() = default;
-  Framebuffer(int width, int height, Format format = Format::kRgba8);
+  // `samples` is 1 or kMaxSamples (4); is_sample_count says which counts are supported.
+  Framebuffer(int width, int height, Format format = Format::kRgba8, int samples = 1);
+
+  static constexpr int kMaxSamples = 4;
+  static bool is_sample_count(int samples) { return samples == 1 || samples == kMaxSamples; }
 
   int width() const { return width_; }
   int height() const { return height_; }
   Format format() const { return format_; }
+  int samples() const { return samples_; }
+  // Sample s's plane of a multisampled framebuffer: a single-sample framebuffer of the same size and format.
+  Framebuffer& sample_plane(int s) { return planes_[static_cast<std::size_t>(s)]; }
+  const Framebuffer& sample_plane(int s) const { return planes_[static_cast<std::size_t>(s)]; }
+  // The box-filtered single-sample picture: per channel the mean of the samples, (((s0 + s1) + s2) + s3)·¼ in
+  // float, converted back to unorm8 by round-half-even for RGBA8 targets. A single-sample framebuffer is copied.
+  Framebuffer resolve() const;
+  void resolve_into(Framebuffer& out) const;  // the same into `out`, made single-sample of this size if it is not
+  // Rows [y0, y1) only, into an `out` of this size and format with one sample, so that threads share a resolve.
+  void resolve_rows(int y0, int y1, Framebuffer& out) const;
+  bool is_resolve_target_of(const Framebuffer& source) const {
+    return width_ == source.width_ && height_ == source.height_ && format_ == source.format_ && samples_ == 1;
+  }
 
   void clear_colour(const RgbaF& colour);  // RGBA8 targets store round_half_even(c·255), clamped
   void clear_depth(float depth = 1.0f);
@@ -37,6 +59,7 @@ class Framebuffer {
   const RgbaF* colourf_row(int y) const { return &colourf_[static_cast<std::size_t>(y) * width_]; }
   const float* depth_row(int y) const { return &depth_[static_cast<std::size_t>(y) * width_]; }
 
+  // Multisampled framebuffers are resolved first.
   ImageRgba8 to_image() const;    // float targets: round_half_even(clamp(c)·255)
   ImageRgbaF to_image_f() const;  // 8-bit targets: c/255
 
@@ -44,6 +67,8 @@ class Framebuffer {
   int width_ = 0;
   int height_ = 0;
   Format format_ = Format::kRgba8;
+  int samples_ = 1;
+  std::vector<Framebuffer> planes_;  // samples_ > 1 only
   std::vector<std::uint32_t> colour8_;
   std::vector<RgbaF> colourf_;
   std::vector<float> depth_;

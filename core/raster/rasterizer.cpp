@@ -8,6 +8,7 @@
 #include "core/base/simd_targets.h"
 #include "core/raster/bins.h"
 #include "core/raster/fragment.h"
+#include "core/raster/multisample.h"
 #include "core/raster/setup.h"
 #include "core/raster/tiles.h"
 
@@ -26,8 +27,9 @@ struct Rasterizer::Impl {
   std::vector<std::size_t> vertex_base, chunk_base;  // per batch of a draw, and one past the last
   std::vector<raster::Chunk> chunks;                 // kept between draws to reuse their memory
   std::size_t active_chunks = 0;
-  std::vector<std::vector<std::uint32_t>> tile_ids;  // per worker
-  std::vector<std::size_t> shaded;                   // per worker
+  std::vector<std::vector<std::uint32_t>> tile_ids;    // per worker
+  std::vector<std::vector<std::uint32_t>> sample_ids;  // per worker, for multisampled targets
+  std::vector<std::size_t> shaded;                     // per worker
   Statistics statistics;
 };
 
@@ -47,6 +49,16 @@ void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
   impl_->pool.parallel_for(static_cast<std::size_t>(bands), [&](std::size_t band, unsigned) {
     const int y0 = static_cast<int>(band) * kBand;
     target.clear_rows(y0, std::min(target.height(), y0 + kBand), colour, depth);
+  });
+}
+
+void Rasterizer::resolve(const Framebuffer& source, Framebuffer& out) {
+  if (!out.is_resolve_target_of(source)) out = Framebuffer(source.width(), source.height(), source.format());
+  constexpr int kBand = 32;  // rows per work item
+  const int bands = (source.height() + kBand - 1) / kBand;
+  impl_->pool.parallel_for(static_cast<std::size_t>(bands), [&](std::size_t band, unsigned) {
+    const int y0 = static_cast<int>(band) * kBand;
+    source.resolve_rows(y0, std::min(source.height(), y0 + kBand), out);
   });
 }
 
@@ -116,7 +128,7 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   m.active_chunks = chunk_count;
   const bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
   const SetupTarget setup_target{target.width(), target.height(), state.cull != CullFace::kNone && culls_ccw,
-                                 state.cull != CullFace::kNone && !culls_ccw};
+                                 state.cull != CullFace::kNone && !culls_ccw, target.samples()};
 
   // 1. Vertices.
   auto run_vertices = [&](std::size_t b, std::size_t begin, std::size_t end) {
@@ -165,10 +177,19 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   const raster::FragmentProgram program(state, target.format());
   m.tile_ids.resize(m.pool.size());
   m.shaded.assign(m.pool.size(), 0);
-  m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
-    m.shaded[worker] += raster::raster_tile(static_cast<int>(tile), tiles_x, state, program, clear_first,
-                                            m.chunks.data(), m.active_chunks, m.tile_ids[worker], target);
-  });
+  if (target.samples() > 1) {
+    m.sample_ids.resize(m.pool.size());
+    m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
+      m.shaded[worker] += raster::raster_tile_multisampled(static_cast<int>(tile), tiles_x, state, program, clear_first,
+                                                           m.chunks.data(), m.active_chunks, m.tile_ids[worker],
+                                                           m.sample_ids[worker], target);
+    });
+  } else {
+    m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
+      m.shaded[worker] += raster::raster_tile(static_cast<int>(tile), tiles_x, state, program, clear_first,
+                                              m.chunks.data(), m.active_chunks, m.tile_ids[worker], target);
+    });
+  }
   for (std::size_t n : m.shaded) m.statistics.fragments_shaded += n;
 }
 

@@ -69,6 +69,8 @@ class Rasterizer {
 
   // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
   void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);
+  // Framebuffer::resolve_into on the thread pool: a multisampled frame's box-filtered picture in `out`.
+  void resolve(const Framebuffer& source, Framebuffer& out);
 
   struct Statistics {
     std::size_t triangles_in = 0;      // submitted

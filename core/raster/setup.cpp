@@ -95,10 +95,11 @@ void emit_window(const WindowVertex* const w[3], const SetupTarget& target, cons
 
   std::int32_t min_x = std::min({w[0]->fx, w[1]->fx, w[2]->fx}), max_x = std::max({w[0]->fx, w[1]->fx, w[2]->fx});
   std::int32_t min_y = std::min({w[0]->fy, w[1]->fy, w[2]->fy}), max_y = std::max({w[0]->fy, w[1]->fy, w[2]->fy});
-  const std::int32_t x0 = std::max(0, ceil_pixel(min_x));
-  const std::int32_t y0 = std::max(0, ceil_pixel(min_y));
-  const std::int32_t x1 = std::min(target.width - 1, floor_pixel(max_x));
-  const std::int32_t y1 = std::min(target.height - 1, floor_pixel(max_y));
+  const std::int32_t reach = target.samples > 1 ? kMaxSampleOffset : 0;
+  const std::int32_t x0 = std::max(0, ceil_pixel(min_x - reach));
+  const std::int32_t y0 = std::max(0, ceil_pixel(min_y - reach));
+  const std::int32_t x1 = std::min(target.width - 1, floor_pixel(max_x + reach));
+  const std::int32_t y1 = std::min(target.height - 1, floor_pixel(max_y + reach));
   if (x0 > x1 || y0 > y1) return;
 
   // From here on the triangle is kept: build its records in place.
@@ -121,9 +122,11 @@ void emit_window(const WindowVertex* const w[3], const SetupTarget& target, cons
     tri.a[e] = ea;
     tri.b[e] = eb;
     edge_c[e] = inclusive ? c : c - 1;
+    tri.rem[e] = static_cast<std::uint8_t>(edge_c[e] & (kSubpixelOne - 1));
   }
   // Under 1024 pixels on each side, |a|, |b| < 2^18 and every K over the bounding box (and the 63 pixels a
-  // vector of up to 64 lanes, SVE's widest, may overshoot it by) is below (|a| + |b|)·1087 < 2^30.
+  // vector of up to 64 lanes, SVE's widest, may overshoot it by, and the pixel more on each side that a
+  // multisampled target's box holds) is below (|a| + |b|)·1089 < 2^30.
   constexpr std::int32_t kSmallExtent = 1024 * kSubpixelOne;
   const bool small = max_x - min_x < kSmallExtent && max_y - min_y < kSmallExtent;
   for (int e = 0; e < 3; ++e) {

@@ -50,6 +50,9 @@ struct alignas(64) TriangleCoverage {
   std::int16_t x0, y0, x1, y1;  // covered pixel bounding box, inclusive, inside the viewport
   Plane z;
   std::uint32_t large;  // kSmall, or where SetupOutput keeps the 64-bit edge constants
+  // c mod 256 per edge: what ⌊c/256⌋ in K drops, and what a sample's offset (o_x, o_y) adds to before it
+  // carries into K: K_s = K + ⌊(r + a·o_x + b·o_y)/256⌋ (multisampling, docs/fixed_function.md §17).
+  std::uint8_t rem[3];
   bool small() const { return large == kSmall; }
 };
 static_assert(sizeof(TriangleCoverage) == 64);
@@ -100,7 +103,13 @@ struct SetupTarget {
   int height;
   bool cull_ccw;  // counter-clockwise triangles (in window coordinates) are culled, front_ccw resolved
   bool cull_cw;
+  // Samples per pixel: with more than one, the bounding box also holds the pixels whose samples alone are
+  // covered (kMaxSampleOffset around each centre).
+  int samples = 1;
 };
+
+// The farthest a sample lies from its pixel's centre, in 1/256 pixel, in x or y (4× multisampling).
+inline constexpr int kMaxSampleOffset = 96;
 
 // The triangles one chunk of a draw sets up: grow-only buffers kept from draw to draw, so that once they have
 // grown, appending a triangle costs neither an allocation nor zero-filling.

@@ -94,6 +94,7 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
   fit_depth_range(pass.view, centre, radius);
   pass.width = o.width;
   pass.height = o.height;
+  pass.samples = Framebuffer::is_sample_count(o.samples) ? o.samples : 1;
   pass.background = o.background;
 
   DrawState& s = pass.state;
@@ -126,6 +127,10 @@ Status prepare_makie_pass(const MakiePassOptions& o, MakiePass& pass) {
     metal.wrap_s = metal.wrap_t = Wrap::kClampToEdge;
   }
   return {};
+}
+
+Framebuffer make_target(const MakiePass& pass) {
+  return Framebuffer(pass.width, pass.height, Framebuffer::Format::kRgba8, pass.samples);
 }
 
 void draw_makie_pass(Rasterizer& rasterizer, const MakiePass& pass, Framebuffer& target) {

@@ -39,6 +39,7 @@ struct MakiePassOptions {
   RgbaF background{0.08f, 0.08f, 0.09f, 1.0f};
   bool cull = false;
   bool light = false;
+  int samples = 1;                                // per pixel: 1 or 4 (Framebuffer::is_sample_count)
   int texture_size = 1024, spheremap_size = 256;  // of the built-in pictures
   std::int64_t max_pixels = kDefaultPixelBudget;  // of a --texture or --spheremap file (image_limits.h)
 };
@@ -51,6 +52,7 @@ struct MakiePass {
   ViewSpec view;
   DrawState state;  // points into texture and spheremap: a MakiePass is not copied or moved once prepared
   int width = 0, height = 0;
+  int samples = 1;  // of the framebuffer the pass is drawn into (make_target)
   RgbaF background;
 
   MakiePass() = default;
@@ -60,6 +62,9 @@ struct MakiePass {
 
 // Loads or makes everything the pass needs; errors name the file and the problem.
 Status prepare_makie_pass(const MakiePassOptions& options, MakiePass& pass);
+
+// The framebuffer the pass is drawn into: its size, RGBA8, its samples.
+Framebuffer make_target(const MakiePass& pass);
 
 // Clears `target` to the background and draws the mesh once.
 void draw_makie_pass(Rasterizer& rasterizer, const MakiePass& pass, Framebuffer& target);

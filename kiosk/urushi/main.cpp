@@ -58,6 +58,7 @@ constexpr const char* kRenderUsage =
     "  --fov DEG             vertical field of view (default 40)\n"
     "  --yaw DEG, --pitch DEG  turn the mesh: model-view = lookAt * Rx(pitch) * Ry(yaw)\n"
     "  --filter nearest|bilinear|trilinear   texture filtering (default trilinear)\n"
+    "  --samples 1|4         samples per pixel: 4 is 4x multisampling, resolved by a box filter (default 1)\n"
     "  --background R,G,B    clear colour, each in [0, 1] (default 0.08,0.08,0.09)\n"
     "  --cull                cull back faces\n"
     "  --light               Gouraud lighting from one directional light\n"
@@ -79,20 +80,27 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
   if (options->out.empty() && options->frames == 0) return fail(Error{command + ": --out FILE is required"});
   auto budget = output_budget_option(*args);
   if (!budget) return fail(budget.error());
-  if (Status s = check_output_memory(command, options->width, options->height, kRenderBytesPerPixel, *budget); !s)
+  if (Status s = check_output_memory(command, options->width, options->height, kRenderBytesPerPixel * options->samples,
+                                     *budget);
+      !s)
     return fail(s.error());
 
   MakiePass scene;
   if (Status s = prepare_makie_pass(*options, scene); !s) return fail(s.error());
   ThreadPool pool(static_cast<unsigned>(options->threads));
   Rasterizer rasterizer(pool);
-  Framebuffer framebuffer(scene.width, scene.height);
+  Framebuffer framebuffer = make_target(scene);
+  Framebuffer resolved;  // a multisampled frame's picture: resolved in the timed frame, as a blit would be
+  auto frame = [&] {
+    draw_makie_pass(rasterizer, scene, framebuffer);
+    if (framebuffer.samples() > 1) rasterizer.resolve(framebuffer, resolved);
+  };
 
-  for (int i = 0; i < options->warmup; ++i) draw_makie_pass(rasterizer, scene, framebuffer);
+  for (int i = 0; i < options->warmup; ++i) frame();
   std::vector<double> times;
   for (int i = 0; i < std::max(1, options->frames); ++i) {
     auto start = std::chrono::steady_clock::now();
-    draw_makie_pass(rasterizer, scene, framebuffer);
+    frame();
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
@@ -101,7 +109,8 @@ int run_render(const std::string& command, const std::vector<std::string>& argv,
   if (options->frames > 0) std::printf("median_ms=%.3f\n", median);
 
   if (!options->out.empty()) {
-    if (Status s = write_png(options->out, to_picture(framebuffer)); !s) return fail(s.error());
+    if (Status s = write_png(options->out, to_picture(framebuffer.samples() > 1 ? resolved : framebuffer)); !s)
+      return fail(s.error());
     const auto& stats = rasterizer.last_draw();
     std::fprintf(stderr, "%s: wrote %s (%dx%d, %zu triangles, %zu drawn, %.1f ms, %u threads)\n", command.c_str(),
                  options->out.c_str(), scene.width, scene.height, stats.triangles_in, stats.triangles_set_up, median,

@@ -17,6 +17,7 @@ const std::set<std::string>& render_option_names() {
                                               "yaw",
                                               "pitch",
                                               "filter",
+                                              "samples",
                                               "background",
                                               "threads",
                                               "out",
@@ -73,6 +74,12 @@ Result<RenderOptions> read_render_options(const Args& args) {
       o.filter = Filter::kLinearMipmapLinear;
     else
       return args.error("filter", "expects nearest, bilinear or trilinear, got '" + *f + "'");
+  }
+  if (auto v = args.text("samples")) {
+    if (*v == "1" || *v == "4")
+      o.samples = *v == "1" ? 1 : 4;
+    else
+      return args.error("samples", "expects 1 or 4 (samples per pixel), got '" + *v + "'");
   }
   auto bg = args.vec3("background", {o.background.r, o.background.g, o.background.b});
   if (!bg) return bg.error();

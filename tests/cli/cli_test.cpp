@@ -91,6 +91,7 @@ TEST(Cli, BadInputIsOneLineAndNoOutput) {
   expect_one_line_failure("render --size 0x10 --out " + out.string(), "--size", out);
   expect_one_line_failure("render --size 100000x10 --out " + out.string(), "--size", out);
   expect_one_line_failure("render --filter cubic" + o, "--filter", out);
+  expect_one_line_failure("render --samples 2" + o, "--samples expects 1 or 4", out);
   expect_one_line_failure("render --eye 1,2" + o, "--eye", out);
   expect_one_line_failure("render --bogus 1" + o, "--bogus", out);
   expect_one_line_failure("render --size 32x32 --out /nonexistent/dir/x.png", "/nonexistent/dir/x.png",

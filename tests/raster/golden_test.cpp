@@ -53,7 +53,7 @@ class Golden : public ::testing::TestWithParam<GoldenCase> {};
 ImageRgba8 render(const SceneSetup& setup) {
   ThreadPool pool(2);
   Rasterizer rasterizer(pool);
-  Framebuffer fb(setup.width, setup.height);
+  Framebuffer fb(setup.width, setup.height, Framebuffer::Format::kRgba8, setup.samples);
   rasterizer.clear(fb, setup.clear, 1.0f);
   rasterizer.draw(setup.arrays(), setup.state, fb);
   return opaque(fb.to_image());  // goldens are stored opaque

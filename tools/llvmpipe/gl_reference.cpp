@@ -182,6 +182,7 @@ Result<std::unique_ptr<GlReference>> GlReference::create(int width, int height, 
 GlReference::~GlReference() {
   if (context_ && context_->handle) {
     forget_textures();
+    release_framebuffers();
     OSMesaDestroyContext(context_->handle);
   }
 }
@@ -247,8 +248,59 @@ void GlReference::forget_textures() {
   textures_.clear();
 }
 
-Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF& clear) {
+void GlReference::release_framebuffers() {
+  if (!fbo_samples_ || !make_current()) return;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const GLuint fbos[] = {ms_fbo_, resolve_fbo_}, renderbuffers[] = {ms_colour_, ms_depth_, resolve_colour_};
+  glDeleteFramebuffers(2, fbos);
+  glDeleteRenderbuffers(3, renderbuffers);
+  fbo_samples_ = 0;
+}
+
+Status GlReference::bind_multisampled(int samples) {
+  if (fbo_samples_ != samples || fbo_width_ != width_ || fbo_height_ != height_) {
+    release_framebuffers();
+    glGenFramebuffers(1, &ms_fbo_);
+    glGenFramebuffers(1, &resolve_fbo_);
+    glGenRenderbuffers(1, &ms_colour_);
+    glGenRenderbuffers(1, &ms_depth_);
+    glGenRenderbuffers(1, &resolve_colour_);
+    glBindRenderbuffer(GL_RENDERBUFFER, ms_colour_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width_, height_);
+    glBindRenderbuffer(GL_RENDERBUFFER, ms_depth_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width_, height_);
+    glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
+    glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_colour_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return Error{"llvmpipe reference: the " + std::to_string(samples) + "-sample framebuffer is incomplete"};
+    GLint got = 0;
+    glGetIntegerv(GL_SAMPLES, &got);
+    if (got != samples)
+      return Error{"llvmpipe reference: asked for " + std::to_string(samples) + " samples, got " + std::to_string(got)};
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_colour_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return Error{"llvmpipe reference: the resolve framebuffer is incomplete"};
+    fbo_samples_ = samples;
+    fbo_width_ = width_;
+    fbo_height_ = height_;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo_);
+  glEnable(GL_MULTISAMPLE);
+  return check_gl("multisampled framebuffer");
+}
+
+Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF& clear, int samples) {
   if (Status st = make_current(); !st) return st;
+  read_resolved_ = false;
+  if (samples > 1) {
+    if (Status st = bind_multisampled(samples); !st) return st;
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
   for (const TextureUnit& unit : s.units)
     if (unit.texture)
       if (Status st = upload(*unit.texture); !st) return st;
@@ -368,6 +420,12 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
 
   if (!v.triangles.empty() && !v.positions.empty())
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(v.triangles.size() * 3), GL_UNSIGNED_INT, v.triangles.data());
+  if (samples > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    read_resolved_ = true;
+  }
   glFinish();
   return check_gl("draw");
 }
@@ -378,6 +436,7 @@ ImageRgba8 GlReference::read_image() const {
   std::vector<unsigned char> rows(buffer_.size());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, read_resolved_ ? resolve_fbo_ : 0);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
   const std::size_t stride = static_cast<std::size_t>(width_) * 4;
   for (int y = 0; y < height_; ++y)  // GL row y is picture row height − 1 − y

@@ -48,8 +48,10 @@ class GlReference {
   void forget_textures();
 
   // glClear to `clear` (depth to 1), the draw with glDrawElements, then glFinish: on return the picture is
-  // complete. GL errors come back as an Error.
-  Status draw(const VertexArrays& vertices, const DrawState& state, const RgbaF& clear);
+  // complete. GL errors come back as an Error. With `samples` > 1 (ARB_multisample), the draw goes to a
+  // framebuffer object of glRenderbufferStorageMultisample colour (RGBA8) and depth, which glBlitFramebuffer
+  // then resolves into a single-sample RGBA8 one, the picture read_image() reads; its depth is always 24 bits.
+  Status draw(const VertexArrays& vertices, const DrawState& state, const RgbaF& clear, int samples = 1);
 
   // The colour buffer as a top-down picture (GL's rows run bottom-up; they are flipped here, once).
   ImageRgba8 read_image() const;
@@ -57,12 +59,18 @@ class GlReference {
  private:
   GlReference() = default;
   Status make_current() const;
+  Status bind_multisampled(int samples);  // makes the framebuffer objects for this size and count if needed
+  void release_framebuffers();
 
   struct Context;
   std::unique_ptr<Context> context_;
   int width_ = 0, height_ = 0;
   std::vector<unsigned char> buffer_;  // the OSMesa colour buffer, bottom-up rows of RGBA8
   std::unordered_map<const Texture*, unsigned> textures_;
+  // The multisampled framebuffer object, its renderbuffers (colour, depth), the resolve target and its colour.
+  unsigned ms_fbo_ = 0, ms_colour_ = 0, ms_depth_ = 0, resolve_fbo_ = 0, resolve_colour_ = 0;
+  int fbo_samples_ = 0, fbo_width_ = 0, fbo_height_ = 0;
+  bool read_resolved_ = false;  // the last draw was multisampled: read_image reads the resolve target
 };
 
 // One picture, with a context made and destroyed for it.

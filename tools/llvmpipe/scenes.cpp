@@ -324,6 +324,15 @@ Status decal_add(SceneSetup& scene) {
   return {};
 }
 
+// A scene drawn with 4 samples per pixel.
+std::function<Status(SceneSetup&)> at_4x(std::function<Status(SceneSetup&)> build) {
+  return [build = std::move(build)](SceneSetup& s) {
+    Status status = build(s);
+    s.samples = 4;
+    return status;
+  };
+}
+
 }  // namespace
 
 std::vector<ConformanceScene> conformance_scenes() {
@@ -369,6 +378,13 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"near-clip", "camera inside the bowl's bounds, the near plane cuts the rim", near_clip, {}},
       {"additive-sphere", "additive blending, depth test off, vertex colours MODULATE a texture", additive_sphere, {}},
       {"decal-add", "two units: DECAL (makie alpha) over vertex colours, then ADD", decal_add, {}},
+      {"makie-bowl-4x",
+       "urushi render --samples 4: the makie bowl multisampled, resolved by glBlitFramebuffer",
+       at_4x([](SceneSetup& s) { return from_render_options(bowl_options(), s); }),
+       {}},
+      {"fill-rule-4x", "the fill-rule grid multisampled: every sample hit exactly once", at_4x(fill_rule), {}},
+      {"near-clip-4x", "the near-clip scene multisampled", at_4x(near_clip), {}},
+      {"additive-sphere-4x", "the additive sphere multisampled: blending per sample", at_4x(additive_sphere), {}},
   };
 }
 

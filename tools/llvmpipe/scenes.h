@@ -34,6 +34,7 @@ struct SceneSetup {
   std::vector<std::unique_ptr<Texture>> textures;
   DrawState state;
   int width = 0, height = 0;
+  int samples = 1;  // per pixel: 4 renders into a multisampled framebuffer and resolves it (ARB_multisample)
   RgbaF clear;
 
   VertexArrays arrays() const;

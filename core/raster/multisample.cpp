@@ -1,0 +1,168 @@
+#include "core/raster/multisample.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "core/raster/blend.h"
+#include "core/raster/coverage.h"
+
+namespace urushi::raster {
+namespace {
+
+struct TileRect {
+  int x0, y0, x1, y1;
+};
+
+// Where sample s of a pixel is won by the same triangle as sample 0, its colour is sample 0's (both are the
+// triangle's colour at the centre): copied, and the slot emptied so that shade_visible leaves it alone.
+void copy_first_sample(const Framebuffer& first, const std::uint32_t* first_ids, std::uint32_t* ids, int tx0, int ty0,
+                       const TileRect& dirty, Framebuffer& plane) {
+  const bool eight_bit = plane.format() == Framebuffer::Format::kRgba8;
+  for (int y = dirty.y0; y <= dirty.y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y - ty0) * kTileSize;
+    for (int x = dirty.x0; x <= dirty.x1; ++x) {
+      const std::size_t i = row + static_cast<std::size_t>(x - tx0);
+      if (ids[i] == kNoTriangle || ids[i] != first_ids[i]) continue;
+      if (eight_bit)
+        plane.colour8_row(y)[x] = first.colour8_row(y)[x];
+      else
+        plane.colourf_row(y)[x] = first.colourf_row(y)[x];
+      ids[i] = kNoTriangle;
+    }
+  }
+}
+
+void reset_ids(std::uint32_t* ids, int tx0, int ty0, const TileRect& dirty) {
+  for (int y = dirty.y0; y <= dirty.y1; ++y) {
+    std::uint32_t* row = ids + static_cast<std::size_t>(y - ty0) * kTileSize;
+    std::fill(row + (dirty.x0 - tx0), row + (dirty.x1 - tx0) + 1, kNoTriangle);
+  }
+}
+
+std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, std::size_t active_chunks, int tile,
+                          const TileRect& bounds, std::uint32_t* first_ids, std::uint32_t* sample_ids,
+                          Framebuffer& fb) {
+  const int tx0 = bounds.x0, ty0 = bounds.y0;
+  TileRect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
+  std::size_t shaded = 0;
+  for (int s = 0; s < fb.samples(); ++s) {
+    Framebuffer& plane = fb.sample_plane(s);
+    std::uint32_t* ids = s == 0 ? first_ids : sample_ids;
+    for (std::size_t c = 0; c < active_chunks; ++c) {
+      const Chunk& chunk = chunks[c];
+      const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
+      for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)]; e < end; ++e) {
+        const std::uint16_t index = chunk.entries[e];
+        const TriangleCoverage& tri = chunk.triangles.coverage(index);
+        const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
+        const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
+        if (x0 > x1 || y0 > y1) continue;
+        if (s == 0) dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1),
+                             std::max(dirty.y1, y1)};
+        std::int64_t shifted[3];
+        const TriangleCoverage moved = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted);
+        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
+        program.cover(moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1, bounds.x1, plane,
+                      ids + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
+      }
+    }
+    if (dirty.x0 > dirty.x1) return 0;  // no triangle in this tile
+    if (s > 0) copy_first_sample(fb.sample_plane(0), first_ids, ids, tx0, ty0, dirty, plane);
+    shaded += program.shade_visible(program, chunks, ids, tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, plane);
+    if (s > 0) reset_ids(ids, tx0, ty0, dirty);
+  }
+  reset_ids(first_ids, tx0, ty0, dirty);
+  return shaded;
+}
+
+std::size_t blended_tile(const DrawState& state, const FragmentProgram& program, const Chunk* chunks,
+                         std::size_t active_chunks, int tile, const TileRect& bounds, Framebuffer& fb) {
+  const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
+  const int samples = fb.samples();
+  std::size_t shaded = 0;
+  for (std::size_t c = 0; c < active_chunks; ++c) {
+    const Chunk& chunk = chunks[c];
+    const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
+    for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)]; e < end; ++e) {
+      const std::uint16_t index = chunk.entries[e];
+      const TriangleCoverage& tri = chunk.triangles.coverage(index);
+      const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
+      const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
+      if (x0 > x1 || y0 > y1) continue;
+      TriangleCoverage moved[Framebuffer::kMaxSamples];
+      std::int64_t shifted[Framebuffer::kMaxSamples][3];
+      for (int s = 0; s < samples; ++s)
+        moved[s] = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted[s]);
+      const TriangleAttributes attr = chunk.triangles.attributes(index);
+      for (int qy = y0 & ~1; qy <= y1; qy += 2) {
+        for (int qx = x0 & ~1; qx <= x1; qx += 2) {
+          unsigned masks[Framebuffer::kMaxSamples] = {}, any = 0;
+          float z[Framebuffer::kMaxSamples][4];
+          for (int s = 0; s < samples; ++s) {
+            const std::int64_t* edge_c = moved[s].small() ? nullptr : shifted[s];
+            for (int k = 0; k < 4; ++k) {
+              const int x = qx + (k & 1), y = qy + (k >> 1);
+              if (x < x0 || x > x1 || y < y0 || y > y1) continue;
+              if (!covers(moved[s], edge_c, x, y)) continue;
+              z[s][k] = depth_at(moved[s].z, x, y);
+              if (test && !depth_passes(state.depth_func, z[s][k], fb.sample_plane(s).depth_row(y)[x])) continue;
+              masks[s] |= 1u << k;
+            }
+            any |= masks[s];
+          }
+          if (!any) continue;
+          QuadColour colour;
+          shade_quad(program, attr, qx, qy, any, colour);
+          for (int s = 0; s < samples; ++s) {
+            Framebuffer& plane = fb.sample_plane(s);
+            for (int k = 0; k < 4; ++k) {
+              if (!(masks[s] & (1u << k))) continue;
+              const int x = qx + (k & 1), y = qy + (k >> 1);
+              if (write_depth) plane.depth_row(y)[x] = z[s][k];
+              float rgba[4];
+              lane(colour, k, rgba);
+              write_pixel(plane, state.blend, x, y, rgba);
+            }
+          }
+          shaded += static_cast<std::size_t>(std::popcount(any));
+        }
+      }
+    }
+  }
+  return shaded;
+}
+
+}  // namespace
+
+TriangleCoverage at_sample(const TriangleCoverage& tri, const std::int64_t* c, int s, std::int64_t shifted[3]) {
+  const int ox = kSampleOffsets[s][0], oy = kSampleOffsets[s][1];
+  TriangleCoverage out = tri;
+  for (int e = 0; e < 3; ++e) {
+    const std::int64_t move = std::int64_t{tri.a[e]} * ox + std::int64_t{tri.b[e]} * oy;
+    if (tri.small())
+      out.k0[e] = tri.k0[e] + static_cast<std::int32_t>((std::int64_t{tri.rem[e]} + move) >> kSubpixelBits);
+    else
+      shifted[e] = c[e] + move;
+  }
+  // The offsets are multiples of 1/256: exact in float.
+  const float fx = static_cast<float>(ox) / kSubpixelOne, fy = static_cast<float>(oy) / kSubpixelOne;
+  out.z.a0 = tri.z.a0 + (tri.z.ax * fx + tri.z.ay * fy);
+  return out;
+}
+
+std::size_t raster_tile_multisampled(int tile, int tiles_x, const DrawState& state, const FragmentProgram& program,
+                                     const Rasterizer::ClearValues* clear_first, const Chunk* chunks,
+                                     std::size_t active_chunks, std::vector<std::uint32_t>& ids,
+                                     std::vector<std::uint32_t>& sample_ids, Framebuffer& fb) {
+  const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
+  const TileRect bounds{tx0, ty0, std::min(fb.width(), tx0 + kTileSize) - 1,
+                        std::min(fb.height(), ty0 + kTileSize) - 1};
+  if (clear_first) fb.clear_rect(bounds.x0, bounds.y0, bounds.x1, bounds.y1, clear_first->colour, clear_first->depth);
+  if (state.blend != Blend::kOff) return blended_tile(state, program, chunks, active_chunks, tile, bounds, fb);
+  const std::size_t slots = static_cast<std::size_t>(kTileSize) * kTileSize;
+  if (ids.size() != slots) ids.assign(slots, kNoTriangle);
+  if (sample_ids.size() != slots) sample_ids.assign(slots, kNoTriangle);
+  return deferred_tile(program, chunks, active_chunks, tile, bounds, ids.data(), sample_ids.data(), fb);
+}
+
+}  // namespace urushi::raster
