@@ -57,8 +57,8 @@ std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, s
         const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
         const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
         if (x0 > x1 || y0 > y1) continue;
-        if (s == 0) dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1),
-                             std::max(dirty.y1, y1)};
+        if (s == 0)
+          dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1), std::max(dirty.y1, y1)};
         std::int64_t shifted[3];
         const TriangleCoverage moved = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted);
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
@@ -91,8 +91,7 @@ std::size_t blended_tile(const DrawState& state, const FragmentProgram& program,
       if (x0 > x1 || y0 > y1) continue;
       TriangleCoverage moved[Framebuffer::kMaxSamples];
       std::int64_t shifted[Framebuffer::kMaxSamples][3];
-      for (int s = 0; s < samples; ++s)
-        moved[s] = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted[s]);
+      for (int s = 0; s < samples; ++s) moved[s] = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted[s]);
       const TriangleAttributes attr = chunk.triangles.attributes(index);
       for (int qy = y0 & ~1; qy <= y1; qy += 2) {
         for (int qx = x0 & ~1; qx <= x1; qx += 2) {

@@ -1,13 +1,14 @@
 // 4× multisampling (docs/fixed_function.md §17): the tie rule holds per sample, the colour is shaded once per
 // pixel and triangle, the resolve is the box filter of llvmpipe's blit, and pictures are bit-identical whatever
 // the thread count, the instruction set, and whether the fragment stage is deferred or not.
+#include "core/raster/multisample.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "core/base/simd_targets.h"
 #include "core/demo/demo_assets.h"
-#include "core/raster/multisample.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/makie_pass.h"
 
@@ -110,7 +111,8 @@ TEST(Multisample, SharedEdgesCoverEverySampleOnce) {
   rasterizer.draw(arrays, s, fb);
   for (int k = 0; k < 4; ++k)
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) ASSERT_EQ(fb.sample_plane(k).colour8_row(y)[x] & 255u, 64u) << k << " " << x << "," << y;
+      for (int x = 0; x < w; ++x)
+        ASSERT_EQ(fb.sample_plane(k).colour8_row(y)[x] & 255u, 64u) << k << " " << x << "," << y;
 }
 
 // A sample of a pixel is covered exactly where its point is: one edge through the pixel's centre, vertical,
