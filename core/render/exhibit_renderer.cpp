@@ -61,6 +61,7 @@ struct ExhibitRenderer::Impl {
   BrdfPtr coat_brdf;
   std::map<const Brdf*, Map> maps;
   Framebuffer frame;
+  Framebuffer resolved;  // the multisampled frame's box-filtered picture
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
@@ -117,8 +118,12 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   m.times.sphere_maps_ms = m.times.sphere_maps_made > 0 ? ms_since(start) : 0.0;
 
   start = std::chrono::steady_clock::now();
-  if (m.frame.width() != width || m.frame.height() != height)
-    m.frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF);
+  // quality.samples: the pieces drawn multisampled (ARB_multisample, docs/fixed_function.md §17) and resolved
+  // before the tone map, which then sees the box-filtered radiance of each pixel; the sphere maps stay
+  // single-sampled in their own targets.
+  const int samples = Framebuffer::is_sample_count(look.quality.samples) ? look.quality.samples : 1;
+  if (m.frame.width() != width || m.frame.height() != height || m.frame.samples() != samples)
+    m.frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF, samples);
 
   DrawState state;
   state.projection = projection;
@@ -179,10 +184,11 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
+  if (samples > 1) m.rasterizer.resolve(m.frame, m.resolved);
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();
-  look.tone.apply(m.frame, out, m.pool);
+  look.tone.apply(samples > 1 ? m.resolved : m.frame, out, m.pool);
   m.times.tone_ms = ms_since(start);
 }
 

@@ -225,3 +225,34 @@ TEST(ExhibitRenderer, SameBitsAtOneAndTwoThreads) {
 
 }  // namespace
 }  // namespace urushi
+
+namespace urushi {
+namespace {
+
+// quality.samples = 4: the pieces multisampled and resolved before the tone map. The sphere's silhouette gets
+// intermediate codes (anti-aliased), its inside stays as at one sample, and the picture is the same bits at
+// one, two and three threads.
+TEST(ExhibitRenderer, FourSamplesSoftenTheSilhouetteOnly) {
+  SphereScene s;
+  s.lights[0].direction = glm::normalize(glm::vec3(-0.4f, 0.5f, 0.7f));
+  const Texture residual = *Texture::from_image(uniform(Rgb(0.8f, 0.8f, 0.8f), 0.0f), true);
+  ThreadPool one(1), two(2), three(3);
+  const ImageRgba8 single = render_sphere(two, s, residual, nullptr, ClearCoat{});
+  s.look.quality.samples = 4;
+  const ImageRgba8 a = render_sphere(one, s, residual, nullptr, ClearCoat{});
+  const ImageRgba8 b = render_sphere(two, s, residual, nullptr, ClearCoat{});
+  const ImageRgba8 c = render_sphere(three, s, residual, nullptr, ClearCoat{});
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin()));
+  EXPECT_TRUE(std::equal(a.pixels().begin(), a.pixels().end(), c.pixels().begin()));
+  std::size_t differ = 0, lit = 0;
+  for (std::size_t i = 0; i < a.pixels().size(); ++i) {
+    differ += !(a.pixels()[i] == single.pixels()[i]);
+    lit += single.pixels()[i].r > 0;
+  }
+  EXPECT_GT(differ, 50u);      // the silhouette's pixels, a few hundred around the disc
+  EXPECT_LT(differ, lit / 4);  // but not the inside
+}
+
+}  // namespace
+}  // namespace urushi
