@@ -120,6 +120,92 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
   }
 }
 
+// cover() for every sample of a multisampled target: the same operations per sample, lane and row, so the same
+// bits as four calls of cover() on the moved triangles; the row loop is shared.
+template <DepthFunc func, bool test, bool write>
+void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, int tile_x1,
+                   Framebuffer& fb, std::uint32_t* const* ids, std::uint32_t id) {
+  const int samples = fb.samples();
+  TriangleCoverage moved[Framebuffer::kMaxSamples];
+  std::int64_t shifted[Framebuffer::kMaxSamples][3];
+  for (int s = 0; s < samples; ++s) moved[s] = at_sample(tri, c, s, shifted[s]);
+  if (!tri.small()) {
+    for (int s = 0; s < samples; ++s)
+      cover_large<func, test, write>(moved[s], shifted[s], x0, y0, x1, y1, fb.sample_plane(s), ids[s], id);
+    return;
+  }
+  const hn::ScalableTag<std::int32_t> di;
+  const hn::RebindToUnsigned<decltype(di)> du;
+  const hn::RebindToFloat<decltype(di)> df;
+  using VI = hn::Vec<decltype(di)>;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  std::int32_t r[Framebuffer::kMaxSamples][3];
+  for (int s = 0; s < samples; ++s)
+    for (int e = 0; e < 3; ++e) r[s][e] = moved[s].k0[e] + tri.a[e] * dx + tri.b[e] * dy;
+  const VI lane = hn::Iota(di, 0);
+  const VI step0 = hn::Mul(lane, hn::Set(di, tri.a[0])), step1 = hn::Mul(lane, hn::Set(di, tri.a[1])),
+           step2 = hn::Mul(lane, hn::Set(di, tri.a[2]));
+  const VI stride0 = hn::Set(di, lanes * tri.a[0]), stride1 = hn::Set(di, lanes * tri.a[1]),
+           stride2 = hn::Set(di, lanes * tri.a[2]);
+  const VI outside = hn::Set(di, -1);  // K ≥ 0 is K > −1
+  const auto lanef = hn::Iota(df, 0.0f), zx = hn::Set(df, tri.z.ax), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const auto id_lanes = hn::Set(du, id);
+  for (int y = y0; y <= y1; ++y) {
+    for (int s = 0; s < samples; ++s) {
+      VI e0 = hn::Add(hn::Set(di, r[s][0]), step0), e1 = hn::Add(hn::Set(di, r[s][1]), step1),
+         e2 = hn::Add(hn::Set(di, r[s][2]), step2);
+      r[s][0] += tri.b[0];
+      r[s][1] += tri.b[1];
+      r[s][2] += tri.b[2];
+      float* depth = fb.sample_plane(s).depth_row(y) + x0;
+      std::uint32_t* id_row = ids[s] + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
+      const auto z_row = hn::Set(df, moved[s].z.a0 + moved[s].z.ay * static_cast<float>(y));
+      for (int x = x0, i = 0; x <= x1;
+           x += lanes, i += lanes, e0 = hn::Add(e0, stride0), e1 = hn::Add(e1, stride1), e2 = hn::Add(e2, stride2)) {
+        const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
+        if (hn::AllFalse(di, inside)) continue;
+        auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
+        z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
+        z = hn::IfThenElse(hn::Lt(z, one), z, one);
+        if (x + lanes - 1 <= tile_x1) {
+          auto d = hn::LoadU(df, depth + i);
+          auto pass = hn::RebindMask(df, inside);
+          if constexpr (test) {
+            if constexpr (func == DepthFunc::kLess) pass = hn::And(pass, hn::Lt(z, d));
+            if constexpr (func == DepthFunc::kLequal) pass = hn::And(pass, hn::Le(z, d));
+          }
+          if constexpr (write) hn::StoreU(hn::IfThenElse(pass, z, d), df, depth + i);
+          hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), id_lanes, hn::LoadU(du, id_row + i)), du, id_row + i);
+        } else if constexpr (kMaskedStores) {
+          const auto in_tile = hn::FirstN(df, static_cast<std::size_t>(tile_x1 - x + 1));
+          auto pass = hn::And(hn::RebindMask(df, inside), in_tile);
+          if constexpr (test && func != DepthFunc::kAlways) {
+            const auto d = hn::MaskedLoad(in_tile, df, depth + i);
+            pass = hn::And(pass, func == DepthFunc::kLess ? hn::Lt(z, d) : hn::Le(z, d));
+          }
+          if constexpr (write) hn::BlendedStore(z, pass, df, depth + i);
+          hn::BlendedStore(id_lanes, hn::RebindMask(du, pass), du, id_row + i);
+        } else {
+          constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int32_t);
+          std::int32_t in[kMaxLanes];
+          float zs[kMaxLanes];
+          hn::StoreU(hn::VecFromMask(di, inside), di, in);
+          hn::StoreU(z, df, zs);
+          for (int k = 0; k < lanes && x + k <= x1; ++k)
+            if (in[k]) cover_pixel<func, test, write>(zs[k], depth[i + k], id_row[i + k], id);
+        }
+      }
+    }
+  }
+}
+
+template <DepthFunc func>
+CoverSamplesFn select_cover_samples(bool test, bool write) {
+  if (!test) return &cover_samples<func, false, false>;
+  return write ? &cover_samples<func, true, true> : &cover_samples<func, true, false>;
+}
+
 template <DepthFunc func>
 CoverFn select_cover(bool test, bool write) {
   if (!test) return &cover<func, false, false>;
@@ -140,6 +226,18 @@ CoverFn SelectCover(const DrawState& s) {
   return nullptr;
 }
 
+CoverSamplesFn SelectCoverSamples(const DrawState& s) {
+  switch (s.depth_func) {
+    case DepthFunc::kLess:
+      return select_cover_samples<DepthFunc::kLess>(s.depth_test, s.depth_write);
+    case DepthFunc::kLequal:
+      return select_cover_samples<DepthFunc::kLequal>(s.depth_test, s.depth_write);
+    case DepthFunc::kAlways:
+      return select_cover_samples<DepthFunc::kAlways>(s.depth_test, s.depth_write);
+  }
+  return nullptr;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace urushi::raster
 HWY_AFTER_NAMESPACE();
@@ -148,9 +246,14 @@ HWY_AFTER_NAMESPACE();
 namespace urushi::raster {
 
 HWY_EXPORT(SelectCover);
+HWY_EXPORT(SelectCoverSamples);
 
 CoverFn select_cover(const DrawState& state) {
   return HWY_DYNAMIC_DISPATCH(SelectCover)(state);
+}
+
+CoverSamplesFn select_cover_samples(const DrawState& state) {
+  return HWY_DYNAMIC_DISPATCH(SelectCoverSamples)(state);
 }
 
 }  // namespace urushi::raster

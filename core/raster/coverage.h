@@ -139,4 +139,35 @@ using CoverFn = void (*)(const TriangleCoverage& tri, const std::int64_t* c, int
 // The coverage pass for the draw's depth state, compiled for the dispatched target (core/base/simd_targets.h).
 CoverFn select_cover(const DrawState& state);
 
+// 4× multisampling (docs/fixed_function.md §17): llvmpipe's lp_sample_pos_4x, (0.375, 0.125), (0.875, 0.375),
+// (0.125, 0.625), (0.625, 0.875) from the pixel's corner in its rasterizer's y, which for a framebuffer object is
+// GL's (row 0 at the bottom): here from the pixel's centre, in 1/256 pixel.
+inline constexpr int kSampleOffsets[Framebuffer::kMaxSamples][2] = {{-32, -96}, {96, -32}, {-96, 32}, {32, 96}};
+
+// `tri` as seen by sample s: K (or the 64-bit constants, into `shifted`, for a large triangle) and the depth
+// plane moved by the sample's offset, so that pixel (x, y) of the result is the sample's point.
+inline TriangleCoverage at_sample(const TriangleCoverage& tri, const std::int64_t* c, int s, std::int64_t shifted[3]) {
+  const int ox = kSampleOffsets[s][0], oy = kSampleOffsets[s][1];
+  TriangleCoverage out = tri;
+  for (int e = 0; e < 3; ++e) {
+    const std::int64_t move = std::int64_t{tri.a[e]} * ox + std::int64_t{tri.b[e]} * oy;
+    if (tri.small())
+      out.k0[e] = tri.k0[e] + static_cast<std::int32_t>((std::int64_t{tri.rem[e]} + move) >> kSubpixelBits);
+    else
+      shifted[e] = c[e] + move;
+  }
+  // The offsets are multiples of 1/256: exact in float.
+  const float fx = static_cast<float>(ox) / kSubpixelOne, fy = static_cast<float>(oy) / kSubpixelOne;
+  out.z.a0 = tri.z.a0 + (tri.z.ax * fx + tri.z.ay * fy);
+  return out;
+}
+
+// The first pass of deferred shading for every sample of a multisampled `fb` at once: for sample s, what
+// CoverFn does for at_sample(tri, c, s) into fb.sample_plane(s) and ids[s] (its slot of pixel (x0, y0)). One
+// call per triangle instead of one per sample: the bowl's triangles cover a few pixels each, so the work per
+// triangle and row, not per pixel, is most of the pass.
+using CoverSamplesFn = void (*)(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1,
+                                int tile_x1, Framebuffer& fb, std::uint32_t* const* ids, std::uint32_t id);
+CoverSamplesFn select_cover_samples(const DrawState& state);
+
 }  // namespace urushi::raster

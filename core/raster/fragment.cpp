@@ -93,7 +93,10 @@ namespace urushi::raster {
 HWY_EXPORT(SelectShadeVisible);
 
 FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format target)
-    : layout(state), cover(select_cover(state)), clamp_fragments(target == Framebuffer::Format::kRgba8) {
+    : layout(state),
+      cover(select_cover(state)),
+      cover_samples(select_cover_samples(state)),
+      clamp_fragments(target == Framebuffer::Format::kRgba8) {
   bool taken = false;  // the previous unit is sampled with the one before it
   for (int k = 0; k < layout.unit_count; ++k) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];

@@ -38,6 +38,7 @@ struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target);
   AttributeLayout layout;
   CoverFn cover;
+  CoverSamplesFn cover_samples;  // for multisampled targets
   UnitProgram units[kMaxTextureUnits]{};
   bool eight_bit = false;                      // shade_quad8 computes this draw's colours exactly
   bool clamp_fragments;                        // the texture environment clamps (FIXED_ONLY: 8-bit targets)

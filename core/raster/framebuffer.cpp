@@ -1,6 +1,7 @@
 #include "core/raster/framebuffer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -109,14 +110,33 @@ void Framebuffer::resolve_rows(int y0, int y1, Framebuffer& out) const {
                 colourf_.begin() + static_cast<std::ptrdiff_t>(end),
                 out.colourf_.begin() + static_cast<std::ptrdiff_t>(begin));
   } else if (format_ == Format::kRgba8) {
+    // unorm8 / 255 as a table (the same floats as the division), four channels a vector; where a pixel's
+    // samples agree (inside a surface) the mean is the sample itself: 4·(c/255)·¼·255 rounds back to c.
+    static const std::array<float, 256> unorm = [] {
+      std::array<float, 256> t{};
+      for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = static_cast<float>(i) / 255.0f;
+      return t;
+    }();
+    auto channels = [&](std::uint32_t p) {
+      return simd::f32x4{unorm[p & 255u], unorm[(p >> 8) & 255u], unorm[(p >> 16) & 255u], unorm[p >> 24]};
+    };
     const float weight = 1.0f / static_cast<float>(samples_);
+    std::array<const std::uint32_t*, kMaxSamples> in{};
+    for (int k = 0; k < samples_; ++k)
+      in[static_cast<std::size_t>(k)] = planes_[static_cast<std::size_t>(k)].colour8_.data();
     for (std::size_t i = begin; i < end; ++i) {
-      float sum[4] = {0, 0, 0, 0};
-      for (const Framebuffer& plane : planes_) {
-        const std::uint32_t p = plane.colour8_[i];
-        for (int c = 0; c < 4; ++c) sum[c] += static_cast<float>((p >> (8 * c)) & 255u) / 255.0f;
+      const std::uint32_t first = in[0][i];
+      bool agree = true;
+      for (int k = 1; k < samples_; ++k) agree &= in[static_cast<std::size_t>(k)][i] == first;
+      if (agree) {
+        out.colour8_[i] = first;
+        continue;
       }
-      out.colour8_[i] = pack(RgbaF{sum[0] * weight, sum[1] * weight, sum[2] * weight, sum[3] * weight});
+      simd::f32x4 sum = channels(first);
+      for (int k = 1; k < samples_; ++k) sum += channels(in[static_cast<std::size_t>(k)][i]);
+      const simd::u32x4 c =
+          reinterpret_cast<simd::u32x4>(simd::round_to_int(simd::clamp(sum * weight, 0.0f, 1.0f) * 255.0f));
+      out.colour8_[i] = c[0] | (c[1] << 8) | (c[2] << 16) | (c[3] << 24);
     }
   } else {
     const float weight = 1.0f / static_cast<float>(samples_);

@@ -9,6 +9,8 @@
 namespace urushi::raster {
 namespace {
 
+constexpr std::uint32_t kPrefetchAhead = 6;  // as tiles.cpp: setup wrote the records long before
+
 struct TileRect {
   int x0, y0, x1, y1;
 };
@@ -43,33 +45,35 @@ std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, s
                           const TileRect& bounds, std::uint32_t* first_ids, std::uint32_t* sample_ids,
                           Framebuffer& fb) {
   const int tx0 = bounds.x0, ty0 = bounds.y0;
+  constexpr std::size_t kSlots = static_cast<std::size_t>(kTileSize) * kTileSize;
   TileRect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
+  std::uint32_t* ids[Framebuffer::kMaxSamples] = {first_ids};
+  for (int s = 1; s < fb.samples(); ++s) ids[s] = sample_ids + static_cast<std::size_t>(s - 1) * kSlots;
+  for (std::size_t c = 0; c < active_chunks; ++c) {
+    const Chunk& chunk = chunks[c];
+    const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
+    for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)]; e < end; ++e) {
+      if (e + kPrefetchAhead < end) prefetch(&chunk.triangles.coverage(chunk.entries[e + kPrefetchAhead]), 2);
+      const std::uint16_t index = chunk.entries[e];
+      const TriangleCoverage& tri = chunk.triangles.coverage(index);
+      const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
+      const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
+      if (x0 > x1 || y0 > y1) continue;
+      dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1), std::max(dirty.y1, y1)};
+      const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
+      std::uint32_t* slots[Framebuffer::kMaxSamples];
+      for (int s = 0; s < fb.samples(); ++s) slots[s] = ids[s] + slot;
+      program.cover_samples(tri, chunk.triangles.edge_constants(tri), x0, y0, x1, y1, bounds.x1, fb, slots,
+                            (static_cast<std::uint32_t>(c) << 16) | index);
+    }
+  }
+  if (dirty.x0 > dirty.x1) return 0;  // no triangle in this tile
   std::size_t shaded = 0;
   for (int s = 0; s < fb.samples(); ++s) {
     Framebuffer& plane = fb.sample_plane(s);
-    std::uint32_t* ids = s == 0 ? first_ids : sample_ids;
-    for (std::size_t c = 0; c < active_chunks; ++c) {
-      const Chunk& chunk = chunks[c];
-      const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
-      for (std::uint32_t e = chunk.offsets[static_cast<std::size_t>(tile)]; e < end; ++e) {
-        const std::uint16_t index = chunk.entries[e];
-        const TriangleCoverage& tri = chunk.triangles.coverage(index);
-        const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
-        const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
-        if (x0 > x1 || y0 > y1) continue;
-        if (s == 0)
-          dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1), std::max(dirty.y1, y1)};
-        std::int64_t shifted[3];
-        const TriangleCoverage moved = at_sample(tri, chunk.triangles.edge_constants(tri), s, shifted);
-        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-        program.cover(moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1, bounds.x1, plane,
-                      ids + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
-      }
-    }
-    if (dirty.x0 > dirty.x1) return 0;  // no triangle in this tile
-    if (s > 0) copy_first_sample(fb.sample_plane(0), first_ids, ids, tx0, ty0, dirty, plane);
-    shaded += program.shade_visible(program, chunks, ids, tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, plane);
-    if (s > 0) reset_ids(ids, tx0, ty0, dirty);
+    if (s > 0) copy_first_sample(fb.sample_plane(0), first_ids, ids[s], tx0, ty0, dirty, plane);
+    shaded += program.shade_visible(program, chunks, ids[s], tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, plane);
+    if (s > 0) reset_ids(ids[s], tx0, ty0, dirty);
   }
   reset_ids(first_ids, tx0, ty0, dirty);
   return shaded;
@@ -133,22 +137,6 @@ std::size_t blended_tile(const DrawState& state, const FragmentProgram& program,
 
 }  // namespace
 
-TriangleCoverage at_sample(const TriangleCoverage& tri, const std::int64_t* c, int s, std::int64_t shifted[3]) {
-  const int ox = kSampleOffsets[s][0], oy = kSampleOffsets[s][1];
-  TriangleCoverage out = tri;
-  for (int e = 0; e < 3; ++e) {
-    const std::int64_t move = std::int64_t{tri.a[e]} * ox + std::int64_t{tri.b[e]} * oy;
-    if (tri.small())
-      out.k0[e] = tri.k0[e] + static_cast<std::int32_t>((std::int64_t{tri.rem[e]} + move) >> kSubpixelBits);
-    else
-      shifted[e] = c[e] + move;
-  }
-  // The offsets are multiples of 1/256: exact in float.
-  const float fx = static_cast<float>(ox) / kSubpixelOne, fy = static_cast<float>(oy) / kSubpixelOne;
-  out.z.a0 = tri.z.a0 + (tri.z.ax * fx + tri.z.ay * fy);
-  return out;
-}
-
 std::size_t raster_tile_multisampled(int tile, int tiles_x, const DrawState& state, const FragmentProgram& program,
                                      const Rasterizer::ClearValues* clear_first, const Chunk* chunks,
                                      std::size_t active_chunks, std::vector<std::uint32_t>& ids,
@@ -160,7 +148,8 @@ std::size_t raster_tile_multisampled(int tile, int tiles_x, const DrawState& sta
   if (state.blend != Blend::kOff) return blended_tile(state, program, chunks, active_chunks, tile, bounds, fb);
   const std::size_t slots = static_cast<std::size_t>(kTileSize) * kTileSize;
   if (ids.size() != slots) ids.assign(slots, kNoTriangle);
-  if (sample_ids.size() != slots) sample_ids.assign(slots, kNoTriangle);
+  const std::size_t sample_slots = slots * static_cast<std::size_t>(fb.samples() - 1);
+  if (sample_ids.size() != sample_slots) sample_ids.assign(sample_slots, kNoTriangle);
   return deferred_tile(program, chunks, active_chunks, tile, bounds, ids.data(), sample_ids.data(), fb);
 }
 

@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "  --filters LIST      of nearest, bilinear, trilinear (default all three)\n"
     "  --threads LIST      urushi thread counts (default 1,2)\n"
     "  --lp-threads LIST   llvmpipe LP_NUM_THREADS values (default 0,1,2)\n"
+    "  --samples LIST      samples per pixel, of 1 and 4 (default 1); a 4-sample frame includes its resolve\n"
     "  --rounds N          alternation rounds (default 10)\n"
     "  --frames N          frames per engine per round (default 5)\n"
     "  --warmup N          untimed frames per engine and configuration (default 3)\n"
@@ -83,6 +84,7 @@ struct Options {
   std::vector<Filter> filters{Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear};
   std::vector<int> threads{1, 2};
   std::vector<int> lp_threads{0, 1, 2};
+  std::vector<int> samples{1};
   int rounds = 10, frames = 5, warmup = 3;
   bool tune_malloc = true;
 };
@@ -103,10 +105,10 @@ Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& n
 }
 
 Result<Options> read_options(const std::vector<std::string>& argv) {
-  auto args =
-      cli::Args::parse("urushi-bench-llvmpipe", argv,
-                       {"texture-size", "sizes", "filters", "threads", "lp-threads", "rounds", "frames", "warmup"},
-                       {"help", "default-malloc"});
+  auto args = cli::Args::parse(
+      "urushi-bench-llvmpipe", argv,
+      {"texture-size", "sizes", "filters", "threads", "lp-threads", "samples", "rounds", "frames", "warmup"},
+      {"help", "default-malloc"});
   if (!args) return args.error();
   if (args->flag("help")) return Error{""};
   Options o;
@@ -151,6 +153,11 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
   if (!lp) return lp.error();
   o.threads = *threads;
   o.lp_threads = *lp;
+  auto samples = read_counts(*args, "samples", o.samples, 1);
+  if (!samples) return samples.error();
+  for (int n : *samples)
+    if (!Framebuffer::is_sample_count(n)) return args->error("samples", "expects a list of 1 and 4");
+  o.samples = *samples;
   return o;
 }
 
@@ -213,10 +220,9 @@ int run(const std::vector<std::string>& argv) {
       "%d rounds x %d frames per engine, %s malloc\n\n",
       o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames, o.tune_malloc ? "tuned" : "default");
   std::string table =
-      "| size | filter | urushi threads | urushi ms | urushi CPU/wall | llvmpipe LP_NUM_THREADS | llvmpipe "
-      "ms "
-      "| llvmpipe CPU/wall | speed-up (llvmpipe ms / urushi ms) |\n"
-      "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+      "| size | filter | samples | urushi threads | urushi ms | urushi CPU/wall | llvmpipe LP_NUM_THREADS | "
+      "llvmpipe ms | llvmpipe CPU/wall | speed-up (llvmpipe ms / urushi ms) |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::string thread_check, warnings;
 
   for (const auto& [width, height] : o.sizes) {
@@ -226,74 +232,79 @@ int run(const std::vector<std::string>& argv) {
     ro.texture_size = o.texture_size;
     auto scene = std::make_unique<MakiePass>();
     if (Status s = prepare_makie_pass(ro, *scene); !s) return fail(s.error().message);
-    Framebuffer framebuffer(width, height);
+    for (const int samples : o.samples)
+      for (Filter filter : o.filters) {
+        set_filter(*scene, filter);
+        scene->samples = samples;
+        Framebuffer framebuffer = make_target(*scene), resolved;
+        llvmpipe::BenchConfig config{width, height, static_cast<std::int32_t>(filter), o.texture_size, samples};
+        for (LlvmpipeEngine& e : llvmpipes) {
+          auto status = e.worker.configure(config, o.warmup);
+          if (!status) return fail(status.error().message);
+          e.status = *status;
+          e.ms.clear();
+          e.cpu_ms = e.wall_ms = 0;
+        }
+        for (auto& e : urushis) {
+          for (int i = 0; i < o.warmup; ++i) {
+            draw_makie_pass(e->rasterizer, *scene, framebuffer);
+            if (samples > 1) e->rasterizer.resolve(framebuffer, resolved);
+          }
+          e->ms.clear();
+          e->cpu_ms = e->wall_ms = 0;
+        }
 
-    for (Filter filter : o.filters) {
-      set_filter(*scene, filter);
-      llvmpipe::BenchConfig config{width, height, static_cast<std::int32_t>(filter), o.texture_size};
-      for (LlvmpipeEngine& e : llvmpipes) {
-        auto status = e.worker.configure(config, o.warmup);
-        if (!status) return fail(status.error().message);
-        e.status = *status;
-        e.ms.clear();
-        e.cpu_ms = e.wall_ms = 0;
-      }
-      for (auto& e : urushis) {
-        for (int i = 0; i < o.warmup; ++i) draw_makie_pass(e->rasterizer, *scene, framebuffer);
-        e->ms.clear();
-        e->cpu_ms = e->wall_ms = 0;
-      }
-
-      const std::size_t engines = urushis.size() + llvmpipes.size();
-      for (int round = 0; round < o.rounds; ++round) {
-        for (std::size_t k = 0; k < engines; ++k) {
-          std::size_t which = (k + static_cast<std::size_t>(round)) % engines;
-          if (which < urushis.size()) {
-            UrushiEngine& e = *urushis[which];
-            const double cpu0 = now_ms(CLOCK_PROCESS_CPUTIME_ID);
-            for (int f = 0; f < o.frames; ++f) {
-              const double t0 = now_ms(CLOCK_MONOTONIC);
-              draw_makie_pass(e.rasterizer, *scene, framebuffer);
-              const double t = now_ms(CLOCK_MONOTONIC) - t0;
-              e.ms.push_back(t);
-              e.wall_ms += t;
+        const std::size_t engines = urushis.size() + llvmpipes.size();
+        for (int round = 0; round < o.rounds; ++round) {
+          for (std::size_t k = 0; k < engines; ++k) {
+            std::size_t which = (k + static_cast<std::size_t>(round)) % engines;
+            if (which < urushis.size()) {
+              UrushiEngine& e = *urushis[which];
+              const double cpu0 = now_ms(CLOCK_PROCESS_CPUTIME_ID);
+              for (int f = 0; f < o.frames; ++f) {
+                const double t0 = now_ms(CLOCK_MONOTONIC);
+                draw_makie_pass(e.rasterizer, *scene, framebuffer);
+                if (samples > 1) e.rasterizer.resolve(framebuffer, resolved);
+                const double t = now_ms(CLOCK_MONOTONIC) - t0;
+                e.ms.push_back(t);
+                e.wall_ms += t;
+              }
+              e.cpu_ms += now_ms(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
+            } else {
+              LlvmpipeEngine& e = llvmpipes[which - urushis.size()];
+              auto times = e.worker.frames(o.frames);
+              if (!times) return fail(times.error().message);
+              for (double t : times->ms) e.wall_ms += t;
+              e.ms.insert(e.ms.end(), times->ms.begin(), times->ms.end());
+              e.cpu_ms += times->cpu_ms;
             }
-            e.cpu_ms += now_ms(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
-          } else {
-            LlvmpipeEngine& e = llvmpipes[which - urushis.size()];
-            auto times = e.worker.frames(o.frames);
-            if (!times) return fail(times.error().message);
-            for (double t : times->ms) e.wall_ms += t;
-            e.ms.insert(e.ms.end(), times->ms.begin(), times->ms.end());
-            e.cpu_ms += times->cpu_ms;
+          }
+        }
+
+        for (const auto& u : urushis) {
+          // urushi keeps its threads busy; far fewer busy cores than threads means something else held the CPU.
+          const double busy = u->cpu_ms / u->wall_ms;
+          if (busy < 0.75 * u->threads) {
+            char line[200];
+            std::snprintf(line, sizeof line,
+                          "- %dx%d %s: urushi with %d threads kept only %.2f cores busy; other load "
+                          "on the machine? Rerun for this row.\n",
+                          width, height, filter_name(filter), u->threads, busy);
+            warnings += line;
+          }
+          for (const LlvmpipeEngine& l : llvmpipes) {
+            const int n = l.worker.lp_threads();
+            if (!(n == u->threads || (n == 0 && u->threads == 1))) continue;
+            const double um = median(u->ms), lm = median(l.ms);
+            char line[400];
+            std::snprintf(line, sizeof line, "| %dx%d | %s | %d | %d | %.2f | %.2f | %d | %.2f | %.2f | %.2f |\n",
+                          width, height, filter_name(filter), samples, u->threads, um, u->cpu_ms / u->wall_ms, n, lm,
+                          l.cpu_ms / l.wall_ms, lm / um);
+            table += line;
+            std::fputs(line, stderr);  // progress; the table goes to stdout at the end
           }
         }
       }
-
-      for (const auto& u : urushis) {
-        // urushi keeps its threads busy; far fewer busy cores than threads means something else held the CPU.
-        const double busy = u->cpu_ms / u->wall_ms;
-        if (busy < 0.75 * u->threads) {
-          char line[200];
-          std::snprintf(line, sizeof line,
-                        "- %dx%d %s: urushi with %d threads kept only %.2f cores busy; other load "
-                        "on the machine? Rerun for this row.\n",
-                        width, height, filter_name(filter), u->threads, busy);
-          warnings += line;
-        }
-        for (const LlvmpipeEngine& l : llvmpipes) {
-          const int n = l.worker.lp_threads();
-          if (!(n == u->threads || (n == 0 && u->threads == 1))) continue;
-          const double um = median(u->ms), lm = median(l.ms);
-          char line[400];
-          std::snprintf(line, sizeof line, "| %dx%d | %s | %d | %.2f | %.2f | %d | %.2f | %.2f | %.2f |\n", width,
-                        height, filter_name(filter), u->threads, um, u->cpu_ms / u->wall_ms, n, lm,
-                        l.cpu_ms / l.wall_ms, lm / um);
-          table += line;
-          std::fputs(line, stderr);  // progress; the table goes to stdout at the end
-        }
-      }
-    }
   }
   for (const LlvmpipeEngine& l : llvmpipes) {
     char line[400];

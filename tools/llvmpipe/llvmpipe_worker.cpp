@@ -126,7 +126,7 @@ struct WorkerState {
     a.normals = scene->mesh.normals;
     a.uvs = scene->mesh.uvs;
     a.triangles = scene->mesh.triangles;
-    return gl->draw(a, scene->state, scene->background);
+    return gl->draw(a, scene->state, scene->background, config.samples);
   }
 };
 

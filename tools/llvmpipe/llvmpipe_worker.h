@@ -23,6 +23,7 @@ struct BenchConfig {
   std::int32_t width = 1280, height = 720;
   std::int32_t filter = 2;  // urushi::Filter as an integer
   std::int32_t texture_size = 1024;
+  std::int32_t samples = 1;  // 4: into a 4-sample framebuffer object, resolved by glBlitFramebuffer each frame
 };
 
 struct WorkerStatus {
