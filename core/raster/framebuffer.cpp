@@ -1,6 +1,7 @@
 #include "core/raster/framebuffer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -25,7 +26,13 @@ void fill_rgbaf(RgbaF* first, RgbaF* last, const RgbaF& c) {
 
 }  // namespace
 
-Framebuffer::Framebuffer(int width, int height, Format format) : width_(width), height_(height), format_(format) {
+Framebuffer::Framebuffer(int width, int height, Format format, int samples)
+    : width_(width), height_(height), format_(format), samples_(samples == kMaxSamples ? kMaxSamples : 1) {
+  if (samples_ > 1) {
+    planes_.reserve(static_cast<std::size_t>(samples_));
+    for (int s = 0; s < samples_; ++s) planes_.emplace_back(width, height, format);
+    return;
+  }
   std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (format == Format::kRgba8)
     colour8_.assign(n, 0);
@@ -35,6 +42,7 @@ Framebuffer::Framebuffer(int width, int height, Format format) : width_(width), 
 }
 
 void Framebuffer::clear_colour(const RgbaF& c) {
+  for (Framebuffer& plane : planes_) plane.clear_colour(c);
   if (format_ == Format::kRgba8)
     std::fill(colour8_.begin(), colour8_.end(), pack(c));
   else
@@ -42,10 +50,15 @@ void Framebuffer::clear_colour(const RgbaF& c) {
 }
 
 void Framebuffer::clear_depth(float depth) {
+  for (Framebuffer& plane : planes_) plane.clear_depth(depth);
   std::fill(depth_.begin(), depth_.end(), depth);
 }
 
 void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
+  if (!planes_.empty()) {
+    for (Framebuffer& plane : planes_) plane.clear_rows(y0, y1, c, depth);
+    return;
+  }
   const std::size_t begin = static_cast<std::size_t>(y0) * width_, end = static_cast<std::size_t>(y1) * width_;
   if (format_ == Format::kRgba8) {
     std::fill(colour8_.begin() + static_cast<std::ptrdiff_t>(begin),
@@ -59,6 +72,10 @@ void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
 }
 
 void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, float depth) {
+  if (!planes_.empty()) {
+    for (Framebuffer& plane : planes_) plane.clear_rect(x0, y0, x1, y1, c, depth);
+    return;
+  }
   const std::uint32_t packed = pack(c);
   for (int y = y0; y <= y1; ++y) {
     if (format_ == Format::kRgba8)
@@ -69,7 +86,78 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, const RgbaF& c, flo
   }
 }
 
+Framebuffer Framebuffer::resolve() const {
+  Framebuffer out;
+  resolve_into(out);
+  return out;
+}
+
+void Framebuffer::resolve_into(Framebuffer& out) const {
+  if (!out.is_resolve_target_of(*this)) out = Framebuffer(width_, height_, format_);
+  resolve_rows(0, height_, out);
+}
+
+void Framebuffer::resolve_rows(int y0, int y1, Framebuffer& out) const {
+  const std::size_t begin = static_cast<std::size_t>(y0) * static_cast<std::size_t>(width_);
+  const std::size_t end = static_cast<std::size_t>(y1) * static_cast<std::size_t>(width_);
+  if (planes_.empty()) {
+    if (format_ == Format::kRgba8)
+      std::copy(colour8_.begin() + static_cast<std::ptrdiff_t>(begin),
+                colour8_.begin() + static_cast<std::ptrdiff_t>(end),
+                out.colour8_.begin() + static_cast<std::ptrdiff_t>(begin));
+    else
+      std::copy(colourf_.begin() + static_cast<std::ptrdiff_t>(begin),
+                colourf_.begin() + static_cast<std::ptrdiff_t>(end),
+                out.colourf_.begin() + static_cast<std::ptrdiff_t>(begin));
+  } else if (format_ == Format::kRgba8) {
+    // unorm8 / 255 as a table (the same floats as the division), four channels a vector; where a pixel's
+    // samples agree (inside a surface) the mean is the sample itself: 4·(c/255)·¼·255 rounds back to c.
+    static const std::array<float, 256> unorm = [] {
+      std::array<float, 256> t{};
+      for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = static_cast<float>(i) / 255.0f;
+      return t;
+    }();
+    auto channels = [&](std::uint32_t p) {
+      return simd::f32x4{unorm[p & 255u], unorm[(p >> 8) & 255u], unorm[(p >> 16) & 255u], unorm[p >> 24]};
+    };
+    const float weight = 1.0f / static_cast<float>(samples_);
+    std::array<const std::uint32_t*, kMaxSamples> in{};
+    for (int k = 0; k < samples_; ++k)
+      in[static_cast<std::size_t>(k)] = planes_[static_cast<std::size_t>(k)].colour8_.data();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t first = in[0][i];
+      bool agree = true;
+      for (int k = 1; k < samples_; ++k) agree &= in[static_cast<std::size_t>(k)][i] == first;
+      if (agree) {
+        out.colour8_[i] = first;
+        continue;
+      }
+      simd::f32x4 sum = channels(first);
+      for (int k = 1; k < samples_; ++k) sum += channels(in[static_cast<std::size_t>(k)][i]);
+      const simd::u32x4 c =
+          reinterpret_cast<simd::u32x4>(simd::round_to_int(simd::clamp(sum * weight, 0.0f, 1.0f) * 255.0f));
+      out.colour8_[i] = c[0] | (c[1] << 8) | (c[2] << 16) | (c[3] << 24);
+    }
+  } else {
+    const float weight = 1.0f / static_cast<float>(samples_);
+    for (std::size_t i = begin; i < end; ++i) {
+      simd::f32x4 sum{0, 0, 0, 0};
+      for (const Framebuffer& plane : planes_) {
+        simd::f32x4 v;
+        std::memcpy(&v, &plane.colourf_[i].r, sizeof v);  // RgbaF is four packed floats
+        sum += v;
+      }
+      sum *= weight;
+      std::memcpy(&out.colourf_[i].r, &sum, sizeof sum);
+    }
+  }
+  const std::vector<float>& depth = planes_.empty() ? depth_ : planes_[0].depth_;
+  std::copy(depth.begin() + static_cast<std::ptrdiff_t>(begin), depth.begin() + static_cast<std::ptrdiff_t>(end),
+            out.depth_.begin() + static_cast<std::ptrdiff_t>(begin));
+}
+
 ImageRgba8 Framebuffer::to_image() const {
+  if (!planes_.empty()) return resolve().to_image();
   ImageRgba8 image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     auto dst = image.row(height_ - 1 - y);
@@ -90,6 +178,7 @@ ImageRgba8 Framebuffer::to_image() const {
 }
 
 ImageRgbaF Framebuffer::to_image_f() const {
+  if (!planes_.empty()) return resolve().to_image_f();
   ImageRgbaF image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     auto dst = image.row(height_ - 1 - y);

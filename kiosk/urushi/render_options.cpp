@@ -6,25 +6,10 @@
 namespace urushi::cli {
 
 const std::set<std::string>& render_option_names() {
-  static const std::set<std::string> names = {"mesh",
-                                              "texture",
-                                              "spheremap",
-                                              "size",
-                                              "eye",
-                                              "target",
-                                              "up",
-                                              "fov",
-                                              "yaw",
-                                              "pitch",
-                                              "filter",
-                                              "anisotropy",
-                                              "background",
-                                              "threads",
-                                              "out",
-                                              "frames",
-                                              "warmup",
-                                              "memory-budget-mb",
-                                              "max-megapixels"};
+  static const std::set<std::string> names = {
+      "mesh",   "texture", "spheremap",        "size",          "eye",     "target",     "up",      "fov",
+      "yaw",    "pitch",   "filter",           "anisotropy",    "samples", "background", "threads", "out",
+      "frames", "warmup",  "memory-budget-mb", "max-megapixels"};
   return names;
 }
 
@@ -80,6 +65,12 @@ Result<RenderOptions> read_render_options(const Args& args) {
       o.anisotropy = std::stoi(*n);
     else
       return args.error("anisotropy", "expects 1, 2, 4, 8 or 16, got '" + *n + "'");
+  }
+  if (auto v = args.text("samples")) {
+    if (*v == "1" || *v == "4")
+      o.samples = *v == "1" ? 1 : 4;
+    else
+      return args.error("samples", "expects 1 or 4 (samples per pixel), got '" + *v + "'");
   }
   auto bg = args.vec3("background", {o.background.r, o.background.g, o.background.b});
   if (!bg) return bg.error();
