@@ -97,15 +97,19 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
   bool taken = false;  // the previous unit is sampled with the one before it
   for (int k = 0; k < layout.unit_count; ++k) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(layout.units[k])];
+    const bool depth = unit.texture->format() == Texture::Format::kDepth;
     units[k] = {unit.texture,
-                sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
-                sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                depth ? nullptr : sampling::select_sampler(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
+                depth ? nullptr : sampling::select_sampler8(*unit.texture, unit.filter, unit.wrap_s, unit.wrap_t),
                 nullptr,
                 unit.env,
                 layout.coordinate_plane[k]};
+    units[k].projective = layout.units[k] == layout.projective_unit;
+    if (depth)
+      units[k].sample_shadow = sampling::select_shadow_sampler(unit.filter, unit.wrap_s, unit.wrap_t, unit.compare);
     // Two units reading the same coordinates with the same addressing find the same texels and weights:
     // sample them together (the kiosk's metal and coat sphere maps).
-    const bool pairs = k > 0 && !taken && units[k - 1].plane == units[k].plane;
+    const bool pairs = k > 0 && !taken && units[k - 1].plane == units[k].plane && !depth && units[k - 1].sample;
     taken = false;
     if (pairs) {
       const TextureUnit& previous = state.units[static_cast<std::size_t>(layout.units[k - 1])];
@@ -118,8 +122,9 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
   shade_visible = HWY_DYNAMIC_DISPATCH(SelectShadeVisible)();
   // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
   // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (docs/fixed_function.md §14).
-  eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&
-              layout.unit_count <= 2 && units[0].env == TexEnv::kReplace && units[0].sample8 &&
+  eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.projective_unit < 0 &&
+              layout.unit_count >= 1 && layout.unit_count <= 2 && units[0].env == TexEnv::kReplace &&
+              units[0].sample8 &&
               (layout.unit_count == 1 || (units[1].env == TexEnv::kCombineInterpolate && units[1].sample8));
 }
 

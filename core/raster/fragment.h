@@ -15,6 +15,7 @@
 #include "core/raster/framebuffer.h"
 #include "core/raster/sampler.h"
 #include "core/raster/setup.h"
+#include "core/raster/shadow_sampler.h"
 #include "core/raster/state.h"
 
 namespace urushi::raster {
@@ -25,7 +26,9 @@ struct UnitProgram {
   sampling::SampleQuad8Fn sample8;     // RGBA8 textures only
   sampling::SamplePairFn sample_pair;  // samples this unit and the next one together, when set
   TexEnv env;
-  int plane;  // of s/w; t/w follows
+  int plane;                                 // of s/w; t/w follows (and r/w, q/w when projective)
+  bool projective = false;                   // eye-linear texgen: s/q, t/q (and r/q) per fragment
+  sampling::SampleShadowFn sample_shadow{};  // depth textures (shadow_sampler.h) instead of `sample`
 };
 
 struct FragmentProgram;
@@ -128,7 +131,19 @@ struct QuadPlanes {
       ++u;
       continue;
     }
-    unit.sample(*unit.texture, planes.coords(unit.plane), mask, texel);
+    if (unit.projective) {
+      // TXP, as Mesa lowers it: the coordinates times 1/q (docs/fixed_function.md §17).
+      const f32x4 inv_q = 1.0f / planes[unit.plane + 3];
+      const sampling::QuadCoords st{planes[unit.plane] * inv_q, planes[unit.plane + 1] * inv_q};
+      if (unit.sample_shadow)
+        unit.sample_shadow(*unit.texture, st, planes[unit.plane + 2] * inv_q, mask, texel);
+      else
+        unit.sample(*unit.texture, st, mask, texel);
+    } else if (unit.sample_shadow) {
+      unit.sample_shadow(*unit.texture, planes.coords(unit.plane), f32x4{}, mask, texel);
+    } else {
+      unit.sample(*unit.texture, planes.coords(unit.plane), mask, texel);
+    }
     apply_env(unit.env, texel, out, program.clamp_fragments);
   }
 }

@@ -39,6 +39,7 @@ ClipVertex lerp(const ClipVertex& from, const ClipVertex& to, float t) {
   v.clip = from.clip + t * (to.clip - from.clip);
   v.colour = from.colour + t * (to.colour - from.colour);
   for (int u = 0; u < kMaxTextureUnits; ++u) v.tex[u] = from.tex[u] + t * (to.tex[u] - from.tex[u]);
+  v.rq = from.rq + t * (to.rq - from.rq);
   return v;
 }
 
@@ -64,7 +65,8 @@ void set_plane_values(WindowVertex& w, const ClipVertex& v, const AttributeLayou
   if (layout.colour)
     for (int c = 0; c < 4; ++c) f[k++] = v.colour[c] * oow;
   for (int u = 0; u < layout.coordinate_count; ++u) {
-    const glm::vec2& st = v.tex[layout.coordinate_units[u]];
+    const int unit = layout.coordinate_units[u];
+    const glm::vec2& st = unit == kRqPair ? v.rq : v.tex[unit];
     f[k++] = st[0] * oow;
     f[k++] = st[1] * oow;
   }
@@ -196,7 +198,13 @@ void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout&
 }
 
 AttributeLayout::AttributeLayout(const DrawState& state)
-    : colour(false), units{}, unit_count(0), coordinate_plane{}, coordinate_units{}, coordinate_count(0) {
+    : colour(false),
+      units{},
+      unit_count(0),
+      coordinate_plane{},
+      coordinate_units{},
+      coordinate_count(0),
+      projective_unit(-1) {
   bool any_texture = false;
   for (int u = 0; u < kMaxTextureUnits; ++u) {
     const TextureUnit& unit = state.units[static_cast<std::size_t>(u)];
@@ -217,6 +225,10 @@ AttributeLayout::AttributeLayout(const DrawState& state)
       pair = coordinate_count++;
       coordinate_units[pair] = units[k];
       if (texgen) sphere_map = pair;
+      if (state.units[static_cast<std::size_t>(units[k])].texgen == TexGen::kEyeLinear && projective_unit < 0) {
+        projective_unit = units[k];
+        coordinate_units[coordinate_count++] = kRqPair;
+      }
     }
     coordinate_plane[k] = first + 2 * pair;
   }

@@ -68,9 +68,10 @@ inline bool covers(const TriangleCoverage& t, const std::int64_t* c, int x, int 
 
 // The interpolated attributes, read only for visible pixels: AttributeLayout::stride() floats per triangle, the
 // planes' origin (x0, y0) in window coordinates and then a0, ax, ay of each plane. Plane 0 is 1/w, planes 1–4
-// colour/w when the layout has colour, then s/w and t/w for each distinct texture coordinate pair in order.
+// colour/w when the layout has colour, then s/w and t/w for each distinct texture coordinate pair in order;
+// an eye-linear unit's pair is followed by r/w and q/w (the pair kRqPair).
 // Only the planes a draw reads are stored, to keep setup's memory traffic small.
-inline constexpr int kMaxPlanes = 1 + 4 + 2 * kMaxTextureUnits;
+inline constexpr int kMaxPlanes = 1 + 4 + 2 * kMaxTextureUnits + 2;  // + r/w, q/w of one eye-linear unit
 static_assert(kMaxPlaneValues >= 1 + kMaxPlanes && kMaxPlaneValues % 4 == 0);
 struct TriangleAttributes {
   const float* data;
@@ -87,13 +88,16 @@ struct AttributeLayout {
   bool colour;                  // the primary colour is read (MODULATE, DECAL, ADD, no texture…)
   int units[kMaxTextureUnits];  // enabled units in order
   int unit_count;
-  int coordinate_plane[kMaxTextureUnits];  // per enabled unit, the plane of its s/w (t/w follows)
-  int coordinate_units[kMaxTextureUnits];  // the unit whose coordinates each pair of planes interpolates
+  int coordinate_plane[kMaxTextureUnits];      // per enabled unit, the plane of its s/w (t/w follows)
+  int coordinate_units[kMaxTextureUnits + 1];  // the unit whose coordinates each pair of planes interpolates
   int coordinate_count;
+  int projective_unit;  // the unit with eye-linear texgen (its planes s, t, r, q follow each other), or −1
   int plane_count;
   int stride() const { return 2 + 3 * plane_count; }
   int value_groups() const { return (1 + plane_count + 3) / 4; }  // vectors of WindowVertex::plane_values
 };
+
+inline constexpr int kRqPair = -1;  // AttributeLayout::coordinate_units: ClipVertex::rq
 
 struct SetupTarget {
   int width;

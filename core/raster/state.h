@@ -42,7 +42,13 @@ struct Lighting {
 enum class TexGen : std::uint8_t {
   kNone,       // the mesh's UVs
   kSphereMap,  // GL_SPHERE_MAP from the eye-space position and normal, per vertex
+  kEyeLinear,  // GL_EYE_LINEAR on S, T, R and Q (TextureUnit::eye_planes); s/q, t/q, r/q per fragment
 };
+
+// ARB_shadow's GL_TEXTURE_COMPARE_MODE and GL_TEXTURE_COMPARE_FUNC for a depth texture: kNone returns the depth,
+// the others 1 where r/q FUNC depth holds and 0 elsewhere, as luminance (GL_DEPTH_TEXTURE_MODE's default);
+// docs/fixed_function.md §17.
+enum class ShadowCompare : std::uint8_t { kNone, kLequal, kGequal };
 
 enum class Wrap : std::uint8_t { kRepeat, kClampToEdge };
 
@@ -65,6 +71,10 @@ struct TextureUnit {
   Filter filter = Filter::kLinear;
   Wrap wrap_s = Wrap::kRepeat;
   Wrap wrap_t = Wrap::kRepeat;
+  // glTexGen(GL_EYE_PLANE) for S, T, R, Q, already in eye space (GL multiplies the plane by the inverse
+  // model-view at glTexGen time; callers do the same, as for lights). At most one unit per draw may use them.
+  std::array<glm::vec4, 4> eye_planes{glm::vec4(1, 0, 0, 0), glm::vec4(0, 1, 0, 0), glm::vec4(0), glm::vec4(0)};
+  ShadowCompare compare = ShadowCompare::kNone;  // depth textures only
 };
 
 enum class CullFace : std::uint8_t { kNone, kBack, kFront };
@@ -89,6 +99,7 @@ struct DrawState {
   bool depth_test = false;
   DepthFunc depth_func = DepthFunc::kLess;
   bool depth_write = true;
+  bool colour_write = true;  // glColorMask: off for a depth-only draw (a shadow map), which then shades nothing
   Blend blend = Blend::kOff;
 };
 

@@ -118,4 +118,20 @@ Result<Texture> Texture::from_texels(int width, int height, std::vector<RgbaF> t
   return texture;
 }
 
+Result<Texture> Texture::from_depth(const Framebuffer& framebuffer, const std::string& where) {
+  if (Status s = check_size(framebuffer.width(), framebuffer.height(), where); !s) return s.error();
+  Texture texture;
+  texture.format_ = Format::kDepth;
+  Level base;
+  base.width = framebuffer.width();
+  base.height = framebuffer.height();
+  base.depth.resize(static_cast<std::size_t>(base.width) * static_cast<std::size_t>(base.height));
+  for (int y = 0; y < base.height; ++y) {
+    const float* row = framebuffer.depth_row(y);
+    std::copy(row, row + base.width, base.depth.begin() + static_cast<std::ptrdiff_t>(y) * base.width);
+  }
+  texture.levels_.push_back(std::move(base));
+  return texture;
+}
+
 }  // namespace urushi

@@ -69,6 +69,7 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
               if (!(mask & (1u << k))) continue;
               int x = qx + (k & 1), y = qy + (k >> 1);
               if (write_depth) fb.depth_row(y)[x] = z[k];
+              if (!state.colour_write) continue;
               float rgba[4];
               lane(colour, k, rgba);
               write_pixel(fb, state.blend, x, y, rgba);
@@ -81,8 +82,10 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
   }
 
   if (deferred) {
-    shaded_here +=
-        program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+    // A depth-only draw (colour writes off) is done once coverage has tested and written the depths.
+    if (state.colour_write)
+      shaded_here +=
+          program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
     for (int y = dirty_y0; y <= dirty_y1; ++y) {
       std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
       std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);

@@ -41,6 +41,11 @@ glm::vec2 sphere_map(const glm::vec3& eye, const glm::vec3& normal) {
   return {r.x / m + 0.5f, r.y / m + 0.5f};
 }
 
+// GL_EYE_LINEAR: the plane's DP4 with the eye-space position, summed in the order of its components.
+float eye_linear(const glm::vec4& plane, const glm::vec4& eye) {
+  return plane.x * eye.x + plane.y * eye.y + plane.z * eye.z + plane.w * eye.w;
+}
+
 }  // namespace
 
 VertexProgram::VertexProgram(const DrawState& s)
@@ -48,9 +53,13 @@ VertexProgram::VertexProgram(const DrawState& s)
       model_view_projection(s.projection * s.model_view),
       normal_matrix(glm::transpose(glm::inverse(glm::mat3(s.model_view)))) {
   bool texgen = false;
-  for (const TextureUnit& unit : s.units) texgen |= unit.texture && unit.texgen == TexGen::kSphereMap;
-  needs_eye = s.lighting.enabled || texgen;
-  needs_normal = needs_eye;
+  bool eye_linear = false;
+  for (const TextureUnit& unit : s.units) {
+    texgen |= unit.texture && unit.texgen == TexGen::kSphereMap;
+    eye_linear |= unit.texture && unit.texgen == TexGen::kEyeLinear;
+  }
+  needs_normal = s.lighting.enabled || texgen;
+  needs_eye = needs_normal || eye_linear;
   const Material& m = s.lighting.material;
   base_colour = glm::vec3(m.emission) + glm::vec3(s.lighting.model_ambient) * glm::vec3(m.ambient);
   for (const Light& light : s.lighting.lights) {
@@ -77,8 +86,9 @@ void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std:
     ClipVertex& v = out[i];
     const glm::vec4 position(in.positions[i], 1.0f);
     v.clip = program.model_view_projection * position;
+    glm::vec4 eye4(0.0f);
     glm::vec3 eye(0.0f), normal(0.0f, 0.0f, 1.0f);
-    if (program.needs_eye) eye = glm::vec3(state.model_view * position);
+    if (program.needs_eye) eye4 = state.model_view * position, eye = glm::vec3(eye4);
     if (program.needs_normal && has_normals) {
       normal = program.normal_matrix * in.normals[i];
       if (state.normalize) {
@@ -99,6 +109,9 @@ void run_vertex_stage(const VertexProgram& program, const VertexArrays& in, std:
       if (unit.texgen == TexGen::kSphereMap) {
         if (!sphere_done) sphere = sphere_map(eye, normal), sphere_done = true;
         v.tex[u] = sphere;
+      } else if (unit.texgen == TexGen::kEyeLinear) {
+        v.tex[u] = {eye_linear(unit.eye_planes[0], eye4), eye_linear(unit.eye_planes[1], eye4)};
+        v.rq = {eye_linear(unit.eye_planes[2], eye4), eye_linear(unit.eye_planes[3], eye4)};
       } else {
         v.tex[u] = in.uvs.empty() ? glm::vec2(0.0f) : in.uvs[i];
       }

@@ -1,6 +1,6 @@
 // The vertex stage of the fixed-function pipeline: model-view and projection transforms, the normal matrix and
 // GL_NORMALIZE, per-vertex lighting (the Gouraud colour) and sphere-map texture coordinate generation
-// (docs/fixed_function.md §6, §7). Each vertex is independent, so ranges run on any thread.
+// and eye-linear texgen (docs/fixed_function.md §6, §7, §17). Each vertex is independent, so ranges run on any thread.
 #pragma once
 
 #include <cstddef>
@@ -41,6 +41,7 @@ struct ClipVertex {
   WindowVertex window;  // valid when the vertex is inside the view volume (setup.h, project_vertex)
   glm::vec4 colour;
   glm::vec2 tex[kMaxTextureUnits];
+  glm::vec2 rq;  // r and q of the draw's eye-linear unit (at most one; AttributeLayout::projective_unit)
 };
 
 // Per-draw constants of the vertex stage. Per light, what does not depend on the vertex is worked out once —

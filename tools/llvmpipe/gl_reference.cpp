@@ -227,7 +227,13 @@ Status GlReference::upload(const Texture& texture) {
   for (int i = 0; i < texture.level_count(); ++i) {
     const Texture::Level& level = texture.level(i);
     // Level rows run bottom-up with 8-bit texels packed r-in-the-low-byte: in memory, exactly GL_RGBA bytes.
-    if (texture.format() == Texture::Format::kRgba8)
+    // A depth texture is urushi's own depth map uploaded as GL_DEPTH_COMPONENT32F, the same float bits: the
+    // comparison is measured on the same depths (the depth-only draw that made them is the depth test's own
+    // conformance).
+    if (texture.format() == Texture::Format::kDepth)
+      glTexImage2D(GL_TEXTURE_2D, i, GL_DEPTH_COMPONENT32F, level.width, level.height, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                   level.depth.data());
+    else if (texture.format() == Texture::Format::kRgba8)
       glTexImage2D(GL_TEXTURE_2D, i, GL_RGBA8, level.width, level.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                    level.texels8.data());
     else
@@ -261,8 +267,8 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   glDisable(GL_POLYGON_OFFSET_FILL);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   glShadeModel(GL_SMOOTH);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDepthMask(GL_TRUE);  // glClear obeys the depth mask
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // glClear obeys the masks
+  glDepthMask(GL_TRUE);
   glClearColor(clear.r, clear.g, clear.b, clear.a);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -307,17 +313,46 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
       glDisable(GL_TEXTURE_2D);
       glDisable(GL_TEXTURE_GEN_S);
       glDisable(GL_TEXTURE_GEN_T);
+      glDisable(GL_TEXTURE_GEN_R);
+      glDisable(GL_TEXTURE_GEN_Q);
       glDisableClientState(GL_TEXTURE_COORD_ARRAY);
       continue;
     }
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, textures_.at(unit.texture));
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, gl_filter_min(unit.filter));
+    const bool depth = unit.texture->format() == Texture::Format::kDepth;
+    // A depth texture has no mip chain: urushi's trilinear reads its level 0 linearly, GL's would be incomplete.
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    depth && unit.filter == Filter::kLinearMipmapLinear ? GL_LINEAR : gl_filter_min(unit.filter));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, gl_filter_mag(unit.filter));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(unit.wrap_s));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(unit.wrap_t));
+    if (depth) {
+      glTexParameteri(GL_TEXTURE_2D, GL_DEPTH_TEXTURE_MODE, GL_LUMINANCE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE,
+                      unit.compare == ShadowCompare::kNone ? GL_NONE : GL_COMPARE_R_TO_TEXTURE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC,
+                      unit.compare == ShadowCompare::kGequal ? GL_GEQUAL : GL_LEQUAL);
+    }
     set_texture_env(unit.env);
-    if (unit.texgen == TexGen::kSphereMap) {
+    const GLenum coords[4] = {GL_S, GL_T, GL_R, GL_Q};
+    const GLenum gens[4] = {GL_TEXTURE_GEN_S, GL_TEXTURE_GEN_T, GL_TEXTURE_GEN_R, GL_TEXTURE_GEN_Q};
+    glDisable(GL_TEXTURE_GEN_R);
+    glDisable(GL_TEXTURE_GEN_Q);
+    if (unit.texgen == TexGen::kEyeLinear) {
+      // The planes are in eye space already: given with an identity model-view, GL keeps them as they are.
+      glMatrixMode(GL_MODELVIEW);
+      glPushMatrix();
+      glLoadIdentity();
+      for (int c = 0; c < 4; ++c) {
+        glTexGeni(coords[c], GL_TEXTURE_GEN_MODE, GL_EYE_LINEAR);
+        glTexGenfv(coords[c], GL_EYE_PLANE, glm::value_ptr(unit.eye_planes[static_cast<std::size_t>(c)]));
+        glEnable(gens[c]);
+      }
+      glPopMatrix();
+      glMatrixMode(GL_TEXTURE);
+      glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    } else if (unit.texgen == TexGen::kSphereMap) {
       glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
       glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
       glEnable(GL_TEXTURE_GEN_S);
@@ -350,6 +385,8 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   enable(GL_DEPTH_TEST, s.depth_test);
   glDepthFunc(gl_depth_func(s.depth_func));
   glDepthMask(s.depth_write ? GL_TRUE : GL_FALSE);
+  const GLboolean colour = s.colour_write ? GL_TRUE : GL_FALSE;
+  glColorMask(colour, colour, colour, colour);
   switch (s.blend) {
     case Blend::kOff:
       glDisable(GL_BLEND);

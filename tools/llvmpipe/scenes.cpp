@@ -327,7 +327,7 @@ Status decal_add(SceneSetup& scene) {
 }  // namespace
 
 std::vector<ConformanceScene> conformance_scenes() {
-  return {
+  std::vector<ConformanceScene> scenes{
       {"orientation",
        "asymmetric textured quad in the top-left: rows, columns and texture t = 0",
        orientation,
@@ -370,6 +370,8 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"additive-sphere", "additive blending, depth test off, vertex colours MODULATE a texture", additive_sphere, {}},
       {"decal-add", "two units: DECAL (makie alpha) over vertex colours, then ADD", decal_add, {}},
   };
+  for (ConformanceScene& scene : shadow_scenes()) scenes.push_back(std::move(scene));
+  return scenes;
 }
 
 }  // namespace urushi::conformance

@@ -58,6 +58,7 @@ struct ConformanceScene {
 };
 
 std::vector<ConformanceScene> conformance_scenes();
+std::vector<ConformanceScene> shadow_scenes();  // shadow_scenes.cpp: depth textures, ARB_shadow, eye-linear texgen
 
 // The filters a textured scene is rendered with, and their names in file names and reports.
 inline constexpr Filter kFilters[] = {Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear};
