@@ -140,8 +140,10 @@ struct Kiosk {
 // How close to the ray-traced truth the kiosk draws (issue 21; docs/exhibit.md "quality"). Each feature's member
 // is read by parse.cpp and mapped onto core/render's RenderQuality by ExhibitScene::look().
 struct Quality {
-  int samples = 1;     // 1 or 4: multisampled anti-aliasing
-  int anisotropy = 1;  // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  int samples = 1;             // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 1;          // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  bool shadows = false;        // the key light's shadow map (docs/fidelity.md)
+  int shadow_map_size = 1024;  // 512, 1024, 2048 or 4096 texels a side
   bool operator==(const Quality&) const = default;
 };
 

@@ -21,8 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format", "title",      "caption",  "pieces",       "coat",    "lights",
-                                           "camera", "background", "exposure", "tone_mapping", "attract", "kiosk"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
+                                           "lights",  "camera", "background", "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "quality"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
                                              "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -34,6 +35,8 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
+const std::vector<std::string> kQualityKeys = {"shadows", "shadow_map_size"};
+const std::vector<int> kShadowMapSizes = {512, 1024, 2048, 4096};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
 const std::vector<std::string> kLightFrames = {"room", "camera"};
@@ -254,6 +257,22 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
+// The top-level "quality" object: what the frame spends beyond the paper's one pass (issue 21).
+void read_quality(JsonReader& r, const Json& value, const std::string& path, Quality& q) {
+  const Json* o = r.object(value, path, kQualityKeys);
+  if (!o) return;
+  r.boolean(o, path, "shadows", q.shadows);
+  if (const Json* size = JsonReader::member(o, "shadow_map_size"); size && !r.failed()) {
+    const std::string where = JsonReader::child(path, "shadow_map_size");
+    int n = 0;
+    const bool whole = size->is_number_integer() || size->is_number_unsigned();
+    if (whole) n = size->get<int>();
+    if (!whole || std::find(kShadowMapSizes.begin(), kShadowMapSizes.end(), n) == kShadowMapSizes.end())
+      return r.fail(where, "expected 512, 1024, 2048 or 4096, got " + json_described(*size));
+    q.shadow_map_size = n;
+  }
+}
+
 std::string megabytes(std::uintmax_t bytes) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
@@ -360,6 +379,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
     r.fail("attract.idle_timeout",
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
+  if (const Json* quality = JsonReader::member(top, "quality")) read_quality(r, *quality, "quality", e.quality);
 
   if (!r.failed()) check_textures(r, e);
   if (r.failed()) return r.error();
@@ -491,6 +511,8 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                   {"frame_time_overlay", k.frame_time_overlay},
                   {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
+  if (e.quality != Quality{})  // the defaults are left out: files written before issue 21 stay the same
+    doc["quality"] = {{"shadows", e.quality.shadows}, {"shadow_map_size", e.quality.shadow_map_size}};
   return inline_short_arrays(doc.dump(2)) + "\n";
 }
 

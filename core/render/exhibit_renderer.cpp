@@ -11,6 +11,7 @@
 
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
+#include "core/render/shadow_pass.h"
 #include "core/spheremap/fast_spheremap.h"
 
 namespace urushi {
@@ -58,6 +59,7 @@ struct ExhibitRenderer::Impl {
   Rasterizer rasterizer;
   int map_size;
   ClearCoat coat;
+  KeyShadow shadow;  // look.quality.shadows
   BrdfPtr coat_brdf;
   std::map<const Brdf*, Map> maps;
   Framebuffer frame;
@@ -150,6 +152,13 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   coat.texgen = TexGen::kSphereMap;
   coat.filter = Filter::kLinear;
   coat.wrap_s = coat.wrap_t = Wrap::kClampToEdge;
+  const std::size_t key = look.quality.shadows ? shadowing_light(lights) : lights.size();
+  if (key < lights.size()) {
+    render_key_shadow(m.rasterizer, pieces, view, towards(lights[key]), look.quality.shadow_map_size, m.shadow);
+    TextureUnit& shadow = state.units[3];
+    shadow = {&m.shadow.texture,  TexEnv::kModulate,  TexGen::kEyeLinear,  Filter::kLinear,
+              Wrap::kClampToEdge, Wrap::kClampToEdge, m.shadow.eye_planes, ShadowCompare::kLequal};
+  }
   // The first draw clears each tile just before drawing into it, while the tile is in the cache.
   const Rasterizer::ClearValues clear{look.background, 1.0f};
   const Rasterizer::ClearValues* clear_first = &clear;

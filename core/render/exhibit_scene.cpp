@@ -127,6 +127,8 @@ RenderLook ExhibitScene::look() const {
                           : e.tone_mapping == ToneMapping::kReinhard ? ToneCurve::kReinhard
                                                                      : ToneCurve::kClamp;
   look.tone = ToneMapper(e.exposure_ev, curve);
+  look.quality.shadows = e.quality.shadows;
+  look.quality.shadow_map_size = e.quality.shadow_map_size;
   return look;
 }
 

@@ -6,8 +6,10 @@
 namespace urushi {
 
 struct RenderQuality {
-  int samples = 1;     // ARB_multisample: 1 or 4 samples per pixel
-  int anisotropy = 1;  // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
+  int samples = 1;             // ARB_multisample: 1 or 4 samples per pixel
+  int anisotropy = 1;          // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
+  bool shadows = false;        // ARB_shadow: the key light's shadow map (core/render/shadow_maps.h)
+  int shadow_map_size = 1024;  // its texels a side
   bool operator==(const RenderQuality&) const = default;
 };
 

@@ -24,10 +24,12 @@ ShadowProjection fit_directional_shadow(glm::vec3 towards_light, const Bounds& b
 
 std::array<glm::vec4, 4> shadow_eye_planes(const ShadowProjection& light, const glm::mat4& camera_view, float bias) {
   // Clip space [−1, 1] → texture and window depth [0, 1] (glDepthRange(0, 1)).
-  const glm::mat4 to_unit = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+  const glm::mat4 to_unit =
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
   const glm::mat4 m = to_unit * light.view_projection() * glm::inverse(camera_view);
   std::array<glm::vec4, 4> planes;
-  for (int row = 0; row < 4; ++row) planes[static_cast<std::size_t>(row)] = glm::vec4(m[0][row], m[1][row], m[2][row], m[3][row]);
+  for (int row = 0; row < 4; ++row)
+    planes[static_cast<std::size_t>(row)] = glm::vec4(m[0][row], m[1][row], m[2][row], m[3][row]);
   planes[2].w -= bias;  // orthographic: q = 1, so this is r − bias everywhere
   return planes;
 }

@@ -1,3 +1,3 @@
 urushi_test(render
-  SOURCES render_test.cpp exhibit_scene_test.cpp
+  SOURCES render_test.cpp exhibit_scene_test.cpp shadow_test.cpp
   DEPENDS urushi::render urushi::geometry urushi::brdf urushi::exhibit)

@@ -1,0 +1,58 @@
+#include "core/render/shadow_pass.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/render/shadow_maps.h"
+
+namespace urushi {
+
+std::size_t shadowing_light(std::span<const SphereLight> lights) {
+  std::size_t best = lights.size();
+  float most = 0.0f, total = 0.0f;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const Rgb& c = lights[i].colour;
+    const float radiance = lights[i].intensity * (0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b);
+    total += radiance;
+    if (radiance > most) most = radiance, best = i;
+  }
+  return best < lights.size() && most >= kShadowKeyShare * total ? best : lights.size();
+}
+
+void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> pieces, const glm::mat4& view,
+                       glm::vec3 towards_light, int size, KeyShadow& out) {
+  // The pieces' boxes in eye space, corner by corner: their box holds every shadow caster and receiver.
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const RenderPiece& piece : pieces) {
+    if (!piece.mesh) continue;
+    const Bounds box = piece.bounds ? *piece.bounds : bounds(*piece.mesh);
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
+                        (corner & 4) ? box.max.z : box.min.z);
+      const glm::vec3 e(view * piece.model * glm::vec4(p, 1.0f));
+      if (std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.z)) lo = glm::min(lo, e), hi = glm::max(hi, e);
+    }
+  }
+  if (!(lo.x <= hi.x)) lo = hi = glm::vec3(0.0f);
+  const ShadowProjection light = fit_directional_shadow(towards_light, Bounds{lo, hi});
+
+  if (out.depth.width() != size || out.depth.height() != size) out.depth = Framebuffer(size, size);
+  DrawState state;
+  state.projection = light.projection;
+  state.depth_test = true;
+  state.colour_write = false;
+  const Rasterizer::ClearValues clear{{0, 0, 0, 1}, 1.0f};
+  const Rasterizer::ClearValues* clear_first = &clear;
+  for (const RenderPiece& piece : pieces) {
+    if (!piece.mesh) continue;
+    state.model_view = light.view * view * piece.model;
+    rasterizer.draw(*piece.mesh, state, out.depth, clear_first);
+    clear_first = nullptr;
+  }
+  if (clear_first) rasterizer.clear(out.depth, clear.colour, clear.depth);
+  auto texture = Texture::from_depth(out.depth, "shadow map");
+  if (texture) out.texture = std::move(*texture);  // the size is one of the exhibit's allowed ones
+  out.eye_planes = shadow_eye_planes(light, glm::mat4(1.0f), kShadowBiasTexels / static_cast<float>(size));
+}
+
+}  // namespace urushi

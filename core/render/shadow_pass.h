@@ -1,0 +1,45 @@
+// The kiosk's shadow pass (issue 21, item 3): before the pieces are drawn, their depth is drawn from the key
+// light — the exhibit light with the most radiance — into a square map, depth only, through the orthographic
+// projection of shadow_maps.h fitted to the pieces' bounds in the camera's eye space (the lights live there).
+// The pieces' draw then reads the map on texture unit 3 through eye-linear texgen and ARB_shadow's LINEAR
+// comparison, MODULATEing the fragment: the sphere maps and the Gouraud colour sum every light, so the one
+// shadowed light darkens the whole sum where it is hidden (docs/fidelity.md says what that costs).
+#pragma once
+
+#include <array>
+#include <glm/glm.hpp>
+#include <span>
+
+#include "core/raster/framebuffer.h"
+#include "core/raster/rasterizer.h"
+#include "core/raster/texture.h"
+#include "core/render/exhibit_renderer.h"
+#include "core/spheremap/sphere_map.h"
+
+namespace urushi {
+
+// Shadow-map texels of peter-panning traded against acne: the R plane's bias is kShadowBiasTexels / size (the
+// map spans the bounding sphere's diameter in depth as in width, so a texel is 1/size of both).
+inline constexpr float kShadowBiasTexels = 3.0f;
+
+struct KeyShadow {
+  Framebuffer depth;  // kept from frame to frame
+  Texture texture;
+  std::array<glm::vec4, 4> eye_planes{};
+};
+
+// The mask darkens every light's share where the key light is hidden, so it helps only where the key light
+// dominates (docs/fidelity.md: with one light the lacquer's mean ΔE falls from 12.9 to 1.7, with the built-in
+// exhibit's four it rises from 7.0 to 8.2): below this share of the lights' radiance no shadow is drawn.
+inline constexpr float kShadowKeyShare = 0.6f;
+
+// The light with the largest intensity × luminance (the first of equals), or lights.size() when there is none
+// or it has less than kShadowKeyShare of the lights' radiance.
+std::size_t shadowing_light(std::span<const SphereLight> lights);
+
+// Draws the pieces' depth as seen from `towards_light` (eye space) into a size × size map and makes `out` the
+// texture and eye planes for the pieces' draw (whose model-view is view · piece.model).
+void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> pieces, const glm::mat4& view,
+                       glm::vec3 towards_light, int size, KeyShadow& out);
+
+}  // namespace urushi

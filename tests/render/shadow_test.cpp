@@ -1,0 +1,88 @@
+// The kiosk's shadows (core/render/shadow_pass.h) on the built-in exhibit lit by its key light alone: the tray
+// is darker inside the cup's shadow than outside it, nothing is brighter for the shadows, and the frame is the
+// same bits at any thread count and on every instruction set.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+#include "core/base/simd_targets.h"
+#include "core/base/thread_pool.h"
+#include "core/exhibit/builtin.h"
+#include "core/exhibit/load.h"
+#include "core/render/exhibit_scene.h"
+#include "core/render/shadow_pass.h"
+
+namespace urushi {
+namespace {
+
+constexpr int kWidth = 320, kHeight = 180;
+
+ImageRgba8 frame(unsigned threads, bool shadows) {
+  ThreadPool pool(threads);
+  auto loaded = load_exhibit(builtin_exhibit());
+  EXPECT_TRUE(loaded.ok());
+  auto scene = ExhibitScene::make(std::move(*loaded), pool);
+  EXPECT_TRUE(scene.ok());
+  const Pose pose = (*scene)->interaction_settings().home;
+  const SceneView view = (*scene)->view(pose, kWidth, kHeight);
+  const std::vector<SphereLight> key{(*scene)->lights(pose, view)[0]};  // the room's key light
+  RenderLook look = (*scene)->look();
+  look.quality.shadows = shadows;
+  ExhibitRenderer renderer(pool);
+  ImageRgba8 out(kWidth, kHeight);
+  renderer.render((*scene)->pieces(pose), key, view.view, view.projection, look, kWidth, kHeight, out);
+  return out;
+}
+
+int brightness(const Rgba8& p) {
+  return p.r + p.g + p.b;
+}
+
+TEST(KioskShadows, OnlyOneDominantLightCasts) {
+  SphereLight a, b;
+  a.intensity = 2.5f;
+  b.intensity = 2.0f;
+  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{a}), 0u);
+  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{b, a}), 2u) << "2.5 of 4.5 is below kShadowKeyShare";
+  b.intensity = 0.5f;
+  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{b, a}), 1u);
+}
+
+TEST(KioskShadows, TheTrayIsDarkerInsideTheCupsShadow) {
+  const ImageRgba8 off = frame(2, false), on = frame(2, true);
+  long darker = 0, brighter = 0;
+  for (std::size_t i = 0; i < on.size(); ++i) {
+    darker += brightness(on.pixels()[i]) * 2 < brightness(off.pixels()[i]);
+    brighter += brightness(on.pixels()[i]) > brightness(off.pixels()[i]);
+  }
+  EXPECT_EQ(brighter, 0);
+  EXPECT_GT(darker, on.size() / 50) << "the box's and the cup's shadows cover a few percent of the frame";
+  // The cup's shadow on the tray: from the cup towards the upper left of the picture (the key light shines
+  // from the front right), between the cup and the box.
+  int inside_off = 0, inside_on = 0;
+  for (int y = 95; y < 110; ++y)
+    for (int x = 175; x < 190; ++x) {
+      inside_off += brightness(off.row(y)[static_cast<std::size_t>(x)]);
+      inside_on += brightness(on.row(y)[static_cast<std::size_t>(x)]);
+    }
+  EXPECT_LT(inside_on * 2, inside_off);
+}
+
+TEST(KioskShadows, SameBitsAtAnyThreadCountAndOnEveryTarget) {
+  const ImageRgba8 one = frame(1, true);
+  auto same = [&](const ImageRgba8& other) {
+    return std::memcmp(one.pixels().data(), other.pixels().data(), one.pixels().size_bytes()) == 0;
+  };
+  EXPECT_TRUE(same(frame(2, true)));
+  EXPECT_TRUE(same(frame(3, true)));
+  for (const std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    const ImageRgba8 on_target = frame(2, true);
+    simd::force_target(0);
+    EXPECT_TRUE(same(on_target)) << simd::target_name(target);
+  }
+}
+
+}  // namespace
+}  // namespace urushi
