@@ -85,8 +85,10 @@ void shadow_quad(const Texture& texture, const QuadCoords& q, f32x4 r, unsigned 
       // lp_build_masklerp: the weights of the texels that pass, summed (not a lerp of 0s and 1s, whose
       // rounding differs), then lp_build_lerp of the rows.
       const f32x4 zero{}, not_a = one - a;
-      const f32x4 row_0 = (compared<compare>(r, d00) > 0.0f ? not_a : zero) + (compared<compare>(r, d10) > 0.0f ? a : zero);
-      const f32x4 row_1 = (compared<compare>(r, d01) > 0.0f ? not_a : zero) + (compared<compare>(r, d11) > 0.0f ? a : zero);
+      const f32x4 row_0 =
+          (compared<compare>(r, d00) > 0.0f ? not_a : zero) + (compared<compare>(r, d10) > 0.0f ? a : zero);
+      const f32x4 row_1 =
+          (compared<compare>(r, d01) > 0.0f ? not_a : zero) + (compared<compare>(r, d11) > 0.0f ? a : zero);
       l = row_0 + (row_1 - row_0) * b;
     }
   }

@@ -38,20 +38,20 @@ TEST(ShadowSampler, NearestComparesTheOneTexel) {
   const Texture t = two_by_two();
   const sampling::QuadCoords q{f32x4{0.25f, 0.75f, 0.25f, 0.75f}, f32x4{0.25f, 0.25f, 0.75f, 0.75f}};
   sampling::QuadTexels out;
-  auto lequal = sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge,
-                                                ShadowCompare::kLequal);
+  auto lequal =
+      sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge, ShadowCompare::kLequal);
   lequal(t, q, f32x4{} + 0.5f, 0xF, out);
   for (int k = 0; k < 4; ++k) {
     EXPECT_EQ(out.r[k], (k == 1 || k == 3) ? 1.0f : 0.0f) << k;  // 0.5 <= 0.8, 0.6 only
     EXPECT_EQ(out.g[k], out.r[k]);
     EXPECT_EQ(out.a[k], 1.0f);
   }
-  auto gequal = sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge,
-                                                ShadowCompare::kGequal);
+  auto gequal =
+      sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge, ShadowCompare::kGequal);
   gequal(t, q, f32x4{} + 0.5f, 0xF, out);
   for (int k = 0; k < 4; ++k) EXPECT_EQ(out.r[k], (k == 0 || k == 2) ? 1.0f : 0.0f) << k;
-  auto none = sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge,
-                                              ShadowCompare::kNone);
+  auto none =
+      sampling::select_shadow_sampler(Filter::kNearest, Wrap::kClampToEdge, Wrap::kClampToEdge, ShadowCompare::kNone);
   none(t, q, f32x4{}, 0xF, out);
   EXPECT_EQ(out.r[2], 0.4f);
 }
@@ -61,8 +61,8 @@ TEST(ShadowSampler, LinearFiltersTheComparisonsNotTheDepths) {
   // Between the four texel centres at weights a = 0.25, b = 0.5: only the right column passes r = 0.5.
   const sampling::QuadCoords q{f32x4{} + 0.375f, f32x4{} + 0.5f};
   sampling::QuadTexels out;
-  auto lequal = sampling::select_shadow_sampler(Filter::kLinear, Wrap::kClampToEdge, Wrap::kClampToEdge,
-                                                ShadowCompare::kLequal);
+  auto lequal =
+      sampling::select_shadow_sampler(Filter::kLinear, Wrap::kClampToEdge, Wrap::kClampToEdge, ShadowCompare::kLequal);
   lequal(t, q, f32x4{} + 0.5f, 0xF, out);
   EXPECT_EQ(out.r[0], 0.25f);
   // All four pass: the weights (1 − a) + a per row, as gallivm sums them.
