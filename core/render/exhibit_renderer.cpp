@@ -62,16 +62,18 @@ struct ExhibitRenderer::Impl {
   KeyShadow shadow;  // look.quality.shadows
   BrdfPtr coat_brdf;
   std::map<const Brdf*, Map> maps;
+  std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
   Framebuffer frame;
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
   // several side by side, each by one thread alone, waited for the slowest: the coat's map, one mesh per light,
   // costs twice the metal's.)
-  void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights) {
+  void update_maps(std::map<const Brdf*, Map>& cache, const std::vector<const Brdf*>& brdfs,
+                   std::span<const SphereLight> lights) {
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
-      Map& m = maps[brdf];
+      Map& m = cache[brdf];
       if (!m.made || !same_lights(lights, m.lights)) stale.emplace_back(brdf, &m);
     }
     for (auto& [brdf, m] : stale) {
@@ -111,7 +113,14 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
-  m.update_maps(brdfs, lights);
+  // Shadows with several lights: the key light gets a pass of its own, shadowed and added (shadow_pass.h).
+  const std::size_t key = look.quality.shadows ? key_light(lights) : lights.size();
+  const bool split = key < lights.size() && lights.size() > 1;
+  std::vector<SphereLight> rest, key_alone;
+  for (std::size_t i = 0; i < lights.size(); ++i) (i == key ? key_alone : rest).push_back(lights[i]);
+  const std::span<const SphereLight> first_lights = split ? std::span<const SphereLight>(rest) : lights;
+  m.update_maps(m.maps, brdfs, first_lights);
+  if (split) m.update_maps(m.key_maps, brdfs, key_alone);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
   for (const RenderPiece& piece : pieces)
@@ -132,12 +141,17 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   state.lighting.model_ambient = glm::vec4(look.ambient * m.coat.tint * kInvPi, 1.0f);
   state.lighting.material.ambient = {1, 1, 1, 1};
   state.lighting.material.diffuse = {1, 1, 1, 1};
-  for (const SphereLight& l : lights) {
-    Light light;
-    light.position = glm::vec4(towards(l), 0.0f);
-    light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
-    state.lighting.lights.push_back(light);
-  }
+  const auto gouraud = [&](std::span<const SphereLight> these) {
+    std::vector<Light> result;
+    for (const SphereLight& l : these) {
+      Light light;
+      light.position = glm::vec4(towards(l), 0.0f);
+      light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
+      result.push_back(light);
+    }
+    return result;
+  };
+  state.lighting.lights = gouraud(first_lights);
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;
@@ -152,12 +166,12 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   coat.texgen = TexGen::kSphereMap;
   coat.filter = Filter::kLinear;
   coat.wrap_s = coat.wrap_t = Wrap::kClampToEdge;
-  const std::size_t key = look.quality.shadows ? shadowing_light(lights) : lights.size();
+  TextureUnit shadow;
   if (key < lights.size()) {
     render_key_shadow(m.rasterizer, pieces, view, towards(lights[key]), look.quality.shadow_map_size, m.shadow);
-    TextureUnit& shadow = state.units[3];
     shadow = {&m.shadow.texture,  TexEnv::kModulate,  TexGen::kEyeLinear,  Filter::kLinear,
               Wrap::kClampToEdge, Wrap::kClampToEdge, m.shadow.eye_planes, ShadowCompare::kLequal};
+    if (!split) state.units[3] = shadow;  // one light: its mask is the whole picture's but the dim ambient
   }
   // The first draw clears each tile just before drawing into it, while the tile is in the cache.
   const Rasterizer::ClearValues clear{look.background, 1.0f};
@@ -188,6 +202,27 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
+  if (split) {
+    // The key light's pass: its Gouraud light and sphere maps alone, MODULATEd by the shadow map and added on
+    // the same depths (LEQUAL, no depth writes). INTERPOLATE and ADD are linear in the light, so unshadowed
+    // pixels get the sum of all the lights, as the one pass gives them.
+    state.lighting.lights = gouraud(key_alone);
+    state.lighting.model_ambient = {0, 0, 0, 1};
+    state.units[2].texture = m.coat.strength > 0.0f ? &m.key_maps[m.coat_brdf.get()].texture : nullptr;
+    state.units[3] = shadow;
+    state.blend = Blend::kAdditive;
+    state.depth_func = DepthFunc::kLequal;
+    state.depth_write = false;
+    for (const auto& [depth, index] : order) {
+      const RenderPiece& piece = pieces[index];
+      state.model_view = view * piece.model;
+      urushi.texture = piece.residual;
+      state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
+      metal.texture = piece.metal ? &m.key_maps[piece.metal].texture : nullptr;
+      m.rasterizer.draw(*piece.mesh, state, m.frame);
+      m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
+    }
+  }
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();

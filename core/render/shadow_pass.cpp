@@ -7,16 +7,15 @@
 
 namespace urushi {
 
-std::size_t shadowing_light(std::span<const SphereLight> lights) {
+std::size_t key_light(std::span<const SphereLight> lights) {
   std::size_t best = lights.size();
-  float most = 0.0f, total = 0.0f;
+  float most = -1.0f;
   for (std::size_t i = 0; i < lights.size(); ++i) {
     const Rgb& c = lights[i].colour;
     const float radiance = lights[i].intensity * (0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b);
-    total += radiance;
     if (radiance > most) most = radiance, best = i;
   }
-  return best < lights.size() && most >= kShadowKeyShare * total ? best : lights.size();
+  return best;
 }
 
 void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> pieces, const glm::mat4& view,

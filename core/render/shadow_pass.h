@@ -2,8 +2,10 @@
 // light — the exhibit light with the most radiance — into a square map, depth only, through the orthographic
 // projection of shadow_maps.h fitted to the pieces' bounds in the camera's eye space (the lights live there).
 // The pieces' draw then reads the map on texture unit 3 through eye-linear texgen and ARB_shadow's LINEAR
-// comparison, MODULATEing the fragment: the sphere maps and the Gouraud colour sum every light, so the one
-// shadowed light darkens the whole sum where it is hidden (docs/fidelity.md says what that costs).
+// comparison, MODULATEing the fragment. The sphere maps and the Gouraud colour sum every light, so with more
+// than one light the key light is drawn in a pass of its own (its own sphere maps, shadowed, added on the
+// first pass's depths) after the others' pass; a mask on the one pass would darken every light's share where
+// the key light is hidden (docs/fidelity.md measured both).
 #pragma once
 
 #include <array>
@@ -28,14 +30,8 @@ struct KeyShadow {
   std::array<glm::vec4, 4> eye_planes{};
 };
 
-// The mask darkens every light's share where the key light is hidden, so it helps only where the key light
-// dominates (docs/fidelity.md: with one light the lacquer's mean ΔE falls from 12.9 to 1.7, with the built-in
-// exhibit's four it rises from 7.0 to 8.2): below this share of the lights' radiance no shadow is drawn.
-inline constexpr float kShadowKeyShare = 0.6f;
-
-// The light with the largest intensity × luminance (the first of equals), or lights.size() when there is none
-// or it has less than kShadowKeyShare of the lights' radiance.
-std::size_t shadowing_light(std::span<const SphereLight> lights);
+// The light with the largest intensity × luminance (the first of equals), or lights.size() when there is none.
+std::size_t key_light(std::span<const SphereLight> lights);
 
 // Draws the pieces' depth as seen from `towards_light` (eye space) into a size × size map and makes `out` the
 // texture and eye planes for the pieces' draw (whose model-view is view · piece.model).

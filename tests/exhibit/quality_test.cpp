@@ -10,8 +10,7 @@ namespace urushi {
 namespace {
 
 std::string with_quality(const std::string& quality) {
-  return R"({"format": "urushi-exhibit 1", "title": "t", "pieces": [{"shape": "bowl"}], "quality": )" + quality +
-         "}";
+  return R"({"format": "urushi-exhibit 1", "title": "t", "pieces": [{"shape": "bowl"}], "quality": )" + quality + "}";
 }
 
 TEST(Quality, DefaultsLeaveShadowsOff) {

@@ -1,6 +1,7 @@
-// The kiosk's shadows (core/render/shadow_pass.h) on the built-in exhibit lit by its key light alone: the tray
-// is darker inside the cup's shadow than outside it, nothing is brighter for the shadows, and the frame is the
-// same bits at any thread count and on every instruction set.
+// The kiosk's shadows (core/render/shadow_pass.h) on the built-in exhibit: lit by its key light alone, the tray
+// is darker inside the cup's shadow than outside it and nothing is brighter for the shadows; lit by all four,
+// the cup's shadow loses about the key light's share; and the frame is the same bits at any thread count and on
+// every instruction set, both ways.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -18,7 +19,8 @@ namespace {
 
 constexpr int kWidth = 320, kHeight = 180;
 
-ImageRgba8 frame(unsigned threads, bool shadows) {
+// `all_lights`: the exhibit's four (the key light in a pass of its own); otherwise the key light alone (its mask).
+ImageRgba8 frame(unsigned threads, bool shadows, bool all_lights = false) {
   ThreadPool pool(threads);
   auto loaded = load_exhibit(builtin_exhibit());
   EXPECT_TRUE(loaded.ok());
@@ -26,12 +28,13 @@ ImageRgba8 frame(unsigned threads, bool shadows) {
   EXPECT_TRUE(scene.ok());
   const Pose pose = (*scene)->interaction_settings().home;
   const SceneView view = (*scene)->view(pose, kWidth, kHeight);
-  const std::vector<SphereLight> key{(*scene)->lights(pose, view)[0]};  // the room's key light
+  std::vector<SphereLight> lights = (*scene)->lights(pose, view);
+  if (!all_lights) lights.resize(1);  // the room's key light
   RenderLook look = (*scene)->look();
   look.quality.shadows = shadows;
   ExhibitRenderer renderer(pool);
   ImageRgba8 out(kWidth, kHeight);
-  renderer.render((*scene)->pieces(pose), key, view.view, view.projection, look, kWidth, kHeight, out);
+  renderer.render((*scene)->pieces(pose), lights, view.view, view.projection, look, kWidth, kHeight, out);
   return out;
 }
 
@@ -39,14 +42,12 @@ int brightness(const Rgba8& p) {
   return p.r + p.g + p.b;
 }
 
-TEST(KioskShadows, OnlyOneDominantLightCasts) {
+TEST(KioskShadows, TheKeyLightIsTheBrightest) {
   SphereLight a, b;
   a.intensity = 2.5f;
   b.intensity = 2.0f;
-  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{a}), 0u);
-  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{b, a}), 2u) << "2.5 of 4.5 is below kShadowKeyShare";
-  b.intensity = 0.5f;
-  EXPECT_EQ(shadowing_light(std::vector<SphereLight>{b, a}), 1u);
+  EXPECT_EQ(key_light(std::vector<SphereLight>{b, a}), 1u);
+  EXPECT_EQ(key_light(std::vector<SphereLight>{}), 0u);
 }
 
 TEST(KioskShadows, TheTrayIsDarkerInsideTheCupsShadow) {
@@ -69,18 +70,34 @@ TEST(KioskShadows, TheTrayIsDarkerInsideTheCupsShadow) {
   EXPECT_LT(inside_on * 2, inside_off);
 }
 
+int cup_shadow(const ImageRgba8& picture) {
+  int sum = 0;
+  for (int y = 95; y < 110; ++y)
+    for (int x = 175; x < 190; ++x) sum += brightness(picture.row(y)[static_cast<std::size_t>(x)]);
+  return sum;
+}
+
+TEST(KioskShadows, WithEveryLightTheKeyLightsShareIsTheShadowedOne) {
+  const ImageRgba8 off = frame(2, false, true), on = frame(2, true, true), key_off = frame(2, false);
+  // The other lights still light the cup's shadow: darker than without shadows, by about the key's share.
+  EXPECT_LT(cup_shadow(on), cup_shadow(off));
+  EXPECT_GT(cup_shadow(on), cup_shadow(off) - cup_shadow(key_off) - 15 * 15 * 3 * 4);
+}
+
 TEST(KioskShadows, SameBitsAtAnyThreadCountAndOnEveryTarget) {
-  const ImageRgba8 one = frame(1, true);
-  auto same = [&](const ImageRgba8& other) {
-    return std::memcmp(one.pixels().data(), other.pixels().data(), one.pixels().size_bytes()) == 0;
-  };
-  EXPECT_TRUE(same(frame(2, true)));
-  EXPECT_TRUE(same(frame(3, true)));
-  for (const std::int64_t target : simd::available_targets()) {
-    simd::force_target(target);
-    const ImageRgba8 on_target = frame(2, true);
-    simd::force_target(0);
-    EXPECT_TRUE(same(on_target)) << simd::target_name(target);
+  for (const bool all_lights : {false, true}) {
+    const ImageRgba8 one = frame(1, true, all_lights);
+    auto same = [&](const ImageRgba8& other) {
+      return std::memcmp(one.pixels().data(), other.pixels().data(), one.pixels().size_bytes()) == 0;
+    };
+    EXPECT_TRUE(same(frame(2, true, all_lights))) << all_lights;
+    EXPECT_TRUE(same(frame(3, true, all_lights))) << all_lights;
+    for (const std::int64_t target : simd::available_targets()) {
+      simd::force_target(target);
+      const ImageRgba8 on_target = frame(2, true, all_lights);
+      simd::force_target(0);
+      EXPECT_TRUE(same(on_target)) << simd::target_name(target) << " " << all_lights;
+    }
   }
 }
 
