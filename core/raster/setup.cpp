@@ -216,6 +216,7 @@ AttributeLayout::AttributeLayout(const DrawState& state)
     units[unit_count++] = u;
   }
   if (!any_texture) colour = true;
+  if (!state.colour_write) colour = false;  // a depth-only draw interpolates window z and 1/w alone
   const int first = 1 + (colour ? 4 : 0);
   int sphere_map = -1;  // the coordinate pair of the first unit with sphere-map texgen
   for (int k = 0; k < unit_count; ++k) {

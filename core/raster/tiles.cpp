@@ -46,7 +46,7 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
         program.cover(tri, edge_c, x0, y0, x1, y1, tx1, fb,
                       ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
-      } else if (program.gouraud_only && tri.small()) {
+      } else if (program.gouraud_only && tri.small() && state.colour_write) {
         shaded_here += blend_gouraud(state, tri, chunk.triangles.attributes(index), x0, y0, x1, y1, fb);
       } else {
         const TriangleAttributes attr = chunk.triangles.attributes(index);

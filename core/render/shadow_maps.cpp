@@ -1,5 +1,6 @@
 #include "core/render/shadow_maps.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -20,6 +21,30 @@ ShadowProjection fit_directional_shadow(glm::vec3 towards_light, glm::vec3 centr
 ShadowProjection fit_directional_shadow(glm::vec3 towards_light, const Bounds& bounds) {
   const glm::vec3 centre = 0.5f * (bounds.min + bounds.max);
   return fit_directional_shadow(towards_light, centre, 0.5f * glm::length(bounds.max - bounds.min));
+}
+
+ShadowProjection fit_directional_shadow(glm::vec3 towards_light, std::span<const glm::vec3> points, int size,
+                                        float& texel_depth) {
+  glm::vec3 lo(0.0f), hi(0.0f);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    lo = i == 0 ? points[i] : glm::min(lo, points[i]);
+    hi = i == 0 ? points[i] : glm::max(hi, points[i]);
+  }
+  ShadowProjection p = fit_directional_shadow(towards_light, Bounds{lo, hi});
+  glm::vec3 llo(0.0f), lhi(0.0f);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::vec3 q(p.view * glm::vec4(points[i], 1.0f));
+    llo = i == 0 ? q : glm::min(llo, q);
+    lhi = i == 0 ? q : glm::max(lhi, q);
+  }
+  // A margin of a texel or so keeps the outermost silhouettes off the map's clamped edge.
+  const glm::vec3 margin = 0.01f * (lhi - llo) + glm::vec3(1e-6f);
+  llo -= margin;
+  lhi += margin;
+  p.projection = glm::ortho(llo.x, lhi.x, llo.y, lhi.y, -lhi.z, -llo.z);  // the light looks down −z
+  const float texel = std::max(lhi.x - llo.x, lhi.y - llo.y) / static_cast<float>(size);
+  texel_depth = texel / (lhi.z - llo.z);
+  return p;
 }
 
 std::array<glm::vec4, 4> shadow_eye_planes(const ShadowProjection& light, const glm::mat4& camera_view, float bias) {

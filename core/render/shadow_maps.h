@@ -8,6 +8,7 @@
 
 #include <array>
 #include <glm/glm.hpp>
+#include <span>
 
 #include "core/geometry/mesh.h"
 
@@ -22,6 +23,11 @@ struct ShadowProjection {
 // The light shining from `towards_light` (world space, need not be unit length) over the sphere (centre, radius).
 ShadowProjection fit_directional_shadow(glm::vec3 towards_light, glm::vec3 centre, float radius);
 ShadowProjection fit_directional_shadow(glm::vec3 towards_light, const Bounds& bounds);
+// Tighter: the projection's box fitted to `points` (the corners of the pieces' boxes) as the light sees them,
+// so that the map's texels cover the pieces and not the corners of their bounding sphere's square. `texel_depth`
+// is one map texel's size (the larger side, for a map of `size`²) in window-depth units, for the bias.
+ShadowProjection fit_directional_shadow(glm::vec3 towards_light, std::span<const glm::vec3> points, int size,
+                                        float& texel_depth);
 
 // GL_EYE_PLANE for S, T, R and Q of a receiver drawn with the camera view `camera_view` (world → eye): texture
 // coordinates (s, t) in [0, 1]² over the map and r the light-space window depth minus `bias`.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/render/shadow_maps.h"
 
@@ -20,8 +21,8 @@ std::size_t key_light(std::span<const SphereLight> lights) {
 
 void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> pieces, const glm::mat4& view,
                        glm::vec3 towards_light, int size, KeyShadow& out) {
-  // The pieces' boxes in eye space, corner by corner: their box holds every shadow caster and receiver.
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  // The pieces' boxes in eye space, corner by corner: they hold every shadow caster and receiver.
+  std::vector<glm::vec3> corners;
   for (const RenderPiece& piece : pieces) {
     if (!piece.mesh) continue;
     const Bounds box = piece.bounds ? *piece.bounds : bounds(*piece.mesh);
@@ -29,11 +30,12 @@ void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> piec
       const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
                         (corner & 4) ? box.max.z : box.min.z);
       const glm::vec3 e(view * piece.model * glm::vec4(p, 1.0f));
-      if (std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.z)) lo = glm::min(lo, e), hi = glm::max(hi, e);
+      if (std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.z)) corners.push_back(e);
     }
   }
-  if (!(lo.x <= hi.x)) lo = hi = glm::vec3(0.0f);
-  const ShadowProjection light = fit_directional_shadow(towards_light, Bounds{lo, hi});
+  if (corners.empty()) corners.push_back(glm::vec3(0.0f));
+  float texel_depth = 0.0f;
+  const ShadowProjection light = fit_directional_shadow(towards_light, corners, size, texel_depth);
 
   if (out.depth.width() != size || out.depth.height() != size) out.depth = Framebuffer(size, size);
   DrawState state;
@@ -51,7 +53,7 @@ void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> piec
   if (clear_first) rasterizer.clear(out.depth, clear.colour, clear.depth);
   auto texture = Texture::from_depth(out.depth, "shadow map");
   if (texture) out.texture = std::move(*texture);  // the size is one of the exhibit's allowed ones
-  out.eye_planes = shadow_eye_planes(light, glm::mat4(1.0f), kShadowBiasTexels / static_cast<float>(size));
+  out.eye_planes = shadow_eye_planes(light, glm::mat4(1.0f), kShadowBiasTexels * texel_depth);
 }
 
 }  // namespace urushi

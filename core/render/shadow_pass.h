@@ -1,6 +1,7 @@
 // The kiosk's shadow pass (issue 21, item 3): before the pieces are drawn, their depth is drawn from the key
 // light — the exhibit light with the most radiance — into a square map, depth only, through the orthographic
-// projection of shadow_maps.h fitted to the pieces' bounds in the camera's eye space (the lights live there).
+// projection of shadow_maps.h fitted to the corners of the pieces' boxes as the light sees them, in the
+// camera's eye space (the lights live there).
 // The pieces' draw then reads the map on texture unit 3 through eye-linear texgen and ARB_shadow's LINEAR
 // comparison, MODULATEing the fragment. The sphere maps and the Gouraud colour sum every light, so with more
 // than one light the key light is drawn in a pass of its own (its own sphere maps, shadowed, added on the
@@ -20,8 +21,8 @@
 
 namespace urushi {
 
-// Shadow-map texels of peter-panning traded against acne: the R plane's bias is kShadowBiasTexels / size (the
-// map spans the bounding sphere's diameter in depth as in width, so a texel is 1/size of both).
+// Shadow-map texels of peter-panning traded against acne: the R plane's bias is this many texels' size in
+// depth (a surface at 72° to the light rises 3 texels over one).
 inline constexpr float kShadowBiasTexels = 3.0f;
 
 struct KeyShadow {
