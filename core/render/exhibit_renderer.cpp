@@ -64,6 +64,7 @@ struct ExhibitRenderer::Impl {
   std::map<const Brdf*, Map> maps;
   std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
   Framebuffer frame;
+  Framebuffer key_frame;  // the key light's shadowed pass
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
@@ -203,25 +204,29 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
   if (split) {
-    // The key light's pass: its Gouraud light and sphere maps alone, MODULATEd by the shadow map and added on
-    // the same depths (LEQUAL, no depth writes). INTERPOLATE and ADD are linear in the light, so unshadowed
-    // pixels get the sum of all the lights, as the one pass gives them.
+    // The key light's pass: its Gouraud light and sphere maps alone, MODULATEd by the shadow map, drawn as the
+    // first pass is into a frame of its own and added. INTERPOLATE and ADD are linear in the light, so
+    // unshadowed pixels get the sum of all the lights, as the one pass gives them.
+    if (m.key_frame.width() != width || m.key_frame.height() != height)
+      m.key_frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF);
     state.lighting.lights = gouraud(key_alone);
     state.lighting.model_ambient = {0, 0, 0, 1};
     state.units[2].texture = m.coat.strength > 0.0f ? &m.key_maps[m.coat_brdf.get()].texture : nullptr;
     state.units[3] = shadow;
-    state.blend = Blend::kAdditive;
-    state.depth_func = DepthFunc::kLequal;
-    state.depth_write = false;
+    const Rasterizer::ClearValues black{{0, 0, 0, 0}, 1.0f};
+    const Rasterizer::ClearValues* clear_key = &black;
     for (const auto& [depth, index] : order) {
       const RenderPiece& piece = pieces[index];
       state.model_view = view * piece.model;
       urushi.texture = piece.residual;
       state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
       metal.texture = piece.metal ? &m.key_maps[piece.metal].texture : nullptr;
-      m.rasterizer.draw(*piece.mesh, state, m.frame);
+      m.rasterizer.draw(*piece.mesh, state, m.key_frame, clear_key);
       m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
+      clear_key = nullptr;
     }
+    if (clear_key) m.rasterizer.clear(m.key_frame, black.colour, black.depth);
+    add_light_pass(m.key_frame, m.frame, m.pool);
   }
   m.times.raster_ms = ms_since(start);
 

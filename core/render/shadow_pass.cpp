@@ -1,5 +1,6 @@
 #include "core/render/shadow_pass.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -54,6 +55,23 @@ void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> piec
   auto texture = Texture::from_depth(out.depth, "shadow map");
   if (texture) out.texture = std::move(*texture);  // the size is one of the exhibit's allowed ones
   out.eye_planes = shadow_eye_planes(light, glm::mat4(1.0f), kShadowBiasTexels * texel_depth);
+}
+
+void add_light_pass(const Framebuffer& src, Framebuffer& dst, ThreadPool& pool) {
+  constexpr int kBand = 16;
+  const int height = std::min(src.height(), dst.height()), width = std::min(src.width(), dst.width());
+  pool.parallel_for(static_cast<std::size_t>((height + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
+    const int y0 = static_cast<int>(band) * kBand, y1 = std::min(height, y0 + kBand);
+    for (int y = y0; y < y1; ++y) {
+      const RgbaF* from = src.colourf_row(y);
+      RgbaF* to = dst.colourf_row(y);
+      for (int x = 0; x < width; ++x) {
+        to[x].r += from[x].r;
+        to[x].g += from[x].g;
+        to[x].b += from[x].b;
+      }
+    }
+  });
 }
 
 }  // namespace urushi

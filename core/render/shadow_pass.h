@@ -4,15 +4,17 @@
 // camera's eye space (the lights live there).
 // The pieces' draw then reads the map on texture unit 3 through eye-linear texgen and ARB_shadow's LINEAR
 // comparison, MODULATEing the fragment. The sphere maps and the Gouraud colour sum every light, so with more
-// than one light the key light is drawn in a pass of its own (its own sphere maps, shadowed, added on the
-// first pass's depths) after the others' pass; a mask on the one pass would darken every light's share where
-// the key light is hidden (docs/fidelity.md measured both).
+// than one light the key light is drawn in a pass of its own (its own sphere maps, shadowed) into a second
+// float frame, deferred as the first pass is (a blended pass on the first pass's depths shades every fragment
+// through the slower per-fragment path), and added to the others' pass; a mask on the one pass would darken
+// every light's share where the key light is hidden (docs/fidelity.md measured both).
 #pragma once
 
 #include <array>
 #include <glm/glm.hpp>
 #include <span>
 
+#include "core/base/thread_pool.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
 #include "core/raster/texture.h"
@@ -38,5 +40,9 @@ std::size_t key_light(std::span<const SphereLight> lights);
 // texture and eye planes for the pieces' draw (whose model-view is view · piece.model).
 void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> pieces, const glm::mat4& view,
                        glm::vec3 towards_light, int size, KeyShadow& out);
+
+// dst.rgb += src.rgb, pixel by pixel (dst's alpha kept), on the pool: the key light's pass, drawn deferred into
+// a frame of its own, joins the others' (two float frames of the same size).
+void add_light_pass(const Framebuffer& src, Framebuffer& dst, ThreadPool& pool);
 
 }  // namespace urushi
