@@ -31,10 +31,10 @@ Quality quality_preset(QualityLevel level) {
     case QualityLevel::kLow:  // the paper's one pass
       q.samples = 1;
       q.anisotropy = 1;
+      q.shadows = false;
       break;
     case QualityLevel::kMedium:
       q.samples = 1;
-      q.anisotropy = 16;
       break;
     case QualityLevel::kHigh:
       break;

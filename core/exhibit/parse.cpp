@@ -35,7 +35,8 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
-const std::vector<std::string> kQualityKeys = {"level", "samples", "anisotropy", "target_fps", "adaptive"};
+const std::vector<std::string> kQualityKeys = {"level",           "samples",    "anisotropy", "shadows",
+                                               "shadow_map_size", "target_fps", "adaptive"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
@@ -261,16 +262,17 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
 // A whole number that must be one of `allowed` (the values the rasterizer implements).
 void read_one_of(JsonReader& r, const Json* o, const std::string& path, const std::string& key,
                  const std::vector<int>& allowed, int& out) {
-  int value = out;
-  r.integer(o, path, key, allowed.front(), allowed.back(), value);
-  if (r.failed()) return;
-  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+  const Json* v = JsonReader::member(o, key);
+  if (!v || r.failed()) return;
+  const bool whole = v->is_number_integer() || v->is_number_unsigned();
+  const long long n = whole ? v->get<long long>() : 0;
+  if (!whole || std::find(allowed.begin(), allowed.end(), n) == allowed.end()) {
     std::string list;
     for (std::size_t i = 0; i < allowed.size(); ++i)
       list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + std::to_string(allowed[i]);
-    return r.fail(JsonReader::child(path, key), "must be " + list + ", got " + std::to_string(value));
+    return r.fail(JsonReader::child(path, key), "must be " + list + ", got " + json_described(*v));
   }
-  out = value;
+  out = static_cast<int>(n);
 }
 
 // The level first, then the keys that override its preset.
@@ -283,6 +285,8 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   q = quality_preset(static_cast<QualityLevel>(level));
   read_one_of(r, o, path, "samples", {1, 4}, q.samples);
   read_one_of(r, o, path, "anisotropy", {1, 2, 4, 8, 16}, q.anisotropy);
+  r.boolean(o, path, "shadows", q.shadows);
+  read_one_of(r, o, path, "shadow_map_size", {512, 1024, 2048, 4096}, q.shadow_map_size);
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
 }
@@ -530,6 +534,8 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
   doc["quality"] = {{"level", kQualityLevels[static_cast<std::size_t>(q.level)]},
                     {"samples", q.samples},
                     {"anisotropy", q.anisotropy},
+                    {"shadows", q.shadows},
+                    {"shadow_map_size", q.shadow_map_size},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};
   return inline_short_arrays(doc.dump(2)) + "\n";

@@ -46,7 +46,7 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
         const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
         program.cover(tri, edge_c, x0, y0, x1, y1, tx1, fb,
                       ids.data() + static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0), id);
-      } else if (program.gouraud_only && tri.small()) {
+      } else if (program.gouraud_only && tri.small() && state.colour_write) {
         shaded_here += blend_gouraud(state, tri, chunk.triangles.attributes(index), x0, y0, x1, y1, fb);
       } else {
         const TriangleAttributes attr = chunk.triangles.attributes(index);
@@ -69,6 +69,7 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
               if (!(mask & (1u << k))) continue;
               int x = qx + (k & 1), y = qy + (k >> 1);
               if (write_depth) fb.depth_row(y)[x] = z[k];
+              if (!state.colour_write) continue;
               float rgba[4];
               lane(colour, k, rgba);
               write_pixel(fb, state.blend, x, y, rgba);
@@ -81,8 +82,10 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
   }
 
   if (deferred) {
-    shaded_here +=
-        program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
+    // A depth-only draw (colour writes off) is done once coverage has tested and written the depths.
+    if (state.colour_write)
+      shaded_here +=
+          program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
     for (int y = dirty_y0; y <= dirty_y1; ++y) {
       std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
       std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);

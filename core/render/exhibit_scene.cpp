@@ -129,6 +129,8 @@ RenderLook ExhibitScene::look() const {
   look.tone = ToneMapper(e.exposure_ev, curve);
   look.quality.samples = e.quality.samples;
   look.quality.anisotropy = e.quality.anisotropy;
+  look.quality.shadows = e.quality.shadows;
+  look.quality.shadow_map_size = e.quality.shadow_map_size;
   return look;
 }
 

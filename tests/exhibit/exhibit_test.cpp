@@ -107,7 +107,7 @@ TEST(Parse, FullFileSetsEveryKey) {
   x.attract = {-10.0f, 5.0f, 2.0f, 120.0f, 4.0f};
   x.kiosk = {{1920, 1080}, false, true, 64, KeyChord{true, false, false, true, "f12"}};
   // The medium preset (anisotropy 16, one sample) with its samples overridden.
-  x.quality = {QualityLevel::kMedium, 4, 16, 30.0f, false};
+  x.quality = {QualityLevel::kMedium, 4, 16, true, 1024, 30.0f, false};
   EXPECT_EQ(read_ok(file), x);
 }
 
@@ -179,10 +179,10 @@ const BadCase kBadCases[] = {
     {"idle_before_resume.json", "attract.idle_timeout: ", "must be longer than attract.resume_delay (100 s)"},
     {"fractional_size.json", "kiosk.frame_size[0]: ", "expected a whole number, got a number 1280.5"},
     {"directional_position.json", "lights[0].position: ", "a directional light has a direction"},
-    {"bad_samples.json", "quality.samples: ", "must be 1 or 4, got 2"},
+    {"bad_samples.json", "quality.samples: ", "must be 1 or 4, got a number 2"},
     {"bad_quality_level.json", "quality.level: ", "'ultra' is not one of low, medium, high"},
-    {"anisotropy_three.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got 3"},
-    {"anisotropy_string.json", "quality.anisotropy: ", "expected a whole number, got a string \"16\""},
+    {"anisotropy_three.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got a number 3"},
+    {"anisotropy_string.json", "quality.anisotropy: ", "must be 1, 2, 4, 8 or 16, got a string \"16\""},
     {"quality_unknown_key.json", "quality.anisotropic: ", "unknown key 'anisotropic' (did you mean 'anisotropy'?)"},
 };
 

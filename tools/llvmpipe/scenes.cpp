@@ -344,7 +344,7 @@ std::function<Status(SceneSetup&)> at_4x(std::function<Status(SceneSetup&)> buil
 }  // namespace
 
 std::vector<ConformanceScene> conformance_scenes() {
-  return {
+  std::vector<ConformanceScene> scenes{
       {"orientation",
        "asymmetric textured quad in the top-left: rows, columns and texture t = 0",
        orientation,
@@ -418,6 +418,8 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"near-clip-4x", "the near-clip scene multisampled", at_4x(near_clip), {}},
       {"additive-sphere-4x", "the additive sphere multisampled: blending per sample", at_4x(additive_sphere), {}},
   };
+  for (ConformanceScene& scene : shadow_scenes()) scenes.push_back(std::move(scene));
+  return scenes;
 }
 
 }  // namespace urushi::conformance
