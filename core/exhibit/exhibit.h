@@ -147,7 +147,7 @@ struct Quality {
 
 // The room's light: an equirectangular HDR picture of the gallery around the piece (issue 21, item 5).
 struct Environment {
-  std::filesystem::path file;  // empty: none
+  std::filesystem::path file;  // empty: none; "gallery" or "studio": core/room's built-ins; else an OpenEXR file
   float rotation_deg = 0.0f;   // about the room's +y
   float intensity = 1.0f;
   bool operator==(const Environment&) const = default;

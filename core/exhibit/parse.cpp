@@ -21,8 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format", "title",      "caption",  "pieces",       "coat",    "lights",
-                                           "camera", "background", "exposure", "tone_mapping", "attract", "kiosk"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
+                                           "lights",  "camera", "background", "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "environment"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
                                              "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -34,6 +35,9 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
+const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
+// The environments core/room makes itself; any other name is an OpenEXR file (a file called so is "./gallery").
+const std::vector<std::string> kBuiltinEnvironments = {"gallery", "studio"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
 const std::vector<std::string> kLightFrames = {"room", "camera"};
@@ -254,6 +258,25 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
+void read_environment(JsonReader& r, const Json& value, const std::string& path, Environment& env) {
+  const Json* o = r.object(value, path, kEnvironmentKeys);
+  if (!o) return;
+  const Json* file = JsonReader::member(o, "file");
+  const std::string where = JsonReader::child(path, "file");
+  if (!file) return r.fail(where, "missing: \"gallery\", \"studio\" or an OpenEXR (.exr) path");
+  if (file->is_string() && std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(),
+                                     file->get_ref<const std::string&>()) != kBuiltinEnvironments.end())
+    env.file = file->get<std::string>();
+  else if (!file->is_string())
+    return r.fail(where, "expected \"gallery\", \"studio\" or an OpenEXR (.exr) path, got " + json_described(*file));
+  else
+    r.file_value(*file, where, "an OpenEXR environment", env.file);
+  r.number(o, path, "rotation", {-360.0, 360.0}, env.rotation_deg);
+  r.number(o, path, "intensity", {0.0, 100.0}, env.intensity);
+  if (!r.failed() && !(env.intensity > 0.0f))
+    r.fail(JsonReader::child(path, "intensity"), "must be more than 0 (leave 'environment' out for none)");
+}
+
 std::string megabytes(std::uintmax_t bytes) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
@@ -360,6 +383,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
     r.fail("attract.idle_timeout",
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
+  if (const Json* env = JsonReader::member(top, "environment")) read_environment(r, *env, "environment", e.environment);
 
   if (!r.failed()) check_textures(r, e);
   if (r.failed()) return r.error();
@@ -491,6 +515,18 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                   {"frame_time_overlay", k.frame_time_overlay},
                   {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
+  if (!e.environment.file.empty()) {
+    const std::string name = e.environment.file.string();
+    const bool builtin =
+        std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(), name) != kBuiltinEnvironments.end();
+    std::string written = builtin ? name : path_from(e.environment.file, folder);
+    if (!builtin &&
+        std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(), written) != kBuiltinEnvironments.end())
+      written = "./" + written;  // a file that shares a built-in's name
+    doc["environment"] = {{"file", written},
+                          {"rotation", decimal(e.environment.rotation_deg)},
+                          {"intensity", decimal(e.environment.intensity)}};
+  }
   return inline_short_arrays(doc.dump(2)) + "\n";
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/base/hash.h"
 #include "core/raytrace/bvh.h"
 #include "core/raytrace/camera.h"
 
@@ -82,8 +83,70 @@ struct MakieTracer::Impl {
     return s;
   }
 
+  // The environment's light at a hit by multiple importance sampling (Veach's balance heuristic): n directions
+  // drawn by the map's power, n by cos θ (the urushi and the metal's broad part), and n by the coat's GGX lobe
+  // (its sharp reflection, which sampling the map alone finds only by chance), each weighted by
+  // 1 / (n · Σ pdf). Stratified in the second coordinate, jittered by the camera sample's hash.
+  template <class Visible, class Lit>
+  void environment_light(const Surface& s, const Frame& frame, const glm::vec3& wo, const TraceOptions& options,
+                         std::uint32_t seed, const Visible& visible, const Lit& lit) const {
+    const EnvironmentMap& env = *scene.environment;
+    const glm::mat3& turn = scene.environment_turn;
+    const glm::mat3 unturn = glm::transpose(turn);
+    const int n = options.environment_samples;
+    const float alpha = scene.coat.roughness, a2 = alpha * alpha;
+    const bool glossy_coat = coat_brdf != nullptr;
+    const auto ggx_pdf = [&](const glm::vec3& wi) {
+      if (!glossy_coat || wi.z <= 0.0f) return 0.0f;
+      const glm::vec3 h = glm::normalize(wi + wo);
+      const float c = h.z, wo_h = glm::dot(wo, h);
+      if (!(c > 0.0f) || !(wo_h > 0.0f)) return 0.0f;
+      const float c2 = c * c, t2 = (1.0f - c2) / c2, k = a2 + t2;
+      const float d = a2 / (std::numbers::pi_v<float> * c2 * c2 * k * k);
+      return d * c / (4.0f * wo_h);
+    };
+    const auto pdf_sum = [&](const glm::vec3& l, const glm::vec3& wi) {
+      return env.pdf(unturn * l) + std::max(wi.z, 0.0f) * kInvPi + ggx_pdf(wi);
+    };
+    const int strategies = glossy_coat ? 3 : 2;
+    for (int strategy = 0; strategy < strategies; ++strategy)
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t key = static_cast<std::uint32_t>((strategy * n + i) * 2);
+        const float u1 = static_cast<float>(hash2(seed, key) >> 8) * 0x1p-24f;
+        const float u2 =
+            (static_cast<float>(i) + static_cast<float>(hash2(seed, key + 1) >> 8) * 0x1p-24f) / static_cast<float>(n);
+        glm::vec3 l, L;
+        if (strategy == 0) {
+          const EnvironmentMap::Sample es = env.sample({u1, u2});
+          if (!(es.pdf > 0.0f)) continue;
+          l = turn * es.direction;
+          L = es.radiance;
+        } else {
+          glm::vec3 local;
+          const float phi = 2.0f * std::numbers::pi_v<float> * u1;
+          if (strategy == 1) {
+            const float r = std::sqrt(u2);
+            local = {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u2))};
+          } else {
+            const float t2 = a2 * u2 / std::max(1.0f - u2, 1e-7f);
+            const float c = 1.0f / std::sqrt(1.0f + t2), sn = std::sqrt(std::max(0.0f, 1.0f - c * c));
+            const glm::vec3 h(sn * std::cos(phi), sn * std::sin(phi), c);
+            local = glm::reflect(-wo, h);
+          }
+          l = glm::normalize(local.x * frame.t + local.y * frame.b + local.z * frame.n);
+          L = env.radiance(unturn * l);
+        }
+        const glm::vec3 wi = frame.to_local(l);
+        const float p = pdf_sum(l, wi);
+        if (!(p > 0.0f) || !std::isfinite(p)) continue;
+        if (visible(l, std::numeric_limits<float>::infinity())) lit(l, L / (p * static_cast<float>(n)));
+      }
+    (void)s;
+  }
+
   // Radiance towards the viewer at a hit; `towards_camera` is the camera's axis, pointing back at it.
-  Rgb shade(const Hit& hit, const Ray& ray, const glm::vec3& towards_camera, const TraceOptions& options) const {
+  Rgb shade(const Hit& hit, const Ray& ray, const glm::vec3& towards_camera, const TraceOptions& options,
+            std::uint32_t seed) const {
     const TracePiece& piece = scene.pieces[hit.instance];
     Surface s = surface(hit, ray.origin, ray.direction);
     const glm::vec3 to_viewer = -glm::normalize(ray.direction);
@@ -115,20 +178,9 @@ struct MakieTracer::Impl {
     Rgb radiance = tint * (1.0f - p) * t_o * (options.coat_transmission ? hemispherical_transmittance : 1.0f) * rho *
                    scene.ambient * kInvPi;
     const glm::vec3 origin = s.position + offset * s.geometric_normal;
-    for (const TraceLight& light : scene.lights) {
-      glm::vec3 l = light.direction;
-      Rgb e = light.irradiance;
-      float t_max = std::numeric_limits<float>::infinity();
-      if (light.kind == TraceLight::Kind::kPoint) {
-        const glm::vec3 d = light.position - (options.distant_lights ? scene.light_origin : s.position);
-        const float distance = glm::length(d);
-        if (!(distance > 0.0f)) continue;
-        l = d / distance;
-        e /= light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance;
-        if (!options.distant_lights) t_max = distance;
-      }
+    // What one distant direction l with irradiance e adds, unshadowed.
+    const auto lit = [&](const glm::vec3& l, const Rgb& e) {
       const glm::vec3 wi = frame.to_local(l);
-      if (options.shadows && wi.z > 0.0f && triangles.occluded(Ray{origin, l, 0.0f, t_max})) continue;
       Rgb f(0.0f);
       if (wi.z > 0.0f) {
         const float t_i = options.coat_transmission ? coat_transmittance(ior, wi.z) : 1.0f;
@@ -149,7 +201,29 @@ struct MakieTracer::Impl {
         f += glossy * wi.z;
       }
       radiance += f * e;
+    };
+    // A light below the shading horizon can still reach the map's frame; only then is it worth a shadow ray.
+    const auto visible = [&](const glm::vec3& l, float t_max) {
+      if (!options.shadows) return true;
+      if (glm::dot(l, s.shading_normal) <= 0.0f) return true;
+      return !triangles.occluded(Ray{origin, l, 0.0f, t_max});
+    };
+    for (const TraceLight& light : scene.lights) {
+      glm::vec3 l = light.direction;
+      Rgb e = light.irradiance;
+      float t_max = std::numeric_limits<float>::infinity();
+      if (light.kind == TraceLight::Kind::kPoint) {
+        const glm::vec3 d = light.position - (options.distant_lights ? scene.light_origin : s.position);
+        const float distance = glm::length(d);
+        if (!(distance > 0.0f)) continue;
+        l = d / distance;
+        e /= light.falloff.x + light.falloff.y * distance + light.falloff.z * distance * distance;
+        if (!options.distant_lights) t_max = distance;
+      }
+      if (visible(l, t_max)) lit(l, e);
     }
+    if (scene.environment && options.environment_samples > 0)
+      environment_light(s, frame, wo, options, seed, visible, lit);
     return radiance;
   }
 };
@@ -159,7 +233,8 @@ MakieTracer::~MakieTracer() = default;
 
 Result<std::unique_ptr<MakieTracer>> MakieTracer::make(MakieScene scene, ThreadPool& pool) {
   if (scene.pieces.empty()) return Error{"ray tracer: the scene has no piece"};
-  if (scene.lights.empty()) return Error{"ray tracer: the scene has no lights (nothing would be seen)"};
+  if (scene.lights.empty() && !scene.environment)
+    return Error{"ray tracer: the scene has no lights (nothing would be seen)"};
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     TraceLight& l = scene.lights[i];
     const std::string name = "ray tracer: light " + std::to_string(i + 1);
@@ -213,14 +288,17 @@ ImageRgbaF MakieTracer::render(const glm::mat4& view, const glm::mat4& projectio
   const int spp = std::clamp(options.spp, 1, kMaxSamplesPerPixel);
   return render_tiles(
       pool, width, height, spp,
-      [&](int, int, std::span<const glm::vec2> samples, unsigned) {
+      [&](int x, int y, std::span<const glm::vec2> samples, unsigned) {
         Rgb sum(0.0f);
         int hits = 0;
-        for (const glm::vec2& sample : samples) {
+        const std::uint32_t pixel = hash2(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y));
+        for (std::size_t k = 0; k < samples.size(); ++k) {
+          const glm::vec2& sample = samples[k];
           const Ray ray = camera.primary(sample.x, sample.y);
           Hit hit;
           if (m.triangles.intersect(ray, hit)) {
-            sum += m.shade(hit, ray, towards_camera, options);
+            sum +=
+                m.shade(hit, ray, towards_camera, options, hash2(pixel, static_cast<std::uint32_t>(k) ^ 0x9e3779b9u));
             ++hits;
           } else {
             sum += Rgb(m.scene.background.r, m.scene.background.g, m.scene.background.b);

@@ -30,6 +30,7 @@
 #include "core/image/image.h"
 #include "core/raster/texture.h"
 #include "core/raytrace/tiles.h"
+#include "core/room/environment_map.h"
 
 namespace urushi {
 
@@ -57,6 +58,10 @@ struct MakieScene {
   Rgb ambient{0.03f};
   RgbaF background{0.02f, 0.02f, 0.022f, 1.0f};
   glm::vec3 light_origin{0.0f};  // where distant_lights measures point lights from (the kiosk: the camera's target)
+  // The room's light (core/room), importance-sampled at every hit with shadow rays; nullptr: none. It must
+  // outlive the tracer. `environment_turn` turns its directions into the room's (the light gesture's turn).
+  const EnvironmentMap* environment = nullptr;
+  glm::mat3 environment_turn{1.0f};
 };
 
 // The kiosk's approximations, each of which can be switched on here to measure what it costs on its own:
@@ -72,6 +77,7 @@ struct TraceOptions {
   // r, the map's texel has normal m = normalize(r + a) and view a (the camera's axis, towards it), so f is
   // evaluated at (ωi, a) about m — the distant-viewer assumption of §3.2 — instead of at (ωi, ωo) about n.
   bool sphere_map_shading = false;
+  int environment_samples = 8;  // directions drawn from the environment per camera sample, by its power
 };
 
 inline constexpr int kMaxSamplesPerPixel = 4096;

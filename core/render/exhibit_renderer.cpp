@@ -52,6 +52,10 @@ struct ExhibitRenderer::Impl {
     Texture texture;
     std::vector<SphereLight> lights;
     bool made = false;
+    // The room's share (room_light.h), kept apart: it changes only when the camera turns relative to the room,
+    // not when a lamp moves, and costs tens of lights.
+    Framebuffer room_target;
+    std::vector<SphereLight> room_lights;
   };
 
   ThreadPool& pool;
@@ -66,16 +70,33 @@ struct ExhibitRenderer::Impl {
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
   // several side by side, each by one thread alone, waited for the slowest: the coat's map, one mesh per light,
   // costs twice the metal's.)
-  void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights) {
+  void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights,
+                   std::span<const SphereLight> room) {
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
       Map& m = maps[brdf];
-      if (!m.made || !same_lights(lights, m.lights)) stale.emplace_back(brdf, &m);
+      if (!m.made || !same_lights(lights, m.lights) || !same_lights(room, m.room_lights)) stale.emplace_back(brdf, &m);
     }
     for (auto& [brdf, m] : stale) {
       if (m->target.width() != map_size) m->target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
       if (!m->maker) m->maker = std::make_unique<FastSphereMap>(pool);
+      if (!room.empty() && (!same_lights(room, m->room_lights) || m->room_target.width() != map_size)) {
+        if (m->room_target.width() != map_size)
+          m->room_target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+        m->maker->render(*brdf, room, m->room_target);
+      }
+      m->room_lights.assign(room.begin(), room.end());
       m->maker->render(*brdf, lights, m->target);
+      if (!room.empty())  // sphere maps add (§3.2): the lamps' map plus the room's
+        for (int y = 0; y < map_size; ++y) {
+          RgbaF* row = m->target.colourf_row(y);
+          const RgbaF* add = m->room_target.colourf_row(y);
+          for (int x = 0; x < map_size; ++x) {
+            row[x].r += add[x].r;
+            row[x].g += add[x].g;
+            row[x].b += add[x].b;
+          }
+        }
       // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
       // own map does not: it reflects at the surface).
       m->texture = FastSphereMap::texture(m->target, pool, brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
@@ -109,7 +130,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
-  m.update_maps(brdfs, lights);
+  m.update_maps(brdfs, lights, look.room.glossy);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
   for (const RenderPiece& piece : pieces)
@@ -127,15 +148,17 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   state.depth_func = DepthFunc::kLess;
   state.clamp_vertex_colour = false;  // HDR: the lights' radiance may exceed 1
   state.lighting.enabled = true;
-  state.lighting.model_ambient = glm::vec4(look.ambient * m.coat.tint * kInvPi, 1.0f);
+  state.lighting.model_ambient = glm::vec4((look.ambient + look.room.ambient) * m.coat.tint * kInvPi, 1.0f);
   state.lighting.material.ambient = {1, 1, 1, 1};
   state.lighting.material.diffuse = {1, 1, 1, 1};
-  for (const SphereLight& l : lights) {
+  const auto gouraud = [&](const SphereLight& l) {
     Light light;
     light.position = glm::vec4(towards(l), 0.0f);
     light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
     state.lighting.lights.push_back(light);
-  }
+  };
+  for (const SphereLight& l : lights) gouraud(l);
+  for (const SphereLight& l : look.room.diffuse) gouraud(l);
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;

@@ -30,6 +30,7 @@
 #include "core/image/image.h"
 #include "core/raster/texture.h"
 #include "core/render/render_quality.h"
+#include "core/render/room_light.h"
 #include "core/render/tone_map.h"
 #include "core/spheremap/sphere_map.h"
 
@@ -52,6 +53,7 @@ struct RenderLook {
   Rgb ambient{0.03f};                            // irradiance added to every urushi texel, like a dim room
   ToneMapper tone;
   RenderQuality quality;
+  RoomLight room;  // the environment's light in eye space (room_light.h); empty: none
 };
 
 struct RenderTimes {

@@ -82,6 +82,12 @@ Result<std::unique_ptr<ExhibitScene>> ExhibitScene::make(LoadedExhibit loaded, T
     scene->closed_.push_back(is_closed(*piece.mesh));
     scene->bounds_.push_back(bounds(*piece.mesh));
   }
+  if (const Environment& env = e.environment; !env.file.empty()) {
+    auto map = load_environment(env.file, env.rotation_deg, env.intensity);
+    if (!map) return map.error();
+    scene->environment_ = std::make_shared<const EnvironmentMap>(std::move(*map));
+    scene->room_cut_ = cut_room_light(*scene->environment_, static_cast<int>(e.lights.size()));
+  }
   return scene;
 }
 
@@ -128,6 +134,14 @@ RenderLook ExhibitScene::look() const {
                                                                      : ToneCurve::kClamp;
   look.tone = ToneMapper(e.exposure_ev, curve);
   return look;
+}
+
+RenderLook ExhibitScene::look(const Pose& pose, const SceneView& view) const {
+  RenderLook l = look();
+  // The light gesture moves the exhibit's lamps, not the room around them (docs/exhibit.md, "environment").
+  (void)pose;
+  if (environment_) l.room = room_light_in_eye(room_cut_, glm::mat3(view.view), glm::mat3(1.0f));
+  return l;
 }
 
 SceneView ExhibitScene::view(const Pose& pose, int width, int height) const {
@@ -209,6 +223,8 @@ MakieScene ExhibitScene::trace_scene(const Pose& pose, const SceneView& view) co
   scene.ambient = l.ambient;
   scene.background = l.background;
   scene.light_origin = e.camera.target;
+  scene.environment = environment_.get();
+  scene.environment_turn = glm::mat3(1.0f);  // as look(): the light gesture leaves the room where it is
   return scene;
 }
 

@@ -22,6 +22,8 @@
 #include "core/raster/texture.h"
 #include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_renderer.h"
+#include "core/render/room_light.h"
+#include "core/room/environment_map.h"
 
 namespace urushi {
 
@@ -31,13 +33,18 @@ struct SceneView {
 
 class ExhibitScene {
  public:
-  // Decodes the textures (errors name the exhibit and the piece) and makes the built-in pattern if a piece uses it.
+  // Decodes the textures (errors name the exhibit and the piece), makes the built-in pattern if a piece uses it,
+  // and reads the environment (errors name its file) and cuts it into the kiosk's lights.
   static Result<std::unique_ptr<ExhibitScene>> make(LoadedExhibit loaded, ThreadPool& pool);
 
   const Exhibit& exhibit() const { return loaded_.exhibit; }
   InteractionSettings interaction_settings() const;
   ClearCoat coat() const;
   RenderLook look() const;
+  // The same with the room's light (room_light.h) as the pose and view see it; look() when there is none.
+  RenderLook look(const Pose& pose, const SceneView& view) const;
+  // The exhibit's environment (core/room), or nullptr.
+  const EnvironmentMap* environment() const { return environment_.get(); }
 
   SceneView view(const Pose& pose, int width, int height) const;
   // The pieces, turned by the pose's yaw about the target's vertical axis.
@@ -55,6 +62,8 @@ class ExhibitScene {
   std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
   std::vector<bool> closed_;                              // per piece: is_closed(mesh), for back-face culling
   std::vector<Bounds> bounds_;                            // per piece: its mesh's, to draw the nearest first
+  std::shared_ptr<const EnvironmentMap> environment_;     // the room's light, if the exhibit has one
+  RoomLightCut room_cut_;                                 // it, as the kiosk's lights, in the room's frame
 };
 
 }  // namespace urushi

@@ -21,7 +21,6 @@ int benchmark(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene
   const glm::ivec2 size = o.size.value_or(scene.exhibit().kiosk.frame_size);
   const int frames = o.frames > 0 ? o.frames : k.benchmark_frames;
   ExhibitRenderer renderer(pool, k.sphere_map_size, scene.coat());
-  const RenderLook look = scene.look();
   ImageRgba8 image;
   Pose pose = scene.interaction_settings().home;
   for (int moving = 0; moving < 2; ++moving) {
@@ -32,7 +31,7 @@ int benchmark(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene
       const auto start = std::chrono::steady_clock::now();
       const SceneView v = scene.view(pose, size.x, size.y);
       const auto pieces = scene.pieces(pose);
-      renderer.render(pieces, scene.lights(pose, v), v.view, v.projection, look, size.x, size.y, image);
+      renderer.render(pieces, scene.lights(pose, v), v.view, v.projection, scene.look(pose, v), size.x, size.y, image);
       if (i >= k.benchmark_warmup) {
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         maps.push_back(renderer.last_times().sphere_maps_ms);

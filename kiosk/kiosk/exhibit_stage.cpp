@@ -38,7 +38,7 @@ InteractionSettings ExhibitStage::interaction_settings() const {
 void ExhibitStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay& overlay, ImageRgba8& image) {
   const SceneView v = scene_->view(pose, size.x, size.y);
   const auto pieces = scene_->pieces(pose);
-  renderer_.render(pieces, scene_->lights(pose, v), v.view, v.projection, scene_->look(), size.x, size.y, image);
+  renderer_.render(pieces, scene_->lights(pose, v), v.view, v.projection, scene_->look(pose, v), size.x, size.y, image);
   draw_overlays(image, scene_->exhibit(), overlay.zoom_buttons, overlay.frame_times, renderer_.last_times(),
                 overlay.frame_ms);
 }

@@ -30,7 +30,6 @@ int soak(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene, Thr
   settings.zoom_buttons = zoom_buttons(size, k.zoom_buttons);
   Interaction interaction(settings, 0.0);
   ExhibitRenderer renderer(pool, k.sphere_map_size, scene.coat());
-  const RenderLook look = scene.look();
   ReplaySource replay(visitor, 0.0);
   ImageRgba8 image;
   double start_mb = 0;
@@ -43,8 +42,8 @@ int soak(const KioskOptions& o, const KioskSettings& k, ExhibitScene& scene, Thr
     for (const StateChange& c : state.changes) cycles += c.to == InteractionState::kAttract;
     try {
       const SceneView v = scene.view(state.pose, size.x, size.y);
-      renderer.render(scene.pieces(state.pose), scene.lights(state.pose, v), v.view, v.projection, look, size.x, size.y,
-                      image);
+      renderer.render(scene.pieces(state.pose), scene.lights(state.pose, v), v.view, v.projection,
+                      scene.look(state.pose, v), size.x, size.y, image);
     } catch (const std::exception& e) {
       ++errors;
       std::fprintf(stderr, "urushi-kiosk: soak frame %d: %s\n", frame, e.what());

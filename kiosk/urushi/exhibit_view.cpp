@@ -3,13 +3,24 @@
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/load.h"
 #include "core/exhibit/parse.h"
+#include "core/room/environment_map.h"
 #include "kiosk/urushi/spheremap_command.h"
 
 namespace urushi::cli {
 
 const std::set<std::string>& exhibit_view_option_names() {
-  static const std::set<std::string> names = {"exhibit", "lights",   "room-lights", "yaw",
-                                              "pitch",   "distance", "light-yaw",   "light-pitch"};
+  static const std::set<std::string> names = {"exhibit",
+                                              "lights",
+                                              "room-lights",
+                                              "yaw",
+                                              "pitch",
+                                              "distance",
+                                              "light-yaw",
+                                              "light-pitch",
+                                              "environment",
+                                              "environment-rotation",
+                                              "environment-intensity",
+                                              "environment-samples"};
   return names;
 }
 
@@ -46,6 +57,22 @@ Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, Threa
     if (exhibit->lights.size() > static_cast<std::size_t>(kMaxLights))
       return args.error("lights", "at most " + std::to_string(kMaxLights) + " lights in all");
   }
+  if (const auto env = args.text("environment")) {
+    if (*env == "none") {
+      exhibit->environment = {};
+    } else {
+      std::error_code ec;
+      if (!is_builtin_environment(*env) && !std::filesystem::is_regular_file(*env, ec))
+        return args.error("environment", "no such file '" + *env + "' (or \"gallery\", \"studio\", \"none\")");
+      exhibit->environment.file = *env;
+    }
+  }
+  auto rotation = args.number("environment-rotation", exhibit->environment.rotation_deg, -360.0f, 360.0f);
+  if (!rotation) return rotation.error();
+  auto intensity = args.number("environment-intensity", exhibit->environment.intensity, 1e-3f, 100.0f);
+  if (!intensity) return intensity.error();
+  exhibit->environment.rotation_deg = *rotation;
+  exhibit->environment.intensity = *intensity;
   auto loaded = load_exhibit(*exhibit);
   if (!loaded) return loaded.error();
   return ExhibitScene::make(std::move(*loaded), pool);
@@ -90,13 +117,17 @@ const char* const kTraceFlagsUsage =
     "  --no-coat-transmission  the urushi lit without the coat's 1 - F\n"
     "  --distant-lights      point lights seen from the camera's target, as the sphere maps see them\n"
     "  --sphere-map-shading  the metal and the coat looked up as a sphere map holds them (distant viewer)\n"
-    "  --kiosk-model         all four: the kiosk's model, per sample\n";
+    "  --kiosk-model         all four: the kiosk's model, per sample\n"
+    "  --environment-samples N  directions drawn from the environment per sample, by its power (default 8)\n";
 
 Result<TraceOptions> read_trace_options(const Args& args) {
   TraceOptions o;
   auto spp = args.integer("spp", 16, 1, kMaxSamplesPerPixel);
   if (!spp) return spp.error();
   o.spp = *spp;
+  auto env_samples = args.integer("environment-samples", 8, 1, 1024);
+  if (!env_samples) return env_samples.error();
+  o.environment_samples = *env_samples;
   const bool all = args.flag("kiosk-model");
   o.shadows = !(all || args.flag("no-shadows"));
   o.coat_transmission = !(all || args.flag("no-coat-transmission"));

@@ -18,12 +18,14 @@
 
 namespace urushi::cli {
 
-// The options these read: exhibit, lights, room-lights, yaw, pitch, distance, light-yaw, light-pitch.
+// The options these read: exhibit, lights, room-lights, yaw, pitch, distance, light-yaw, light-pitch,
+// environment, environment-rotation, environment-intensity.
 const std::set<std::string>& exhibit_view_option_names();
 
 // `--exhibit FILE|builtin` (default builtin), and `--lights TEXT` (spheremap_command.h's syntax, in the
 // camera's frame, point positions in metres) and/or `--room-lights TEXT` (the same, fixed to the room) in place
-// of the exhibit's own lights.
+// of the exhibit's own lights; `--environment FILE|gallery|studio|none` in place of the exhibit's room light,
+// turned by --environment-rotation DEG and scaled by --environment-intensity X.
 Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, ThreadPool& pool);
 
 // The exhibit's home pose, changed by --yaw (the piece's turn, degrees), --pitch (the camera's, degrees),

@@ -34,6 +34,9 @@ constexpr const char* kUsage =
     "  --yaw DEG, --pitch DEG, --distance M, --light-yaw DEG, --light-pitch DEG   the pose (default: home)\n"
     "  --lights TEXT, --room-lights TEXT   replace the exhibit's lights, fixed to the camera or to the room\n"
     "                        (see `urushi trace --help`)\n"
+    "  --environment FILE|gallery|studio|none   the room's light: an equirectangular OpenEXR (2:1, +y up) or a\n"
+    "                        built-in room, in place of the exhibit's (docs/exhibit.md, \"environment\")\n"
+    "  --environment-rotation DEG, --environment-intensity X   turn it about +y, scale it\n"
     "  --size WxH            picture size (default 640x360)\n"
     "  --spp N               the tracer's samples per pixel (default 16)\n"
     "  --sphere-map-size N   the kiosk's sphere maps (default 256)\n"
@@ -69,7 +72,7 @@ nlohmann::json to_json(const DeltaEStats& s) {
 Result<ImageRgba8> kiosk_frame(const ExhibitScene& scene, const Pose& pose, const SceneView& view, glm::ivec2 size,
                                int map_size, int supersample, ThreadPool& pool) {
   const int w = size.x, h = size.y;
-  const RenderLook look = scene.look();
+  const RenderLook look = scene.look(pose, view);
   ExhibitRenderer renderer(pool, map_size, scene.coat());
   const std::vector<RenderPiece> pieces = scene.pieces(pose);
   const std::vector<SphereLight> lights = scene.lights(pose, view);
