@@ -49,6 +49,7 @@ add_subdirectory(kiosk)
 add_subdirectory(capture)
 add_subdirectory(cli)
 add_subdirectory(raytrace)
+add_subdirectory(room)
 add_subdirectory(nashiji)
 add_subdirectory(fuzz)
 

@@ -19,7 +19,7 @@ struct Panel {
 };
 
 struct Room {
-  glm::vec3 min, max;    // the box about the piece at the origin
+  glm::vec3 min, max;                                           // the box about the piece at the origin
   glm::vec3 floor_colour, ceiling_colour, wall_low, wall_high;  // radiance; walls graded from floor to ceiling
   std::vector<Panel> panels;
   float edge = 0.08f;
@@ -62,7 +62,8 @@ glm::vec3 shade(const Room& room, const glm::vec3& d) {
   glm::vec3 out = base;
   for (const Panel& panel : room.panels)
     if (panel.face == face)
-      out += panel.radiance * smooth_inside(a, panel.a0, panel.a1, room.edge) * smooth_inside(b, panel.b0, panel.b1, room.edge);
+      out += panel.radiance * smooth_inside(a, panel.a0, panel.a1, room.edge) *
+             smooth_inside(b, panel.b0, panel.b1, room.edge);
   return out;
 }
 
@@ -89,8 +90,8 @@ Room studio() {
   r.wall_low = r.wall_high = glm::vec3(0.006f);
   r.edge = 0.03f;
   r.panels.push_back({3, -0.2f, 2.2f, -0.3f, 1.9f, glm::vec3(1.0f, 0.97f, 0.92f) * 8.0f});  // key, right and front
-  r.panels.push_back({2, -1.2f, 1.2f, 0.0f, 1.5f, glm::vec3(0.9f, 0.95f, 1.0f) * 2.0f});   // fill strip, left
-  r.panels.push_back({1, -0.8f, 0.8f, -0.8f, 0.8f, glm::vec3(1.0f) * 4.0f});               // overhead
+  r.panels.push_back({2, -1.2f, 1.2f, 0.0f, 1.5f, glm::vec3(0.9f, 0.95f, 1.0f) * 2.0f});    // fill strip, left
+  r.panels.push_back({1, -0.8f, 0.8f, -0.8f, 0.8f, glm::vec3(1.0f) * 4.0f});                // overhead
   return r;
 }
 

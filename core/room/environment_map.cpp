@@ -101,12 +101,10 @@ EnvironmentMap::Sample EnvironmentMap::sample(glm::vec2 u) const {
   const float pu = (static_cast<float>(x) + std::clamp(fx, 0.0f, 0.999f)) / static_cast<float>(w);
   const float pv = (static_cast<float>(y) + std::clamp(fy, 0.001f, 0.999f)) / static_cast<float>(h);
   s.direction = to_room(direction_of(pu, pv));
-  const RgbaF& c = picture_.at(x, y);
-  s.radiance = glm::vec3(c.r, c.g, c.b) * intensity_;
-  const float p_texel = row_power_[static_cast<std::size_t>(y)] * texel_width;
-  const float sin_theta = std::sin(kPi * pv);
-  s.pdf = sin_theta > 0.0f ? p_texel * static_cast<float>(w) * static_cast<float>(h) / (2.0f * kPi * kPi * sin_theta)
-                           : 0.0f;
+  // The texel found again from the direction, so that a sample's radiance and density are exactly what
+  // radiance() and pdf() give for it (the round trip through the direction can land on a texel's neighbour).
+  s.radiance = radiance(s.direction);
+  s.pdf = pdf(s.direction);
   return s;
 }
 
@@ -127,7 +125,8 @@ glm::vec3 EnvironmentMap::irradiance(const glm::vec3& normal) const {
   const int w = picture_.width(), h = picture_.height();
   glm::dvec3 sum(0.0);
   for (int y = 0; y < h; ++y) {
-    const float v0 = static_cast<float>(y) / static_cast<float>(h), v1 = static_cast<float>(y + 1) / static_cast<float>(h);
+    const float v0 = static_cast<float>(y) / static_cast<float>(h),
+                v1 = static_cast<float>(y + 1) / static_cast<float>(h);
     const double solid_angle = 2.0 * kPi / w * (std::cos(kPi * v0) - std::cos(kPi * v1));
     for (int x = 0; x < w; ++x) {
       const glm::vec3 d = to_room(direction_of((static_cast<float>(x) + 0.5f) / static_cast<float>(w),
@@ -146,8 +145,9 @@ Status check_environment_picture(const ImageRgbaF& picture, const std::string& f
   if (w != 2 * h)
     return error_at(file, "an environment must be 2:1 (latitude-longitude), this is " + std::to_string(w) + "x" +
                               std::to_string(h));
-  if (h < 8) return error_at(file, "an environment must be at least 16x8 pixels, this is " + std::to_string(w) + "x" +
-                                       std::to_string(h));
+  if (h < 8)
+    return error_at(
+        file, "an environment must be at least 16x8 pixels, this is " + std::to_string(w) + "x" + std::to_string(h));
   bool any_light = false;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

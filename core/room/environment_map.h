@@ -59,7 +59,7 @@ class EnvironmentMap {
   ImageRgbaF picture_;
   float rotation_deg_ = 0.0f, intensity_ = 1.0f;
   float cos_r_ = 1.0f, sin_r_ = 0.0f;
-  std::vector<float> row_cdf_;   // height + 1 entries, 0 … 1
+  std::vector<float> row_cdf_;    // height + 1 entries, 0 … 1
   std::vector<float> texel_cdf_;  // per row, width + 1 entries, 0 … 1
   std::vector<float> row_power_;  // per row: its share of the whole
   double total_power_ = 0.0;      // Σ luminance · sin θ over texels

@@ -145,6 +145,11 @@ struct BadCase {
 };
 
 const BadCase kBadCases[] = {
+    {"environment_missing_file.json", "environment.file: ", "no such file '../assets/nothing.exr'"},
+    {"environment_intensity.json", "environment.intensity: ", "must be more than 0"},
+    {"environment_no_file.json", "environment.file: ", "missing: \"gallery\", \"studio\" or an OpenEXR (.exr) path"},
+    {"environment_wrong_type.json", "environment.file: ", "expected \"gallery\", \"studio\" or an OpenEXR"},
+    {"environment_rotation.json", "environment.rotation: ", "400 is out of range [-360, 360]"},
     {"syntax.json", "", ":4:12: syntax error while parsing object - unexpected string literal"},  // the missing comma
     {"not_an_object.json", "", "an exhibit is a JSON object"},
     {"unknown_key_typo.json", "pieces[1].textur: ", "unknown key 'textur' (did you mean 'texture'?)"},
@@ -194,6 +199,35 @@ TEST(Parse, EveryBadFileGivesOneLineWithFileKeyAndProblem) {
     }
     EXPECT_NE(m.find(c.problem), std::string::npos) << c.file << ": " << m;
   }
+}
+
+// The room's light: a built-in by name, a file resolved against the exhibit's folder, its turn and intensity,
+// each written back as read; a file sharing a built-in's name written as "./gallery".
+TEST(Parse, EnvironmentIsABuiltinRoomOrAFileTurnedAndScaled) {
+  const fs::path dir = kFixtures / "good";
+  auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "environment": {"file": "studio", "rotation": -45, "intensity": 2.5}})",
+                         dir / "x.json");
+  ASSERT_TRUE(e.ok()) << e.error().message;
+  EXPECT_EQ(e->environment.file, fs::path("studio"));
+  EXPECT_EQ(e->environment.rotation_deg, -45.0f);
+  EXPECT_EQ(e->environment.intensity, 2.5f);
+  auto back = parse_exhibit(exhibit_to_json(*e, dir), dir / "x.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->environment, e->environment);
+  auto none = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}]})", dir / "x.json");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->environment.file.empty());
+  EXPECT_EQ(exhibit_to_json(*none, dir).find("environment"), std::string::npos);
+  auto file = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "environment": {"file": "../assets/makie.png"}})",
+                            dir / "x.json");
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->environment.file, (kFixtures / "assets/makie.png").lexically_normal());
+  EXPECT_EQ(file->environment.intensity, 1.0f);
+  Exhibit named = *none;
+  named.environment.file = dir / "gallery";
+  EXPECT_NE(exhibit_to_json(named, dir).find("\"file\": \"./gallery\""), std::string::npos);
 }
 
 TEST(Parse, SyntaxErrorGivesLineAndColumn) {

@@ -160,6 +160,30 @@ TEST(KioskCli, HostileExhibitsAreOneLineAndNoFrames) {
   }
 }
 
+// An environment that cannot light the room (issue 21): the EXR's own one line, naming it and the problem, and
+// no frame — at start-up headless there is no picture to put the error card over, as for any broken exhibit.
+TEST(KioskCli, ABadEnvironmentIsOneLineNamingItsFileAndNoFrames) {
+  const fs::path d = scratch(), hostile = fs::path(URUSHI_FIXTURES) / "hostile";
+  const std::pair<const char*, std::string> cases[] = {
+      {"env-nan.exr", ": radiance is not a finite number at pixel (7, 3) (NaN or infinity)"},
+      {"env-infinity.exr", ": radiance is not a finite number at pixel (20, 9)"},
+      {"env-square.exr", ": an environment must be 2:1 (latitude-longitude), this is 16x16"},
+      {"env-truncated.exr", "truncated"}};
+  for (const auto& [name, problem] : cases) {
+    SCOPED_TRACE(name);
+    const fs::path env = hostile / name, exhibit = d / "room.json";
+    std::ofstream(exhibit) << R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+      "environment": {"file": ")" +
+                                  env.string() + R"("}})";
+    const auto r = kiosk(exhibit.string() + " --headless --frames 2 --out " + (d / "frames").string(), d);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind(env.string(), 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
+  }
+}
+
 // A texture the budget admits (kiosk.texture_budget_mb raised) but the machine cannot hold: std::bad_alloc while
 // the stage is made was an abort; it is now the file's one line (headless) or the error card (in a window).
 // The machine is made small by ulimit -v rather than the texture large, so the test stays quick.
