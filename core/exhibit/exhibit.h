@@ -140,8 +140,9 @@ struct Kiosk {
 // How close to the ray-traced truth the kiosk draws (issue 21; docs/exhibit.md "quality"). Each feature's member
 // is read by parse.cpp and mapped onto core/render's RenderQuality by ExhibitScene::look().
 struct Quality {
-  int samples = 1;     // 1 or 4: multisampled anti-aliasing
-  int anisotropy = 1;  // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  int samples = 1;                  // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 1;               // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  bool coat_transmittance = false;  // the urushi's diffuse light through the coat, T(θi)·T(θo)
   bool operator==(const Quality&) const = default;
 };
 

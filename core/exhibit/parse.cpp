@@ -21,9 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
-                                           "lights",  "camera", "background", "exposure", "tone_mapping",
-                                           "attract", "kiosk",  "environment"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",     "pieces",   "coat",
+                                           "lights",  "camera", "background",  "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "environment", "quality"};
 const std::vector<std::string> kPieceKeys = {"name",  "shape",   "mesh",   "position", "rotation",
                                              "scale", "texture", "urushi", "brdf",     "nashiji"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -35,6 +35,7 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
+const std::vector<std::string> kQualityKeys = {"coat_transmittance"};
 const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
 // The environments core/room makes itself; any other name is an OpenEXR file (a file called so is "./gallery").
 const std::vector<std::string> kBuiltinEnvironments = {"gallery", "studio"};
@@ -258,6 +259,13 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
+// The "quality" object: what the kiosk spends beyond the paper's one pass (issue 21). Each feature adds its key.
+void read_quality(JsonReader& r, const Json& value, const std::string& path, Quality& q) {
+  const Json* o = r.object(value, path, kQualityKeys);
+  if (!o) return;
+  r.boolean(o, path, "coat_transmittance", q.coat_transmittance);
+}
+
 void read_environment(JsonReader& r, const Json& value, const std::string& path, Environment& env) {
   const Json* o = r.object(value, path, kEnvironmentKeys);
   if (!o) return;
@@ -383,6 +391,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
     r.fail("attract.idle_timeout",
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
+  if (const Json* quality = JsonReader::member(top, "quality")) read_quality(r, *quality, "quality", e.quality);
   if (const Json* env = JsonReader::member(top, "environment")) read_environment(r, *env, "environment", e.environment);
 
   if (!r.failed()) check_textures(r, e);
@@ -515,6 +524,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                   {"frame_time_overlay", k.frame_time_overlay},
                   {"texture_budget_mb", k.texture_budget_mb},
                   {"quit_chord", chord_text(k.quit)}};
+  if (e.quality != Quality{}) doc["quality"] = {{"coat_transmittance", e.quality.coat_transmittance}};
   if (!e.environment.file.empty()) {
     const std::string name = e.environment.file.string();
     const bool builtin =

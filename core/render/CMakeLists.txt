@@ -1,4 +1,4 @@
 urushi_module(render
-  SOURCES exhibit_renderer.cpp tone_map.cpp makie_pass.cpp exhibit_scene.cpp room_light.cpp
+  SOURCES exhibit_renderer.cpp tone_map.cpp makie_pass.cpp exhibit_scene.cpp room_light.cpp coat_transmittance.cpp
   DEPENDS urushi::base urushi::image urushi::geometry urushi::raster urushi::brdf urushi::spheremap urushi::demo
           urushi::exhibit urushi::interaction urushi::raytrace urushi::room glm::glm)

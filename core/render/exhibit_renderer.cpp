@@ -11,6 +11,7 @@
 
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
+#include "core/render/coat_transmittance.h"
 #include "core/spheremap/fast_spheremap.h"
 
 namespace urushi {
@@ -63,6 +64,7 @@ struct ExhibitRenderer::Impl {
   int map_size;
   ClearCoat coat;
   BrdfPtr coat_brdf;
+  std::vector<std::vector<glm::vec4>> colours;  // per piece: the urushi's light through the coat, per vertex
   std::map<const Brdf*, Map> maps;
   Framebuffer frame;
   RenderTimes times;
@@ -130,6 +132,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   if (m.coat.strength > 0.0f) brdfs.push_back(m.coat_brdf.get());
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
+  const bool transmittance = look.quality.coat_transmittance;
   m.update_maps(brdfs, lights, look.room.glossy);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
@@ -157,8 +160,18 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
     state.lighting.lights.push_back(light);
   };
-  for (const SphereLight& l : lights) gouraud(l);
-  for (const SphereLight& l : look.room.diffuse) gouraud(l);
+  // With the coat's transmittance the urushi's light is the kiosk's own per-vertex colour (lighting off,
+  // coat_transmittance.h); the lamps and the room's lights stay apart until then.
+  std::vector<SphereLight> diffuse_lights;
+  if (transmittance) {
+    state.lighting.enabled = false;
+    diffuse_lights.assign(lights.begin(), lights.end());
+    diffuse_lights.insert(diffuse_lights.end(), look.room.diffuse.begin(), look.room.diffuse.end());
+    m.colours.resize(pieces.size());
+  } else {
+    for (const SphereLight& l : lights) gouraud(l);
+    for (const SphereLight& l : look.room.diffuse) gouraud(l);
+  }
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;
@@ -197,7 +210,19 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     urushi.texture = piece.residual;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
-    m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
+    if (transmittance) {
+      coated_urushi_colours(*piece.mesh, state.model_view, diffuse_lights, look.ambient + look.room.ambient,
+                            m.coat.tint, m.coat.ior, m.pool, m.colours[index]);
+      VertexArrays arrays;
+      arrays.positions = piece.mesh->positions;
+      arrays.normals = piece.mesh->normals;
+      arrays.uvs = piece.mesh->uvs;
+      arrays.triangles = piece.mesh->triangles;
+      arrays.colours = m.colours[index];
+      m.rasterizer.draw(arrays, state, m.frame, clear_first);
+    } else {
+      m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
+    }
     m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
     clear_first = nullptr;
   }

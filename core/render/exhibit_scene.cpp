@@ -133,6 +133,7 @@ RenderLook ExhibitScene::look() const {
                           : e.tone_mapping == ToneMapping::kReinhard ? ToneCurve::kReinhard
                                                                      : ToneCurve::kClamp;
   look.tone = ToneMapper(e.exposure_ev, curve);
+  look.quality.coat_transmittance = e.quality.coat_transmittance;
   return look;
 }
 

@@ -8,6 +8,9 @@ namespace urushi {
 struct RenderQuality {
   int samples = 1;     // ARB_multisample: 1 or 4 samples per pixel
   int anisotropy = 1;  // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
+  // The urushi lit through the coat, T(θi)·T(θo) (coat_transmittance.h): a sphere map of the coated Lambertian
+  // on a fourth texture unit instead of the Gouraud lighting.
+  bool coat_transmittance = false;
   bool operator==(const RenderQuality&) const = default;
 };
 

@@ -145,6 +145,8 @@ struct BadCase {
 };
 
 const BadCase kBadCases[] = {
+    {"quality_wrong_type.json", "quality.coat_transmittance: ", "expected true or false, got a string \"yes\""},
+    {"quality_unknown_key.json", "quality.coat_transmitance: ", "(did you mean 'coat_transmittance'?)"},
     {"environment_missing_file.json", "environment.file: ", "no such file '../assets/nothing.exr'"},
     {"environment_intensity.json", "environment.intensity: ", "must be more than 0"},
     {"environment_no_file.json", "environment.file: ", "missing: \"gallery\", \"studio\" or an OpenEXR (.exr) path"},
@@ -215,6 +217,14 @@ TEST(Parse, EnvironmentIsABuiltinRoomOrAFileTurnedAndScaled) {
   auto back = parse_exhibit(exhibit_to_json(*e, dir), dir / "x.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back->environment, e->environment);
+  auto quality = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "quality": {"coat_transmittance": true}})",
+                               dir / "x.json");
+  ASSERT_TRUE(quality.ok()) << quality.error().message;
+  EXPECT_TRUE(quality->quality.coat_transmittance);
+  auto quality_back = parse_exhibit(exhibit_to_json(*quality, dir), dir / "x.json");
+  ASSERT_TRUE(quality_back.ok());
+  EXPECT_EQ(quality_back->quality, quality->quality);
   auto none = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}]})", dir / "x.json");
   ASSERT_TRUE(none.ok());
   EXPECT_TRUE(none->environment.file.empty());

@@ -13,8 +13,10 @@
 namespace urushi {
 namespace {
 
-std::unique_ptr<ExhibitScene> gallery_scene(ThreadPool& pool, const char* room = "gallery") {
+std::unique_ptr<ExhibitScene> gallery_scene(ThreadPool& pool, const char* room = "gallery",
+                                            bool transmittance = false) {
   Exhibit e = builtin_exhibit();
+  e.quality.coat_transmittance = transmittance;
   if (room) e.environment.file = room;
   auto loaded = load_exhibit(e);
   EXPECT_TRUE(loaded.ok());
@@ -23,9 +25,9 @@ std::unique_ptr<ExhibitScene> gallery_scene(ThreadPool& pool, const char* room =
   return std::move(*scene);
 }
 
-ImageRgba8 kiosk_frame(unsigned threads, const char* room = "gallery") {
+ImageRgba8 kiosk_frame(unsigned threads, const char* room = "gallery", bool transmittance = false) {
   ThreadPool pool(threads);
-  auto scene = gallery_scene(pool, room);
+  auto scene = gallery_scene(pool, room, transmittance);
   ExhibitRenderer renderer(pool, 128, scene->coat());
   const Pose pose = scene->interaction_settings().home;
   const SceneView v = scene->view(pose, 192, 108);
@@ -44,6 +46,26 @@ TEST(RoomLight, TheKiosksFrameIsTheSameAtAnyThreadCountAndOnEverySimdTarget) {
   }
   simd::force_target(0);
   EXPECT_NE(kiosk_frame(2, nullptr), one) << "the room's light shows";
+}
+
+// The coat's transmittance, per vertex on the pool (core/render/coat_transmittance.h): the same bits at any
+// thread count and on every target, and darker than the Gouraud urushi (1 − F takes 4 % in and 4 % out at least).
+TEST(CoatTransmittance, TheSameFrameAtAnyThreadCountAndDarkerUrushi) {
+  const ImageRgba8 one = kiosk_frame(1, "gallery", true);
+  EXPECT_EQ(kiosk_frame(3, "gallery", true), one);
+  for (std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    EXPECT_EQ(kiosk_frame(2, "gallery", true), one) << simd::target_name(target);
+  }
+  simd::force_target(0);
+  const ImageRgba8 gouraud = kiosk_frame(2, "gallery", false);
+  long darker = 0, lighter = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const Rgba8 a = one.pixels()[i], b = gouraud.pixels()[i];
+    darker += a.r < b.r;
+    lighter += a.r > b.r;
+  }
+  EXPECT_GT(darker, 20 * lighter) << darker << " darker, " << lighter << " lighter";
 }
 
 TEST(RoomLight, TheRoomsMapsKeepWhileThePieceTurnsAndTheLampMoves) {

@@ -92,10 +92,10 @@ TEST(LoadEnvironment, EveryBadFileIsOneLineNamingItAndTheProblem) {
     const char* file;
     const char* problem;
   };
-  for (const Case& c : {Case{"env-nan.exr", "not a finite number at pixel (7, 3)"},
-                        Case{"env-infinity.exr", "not a finite number at pixel (20, 9)"},
-                        Case{"env-square.exr", "must be 2:1"}, Case{"env-truncated.exr", "truncated"},
-                        Case{"no-such-environment.exr", "no such file"}}) {
+  for (const Case& c :
+       {Case{"env-nan.exr", "not a finite number at pixel (7, 3)"},
+        Case{"env-infinity.exr", "not a finite number at pixel (20, 9)"}, Case{"env-square.exr", "must be 2:1"},
+        Case{"env-truncated.exr", "truncated"}, Case{"no-such-environment.exr", "no such file"}}) {
     const fs::path file = kHostile / c.file;
     auto map = load_environment(file, 0.0f, 1.0f);
     ASSERT_FALSE(map.ok()) << c.file;
