@@ -38,3 +38,8 @@ if(embree_FOUND)
   target_link_libraries(bench_nashiji_trace PRIVATE embree)
   target_compile_definitions(bench_nashiji_trace PRIVATE URUSHI_HAVE_EMBREE)
 endif()
+
+# Issue 21's room light: the room's share of the sphere maps per count of lights, and the coat's transmittance
+# per vertex.
+add_executable(bench_room bench_room.cpp)
+target_link_libraries(bench_room PRIVATE urushi::render urushi::exhibit urushi::options benchmark::benchmark)
