@@ -73,7 +73,8 @@ struct ExhibitRenderer::Impl {
   // several side by side, each by one thread alone, waited for the slowest: the coat's map, one mesh per light,
   // costs twice the metal's.)
   void update_maps(const std::vector<const Brdf*>& brdfs, std::span<const SphereLight> lights,
-                   std::span<const SphereLight> room) {
+                   const RoomLight& room_light) {
+    const std::span<const SphereLight> room = room_light.glossy;
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
       Map& m = maps[brdf];
@@ -85,7 +86,11 @@ struct ExhibitRenderer::Impl {
       if (!room.empty() && (!same_lights(room, m->room_lights) || m->room_target.width() != map_size)) {
         if (m->room_target.width() != map_size)
           m->room_target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
-        m->maker->render(*brdf, room, m->room_target);
+        if (brdf == coat_brdf.get() && room_light.coat)
+          room_light.coat->render({m->room_target.colourf_row(0), static_cast<std::size_t>(map_size) * map_size},
+                                  map_size, room_light.eye_to_room, pool);
+        else
+          m->maker->render(*brdf, room, m->room_target);
       }
       m->room_lights.assign(room.begin(), room.end());
       m->maker->render(*brdf, lights, m->target);
@@ -133,7 +138,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
   const bool transmittance = look.quality.coat_transmittance;
-  m.update_maps(brdfs, lights, look.room.glossy);
+  m.update_maps(brdfs, lights, look.room);
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
   for (const RenderPiece& piece : pieces)

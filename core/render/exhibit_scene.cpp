@@ -87,6 +87,8 @@ Result<std::unique_ptr<ExhibitScene>> ExhibitScene::make(LoadedExhibit loaded, T
     if (!map) return map.error();
     scene->environment_ = std::make_shared<const EnvironmentMap>(std::move(*map));
     scene->room_cut_ = cut_room_light(*scene->environment_, static_cast<int>(e.lights.size()));
+    if (e.coat.strength > 0.0f)
+      scene->coat_room_ = std::make_shared<const CoatRoom>(*scene->environment_, scene->coat(), pool);
   }
   return scene;
 }
@@ -141,7 +143,11 @@ RenderLook ExhibitScene::look(const Pose& pose, const SceneView& view) const {
   RenderLook l = look();
   // The light gesture moves the exhibit's lamps, not the room around them (docs/exhibit.md, "environment").
   (void)pose;
-  if (environment_) l.room = room_light_in_eye(room_cut_, glm::mat3(view.view), glm::mat3(1.0f));
+  if (environment_) {
+    l.room = room_light_in_eye(room_cut_, glm::mat3(view.view), glm::mat3(1.0f));
+    l.room.coat = coat_room_;
+    l.room.eye_to_room = glm::transpose(glm::mat3(view.view));
+  }
   return l;
 }
 

@@ -64,6 +64,7 @@ class ExhibitScene {
   std::vector<Bounds> bounds_;                            // per piece: its mesh's, to draw the nearest first
   std::shared_ptr<const EnvironmentMap> environment_;     // the room's light, if the exhibit has one
   RoomLightCut room_cut_;                                 // it, as the kiosk's lights, in the room's frame
+  std::shared_ptr<const CoatRoom> coat_room_;             // it, as the coat reflects it
 };
 
 }  // namespace urushi
