@@ -1,7 +1,8 @@
 // Google Benchmark of the room's light in the kiosk (issue 21, items 5 and 6), on the built-in exhibit with the
 // gallery, 2 threads: the room's share of the sphere maps (the coat's and the gold's), remade for each count of
 // median-cut lights as when the camera's pitch changes, and the coat's transmittance computed per vertex for
-// every piece (what each frame costs while the piece turns).
+// every piece (what each frame costs while the piece turns); and the maps as the kiosk makes them, the coat's
+// share by the split sum.
 //   bench_room --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -46,6 +47,28 @@ void BM_RoomSphereMaps(benchmark::State& state) {
   state.counters["sphere_maps_ms"] = maps_ms / frames;
 }
 BENCHMARK(BM_RoomSphereMaps)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// As the kiosk makes them: the gold's share by the 64 lights, the coat's by the split sum (room_light.h).
+void BM_RoomSphereMapsAsTheKiosk(benchmark::State& state) {
+  ThreadPool pool(2);
+  auto scene = gallery(pool);
+  if (!scene) return state.SkipWithError("cannot load the gallery exhibit");
+  ExhibitRenderer renderer(pool, 256, scene->coat());
+  Pose pose = scene->interaction_settings().home;
+  ImageRgba8 image;
+  double maps_ms = 0;
+  int frames = 0;
+  for (auto _ : state) {
+    pose.pitch = frames % 2 ? 20.0 : 21.0;
+    const SceneView v = scene->view(pose, 64, 36);
+    renderer.render(scene->pieces(pose), scene->lights(pose, v), v.view, v.projection, scene->look(pose, v), 64, 36,
+                    image);
+    maps_ms += renderer.last_times().sphere_maps_ms;
+    ++frames;
+  }
+  state.counters["sphere_maps_ms"] = maps_ms / frames;
+}
+BENCHMARK(BM_RoomSphereMapsAsTheKiosk)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CoatTransmittancePerVertex(benchmark::State& state) {
   ThreadPool pool(2);
