@@ -99,6 +99,14 @@ TEST(TraceCli, BadInputIsOneLineAndWritesNothing) {
   std::ofstream(scratch() / "broken.json") << R"({"format": "urushi-exhibit 1", "pieces": [)";
   refuse("trace --exhibit " + (scratch() / "broken.json").string(), "broken.json");
   refuse("fidelity --exhibit builtin --spp 0", "--spp");
+  // The room's light: a file that cannot be one is named with its problem (fixtures/hostile/README.md).
+  const fs::path hostile = fs::path(URUSHI_FIXTURES) / "hostile";
+  refuse("trace --exhibit builtin --environment " + (hostile / "env-square.exr").string(),
+         (hostile / "env-square.exr").string() + ": an environment must be 2:1 (latitude-longitude), this is 16x16");
+  refuse("trace --exhibit builtin --environment " + (hostile / "env-nan.exr").string(),
+         "radiance is not a finite number at pixel (7, 3)");
+  refuse("trace --exhibit builtin --environment nowhere.exr", "--environment no such file 'nowhere.exr'");
+  refuse("trace --exhibit builtin --environment gallery --environment-intensity 0", "--environment-intensity");
   const fs::path folder = scratch() / "nothing";
   testing::expect_one_line_failure(urushi("fidelity --exhibit builtin --pitch 200 --out " + folder.string()),
                                    "fidelity --pitch 200", "--pitch", folder);
