@@ -32,6 +32,7 @@ Quality quality_preset(QualityLevel level) {
       q.samples = 1;
       q.anisotropy = 1;
       q.shadows = false;
+      q.coat_transmittance = false;
       break;
     case QualityLevel::kMedium:
       q.samples = 1;

@@ -150,12 +150,13 @@ enum class QualityLevel { kLow, kMedium, kHigh };
 
 struct Quality {
   QualityLevel level = QualityLevel::kHigh;
-  int samples = 4;             // 1 or 4: multisampled anti-aliasing
-  int anisotropy = 16;         // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
-  bool shadows = true;         // the key light's shadow map (docs/fidelity.md)
-  int shadow_map_size = 1024;  // 512, 1024, 2048 or 4096 texels a side
-  float target_fps = 60;       // [10, 240]: the frame rate the governor holds
-  bool adaptive = true;        // the governor on; off, the kiosk draws at this quality whatever it costs
+  int samples = 4;                 // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 16;             // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  bool shadows = true;             // the key light's shadow map (docs/fidelity.md)
+  int shadow_map_size = 1024;      // 512, 1024, 2048 or 4096 texels a side
+  bool coat_transmittance = true;  // the urushi's diffuse light through the coat, T(θi)·T(θo)
+  float target_fps = 60;           // [10, 240]: the frame rate the governor holds
+  bool adaptive = true;            // the governor on; off, the kiosk draws at this quality whatever it costs
   bool operator==(const Quality&) const = default;
 };
 
@@ -169,7 +170,7 @@ std::optional<QualityLevel> quality_level_named(const std::string& name);
 
 // The room's light: an equirectangular HDR picture of the gallery around the piece (issue 21, item 5).
 struct Environment {
-  std::filesystem::path file;  // empty: none
+  std::filesystem::path file;  // empty: none; "gallery" or "studio": core/room's built-ins; else an OpenEXR file
   float rotation_deg = 0.0f;   // about the room's +y
   float intensity = 1.0f;
   bool operator==(const Environment&) const = default;

@@ -21,9 +21,9 @@ const std::string kXyz = "[x, y, z]", kPair = "[a, b]";
 
 // ---- the schema -------------------------------------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",    "pieces",   "coat",
-                                           "lights",  "camera", "background", "exposure", "tone_mapping",
-                                           "attract", "kiosk",  "quality"};
+const std::vector<std::string> kTopKeys = {"format",  "title",  "caption",     "pieces",   "coat",
+                                           "lights",  "camera", "background",  "exposure", "tone_mapping",
+                                           "attract", "kiosk",  "environment", "quality"};
 const std::vector<std::string> kPieceKeys = {"name",    "shape",  "mesh", "position", "rotation", "scale",
                                              "texture", "urushi", "brdf", "nashiji",  "mirror"};
 const std::vector<std::string> kCoatKeys = {"ior", "strength", "tint"};
@@ -35,9 +35,12 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
-const std::vector<std::string> kQualityKeys = {"level",           "samples",    "anisotropy", "shadows",
-                                               "shadow_map_size", "target_fps", "adaptive"};
+const std::vector<std::string> kQualityKeys = {
+    "level", "samples", "anisotropy", "shadows", "shadow_map_size", "coat_transmittance", "target_fps", "adaptive"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
+const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
+// The environments core/room makes itself; any other name is an OpenEXR file (a file called so is "./gallery").
+const std::vector<std::string> kBuiltinEnvironments = {"gallery", "studio"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
 const std::vector<std::string> kLightFrames = {"room", "camera"};
@@ -287,8 +290,28 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   read_one_of(r, o, path, "anisotropy", {1, 2, 4, 8, 16}, q.anisotropy);
   r.boolean(o, path, "shadows", q.shadows);
   read_one_of(r, o, path, "shadow_map_size", {512, 1024, 2048, 4096}, q.shadow_map_size);
+  r.boolean(o, path, "coat_transmittance", q.coat_transmittance);
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
+}
+
+void read_environment(JsonReader& r, const Json& value, const std::string& path, Environment& env) {
+  const Json* o = r.object(value, path, kEnvironmentKeys);
+  if (!o) return;
+  const Json* file = JsonReader::member(o, "file");
+  const std::string where = JsonReader::child(path, "file");
+  if (!file) return r.fail(where, "missing: \"gallery\", \"studio\" or an OpenEXR (.exr) path");
+  if (file->is_string() && std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(),
+                                     file->get_ref<const std::string&>()) != kBuiltinEnvironments.end())
+    env.file = file->get<std::string>();
+  else if (!file->is_string())
+    return r.fail(where, "expected \"gallery\", \"studio\" or an OpenEXR (.exr) path, got " + json_described(*file));
+  else
+    r.file_value(*file, where, "an OpenEXR environment", env.file);
+  r.number(o, path, "rotation", {-360.0, 360.0}, env.rotation_deg);
+  r.number(o, path, "intensity", {0.0, 100.0}, env.intensity);
+  if (!r.failed() && !(env.intensity > 0.0f))
+    r.fail(JsonReader::child(path, "intensity"), "must be more than 0 (leave 'environment' out for none)");
 }
 
 std::string megabytes(std::uintmax_t bytes) {
@@ -398,6 +421,7 @@ Result<Exhibit> parse_exhibit(std::string_view text, const std::filesystem::path
            "must be longer than attract.resume_delay (" + number_text(e.attract.resume_delay_s) + " s)");
   if (const Json* kiosk = JsonReader::member(top, "kiosk")) read_kiosk(r, *kiosk, "kiosk", e.kiosk);
   if (const Json* quality = JsonReader::member(top, "quality")) read_quality(r, *quality, "quality", e.quality);
+  if (const Json* env = JsonReader::member(top, "environment")) read_environment(r, *env, "environment", e.environment);
 
   if (!r.failed()) check_textures(r, e);
   if (r.failed()) return r.error();
@@ -536,8 +560,21 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                     {"anisotropy", q.anisotropy},
                     {"shadows", q.shadows},
                     {"shadow_map_size", q.shadow_map_size},
+                    {"coat_transmittance", q.coat_transmittance},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};
+  if (!e.environment.file.empty()) {
+    const std::string name = e.environment.file.string();
+    const bool builtin =
+        std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(), name) != kBuiltinEnvironments.end();
+    std::string written = builtin ? name : path_from(e.environment.file, folder);
+    if (!builtin &&
+        std::find(kBuiltinEnvironments.begin(), kBuiltinEnvironments.end(), written) != kBuiltinEnvironments.end())
+      written = "./" + written;  // a file that shares a built-in's name
+    doc["environment"] = {{"file", written},
+                          {"rotation", decimal(e.environment.rotation_deg)},
+                          {"intensity", decimal(e.environment.intensity)}};
+  }
   return inline_short_arrays(doc.dump(2)) + "\n";
 }
 

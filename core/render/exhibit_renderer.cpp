@@ -11,6 +11,7 @@
 
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
+#include "core/render/coat_transmittance.h"
 #include "core/render/shadow_pass.h"
 #include "core/spheremap/fast_spheremap.h"
 
@@ -53,6 +54,10 @@ struct ExhibitRenderer::Impl {
     Texture texture;
     std::vector<SphereLight> lights;
     bool made = false;
+    // The room's share (room_light.h), kept apart: it changes only when the camera turns relative to the room,
+    // not when a lamp moves, and costs tens of lights.
+    Framebuffer room_target;
+    std::vector<SphereLight> room_lights;
   };
 
   ThreadPool& pool;
@@ -61,6 +66,7 @@ struct ExhibitRenderer::Impl {
   ClearCoat coat;
   KeyShadow shadow;  // look.quality.shadows
   BrdfPtr coat_brdf;
+  std::vector<std::vector<glm::vec4>> colours;  // per piece: the urushi's light through the coat, per vertex
   std::map<const Brdf*, Map> maps;
   std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
   Framebuffer frame;
@@ -73,16 +79,37 @@ struct ExhibitRenderer::Impl {
   // several side by side, each by one thread alone, waited for the slowest: the coat's map, one mesh per light,
   // costs twice the metal's.)
   void update_maps(std::map<const Brdf*, Map>& cache, const std::vector<const Brdf*>& brdfs,
-                   std::span<const SphereLight> lights) {
+                   std::span<const SphereLight> lights, const RoomLight& room_light) {
+    const std::span<const SphereLight> room = room_light.glossy;
     std::vector<std::pair<const Brdf*, Map*>> stale;
     for (const Brdf* brdf : brdfs) {
       Map& m = cache[brdf];
-      if (!m.made || !same_lights(lights, m.lights)) stale.emplace_back(brdf, &m);
+      if (!m.made || !same_lights(lights, m.lights) || !same_lights(room, m.room_lights)) stale.emplace_back(brdf, &m);
     }
     for (auto& [brdf, m] : stale) {
       if (m->target.width() != map_size) m->target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
       if (!m->maker) m->maker = std::make_unique<FastSphereMap>(pool);
+      if (!room.empty() && (!same_lights(room, m->room_lights) || m->room_target.width() != map_size)) {
+        if (m->room_target.width() != map_size)
+          m->room_target = Framebuffer(map_size, map_size, Framebuffer::Format::kRgbaF);
+        if (brdf == coat_brdf.get() && room_light.coat)
+          room_light.coat->render({m->room_target.colourf_row(0), static_cast<std::size_t>(map_size) * map_size},
+                                  map_size, room_light.eye_to_room, pool);
+        else
+          m->maker->render(*brdf, room, m->room_target);
+      }
+      m->room_lights.assign(room.begin(), room.end());
       m->maker->render(*brdf, lights, m->target);
+      if (!room.empty())  // sphere maps add (§3.2): the lamps' map plus the room's
+        for (int y = 0; y < map_size; ++y) {
+          RgbaF* row = m->target.colourf_row(y);
+          const RgbaF* add = m->room_target.colourf_row(y);
+          for (int x = 0; x < map_size; ++x) {
+            row[x].r += add[x].r;
+            row[x].g += add[x].g;
+            row[x].b += add[x].b;
+          }
+        }
       // What lies under the coat reaches the viewer through it: the metal's map carries the tint (the coat's
       // own map does not: it reflects at the surface).
       m->texture = FastSphereMap::texture(m->target, pool, brdf != coat_brdf.get() ? coat.tint : Rgb(1.0f));
@@ -122,8 +149,10 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   std::vector<SphereLight> rest, key_alone;
   for (std::size_t i = 0; i < lights.size(); ++i) (i == key ? key_alone : rest).push_back(lights[i]);
   const std::span<const SphereLight> first_lights = split ? std::span<const SphereLight>(rest) : lights;
-  m.update_maps(m.maps, brdfs, first_lights);
-  if (split) m.update_maps(m.key_maps, brdfs, key_alone);
+  const bool transmittance = look.quality.coat_transmittance;
+  // The room's light goes with the first pass: the key light's own pass is that lamp's alone.
+  m.update_maps(m.maps, brdfs, first_lights, look.room);
+  if (split) m.update_maps(m.key_maps, brdfs, key_alone, RoomLight{});
   const Texture* coat_map = m.coat.strength > 0.0f ? &m.maps[m.coat_brdf.get()].texture : nullptr;
   std::map<const Brdf*, const Texture*> metal_maps;
   for (const RenderPiece& piece : pieces)
@@ -145,20 +174,35 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   state.depth_func = DepthFunc::kLess;
   state.clamp_vertex_colour = false;  // HDR: the lights' radiance may exceed 1
   state.lighting.enabled = true;
-  state.lighting.model_ambient = glm::vec4(look.ambient * m.coat.tint * kInvPi, 1.0f);
+  state.lighting.model_ambient = glm::vec4((look.ambient + look.room.ambient) * m.coat.tint * kInvPi, 1.0f);
   state.lighting.material.ambient = {1, 1, 1, 1};
   state.lighting.material.diffuse = {1, 1, 1, 1};
-  const auto gouraud = [&](std::span<const SphereLight> these) {
+  const auto gouraud = [&](std::span<const SphereLight> these, std::span<const SphereLight> room) {
     std::vector<Light> result;
-    for (const SphereLight& l : these) {
-      Light light;
-      light.position = glm::vec4(towards(l), 0.0f);
-      light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
-      result.push_back(light);
-    }
+    for (const auto* set : {&these, &room})
+      for (const SphereLight& l : *set) {
+        Light light;
+        light.position = glm::vec4(towards(l), 0.0f);
+        light.diffuse = glm::vec4(l.colour * m.coat.tint * (l.intensity * kInvPi), 1.0f);  // through the coat
+        result.push_back(light);
+      }
     return result;
   };
-  state.lighting.lights = gouraud(first_lights);
+  // With the coat's transmittance the urushi's light is the kiosk's own per-vertex colour (lighting off,
+  // coat_transmittance.h); the lamps and the room's lights stay apart until then.
+  const auto diffuse_of = [&](std::span<const SphereLight> these, std::span<const SphereLight> room) {
+    std::vector<SphereLight> all(these.begin(), these.end());
+    all.insert(all.end(), room.begin(), room.end());
+    return all;
+  };
+  const std::vector<SphereLight> diffuse_lights = diffuse_of(first_lights, look.room.diffuse);
+  const glm::vec3 first_ambient = look.ambient + look.room.ambient;
+  if (transmittance) {
+    state.lighting.enabled = false;
+    m.colours.resize(pieces.size());
+  } else {
+    state.lighting.lights = gouraud(first_lights, look.room.diffuse);
+  }
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;
@@ -201,14 +245,32 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     order.emplace_back(std::isfinite(depth) ? depth : std::numeric_limits<float>::infinity(), i);
   }
   std::sort(order.begin(), order.end());
-  for (const auto& [depth, index] : order) {
+  // One piece into `target`: GL's lighting, or with the coat's transmittance the kiosk's own per-vertex colour of
+  // `diffuse` and `ambient` through the coat.
+  const auto draw_piece = [&](std::size_t index, std::span<const SphereLight> diffuse, const glm::vec3& ambient,
+                              Framebuffer& target, const Rasterizer::ClearValues* clear_values) {
     const RenderPiece& piece = pieces[index];
     state.model_view = view * piece.model;
     urushi.texture = piece.residual;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
-    metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
-    m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
+    if (transmittance) {
+      coated_urushi_colours(*piece.mesh, state.model_view, diffuse, ambient, m.coat.tint, m.coat.ior, m.pool,
+                            m.colours[index]);
+      VertexArrays arrays;
+      arrays.positions = piece.mesh->positions;
+      arrays.normals = piece.mesh->normals;
+      arrays.uvs = piece.mesh->uvs;
+      arrays.triangles = piece.mesh->triangles;
+      arrays.colours = m.colours[index];
+      m.rasterizer.draw(arrays, state, target, clear_values);
+    } else {
+      m.rasterizer.draw(*piece.mesh, state, target, clear_values);
+    }
     m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
+  };
+  for (const auto& [depth, index] : order) {
+    metal.texture = pieces[index].metal ? metal_maps[pieces[index].metal] : nullptr;
+    draw_piece(index, diffuse_lights, first_ambient, m.frame, clear_first);
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
@@ -220,20 +282,15 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     // unshadowed pixels get the sum of all the lights, as the one pass gives them.
     if (m.key_frame.width() != width || m.key_frame.height() != height || m.key_frame.samples() != samples)
       m.key_frame = Framebuffer(width, height, Framebuffer::Format::kRgbaF, samples);
-    state.lighting.lights = gouraud(key_alone);
+    if (!transmittance) state.lighting.lights = gouraud(key_alone, {});
     state.lighting.model_ambient = {0, 0, 0, 1};
     state.units[2].texture = m.coat.strength > 0.0f ? &m.key_maps[m.coat_brdf.get()].texture : nullptr;
     state.units[3] = shadow;
     const Rasterizer::ClearValues black{{0, 0, 0, 0}, 1.0f};
     const Rasterizer::ClearValues* clear_key = &black;
     for (const auto& [depth, index] : order) {
-      const RenderPiece& piece = pieces[index];
-      state.model_view = view * piece.model;
-      urushi.texture = piece.residual;
-      state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
-      metal.texture = piece.metal ? &m.key_maps[piece.metal].texture : nullptr;
-      m.rasterizer.draw(*piece.mesh, state, m.key_frame, clear_key);
-      m.times.fragments_shaded += m.rasterizer.last_draw().fragments_shaded;
+      metal.texture = pieces[index].metal ? &m.key_maps[pieces[index].metal].texture : nullptr;
+      draw_piece(index, key_alone, glm::vec3(0.0f), m.key_frame, clear_key);
       clear_key = nullptr;
     }
     if (clear_key) m.rasterizer.clear(m.key_frame, black.colour, black.depth);

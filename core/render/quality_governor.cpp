@@ -28,8 +28,11 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
   using Step = void (*)(RenderQuality&);
   static constexpr Step kSteps[] = {
       [](RenderQuality& q) { q.samples = 1; },
+      [](RenderQuality& q) { q.shadow_map_size = q.shadows ? std::min(q.shadow_map_size, 512) : q.shadow_map_size; },
       [](RenderQuality& q) { q.anisotropy = std::min(q.anisotropy, 4); },
+      [](RenderQuality& q) { q.shadows = false; },
       [](RenderQuality& q) { q.anisotropy = 1; },
+      [](RenderQuality& q) { q.coat_transmittance = false; },
   };
   std::vector<RenderQuality> down{top};
   for (Step step : kSteps) {
@@ -41,7 +44,9 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
 }
 
 std::string describe(const RenderQuality& q) {
-  return "samples " + std::to_string(q.samples) + ", anisotropy " + std::to_string(q.anisotropy);
+  return "samples " + std::to_string(q.samples) + ", anisotropy " + std::to_string(q.anisotropy) + ", shadows " +
+         (q.shadows ? std::to_string(q.shadow_map_size) : std::string("off")) + ", coat transmittance " +
+         (q.coat_transmittance ? "on" : "off");
 }
 
 QualityGovernor::QualityGovernor(std::vector<RenderQuality> ladder, GovernorSettings settings)

@@ -10,6 +10,9 @@ struct RenderQuality {
   int anisotropy = 1;          // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
   bool shadows = false;        // ARB_shadow: the key light's shadow map (core/render/shadow_maps.h)
   int shadow_map_size = 1024;  // its texels a side
+  // The urushi lit through the coat, T(θi)·T(θo) (coat_transmittance.h): its irradiance per vertex, computed by
+  // the kiosk, as the vertex colours instead of GL's lighting.
+  bool coat_transmittance = false;
   bool operator==(const RenderQuality&) const = default;
 };
 

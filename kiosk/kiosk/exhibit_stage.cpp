@@ -50,7 +50,7 @@ InteractionSettings ExhibitStage::interaction_settings() const {
 void ExhibitStage::draw(const Pose& pose, glm::ivec2 size, const FrameOverlay& overlay, ImageRgba8& image) {
   const SceneView v = scene_->view(pose, size.x, size.y);
   const auto pieces = scene_->pieces(pose);
-  RenderLook look = scene_->look();
+  RenderLook look = scene_->look(pose, v);
   if (governor_) look.quality = governor_->quality();
   const auto start = std::chrono::steady_clock::now();
   renderer_.render(pieces, scene_->lights(pose, v), v.view, v.projection, look, size.x, size.y, image);

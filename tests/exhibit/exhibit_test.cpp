@@ -107,7 +107,7 @@ TEST(Parse, FullFileSetsEveryKey) {
   x.attract = {-10.0f, 5.0f, 2.0f, 120.0f, 4.0f};
   x.kiosk = {{1920, 1080}, false, true, 64, KeyChord{true, false, false, true, "f12"}};
   // The medium preset (anisotropy 16, one sample) with its samples overridden.
-  x.quality = {QualityLevel::kMedium, 4, 16, true, 1024, 30.0f, false};
+  x.quality = {QualityLevel::kMedium, 4, 16, true, 1024, true, 30.0f, false};
   EXPECT_EQ(read_ok(file), x);
 }
 
@@ -147,6 +147,12 @@ struct BadCase {
 };
 
 const BadCase kBadCases[] = {
+    {"quality_wrong_type.json", "quality.coat_transmittance: ", "expected true or false, got a string \"yes\""},
+    {"environment_missing_file.json", "environment.file: ", "no such file '../assets/nothing.exr'"},
+    {"environment_intensity.json", "environment.intensity: ", "must be more than 0"},
+    {"environment_no_file.json", "environment.file: ", "missing: \"gallery\", \"studio\" or an OpenEXR (.exr) path"},
+    {"environment_wrong_type.json", "environment.file: ", "expected \"gallery\", \"studio\" or an OpenEXR"},
+    {"environment_rotation.json", "environment.rotation: ", "400 is out of range [-360, 360]"},
     {"syntax.json", "", ":4:12: syntax error while parsing object - unexpected string literal"},  // the missing comma
     {"not_an_object.json", "", "an exhibit is a JSON object"},
     {"unknown_key_typo.json", "pieces[1].textur: ", "unknown key 'textur' (did you mean 'texture'?)"},
@@ -241,6 +247,43 @@ TEST(Load, AMirrorIsAPieceWithAFlatFaceLookingUp) {
   EXPECT_EQ(bowl.error().message,
             "m.json: pieces[0].mirror: 'wan' has no flat face looking up to mirror the others in (its largest is 5 % "
             "of its surface; a mirror needs 20 %)");
+}
+
+// The room's light: a built-in by name, a file resolved against the exhibit's folder, its turn and intensity,
+// each written back as read; a file sharing a built-in's name written as "./gallery".
+TEST(Parse, EnvironmentIsABuiltinRoomOrAFileTurnedAndScaled) {
+  const fs::path dir = kFixtures / "good";
+  auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "environment": {"file": "studio", "rotation": -45, "intensity": 2.5}})",
+                         dir / "x.json");
+  ASSERT_TRUE(e.ok()) << e.error().message;
+  EXPECT_EQ(e->environment.file, fs::path("studio"));
+  EXPECT_EQ(e->environment.rotation_deg, -45.0f);
+  EXPECT_EQ(e->environment.intensity, 2.5f);
+  auto back = parse_exhibit(exhibit_to_json(*e, dir), dir / "x.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->environment, e->environment);
+  auto quality = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "quality": {"coat_transmittance": true}})",
+                               dir / "x.json");
+  ASSERT_TRUE(quality.ok()) << quality.error().message;
+  EXPECT_TRUE(quality->quality.coat_transmittance);
+  auto quality_back = parse_exhibit(exhibit_to_json(*quality, dir), dir / "x.json");
+  ASSERT_TRUE(quality_back.ok());
+  EXPECT_EQ(quality_back->quality, quality->quality);
+  auto none = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}]})", dir / "x.json");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->environment.file.empty());
+  EXPECT_EQ(exhibit_to_json(*none, dir).find("environment"), std::string::npos);
+  auto file = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}],
+    "environment": {"file": "../assets/makie.png"}})",
+                            dir / "x.json");
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->environment.file, (kFixtures / "assets/makie.png").lexically_normal());
+  EXPECT_EQ(file->environment.intensity, 1.0f);
+  Exhibit named = *none;
+  named.environment.file = dir / "gallery";
+  EXPECT_NE(exhibit_to_json(named, dir).find("\"file\": \"./gallery\""), std::string::npos);
 }
 
 TEST(Parse, SyntaxErrorGivesLineAndColumn) {
