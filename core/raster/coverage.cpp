@@ -134,7 +134,7 @@ void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, i
       cover_large<func, test, write>(moved[s], shifted[s], x0, y0, x1, y1, fb.sample_plane(s), ids[s], id);
     return;
   }
-  const hn::ScalableTag<std::int32_t> di;
+  const hn::CappedTag<std::int32_t, 8> di;  // rows of a few pixels: wider vectors only move more memory
   const hn::RebindToUnsigned<decltype(di)> du;
   const hn::RebindToFloat<decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;

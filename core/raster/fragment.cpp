@@ -77,10 +77,84 @@ std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, c
   return shaded_here;
 }
 
+// Writes a quad's shaded colours to the pixels of `mask` of one plane.
+HWY_INLINE void write_quad(const FragmentProgram& program, const simd::u32x4& packed8, const QuadColour& colour, int qx,
+                           int qy, unsigned mask, Framebuffer& fb) {
+  if (program.eight_bit || fb.format() == Framebuffer::Format::kRgba8) {
+    const simd::u32x4 packed = program.eight_bit ? packed8 : pack8(colour);
+    for (int j = 0; j < 4; ++j)
+      if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+  } else {
+    f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
+    simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+    for (int j = 0; j < 4; ++j)
+      if (mask & (1u << j))
+        std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
+  }
+}
+
+// shade_visible for every sample of a multisampled target at once (docs/fixed_function.md §17): per quad, each
+// triangle that won any of its pixels' samples is shaded once, for the pixels where it won one, and its colour
+// (at the centres) written to exactly the samples it won. The same quad shading as shade_visible, so the same
+// colours; a triangle seen by several samples is not shaded again for each.
+std::size_t shade_visible_samples(const FragmentProgram& program, const Chunk* chunks, const std::uint32_t* const* ids,
+                                  int tx0, int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
+                                  Framebuffer& fb) {
+  std::size_t shaded_here = 0;
+  static constexpr std::uint8_t kLanes[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  const int samples = fb.samples();
+  for (int qy = dirty_y0 & ~1; qy <= dirty_y1; qy += 2) {
+    const std::size_t row0 = static_cast<std::size_t>(qy - ty0) * kTileSize;
+    for (int qx = dirty_x0 & ~1; qx <= dirty_x1; qx += 2) {
+      const std::size_t i = row0 + static_cast<std::size_t>(qx - tx0);
+      std::uint32_t id[Framebuffer::kMaxSamples][4] = {};
+      bool whole = true;
+      for (int s = 0; s < samples; ++s) {
+        const std::uint32_t* slot = ids[s] + i;
+        id[s][0] = slot[0];
+        id[s][1] = slot[1];
+        id[s][2] = slot[kTileSize];
+        id[s][3] = slot[kTileSize + 1];
+        for (int k = 0; k < 4; ++k) whole &= id[s][k] == id[0][0];
+      }
+      if (whole && id[0][0] == kNoTriangle) continue;
+      unsigned done[Framebuffer::kMaxSamples] = {};  // per sample, the pixels written
+      for (int s0 = 0; s0 < samples; ++s0) {
+        for (int k0 = 0; k0 < 4; ++k0) {
+          const std::uint32_t t = id[s0][k0];
+          if (t == kNoTriangle || (done[s0] & (1u << k0))) continue;
+          unsigned won[Framebuffer::kMaxSamples] = {}, mask = 0;
+          for (int s = 0; s < samples; ++s) {
+            for (int k = 0; k < 4; ++k)
+              if (id[s][k] == t) won[s] |= 1u << k;
+            done[s] |= won[s];
+            mask |= won[s];
+          }
+          const TriangleAttributes attr = chunks[t >> 16].triangles.attributes(t & 0xFFFFu);
+          simd::u32x4 packed8{};
+          QuadColour colour{};
+          if (program.eight_bit)
+            packed8 = shade_quad8(program, attr, qx, qy, mask);
+          else
+            shade_quad(program, attr, qx, qy, mask, colour);
+          for (int s = 0; s < samples; ++s)
+            if (won[s]) write_quad(program, packed8, colour, qx, qy, won[s], fb.sample_plane(s));
+          shaded_here += kLanes[mask];
+        }
+      }
+    }
+  }
+  return shaded_here;
+}
+
 }  // namespace
 
 ShadeVisibleFn SelectShadeVisible() {
   return &shade_visible;
+}
+
+ShadeVisibleSamplesFn SelectShadeVisibleSamples() {
+  return &shade_visible_samples;
 }
 
 }  // namespace HWY_NAMESPACE
@@ -91,6 +165,7 @@ HWY_AFTER_NAMESPACE();
 namespace urushi::raster {
 
 HWY_EXPORT(SelectShadeVisible);
+HWY_EXPORT(SelectShadeVisibleSamples);
 
 FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format target)
     : layout(state),
@@ -119,6 +194,7 @@ FragmentProgram::FragmentProgram(const DrawState& state, Framebuffer::Format tar
     }
   }
   shade_visible = HWY_DYNAMIC_DISPATCH(SelectShadeVisible)();
+  shade_visible_samples = HWY_DYNAMIC_DISPATCH(SelectShadeVisibleSamples)();
   // The makie pass without lighting — REPLACE of the residual texture, then INTERPOLATE with the sphere map —
   // needs no float colour at all: in 8 bits it is exactly (T·a + P·(255−a) + 127) div 255 (docs/fixed_function.md §14).
   eight_bit = target == Framebuffer::Format::kRgba8 && !layout.colour && layout.unit_count >= 1 &&

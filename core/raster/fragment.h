@@ -33,6 +33,11 @@ using ShadeVisibleFn = std::size_t (*)(const FragmentProgram& program, const Chu
                                        int tx0, int ty0, int dirty_x0, int dirty_y0, int dirty_x1, int dirty_y1,
                                        Framebuffer& fb);
 
+// The same for every sample of a multisampled target (ids[s]: sample s's triangle ids).
+using ShadeVisibleSamplesFn = std::size_t (*)(const FragmentProgram& program, const Chunk* chunks,
+                                              const std::uint32_t* const* ids, int tx0, int ty0, int dirty_x0,
+                                              int dirty_y0, int dirty_x1, int dirty_y1, Framebuffer& fb);
+
 // Everything the fragment stage needs, resolved once per draw.
 struct FragmentProgram {
   FragmentProgram(const DrawState& state, Framebuffer::Format target);
@@ -44,6 +49,7 @@ struct FragmentProgram {
   bool clamp_fragments;                        // the texture environment clamps (FIXED_ONLY: 8-bit targets)
   bool gouraud_only = layout.unit_count == 0;  // no texture: colours need no quads (blend_gouraud)
   ShadeVisibleFn shade_visible;  // the deferred pass's second phase (fragment.cpp), for the dispatched target
+  ShadeVisibleSamplesFn shade_visible_samples;  // the same for a multisampled target
 };
 
 using simd::f32x4;

@@ -15,25 +15,6 @@ struct TileRect {
   int x0, y0, x1, y1;
 };
 
-// Where sample s of a pixel is won by the same triangle as sample 0, its colour is sample 0's (both are the
-// triangle's colour at the centre): copied, and the slot emptied so that shade_visible leaves it alone.
-void copy_first_sample(const Framebuffer& first, const std::uint32_t* first_ids, std::uint32_t* ids, int tx0, int ty0,
-                       const TileRect& dirty, Framebuffer& plane) {
-  const bool eight_bit = plane.format() == Framebuffer::Format::kRgba8;
-  for (int y = dirty.y0; y <= dirty.y1; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y - ty0) * kTileSize;
-    for (int x = dirty.x0; x <= dirty.x1; ++x) {
-      const std::size_t i = row + static_cast<std::size_t>(x - tx0);
-      if (ids[i] == kNoTriangle || ids[i] != first_ids[i]) continue;
-      if (eight_bit)
-        plane.colour8_row(y)[x] = first.colour8_row(y)[x];
-      else
-        plane.colourf_row(y)[x] = first.colourf_row(y)[x];
-      ids[i] = kNoTriangle;
-    }
-  }
-}
-
 void reset_ids(std::uint32_t* ids, int tx0, int ty0, const TileRect& dirty) {
   for (int y = dirty.y0; y <= dirty.y1; ++y) {
     std::uint32_t* row = ids + static_cast<std::size_t>(y - ty0) * kTileSize;
@@ -68,14 +49,9 @@ std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, s
     }
   }
   if (dirty.x0 > dirty.x1) return 0;  // no triangle in this tile
-  std::size_t shaded = 0;
-  for (int s = 0; s < fb.samples(); ++s) {
-    Framebuffer& plane = fb.sample_plane(s);
-    if (s > 0) copy_first_sample(fb.sample_plane(0), first_ids, ids[s], tx0, ty0, dirty, plane);
-    shaded += program.shade_visible(program, chunks, ids[s], tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, plane);
-    if (s > 0) reset_ids(ids[s], tx0, ty0, dirty);
-  }
-  reset_ids(first_ids, tx0, ty0, dirty);
+  const std::size_t shaded =
+      program.shade_visible_samples(program, chunks, ids, tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, fb);
+  for (int s = 0; s < fb.samples(); ++s) reset_ids(ids[s], tx0, ty0, dirty);
   return shaded;
 }
 

@@ -3,11 +3,10 @@
 // shading), written to the covered samples. A triangle is moved to each sample (coverage.h's at_sample): its
 // edge constants and depth plane shifted by the sample's offset, so that the single-sample kernels (coverage.h,
 // fragment.h, blend.h) draw sample s into the framebuffer's plane s. With blending off, the coverage pass does
-// every sample of a triangle in one call (cover_samples); then sample 0's shading pass shades every visible
-// pixel, and each later sample shades only the pixels where another triangle than sample 0's won it, and
-// copies sample 0's colour where the same one did — a colour at the centre is the same for every sample. With blending
-// on, each 2×2 quad is shaded once for the union of its samples' coverage and blended into each sample it covers, in
-// submission order.
+// every sample of a triangle in one call (cover_samples), and the shading pass every sample of a quad
+// (shade_visible_samples): each triangle that won any sample of a quad is shaded once, at the pixel centres,
+// and its colour written to the samples it won. With blending on, each 2×2 quad is shaded once for the union
+// of its samples' coverage and blended into each sample it covers, in submission order.
 #pragma once
 
 #include <cstddef>
