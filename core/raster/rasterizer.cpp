@@ -127,14 +127,19 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   if (m.chunks.size() < chunk_count) m.chunks.resize(chunk_count);
   m.active_chunks = chunk_count;
   const bool culls_ccw = (state.cull == CullFace::kFront) == state.front_ccw;
-  const SetupTarget setup_target{target.width(), target.height(), state.cull != CullFace::kNone && culls_ccw,
-                                 state.cull != CullFace::kNone && !culls_ccw, target.samples()};
+  const SetupTarget setup_target{target.width(),
+                                 target.height(),
+                                 state.cull != CullFace::kNone && culls_ccw,
+                                 state.cull != CullFace::kNone && !culls_ccw,
+                                 target.samples(),
+                                 state.clip_plane_enabled,
+                                 state.clip_plane_enabled ? clip_space_plane(state) : glm::vec4(0.0f)};
 
   // 1. Vertices.
   auto run_vertices = [&](std::size_t b, std::size_t begin, std::size_t end) {
     ClipVertex* out = m.vertices.data() + m.vertex_base[b];
     run_vertex_stage(vertex_program, batches[b], begin, end, out);
-    for (std::size_t i = begin; i < end; ++i) project_vertex(out[i], target.width(), target.height(), layout);
+    for (std::size_t i = begin; i < end; ++i) project_vertex(out[i], setup_target, layout);
   };
   // 2. Setup and binning, chunk by chunk.
   auto set_up = [&](std::size_t b, std::size_t c) {

@@ -10,11 +10,16 @@ namespace urushi {
 namespace {
 
 // The view volume's planes in the order llvmpipe's draw module clips against them (draw_pipe_clip.c).
-enum ClipPlane : unsigned { kRight, kLeft, kTop, kBottom, kNear, kFar, kPlaneCount };
+// The user clip plane comes after them (draw_pipe_clip.c's plane order: the frustum, then the user planes).
+enum ClipPlane : unsigned { kRight, kLeft, kTop, kBottom, kNear, kFar, kUser, kPlaneCount };
 
 // Signed distance of a clip-space point to a plane: negative outside.
-float distance(const glm::vec4& c, unsigned plane) {
+float distance(const glm::vec4& c, unsigned plane, const SetupTarget& target) {
   switch (plane) {
+    case kUser: {
+      const glm::vec4& p = target.user_plane;
+      return ((p.x * c.x + p.y * c.y) + p.z * c.z) + p.w * c.w;
+    }
     case kRight:
       return c.w - c.x;
     case kLeft:
@@ -183,18 +188,23 @@ void emit_clipped(const ClipVertex* v[3], const SetupTarget& target, const Attri
 
 }  // namespace
 
-unsigned clip_codes(const glm::vec4& clip) {
+unsigned clip_codes(const glm::vec4& clip, const SetupTarget& target) {
   if (!finite(clip)) return kNotFinite;
   unsigned code = 0;
-  for (unsigned p = 0; p < kPlaneCount; ++p)
-    if (distance(clip, p) < 0.0f) code |= 1u << p;
+  for (unsigned p = 0; p < kUser; ++p)
+    if (distance(clip, p, target) < 0.0f) code |= 1u << p;
+  if (target.user_clip && distance(clip, kUser, target) < 0.0f) code |= 1u << kUser;
   return code;
 }
 
-void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout& layout) {
-  v.clip_codes = clip_codes(v.clip);
+glm::vec4 clip_space_plane(const DrawState& state) {
+  return glm::transpose(glm::inverse(state.projection)) * state.clip_plane;
+}
+
+void project_vertex(ClipVertex& v, const SetupTarget& target, const AttributeLayout& layout) {
+  v.clip_codes = clip_codes(v.clip, target);
   if (v.clip_codes != 0) return;
-  v.window = to_window(v.clip, width, height);
+  v.window = to_window(v.clip, target.width, target.height);
   set_plane_values(v.window, v, layout);
 }
 
@@ -255,7 +265,7 @@ void setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex
     for (int i = 0; i < count; ++i) {
       const ClipVertex& a = in[i];
       const ClipVertex& b = in[(i + 1) % count];
-      float da = distance(a.clip, plane), db = distance(b.clip, plane);
+      float da = distance(a.clip, plane, target), db = distance(b.clip, plane, target);
       bool a_in = da >= 0.0f, b_in = db >= 0.0f;
       if (a_in) clipped[out_count++] = a;
       if (a_in != b_in) clipped[out_count++] = a_in ? lerp(b, a, db / (db - da)) : lerp(a, b, da / (da - db));

@@ -106,7 +106,14 @@ struct SetupTarget {
   // Samples per pixel: with more than one, the bounding box also holds the pixels whose samples alone are
   // covered (kMaxSampleOffset around each centre).
   int samples = 1;
+  // GL_CLIP_PLANE0 in clip coordinates: the eye-space plane times the inverse projection (Mesa's
+  // _ClipUserPlane), clipped against after the view volume's six planes, as llvmpipe's draw module does.
+  bool user_clip = false;
+  glm::vec4 user_plane{0.0f};
 };
+
+// DrawState's clip plane in clip coordinates.
+glm::vec4 clip_space_plane(const DrawState& state);
 
 // The farthest a sample lies from its pixel's centre, in 1/256 pixel, in x or y (4× multisampling).
 inline constexpr int kMaxSampleOffset = 96;
@@ -156,14 +163,14 @@ class SetupOutput {
   std::size_t stride_ = 0;
 };
 
-// Bits 0–5: outside the view volume's right, left, top, bottom, near or far plane. NaN or infinite coordinates
-// set kNotFinite instead.
+// Bits 0–5: outside the view volume's right, left, top, bottom, near or far plane; bit 6: outside the target's
+// user clip plane. NaN or infinite coordinates set kNotFinite instead.
 inline constexpr unsigned kNotFinite = 1u << 16;
-unsigned clip_codes(const glm::vec4& clip);
+unsigned clip_codes(const glm::vec4& clip, const SetupTarget& target);
 
 // Sets clip_codes and, for a vertex inside the view volume, its window coordinates and plane values: each
 // vertex is projected once, not once per triangle that uses it.
-void project_vertex(ClipVertex& v, int width, int height, const AttributeLayout& layout);
+void project_vertex(ClipVertex& v, const SetupTarget& target, const AttributeLayout& layout);
 
 // Sets up one triangle, clipping it first if it leaves the view volume; appends zero to seven triangles. The vertices'
 // clip_codes must be set.

@@ -324,6 +324,10 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   glMatrixMode(GL_PROJECTION);
   glLoadMatrixf(glm::value_ptr(s.projection));
   glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();  // DrawState's clip plane is in eye coordinates already
+  const GLdouble plane[4] = {s.clip_plane.x, s.clip_plane.y, s.clip_plane.z, s.clip_plane.w};
+  glClipPlane(GL_CLIP_PLANE0, plane);
+  enable(GL_CLIP_PLANE0, s.clip_plane_enabled);
   glLoadMatrixf(glm::value_ptr(s.model_view));
   enable(GL_NORMALIZE, s.normalize);
   glDisable(GL_RESCALE_NORMAL);

@@ -378,6 +378,15 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"near-clip", "camera inside the bowl's bounds, the near plane cuts the rim", near_clip, {}},
       {"additive-sphere", "additive blending, depth test off, vertex colours MODULATE a texture", additive_sphere, {}},
       {"decal-add", "two units: DECAL (makie alpha) over vertex colours, then ADD", decal_add, {}},
+      {"clip-plane",
+       "the makie bowl cut by GL_CLIP_PLANE0, oblique through its middle (eye space)",
+       [](SceneSetup& s) {
+         Status status = from_render_options(bowl_options(), s);
+         s.state.clip_plane_enabled = true;
+         s.state.clip_plane = {1.0f, 0.35f, 0.0f, 0.02f};
+         return status;
+       },
+       {}},
       {"makie-bowl-4x",
        "urushi render --samples 4: the makie bowl multisampled, resolved by glBlitFramebuffer",
        at_4x([](SceneSetup& s) { return from_render_options(bowl_options(), s); }),
