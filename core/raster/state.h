@@ -90,7 +90,7 @@ struct DrawState {
   DepthFunc depth_func = DepthFunc::kLess;
   bool depth_write = true;
   Blend blend = Blend::kOff;
-  // GL_CLIP_PLANE0 (glClipPlane, docs/fixed_function.md §18): the plane (a, b, c, d) in eye coordinates, as GL
+  // GL_CLIP_PLANE0 (glClipPlane, docs/fixed_function.md §19): the plane (a, b, c, d) in eye coordinates, as GL
   // stores it after the model-view current at the call; geometry is kept where a·x + b·y + c·z + d·w ≥ 0.
   bool clip_plane_enabled = false;
   glm::vec4 clip_plane{0.0f};

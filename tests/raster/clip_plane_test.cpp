@@ -1,4 +1,4 @@
-// GL_CLIP_PLANE0 (docs/fixed_function.md §18): geometry is cut where the eye-space plane's value turns
+// GL_CLIP_PLANE0 (docs/fixed_function.md §19): geometry is cut where the eye-space plane's value turns
 // negative, through the same clipper as the view volume's planes.
 #include <gtest/gtest.h>
 
