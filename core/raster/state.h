@@ -104,6 +104,10 @@ struct DrawState {
   bool depth_write = true;
   bool colour_write = true;  // glColorMask: off for a depth-only draw (a shadow map), which then shades nothing
   Blend blend = Blend::kOff;
+  // GL_CLIP_PLANE0 (glClipPlane, docs/fixed_function.md §19): the plane (a, b, c, d) in eye coordinates, as GL
+  // stores it after the model-view current at the call; geometry is kept where a·x + b·y + c·z + d·w ≥ 0.
+  bool clip_plane_enabled = false;
+  glm::vec4 clip_plane{0.0f};
 };
 
 }  // namespace urushi
