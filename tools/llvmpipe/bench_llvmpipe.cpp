@@ -39,6 +39,7 @@ constexpr const char* kUsage =
     "  --texture-size N    the built-in makie texture's size (default 1024; e.g. 2048)\n"
     "  --sizes LIST        picture sizes (default 1280x720,1920x1080)\n"
     "  --filters LIST      of nearest, bilinear, trilinear (default all three)\n"
+    "  --anisotropy N      the makie texture's GL_TEXTURE_MAX_ANISOTROPY_EXT: 1, 2, 4, 8 or 16 (default 1)\n"
     "  --threads LIST      urushi thread counts (default 1,2)\n"
     "  --lp-threads LIST   llvmpipe LP_NUM_THREADS values (default 0,1,2)\n"
     "  --rounds N          alternation rounds (default 10)\n"
@@ -84,6 +85,7 @@ struct Options {
   std::vector<int> threads{1, 2};
   std::vector<int> lp_threads{0, 1, 2};
   int rounds = 10, frames = 5, warmup = 3;
+  int anisotropy = 1;
   bool tune_malloc = true;
 };
 
@@ -103,10 +105,10 @@ Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& n
 }
 
 Result<Options> read_options(const std::vector<std::string>& argv) {
-  auto args =
-      cli::Args::parse("urushi-bench-llvmpipe", argv,
-                       {"texture-size", "sizes", "filters", "threads", "lp-threads", "rounds", "frames", "warmup"},
-                       {"help", "default-malloc"});
+  auto args = cli::Args::parse(
+      "urushi-bench-llvmpipe", argv,
+      {"texture-size", "sizes", "filters", "anisotropy", "threads", "lp-threads", "rounds", "frames", "warmup"},
+      {"help", "default-malloc"});
   if (!args) return args.error();
   if (args->flag("help")) return Error{""};
   Options o;
@@ -120,6 +122,11 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
   if (!frames) return frames.error();
   if (!warmup) return warmup.error();
   o.texture_size = *texture;
+  if (auto n = args->text("anisotropy")) {
+    if (*n != "1" && *n != "2" && *n != "4" && *n != "8" && *n != "16")
+      return args->error("anisotropy", "expects 1, 2, 4, 8 or 16, got '" + *n + "'");
+    o.anisotropy = std::stoi(*n);
+  }
   o.rounds = *rounds;
   o.frames = *frames;
   o.warmup = *warmup;
@@ -209,9 +216,10 @@ int run(const std::vector<std::string>& argv) {
   for (int n : o.threads) urushis.push_back(std::make_unique<UrushiEngine>(n));
 
   std::printf(
-      "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture), %u hardware threads, "
-      "%d rounds x %d frames per engine, %s malloc\n\n",
-      o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames, o.tune_malloc ? "tuned" : "default");
+      "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture, anisotropy %d), %u hardware "
+      "threads, %d rounds x %d frames per engine, %s malloc\n\n",
+      o.texture_size, o.anisotropy, std::thread::hardware_concurrency(), o.rounds, o.frames,
+      o.tune_malloc ? "tuned" : "default");
   std::string table =
       "| size | filter | urushi threads | urushi ms | urushi CPU/wall | llvmpipe LP_NUM_THREADS | llvmpipe "
       "ms "
@@ -230,7 +238,8 @@ int run(const std::vector<std::string>& argv) {
 
     for (Filter filter : o.filters) {
       set_filter(*scene, filter);
-      llvmpipe::BenchConfig config{width, height, static_cast<std::int32_t>(filter), o.texture_size};
+      scene->state.units[0].max_anisotropy = o.anisotropy;
+      llvmpipe::BenchConfig config{width, height, static_cast<std::int32_t>(filter), o.texture_size, o.anisotropy};
       for (LlvmpipeEngine& e : llvmpipes) {
         auto status = e.worker.configure(config, o.warmup);
         if (!status) return fail(status.error().message);

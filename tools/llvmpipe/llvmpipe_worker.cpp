@@ -115,6 +115,7 @@ struct WorkerState {
     }
     for (TextureUnit& unit : scene->state.units)
       if (unit.texture) unit.filter = static_cast<Filter>(c.filter);
+    scene->state.units[0].max_anisotropy = c.anisotropy;  // the makie texture's unit, as in prepare_makie_pass
     config = c;
     has_scene = true;
     return {};

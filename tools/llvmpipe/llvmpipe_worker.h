@@ -18,11 +18,13 @@
 
 namespace urushi::llvmpipe {
 
-// One configuration of the makie bowl: prepare_makie_pass's defaults with this size, filter and texture size.
+// One configuration of the makie bowl: prepare_makie_pass's defaults with this size, filter, texture size and
+// the makie texture's maximum anisotropy.
 struct BenchConfig {
   std::int32_t width = 1280, height = 720;
   std::int32_t filter = 2;  // urushi::Filter as an integer
   std::int32_t texture_size = 1024;
+  std::int32_t anisotropy = 1;
 };
 
 struct WorkerStatus {
