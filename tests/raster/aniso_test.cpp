@@ -1,4 +1,4 @@
-// EXT_texture_filter_anisotropic (sampler_aniso.cpp, docs/fixed_function.md §17): a maximum anisotropy of 1 is
+// EXT_texture_filter_anisotropic (sampler_aniso.cpp, docs/fixed_function.md §19): a maximum anisotropy of 1 is
 // the isotropic filter bit for bit, every value above 1 is llvmpipe's one elliptical filter, and its pictures
 // are bit-identical at any thread count and on every instruction set. Agreement with llvmpipe itself is
 // golden_test.cpp's (the *-aniso4 and *-aniso16 scenes).

@@ -4,7 +4,8 @@
 //
 // Tolerances are the issue's conformance goals, counted over the pixels that either picture covers (the
 // background would otherwise inflate them): nearest, bilinear and flat scenes need ≥ 99.5 % of pixels within
-// 1/255 of llvmpipe, trilinear ones ≥ 99 % within 2/255. A failing scene leaves urushi's picture and a diff
+// 1/255 of llvmpipe, trilinear ones ≥ 99 % within 2/255 — also the anisotropic scenes' (*-aniso4, *-aniso16), whose
+// trilinear goal is issue 21's for 16× anisotropic filtering. A failing scene leaves urushi's picture and a diff
 // (red: over the tolerance) in the build tree's test-output/raster-golden/. Every scene is also drawn with the
 // kernels dispatched to each instruction set this processor supports, which must give the same bits.
 #include <gtest/gtest.h>
