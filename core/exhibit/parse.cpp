@@ -256,7 +256,7 @@ void read_kiosk(JsonReader& r, const Json& value, const std::string& path, Kiosk
   read_chord(r, o, path, k.quit);
 }
 
-// EXT_texture_filter_anisotropic's values; llvmpipe draws every one above 1 alike (docs/fixed_function.md §17),
+// EXT_texture_filter_anisotropic's values; llvmpipe draws every one above 1 alike (docs/fixed_function.md §19),
 // the powers of two are the ones GL applications offer.
 void read_quality(JsonReader& r, const Json& value, const std::string& path, Quality& q) {
   const Json* o = r.object(value, path, kQualityKeys);

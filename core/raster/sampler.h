@@ -91,7 +91,7 @@ SamplePairFn select_pair_sampler(const Texture& a, const Texture& b, Filter filt
 using SampleQuad8Fn = void (*)(const Texture&, const QuadCoords&, unsigned mask, simd::u32x4& out);
 SampleQuad8Fn select_sampler8(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);
 
-// A unit's sampler when its maximum anisotropy is above 1 (sampler_aniso.cpp, docs/fixed_function.md §17):
+// A unit's sampler when its maximum anisotropy is above 1 (sampler_aniso.cpp, docs/fixed_function.md §19):
 // llvmpipe's elliptical filter replaces every filter, magnification too, with float results (no 8-bit path);
 // the filter only says whether a mip level is chosen (LINEAR_MIPMAP_LINEAR) or level 0 is read.
 SampleQuadFn select_aniso_sampler(const Texture& texture, Filter filter, Wrap wrap_s, Wrap wrap_t);

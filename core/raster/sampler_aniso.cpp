@@ -2,6 +2,7 @@
 // level from the footprint's MINOR axis, then an elliptical weighted average (Heckbert's EWA) of nearest texels
 // of that one level, weighted by a Gaussian table. The sums run texel by texel in llvmpipe's order, in float,
 // with the same operations, so the same bits on every target; only the loop bookkeeping is ours.
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -130,8 +131,20 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
     const float q_base = (U * U) * A;
     f32x4 sum{};
     float den = 0.0f;
+    // Work llvmpipe spends on texels outside the ellipse and we skip, without changing a bit: rows whose every
+    // texel is outside by more than the float sums can err, and the rest of a row once q is 1024 or more and
+    // growing (dq > 0 and ddq > 0 keep every later q at least as large; q stays far below 2^31, whose
+    // truncation would count again).
+    const double Ad = A, Bd = B, Cd = C;
+    const double row_minimum = Cd - Bd * Bd / (4.0 * Ad);  // min over u of q in a row, per V²
+    const double u_extent = std::max(std::fabs(static_cast<double>(U)), std::fabs(static_cast<double>(U) + (u1 - u0)));
+    const double error_per_q = static_cast<double>(u1 - u0 + 4) * 1e-6;
     for (std::int64_t v = v0; v <= v1; ++v) {
       const float V = static_cast<float>(v) - tex_v;
+      const double Vd = V;
+      const double q_max = Ad * u_extent * u_extent + std::fabs(Bd) * u_extent * std::fabs(Vd) + Cd * Vd * Vd;
+      const bool bounded = q_max < 1073741824.0;
+      if (bounded && row_minimum * Vd * Vd - error_per_q * (q_max + 1.0) > 1024.0) continue;
       float dq = V * B + dq_base;
       float qv = (C * V + B * U) * V + q_base;
       const std::size_t row =
@@ -145,6 +158,7 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
         }
         qv = qv + dq;
         dq = dq + ddq;
+        if (bounded && qv >= 1024.0f && dq > 0.0f && ddq > 0.0f) break;
       }
     }
     f32x4 c;

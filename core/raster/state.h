@@ -66,7 +66,7 @@ struct TextureUnit {
   Wrap wrap_s = Wrap::kRepeat;
   Wrap wrap_t = Wrap::kRepeat;
   // GL_TEXTURE_MAX_ANISOTROPY_EXT, 1…16; 1 (GL's default) is the filter above, bit for bit. Above 1 llvmpipe's
-  // elliptical filter replaces it (docs/fixed_function.md §17), and llvmpipe makes every value above 1 alike.
+  // elliptical filter replaces it (docs/fixed_function.md §19), and llvmpipe makes every value above 1 alike.
   int max_anisotropy = 1;
 };
 
