@@ -139,9 +139,6 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   TextureUnit& urushi = state.units[0];
   urushi.env = TexEnv::kModulate;
   urushi.filter = Filter::kLinearMipmapLinear;
-  // The makie texture is what oblique views blur (the lid's gold waves); the sphere maps are magnified, where
-  // the elliptical filter only widens bilinear's footprint, so they stay isotropic.
-  urushi.max_anisotropy = look.quality.anisotropy;
   TextureUnit& metal = state.units[1];
   metal.env = TexEnv::kCombineInterpolate;
   metal.texgen = TexGen::kSphereMap;
@@ -175,6 +172,11 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     const RenderPiece& piece = pieces[index];
     state.model_view = view * piece.model;
     urushi.texture = piece.residual;
+    // The makie texture is what oblique views blur (the lid's gold waves). A plain urushi's residual is 4×4 texels
+    // of one colour (exhibit_scene.cpp), which the elliptical filter would only average with itself, at the cost
+    // of a makie texture over a tray that fills half the frame; the sphere maps are magnified, where the filter
+    // only widens bilinear's footprint. Those stay isotropic.
+    urushi.max_anisotropy = piece.residual->width() * piece.residual->height() > 16 ? look.quality.anisotropy : 1;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     metal.texture = piece.metal ? metal_maps[piece.metal] : nullptr;
     m.rasterizer.draw(*piece.mesh, state, m.frame, clear_first);
