@@ -8,6 +8,7 @@
 #include "core/base/thread_pool.h"
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/load.h"
+#include "core/render/exhibit_renderer.h"
 
 namespace urushi {
 namespace {
@@ -40,6 +41,35 @@ TEST(ExhibitScene, TurningThePieceKeepsTheLightsStillButRaisingTheCameraMovesThe
   pose.light_yaw = 30;
   const auto offset = lights_at(pose);
   EXPECT_NE(offset[0].direction, raised[0].direction) << "the light gesture turns the room's lights";
+}
+
+// quality.anisotropy reaches the kiosk's frame through look(): 16 changes the picture (the makie pieces), and the
+// picture is the same at one and two threads.
+TEST(ExhibitScene, AnisotropyReachesTheFrame) {
+  const auto frame = [](int anisotropy, unsigned threads) {
+    ThreadPool pool(threads);
+    Exhibit e = builtin_exhibit();
+    e.quality.anisotropy = anisotropy;
+    auto loaded = load_exhibit(e);
+    EXPECT_TRUE(loaded.ok());
+    auto scene = ExhibitScene::make(std::move(*loaded), pool);
+    EXPECT_TRUE(scene.ok());
+    EXPECT_EQ((*scene)->look().quality.anisotropy, anisotropy);
+    const Pose pose = (*scene)->interaction_settings().home;
+    const SceneView view = (*scene)->view(pose, 320, 180);
+    ExhibitRenderer renderer(pool, 128, (*scene)->coat());
+    ImageRgba8 out;
+    renderer.render((*scene)->pieces(pose), (*scene)->lights(pose, view), view.view, view.projection, (*scene)->look(),
+                    320, 180, out);
+    return out;
+  };
+  const auto same = [](const ImageRgba8& a, const ImageRgba8& b) {
+    return a.pixels().size() == b.pixels().size() &&
+           std::equal(a.pixels().begin(), a.pixels().end(), b.pixels().begin());
+  };
+  const ImageRgba8 sixteen = frame(16, 2);
+  EXPECT_FALSE(same(frame(1, 2), sixteen));
+  EXPECT_TRUE(same(frame(16, 1), sixteen));
 }
 
 }  // namespace
