@@ -207,15 +207,34 @@ namespace urushi::sampling {
 
 HWY_EXPORT(SelectAnisoSampler);
 
-// llvmpipe's table holds exp(−2·i/1023) as printed with six decimals (lp_bld_sample.c); made the same way, so
-// the same floats, whatever the platform's expf does in its last bit.
+namespace {
+
+// e^x for x in [−2, 0] with additions and multiplications only (a series for x/1024, squared ten times), so the
+// same double on every processor, within 1e-13 of e^x. Rounded to float it differs from glibc's expf in 2 of the
+// 1024 entries, by one ulp, and printed to six decimals in none.
+double portable_exp(double x) {
+  const double y = x / 1024.0;
+  double sum = 1.0, term = 1.0;
+  for (int n = 1; n <= 12; ++n) {
+    term = term * (y / n);
+    sum = sum + term;
+  }
+  for (int k = 0; k < 10; ++k) sum = sum * sum;
+  return sum;
+}
+
+}  // namespace
+
+// llvmpipe's table holds expf(−2·i/1023) as printed with six decimals (lp_bld_sample.c); made the same way (the
+// printing and reading are correctly rounded in glibc), without the platform's expf.
 const float* aniso_weights() {
   static const struct Table {
     Table() {
       for (int i = 0; i < kAnisoWeights; ++i) {
         const float r2 = static_cast<float>(i) / static_cast<float>(kAnisoWeights - 1);
+        const float weight = static_cast<float>(portable_exp(static_cast<double>(-2.0f * r2)));
         char text[32];
-        std::snprintf(text, sizeof text, "%f", static_cast<double>(std::exp(-2.0f * r2)));
+        std::snprintf(text, sizeof text, "%f", static_cast<double>(weight));
         w[i] = std::strtof(text, nullptr);
       }
     }
