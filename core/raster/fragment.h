@@ -139,7 +139,7 @@ struct QuadPlanes {
       continue;
     }
     if (unit.projective) {
-      // TXP, as Mesa lowers it: the coordinates times 1/q (docs/fixed_function.md §17).
+      // TXP, as Mesa lowers it: the coordinates times 1/q (docs/fixed_function.md §18).
       const f32x4 inv_q = 1.0f / planes[unit.plane + 3];
       const sampling::QuadCoords st{planes[unit.plane] * inv_q, planes[unit.plane + 1] * inv_q};
       if (unit.sample_shadow)

@@ -1,7 +1,8 @@
-// EXT_texture_filter_anisotropic as llvmpipe 22.3 implements it (docs/fixed_function.md §17): per 2×2 quad, the
+// EXT_texture_filter_anisotropic as llvmpipe 22.3 implements it (docs/fixed_function.md §19): per 2×2 quad, the
 // level from the footprint's MINOR axis, then an elliptical weighted average (Heckbert's EWA) of nearest texels
 // of that one level, weighted by a Gaussian table. The sums run texel by texel in llvmpipe's order, in float,
 // with the same operations, so the same bits on every target; only the loop bookkeeping is ours.
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -21,7 +22,7 @@ namespace urushi::sampling {
 namespace HWY_NAMESPACE {
 namespace {
 
-// The ellipse's half bounding box is not bounded by the maximum anisotropy in llvmpipe (see §17); past this
+// The ellipse's half bounding box is not bounded by the maximum anisotropy in llvmpipe (see §19); past this
 // many texels (a footprint no kiosk view makes) ours stops growing rather than stall the frame.
 constexpr float kMaxHalfBox = 2048.0f;
 // As in sampler.cpp: coordinates beyond ±2^30 texels cannot be addressed by 32-bit arithmetic.
@@ -130,8 +131,20 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
     const float q_base = (U * U) * A;
     f32x4 sum{};
     float den = 0.0f;
+    // Work llvmpipe spends on texels outside the ellipse and we skip, without changing a bit: rows whose every
+    // texel is outside by more than the float sums can err, and the rest of a row once q is 1024 or more and
+    // growing (dq > 0 and ddq > 0 keep every later q at least as large; q stays far below 2^31, whose
+    // truncation would count again).
+    const double Ad = A, Bd = B, Cd = C;
+    const double row_minimum = Cd - Bd * Bd / (4.0 * Ad);  // min over u of q in a row, per V²
+    const double u_extent = std::max(std::fabs(static_cast<double>(U)), std::fabs(static_cast<double>(U) + (u1 - u0)));
+    const double error_per_q = static_cast<double>(u1 - u0 + 4) * 1e-6;
     for (std::int64_t v = v0; v <= v1; ++v) {
       const float V = static_cast<float>(v) - tex_v;
+      const double Vd = V;
+      const double q_max = Ad * u_extent * u_extent + std::fabs(Bd) * u_extent * std::fabs(Vd) + Cd * Vd * Vd;
+      const bool bounded = q_max < 1073741824.0;
+      if (bounded && row_minimum * Vd * Vd - error_per_q * (q_max + 1.0) > 1024.0) continue;
       float dq = V * B + dq_base;
       float qv = (C * V + B * U) * V + q_base;
       const std::size_t row =
@@ -145,6 +158,7 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
         }
         qv = qv + dq;
         dq = dq + ddq;
+        if (bounded && qv >= 1024.0f && dq > 0.0f && ddq > 0.0f) break;
       }
     }
     f32x4 c;
@@ -193,15 +207,34 @@ namespace urushi::sampling {
 
 HWY_EXPORT(SelectAnisoSampler);
 
-// llvmpipe's table holds exp(−2·i/1023) as printed with six decimals (lp_bld_sample.c); made the same way, so
-// the same floats, whatever the platform's expf does in its last bit.
+namespace {
+
+// e^x for x in [−2, 0] with additions and multiplications only (a series for x/1024, squared ten times), so the
+// same double on every processor, within 1e-13 of e^x. Rounded to float it differs from glibc's expf in 2 of the
+// 1024 entries, by one ulp, and printed to six decimals in none.
+double portable_exp(double x) {
+  const double y = x / 1024.0;
+  double sum = 1.0, term = 1.0;
+  for (int n = 1; n <= 12; ++n) {
+    term = term * (y / n);
+    sum = sum + term;
+  }
+  for (int k = 0; k < 10; ++k) sum = sum * sum;
+  return sum;
+}
+
+}  // namespace
+
+// llvmpipe's table holds expf(−2·i/1023) as printed with six decimals (lp_bld_sample.c); made the same way (the
+// printing and reading are correctly rounded in glibc), without the platform's expf.
 const float* aniso_weights() {
   static const struct Table {
     Table() {
       for (int i = 0; i < kAnisoWeights; ++i) {
         const float r2 = static_cast<float>(i) / static_cast<float>(kAnisoWeights - 1);
+        const float weight = static_cast<float>(portable_exp(static_cast<double>(-2.0f * r2)));
         char text[32];
-        std::snprintf(text, sizeof text, "%f", static_cast<double>(std::exp(-2.0f * r2)));
+        std::snprintf(text, sizeof text, "%f", static_cast<double>(weight));
         w[i] = std::strtof(text, nullptr);
       }
     }

@@ -1,5 +1,5 @@
 // Sampling a depth texture (ARB_depth_texture) with ARB_shadow's comparison, with llvmpipe 22.3's arithmetic
-// (docs/fixed_function.md §17), one 2×2 pixel quad at a time like the colour samplers (sampler.h).
+// (docs/fixed_function.md §18), one 2×2 pixel quad at a time like the colour samplers (sampler.h).
 //
 // The reference value r (r/q of eye-linear texgen) is compared with each texel the filter reads, giving 0 or 1
 // per texel, and the comparisons — not the depths — are filtered: GL_NEAREST returns the one texel's result;

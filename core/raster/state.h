@@ -47,7 +47,7 @@ enum class TexGen : std::uint8_t {
 
 // ARB_shadow's GL_TEXTURE_COMPARE_MODE and GL_TEXTURE_COMPARE_FUNC for a depth texture: kNone returns the depth,
 // the others 1 where r/q FUNC depth holds and 0 elsewhere, as luminance (GL_DEPTH_TEXTURE_MODE's default);
-// docs/fixed_function.md §17.
+// docs/fixed_function.md §18.
 enum class ShadowCompare : std::uint8_t { kNone, kLequal, kGequal };
 
 enum class Wrap : std::uint8_t { kRepeat, kClampToEdge };
@@ -76,7 +76,7 @@ struct TextureUnit {
   std::array<glm::vec4, 4> eye_planes{glm::vec4(1, 0, 0, 0), glm::vec4(0, 1, 0, 0), glm::vec4(0), glm::vec4(0)};
   ShadowCompare compare = ShadowCompare::kNone;  // depth textures only
   // GL_TEXTURE_MAX_ANISOTROPY_EXT, 1…16; 1 (GL's default) is the filter above, bit for bit. Above 1 llvmpipe's
-  // elliptical filter replaces it (docs/fixed_function.md §17), and llvmpipe makes every value above 1 alike.
+  // elliptical filter replaces it (docs/fixed_function.md §19), and llvmpipe makes every value above 1 alike.
   int max_anisotropy = 1;
 };
 
@@ -104,7 +104,7 @@ struct DrawState {
   bool depth_write = true;
   bool colour_write = true;  // glColorMask: off for a depth-only draw (a shadow map), which then shades nothing
   Blend blend = Blend::kOff;
-  // GL_CLIP_PLANE0 (glClipPlane, docs/fixed_function.md §19): the plane (a, b, c, d) in eye coordinates, as GL
+  // GL_CLIP_PLANE0 (glClipPlane, docs/fixed_function.md §20): the plane (a, b, c, d) in eye coordinates, as GL
   // stores it after the model-view current at the call; geometry is kept where a·x + b·y + c·z + d·w ≥ 0.
   bool clip_plane_enabled = false;
   glm::vec4 clip_plane{0.0f};

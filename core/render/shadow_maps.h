@@ -1,7 +1,7 @@
 // Shadow maps for directional lights (issue 21, item 3): the scene's depth seen from the light through an
 // orthographic projection fitted to the pieces' bounding sphere, drawn depth-only (DrawState::colour_write off)
 // and taken over as a depth texture; a receiving draw reads it through eye-linear texgen, whose four planes are
-// the rows of bias · light projection · light view · camera view⁻¹ (docs/fixed_function.md §17), and ARB_shadow's
+// the rows of bias · light projection · light view · camera view⁻¹ (docs/fixed_function.md §18), and ARB_shadow's
 // comparison. Against acne the R plane is moved towards the light by a constant depth bias (an orthographic
 // map's depths are linear, so one constant suits the whole map); no polygon offset is needed.
 #pragma once

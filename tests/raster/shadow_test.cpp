@@ -1,4 +1,4 @@
-// Depth textures, ARB_shadow's comparison and eye-linear texgen (docs/fixed_function.md §17): the sampler's
+// Depth textures, ARB_shadow's comparison and eye-linear texgen (docs/fixed_function.md §18): the sampler's
 // results on texels of known depth, the depth-only draw, and the shadow-map scenes bit-identical at any thread
 // count (the golden tests compare them with llvmpipe and across instruction sets).
 #include <gtest/gtest.h>

@@ -37,6 +37,7 @@ constexpr const char* kUsage =
     "\n"
     "Times the makie bowl of `urushi render` through urushi and through llvmpipe, alternating between them.\n"
     "  --texture-size N    the built-in makie texture's size (default 1024; e.g. 2048)\n"
+    "  --anisotropy N      the makie texture's GL_TEXTURE_MAX_ANISOTROPY_EXT: 1, 2, 4, 8 or 16 (default 1)\n"
     "  --sizes LIST        picture sizes (default 1280x720,1920x1080)\n"
     "  --filters LIST      of nearest, bilinear, trilinear (default all three)\n"
     "  --threads LIST      urushi thread counts (default 1,2)\n"
@@ -80,6 +81,7 @@ std::vector<std::string> split(const std::string& text) {
 
 struct Options {
   int texture_size = 1024;
+  int anisotropy = 1;
   std::vector<std::pair<int, int>> sizes{{1280, 720}, {1920, 1080}};
   std::vector<Filter> filters{Filter::kNearest, Filter::kLinear, Filter::kLinearMipmapLinear};
   std::vector<int> threads{1, 2};
@@ -105,10 +107,10 @@ Result<std::vector<int>> read_counts(const cli::Args& args, const std::string& n
 }
 
 Result<Options> read_options(const std::vector<std::string>& argv) {
-  auto args = cli::Args::parse(
-      "urushi-bench-llvmpipe", argv,
-      {"texture-size", "sizes", "filters", "threads", "lp-threads", "samples", "rounds", "frames", "warmup"},
-      {"help", "default-malloc"});
+  auto args = cli::Args::parse("urushi-bench-llvmpipe", argv,
+                               {"texture-size", "sizes", "filters", "anisotropy", "threads", "lp-threads", "samples",
+                                "rounds", "frames", "warmup"},
+                               {"help", "default-malloc"});
   if (!args) return args.error();
   if (args->flag("help")) return Error{""};
   Options o;
@@ -153,6 +155,11 @@ Result<Options> read_options(const std::vector<std::string>& argv) {
   if (!lp) return lp.error();
   o.threads = *threads;
   o.lp_threads = *lp;
+  if (auto n = args->text("anisotropy")) {
+    if (*n != "1" && *n != "2" && *n != "4" && *n != "8" && *n != "16")
+      return args->error("anisotropy", "expects 1, 2, 4, 8 or 16, got '" + *n + "'");
+    o.anisotropy = std::stoi(*n);
+  }
   auto samples = read_counts(*args, "samples", o.samples, 1);
   if (!samples) return samples.error();
   for (int n : *samples)
@@ -216,9 +223,10 @@ int run(const std::vector<std::string>& argv) {
   for (int n : o.threads) urushis.push_back(std::make_unique<UrushiEngine>(n));
 
   std::printf(
-      "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture), %u hardware threads, "
-      "%d rounds x %d frames per engine, %s malloc\n\n",
-      o.texture_size, std::thread::hardware_concurrency(), o.rounds, o.frames, o.tune_malloc ? "tuned" : "default");
+      "urushi-bench-llvmpipe: makie bowl (prepare_makie_pass defaults, %d^2 texture, anisotropy %d), %u hardware "
+      "threads, %d rounds x %d frames per engine, %s malloc\n\n",
+      o.texture_size, o.anisotropy, std::thread::hardware_concurrency(), o.rounds, o.frames,
+      o.tune_malloc ? "tuned" : "default");
   std::string table =
       "| size | filter | samples | urushi threads | urushi ms | urushi CPU/wall | llvmpipe LP_NUM_THREADS | "
       "llvmpipe ms | llvmpipe CPU/wall | speed-up (llvmpipe ms / urushi ms) |\n"
@@ -236,8 +244,10 @@ int run(const std::vector<std::string>& argv) {
       for (Filter filter : o.filters) {
         set_filter(*scene, filter);
         scene->samples = samples;
+        scene->state.units[0].max_anisotropy = o.anisotropy;
         Framebuffer framebuffer = make_target(*scene), resolved;
-        llvmpipe::BenchConfig config{width, height, static_cast<std::int32_t>(filter), o.texture_size, samples};
+        llvmpipe::BenchConfig config{width,          height,  static_cast<std::int32_t>(filter),
+                                     o.texture_size, samples, o.anisotropy};
         for (LlvmpipeEngine& e : llvmpipes) {
           auto status = e.worker.configure(config, o.warmup);
           if (!status) return fail(status.error().message);

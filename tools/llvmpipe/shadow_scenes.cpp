@@ -1,4 +1,4 @@
-// The shadow-map conformance scenes (docs/fixed_function.md §17): a sphere over a plane, its depth drawn first
+// The shadow-map conformance scenes (docs/fixed_function.md §18): a sphere over a plane, its depth drawn first
 // from the light by urushi (a depth-only draw) and taken over as a depth texture, then the scene drawn from the
 // camera with the map on unit 1 through eye-linear texgen and ARB_shadow's LEQUAL comparison, MODULATEing the
 // lit, textured colour. The harness renders every textured scene with each filter, so the comparison is measured
