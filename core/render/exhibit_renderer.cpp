@@ -11,6 +11,7 @@
 
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
+#include "core/render/radiance_resolve.h"
 #include "core/render/shadow_pass.h"
 #include "core/spheremap/fast_spheremap.h"
 
@@ -64,9 +65,8 @@ struct ExhibitRenderer::Impl {
   std::map<const Brdf*, Map> maps;
   std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
   Framebuffer frame;
-  Framebuffer resolved;      // the multisampled frame's box-filtered picture
-  Framebuffer key_frame;     // the key light's shadowed pass
-  Framebuffer key_resolved;  // and its box-filtered picture
+  Framebuffer resolved;   // the multisampled frame's box-filtered picture
+  Framebuffer key_frame;  // the key light's shadowed pass
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
@@ -212,8 +212,6 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
-  if (samples > 1) m.rasterizer.resolve(m.frame, m.resolved);
-  Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
   if (split) {
     // The key light's pass: its Gouraud light and sphere maps alone, MODULATEd by the shadow map, drawn as the
     // first pass is into a frame of its own and added. INTERPOLATE and ADD are linear in the light, so
@@ -237,10 +235,11 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       clear_key = nullptr;
     }
     if (clear_key) m.rasterizer.clear(m.key_frame, black.colour, black.depth);
-    // The resolve is linear: the sum of the two passes' resolved pictures is the resolved sum.
-    if (samples > 1) m.rasterizer.resolve(m.key_frame, m.key_resolved);
-    add_light_pass(samples > 1 ? m.key_resolved : m.key_frame, picture, m.pool);
+    // Summed sample by sample: the resolve's clamp at zero (radiance_resolve.h) is of the lights' sum.
+    add_samples(m.key_frame, m.frame, m.pool);
   }
+  if (samples > 1) resolve_radiance(m.frame, m.resolved, m.pool);
+  Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();

@@ -12,18 +12,19 @@
 #include "core/exhibit/builtin.h"
 #include "core/exhibit/load.h"
 #include "core/render/exhibit_scene.h"
+#include "core/render/radiance_resolve.h"
 #include "core/render/shadow_pass.h"
 
 namespace urushi {
 namespace {
 
 constexpr int kWidth = 320, kHeight = 180;
-// One sample: these tests are about the shadow; multisampled, 19 silhouette pixels of the box come out up to 4/255
-// brighter with the shadow on (under investigation).
-constexpr int kSamples = 1;
+// Every test at one sample and at the default level's four (whose partly covered pixels are shaded at their
+// centre: radiance_resolve.h).
+class KioskShadows : public ::testing::TestWithParam<int> {};
 
 // `all_lights`: the exhibit's four (the key light in a pass of its own); otherwise the key light alone (its mask).
-ImageRgba8 frame(unsigned threads, bool shadows, bool all_lights = false) {
+ImageRgba8 frame(int samples, unsigned threads, bool shadows, bool all_lights = false) {
   ThreadPool pool(threads);
   auto loaded = load_exhibit(builtin_exhibit());
   EXPECT_TRUE(loaded.ok());
@@ -35,7 +36,7 @@ ImageRgba8 frame(unsigned threads, bool shadows, bool all_lights = false) {
   if (!all_lights) lights.resize(1);  // the room's key light
   RenderLook look = (*scene)->look();
   look.quality.shadows = shadows;
-  look.quality.samples = kSamples;
+  look.quality.samples = samples;
   ExhibitRenderer renderer(pool);
   ImageRgba8 out(kWidth, kHeight);
   renderer.render((*scene)->pieces(pose), lights, view.view, view.projection, look, kWidth, kHeight, out);
@@ -46,7 +47,7 @@ int brightness(const Rgba8& p) {
   return p.r + p.g + p.b;
 }
 
-TEST(KioskShadows, TheKeyLightIsTheBrightest) {
+TEST(KioskShadowsKey, TheKeyLightIsTheBrightest) {
   SphereLight a, b;
   a.intensity = 2.5f;
   b.intensity = 2.0f;
@@ -54,8 +55,8 @@ TEST(KioskShadows, TheKeyLightIsTheBrightest) {
   EXPECT_EQ(key_light(std::vector<SphereLight>{}), 0u);
 }
 
-TEST(KioskShadows, TheTrayIsDarkerInsideTheCupsShadow) {
-  const ImageRgba8 off = frame(2, false), on = frame(2, true);
+TEST_P(KioskShadows, TheTrayIsDarkerInsideTheCupsShadow) {
+  const ImageRgba8 off = frame(GetParam(), 2, false), on = frame(GetParam(), 2, true);
   long darker = 0, brighter = 0;
   for (std::size_t i = 0; i < on.size(); ++i) {
     darker += brightness(on.pixels()[i]) * 2 < brightness(off.pixels()[i]);
@@ -81,29 +82,56 @@ int cup_shadow(const ImageRgba8& picture) {
   return sum;
 }
 
-TEST(KioskShadows, WithEveryLightTheKeyLightsShareIsTheShadowedOne) {
-  const ImageRgba8 off = frame(2, false, true), on = frame(2, true, true), key_off = frame(2, false);
+TEST_P(KioskShadows, WithEveryLightTheKeyLightsShareIsTheShadowedOne) {
+  const ImageRgba8 off = frame(GetParam(), 2, false, true), on = frame(GetParam(), 2, true, true),
+                   key_off = frame(GetParam(), 2, false);
   // The other lights still light the cup's shadow: darker than without shadows, by about the key's share.
   EXPECT_LT(cup_shadow(on), cup_shadow(off));
   EXPECT_GT(cup_shadow(on), cup_shadow(off) - cup_shadow(key_off) - 15 * 15 * 3 * 4);
 }
 
-TEST(KioskShadows, SameBitsAtAnyThreadCountAndOnEveryTarget) {
+TEST_P(KioskShadows, SameBitsAtAnyThreadCountAndOnEveryTarget) {
   for (const bool all_lights : {false, true}) {
-    const ImageRgba8 one = frame(1, true, all_lights);
+    const ImageRgba8 one = frame(GetParam(), 1, true, all_lights);
     auto same = [&](const ImageRgba8& other) {
       return std::memcmp(one.pixels().data(), other.pixels().data(), one.pixels().size_bytes()) == 0;
     };
-    EXPECT_TRUE(same(frame(2, true, all_lights))) << all_lights;
-    EXPECT_TRUE(same(frame(3, true, all_lights))) << all_lights;
+    EXPECT_TRUE(same(frame(GetParam(), 2, true, all_lights))) << all_lights;
+    EXPECT_TRUE(same(frame(GetParam(), 3, true, all_lights))) << all_lights;
     for (const std::int64_t target : simd::available_targets()) {
       simd::force_target(target);
-      const ImageRgba8 on_target = frame(2, true, all_lights);
+      const ImageRgba8 on_target = frame(GetParam(), 2, true, all_lights);
       simd::force_target(0);
       EXPECT_TRUE(same(on_target)) << simd::target_name(target) << " " << all_lights;
     }
   }
 }
+
+// A silhouette pixel whose fourth sample was shaded at the centre, off the triangle, to a negative colour: the
+// plain resolve's mean (0.15) grows with the shadow's mask (a mask of ½ makes it 0.275); clamped at zero first,
+// the mean is 0.3 unshadowed and 0.3 with the mask, and never more. A pixel without negative samples keeps the
+// plain resolve's bits.
+TEST(KioskShadowsResolve, ANegativeSampleNeitherDarkensNorBrightensUnderTheMask) {
+  ThreadPool pool(2);
+  auto resolved = [&](float mask) {
+    Framebuffer frame(2, 1, Framebuffer::Format::kRgbaF, 4);
+    for (int s = 0; s < 4; ++s) {
+      const float c = s < 3 ? 0.4f : -0.6f;
+      frame.sample_plane(s).colourf_row(0)[0] = {c * mask, c * mask, c * mask, 1.0f};
+      frame.sample_plane(s).colourf_row(0)[1] = {0.1f * static_cast<float>(s + 1), 0.3f, 0.7f, 1.0f};
+    }
+    Framebuffer out;
+    resolve_radiance(frame, out, pool);
+    Framebuffer plain = frame.resolve();
+    EXPECT_EQ(std::memcmp(&out.colourf_row(0)[1], &plain.colourf_row(0)[1], sizeof(RgbaF)), 0);
+    return out.colourf_row(0)[0].r;
+  };
+  EXPECT_FLOAT_EQ(resolved(1.0f), 0.3f);
+  EXPECT_LE(resolved(0.5f), resolved(1.0f));
+  EXPECT_FLOAT_EQ(resolved(0.5f), 0.15f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, KioskShadows, ::testing::Values(1, 4));
 
 }  // namespace
 }  // namespace urushi
