@@ -125,6 +125,24 @@ std::vector<ConformanceScene> shadow_scenes() {
        "the same lit by a spot light: perspective light projection, the divide by q per fragment",
        [](SceneSetup& s) { return shadow_map_scene(s, true); },
        {}},
+      // Multisampled, the sphere's silhouette over the plane has samples shaded at pixel centres off the
+      // triangle, with extrapolated r/q and (s, t) going past the map: the sampler's clamps at the edge.
+      {"shadow-map-4x",
+       "the shadow-map scene multisampled: the comparison at the pixel centre, per sample resolved",
+       [](SceneSetup& s) {
+         const Status status = shadow_map_scene(s, false);
+         s.samples = 4;
+         return status;
+       },
+       {}},
+      {"shadow-map-spot-4x",
+       "the spot-lit shadow-map scene multisampled",
+       [](SceneSetup& s) {
+         const Status status = shadow_map_scene(s, true);
+         s.samples = 4;
+         return status;
+       },
+       {}},
   };
 }
 
