@@ -150,12 +150,13 @@ enum class QualityLevel { kLow, kMedium, kHigh };
 
 struct Quality {
   QualityLevel level = QualityLevel::kHigh;
-  int samples = 4;             // 1 or 4: multisampled anti-aliasing
-  int anisotropy = 16;         // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
-  bool shadows = true;         // the key light's shadow map (docs/fidelity.md)
-  int shadow_map_size = 1024;  // 512, 1024, 2048 or 4096 texels a side
-  float target_fps = 60;       // [10, 240]: the frame rate the governor holds
-  bool adaptive = true;        // the governor on; off, the kiosk draws at this quality whatever it costs
+  int samples = 4;                  // 1 or 4: multisampled anti-aliasing
+  int anisotropy = 16;              // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
+  bool shadows = true;              // the key light's shadow map (docs/fidelity.md)
+  int shadow_map_size = 1024;       // 512, 1024, 2048 or 4096 texels a side
+  float target_fps = 60;            // [10, 240]: the frame rate the governor holds
+  bool adaptive = true;             // the governor on; off, the kiosk draws at this quality whatever it costs
+  bool shadow_every_light = false;  // "shadow_lights": "key" (false) or "every" (core/render/shadow_mask.h)
   bool operator==(const Quality&) const = default;
 };
 

@@ -36,7 +36,8 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
 const std::vector<std::string> kQualityKeys = {"level",           "samples",    "anisotropy", "shadows",
-                                               "shadow_map_size", "target_fps", "adaptive"};
+                                               "shadow_map_size", "target_fps", "adaptive",   "shadow_lights"};
+const std::vector<std::string> kShadowLights = {"key", "every"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kToneNames = {"aces", "reinhard", "none"};
 const std::vector<std::string> kLightTypes = {"directional", "point"};
@@ -287,6 +288,9 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   read_one_of(r, o, path, "anisotropy", {1, 2, 4, 8, 16}, q.anisotropy);
   r.boolean(o, path, "shadows", q.shadows);
   read_one_of(r, o, path, "shadow_map_size", {512, 1024, 2048, 4096}, q.shadow_map_size);
+  int shadow_lights = q.shadow_every_light ? 1 : 0;
+  r.choice(o, path, "shadow_lights", kShadowLights, shadow_lights);
+  q.shadow_every_light = shadow_lights == 1;
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
 }
@@ -536,6 +540,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                     {"anisotropy", q.anisotropy},
                     {"shadows", q.shadows},
                     {"shadow_map_size", q.shadow_map_size},
+                    {"shadow_lights", kShadowLights[q.shadow_every_light ? 1 : 0]},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};
   return inline_short_arrays(doc.dump(2)) + "\n";

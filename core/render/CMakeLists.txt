@@ -1,5 +1,5 @@
 urushi_module(render
   SOURCES exhibit_renderer.cpp tone_map.cpp makie_pass.cpp exhibit_scene.cpp quality_governor.cpp shadow_maps.cpp
-          shadow_pass.cpp radiance_resolve.cpp
+          shadow_pass.cpp radiance_resolve.cpp shadow_mask.cpp
   DEPENDS urushi::base urushi::image urushi::geometry urushi::raster urushi::brdf urushi::spheremap urushi::demo
           urushi::exhibit urushi::interaction urushi::raytrace glm::glm)

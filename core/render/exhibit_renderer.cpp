@@ -12,6 +12,7 @@
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/radiance_resolve.h"
+#include "core/render/shadow_mask.h"
 #include "core/render/shadow_pass.h"
 #include "core/spheremap/fast_spheremap.h"
 
@@ -60,7 +61,8 @@ struct ExhibitRenderer::Impl {
   Rasterizer rasterizer;
   int map_size;
   ClearCoat coat;
-  KeyShadow shadow;  // look.quality.shadows
+  KeyShadow shadow;                        // look.quality.shadows
+  std::vector<LightShadow> light_shadows;  // and shadow_every_light
   BrdfPtr coat_brdf;
   std::map<const Brdf*, Map> maps;
   std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
@@ -117,7 +119,8 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
   // Shadows with several lights: the key light gets a pass of its own, shadowed and added (shadow_pass.h).
-  const std::size_t key = look.quality.shadows ? key_light(lights) : lights.size();
+  const bool every_light = look.quality.shadows && look.quality.shadow_every_light;
+  const std::size_t key = look.quality.shadows && !every_light ? key_light(lights) : lights.size();
   const bool split = key < lights.size() && lights.size() > 1;
   std::vector<SphereLight> rest, key_alone;
   for (std::size_t i = 0; i < lights.size(); ++i) (i == key ? key_alone : rest).push_back(lights[i]);
@@ -240,6 +243,16 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   }
   if (samples > 1) resolve_radiance(m.frame, m.resolved, m.pool);
   Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
+  if (every_light) {
+    m.light_shadows.resize(lights.size());
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      set_light(lights[i], towards(lights[i]), m.light_shadows[i]);
+      render_key_shadow(m.rasterizer, pieces, view, towards(lights[i]), look.quality.shadow_map_size,
+                        m.light_shadows[i].map);
+    }
+    const Rgb& a = look.ambient;
+    apply_shadow_masks(picture, projection, m.light_shadows, 0.2126f * a.r + 0.7152f * a.g + 0.0722f * a.b, m.pool);
+  }
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();

@@ -131,6 +131,7 @@ RenderLook ExhibitScene::look() const {
   look.quality.anisotropy = e.quality.anisotropy;
   look.quality.shadows = e.quality.shadows;
   look.quality.shadow_map_size = e.quality.shadow_map_size;
+  look.quality.shadow_every_light = e.quality.shadow_every_light;
   return look;
 }
 

@@ -10,6 +10,9 @@ struct RenderQuality {
   int anisotropy = 1;          // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
   bool shadows = false;        // ARB_shadow: the key light's shadow map (core/render/shadow_maps.h)
   int shadow_map_size = 1024;  // its texels a side
+  // With `shadows`: every light's depth-only map, applied to the one pass's picture as a screen-space mask
+  // (core/render/shadow_mask.h), instead of the key light's second pass.
+  bool shadow_every_light = false;
   bool operator==(const RenderQuality&) const = default;
 };
 

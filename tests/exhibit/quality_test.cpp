@@ -18,6 +18,18 @@ TEST(Quality, DefaultsAreTheHighLevelsShadows) {
   ASSERT_TRUE(e.ok()) << e.error().message;
   EXPECT_TRUE(e->quality.shadows);
   EXPECT_EQ(e->quality.shadow_map_size, 1024);
+  EXPECT_FALSE(e->quality.shadow_every_light) << "the key light's pass unless shadow_lights says every";
+}
+
+TEST(Quality, ShadowLightsIsReadAndWrittenBack) {
+  for (const auto& [text, every] : {std::pair{"key", false}, std::pair{"every", true}}) {
+    auto e = parse_exhibit(with_quality(std::string(R"({"shadow_lights": ")") + text + R"("})"), "q.json");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e->quality.shadow_every_light, every) << text;
+    auto back = parse_exhibit(exhibit_to_json(*e, "."), "q.json");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->quality, e->quality);
+  }
 }
 
 TEST(Quality, ShadowKeysAreReadAndWrittenBack) {
@@ -40,6 +52,9 @@ TEST(Quality, BadShadowSettingsNameTheKeyAndTheAllowedValues) {
                         Case{R"({"shadow_map_size": 1024.5})", "quality.shadow_map_size", "512, 1024, 2048 or 4096"},
                         Case{R"({"shadow_map_size": "big"})", "quality.shadow_map_size", "512, 1024, 2048 or 4096"},
                         Case{R"({"shadows": "yes"})", "quality.shadows", "true or false"},
+                        Case{R"({"shadow_lights": "all"})", "quality.shadow_lights", "key"},
+                        Case{R"({"shadow_lights": "all"})", "quality.shadow_lights", "every"},
+                        Case{R"({"shadow_lights": 4})", "quality.shadow_lights", "every"},
                         Case{R"({"shadow": true})", "quality", "shadows"}}) {
     auto e = parse_exhibit(with_quality(c.quality), "q.json");
     ASSERT_FALSE(e.ok()) << c.quality;

@@ -24,7 +24,7 @@ constexpr int kWidth = 320, kHeight = 180;
 class KioskShadows : public ::testing::TestWithParam<int> {};
 
 // `all_lights`: the exhibit's four (the key light in a pass of its own); otherwise the key light alone (its mask).
-ImageRgba8 frame(int samples, unsigned threads, bool shadows, bool all_lights = false) {
+ImageRgba8 frame(int samples, unsigned threads, bool shadows, bool all_lights = false, bool every_light = false) {
   ThreadPool pool(threads);
   auto loaded = load_exhibit(builtin_exhibit());
   EXPECT_TRUE(loaded.ok());
@@ -37,6 +37,7 @@ ImageRgba8 frame(int samples, unsigned threads, bool shadows, bool all_lights = 
   RenderLook look = (*scene)->look();
   look.quality.shadows = shadows;
   look.quality.samples = samples;
+  look.quality.shadow_every_light = every_light;
   ExhibitRenderer renderer(pool);
   ImageRgba8 out(kWidth, kHeight);
   renderer.render((*scene)->pieces(pose), lights, view.view, view.projection, look, kWidth, kHeight, out);
@@ -129,6 +130,33 @@ TEST(KioskShadowsResolve, ANegativeSampleNeitherDarkensNorBrightensUnderTheMask)
   EXPECT_FLOAT_EQ(resolved(1.0f), 0.3f);
   EXPECT_LE(resolved(0.5f), resolved(1.0f));
   EXPECT_FLOAT_EQ(resolved(0.5f), 0.15f);
+}
+
+// Every light's mask (shadow_mask.h) on the four lights: nothing brighter than without shadows, the cup's
+// shadow darker than the key light's pass makes it (the light from behind is shadowed too), the same bits at
+// any thread count and on every instruction set.
+TEST_P(KioskShadows, EveryLightsMaskDarkensAndIsTheSameBitsEverywhere) {
+  const ImageRgba8 off = frame(GetParam(), 2, false, true), key = frame(GetParam(), 2, true, true),
+                   every = frame(GetParam(), 2, true, true, true);
+  long brighter = 0, darker = 0;
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    brighter += brightness(every.pixels()[i]) > brightness(off.pixels()[i]);
+    darker += brightness(every.pixels()[i]) * 4 < brightness(off.pixels()[i]) * 3;
+  }
+  EXPECT_EQ(brighter, 0);
+  EXPECT_GT(darker, every.size() / 50) << "the pieces' shadows cover a few percent of the frame";
+  EXPECT_LT(cup_shadow(every), cup_shadow(key));
+  auto same = [&](const ImageRgba8& other) {
+    return std::memcmp(every.pixels().data(), other.pixels().data(), every.pixels().size_bytes()) == 0;
+  };
+  EXPECT_TRUE(same(frame(GetParam(), 1, true, true, true)));
+  EXPECT_TRUE(same(frame(GetParam(), 3, true, true, true)));
+  for (const std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    const ImageRgba8 on_target = frame(GetParam(), 2, true, true, true);
+    simd::force_target(0);
+    EXPECT_TRUE(same(on_target)) << simd::target_name(target);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, KioskShadows, ::testing::Values(1, 4));

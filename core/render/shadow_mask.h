@@ -1,0 +1,40 @@
+// Every light's shadow at the cost of depth-only draws (issue 21, item 3, second round): instead of a second
+// shading pass for the key light (shadow_pass.h), each light gets its own depth-only shadow map, and after the
+// one pass has been drawn (unshadowed, every light summed) a screen-space pass reads the frame's depth, takes
+// each pixel back to eye space through the inverse projection and compares it with every map — the same eye
+// planes (shadow_eye_planes) and 2×2 LINEAR comparison as the ARB_shadow sampler — and scales the pixel's
+// radiance by 1 − Σᵢ shareᵢ·(1 − litᵢ). The pass does not know each light's part of the pixel's radiance, so it
+// estimates it as the Gouraud colour has it: light i's share is its radiance × max(N·Lᵢ, 0) against the sum over
+// the lights plus the ambient, N the normal of the depth buffer's surface (the cross product of the eye-space
+// differences to the neighbours, on each axis the one nearer in depth). A face turned from a light then loses
+// nothing for that light's map (the Gouraud colour has none of it), and the coat's highlight is scaled as the
+// diffuse light. No rasterizer feature is added: the maps are ordinary depth-only draws and the pass runs over
+// the resolved float frame before the tone map, in rows on the pool, one scalar formula per pixel.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <span>
+#include <vector>
+
+#include "core/base/thread_pool.h"
+#include "core/raster/framebuffer.h"
+#include "core/render/shadow_pass.h"
+
+namespace urushi {
+
+struct LightShadow {
+  KeyShadow map;
+  glm::vec3 towards{0, 0, 1};  // eye space, unit length
+  float radiance = 0.0f;       // intensity × luminance
+};
+
+// The light's radiance and direction (eye space) for its mask; its map is drawn by render_key_shadow.
+void set_light(const SphereLight& light, glm::vec3 towards, LightShadow& shadow);
+
+// Scales the r, g, b of every pixel of `picture` (one sample, float, with its depth; depth 1 is the cleared
+// background and left alone) drawn through `projection` by the lights' masks; `ambient_radiance` is the
+// luminance of the unshadowed ambient irradiance, in the lights' units.
+void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::span<const LightShadow> shadows,
+                        float ambient_radiance, ThreadPool& pool);
+
+}  // namespace urushi
