@@ -250,8 +250,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       render_key_shadow(m.rasterizer, pieces, view, towards(lights[i]), look.quality.shadow_map_size,
                         m.light_shadows[i].map);
     }
-    const Rgb& a = look.ambient;
-    apply_shadow_masks(picture, projection, m.light_shadows, 0.2126f * a.r + 0.7152f * a.g + 0.0722f * a.b, m.pool);
+    apply_shadow_masks(picture, projection, m.light_shadows, m.pool);
   }
   m.times.raster_ms = ms_since(start);
 

@@ -37,7 +37,7 @@ void set_light(const SphereLight& light, glm::vec3 towards, LightShadow& shadow)
 }
 
 void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::span<const LightShadow> shadows,
-                        float ambient_radiance, ThreadPool& pool) {
+                        ThreadPool& pool) {
   if (shadows.empty()) return;
   const glm::mat4 unproject = glm::inverse(projection);
   const int width = picture.width(), height = picture.height();
@@ -72,7 +72,7 @@ void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::
         const float length = glm::length(n);
         if (!(length > 0.0f)) continue;
         n /= length;
-        float total = std::max(ambient_radiance, 0.0f), hidden = 0.0f;
+        float total = 0.0f, hidden = 0.0f;
         for (const LightShadow& shadow : shadows) {
           const float part = shadow.radiance * std::max(glm::dot(n, shadow.towards), 0.0f);
           total += part;

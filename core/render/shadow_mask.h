@@ -5,11 +5,14 @@
 // planes (shadow_eye_planes) and 2×2 LINEAR comparison as the ARB_shadow sampler — and scales the pixel's
 // radiance by 1 − Σᵢ shareᵢ·(1 − litᵢ). The pass does not know each light's part of the pixel's radiance, so it
 // estimates it as the Gouraud colour has it: light i's share is its radiance × max(N·Lᵢ, 0) against the sum over
-// the lights plus the ambient, N the normal of the depth buffer's surface (the cross product of the eye-space
+// the lights, N the normal of the depth buffer's surface (the cross product of the eye-space
 // differences to the neighbours, on each axis the one nearer in depth). A face turned from a light then loses
 // nothing for that light's map (the Gouraud colour has none of it), and the coat's highlight is scaled as the
-// diffuse light. No rasterizer feature is added: the maps are ordinary depth-only draws and the pass runs over
-// the resolved float frame before the tone map, in rows on the pool, one scalar formula per pixel.
+// diffuse light. The dim ambient is not a share of its own: a pixel hidden from every light it faces is
+// scaled to black, as the one-light MODULATE does, because the coat's highlight of a light (tens of times the
+// diffuse radiance) would otherwise shine through a shadow at the ambient's share. No rasterizer feature is added: the
+// maps are ordinary depth-only draws and the pass runs over the resolved float frame before the tone map, in rows on
+// the pool, one scalar formula per pixel.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -32,9 +35,8 @@ struct LightShadow {
 void set_light(const SphereLight& light, glm::vec3 towards, LightShadow& shadow);
 
 // Scales the r, g, b of every pixel of `picture` (one sample, float, with its depth; depth 1 is the cleared
-// background and left alone) drawn through `projection` by the lights' masks; `ambient_radiance` is the
-// luminance of the unshadowed ambient irradiance, in the lights' units.
+// background and left alone) drawn through `projection` by the lights' masks.
 void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::span<const LightShadow> shadows,
-                        float ambient_radiance, ThreadPool& pool);
+                        ThreadPool& pool);
 
 }  // namespace urushi
