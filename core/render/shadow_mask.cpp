@@ -49,24 +49,41 @@ void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::
     return unproject * clip;  // homogeneous: the eye planes are linear in it
   };
   const auto point = [](const glm::vec4& e) { return glm::vec3(e) / e.w; };
-  // The difference to the neighbour on one axis that is nearer in depth (a silhouette's far side is another
-  // surface), from the pixel outwards.
-  const auto tangent = [&](int x, int y, int dx, int dy, const glm::vec3& p) {
-    const int xa = std::max(x - dx, 0), ya = std::max(y - dy, 0);
-    const int xb = std::min(x + dx, width - 1), yb = std::min(y + dy, height - 1);
-    const glm::vec3 a = point(eye_at(xa, ya)), b = point(eye_at(xb, yb));
-    return std::abs(b.z - p.z) <= std::abs(a.z - p.z) ? b - p : p - a;
-  };
   constexpr int kBand = 16;
   pool.parallel_for(static_cast<std::size_t>((height + kBand - 1) / kBand), [&](std::size_t band, unsigned) {
     const int y0 = static_cast<int>(band) * kBand, y1 = std::min(height, y0 + kBand);
+    // The band's eye-space points and the rows either side, each unprojected once.
+    const int first = std::max(y0 - 1, 0), last = std::min(y1, height - 1);
+    std::vector<glm::vec4> eyes(static_cast<std::size_t>(last - first + 1) * static_cast<std::size_t>(width));
+    std::vector<glm::vec3> points(eyes.size());
+    for (int y = first; y <= last; ++y)
+      for (int x = 0; x < width; ++x) {
+        const std::size_t i =
+            static_cast<std::size_t>(y - first) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+        eyes[i] = eye_at(x, y);
+        points[i] = point(eyes[i]);
+      }
+    const auto point_at = [&](int x, int y) {
+      return points[static_cast<std::size_t>(y - first) * static_cast<std::size_t>(width) +
+                    static_cast<std::size_t>(x)];
+    };
+    // The difference to the neighbour on one axis that is nearer in depth (a silhouette's far side is another
+    // surface), from the pixel outwards.
+    const auto tangent = [&](int x, int y, int dx, int dy, const glm::vec3& p) {
+      const int xa = std::max(x - dx, 0), ya = std::max(y - dy, 0);
+      const int xb = std::min(x + dx, width - 1), yb = std::min(y + dy, height - 1);
+      const glm::vec3 a = point_at(xa, ya), b = point_at(xb, yb);
+      return std::abs(b.z - p.z) <= std::abs(a.z - p.z) ? b - p : p - a;
+    };
     for (int y = y0; y < y1; ++y) {
       const float* depth = picture.depth_row(y);
       RgbaF* colour = picture.colourf_row(y);
       for (int x = 0; x < width; ++x) {
         if (!(depth[x] < 1.0f)) continue;
-        const glm::vec4 eye = eye_at(x, y);
-        const glm::vec3 p = point(eye);
+        const std::size_t i =
+            static_cast<std::size_t>(y - first) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+        const glm::vec4 eye = eyes[i];
+        const glm::vec3 p = points[i];
         glm::vec3 n = glm::cross(tangent(x, y, 1, 0, p), tangent(x, y, 0, 1, p));
         if (glm::dot(n, p) > 0.0f) n = -n;  // towards the camera, at the eye's origin
         const float length = glm::length(n);
