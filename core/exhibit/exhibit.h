@@ -157,6 +157,7 @@ struct Quality {
   bool coat_transmittance = true;  // the urushi's diffuse light through the coat, T(θi)·T(θo)
   float target_fps = 60;           // [10, 240]: the frame rate the governor holds
   bool adaptive = true;            // the governor on; off, the kiosk draws at this quality whatever it costs
+  bool shadow_every_light = true;  // "shadow_lights": "key" (false) or "every" (core/render/shadow_mask.h)
   bool operator==(const Quality&) const = default;
 };
 

@@ -12,6 +12,8 @@
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/coat_transmittance.h"
+#include "core/render/radiance_resolve.h"
+#include "core/render/shadow_mask.h"
 #include "core/render/shadow_pass.h"
 #include "core/spheremap/fast_spheremap.h"
 
@@ -64,15 +66,15 @@ struct ExhibitRenderer::Impl {
   Rasterizer rasterizer;
   int map_size;
   ClearCoat coat;
-  KeyShadow shadow;  // look.quality.shadows
+  KeyShadow shadow;                        // look.quality.shadows
+  std::vector<LightShadow> light_shadows;  // and shadow_every_light
   BrdfPtr coat_brdf;
   std::vector<std::vector<glm::vec4>> colours;  // per piece: the urushi's light through the coat, per vertex
   std::map<const Brdf*, Map> maps;
   std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
   Framebuffer frame;
-  Framebuffer resolved;      // the multisampled frame's box-filtered picture
-  Framebuffer key_frame;     // the key light's shadowed pass
-  Framebuffer key_resolved;  // and its box-filtered picture
+  Framebuffer resolved;   // the multisampled frame's box-filtered picture
+  Framebuffer key_frame;  // the key light's shadowed pass
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
@@ -144,7 +146,8 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   for (const RenderPiece& piece : pieces)
     if (piece.metal && std::find(brdfs.begin(), brdfs.end(), piece.metal) == brdfs.end()) brdfs.push_back(piece.metal);
   // Shadows with several lights: the key light gets a pass of its own, shadowed and added (shadow_pass.h).
-  const std::size_t key = look.quality.shadows ? key_light(lights) : lights.size();
+  const bool every_light = look.quality.shadows && look.quality.shadow_every_light;
+  const std::size_t key = look.quality.shadows && !every_light ? key_light(lights) : lights.size();
   const bool split = key < lights.size() && lights.size() > 1;
   std::vector<SphereLight> rest, key_alone;
   for (std::size_t i = 0; i < lights.size(); ++i) (i == key ? key_alone : rest).push_back(lights[i]);
@@ -276,8 +279,6 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
-  if (samples > 1) m.rasterizer.resolve(m.frame, m.resolved);
-  Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
   if (split) {
     // The key light's pass: its Gouraud light and sphere maps alone, MODULATEd by the shadow map, drawn as the
     // first pass is into a frame of its own and added. INTERPOLATE and ADD are linear in the light, so
@@ -296,9 +297,25 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       clear_key = nullptr;
     }
     if (clear_key) m.rasterizer.clear(m.key_frame, black.colour, black.depth);
-    // The resolve is linear: the sum of the two passes' resolved pictures is the resolved sum.
-    if (samples > 1) m.rasterizer.resolve(m.key_frame, m.key_resolved);
-    add_light_pass(samples > 1 ? m.key_resolved : m.key_frame, picture, m.pool);
+    // Summed sample by sample: the resolve's clamp at zero (radiance_resolve.h) is of the lights' sum.
+    add_samples(m.key_frame, m.frame, m.pool);
+  }
+  if (samples > 1) resolve_radiance(m.frame, m.resolved, m.pool);
+  Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
+  if (every_light) {
+    m.light_shadows.resize(lights.size() + look.room.diffuse.size());
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      set_light(lights[i], towards(lights[i]), m.light_shadows[i]);
+      render_key_shadow(m.rasterizer, pieces, view, towards(lights[i]), look.quality.shadow_map_size,
+                        m.light_shadows[i].map);
+    }
+    // The room's light is part of each pixel's radiance, never hidden by a lamp's shadow.
+    for (std::size_t i = 0; i < look.room.diffuse.size(); ++i) {
+      LightShadow& room = m.light_shadows[lights.size() + i];
+      set_light(look.room.diffuse[i], towards(look.room.diffuse[i]), room);
+      room.casts = false;
+    }
+    apply_shadow_masks(picture, projection, m.light_shadows, m.pool);
   }
   m.times.raster_ms = ms_since(start);
 

@@ -140,6 +140,7 @@ RenderLook ExhibitScene::look() const {
   look.quality.shadows = e.quality.shadows;
   look.quality.shadow_map_size = e.quality.shadow_map_size;
   look.quality.coat_transmittance = e.quality.coat_transmittance;
+  look.quality.shadow_every_light = e.quality.shadow_every_light;
   return look;
 }
 

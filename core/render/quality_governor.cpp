@@ -45,8 +45,9 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
 
 std::string describe(const RenderQuality& q) {
   return "samples " + std::to_string(q.samples) + ", anisotropy " + std::to_string(q.anisotropy) + ", shadows " +
-         (q.shadows ? std::to_string(q.shadow_map_size) : std::string("off")) + ", coat transmittance " +
-         (q.coat_transmittance ? "on" : "off");
+         (q.shadows ? (q.shadow_every_light ? "every light " : "key light ") + std::to_string(q.shadow_map_size)
+                    : std::string("off")) +
+         ", coat transmittance " + (q.coat_transmittance ? "on" : "off");
 }
 
 QualityGovernor::QualityGovernor(std::vector<RenderQuality> ladder, GovernorSettings settings)

@@ -13,6 +13,9 @@ struct RenderQuality {
   // The urushi lit through the coat, T(θi)·T(θo) (coat_transmittance.h): its irradiance per vertex, computed by
   // the kiosk, as the vertex colours instead of GL's lighting.
   bool coat_transmittance = false;
+  // With `shadows`: every light's depth-only map, applied to the one pass's picture as a screen-space mask
+  // (core/render/shadow_mask.h), instead of the key light's second pass.
+  bool shadow_every_light = false;
   bool operator==(const RenderQuality&) const = default;
 };
 

@@ -123,7 +123,7 @@ const char* const kTraceFlagsUsage =
     "  --no-coat-transmission  the urushi lit without the coat's 1 - F\n"
     "  --distant-lights      point lights seen from the camera's target, as the sphere maps see them\n"
     "  --sphere-map-shading  the metal and the coat looked up as a sphere map holds them (distant viewer)\n"
-    "  --kiosk-model         all four: the kiosk's model, per sample\n"
+    "  --kiosk-model         all four: the paper's one pass (the kiosk at --quality low), per sample\n"
     "  --environment-samples N  directions drawn from the environment per sample, by its power (default 8)\n";
 
 Result<TraceOptions> read_trace_options(const Args& args) {

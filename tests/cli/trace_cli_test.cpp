@@ -80,7 +80,8 @@ TEST(TraceCli, TheKioskMatchesTheTracerGivenTheKiosksApproximations) {
     EXPECT_GT(doc["delta_e"]["metal"]["pixels"].get<int>(), 3000);  // the sphere fills a fifth of the frame
     return doc["delta_e"]["metal"]["mean"].get<double>();
   };
-  const double model = delta("--kiosk-model", "model"), truth = delta("", "truth");
+  // The tracer's --kiosk-model is the paper's one pass: the kiosk at the low level (no shadows, no transmittance).
+  const double model = delta("--kiosk-model --quality low", "model"), truth = delta("--quality low", "truth");
   EXPECT_LT(model, 0.5);    // below a just-noticeable difference
   EXPECT_GT(truth, model);  // the distant viewer costs something even here
 }
