@@ -79,6 +79,30 @@ template <Texture::Format format>
   }
 }
 
+// One row of the ellipse's box, texel by texel in llvmpipe's order. may_stop: the rest of the row may be skipped
+// once q is 1024 or more and growing (see below); masked: a power-of-two repeating width, addressed by a mask.
+template <bool may_stop, bool masked, Wrap ws, Texture::Format format>
+[[gnu::always_inline]] inline void aniso_row(const Texture::Level& level, std::size_t row, std::int64_t u0,
+                                             std::int64_t u1, float qv, float dq, float ddq, const float* weights,
+                                             f32x4& sum, float& den) {
+  const float level_w = static_cast<float>(level.width);
+  const std::int64_t width_mask = level.width - 1;
+  for (std::int64_t u = u0; u <= u1; ++u) {
+    const std::int32_t qi = trunc_x86(qv);
+    if (qi <= 1023) {
+      const float w = weights[(qi < 0 ? 0 : qi) & 1023];
+      const std::int32_t i =
+          masked ? static_cast<std::int32_t>(u & width_mask) : wrap_texel<ws>(u, level.width, level_w);
+      sum = sum + texel<format>(level, row + static_cast<std::size_t>(i)) * w;
+      den = den + w;
+    }
+    qv = qv + dq;
+    dq = dq + ddq;
+    if constexpr (may_stop)
+      if (qv >= 1024.0f && dq > 0.0f) break;
+  }
+}
+
 template <bool mipmapped, Wrap ws, Wrap wt, Texture::Format format>
 void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, QuadTexels& out) {
   const float w0 = static_cast<float>(texture.width()), h0 = static_cast<float>(texture.height());
@@ -117,6 +141,7 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
   const float width0 = w0 * scaling, height0 = h0 * scaling;
   const float level_w = static_cast<float>(level.width), level_h = static_cast<float>(level.height);
   const float* weights = aniso_weights();
+  const bool pot_width = is_pot(level.width);
 
   for (int k = 0; k < 4; ++k) {
     if (!(mask & (1u << k))) continue;
@@ -149,16 +174,17 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
       float qv = (C * V + B * U) * V + q_base;
       const std::size_t row =
           static_cast<std::size_t>(wrap_texel<wt>(v, level.height, level_h)) * static_cast<std::size_t>(level.width);
-      for (std::int64_t u = u0; u <= u1; ++u) {
-        const std::int32_t qi = trunc_x86(qv);
-        if (qi <= 1023) {
-          const float w = weights[(qi < 0 ? 0 : qi) & 1023];
-          sum = sum + texel<format>(level, row + static_cast<std::size_t>(wrap_texel<ws>(u, level.width, level_w))) * w;
-          den = den + w;
-        }
-        qv = qv + dq;
-        dq = dq + ddq;
-        if (bounded && qv >= 1024.0f && dq > 0.0f && ddq > 0.0f) break;
+      // The loop's invariants (may it stop early, is the width a power of two) chosen once a row, not per texel.
+      const bool may_stop = bounded && ddq > 0.0f;
+      if (ws == Wrap::kRepeat && pot_width) {
+        if (may_stop)
+          aniso_row<true, true, ws, format>(level, row, u0, u1, qv, dq, ddq, weights, sum, den);
+        else
+          aniso_row<false, true, ws, format>(level, row, u0, u1, qv, dq, ddq, weights, sum, den);
+      } else if (may_stop) {
+        aniso_row<true, false, ws, format>(level, row, u0, u1, qv, dq, ddq, weights, sum, den);
+      } else {
+        aniso_row<false, false, ws, format>(level, row, u0, u1, qv, dq, ddq, weights, sum, den);
       }
     }
     f32x4 c;
