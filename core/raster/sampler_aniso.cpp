@@ -164,12 +164,22 @@ void sample_aniso(const Texture& texture, const QuadCoords& q, unsigned mask, Qu
     const double row_minimum = Cd - Bd * Bd / (4.0 * Ad);  // min over u of q in a row, per V²
     const double u_extent = std::max(std::fabs(static_cast<double>(U)), std::fabs(static_cast<double>(U) + (u1 - u0)));
     const double error_per_q = static_cast<double>(u1 - u0 + 4) * 1e-6;
+    // q_max grows with |V| and the arithmetic rounds monotonically, so its value at the box's farther edge row
+    // bounds every row's: below 2^30 there, every row is bounded. And a row whose row_minimum·V² is at most 1024
+    // is never skipped (the error term only lowers it): only the others need q_max.
+    const double V_first = static_cast<float>(v0) - tex_v, V_last = static_cast<float>(v1) - tex_v;
+    const double v_extent = std::max(std::fabs(V_first), std::fabs(V_last));
+    const bool all_bounded =
+        Ad * u_extent * u_extent + std::fabs(Bd) * u_extent * v_extent + Cd * v_extent * v_extent < 1073741824.0;
     for (std::int64_t v = v0; v <= v1; ++v) {
       const float V = static_cast<float>(v) - tex_v;
       const double Vd = V;
-      const double q_max = Ad * u_extent * u_extent + std::fabs(Bd) * u_extent * std::fabs(Vd) + Cd * Vd * Vd;
-      const bool bounded = q_max < 1073741824.0;
-      if (bounded && row_minimum * Vd * Vd - error_per_q * (q_max + 1.0) > 1024.0) continue;
+      bool bounded = all_bounded;
+      if (!all_bounded || row_minimum * Vd * Vd > 1024.0) {
+        const double q_max = Ad * u_extent * u_extent + std::fabs(Bd) * u_extent * std::fabs(Vd) + Cd * Vd * Vd;
+        bounded = q_max < 1073741824.0;
+        if (bounded && row_minimum * Vd * Vd - error_per_q * (q_max + 1.0) > 1024.0) continue;
+      }
       float dq = V * B + dq_base;
       float qv = (C * V + B * U) * V + q_base;
       const std::size_t row =
