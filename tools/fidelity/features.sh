@@ -18,7 +18,7 @@ mkdir -p "$out/exhibits"
 variants='paper|{"level": "low"}
 + anisotropic 16x|{"level": "low", "anisotropy": 16}
 + 4x multisampling|{"level": "low", "anisotropy": 16, "samples": 4}
-+ key light shadow|{"level": "low", "anisotropy": 16, "samples": 4, "shadows": true}
++ every light's shadow|{"level": "low", "anisotropy": 16, "samples": 4, "shadows": true, "shadow_lights": "every"}
 + coat transmittance (high)|{"level": "high"}
 '
 # name | pose, lights and room (light specifications written with '_' for their spaces)
