@@ -1,7 +1,7 @@
 #!/bin/sh
-# The measurements of docs/fidelity.md: the built-in exhibit rendered by the kiosk and by the ray tracer at the
-# poses and lightings below, first against the full truth, then with the tracer given the kiosk's
-# approximations one at a time (cumulatively), so that what each costs can be read off.
+# The measurements of docs/fidelity.md: the built-in exhibit rendered by the kiosk (the paper's one pass, the low
+# quality level) and by the ray tracer at the poses and lightings below, first against the full truth, then with
+# the tracer given the kiosk's approximations one at a time (cumulatively), so that what each costs can be read off.
 #   tools/fidelity/run.sh [BUILD_DIR] [OUT_DIR] [SIZE] [SPP]
 # Prints a Markdown table; every case's pictures and fidelity.json land in OUT_DIR/<case>/<variant>/.
 set -eu
@@ -40,9 +40,9 @@ echo "$cases" | while IFS='|' read -r name pose; do
     # Light specifications carry spaces; the table above writes them with '_'.
     set -- $pose
     line=$(if [ $# -ge 2 ] && { [ "$1" = "--lights" ] || [ "$1" = "--room-lights" ]; }; then
-             "$urushi" fidelity --size "$size" --spp "$spp" $flags "$1" "$(echo "$2" | tr '_' ' ')" --out "$dir" 2>/dev/null
+             "$urushi" fidelity --quality low --size "$size" --spp "$spp" $flags "$1" "$(echo "$2" | tr '_' ' ')" --out "$dir" 2>/dev/null
            else
-             "$urushi" fidelity --size "$size" --spp "$spp" $flags $pose --out "$dir" 2>/dev/null
+             "$urushi" fidelity --quality low --size "$size" --spp "$spp" $flags $pose --out "$dir" 2>/dev/null
            fi)
     echo "$line" | awk -v c="$name" -v v="$variant" '{
       split($0, parts, " \\| ");
