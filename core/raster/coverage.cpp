@@ -44,6 +44,59 @@ void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int
   }
 }
 
+// One row of cover(): the pixels x0…x1 (`depth` and `id_row` at x0), the edges at x0 in e0…e2 and their steps of
+// a vector's width in stride0…stride2, the depth plane's value at the row's x = 0 in z_row and its slope zx.
+template <DepthFunc func, bool test, bool write, class DI>
+HWY_INLINE void cover_row(DI di, hn::Vec<DI> e0, hn::Vec<DI> e1, hn::Vec<DI> e2, hn::Vec<DI> stride0,
+                          hn::Vec<DI> stride1, hn::Vec<DI> stride2, float z_row_value, float zx_value, int x0, int x1,
+                          int tile_x1, float* depth, std::uint32_t* id_row, std::uint32_t id) {
+  const hn::RebindToUnsigned<DI> du;
+  const hn::RebindToFloat<DI> df;
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const auto outside = hn::Set(di, -1);  // K ≥ 0 is K > −1
+  const auto lanef = hn::Iota(df, 0.0f), zx = hn::Set(df, zx_value), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const auto id_lanes = hn::Set(du, id);
+  const auto z_row = hn::Set(df, z_row_value);
+  for (int x = x0, i = 0; x <= x1;
+       x += lanes, i += lanes, e0 = hn::Add(e0, stride0), e1 = hn::Add(e1, stride1), e2 = hn::Add(e2, stride2)) {
+    // Lanes right of x1 need no mask inside the tile: there they lie outside the triangle's bounding box,
+    // which holds every covered pixel, so the edge test already rejects them.
+    const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
+    if (hn::AllFalse(di, inside)) continue;
+    // clamp_depth's order of comparisons: NaN becomes 0.
+    auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
+    z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
+    z = hn::IfThenElse(hn::Lt(z, one), z, one);
+    if (x + lanes - 1 <= tile_x1) {
+      auto d = hn::LoadU(df, depth + i);
+      auto pass = hn::RebindMask(df, inside);
+      if constexpr (test) {
+        if constexpr (func == DepthFunc::kLess) pass = hn::And(pass, hn::Lt(z, d));
+        if constexpr (func == DepthFunc::kLequal) pass = hn::And(pass, hn::Le(z, d));
+      }
+      if constexpr (write) hn::StoreU(hn::IfThenElse(pass, z, d), df, depth + i);
+      hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), id_lanes, hn::LoadU(du, id_row + i)), du, id_row + i);
+    } else if constexpr (kMaskedStores) {
+      const auto in_tile = hn::FirstN(df, static_cast<std::size_t>(tile_x1 - x + 1));
+      auto pass = hn::And(hn::RebindMask(df, inside), in_tile);
+      if constexpr (test && func != DepthFunc::kAlways) {
+        const auto d = hn::MaskedLoad(in_tile, df, depth + i);
+        pass = hn::And(pass, func == DepthFunc::kLess ? hn::Lt(z, d) : hn::Le(z, d));
+      }
+      if constexpr (write) hn::BlendedStore(z, pass, df, depth + i);
+      hn::BlendedStore(id_lanes, hn::RebindMask(du, pass), du, id_row + i);
+    } else {
+      constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int32_t);
+      std::int32_t in[kMaxLanes];
+      float zs[kMaxLanes];
+      hn::StoreU(hn::VecFromMask(di, inside), di, in);
+      hn::StoreU(z, df, zs);
+      for (int k = 0; k < lanes && x + k <= x1; ++k)
+        if (in[k]) cover_pixel<func, test, write>(zs[k], depth[i + k], id_row[i + k], id);
+    }
+  }
+}
+
 // The first pass of deferred shading for one triangle in one tile: coverage and the depth test, leaving in
 // `ids` (its slot for pixel (x0, y0); rows kTileSize apart) the triangle whose fragment last passed. A row's
 // pixels are tested as many at a time as the target's vectors hold 32-bit lanes (4 to 16 on x86-64's vector
@@ -59,8 +112,6 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
            Framebuffer& fb, std::uint32_t* ids, std::uint32_t id) {
   if (!tri.small()) return cover_large<func, test, write>(tri, c, x0, y0, x1, y1, fb, ids, id);
   const hn::ScalableTag<std::int32_t> di;
-  const hn::RebindToUnsigned<decltype(di)> du;
-  const hn::RebindToFloat<decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
@@ -71,52 +122,12 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
            step2 = hn::Mul(lane, hn::Set(di, tri.a[2]));
   const VI stride0 = hn::Set(di, lanes * tri.a[0]), stride1 = hn::Set(di, lanes * tri.a[1]),
            stride2 = hn::Set(di, lanes * tri.a[2]);
-  const VI outside = hn::Set(di, -1);  // K ≥ 0 is K > −1
-  const auto lanef = hn::Iota(df, 0.0f), zx = hn::Set(df, tri.z.ax), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-  const auto id_lanes = hn::Set(du, id);
   for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
     VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1), e2 = hn::Add(hn::Set(di, r2), step2);
     float* depth = fb.depth_row(y) + x0;
     std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-    const auto z_row = hn::Set(df, tri.z.a0 + tri.z.ay * static_cast<float>(y));
-    for (int x = x0, i = 0; x <= x1;
-         x += lanes, i += lanes, e0 = hn::Add(e0, stride0), e1 = hn::Add(e1, stride1), e2 = hn::Add(e2, stride2)) {
-      // Lanes right of x1 need no mask inside the tile: there they lie outside the triangle's bounding box,
-      // which holds every covered pixel, so the edge test already rejects them.
-      const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
-      if (hn::AllFalse(di, inside)) continue;
-      // clamp_depth's order of comparisons: NaN becomes 0.
-      auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
-      z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
-      z = hn::IfThenElse(hn::Lt(z, one), z, one);
-      if (x + lanes - 1 <= tile_x1) {
-        auto d = hn::LoadU(df, depth + i);
-        auto pass = hn::RebindMask(df, inside);
-        if constexpr (test) {
-          if constexpr (func == DepthFunc::kLess) pass = hn::And(pass, hn::Lt(z, d));
-          if constexpr (func == DepthFunc::kLequal) pass = hn::And(pass, hn::Le(z, d));
-        }
-        if constexpr (write) hn::StoreU(hn::IfThenElse(pass, z, d), df, depth + i);
-        hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), id_lanes, hn::LoadU(du, id_row + i)), du, id_row + i);
-      } else if constexpr (kMaskedStores) {
-        const auto in_tile = hn::FirstN(df, static_cast<std::size_t>(tile_x1 - x + 1));
-        auto pass = hn::And(hn::RebindMask(df, inside), in_tile);
-        if constexpr (test && func != DepthFunc::kAlways) {
-          const auto d = hn::MaskedLoad(in_tile, df, depth + i);
-          pass = hn::And(pass, func == DepthFunc::kLess ? hn::Lt(z, d) : hn::Le(z, d));
-        }
-        if constexpr (write) hn::BlendedStore(z, pass, df, depth + i);
-        hn::BlendedStore(id_lanes, hn::RebindMask(du, pass), du, id_row + i);
-      } else {
-        constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int32_t);
-        std::int32_t in[kMaxLanes];
-        float zs[kMaxLanes];
-        hn::StoreU(hn::VecFromMask(di, inside), di, in);
-        hn::StoreU(z, df, zs);
-        for (int k = 0; k < lanes && x + k <= x1; ++k)
-          if (in[k]) cover_pixel<func, test, write>(zs[k], depth[i + k], id_row[i + k], id);
-      }
-    }
+    cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2, tri.z.a0 + tri.z.ay * static_cast<float>(y),
+                                 tri.z.ax, x0, x1, tile_x1, depth, id_row, id);
   }
 }
 
@@ -135,8 +146,6 @@ void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, i
     return;
   }
   const hn::CappedTag<std::int32_t, 8> di;  // rows of a few pixels: wider vectors only move more memory
-  const hn::RebindToUnsigned<decltype(di)> du;
-  const hn::RebindToFloat<decltype(di)> df;
   using VI = hn::Vec<decltype(di)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
@@ -148,9 +157,6 @@ void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, i
            step2 = hn::Mul(lane, hn::Set(di, tri.a[2]));
   const VI stride0 = hn::Set(di, lanes * tri.a[0]), stride1 = hn::Set(di, lanes * tri.a[1]),
            stride2 = hn::Set(di, lanes * tri.a[2]);
-  const VI outside = hn::Set(di, -1);  // K ≥ 0 is K > −1
-  const auto lanef = hn::Iota(df, 0.0f), zx = hn::Set(df, tri.z.ax), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-  const auto id_lanes = hn::Set(du, id);
   for (int y = y0; y <= y1; ++y) {
     for (int s = 0; s < samples; ++s) {
       VI e0 = hn::Add(hn::Set(di, r[s][0]), step0), e1 = hn::Add(hn::Set(di, r[s][1]), step1),
@@ -160,42 +166,9 @@ void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, i
       r[s][2] += tri.b[2];
       float* depth = fb.sample_plane(s).depth_row(y) + x0;
       std::uint32_t* id_row = ids[s] + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-      const auto z_row = hn::Set(df, moved[s].z.a0 + moved[s].z.ay * static_cast<float>(y));
-      for (int x = x0, i = 0; x <= x1;
-           x += lanes, i += lanes, e0 = hn::Add(e0, stride0), e1 = hn::Add(e1, stride1), e2 = hn::Add(e2, stride2)) {
-        const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
-        if (hn::AllFalse(di, inside)) continue;
-        auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
-        z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
-        z = hn::IfThenElse(hn::Lt(z, one), z, one);
-        if (x + lanes - 1 <= tile_x1) {
-          auto d = hn::LoadU(df, depth + i);
-          auto pass = hn::RebindMask(df, inside);
-          if constexpr (test) {
-            if constexpr (func == DepthFunc::kLess) pass = hn::And(pass, hn::Lt(z, d));
-            if constexpr (func == DepthFunc::kLequal) pass = hn::And(pass, hn::Le(z, d));
-          }
-          if constexpr (write) hn::StoreU(hn::IfThenElse(pass, z, d), df, depth + i);
-          hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), id_lanes, hn::LoadU(du, id_row + i)), du, id_row + i);
-        } else if constexpr (kMaskedStores) {
-          const auto in_tile = hn::FirstN(df, static_cast<std::size_t>(tile_x1 - x + 1));
-          auto pass = hn::And(hn::RebindMask(df, inside), in_tile);
-          if constexpr (test && func != DepthFunc::kAlways) {
-            const auto d = hn::MaskedLoad(in_tile, df, depth + i);
-            pass = hn::And(pass, func == DepthFunc::kLess ? hn::Lt(z, d) : hn::Le(z, d));
-          }
-          if constexpr (write) hn::BlendedStore(z, pass, df, depth + i);
-          hn::BlendedStore(id_lanes, hn::RebindMask(du, pass), du, id_row + i);
-        } else {
-          constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int32_t);
-          std::int32_t in[kMaxLanes];
-          float zs[kMaxLanes];
-          hn::StoreU(hn::VecFromMask(di, inside), di, in);
-          hn::StoreU(z, df, zs);
-          for (int k = 0; k < lanes && x + k <= x1; ++k)
-            if (in[k]) cover_pixel<func, test, write>(zs[k], depth[i + k], id_row[i + k], id);
-        }
-      }
+      cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2,
+                                   moved[s].z.a0 + moved[s].z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1,
+                                   depth, id_row, id);
     }
   }
 }
