@@ -148,7 +148,9 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   // Shadows with several lights: the key light gets a pass of its own, shadowed and added (shadow_pass.h).
   const bool every_light = look.quality.shadows && look.quality.shadow_every_light;
   const std::size_t key = look.quality.shadows && !every_light ? key_light(lights) : lights.size();
-  const bool split = key < lights.size() && lights.size() > 1;
+  // One lamp alone is its mask over the whole pass; beside other lights or a room, its own pass (the mask would
+  // darken their share too).
+  const bool split = key < lights.size() && (lights.size() > 1 || !look.room.empty());
   std::vector<SphereLight> rest, key_alone;
   for (std::size_t i = 0; i < lights.size(); ++i) (i == key ? key_alone : rest).push_back(lights[i]);
   const std::span<const SphereLight> first_lights = split ? std::span<const SphereLight>(rest) : lights;
@@ -225,7 +227,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     render_key_shadow(m.rasterizer, pieces, view, towards(lights[key]), look.quality.shadow_map_size, m.shadow);
     shadow = {&m.shadow.texture,  TexEnv::kModulate,  TexGen::kEyeLinear,  Filter::kLinear,
               Wrap::kClampToEdge, Wrap::kClampToEdge, m.shadow.eye_planes, ShadowCompare::kLequal};
-    if (!split) state.units[3] = shadow;  // one light: its mask is the whole picture's but the dim ambient
+    if (!split) state.units[3] = shadow;  // one lamp and no room: its mask is the whole picture's but the dim ambient
   }
   // The first draw clears each tile just before drawing into it, while the tile is in the cache.
   const Rasterizer::ClearValues clear{look.background, 1.0f};

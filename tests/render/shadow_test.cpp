@@ -91,6 +91,38 @@ TEST_P(KioskShadows, WithEveryLightTheKeyLightsShareIsTheShadowedOne) {
   EXPECT_GT(cup_shadow(on), cup_shadow(off) - cup_shadow(key_off) - 15 * 15 * 3 * 4);
 }
 
+// One lamp in a room (the built-in gallery), the key light's design: the lamp's shadow takes the lamp's light
+// away and leaves the room's; a mask over the whole pass took the room's too.
+TEST_P(KioskShadows, ALampsShadowLeavesTheRoomsLight) {
+  ThreadPool pool(2);
+  Exhibit exhibit = builtin_exhibit();
+  exhibit.environment.file = "gallery";
+  auto loaded = load_exhibit(exhibit);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  auto scene = ExhibitScene::make(std::move(*loaded), pool);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const Pose pose = (*scene)->interaction_settings().home;
+  const SceneView view = (*scene)->view(pose, kWidth, kHeight);
+  std::vector<SphereLight> lights = (*scene)->lights(pose, view);
+  lights.resize(1);  // the room's key light
+  auto draw = [&](bool shadows, float lamp) {
+    std::vector<SphereLight> these = lights;
+    these[0].intensity *= lamp;
+    RenderLook look = (*scene)->look(pose, view);
+    EXPECT_FALSE(look.room.empty());
+    look.quality.shadows = shadows;
+    look.quality.samples = GetParam();
+    look.quality.shadow_every_light = false;
+    ExhibitRenderer renderer(pool);
+    ImageRgba8 out(kWidth, kHeight);
+    renderer.render((*scene)->pieces(pose), these, view.view, view.projection, look, kWidth, kHeight, out);
+    return out;
+  };
+  const ImageRgba8 shadowed = draw(true, 1.0f), unshadowed = draw(false, 1.0f), room_alone = draw(false, 1e-6f);
+  EXPECT_LT(cup_shadow(shadowed), cup_shadow(unshadowed));
+  EXPECT_GE(cup_shadow(shadowed), cup_shadow(room_alone) - 15 * 15 * 3) << "the room's light is kept in the shadow";
+}
+
 TEST_P(KioskShadows, SameBitsAtAnyThreadCountAndOnEveryTarget) {
   for (const bool all_lights : {false, true}) {
     const ImageRgba8 one = frame(GetParam(), 1, true, all_lights);
