@@ -26,7 +26,7 @@ namespace urushi {
 // least picture gained per millisecond first. Rung 0 is the bottom; back() is `top`. Never empty.
 std::vector<RenderQuality> quality_ladder(const RenderQuality& top);
 
-// "samples 4, anisotropy 16", for the log.
+// "samples 4, anisotropy 16, shadows every light 1024, coat transmittance on", for the log.
 std::string describe(const RenderQuality& quality);
 
 struct GovernorSettings {
@@ -62,8 +62,8 @@ class QualityGovernor {
   int top() const { return static_cast<int>(ladder_.size()) - 1; }
   const std::vector<RenderQuality>& ladder() const { return ladder_; }
   double budget_ms() const { return 1000.0 / settings_.target_fps; }
-  // "quality down to samples 1, anisotropy 16 (rung 2 of 4): frames took 21.3 ms (90th percentile), the budget
-  // is 16.7 ms at 60 fps".
+  // "quality down to samples 1, anisotropy 16, shadows every light 1024, coat transmittance on (rung 6 of 7):
+  // frames took 21.3 ms (90th percentile), the budget is 16.7 ms at 60 fps".
   std::string describe_step(const GovernorStep& step) const;
 
  private:
