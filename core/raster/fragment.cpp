@@ -12,6 +12,22 @@ namespace urushi::raster {
 namespace HWY_NAMESPACE {
 namespace {
 
+// Writes a quad's shaded colours to the pixels of `mask` of one plane.
+HWY_INLINE void write_quad(const FragmentProgram& program, const simd::u32x4& packed8, const QuadColour& colour, int qx,
+                           int qy, unsigned mask, Framebuffer& fb) {
+  if (program.eight_bit || fb.format() == Framebuffer::Format::kRgba8) {
+    const simd::u32x4 packed = program.eight_bit ? packed8 : pack8(colour);
+    for (int j = 0; j < 4; ++j)
+      if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
+  } else {
+    f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
+    simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
+    for (int j = 0; j < 4; ++j)
+      if (mask & (1u << j))
+        std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
+  }
+}
+
 // Phase 2 of a tile drawn with blending off: every quad of the dirty rectangle is shaded once per triangle
 // visible in it (its ids from phase 1), and written. Returns the pixels shaded. Compiled once per target
 // (core/base/simd_targets.h): shade_quad's 4-lane plane arithmetic gains most from VEX's broadcasts and
@@ -58,39 +74,13 @@ std::size_t shade_visible(const FragmentProgram& program, const Chunk* chunks, c
         } else {
           QuadColour colour;
           shade_quad(program, attr, qx, qy, mask, colour);
-          if (fb.format() == Framebuffer::Format::kRgba8) {
-            const simd::u32x4 packed = pack8(colour);
-            for (int j = 0; j < 4; ++j)
-              if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
-          } else {
-            f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
-            simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
-            for (int j = 0; j < 4; ++j)
-              if (mask & (1u << j))
-                std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
-          }
+          write_quad(program, simd::u32x4{}, colour, qx, qy, mask, fb);
         }
         shaded_here += kLanes[mask];
       }
     }
   }
   return shaded_here;
-}
-
-// Writes a quad's shaded colours to the pixels of `mask` of one plane.
-HWY_INLINE void write_quad(const FragmentProgram& program, const simd::u32x4& packed8, const QuadColour& colour, int qx,
-                           int qy, unsigned mask, Framebuffer& fb) {
-  if (program.eight_bit || fb.format() == Framebuffer::Format::kRgba8) {
-    const simd::u32x4 packed = program.eight_bit ? packed8 : pack8(colour);
-    for (int j = 0; j < 4; ++j)
-      if (mask & (1u << j)) fb.colour8_row(qy + (j >> 1))[qx + (j & 1)] = packed[j];
-  } else {
-    f32x4 px[4] = {colour.r, colour.g, colour.b, colour.a};
-    simd::transpose4(px[0], px[1], px[2], px[3]);  // channel vectors → one RGBA vector per pixel
-    for (int j = 0; j < 4; ++j)
-      if (mask & (1u << j))
-        std::memcpy(&fb.colourf_row(qy + (j >> 1))[qx + (j & 1)].r, &px[j], sizeof px[j]);  // 4 floats
-  }
 }
 
 // shade_visible for every sample of a multisampled target at once (docs/fixed_function.md §17): per quad, each
