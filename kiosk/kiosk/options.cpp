@@ -83,7 +83,8 @@ Result<KioskOptions> read_options(const std::vector<std::string>& argv) {
     o.size = *size;
     auto budget = cli::output_budget_option(*args);
     if (!budget) return budget.error();
-    const long long bytes = o.nashiji ? cli::kNashijiStereoBytesPerPixel : cli::kKioskBytesPerPixel;
+    const long long bytes = o.nashiji ? cli::kNashijiStereoBytesPerPixel
+                                      : cli::kKioskBytesPerPixel + cli::kKioskMaxSamples * cli::kKioskBytesPerSample;
     if (Status s = cli::check_output_memory("urushi-kiosk", size->x, size->y, bytes, *budget); !s) return s.error();
   }
   if (auto r = args->text("record")) o.record = *r;
