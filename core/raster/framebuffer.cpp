@@ -54,6 +54,31 @@ void Framebuffer::clear_depth(float depth) {
   std::fill(depth_.begin(), depth_.end(), depth);
 }
 
+void Framebuffer::ensure_stencil() {
+  for (Framebuffer& plane : planes_) plane.ensure_stencil();
+  if (planes_.empty() && stencil_.empty())
+    stencil_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), stencil_clear_);
+}
+
+void Framebuffer::clear_stencil(std::uint8_t value) {
+  for (Framebuffer& plane : planes_) plane.clear_stencil(value);
+  stencil_clear_ = value;
+  std::fill(stencil_.begin(), stencil_.end(), value);
+}
+
+void Framebuffer::clear_stencil_rows(int y0, int y1, std::uint8_t value) {
+  for (Framebuffer& plane : planes_) plane.clear_stencil_rows(y0, y1, value);
+  if (stencil_.empty()) return;
+  std::fill(stencil_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y0) * width_),
+            stencil_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y1) * width_), value);
+}
+
+void Framebuffer::clear_stencil_rect(int x0, int y0, int x1, int y1, std::uint8_t value) {
+  for (Framebuffer& plane : planes_) plane.clear_stencil_rect(x0, y0, x1, y1, value);
+  if (stencil_.empty()) return;
+  for (int y = y0; y <= y1; ++y) std::fill(stencil_row(y) + x0, stencil_row(y) + x1 + 1, value);
+}
+
 void Framebuffer::clear_rows(int y0, int y1, const RgbaF& c, float depth) {
   if (!planes_.empty()) {
     for (Framebuffer& plane : planes_) plane.clear_rows(y0, y1, c, depth);

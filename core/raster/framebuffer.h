@@ -7,6 +7,10 @@
 // keeps one single-sample plane per sample, each a whole colour and depth buffer: the tile passes draw sample s
 // into plane s with the same kernels as a single-sample target, and resolve() averages the planes as
 // glBlitFramebuffer from a multisampled FBO does in llvmpipe. Its own rows are empty; read it through resolve().
+//
+// The 8-bit stencil buffer (docs/fixed_function.md §21) is one more plane per sample, made on first use: until a
+// draw tests the stencil (or ensure_stencil is called), a clear only remembers its value, so frames that never
+// use a stencil neither hold nor clear one; when it is made, it holds the last value cleared to.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +55,24 @@ class Framebuffer {
   // The same for the pixels [x0, x1] × [y0, y1], inclusive: one tile.
   void clear_rect(int x0, int y0, int x1, int y1, const RgbaF& colour, float depth);
 
+  // The stencil plane: whether it exists, and making it (filled with the last clear value; on every sample
+  // plane). The rasterizer makes it before its threads start; callers that touch it from threads do the same.
+  bool has_stencil() const { return planes_.empty() ? !stencil_.empty() : planes_[0].has_stencil(); }
+  void ensure_stencil();
+  // glClear of the stencil: fills the plane if it exists, and is the value a plane made later starts with.
+  void clear_stencil(std::uint8_t value = 0);
+  // Rows [y0, y1) or the pixels [x0, x1] × [y0, y1] of an existing plane only, for threads sharing a clear.
+  void clear_stencil_rows(int y0, int y1, std::uint8_t value);
+  void clear_stencil_rect(int x0, int y0, int x1, int y1, std::uint8_t value);
+  std::uint8_t stencil_clear_value() const { return stencil_clear_; }
+  // A single-sample framebuffer's stencil row; the non-const form makes the plane first if it has none (not
+  // while other threads use this framebuffer), the const form requires has_stencil().
+  std::uint8_t* stencil_row(int y) {
+    if (stencil_.empty()) ensure_stencil();
+    return &stencil_[static_cast<std::size_t>(y) * width_];
+  }
+  const std::uint8_t* stencil_row(int y) const { return &stencil_[static_cast<std::size_t>(y) * width_]; }
+
   // RGBA8 texels packed little-endian (r in the low byte).
   std::uint32_t* colour8_row(int y) { return &colour8_[static_cast<std::size_t>(y) * width_]; }
   RgbaF* colourf_row(int y) { return &colourf_[static_cast<std::size_t>(y) * width_]; }
@@ -72,6 +94,8 @@ class Framebuffer {
   std::vector<std::uint32_t> colour8_;
   std::vector<RgbaF> colourf_;
   std::vector<float> depth_;
+  std::vector<std::uint8_t> stencil_;  // empty until first used (single-sample planes only)
+  std::uint8_t stencil_clear_ = 0;
 };
 
 }  // namespace urushi

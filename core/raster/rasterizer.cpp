@@ -10,6 +10,7 @@
 #include "core/raster/fragment.h"
 #include "core/raster/multisample.h"
 #include "core/raster/setup.h"
+#include "core/raster/stencil.h"
 #include "core/raster/tiles.h"
 
 namespace urushi {
@@ -43,12 +44,15 @@ const Rasterizer::Statistics& Rasterizer::last_draw() const {
   return impl_->statistics;
 }
 
-void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth) {
+void Rasterizer::clear(Framebuffer& target, const RgbaF& colour, float depth, std::uint8_t stencil) {
   constexpr int kBand = 32;  // rows per work item
   const int bands = (target.height() + kBand - 1) / kBand;
+  const bool has_stencil = target.has_stencil();
+  if (!has_stencil) target.clear_stencil(stencil);  // no plane: only the value is kept
   impl_->pool.parallel_for(static_cast<std::size_t>(bands), [&](std::size_t band, unsigned) {
-    const int y0 = static_cast<int>(band) * kBand;
-    target.clear_rows(y0, std::min(target.height(), y0 + kBand), colour, depth);
+    const int y0 = static_cast<int>(band) * kBand, y1 = std::min(target.height(), y0 + kBand);
+    target.clear_rows(y0, y1, colour, depth);
+    if (has_stencil) target.clear_stencil_rows(y0, y1, stencil);
   });
 }
 
@@ -100,7 +104,7 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   if (target.width() <= 0 || target.height() <= 0 || target.width() > kMaxViewport || target.height() > kMaxViewport)
     return;
   if (m.statistics.triangles_in == 0) {
-    if (clear_first) clear(target, clear_first->colour, clear_first->depth);
+    if (clear_first) clear(target, clear_first->colour, clear_first->depth, clear_first->stencil);
     return;
   }
 
@@ -178,11 +182,21 @@ void Rasterizer::draw_batches(std::span<const VertexArrays> batches, bool batch_
   }
   for (std::size_t c = 0; c < chunk_count; ++c) m.statistics.triangles_set_up += m.chunks[c].triangles.size();
 
-  // 3. Tiles.
+  // 3. Tiles. The tiles clear colour and depth as they go; the stencil, one byte a sample, is cleared here (a
+  // target without a stencil plane only keeps the value), and its plane made before the threads start.
+  if (clear_first) target.clear_stencil(clear_first->stencil);
+  if (state.stencil.enabled) target.ensure_stencil();
   const raster::FragmentProgram program(state, target.format());
   m.tile_ids.resize(m.pool.size());
   m.shaded.assign(m.pool.size(), 0);
-  if (target.samples() > 1) {
+  if (state.stencil.enabled) {
+    m.sample_ids.resize(m.pool.size());
+    m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
+      m.shaded[worker] +=
+          raster::raster_tile_stencil(static_cast<int>(tile), tiles_x, state, program, clear_first, m.chunks.data(),
+                                      m.active_chunks, m.tile_ids[worker], m.sample_ids[worker], target);
+    });
+  } else if (target.samples() > 1) {
     m.sample_ids.resize(m.pool.size());
     m.pool.parallel_for(tile_count, [&](std::size_t tile, unsigned worker) {
       m.shaded[worker] += raster::raster_tile_multisampled(static_cast<int>(tile), tiles_x, state, program, clear_first,

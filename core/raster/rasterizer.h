@@ -46,6 +46,7 @@ class Rasterizer {
   struct ClearValues {
     RgbaF colour;
     float depth = 1.0f;
+    std::uint8_t stencil = 0;  // glClearStencil (docs/fixed_function.md §21)
   };
 
   // Draws indexed triangles into `target` (whose size must be within kMaxViewport). Indices must be in range
@@ -67,8 +68,9 @@ class Rasterizer {
   void draw(std::span<const VertexArrays> batches, const DrawState& state, Framebuffer& target,
             const ClearValues* clear_first = nullptr, std::span<const std::uint32_t> placement = {});
 
-  // glClear of colour and depth, on the thread pool (a 1080p frame is 16 MB to write).
-  void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f);
+  // glClear of colour, depth and stencil, on the thread pool (a 1080p frame is 16 MB to write). A target without
+  // a stencil plane only remembers the stencil value (Framebuffer::clear_stencil).
+  void clear(Framebuffer& target, const RgbaF& colour, float depth = 1.0f, std::uint8_t stencil = 0);
   // Framebuffer::resolve_into on the thread pool: a multisampled frame's box-filtered picture in `out`.
   void resolve(const Framebuffer& source, Framebuffer& out);
 

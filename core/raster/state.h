@@ -83,6 +83,24 @@ struct TextureUnit {
 enum class CullFace : std::uint8_t { kNone, kBack, kFront };
 enum class DepthFunc : std::uint8_t { kLess, kLequal, kAlways };
 
+// glStencilFunc's comparisons: the fragment passes when (ref & value_mask) FUNC (stencil & value_mask).
+enum class StencilFunc : std::uint8_t { kNever, kLess, kLequal, kGreater, kGequal, kEqual, kNotequal, kAlways };
+// glStencilOp's actions: kIncr and kDecr saturate at 255 and 0, the _WRAP forms wrap around (GL 1.4 /
+// EXT_stencil_wrap), kInvert flips every bit; the result is written under write_mask.
+enum class StencilOp : std::uint8_t { kKeep, kZero, kReplace, kIncr, kDecr, kInvert, kIncrWrap, kDecrWrap };
+
+// glStencilFunc / glStencilOp / glStencilMask, front and back faces alike, on an 8-bit stencil buffer
+// (docs/fixed_function.md §21). The test runs before the depth test; `fail` is taken where the stencil test
+// fails, `depth_fail` where it passes and the depth test fails, `pass` where both pass (or the depth test is off).
+struct StencilState {
+  bool enabled = false;  // GL_STENCIL_TEST
+  StencilFunc func = StencilFunc::kAlways;
+  std::uint8_t ref = 0;
+  std::uint8_t value_mask = 0xff;  // glStencilFunc's mask
+  std::uint8_t write_mask = 0xff;  // glStencilMask
+  StencilOp fail = StencilOp::kKeep, depth_fail = StencilOp::kKeep, pass = StencilOp::kKeep;
+};
+
 enum class Blend : std::uint8_t {
   kOff,
   kAdditive,  // ONE, ONE: sphere maps add light by light (paper §3.3)
@@ -108,6 +126,7 @@ struct DrawState {
   // stores it after the model-view current at the call; geometry is kept where a·x + b·y + c·z + d·w ≥ 0.
   bool clip_plane_enabled = false;
   glm::vec4 clip_plane{0.0f};
+  StencilState stencil;
 };
 
 }  // namespace urushi
