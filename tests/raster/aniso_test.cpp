@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 #include "core/base/simd_targets.h"
 #include "core/raster/fragment.h"
@@ -116,6 +119,79 @@ TEST(Anisotropy, UniformTextureKeepsItsColour) {
     EXPECT_NEAR(out.g[k], 100.0f / 255.0f, 1e-6f);
     EXPECT_NEAR(out.b[k], 50.0f / 255.0f, 1e-6f);
   }
+}
+
+// Every output bit of the elliptical filter, pinned: a hash of its results over quads of every kind (footprints
+// from a fraction of a texel to many, any orientation, partial masks; power-of-two and other sizes, repeat and
+// clamp, 8-bit and float texels, with and without mip levels), on every compiled target. The value is that of
+// the filter which golden_test.cpp measured against llvmpipe: a faster walk of the ellipse must keep it. The
+// quads come from integer hashes and + − × ÷ only, so the same inputs on every machine.
+std::uint64_t aniso_outputs_hash() {
+  std::uint32_t state = 0x2545F491u;
+  auto next = [&state] {  // xorshift32
+    state ^= state << 13;
+    state ^= state >> 17;
+    state ^= state << 5;
+    return state;
+  };
+  auto unit = [&next] { return static_cast<float>(next() >> 8) * (1.0f / 16777216.0f); };  // [0, 1)
+  std::vector<Texture> textures;
+  for (const auto& [w, h] : {std::pair{64, 64}, std::pair{48, 40}}) {
+    ImageRgba8 image(w, h);
+    for (Rgba8& p : image.pixels()) {
+      const std::uint32_t v = next();
+      p = {static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v >> 16),
+           static_cast<std::uint8_t>(v >> 24)};
+    }
+    textures.push_back(*Texture::from_image(image, true));
+  }
+  ImageRgbaF image(30, 50);
+  for (RgbaF& p : image.pixels()) p = {unit() * 4.0f - 1.0f, unit(), unit() * 100.0f, unit()};
+  textures.push_back(*Texture::from_image(image, true));
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a over the results' bits
+  for (const Texture& texture : textures) {
+    for (const Filter filter : {Filter::kLinearMipmapLinear, Filter::kLinear}) {
+      for (int wrap = 0; wrap < 4; ++wrap) {
+        const sampling::SampleQuadFn sample =
+            sampling::select_aniso_sampler(texture, filter, wrap & 1 ? Wrap::kClampToEdge : Wrap::kRepeat,
+                                           wrap & 2 ? Wrap::kClampToEdge : Wrap::kRepeat);
+        for (int n = 0; n < 600; ++n) {
+          // The major axis 1/4 to 1/256 of the texture (1/32 to 1/256 unmipmapped, whose box is in level 0's
+          // texels), the minor 1 to 1/16 of it, at any angle.
+          const int shrink = filter == Filter::kLinear ? 32 << (next() % 4) : 4 << (next() % 7);
+          const float ax = (unit() * 2.0f - 1.0f) / static_cast<float>(shrink);
+          const float ay = (unit() * 2.0f - 1.0f) / static_cast<float>(shrink);
+          const float ratio = 1.0f + unit() * 15.0f;
+          const float bx = -ay / ratio + ax * (unit() * 0.2f - 0.1f), by = ax / ratio + ay * (unit() * 0.2f - 0.1f);
+          const float s0 = unit() * 5.0f - 2.0f, t0 = unit() * 5.0f - 2.0f;
+          sampling::QuadCoords q;
+          q.s = sampling::f32x4{s0 + bx, s0 + ax + bx, s0, s0 + ax};
+          q.t = sampling::f32x4{t0 + by, t0 + ay + by, t0, t0 + ay};
+          const unsigned mask = next() % 2 ? 0xFu : 1u + next() % 15u;
+          sampling::QuadTexels out{};
+          sample(texture, q, mask, out);
+          for (int k = 0; k < 4; ++k) {
+            if (!(mask & (1u << k))) continue;
+            for (const float c : {out.r[k], out.g[k], out.b[k], out.a[k]}) {
+              std::uint32_t bits;
+              std::memcpy(&bits, &c, sizeof bits);
+              for (int b = 0; b < 4; ++b) hash = (hash ^ ((bits >> (8 * b)) & 255u)) * 1099511628211ull;
+            }
+          }
+        }
+      }
+    }
+  }
+  return hash;
+}
+
+TEST(Anisotropy, EveryOutputBitIsPinnedOnEveryTarget) {
+  constexpr std::uint64_t kPinned = 2387792976503968156ull;
+  for (const std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    EXPECT_EQ(aniso_outputs_hash(), kPinned) << simd::target_name(target);
+  }
+  simd::force_target(0);
 }
 
 }  // namespace
