@@ -141,22 +141,22 @@ std::size_t raster_tile_stencil(int tile, int tiles_x, const DrawState& state, c
   std::uint32_t* slots[Framebuffer::kMaxSamples] = {ids.data()};
   for (int s = 1; s < samples; ++s) slots[s] = sample_ids.data() + static_cast<std::size_t>(s - 1) * kSlots;
   Rect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
-  for_each_triangle(
-      chunks, active_chunks, tile, bounds,
-      [&](const Chunk& chunk, std::size_t c, std::uint16_t index, const TriangleCoverage& tri, int x0, int y0, int x1,
-          int y1) {
-        dirty.add(x0, y0, x1, y1);
-        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-        const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
-        const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
-        if (samples == 1) return cover_stencil(state, tri, edge_c, x0, y0, x1, y1, fb, slots[0] + slot, id);
-        for (int s = 0; s < samples; ++s) {
-          std::int64_t shifted[3];
-          const TriangleCoverage moved = at_sample(tri, edge_c, s, shifted);
-          cover_stencil(state, moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1, fb.sample_plane(s),
-                        slots[s] + slot, id);
-        }
-      });
+  for_each_triangle(chunks, active_chunks, tile, bounds,
+                    [&](const Chunk& chunk, std::size_t c, std::uint16_t index, const TriangleCoverage& tri, int x0,
+                        int y0, int x1, int y1) {
+                      dirty.add(x0, y0, x1, y1);
+                      const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
+                      const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
+                      const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
+                      if (samples == 1)
+                        return cover_stencil(state, tri, edge_c, x0, y0, x1, y1, fb, slots[0] + slot, id);
+                      for (int s = 0; s < samples; ++s) {
+                        std::int64_t shifted[3];
+                        const TriangleCoverage moved = at_sample(tri, edge_c, s, shifted);
+                        cover_stencil(state, moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1,
+                                      fb.sample_plane(s), slots[s] + slot, id);
+                      }
+                    });
   if (dirty.empty()) return 0;
   std::size_t shaded = 0;
   // A stencil- or depth-only draw (colour writes off) is done once the tests have written their planes.

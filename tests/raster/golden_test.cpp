@@ -5,7 +5,9 @@
 // Tolerances are the issue's conformance goals, counted over the pixels that either picture covers (the
 // background would otherwise inflate them): nearest, bilinear and flat scenes need ≥ 99.5 % of pixels within
 // 1/255 of llvmpipe, trilinear ones ≥ 99 % within 2/255 — also the anisotropic scenes' (*-aniso4, *-aniso16), whose
-// trilinear goal is issue 21's for 16× anisotropic filtering. A failing scene leaves urushi's picture and a diff
+// trilinear goal is issue 21's for 16× anisotropic filtering. Scenes of several draws (the stencil scenes:
+// stencil-mask, planar-mirror and their -4x forms) are drawn in order into one framebuffer, as llvmpipe drew
+// them, and held to the same goals. A failing scene leaves urushi's picture and a diff
 // (red: over the tolerance) in the build tree's test-output/raster-golden/. Every scene is also drawn with the
 // kernels dispatched to each instruction set this processor supports, which must give the same bits.
 #include <gtest/gtest.h>
@@ -56,7 +58,7 @@ ImageRgba8 render(const SceneSetup& setup) {
   Rasterizer rasterizer(pool);
   Framebuffer fb(setup.width, setup.height, Framebuffer::Format::kRgba8, setup.samples);
   rasterizer.clear(fb, setup.clear, 1.0f);
-  rasterizer.draw(setup.arrays(), setup.state, fb);
+  for (const conformance::SceneDraw& draw : setup.draws()) rasterizer.draw(draw.arrays, draw.state, fb);
   return opaque(fb.to_image());  // goldens are stored opaque
 }
 

@@ -11,6 +11,7 @@
 #include "core/base/simd_targets.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/makie_pass.h"
+#include "tools/llvmpipe/scenes.h"
 
 namespace urushi {
 namespace {
@@ -290,6 +291,31 @@ TEST(Stencil, PictureIsBitIdenticalOnEveryInstructionSet) {
         EXPECT_TRUE(same(dispatched, on_target)) << simd::target_name(target) << ", " << samples << " samples";
       }
     }
+}
+
+// The conformance scenes' draws in order (stencil marks, the mirror's reflection, its face, the objects).
+ImageRgba8 render_scene(const std::string& name, unsigned threads) {
+  for (const conformance::ConformanceScene& scene : conformance::stencil_scenes()) {
+    if (scene.name != name) continue;
+    conformance::SceneSetup setup;
+    EXPECT_TRUE(scene.build(setup).ok());
+    setup.set_filter(Filter::kLinearMipmapLinear);
+    ThreadPool pool(threads);
+    Rasterizer rasterizer(pool);
+    Framebuffer fb(setup.width, setup.height, Framebuffer::Format::kRgba8, setup.samples);
+    rasterizer.clear(fb, setup.clear, 1.0f);
+    for (const conformance::SceneDraw& draw : setup.draws()) rasterizer.draw(draw.arrays, draw.state, fb);
+    return fb.to_image();
+  }
+  ADD_FAILURE() << "no scene " << name;
+  return {};
+}
+
+TEST(Stencil, ConformanceScenesAreBitIdenticalWhateverTheThreadCount) {
+  for (const char* name : {"stencil-mask", "planar-mirror", "stencil-mask-4x", "planar-mirror-4x"}) {
+    const ImageRgba8 one = render_scene(name, 1);
+    for (unsigned threads : {2u, 3u}) EXPECT_TRUE(same(one, render_scene(name, threads))) << name << ", " << threads;
+  }
 }
 
 }  // namespace

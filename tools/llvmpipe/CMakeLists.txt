@@ -3,7 +3,7 @@
 # reference only, so the OSMesa targets exist only when URUSHI_WITH_LLVMPIPE is ON and nothing else links them.
 # The scenes library does not touch OSMesa and is always built: the golden-image tests render the very same
 # scenes without Mesa.
-add_library(urushi_llvmpipe_scenes STATIC scenes.cpp shadow_scenes.cpp)
+add_library(urushi_llvmpipe_scenes STATIC scenes.cpp shadow_scenes.cpp stencil_scenes.cpp)
 add_library(urushi::llvmpipe_scenes ALIAS urushi_llvmpipe_scenes)
 target_include_directories(urushi_llvmpipe_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(urushi_llvmpipe_scenes PUBLIC urushi::raster urushi::demo urushi::render PRIVATE urushi::options)

@@ -42,18 +42,24 @@ int fail(const std::string& message) {
   return 1;
 }
 
-ImageRgba8 render_urushi(Rasterizer& rasterizer, const VertexArrays& arrays, const DrawState& state, int width,
-                         int height, const RgbaF& clear, int samples) {
+ImageRgba8 render_urushi(Rasterizer& rasterizer, const std::vector<SceneDraw>& draws, int width, int height,
+                         const RgbaF& clear, int samples) {
   Framebuffer fb(width, height, Framebuffer::Format::kRgba8, samples);
   fb.clear_colour(clear);
   fb.clear_depth(1.0f);
-  rasterizer.draw(arrays, state, fb);
+  for (const SceneDraw& draw : draws) rasterizer.draw(draw.arrays, draw.state, fb);
   return fb.to_image();
 }
 
-Result<ImageRgba8> render_llvmpipe(llvmpipe::GlReference& gl, const VertexArrays& arrays, const DrawState& state,
-                                   const RgbaF& clear, int samples) {
-  if (Status s = gl.draw(arrays, state, clear, samples); !s) return s.error();
+Result<ImageRgba8> render_llvmpipe(llvmpipe::GlReference& gl, const std::vector<SceneDraw>& draws, const RgbaF& clear,
+                                   int samples) {
+  std::vector<VertexArrays> vertices;
+  std::vector<DrawState> states;
+  for (const SceneDraw& draw : draws) {
+    vertices.push_back(draw.arrays);
+    states.push_back(draw.state);
+  }
+  if (Status s = gl.draw_sequence(vertices, states, clear, samples); !s) return s.error();
   return gl.read_image();
 }
 
@@ -104,9 +110,9 @@ Status run_scene(const ConformanceScene& scene, const Options& o, llvmpipe::GlRe
   if (Status s = gl.resize(setup.width, setup.height); !s) return s;
 
   const CoverageDraw coverage = coverage_draw(setup);
-  const ImageRgba8 coverage_u = render_urushi(rasterizer, coverage.arrays, coverage.state, setup.width, setup.height,
-                                              kCoverageClear, setup.samples);
-  auto coverage_l = render_llvmpipe(gl, coverage.arrays, coverage.state, kCoverageClear, setup.samples);
+  const ImageRgba8 coverage_u =
+      render_urushi(rasterizer, coverage.draws, setup.width, setup.height, kCoverageClear, setup.samples);
+  auto coverage_l = render_llvmpipe(gl, coverage.draws, kCoverageClear, setup.samples);
   if (!coverage_l) return coverage_l.error();
 
   std::vector<Filter> filters(std::begin(kFilters), std::end(kFilters));
@@ -115,10 +121,9 @@ Status run_scene(const ConformanceScene& scene, const Options& o, llvmpipe::GlRe
   for (Filter filter : filters) {
     setup.set_filter(filter);
     const std::string label = setup.textured() ? filter_name(filter) : "flat";
-    const VertexArrays arrays = setup.arrays();
-    const ImageRgba8 colour_u =
-        render_urushi(rasterizer, arrays, setup.state, setup.width, setup.height, setup.clear, setup.samples);
-    auto colour_l = render_llvmpipe(gl, arrays, setup.state, setup.clear, setup.samples);
+    const std::vector<SceneDraw> draws = setup.draws();
+    const ImageRgba8 colour_u = render_urushi(rasterizer, draws, setup.width, setup.height, setup.clear, setup.samples);
+    auto colour_l = render_llvmpipe(gl, draws, setup.clear, setup.samples);
     if (!colour_l) return colour_l.error();
 
     Comparison result = compare_renders(colour_u, *colour_l, coverage_u, *coverage_l);

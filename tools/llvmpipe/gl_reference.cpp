@@ -85,6 +85,50 @@ GLenum gl_depth_func(DepthFunc f) {
   return GL_LESS;
 }
 
+GLenum gl_stencil_func(StencilFunc f) {
+  switch (f) {
+    case StencilFunc::kNever:
+      return GL_NEVER;
+    case StencilFunc::kLess:
+      return GL_LESS;
+    case StencilFunc::kLequal:
+      return GL_LEQUAL;
+    case StencilFunc::kGreater:
+      return GL_GREATER;
+    case StencilFunc::kGequal:
+      return GL_GEQUAL;
+    case StencilFunc::kEqual:
+      return GL_EQUAL;
+    case StencilFunc::kNotequal:
+      return GL_NOTEQUAL;
+    case StencilFunc::kAlways:
+      return GL_ALWAYS;
+  }
+  return GL_ALWAYS;
+}
+
+GLenum gl_stencil_op(StencilOp op) {
+  switch (op) {
+    case StencilOp::kKeep:
+      return GL_KEEP;
+    case StencilOp::kZero:
+      return GL_ZERO;
+    case StencilOp::kReplace:
+      return GL_REPLACE;
+    case StencilOp::kIncr:
+      return GL_INCR;
+    case StencilOp::kDecr:
+      return GL_DECR;
+    case StencilOp::kInvert:
+      return GL_INVERT;
+    case StencilOp::kIncrWrap:
+      return GL_INCR_WRAP;
+    case StencilOp::kDecrWrap:
+      return GL_DECR_WRAP;
+  }
+  return GL_KEEP;
+}
+
 void enable(GLenum cap, bool on) {
   on ? glEnable(cap) : glDisable(cap);
 }
@@ -162,12 +206,13 @@ void set_texture_env(TexEnv env) {
 
 }  // namespace
 
-Result<std::unique_ptr<GlReference>> GlReference::create(int width, int height, int depth_bits) {
+Result<std::unique_ptr<GlReference>> GlReference::create(int width, int height, int depth_bits, int stencil_bits) {
   if (depth_bits != 0 && depth_bits != 24 && depth_bits != 32)
     return Error{"llvmpipe reference: depth_bits must be 0, 24 or 32"};
+  if (stencil_bits != 0 && stencil_bits != 8) return Error{"llvmpipe reference: stencil_bits must be 0 or 8"};
   std::unique_ptr<GlReference> gl(new GlReference);
   gl->context_ = std::make_unique<Context>();
-  gl->context_->handle = OSMesaCreateContextExt(OSMESA_RGBA, depth_bits, 0, 0, nullptr);
+  gl->context_->handle = OSMesaCreateContextExt(OSMESA_RGBA, depth_bits, stencil_bits, 0, nullptr);
   if (!gl->context_->handle) return Error{"llvmpipe reference: OSMesaCreateContextExt failed"};
   if (Status s = gl->resize(width, height); !s) return s.error();
   GLint units = 0;
@@ -274,12 +319,12 @@ Status GlReference::bind_multisampled(int samples) {
     glBindRenderbuffer(GL_RENDERBUFFER, ms_colour_);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width_, height_);
     glBindRenderbuffer(GL_RENDERBUFFER, ms_depth_);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width_, height_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, width_, height_);
     glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
     glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo_);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_colour_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, ms_depth_);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return Error{"llvmpipe reference: the " + std::to_string(samples) + "-sample framebuffer is incomplete"};
     GLint got = 0;
@@ -300,6 +345,12 @@ Status GlReference::bind_multisampled(int samples) {
 }
 
 Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF& clear, int samples) {
+  return draw_sequence({&v, 1}, {&s, 1}, clear, samples);
+}
+
+Status GlReference::draw_sequence(std::span<const VertexArrays> vertices, std::span<const DrawState> states,
+                                  const RgbaF& clear, int samples) {
+  if (vertices.size() != states.size()) return Error{"llvmpipe reference: one state per draw"};
   if (Status st = make_current(); !st) return st;
   read_resolved_ = false;
   if (samples > 1) {
@@ -307,6 +358,27 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
+  glDisable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // glClear obeys the masks
+  glDepthMask(GL_TRUE);
+  glStencilMask(0xff);
+  glClearColor(clear.r, clear.g, clear.b, clear.a);
+  glClearDepth(1.0);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (Status st = draw_one(vertices[i], states[i]); !st) return st;
+  if (samples > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    read_resolved_ = true;
+  }
+  glFinish();
+  return check_gl("draw");
+}
+
+Status GlReference::draw_one(const VertexArrays& v, const DrawState& s) {
   for (const TextureUnit& unit : s.units)
     if (unit.texture)
       if (Status st = upload(*unit.texture); !st) return st;
@@ -314,16 +386,10 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
   glDisable(GL_DITHER);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_ALPHA_TEST);
-  glDisable(GL_STENCIL_TEST);
   glDisable(GL_FOG);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   glShadeModel(GL_SMOOTH);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // glClear obeys the masks
-  glDepthMask(GL_TRUE);
-  glClearColor(clear.r, clear.g, clear.b, clear.a);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   // Vertex stage.
   set_lighting(s);
@@ -458,17 +524,16 @@ Status GlReference::draw(const VertexArrays& v, const DrawState& s, const RgbaF&
       break;
   }
   glBlendEquation(GL_FUNC_ADD);
+  // glStencilFunc, glStencilOp and glStencilMask set front and back alike, as StencilState means them.
+  const StencilState& stencil = s.stencil;
+  enable(GL_STENCIL_TEST, stencil.enabled);
+  glStencilFunc(gl_stencil_func(stencil.func), stencil.ref, stencil.value_mask);
+  glStencilOp(gl_stencil_op(stencil.fail), gl_stencil_op(stencil.depth_fail), gl_stencil_op(stencil.pass));
+  glStencilMask(stencil.write_mask);
   if (Status st = check_gl("state"); !st) return st;
 
   if (!v.triangles.empty() && !v.positions.empty())
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(v.triangles.size() * 3), GL_UNSIGNED_INT, v.triangles.data());
-  if (samples > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    read_resolved_ = true;
-  }
-  glFinish();
   return check_gl("draw");
 }
 

@@ -6,13 +6,14 @@
 // rasterizers, not between the inputs. Development and benchmark use only: nothing in urushi proper links
 // this.
 //
-// One GlReference owns one OSMesa context with an RGBA8 colour buffer and a depth buffer. It keeps the
-// textures it has uploaded, keyed by the address of the urushi Texture, so that a benchmark can draw the same
-// scene repeatedly without re-uploading; call forget_textures() before those Textures are destroyed.
-// llvmpipe reads LP_NUM_THREADS (and GALLIUM_DRIVER) once per process, when the first context is created.
+// One GlReference owns one OSMesa context with an RGBA8 colour buffer, a depth buffer and an 8-bit stencil. It keeps
+// the textures it has uploaded, keyed by the address of the urushi Texture, so that a benchmark can draw the same scene
+// repeatedly without re-uploading; call forget_textures() before those Textures are destroyed. llvmpipe reads
+// LP_NUM_THREADS (and GALLIUM_DRIVER) once per process, when the first context is created.
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -30,7 +31,8 @@ class GlReference {
   // A width×height context; depth_bits is 24 (Z24), 32, or 0 for none. Note that llvmpipe clips triangles
   // against the viewport's x/y planes whenever a depth buffer is bound, and uses a guard band (its "linear"
   // path) only without one, so the two settings can give different pictures of the same draw.
-  static Result<std::unique_ptr<GlReference>> create(int width, int height, int depth_bits = 24);
+  // stencil_bits is 8 or 0 for none.
+  static Result<std::unique_ptr<GlReference>> create(int width, int height, int depth_bits = 24, int stencil_bits = 8);
   ~GlReference();
   GlReference(const GlReference&) = delete;
   GlReference& operator=(const GlReference&) = delete;
@@ -51,7 +53,12 @@ class GlReference {
   // complete. GL errors come back as an Error. With `samples` > 1 (ARB_multisample), the draw goes to a
   // framebuffer object of glRenderbufferStorageMultisample colour (RGBA8) and depth, which glBlitFramebuffer
   // then resolves into a single-sample RGBA8 one, the picture read_image() reads; its depth is always 24 bits.
+  // The stencil (when there is one) is cleared to 0 and, multisampled, is a GL_DEPTH24_STENCIL8 renderbuffer.
   Status draw(const VertexArrays& vertices, const DrawState& state, const RgbaF& clear, int samples = 1);
+  // The same for several draws in order (vertices[i] with states[i]) after one clear, resolved once at the end:
+  // a scene with stencil passes or a reflection.
+  Status draw_sequence(std::span<const VertexArrays> vertices, std::span<const DrawState> states, const RgbaF& clear,
+                       int samples = 1);
 
   // The colour buffer as a top-down picture (GL's rows run bottom-up; they are flipped here, once).
   ImageRgba8 read_image() const;
@@ -59,7 +66,10 @@ class GlReference {
  private:
   GlReference() = default;
   Status make_current() const;
-  Status bind_multisampled(int samples);  // makes the framebuffer objects for this size and count if needed
+  Status bind_multisampled(int samples);
+  Status draw_one(const VertexArrays& vertices,
+                  const DrawState& state);  // the state, then glDrawElements  // makes the framebuffer objects for this
+                                            // size and count if needed
   void release_framebuffers();
 
   struct Context;

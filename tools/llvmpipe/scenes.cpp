@@ -25,6 +25,23 @@ VertexArrays SceneSetup::arrays() const {
   return a;
 }
 
+VertexArrays ScenePass::arrays() const {
+  VertexArrays a;
+  a.positions = mesh.positions;
+  a.normals = mesh.normals;
+  a.uvs = mesh.uvs;
+  a.colours = colours;
+  a.triangles = mesh.triangles;
+  return a;
+}
+
+std::vector<SceneDraw> SceneSetup::draws() const {
+  std::vector<SceneDraw> out;
+  for (const ScenePass& pass : before) out.push_back({pass.arrays(), pass.state});
+  out.push_back({arrays(), state});
+  return out;
+}
+
 const Texture* SceneSetup::add_texture(Texture texture) {
   textures.push_back(std::make_unique<Texture>(std::move(texture)));
   return textures.back().get();
@@ -33,11 +50,15 @@ const Texture* SceneSetup::add_texture(Texture texture) {
 void SceneSetup::set_filter(Filter filter) {
   for (TextureUnit& unit : state.units)
     if (unit.texture) unit.filter = filter;
+  for (ScenePass& pass : before)
+    for (TextureUnit& unit : pass.state.units)
+      if (unit.texture) unit.filter = filter;
 }
 
 bool SceneSetup::textured() const {
-  for (const TextureUnit& unit : state.units)
-    if (unit.texture) return true;
+  for (const SceneDraw& draw : draws())
+    for (const TextureUnit& unit : draw.state.units)
+      if (unit.texture) return true;
   return false;
 }
 
@@ -54,12 +75,14 @@ const char* filter_name(Filter filter) {
 }
 
 CoverageDraw coverage_draw(const SceneSetup& scene) {
-  CoverageDraw d{scene.arrays(), scene.state};
-  d.arrays.colours = {};
-  d.state.units = {};
-  d.state.lighting.enabled = false;
-  d.state.colour = {1, 1, 1, 1};
-  d.state.blend = Blend::kOff;
+  CoverageDraw d{scene.draws()};
+  for (SceneDraw& draw : d.draws) {
+    draw.arrays.colours = {};
+    draw.state.units = {};
+    draw.state.lighting.enabled = false;
+    draw.state.colour = {1, 1, 1, 1};
+    draw.state.blend = Blend::kOff;
+  }
   return d;
 }
 
@@ -428,6 +451,7 @@ std::vector<ConformanceScene> conformance_scenes() {
       {"additive-sphere-4x", "the additive sphere multisampled: blending per sample", at_4x(additive_sphere), {}},
   };
   for (ConformanceScene& scene : shadow_scenes()) scenes.push_back(std::move(scene));
+  for (ConformanceScene& scene : stencil_scenes()) scenes.push_back(std::move(scene));
   return scenes;
 }
 
