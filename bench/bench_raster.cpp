@@ -71,6 +71,43 @@ void BM_MakieBowlByTarget(benchmark::State& state) {
 
 BENCHMARK(BM_MakieBowlByTarget)->ArgNames({"target"})->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The bowl at 1280×720, trilinear, on `threads`, at `samples`, through the stencil test (docs/fixed_function.md §21):
+// `stencil` 0 off, 1 tested and not written (EQUAL 0 on a stencil cleared to 0: every fragment passes, as the
+// reflected pieces of a mirror pass where the mirror is), 2 tested and written (ALWAYS, REPLACE: a marking pass
+// with colour on). The same picture in all three, so the difference is the stencil loop's cost.
+void BM_MakieBowlStencil(benchmark::State& state) {
+  MakiePassOptions options;
+  options.width = 1280;
+  options.height = 720;
+  options.samples = static_cast<int>(state.range(1));
+  MakiePass scene;
+  if (!prepare_makie_pass(options, scene)) {
+    state.SkipWithError("cannot prepare the bowl scene");
+    return;
+  }
+  const int mode = static_cast<int>(state.range(0));
+  scene.state.stencil.enabled = mode > 0;
+  scene.state.stencil.func = mode == 1 ? StencilFunc::kEqual : StencilFunc::kAlways;
+  scene.state.stencil.ref = mode == 1 ? 0 : 1;
+  scene.state.stencil.pass = mode == 1 ? StencilOp::kKeep : StencilOp::kReplace;
+  ThreadPool pool(static_cast<unsigned>(state.range(2)));
+  Rasterizer rasterizer(pool);
+  Framebuffer framebuffer = make_target(scene);
+  const Rasterizer::ClearValues clear{scene.background, 1.0f, 0};
+  rasterizer.draw(scene.mesh, scene.state, framebuffer, &clear);
+  for (auto _ : state) {
+    rasterizer.draw(scene.mesh, scene.state, framebuffer, &clear);
+    benchmark::DoNotOptimize(framebuffer.samples() > 1 ? framebuffer.sample_plane(0).colour8_row(0)
+                                                       : framebuffer.colour8_row(0));
+  }
+}
+
+BENCHMARK(BM_MakieBowlStencil)
+    ->ArgNames({"stencil", "samples", "threads"})
+    ->ArgsProduct({{0, 1, 2}, {1, 4}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 }  // namespace urushi
 

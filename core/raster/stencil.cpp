@@ -29,14 +29,65 @@ struct Rect {
 // The depth is coverage.h's depth_at, the same float operations as cover(), so the same depths.
 void cover_stencil(const DrawState& state, const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1,
                    int y1, Framebuffer& plane, std::uint32_t* ids, std::uint32_t id) {
-  for (int y = y0; y <= y1; ++y) {
+  if (!tri.small()) {
+    for (int y = y0; y <= y1; ++y) {
+      float* depth = plane.depth_row(y);
+      std::uint8_t* stencil = plane.stencil_row(y);
+      std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
+      for (int x = x0; x <= x1; ++x)
+        if (covers(tri, c, x, y) && stencil_and_depth(state, depth_at(tri.z, x, y), depth[x], stencil[x]))
+          id_row[x - x0] = id;
+    }
+    return;
+  }
+  // covers()'s K = k0 + a·(x − x0) + b·(y − y0) per edge, stepped by a along the row and b down: the same
+  // integers, without multiplying per pixel.
+  const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  std::int32_t r0 = tri.k0[0] + tri.a[0] * dx + tri.b[0] * dy, r1 = tri.k0[1] + tri.a[1] * dx + tri.b[1] * dy,
+               r2 = tri.k0[2] + tri.a[2] * dx + tri.b[2] * dy;
+  for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
     float* depth = plane.depth_row(y);
     std::uint8_t* stencil = plane.stencil_row(y);
-    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize - x0;
-    for (int x = x0; x <= x1; ++x) {
-      if (!covers(tri, c, x, y)) continue;
-      if (stencil_and_depth(state, depth_at(tri.z, x, y), depth[x], stencil[x])) id_row[x] = id;
+    std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
+    std::int32_t e0 = r0, e1 = r1, e2 = r2;
+    for (int x = x0; x <= x1; ++x, e0 += tri.a[0], e1 += tri.a[1], e2 += tri.a[2])
+      if ((e0 | e1 | e2) >= 0 && stencil_and_depth(state, depth_at(tri.z, x, y), depth[x], stencil[x]))
+        id_row[x - x0] = id;
+  }
+}
+
+// Whether the draw's ops can change no stencil value: then every fragment of a pixel meets the same stencil, and
+// the test is a fixed mask over the tile for the whole draw.
+bool writes_no_stencil(const StencilState& s) {
+  return s.write_mask == 0 ||
+         (s.fail == StencilOp::kKeep && s.depth_fail == StencilOp::kKeep && s.pass == StencilOp::kKeep);
+}
+
+// For a draw that writes no stencil and whose depth test can fail (LESS, LEQUAL): the depth of each pixel of
+// `rect` whose stencil fails is set to −1, which no window z (clamped to [0, 1]) passes, and kept in `saved`
+// (rows kTileSize apart from rect's corner), so that the vector coverage pass (coverage.h) leaves exactly the
+// fragments that pass both tests; restore_depth puts the values back. Two passes over the rectangle instead of
+// a scalar coverage pass over every triangle.
+void hide_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, float* saved) {
+  for (int y = rect.y0; y <= rect.y1; ++y) {
+    const std::uint8_t* stencil = plane.stencil_row(y);
+    float* depth = plane.depth_row(y);
+    float* keep = saved + static_cast<std::ptrdiff_t>(y - rect.y0) * kTileSize;
+    for (int x = rect.x0; x <= rect.x1; ++x) {
+      if (stencil_passes(s, stencil[x])) continue;
+      keep[x - rect.x0] = depth[x];
+      depth[x] = -1.0f;
     }
+  }
+}
+
+void restore_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, const float* saved) {
+  for (int y = rect.y0; y <= rect.y1; ++y) {
+    const std::uint8_t* stencil = plane.stencil_row(y);
+    float* depth = plane.depth_row(y);
+    const float* keep = saved + static_cast<std::ptrdiff_t>(y - rect.y0) * kTileSize;
+    for (int x = rect.x0; x <= rect.x1; ++x)
+      if (!stencil_passes(s, stencil[x])) depth[x] = keep[x - rect.x0];
   }
 }
 
@@ -141,22 +192,46 @@ std::size_t raster_tile_stencil(int tile, int tiles_x, const DrawState& state, c
   std::uint32_t* slots[Framebuffer::kMaxSamples] = {ids.data()};
   for (int s = 1; s < samples; ++s) slots[s] = sample_ids.data() + static_cast<std::size_t>(s - 1) * kSlots;
   Rect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
-  for_each_triangle(chunks, active_chunks, tile, bounds,
-                    [&](const Chunk& chunk, std::size_t c, std::uint16_t index, const TriangleCoverage& tri, int x0,
-                        int y0, int x1, int y1) {
-                      dirty.add(x0, y0, x1, y1);
-                      const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
-                      const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
-                      const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
-                      if (samples == 1)
-                        return cover_stencil(state, tri, edge_c, x0, y0, x1, y1, fb, slots[0] + slot, id);
-                      for (int s = 0; s < samples; ++s) {
-                        std::int64_t shifted[3];
-                        const TriangleCoverage moved = at_sample(tri, edge_c, s, shifted);
-                        cover_stencil(state, moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1,
-                                      fb.sample_plane(s), slots[s] + slot, id);
-                      }
-                    });
+  if (writes_no_stencil(state.stencil) && state.depth_test && state.depth_func != DepthFunc::kAlways) {
+    // The stencil as a depth mask, then the coverage pass of a draw without it (tiles.cpp, multisample.cpp).
+    for_each_triangle(chunks, active_chunks, tile, bounds,
+                      [&](const Chunk&, std::size_t, std::uint16_t, const TriangleCoverage&, int x0, int y0, int x1,
+                          int y1) { dirty.add(x0, y0, x1, y1); });
+    if (dirty.empty()) return 0;
+    thread_local std::vector<float> saved(kSlots * Framebuffer::kMaxSamples);
+    auto plane = [&](int s) -> Framebuffer& { return samples == 1 ? fb : fb.sample_plane(s); };
+    for (int s = 0; s < samples; ++s) hide_depth(state.stencil, plane(s), dirty, saved.data() + s * kSlots);
+    for_each_triangle(chunks, active_chunks, tile, bounds,
+                      [&](const Chunk& chunk, std::size_t c, std::uint16_t index, const TriangleCoverage& tri, int x0,
+                          int y0, int x1, int y1) {
+                        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
+                        const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
+                        const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
+                        if (samples == 1)
+                          return program.cover(tri, edge_c, x0, y0, x1, y1, bounds.x1, fb, slots[0] + slot, id);
+                        std::uint32_t* at[Framebuffer::kMaxSamples];
+                        for (int s = 0; s < samples; ++s) at[s] = slots[s] + slot;
+                        program.cover_samples(tri, edge_c, x0, y0, x1, y1, bounds.x1, fb, at, id);
+                      });
+    for (int s = 0; s < samples; ++s) restore_depth(state.stencil, plane(s), dirty, saved.data() + s * kSlots);
+  } else {
+    for_each_triangle(chunks, active_chunks, tile, bounds,
+                      [&](const Chunk& chunk, std::size_t c, std::uint16_t index, const TriangleCoverage& tri, int x0,
+                          int y0, int x1, int y1) {
+                        dirty.add(x0, y0, x1, y1);
+                        const std::uint32_t id = (static_cast<std::uint32_t>(c) << 16) | index;
+                        const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
+                        const std::int64_t* edge_c = chunk.triangles.edge_constants(tri);
+                        if (samples == 1)
+                          return cover_stencil(state, tri, edge_c, x0, y0, x1, y1, fb, slots[0] + slot, id);
+                        for (int s = 0; s < samples; ++s) {
+                          std::int64_t shifted[3];
+                          const TriangleCoverage moved = at_sample(tri, edge_c, s, shifted);
+                          cover_stencil(state, moved, moved.small() ? nullptr : shifted, x0, y0, x1, y1,
+                                        fb.sample_plane(s), slots[s] + slot, id);
+                        }
+                      });
+  }
   if (dirty.empty()) return 0;
   std::size_t shaded = 0;
   // A stencil- or depth-only draw (colour writes off) is done once the tests have written their planes.

@@ -227,7 +227,9 @@ TEST(Stencil, ADrawWithoutItMakesNoStencilPlane) {
 // The lit makie bowl at 320×240 through a stencil: a band marked first with colour off, then the bowl where the
 // band is not, incrementing the stencil where it passes (so its own fragments test against each other).
 // `state_only`: the bowl with the stencil test on but a state that changes nothing (ALWAYS, KEEP).
-ImageRgba8 render_bowl(unsigned threads, int samples, Blend blend, bool stencil, bool state_only = false) {
+// `ops`: 0 the counting ops above; 1 KEEP (the stencil only read: coverage.h's vector pass under the stencil as a
+// depth mask); 2 INVERT of a bit the test does not read (the same picture as 1 through the ordered scalar tests).
+ImageRgba8 render_bowl(unsigned threads, int samples, Blend blend, bool stencil, bool state_only = false, int ops = 0) {
   MakiePassOptions options;
   options.width = 320;
   options.height = 240;
@@ -256,6 +258,11 @@ ImageRgba8 render_bowl(unsigned threads, int samples, Blend blend, bool stencil,
     scene.state.stencil.value_mask = 0x01;
     scene.state.stencil.pass = StencilOp::kIncrWrap;
     scene.state.stencil.write_mask = 0xfe;  // the count above the mask's bit
+    if (ops == 1) scene.state.stencil.pass = StencilOp::kKeep;
+    if (ops == 2) {
+      scene.state.stencil.pass = StencilOp::kInvert;
+      scene.state.stencil.write_mask = 0x02;
+    }
   }
   if (state_only) scene.state.stencil.enabled = true;
   rasterizer.draw(scene.mesh, scene.state, fb);
@@ -267,6 +274,15 @@ TEST(Stencil, AStencilThatChangesNothingGivesTheSameBits) {
     for (const Blend blend : {Blend::kOff, Blend::kAlpha})
       EXPECT_TRUE(same(render_bowl(2, samples, blend, false), render_bowl(2, samples, blend, true, true)))
           << samples << " samples, blend " << static_cast<int>(blend);
+}
+
+TEST(Stencil, TheStencilAsADepthMaskEqualsTheOrderedTests) {
+  for (const int samples : {1, 4}) {
+    const ImageRgba8 masked = render_bowl(2, samples, Blend::kOff, true, false, 1);
+    EXPECT_FALSE(same(masked, render_bowl(2, samples, Blend::kOff, false))) << "the stencil changed nothing";
+    EXPECT_TRUE(same(masked, render_bowl(2, samples, Blend::kOff, true, false, 2))) << samples << " samples";
+    EXPECT_TRUE(same(masked, render_bowl(3, samples, Blend::kOff, true, false, 1))) << samples << " samples";
+  }
 }
 
 TEST(Stencil, PictureIsBitIdenticalWhateverTheThreadCount) {
@@ -282,15 +298,17 @@ TEST(Stencil, PictureIsBitIdenticalWhateverTheThreadCount) {
 
 TEST(Stencil, PictureIsBitIdenticalOnEveryInstructionSet) {
   for (const int samples : {1, 4})
-    for (const Blend blend : {Blend::kOff, Blend::kAlpha}) {
-      const ImageRgba8 dispatched = render_bowl(2, samples, blend, true);
-      for (const std::int64_t target : simd::available_targets()) {
-        simd::force_target(target);
-        const ImageRgba8 on_target = render_bowl(2, samples, blend, true);
-        simd::force_target(0);
-        EXPECT_TRUE(same(dispatched, on_target)) << simd::target_name(target) << ", " << samples << " samples";
+    for (const int ops : {0, 1})
+      for (const Blend blend : {Blend::kOff, Blend::kAlpha}) {
+        const ImageRgba8 dispatched = render_bowl(2, samples, blend, true, false, ops);
+        for (const std::int64_t target : simd::available_targets()) {
+          simd::force_target(target);
+          const ImageRgba8 on_target = render_bowl(2, samples, blend, true, false, ops);
+          simd::force_target(0);
+          EXPECT_TRUE(same(dispatched, on_target))
+              << simd::target_name(target) << ", " << samples << " samples, ops " << ops;
+        }
       }
-    }
 }
 
 // The conformance scenes' draws in order (stencil marks, the mirror's reflection, its face, the objects).
