@@ -330,7 +330,7 @@ ImageRgba8 render_scene(const std::string& name, unsigned threads) {
 }
 
 TEST(Stencil, ConformanceScenesAreBitIdenticalWhateverTheThreadCount) {
-  for (const char* name : {"stencil-mask", "planar-mirror", "stencil-mask-4x", "planar-mirror-4x"}) {
+  for (const char* name : {"stencil-mask", "planar-mirror", "stencil-ops", "stencil-mask-4x", "planar-mirror-4x"}) {
     const ImageRgba8 one = render_scene(name, 1);
     for (unsigned threads : {2u, 3u}) EXPECT_TRUE(same(one, render_scene(name, threads))) << name << ", " << threads;
   }

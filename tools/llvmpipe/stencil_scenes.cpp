@@ -214,6 +214,123 @@ Status planar_mirror(SceneSetup& scene) {
   return {};
 }
 
+// stencil-ops: 3 rows × 8 columns of 32 px cells. The rows are set to 250, 3 and 0x5a (REPLACE), each column
+// then draws its quad several times in one draw with one op (kOpsColumns), and the value is read out bit by bit:
+// eight full-picture draws, draw b where the stencil's bit b is set (EQUAL under value mask 2^b) adding 2^b/255,
+// so each cell's grey is its stencil value, exactly.
+struct OpsColumn {
+  StencilOp op;
+  int repeats;
+  std::uint8_t ref, write_mask;
+};
+constexpr OpsColumn kOpsColumns[8] = {
+    {StencilOp::kIncr, 8, 0, 0xff},       {StencilOp::kIncrWrap, 8, 0, 0xff}, {StencilOp::kDecr, 8, 0, 0xff},
+    {StencilOp::kDecrWrap, 8, 0, 0xff},   {StencilOp::kInvert, 3, 0, 0xff},   {StencilOp::kZero, 1, 0, 0x3c},
+    {StencilOp::kReplace, 1, 0xc3, 0x0f}, {StencilOp::kIncrWrap, 8, 0, 0xf0},  // a masked count cannot carry
+};
+constexpr std::uint8_t kOpsRows[3] = {250, 3, 0x5a};
+
+// The cell's value worked out from GL's definitions alone, for the probes.
+std::uint8_t expected_cell(int row, int column) {
+  const OpsColumn& c = kOpsColumns[column];
+  int v = kOpsRows[row];
+  for (int k = 0; k < c.repeats; ++k) {
+    int r = v;
+    switch (c.op) {
+      case StencilOp::kIncr:
+        r = std::min(v + 1, 255);
+        break;
+      case StencilOp::kIncrWrap:
+        r = (v + 1) & 255;
+        break;
+      case StencilOp::kDecr:
+        r = std::max(v - 1, 0);
+        break;
+      case StencilOp::kDecrWrap:
+        r = (v + 255) & 255;
+        break;
+      case StencilOp::kInvert:
+        r = ~v & 255;
+        break;
+      case StencilOp::kZero:
+        r = 0;
+        break;
+      case StencilOp::kReplace:
+        r = c.ref;
+        break;
+      case StencilOp::kKeep:
+        break;
+    }
+    v = (v & ~c.write_mask) | (r & c.write_mask);
+  }
+  return static_cast<std::uint8_t>(v);
+}
+
+constexpr int kOpsWidth = 256, kOpsHeight = 96;
+
+// `repeats` copies of the NDC rectangle [x0, x1] × [y0, y1].
+Mesh make_rects(float x0, float y0, float x1, float y1, int repeats) {
+  Mesh mesh;
+  for (int k = 0; k < repeats; ++k) {
+    const auto first = static_cast<unsigned>(mesh.positions.size());
+    for (const glm::vec3 p : {glm::vec3(x0, y0, 0), glm::vec3(x1, y0, 0), glm::vec3(x1, y1, 0), glm::vec3(x0, y1, 0)})
+      mesh.positions.push_back(p);
+    mesh.triangles.push_back({first, first + 1, first + 2});
+    mesh.triangles.push_back({first, first + 2, first + 3});
+  }
+  return mesh;
+}
+
+Status stencil_ops(SceneSetup& scene) {
+  scene.width = kOpsWidth;
+  scene.height = kOpsHeight;
+  scene.clear = {0, 0, 0, 1};
+  DrawState set;  // identity matrices: NDC; rows top to bottom
+  set.colour_write = false;
+  set.stencil.enabled = true;
+  set.stencil.pass = StencilOp::kReplace;
+  for (int r = 0; r < 3; ++r) {
+    set.stencil.ref = kOpsRows[r];
+    const float top = 1.0f - 2.0f * static_cast<float>(r) / 3.0f,
+                bottom = 1.0f - 2.0f * static_cast<float>(r + 1) / 3.0f;
+    scene.before.push_back({make_rects(-1, bottom, 1, top, 1), {}, set});
+  }
+  for (int c = 0; c < 8; ++c) {
+    DrawState column = set;
+    column.stencil.pass = kOpsColumns[c].op;
+    column.stencil.ref = kOpsColumns[c].ref;
+    column.stencil.write_mask = kOpsColumns[c].write_mask;
+    const float left = -1.0f + static_cast<float>(c) / 4.0f;
+    scene.before.push_back({make_rects(left, -1, left + 0.25f, 1, kOpsColumns[c].repeats), {}, column});
+  }
+  DrawState read;
+  read.blend = Blend::kAdditive;
+  read.stencil.enabled = true;
+  read.stencil.func = StencilFunc::kEqual;
+  for (int b = 0; b < 8; ++b) {
+    read.stencil.ref = read.stencil.value_mask = static_cast<std::uint8_t>(1u << b);
+    const float level = static_cast<float>(1u << b) / 255.0f;
+    read.colour = {level, level, level, 1};
+    if (b < 7) {
+      scene.before.push_back({make_rects(-1, -1, 1, 1, 1), {}, read});
+    } else {
+      scene.mesh = make_rects(-1, -1, 1, 1, 1);
+      scene.state = read;
+    }
+  }
+  return {};
+}
+
+std::vector<Probe> stencil_ops_probes() {
+  std::vector<Probe> probes;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 8; ++c) {
+      const std::uint8_t v = expected_cell(r, c);
+      probes.push_back({32 * c + 16, 32 * r + 16, {v, v, v, 255}});
+    }
+  return probes;
+}
+
 std::function<Status(SceneSetup&)> at_4x(Status (*build)(SceneSetup&)) {
   return [build](SceneSetup& s) {
     Status status = build(s);
@@ -234,8 +351,11 @@ std::vector<ConformanceScene> stencil_scenes() {
        "mirror face marks the stencil; objects reflected (front face flipped, CLIP_PLANE0), face blended, objects",
        planar_mirror,
        {}},
+      {"stencil-ops", "every op, saturating and wrapping, under write masks, repeated in one draw; read out bit by bit",
+       stencil_ops, stencil_ops_probes()},
       {"stencil-mask-4x", "the stencil-mask scene multisampled: a stencil per sample", at_4x(stencil_mask), {}},
       {"planar-mirror-4x", "the planar mirror multisampled", at_4x(planar_mirror), {}},
+      {"stencil-ops-4x", "the stencil-ops cells multisampled", at_4x(stencil_ops), stencil_ops_probes()},
   };
 }
 
