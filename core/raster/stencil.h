@@ -6,8 +6,10 @@
 // depends on the earlier fragments of the same draw — gives what in-order GL gives. With blending off it is a
 // deferred coverage pass: the ordered tests leave per pixel the last fragment that passed both, which is the
 // fragment whose colour in-order shading would leave, and fragment.h's shade_visible shades it once. With
-// blending on, fragments are shaded per 2×2 quad and blended in order, as blend.h's path does. Multisampled
-// targets test and update each sample's stencil with that sample's own depth result (§17).
+// blending on, fragments are shaded per 2×2 quad and blended in order, as blend.h's path does. A draw whose ops
+// write nothing sees a fixed stencil mask; with blending off and a depth test that can fail, the mask is folded
+// into the depth buffer for the tile's span and coverage.h's vector pass runs as for a draw without a stencil.
+// Multisampled targets test and update each sample's stencil with that sample's own depth result (§17).
 #pragma once
 
 #include <cstddef>

@@ -3,8 +3,9 @@
 // where the stencil is EQUAL to 1 and where it is NOTEQUAL, in two tints. "planar-mirror" is the classic planar
 // reflection: the mirror's face marks the stencil, the objects are drawn reflected across its plane (the
 // model-view times a reflection, front faces flipped) where the stencil is set, cut by GL_CLIP_PLANE0 at the
-// plane, then the face is alpha-blended over them and the objects drawn themselves. Both also at 4 samples,
-// where every sample keeps its own stencil.
+// plane, then the face is alpha-blended over them and the objects drawn themselves. "stencil-ops" applies every
+// op, repeated within one draw and under write masks, to cells of known values and reads the results out as grey
+// levels, checked by probes. All also at 4 samples, where every sample keeps its own stencil.
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
