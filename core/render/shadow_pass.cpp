@@ -48,6 +48,9 @@ void render_key_shadow(Rasterizer& rasterizer, std::span<const RenderPiece> piec
   for (const RenderPiece& piece : pieces) {
     if (!piece.mesh) continue;
     state.model_view = light.view * view * piece.model;
+    // A closed piece's nearest surface from the light is a face turned towards it: its back faces would only
+    // fail the depth test, after a third of the map's setup and coverage (shadow_map_test.cpp).
+    state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     rasterizer.draw(*piece.mesh, state, out.depth, clear_first);
     clear_first = nullptr;
   }
