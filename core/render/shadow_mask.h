@@ -11,8 +11,9 @@
 // diffuse light. The dim ambient is not a share of its own: a pixel hidden from every light it faces is
 // scaled to black, as the one-light MODULATE does, because the coat's highlight of a light (tens of times the
 // diffuse radiance) would otherwise shine through a shadow at the ambient's share. No rasterizer feature is added: the
-// maps are ordinary depth-only draws and the pass runs over the resolved float frame before the tone map, in rows on
-// the pool, one scalar formula per pixel.
+// maps are ordinary depth-only draws and the pass runs over the resolved float frame before the tone map, in bands of
+// rows on the pool, each through the vectorised kernel of shadow_mask_kernel.h (one formula, the same bits on every
+// instruction set: tests/render/shadow_mask_test.cpp keeps the scalar formula as its reference).
 #pragma once
 
 #include <glm/glm.hpp>
