@@ -35,9 +35,9 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
-const std::vector<std::string> kQualityKeys = {"level",           "samples",       "anisotropy",         "shadows",
-                                               "shadow_map_size", "shadow_lights", "coat_transmittance", "target_fps",
-                                               "adaptive"};
+const std::vector<std::string> kQualityKeys = {"level",           "samples",         "anisotropy",         "shadows",
+                                               "shadow_map_size", "shadow_lights",   "coat_transmittance", "target_fps",
+                                               "adaptive",        "shadow_min_share"};
 const std::vector<std::string> kShadowLights = {"key", "every"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
@@ -295,6 +295,7 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   int shadow_lights = q.shadow_every_light ? 1 : 0;
   r.choice(o, path, "shadow_lights", kShadowLights, shadow_lights);
   q.shadow_every_light = shadow_lights == 1;
+  r.number(o, path, "shadow_min_share", {0.0, 0.5}, q.shadow_min_share);
   r.boolean(o, path, "coat_transmittance", q.coat_transmittance);
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
@@ -566,6 +567,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                     {"shadows", q.shadows},
                     {"shadow_map_size", q.shadow_map_size},
                     {"shadow_lights", kShadowLights[q.shadow_every_light ? 1 : 0]},
+                    {"shadow_min_share", decimal(q.shadow_min_share)},
                     {"coat_transmittance", q.coat_transmittance},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};

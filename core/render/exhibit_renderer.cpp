@@ -306,11 +306,12 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   Framebuffer& picture = samples > 1 ? m.resolved : m.frame;
   if (every_light) {
     m.light_shadows.resize(lights.size() + look.room.diffuse.size());
-    for (std::size_t i = 0; i < lights.size(); ++i) {
-      set_light(lights[i], towards(lights[i]), m.light_shadows[i]);
-      render_key_shadow(m.rasterizer, pieces, view, towards(lights[i]), look.quality.shadow_map_size,
-                        m.light_shadows[i].map);
-    }
+    for (std::size_t i = 0; i < lights.size(); ++i) set_light(lights[i], towards(lights[i]), m.light_shadows[i]);
+    choose_casting_lamps(std::span(m.light_shadows).first(lights.size()), look.quality.shadow_min_share);
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      if (m.light_shadows[i].casts)
+        render_key_shadow(m.rasterizer, pieces, view, towards(lights[i]), look.quality.shadow_map_size,
+                          m.light_shadows[i].map);
     // The room's light is part of each pixel's radiance, never hidden by a lamp's shadow.
     for (std::size_t i = 0; i < look.room.diffuse.size(); ++i) {
       LightShadow& room = m.light_shadows[lights.size() + i];

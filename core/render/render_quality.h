@@ -16,6 +16,9 @@ struct RenderQuality {
   // With `shadows`: every light's depth-only map, applied to the one pass's picture as a screen-space mask
   // (core/render/shadow_mask.h), instead of the key light's second pass.
   bool shadow_every_light = false;
+  // With shadow_every_light: a lamp with less than this share of the lamps' radiance casts no shadow (its map is
+  // neither drawn nor read; its share of each pixel stays lit): 0, every lamp casts (core/render/shadow_mask.h).
+  float shadow_min_share = 0.0f;
   bool operator==(const RenderQuality&) const = default;
 };
 

@@ -12,6 +12,12 @@ void set_light(const SphereLight& light, glm::vec3 towards, LightShadow& shadow)
   shadow.radiance = std::max(light.intensity * (0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b), 0.0f);
 }
 
+void choose_casting_lamps(std::span<LightShadow> lamps, float min_share) {
+  float total = 0.0f;
+  for (const LightShadow& lamp : lamps) total += lamp.radiance;
+  for (LightShadow& lamp : lamps) lamp.casts = !(min_share > 0.0f) || lamp.radiance >= min_share * total;
+}
+
 void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::span<const LightShadow> shadows,
                         ThreadPool& pool) {
   if (shadows.empty()) return;

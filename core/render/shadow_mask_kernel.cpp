@@ -66,8 +66,7 @@ void unproject_row(const Framebuffer& picture, const glm::mat4& m, int y, EyeRow
   HWY_ALIGN float z_lanes[HWY_MAX_BYTES / sizeof(float)];
   // glm's mat4 · vec4: (m₀·x + m₁·y) + (m₂·z + m₃·w), w = 1.
   for (int x = 0; x < width; x += static_cast<int>(lanes)) {
-    for (std::size_t k = 0; k < lanes; ++k)
-      z_lanes[k] = depth[std::min(x + static_cast<int>(k), width - 1)];
+    for (std::size_t k = 0; k < lanes; ++k) z_lanes[k] = depth[std::min(x + static_cast<int>(k), width - 1)];
     const VF fx = hn::ConvertTo(df, hn::Add(hn::Iota(di, 0), hn::Set(di, x)));
     const VF cx = hn::Sub(hn::Mul(hn::Add(fx, half), vsx), one);
     const VF cz = hn::Sub(hn::Mul(hn::Load(df, z_lanes), two), one);
@@ -166,8 +165,8 @@ void MaskBand(Framebuffer& picture, const glm::mat4& unproject, int y0, int y1, 
       tangent(hn::LoadU(df, row.px.data() + i - 1), hn::LoadU(df, row.py.data() + i - 1),
               hn::LoadU(df, row.pz.data() + i - 1), px, py, pz, hn::LoadU(df, row.px.data() + i + 1),
               hn::LoadU(df, row.py.data() + i + 1), hn::LoadU(df, row.pz.data() + i + 1), ux, uy, uz);
-      tangent(hn::LoadU(df, up.px.data() + i), hn::LoadU(df, up.py.data() + i), hn::LoadU(df, up.pz.data() + i), px,
-              py, pz, hn::LoadU(df, below.px.data() + i), hn::LoadU(df, below.py.data() + i),
+      tangent(hn::LoadU(df, up.px.data() + i), hn::LoadU(df, up.py.data() + i), hn::LoadU(df, up.pz.data() + i), px, py,
+              pz, hn::LoadU(df, below.px.data() + i), hn::LoadU(df, below.py.data() + i),
               hn::LoadU(df, below.pz.data() + i), vx, vy, vz);
       // glm's cross(u, v), turned towards the camera, at the eye's origin.
       VF nx = hn::Sub(hn::Mul(uy, vz), hn::Mul(vy, uz));
@@ -184,17 +183,17 @@ void MaskBand(Framebuffer& picture, const glm::mat4& unproject, int y0, int y1, 
       nz = hn::Div(nz, length);
       VF total = zero, hidden = zero;
       for (const Light& light : lights) {
-        const VF d = dot3(nx, ny, nz, hn::Set(df, light.towards.x), hn::Set(df, light.towards.y),
-                          hn::Set(df, light.towards.z));
+        const VF d =
+            dot3(nx, ny, nz, hn::Set(df, light.towards.x), hn::Set(df, light.towards.y), hn::Set(df, light.towards.z));
         const VF part = hn::Mul(hn::Set(df, light.radiance), max_of(d, zero));
         total = hn::Add(total, part);
         if (!light.casts) continue;
         const VF q = dot4(light.planes[3], ex, ey, ez, ew);
         const auto reads = hn::And(hn::Not(hn::Le(part, zero)), hn::Not(hn::Eq(q, zero)));  // NaN reads, as q != 0
         if (hn::AllFalse(df, reads)) continue;
-        const VF l = lit(light, hn::Div(dot4(light.planes[0], ex, ey, ez, ew), q),
-                         hn::Div(dot4(light.planes[1], ex, ey, ez, ew), q),
-                         hn::Div(dot4(light.planes[2], ex, ey, ez, ew), q));
+        const VF l =
+            lit(light, hn::Div(dot4(light.planes[0], ex, ey, ez, ew), q),
+                hn::Div(dot4(light.planes[1], ex, ey, ez, ew), q), hn::Div(dot4(light.planes[2], ex, ey, ez, ew), q));
         hidden = hn::Add(hidden, hn::IfThenElseZero(reads, hn::Mul(part, hn::Sub(one, l))));
       }
       const auto drawn = hn::Lt(hn::Load(df, depth_lanes), one);

@@ -231,6 +231,33 @@ TEST(Parse, AQualityLevelIsAPresetThatItsKeysOverride) {
       << fps.error().message;
 }
 
+// quality.shadow_min_share (core/render/shadow_mask.h): 0 by default, a share read and written back, and a
+// share outside [0, 0.5] or not a number refused in one line naming the key.
+TEST(Parse, ShadowMinShareIsAShareOfTheLampsRadiance) {
+  const auto parse = [](const std::string& share) {
+    return parse_exhibit(
+        R"({"format": "urushi-exhibit 1", "pieces": [{"shape": "bowl"}], "quality": {"shadow_min_share": )" + share +
+            "}}",
+        "q.json");
+  };
+  EXPECT_EQ(Exhibit{}.quality.shadow_min_share, 0.0f);
+  auto good = parse("0.09");
+  ASSERT_TRUE(good.ok()) << good.error().message;
+  EXPECT_FLOAT_EQ(good->quality.shadow_min_share, 0.09f);
+  auto back = parse_exhibit(exhibit_to_json(*good, "."), "q.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_FLOAT_EQ(back->quality.shadow_min_share, 0.09f);
+  for (const auto& [share, problem] : {std::pair{"0.6", "quality.shadow_min_share: 0.6 is out of range [0, 0.5]"},
+                                       std::pair{"-0.1", "quality.shadow_min_share: -0.1 is out of range [0, 0.5]"},
+                                       std::pair{"\"some\"", "quality.shadow_min_share: "}}) {
+    auto bad = parse(share);
+    ASSERT_FALSE(bad.ok()) << share;
+    EXPECT_EQ(bad.error().message.find('\n'), std::string::npos);
+    EXPECT_EQ(bad.error().message.rfind("q.json: ", 0), 0u) << bad.error().message;
+    EXPECT_NE(bad.error().message.find(problem), std::string::npos) << bad.error().message;
+  }
+}
+
 TEST(Load, AMirrorIsAPieceWithAFlatFaceLookingUp) {
   const auto load = [](const std::string& pieces) {
     auto e = parse_exhibit(R"({"format": "urushi-exhibit 1", "pieces": )" + pieces + "}", "m.json");

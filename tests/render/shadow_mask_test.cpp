@@ -1,6 +1,8 @@
 // The screen-space shadow mask's vectorised kernel (core/render/shadow_mask_kernel.h) against the scalar formula it
 // replaced, kept here as the reference: the built-in exhibit's depth seen by the camera (odd sizes, so that rows
 // end inside a vector), its four lights' maps, the same bits on every instruction set and at any thread count.
+#include "core/render/shadow_mask.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "core/exhibit/load.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/exhibit_scene.h"
-#include "core/render/shadow_mask.h"
 
 namespace urushi {
 namespace {
@@ -160,6 +161,30 @@ TEST(ShadowMask, TheKernelIsTheScalarFormulaOnEveryTargetAndThreadCount) {
       EXPECT_TRUE(same_colours(picture, expected)) << width << " " << simd::target_name(target);
     }
   }
+}
+
+// At kShadowMinShare the built-in exhibit's light from the camera (8 % of the lamps' radiance) casts no shadow; the
+// other three do.
+TEST(ShadowMask, OnlyLampsWithARealShareCastShadows) {
+  ThreadPool pool(1);
+  auto loaded = load_exhibit(builtin_exhibit());
+  ASSERT_TRUE(loaded.ok());
+  auto scene = ExhibitScene::make(std::move(*loaded), pool);
+  ASSERT_TRUE(scene.ok());
+  const Pose pose = (*scene)->interaction_settings().home;
+  const std::vector<SphereLight> lights = (*scene)->lights(pose, (*scene)->view(pose, 64, 36));
+  ASSERT_EQ(lights.size(), 4u);
+  std::vector<LightShadow> lamps(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) set_light(lights[i], lights[i].direction, lamps[i]);
+  choose_casting_lamps(lamps, kShadowMinShare);
+  EXPECT_TRUE(lamps[0].casts && lamps[1].casts && lamps[2].casts);
+  EXPECT_FALSE(lamps[3].casts);
+  choose_casting_lamps(lamps, 0.0f);
+  EXPECT_TRUE(lamps[3].casts) << "0: every lamp casts";
+  std::vector<LightShadow> alone(1);
+  set_light(lights[3], lights[3].direction, alone[0]);
+  choose_casting_lamps(alone, 0.5f);
+  EXPECT_TRUE(alone[0].casts) << "a lamp alone has all the radiance";
 }
 
 }  // namespace
