@@ -27,6 +27,7 @@ Exhibit builtin_exhibit() {
   tray.shape = "tray";
   tray.texture = TextureKind::kNone;
   tray.urushi = srgb(0x8c2318);  // shu (vermilion) urushi
+  tray.mirror = true;            // its polished floor mirrors the box and the cup, as the truth shows it
   Piece box;
   box.name = "jewellery box";
   box.shape = "box";

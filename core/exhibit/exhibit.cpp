@@ -33,6 +33,7 @@ Quality quality_preset(QualityLevel level) {
       q.anisotropy = 1;
       q.shadows = false;
       q.coat_transmittance = false;
+      q.reflections = false;
       break;
     case QualityLevel::kMedium:
       q.samples = 1;

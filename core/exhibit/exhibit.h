@@ -158,6 +158,7 @@ struct Quality {
   float target_fps = 60;           // [10, 240]: the frame rate the governor holds
   bool adaptive = true;            // the governor on; off, the kiosk draws at this quality whatever it costs
   bool shadow_every_light = true;  // "shadow_lights": "key" (false) or "every" (core/render/shadow_mask.h)
+  bool reflections = true;         // a mirror piece mirrors the others (core/render/planar_reflection.h)
   bool operator==(const Quality&) const = default;
 };
 

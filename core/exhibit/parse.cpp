@@ -37,7 +37,7 @@ const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_
                                              "quit_chord"};
 const std::vector<std::string> kQualityKeys = {"level",           "samples",       "anisotropy",         "shadows",
                                                "shadow_map_size", "shadow_lights", "coat_transmittance", "target_fps",
-                                               "adaptive"};
+                                               "adaptive",        "reflections"};
 const std::vector<std::string> kShadowLights = {"key", "every"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
@@ -296,6 +296,7 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   r.choice(o, path, "shadow_lights", kShadowLights, shadow_lights);
   q.shadow_every_light = shadow_lights == 1;
   r.boolean(o, path, "coat_transmittance", q.coat_transmittance);
+  r.boolean(o, path, "reflections", q.reflections);
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
 }
@@ -567,6 +568,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                     {"shadow_map_size", q.shadow_map_size},
                     {"shadow_lights", kShadowLights[q.shadow_every_light ? 1 : 0]},
                     {"coat_transmittance", q.coat_transmittance},
+                    {"reflections", q.reflections},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};
   if (!e.environment.file.empty()) {

@@ -141,6 +141,7 @@ RenderLook ExhibitScene::look() const {
   look.quality.shadow_map_size = e.quality.shadow_map_size;
   look.quality.coat_transmittance = e.quality.coat_transmittance;
   look.quality.shadow_every_light = e.quality.shadow_every_light;
+  look.quality.reflections = e.quality.reflections;
   return look;
 }
 

@@ -31,6 +31,7 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
       [](RenderQuality& q) { q.shadow_map_size = q.shadows ? std::min(q.shadow_map_size, 512) : q.shadow_map_size; },
       [](RenderQuality& q) { q.anisotropy = std::min(q.anisotropy, 4); },
       [](RenderQuality& q) { q.shadows = false; },
+      [](RenderQuality& q) { q.reflections = false; },
       [](RenderQuality& q) { q.anisotropy = 1; },
       [](RenderQuality& q) { q.coat_transmittance = false; },
   };
@@ -47,7 +48,8 @@ std::string describe(const RenderQuality& q) {
   return "samples " + std::to_string(q.samples) + ", anisotropy " + std::to_string(q.anisotropy) + ", shadows " +
          (q.shadows ? (q.shadow_every_light ? "every light " : "key light ") + std::to_string(q.shadow_map_size)
                     : std::string("off")) +
-         ", coat transmittance " + (q.coat_transmittance ? "on" : "off");
+         ", coat transmittance " + (q.coat_transmittance ? "on" : "off") + ", reflections " +
+         (q.reflections ? "on" : "off");
 }
 
 QualityGovernor::QualityGovernor(std::vector<RenderQuality> ladder, GovernorSettings settings)

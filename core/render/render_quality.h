@@ -16,6 +16,9 @@ struct RenderQuality {
   // With `shadows`: every light's depth-only map, applied to the one pass's picture as a screen-space mask
   // (core/render/shadow_mask.h), instead of the key light's second pass.
   bool shadow_every_light = false;
+  // A mirror piece's flat face mirrors the other pieces (planar_reflection.h): the user clip plane and the
+  // stencil (docs/fixed_function.md §20, §21), weighted by the coat's Fresnel.
+  bool reflections = false;
   bool operator==(const RenderQuality&) const = default;
 };
 

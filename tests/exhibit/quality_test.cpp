@@ -66,5 +66,35 @@ TEST(Quality, BadShadowSettingsNameTheKeyAndTheAllowedValues) {
   }
 }
 
+TEST(Quality, ReflectionsAreOnAtMediumAndHighAndOffAtLow) {
+  for (const auto& [level, on] : {std::pair{"low", false}, std::pair{"medium", true}, std::pair{"high", true}}) {
+    auto e = parse_exhibit(with_quality(std::string(R"({"level": ")") + level + R"("})"), "q.json");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e->quality.reflections, on) << level;
+  }
+  for (const auto& [text, on] : {std::pair{"false", false}, std::pair{"true", true}}) {
+    auto e = parse_exhibit(with_quality(std::string(R"({"level": "low", "reflections": )") + text + "}"), "q.json");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e->quality.reflections, on) << text;
+    auto back = parse_exhibit(exhibit_to_json(*e, "."), "q.json");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->quality, e->quality);
+  }
+}
+
+TEST(Quality, BadReflectionsNameTheKeyAndTheAllowedValues) {
+  for (const char* bad : {R"({"reflections": "on"})", R"({"reflections": 1})", R"({"reflections": null})"}) {
+    auto e = parse_exhibit(with_quality(bad), "q.json");
+    ASSERT_FALSE(e.ok()) << bad;
+    const std::string& m = e.error().message;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_EQ(m.rfind("q.json: quality.reflections", 0), 0u) << m;
+    EXPECT_NE(m.find("true or false"), std::string::npos) << m;
+  }
+  auto typo = parse_exhibit(with_quality(R"({"reflection": true})"), "q.json");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.error().message.find("reflections"), std::string::npos) << typo.error().message;
+}
+
 }  // namespace
 }  // namespace urushi

@@ -221,12 +221,14 @@ TEST(KioskCli, AQualityLevelIsOneOfThreeAndTheBenchmarkSaysWhichItDrew) {
   EXPECT_FALSE(fs::exists(d / "frames"));
   const auto low = kiosk("--benchmark --frames 1 --size 160x90 --quality low --threads 1", d);
   ASSERT_EQ(low.exit_code, 0) << low.err;
-  EXPECT_NE(low.out.find("samples 1, anisotropy 1, shadows off, coat transmittance off\n"), std::string::npos)
+  EXPECT_NE(low.out.find("samples 1, anisotropy 1, shadows off, coat transmittance off, reflections off\n"),
+            std::string::npos)
       << low.out;
   const auto high = kiosk("--benchmark --frames 1 --size 160x90 --threads 1", d);  // the default level
   ASSERT_EQ(high.exit_code, 0) << high.err;
-  EXPECT_NE(high.out.find("samples 4, anisotropy 16, shadows every light 1024, coat transmittance on\n"),
-            std::string::npos)
+  EXPECT_NE(
+      high.out.find("samples 4, anisotropy 16, shadows every light 1024, coat transmittance on, reflections on\n"),
+      std::string::npos)
       << high.out;
 }
 
