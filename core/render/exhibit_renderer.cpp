@@ -12,6 +12,7 @@
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
 #include "core/render/coat_transmittance.h"
+#include "core/render/planar_reflection.h"
 #include "core/render/radiance_resolve.h"
 #include "core/render/shadow_mask.h"
 #include "core/render/shadow_pass.h"
@@ -71,10 +72,13 @@ struct ExhibitRenderer::Impl {
   BrdfPtr coat_brdf;
   std::vector<std::vector<glm::vec4>> colours;  // per piece: the urushi's light through the coat, per vertex
   std::map<const Brdf*, Map> maps;
-  std::map<const Brdf*, Map> key_maps;  // the key light's alone, for its shadowed pass
+  std::map<const Brdf*, Map> key_maps;     // the key light's alone, for its shadowed pass
+  std::map<const Brdf*, Map> mirror_maps;  // every light mirrored, for a mirror's image (planar_reflection.h)
   Framebuffer frame;
-  Framebuffer resolved;   // the multisampled frame's box-filtered picture
-  Framebuffer key_frame;  // the key light's shadowed pass
+  Framebuffer resolved;                 // the multisampled frame's box-filtered picture
+  Framebuffer key_frame;                // the key light's shadowed pass; then a mirror's image
+  Framebuffer mirror_resolved;          // a multisampled mirror image resolved
+  std::vector<glm::vec4> mirror_alpha;  // per vertex of the face: 1 − F (planar_reflection.h)
   RenderTimes times;
 
   // Remakes the maps of `brdfs` whose lights changed, one after the other, each on the whole pool. (Making
@@ -250,9 +254,10 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   // One piece into `target`: GL's lighting, or with the coat's transmittance the kiosk's own per-vertex colour of
   // `diffuse` and `ambient` through the coat.
   const auto draw_piece = [&](std::size_t index, std::span<const SphereLight> diffuse, const glm::vec3& ambient,
-                              Framebuffer& target, const Rasterizer::ClearValues* clear_values) {
+                              const glm::mat4& eye_from_room, Framebuffer& target,
+                              const Rasterizer::ClearValues* clear_values) {
     const RenderPiece& piece = pieces[index];
-    state.model_view = view * piece.model;
+    state.model_view = eye_from_room * piece.model;
     urushi.texture = piece.residual;
     // The makie texture is what oblique views blur (the lid's gold waves). A plain urushi's residual is 4×4 texels
     // of one colour (exhibit_scene.cpp), which the elliptical filter would only average with itself, at the cost
@@ -277,7 +282,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   };
   for (const auto& [depth, index] : order) {
     metal.texture = pieces[index].metal ? metal_maps[pieces[index].metal] : nullptr;
-    draw_piece(index, diffuse_lights, first_ambient, m.frame, clear_first);
+    draw_piece(index, diffuse_lights, first_ambient, view, m.frame, clear_first);
     clear_first = nullptr;
   }
   if (clear_first) m.rasterizer.clear(m.frame, look.background, 1.0f);
@@ -295,7 +300,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     const Rasterizer::ClearValues* clear_key = &black;
     for (const auto& [depth, index] : order) {
       metal.texture = pieces[index].metal ? &m.key_maps[pieces[index].metal].texture : nullptr;
-      draw_piece(index, key_alone, glm::vec3(0.0f), m.key_frame, clear_key);
+      draw_piece(index, key_alone, glm::vec3(0.0f), view, m.key_frame, clear_key);
       clear_key = nullptr;
     }
     if (clear_key) m.rasterizer.clear(m.key_frame, black.colour, black.depth);
@@ -319,6 +324,87 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     }
     apply_shadow_masks(picture, projection, m.light_shadows, m.pool);
   }
+  // Planar reflections (planar_reflection.h), after the shadow masks: a shadow on the tray's floor does not
+  // darken what the floor mirrors.
+  if (look.quality.reflections)
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      const RenderPiece& mirror = pieces[i];
+      if (!mirror.mirror_face || mirror.mirror_face->triangles.empty() || !mirror.mesh || !mirror.residual) continue;
+      const glm::mat4 mirror_view_matrix = view * mirror.model;
+      const Bounds box = mirror.bounds ? *mirror.bounds : bounds(*mirror.mesh);
+      // A ten-thousandth of the mirror's size: far above the float error of its face in eye space (about 1e-7 of
+      // the distance), far below what a viewer could see cut off the mirrored pieces' bases.
+      const float margin = 1e-4f * glm::length(glm::mat3(mirror_view_matrix) * (box.max - box.min));
+      const std::optional<MirrorView> mv = mirror_view(mirror_view_matrix, mirror.mirror_plane, margin);
+      if (!mv) continue;  // the camera is beneath the face
+      const std::vector<SphereLight> mirrored = mirrored_lights(lights, mv->reflect);
+      const RoomLight room = mirrored_room(look.room, mv->reflect);
+      m.update_maps(m.mirror_maps, brdfs, mirrored, room);
+      Framebuffer& image = m.key_frame;
+      if (image.width() != width || image.height() != height || image.samples() != samples)
+        image = Framebuffer(width, height, Framebuffer::Format::kRgbaF, samples);
+      m.rasterizer.clear(image, {0, 0, 0, 0}, 1.0f);
+      image.clear_stencil(0);
+      // 1. The face's visible pixels: the frame's depth, and the face drawn again (the same triangles through
+      // the same matrices: the same depths, which LEQUAL passes) marking the stencil.
+      for (int s = 0; s < samples; ++s) {
+        const Framebuffer& from = samples > 1 ? m.frame.sample_plane(s) : m.frame;
+        Framebuffer& to = samples > 1 ? image.sample_plane(s) : image;
+        for (int y = 0; y < height; ++y) std::copy_n(from.depth_row(y), width, to.depth_row(y));
+      }
+      DrawState mark;
+      mark.projection = projection;
+      mark.model_view = mirror_view_matrix;
+      mark.depth_test = true;
+      mark.depth_func = DepthFunc::kLequal;
+      mark.depth_write = false;
+      mark.colour_write = false;
+      mark.stencil.enabled = true;
+      mark.stencil.func = StencilFunc::kAlways;
+      mark.stencil.ref = 1;
+      mark.stencil.pass = StencilOp::kReplace;
+      m.rasterizer.draw(*mirror.mirror_face, mark, image);
+      image.clear_depth(1.0f);
+      // 2. Every piece mirrored, under the mirrored lights, within the stencil, nothing from beneath the face.
+      const DrawState real = state;
+      state.front_ccw = false;
+      state.clip_plane_enabled = true;
+      state.clip_plane = mv->clip;
+      state.stencil.enabled = true;
+      state.stencil.func = StencilFunc::kEqual;
+      state.stencil.ref = 1;
+      state.units[3] = {};
+      state.lighting.model_ambient = glm::vec4(first_ambient * m.coat.tint * kInvPi, 1.0f);
+      if (!transmittance) state.lighting.lights = gouraud(mirrored, room.diffuse);
+      state.units[2].texture = m.coat.strength > 0.0f ? &m.mirror_maps[m.coat_brdf.get()].texture : nullptr;
+      const std::vector<SphereLight> mirrored_diffuse = diffuse_of(mirrored, room.diffuse);
+      const glm::mat4 mirrored_view = mv->reflect * view;
+      for (const auto& [depth, index] : order) {
+        metal.texture = pieces[index].metal ? &m.mirror_maps[pieces[index].metal].texture : nullptr;
+        draw_piece(index, mirrored_diffuse, first_ambient, mirrored_view, image, nullptr);
+      }
+      state = real;
+      // 3. The image weighted by the coat's Fresnel at the mirror: colour 0, alpha 1 − F, blended.
+      mirror_weights(*mirror.mirror_face, mirror_view_matrix, mv->plane, m.coat.ior, m.coat.strength, m.mirror_alpha);
+      DrawState weight;
+      weight.projection = projection;
+      weight.model_view = mirror_view_matrix;
+      weight.blend = Blend::kAlpha;
+      VertexArrays face;
+      face.positions = mirror.mirror_face->positions;
+      face.normals = mirror.mirror_face->normals;
+      face.uvs = mirror.mirror_face->uvs;
+      face.colours = m.mirror_alpha;
+      face.triangles = mirror.mirror_face->triangles;
+      m.rasterizer.draw(face, weight, image);
+      // 4. Added to the picture: radiance = face + F·mirrored.
+      if (samples > 1) {
+        resolve_radiance(image, m.mirror_resolved, m.pool);
+        add_samples(m.mirror_resolved, picture, m.pool);
+      } else {
+        add_samples(image, picture, m.pool);
+      }
+    }
   m.times.raster_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();

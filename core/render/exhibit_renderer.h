@@ -46,6 +46,10 @@ struct RenderPiece {
   glm::mat4 model{1.0f};
   bool closed = false;             // a closed, consistently wound mesh (is_closed): its back faces are culled
   std::optional<Bounds> bounds{};  // of the mesh (geometry's bounds()), if the caller keeps them; else found
+  // A mirror (Piece::mirror, planar_reflection.h): the triangles of its face that mirrors the others and their
+  // plane (a, b, c, d), both in the mesh's own space; nullptr: not a mirror.
+  const Mesh* mirror_face = nullptr;
+  glm::vec4 mirror_plane{0.0f};
 };
 
 struct RenderLook {

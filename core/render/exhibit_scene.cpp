@@ -6,6 +6,7 @@
 
 #include "core/demo/demo_assets.h"
 #include "core/image/colour.h"
+#include "core/render/planar_reflection.h"
 
 namespace urushi {
 namespace {
@@ -81,6 +82,17 @@ Result<std::unique_ptr<ExhibitScene>> ExhibitScene::make(LoadedExhibit loaded, T
     scene->textures_.push_back(texture);
     scene->closed_.push_back(is_closed(*piece.mesh));
     scene->bounds_.push_back(bounds(*piece.mesh));
+    std::shared_ptr<const Mesh> face;
+    glm::vec4 plane(0.0f);
+    if (piece.mirror) {
+      // The face was found in room space (load.cpp); the renderer draws it with the piece's model, turned.
+      plane = transform_plane(glm::inverse(piece.model), plane_of(piece.mirror->normal, piece.mirror->offset));
+      const Bounds box = scene->bounds_.back();
+      // flat_region.h's grouping tolerance: 1e-5 of the mesh's size.
+      face = std::make_shared<const Mesh>(face_on_plane(*piece.mesh, plane, 1e-5f * glm::length(box.max - box.min)));
+    }
+    scene->mirror_faces_.push_back(face);
+    scene->mirror_planes_.push_back(plane);
   }
   if (const Environment& env = e.environment; !env.file.empty()) {
     auto map = load_environment(env.file, env.rotation_deg, env.intensity);
@@ -178,8 +190,8 @@ std::vector<RenderPiece> ExhibitScene::pieces(const Pose& pose) const {
   for (std::size_t i = 0; i < loaded_.pieces.size(); ++i) {
     const LoadedPiece& p = loaded_.pieces[i];
     const bool metal = p.builtin_texture || p.texture;
-    out.push_back(
-        {p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i], bounds_[i]});
+    out.push_back({p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i],
+                   bounds_[i], mirror_faces_[i].get(), mirror_planes_[i]});
   }
   return out;
 }

@@ -59,12 +59,14 @@ class ExhibitScene {
  private:
   explicit ExhibitScene(LoadedExhibit loaded) : loaded_(std::move(loaded)) {}
   LoadedExhibit loaded_;
-  std::vector<std::shared_ptr<const Texture>> textures_;  // per piece
-  std::vector<bool> closed_;                              // per piece: is_closed(mesh), for back-face culling
-  std::vector<Bounds> bounds_;                            // per piece: its mesh's, to draw the nearest first
-  std::shared_ptr<const EnvironmentMap> environment_;     // the room's light, if the exhibit has one
-  RoomLightCut room_cut_;                                 // it, as the kiosk's lights, in the room's frame
-  std::shared_ptr<const CoatRoom> coat_room_;             // it, as the coat reflects it
+  std::vector<std::shared_ptr<const Texture>> textures_;   // per piece
+  std::vector<bool> closed_;                               // per piece: is_closed(mesh), for back-face culling
+  std::vector<Bounds> bounds_;                             // per piece: its mesh's, to draw the nearest first
+  std::vector<std::shared_ptr<const Mesh>> mirror_faces_;  // per piece: a mirror's face (LoadedPiece::mirror)
+  std::vector<glm::vec4> mirror_planes_;                   // per piece: its plane in the mesh's own space
+  std::shared_ptr<const EnvironmentMap> environment_;      // the room's light, if the exhibit has one
+  RoomLightCut room_cut_;                                  // it, as the kiosk's lights, in the room's frame
+  std::shared_ptr<const CoatRoom> coat_room_;              // it, as the coat reflects it
 };
 
 }  // namespace urushi

@@ -1,3 +1,3 @@
 urushi_test(render
-  SOURCES render_test.cpp exhibit_scene_test.cpp quality_governor_test.cpp shadow_test.cpp
+  SOURCES render_test.cpp exhibit_scene_test.cpp quality_governor_test.cpp shadow_test.cpp reflection_test.cpp
   DEPENDS urushi::render urushi::geometry urushi::brdf urushi::exhibit)
