@@ -76,8 +76,8 @@ struct ExhibitRenderer::Impl {
   std::map<const Brdf*, Map> mirror_maps;  // every light mirrored, for a mirror's image (planar_reflection.h)
   Framebuffer frame;
   Framebuffer resolved;                 // the multisampled frame's box-filtered picture
-  Framebuffer key_frame;                // the key light's shadowed pass; then a mirror's image
-  Framebuffer mirror_resolved;          // a multisampled mirror image resolved
+  Framebuffer key_frame;                // the key light's shadowed pass
+  Framebuffer mirror_frame;             // a mirror's image (planar_reflection.h), one sample a pixel
   std::vector<glm::vec4> mirror_alpha;  // per vertex of the face: 1 − F (planar_reflection.h)
   RenderTimes times;
 
@@ -253,6 +253,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
   std::sort(order.begin(), order.end());
   // One piece into `target`: GL's lighting, or with the coat's transmittance the kiosk's own per-vertex colour of
   // `diffuse` and `ambient` through the coat.
+  int anisotropy = look.quality.anisotropy;  // trilinear in a mirror's image: F of its radiance, seen obliquely
   const auto draw_piece = [&](std::size_t index, std::span<const SphereLight> diffuse, const glm::vec3& ambient,
                               const glm::mat4& eye_from_room, Framebuffer& target,
                               const Rasterizer::ClearValues* clear_values) {
@@ -263,7 +264,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
     // of one colour (exhibit_scene.cpp), which the elliptical filter would only average with itself, at the cost
     // of a makie texture over a tray that fills half the frame; the sphere maps are magnified, where the filter
     // only widens bilinear's footprint. Those stay isotropic.
-    urushi.max_anisotropy = piece.residual->width() * piece.residual->height() > 16 ? look.quality.anisotropy : 1;
+    urushi.max_anisotropy = piece.residual->width() * piece.residual->height() > 16 ? anisotropy : 1;
     state.cull = piece.closed ? CullFace::kBack : CullFace::kNone;
     if (transmittance) {
       coated_urushi_colours(*piece.mesh, state.model_view, diffuse, ambient, m.coat.tint, m.coat.ior, m.pool,
@@ -340,17 +341,23 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       const std::vector<SphereLight> mirrored = mirrored_lights(lights, mv->reflect);
       const RoomLight room = mirrored_room(look.room, mv->reflect);
       m.update_maps(m.mirror_maps, brdfs, mirrored, room);
-      Framebuffer& image = m.key_frame;
-      if (image.width() != width || image.height() != height || image.samples() != samples)
-        image = Framebuffer(width, height, Framebuffer::Format::kRgbaF, samples);
-      m.rasterizer.clear(image, {0, 0, 0, 0}, 1.0f);
-      image.clear_stencil(0);
-      // 1. The face's visible pixels: the frame's depth, and the face drawn again (the same triangles through
-      // the same matrices: the same depths, which LEQUAL passes) marking the stencil.
-      for (int s = 0; s < samples; ++s) {
-        const Framebuffer& from = samples > 1 ? m.frame.sample_plane(s) : m.frame;
-        Framebuffer& to = samples > 1 ? image.sample_plane(s) : image;
-        for (int y = 0; y < height; ++y) std::copy_n(from.depth_row(y), width, to.depth_row(y));
+      // One sample a pixel, added to the resolved picture: the image is a few percent of the floor's radiance
+      // (F ≈ 0.05–0.1 at the kiosk's angles), where its aliased edges do not show, for a quarter of the
+      // multisampled coverage and a framebuffer a quarter the size.
+      Framebuffer& image = m.mirror_frame;
+      if (image.width() != width || image.height() != height)
+        image = Framebuffer(width, height, Framebuffer::Format::kRgbaF);
+      m.rasterizer.clear(image, {0, 0, 0, 0}, 1.0f, 0);
+      // 1. The face's visible pixels: every piece's depth, then the face drawn again (the same triangles
+      // through the same matrices: the same depths, which LEQUAL passes) marking the stencil.
+      DrawState depth_only;
+      depth_only.projection = projection;
+      depth_only.depth_test = true;
+      depth_only.colour_write = false;
+      for (const auto& [depth, index] : order) {
+        depth_only.model_view = view * pieces[index].model;
+        depth_only.cull = pieces[index].closed ? CullFace::kBack : CullFace::kNone;
+        m.rasterizer.draw(*pieces[index].mesh, depth_only, image);
       }
       DrawState mark;
       mark.projection = projection;
@@ -379,11 +386,13 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       state.units[2].texture = m.coat.strength > 0.0f ? &m.mirror_maps[m.coat_brdf.get()].texture : nullptr;
       const std::vector<SphereLight> mirrored_diffuse = diffuse_of(mirrored, room.diffuse);
       const glm::mat4 mirrored_view = mv->reflect * view;
+      anisotropy = 1;
       for (const auto& [depth, index] : order) {
         metal.texture = pieces[index].metal ? &m.mirror_maps[pieces[index].metal].texture : nullptr;
         draw_piece(index, mirrored_diffuse, first_ambient, mirrored_view, image, nullptr);
       }
       state = real;
+      anisotropy = look.quality.anisotropy;
       // 3. The image weighted by the coat's Fresnel at the mirror: colour 0, alpha 1 − F, blended.
       mirror_weights(*mirror.mirror_face, mirror_view_matrix, mv->plane, m.coat.ior, m.coat.strength, m.mirror_alpha);
       DrawState weight;
@@ -398,12 +407,7 @@ void ExhibitRenderer::render(std::span<const RenderPiece> pieces, std::span<cons
       face.triangles = mirror.mirror_face->triangles;
       m.rasterizer.draw(face, weight, image);
       // 4. Added to the picture: radiance = face + F·mirrored.
-      if (samples > 1) {
-        resolve_radiance(image, m.mirror_resolved, m.pool);
-        add_samples(m.mirror_resolved, picture, m.pool);
-      } else {
-        add_samples(image, picture, m.pool);
-      }
+      add_samples(image, picture, m.pool);
     }
   m.times.raster_ms = ms_since(start);
 

@@ -1,15 +1,18 @@
 // Planar reflections (issue 21, item 4): a flat coated piece (Piece::mirror, the tray) mirrors the pieces standing
 // on it, by the classic fixed-function technique (Kilgard's stencilled reflections) in a frame of its own:
 //
-//   1. the frame's depth is copied and the mirror's face drawn again with colour and depth writes off, depth test
+//   1. every piece drawn depth-only, then the mirror's face again with colour and depth writes off, depth test
 //      LEQUAL, stencil ALWAYS/REPLACE 1: the stencil marks the face's visible pixels (docs/fixed_function.md §21);
-//   2. the depth is cleared and every piece drawn mirrored across the face's plane — the model-view view·R·model,
+//   2. the depth cleared and every piece drawn mirrored across the face's plane — the model-view R·view·model,
 //      front faces clockwise (R turns the winding), GL_CLIP_PLANE0 on the plane (§20) so that nothing below it is
 //      mirrored up — with stencil EQUAL 1;
 //   3. the face drawn once more, untextured and unlit, blended SRC_ALPHA, ONE_MINUS_SRC_ALPHA with colour 0 and
 //      alpha 1 − F: each pixel of the mirror image is scaled by the coat's reflectance F(θ) at the mirror
 //      (Schlick from the coat's ior, times its strength, per vertex of the face as coat_transmittance.h does);
-//   4. that frame is added to the kiosk's, sample by sample, before the resolve: radiance = face + F·mirrored.
+//   4. that frame is added to the kiosk's resolved picture, after the shadow masks: radiance = face + F·mirrored.
+//
+// The image is drawn at one sample a pixel and with trilinear filtering whatever the frame's quality: it is a few
+// percent of the floor's radiance, where neither its aliased edges nor the makie's anisotropy show.
 //
 // The mirrored draw is a whole scene of its own: mirrored pieces lit by mirrored lights, seen by the real camera,
 // which is physically the same picture as the real pieces seen from the camera's mirror image. The sphere maps
