@@ -145,8 +145,34 @@ struct MakieTracer::Impl {
   }
 
   // Radiance towards the viewer at a hit; `towards_camera` is the camera's axis, pointing back at it.
+  // The coat's mirror image of the pieces (TraceOptions::coat_mirror): a direction drawn from the GGX lobe (the
+  // half vector by D(h)·cos θh), weighted f_coat·cos θi / pdf, and the radiance of the piece it meets. Where it
+  // meets nothing, the lamps and the room are shade's own terms, so nothing is counted twice.
+  Rgb coat_mirror(const Frame& frame, const glm::vec3& wo, const glm::vec3& origin, const glm::vec3& towards_camera,
+                  const TraceOptions& options, std::uint32_t seed) const {
+    const float alpha = scene.coat.roughness, a2 = alpha * alpha;
+    const float u1 = static_cast<float>(hash2(seed, 0x6d697231u) >> 8) * 0x1p-24f;
+    const float u2 = static_cast<float>(hash2(seed, 0x6d697232u) >> 8) * 0x1p-24f;
+    const float t2 = a2 * u2 / std::max(1.0f - u2, 1e-7f);
+    const float c = 1.0f / std::sqrt(1.0f + t2), sn = std::sqrt(std::max(0.0f, 1.0f - c * c));
+    const float phi = 2.0f * std::numbers::pi_v<float> * u1;
+    const glm::vec3 h(sn * std::cos(phi), sn * std::sin(phi), c);
+    const glm::vec3 wi = glm::reflect(-wo, h);
+    const float wo_h = glm::dot(wo, h);
+    if (!(wi.z > 0.0f) || !(wo_h > 0.0f)) return Rgb(0.0f);
+    const float c2 = c * c, k = a2 + (1.0f - c2) / c2;
+    const float pdf = a2 / (std::numbers::pi_v<float> * c2 * c2 * k * k) * c / (4.0f * wo_h);
+    if (!(pdf > 0.0f) || !std::isfinite(pdf)) return Rgb(0.0f);
+    const Ray ray{origin, glm::normalize(wi.x * frame.t + wi.y * frame.b + wi.z * frame.n), 0.0f,
+                  std::numeric_limits<float>::infinity()};
+    Hit hit;
+    if (!triangles.intersect(ray, hit)) return Rgb(0.0f);
+    return coat_brdf->eval(wi, wo) * (wi.z / pdf) *
+           shade(hit, ray, towards_camera, options, hash2(seed, 0x6d697233u), true);
+  }
+
   Rgb shade(const Hit& hit, const Ray& ray, const glm::vec3& towards_camera, const TraceOptions& options,
-            std::uint32_t seed) const {
+            std::uint32_t seed, bool mirrored = false) const {
     const TracePiece& piece = scene.pieces[hit.instance];
     Surface s = surface(hit, ray.origin, ray.direction);
     const glm::vec3 to_viewer = -glm::normalize(ray.direction);
@@ -224,6 +250,11 @@ struct MakieTracer::Impl {
     }
     if (scene.environment && options.environment_samples > 0)
       environment_light(s, frame, wo, options, seed, visible, lit);
+    using CoatMirror = TraceOptions::CoatMirror;
+    if (coat_brdf && !mirrored &&
+        (options.coat_mirror == CoatMirror::kEveryPiece ||
+         (options.coat_mirror == CoatMirror::kMirrorPieces && piece.mirror)))
+      radiance += coat_mirror(frame, wo, origin, towards_camera, options, seed);
     return radiance;
   }
 };

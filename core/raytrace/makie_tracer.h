@@ -49,6 +49,7 @@ struct TracePiece {
   glm::mat4 model{1.0f};
   const Texture* residual = nullptr;  // RGB = ρ (linear), A = p; float or 8-bit; rows bottom-up as GL's
   const Brdf* metal = nullptr;        // nullptr: plain urushi (p ignored)
+  bool mirror = false;                // an exhibit's mirror piece (TraceOptions::coat_mirror)
 };
 
 struct MakieScene {
@@ -78,6 +79,12 @@ struct TraceOptions {
   // evaluated at (ωi, a) about m — the distant-viewer assumption of §3.2 — instead of at (ωi, ωo) about n.
   bool sphere_map_shading = false;
   int environment_samples = 8;  // directions drawn from the environment per camera sample, by its power
+  // The coat mirrors the pieces: per sample one direction drawn from the coat's GGX lobe, and where it meets a
+  // piece, that piece's radiance (shaded without a further bounce) through f_coat. kNone: the coat reflects the
+  // lights and the room only; kMirrorPieces: at the pieces marked TracePiece::mirror only (the exhibit's mirror
+  // pieces, what the kiosk's planar reflections draw); kEveryPiece: every coat (the box's walls mirror the tray).
+  enum class CoatMirror { kNone, kMirrorPieces, kEveryPiece };
+  CoatMirror coat_mirror = CoatMirror::kNone;
 };
 
 inline constexpr int kMaxSamplesPerPixel = 4096;

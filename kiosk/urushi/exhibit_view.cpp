@@ -113,8 +113,9 @@ Result<Pose> read_pose(const Args& args, const ExhibitScene& scene) {
 }
 
 const std::set<std::string>& trace_flag_names() {
-  static const std::set<std::string> names = {"no-shadows", "no-coat-transmission", "distant-lights",
-                                              "sphere-map-shading", "kiosk-model"};
+  static const std::set<std::string> names = {"no-shadows",         "no-coat-transmission", "distant-lights",
+                                              "sphere-map-shading", "kiosk-model",          "mirrors",
+                                              "all-mirrors"};
   return names;
 }
 
@@ -124,6 +125,8 @@ const char* const kTraceFlagsUsage =
     "  --distant-lights      point lights seen from the camera's target, as the sphere maps see them\n"
     "  --sphere-map-shading  the metal and the coat looked up as a sphere map holds them (distant viewer)\n"
     "  --kiosk-model         all four: the paper's one pass (the kiosk at --quality low), per sample\n"
+    "  --mirrors             a mirror piece's coat mirrors the pieces (one bounce off its GGX lobe), as the\n"
+    "                        kiosk's reflections draw them; --all-mirrors: every piece's coat\n"
     "  --environment-samples N  directions drawn from the environment per sample, by its power (default 8)\n";
 
 Result<TraceOptions> read_trace_options(const Args& args) {
@@ -139,6 +142,10 @@ Result<TraceOptions> read_trace_options(const Args& args) {
   o.coat_transmission = !(all || args.flag("no-coat-transmission"));
   o.distant_lights = all || args.flag("distant-lights");
   o.sphere_map_shading = all || args.flag("sphere-map-shading");
+  o.coat_mirror = all                        ? TraceOptions::CoatMirror::kNone
+                  : args.flag("all-mirrors") ? TraceOptions::CoatMirror::kEveryPiece
+                  : args.flag("mirrors")     ? TraceOptions::CoatMirror::kMirrorPieces
+                                             : TraceOptions::CoatMirror::kNone;
   return o;
 }
 
@@ -148,6 +155,8 @@ std::string approximations_named(const TraceOptions& o) {
   if (!o.coat_transmission) s += ", no coat T";
   if (o.distant_lights) s += ", distant lights";
   if (o.sphere_map_shading) s += ", sphere-map shading";
+  if (o.coat_mirror == TraceOptions::CoatMirror::kMirrorPieces) s += ", mirror pieces mirror";
+  if (o.coat_mirror == TraceOptions::CoatMirror::kEveryPiece) s += ", every coat mirrors";
   return s;
 }
 

@@ -35,7 +35,8 @@ Result<std::unique_ptr<ExhibitScene>> load_exhibit_scene(const Args& args, Threa
 Result<Pose> read_pose(const Args& args, const ExhibitScene& scene);
 
 // The switches that give the tracer the kiosk's approximations one by one: --no-shadows,
-// --no-coat-transmission, --distant-lights, --sphere-map-shading, and --kiosk-model for all four.
+// --no-coat-transmission, --distant-lights, --sphere-map-shading, and --kiosk-model for all four; --mirrors,
+// --all-mirrors.
 const std::set<std::string>& trace_flag_names();
 extern const char* const kTraceFlagsUsage;
 // --spp (default 16) and the switches.

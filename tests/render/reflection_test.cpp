@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "core/exhibit/load.h"
 #include "core/raster/framebuffer.h"
 #include "core/raster/rasterizer.h"
+#include "core/raytrace/makie_tracer.h"
 #include "core/render/exhibit_scene.h"
 #include "core/render/planar_reflection.h"
 
@@ -137,6 +139,40 @@ TEST_P(KioskReflections, SameBitsAtAnyThreadCountAndOnEveryTarget) {
     simd::force_target(0);
     EXPECT_TRUE(same(on_target)) << simd::target_name(target);
   }
+}
+
+// The truth's side (core/raytrace, TraceOptions::coat_mirror): the exhibit's mirror piece (the tray) is marked
+// for the tracer and mirrors the others; with every coat mirroring, more of the picture changes.
+TEST(TracedReflections, OnlyTheMirrorPiecesMirrorUnlessEveryCoatDoes) {
+  ThreadPool pool(2);
+  auto loaded = load_exhibit(builtin_exhibit());
+  ASSERT_TRUE(loaded.ok());
+  auto scene = ExhibitScene::make(std::move(*loaded), pool);
+  ASSERT_TRUE(scene.ok());
+  const Pose pose = (*scene)->interaction_settings().home;
+  constexpr int w = 160, h = 90;
+  const SceneView view = (*scene)->view(pose, w, h);
+  const MakieScene traced = (*scene)->trace_scene(pose, view);
+  ASSERT_TRUE(traced.pieces[0].mirror);
+  ASSERT_FALSE(traced.pieces[1].mirror);
+  auto tracer = MakieTracer::make(traced, pool);
+  ASSERT_TRUE(tracer.ok());
+  auto render = [&](TraceOptions::CoatMirror mirror) {
+    TraceOptions o;
+    o.spp = 4;
+    o.coat_mirror = mirror;
+    return (*tracer)->render(view.view, view.projection, w, h, o, pool);
+  };
+  const ImageRgbaF none = render(TraceOptions::CoatMirror::kNone);
+  const ImageRgbaF tray = render(TraceOptions::CoatMirror::kMirrorPieces);
+  const ImageRgbaF every = render(TraceOptions::CoatMirror::kEveryPiece);
+  long tray_changed = 0, every_changed = 0;
+  for (std::size_t i = 0; i < none.size(); ++i) {
+    tray_changed += std::abs(tray.pixels()[i].r - none.pixels()[i].r) > 1e-4f;
+    every_changed += std::abs(every.pixels()[i].r - none.pixels()[i].r) > 1e-4f;
+  }
+  EXPECT_GT(tray_changed, static_cast<long>(none.size() / 50)) << "the tray's floor mirrors the box and the cup";
+  EXPECT_GT(every_changed, tray_changed) << "the box's and the cup's coats mirror the tray";
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, KioskReflections, ::testing::Values(1, 4));
