@@ -226,7 +226,8 @@ std::vector<SphereLight> ExhibitScene::lights(const Pose& pose, const SceneView&
 MakieScene ExhibitScene::trace_scene(const Pose& pose, const SceneView& view) const {
   const Exhibit& e = loaded_.exhibit;
   MakieScene scene;
-  for (const RenderPiece& p : pieces(pose)) scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal});
+  for (const RenderPiece& p : pieces(pose))
+    scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal, p.mirror_face != nullptr});
   const glm::mat4 eye_to_room = glm::inverse(view.view);
   const glm::mat3 offset = light_offset(pose, e.camera);
   for (const ExhibitLight& l : e.lights) {

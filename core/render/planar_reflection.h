@@ -21,8 +21,9 @@
 // reused — reused, the gold of the box's mirror image would show the highlight of the light's own side. R is its
 // own inverse transpose, so GL's normal matrix mirrors the normals, and n·v and n·l are the real ones.
 //
-// The coat's roughness does not blur the image: polished urushi's GGX α of 0.06 spreads a point on the tray's
-// floor by about a millimetre at the box's base, below a pixel at the kiosk's distances (docs/fidelity.md).
+// The coat's roughness does not blur the image: polished urushi's GGX α of 0.06 spreads it by a few pixels at the
+// box's foot and about ten at its top, but the image is F ≈ 0.08 of black lacquer there, where a blur moves codes
+// by about one for the price of filtering it once more (docs/fidelity.md, "Reflections").
 #pragma once
 
 #include <glm/glm.hpp>
