@@ -59,6 +59,26 @@ TEST(QualityLadder, StepsFromTheTopDownToThePapersFrame) {
   EXPECT_EQ(quality_ladder(RenderQuality{.samples = 4}).size(), 2u);
 }
 
+// The reflections (issue 21 item 7 names them) go after the shadows and before trilinear filtering.
+TEST(QualityLadder, TheReflectionsGoAfterTheShadows) {
+  const RenderQuality top{
+      .samples = 4, .anisotropy = 16, .shadows = true, .coat_transmittance = true, .reflections = true};
+  const auto ladder = quality_ladder(top);
+  ASSERT_EQ(ladder.size(), 8u);
+  const auto rung = [&](auto has) {
+    for (std::size_t i = ladder.size(); i-- > 0;)
+      if (!has(ladder[i])) return i;
+    return ladder.size();
+  };
+  const std::size_t no_shadows = rung([](const RenderQuality& q) { return q.shadows; });
+  const std::size_t no_reflections = rung([](const RenderQuality& q) { return q.reflections; });
+  const std::size_t trilinear = rung([](const RenderQuality& q) { return q.anisotropy > 1; });
+  EXPECT_EQ(no_reflections + 1, no_shadows);
+  EXPECT_EQ(trilinear + 1, no_reflections);
+  EXPECT_FALSE(ladder.front().reflections);
+  EXPECT_NE(describe(top).find("reflections on"), std::string::npos) << describe(top);
+}
+
 TEST(QualityGovernor, AFastMachineKeepsTheTop) {
   QualityGovernor g(four_rungs(), {});
   const Simulated run = simulate(g, {4, 5, 7, 10}, 600);
