@@ -35,9 +35,10 @@ const std::vector<std::string> kAttractKeys = {"turntable_speed", "resume_delay"
                                                "return_duration"};
 const std::vector<std::string> kKioskKeys = {"frame_size", "fullscreen", "frame_time_overlay", "texture_budget_mb",
                                              "quit_chord"};
-const std::vector<std::string> kQualityKeys = {"level",           "samples",         "anisotropy",         "shadows",
-                                               "shadow_map_size", "shadow_lights",   "coat_transmittance", "target_fps",
-                                               "adaptive",        "shadow_min_share"};
+const std::vector<std::string> kQualityKeys = {
+    "level",           "samples",          "anisotropy",         "shadows",
+    "shadow_map_size", "shadow_lights",    "coat_transmittance", "target_fps",
+    "adaptive",        "shadow_min_share", "reflections"};
 const std::vector<std::string> kShadowLights = {"key", "every"};
 const std::vector<std::string> kQualityLevels = {"low", "medium", "high"};
 const std::vector<std::string> kEnvironmentKeys = {"file", "rotation", "intensity"};
@@ -297,6 +298,7 @@ void read_quality(JsonReader& r, const Json& value, const std::string& path, Qua
   q.shadow_every_light = shadow_lights == 1;
   r.number(o, path, "shadow_min_share", {0.0, 0.5}, q.shadow_min_share);
   r.boolean(o, path, "coat_transmittance", q.coat_transmittance);
+  r.boolean(o, path, "reflections", q.reflections);
   r.number(o, path, "target_fps", {10.0, 240.0}, q.target_fps);
   r.boolean(o, path, "adaptive", q.adaptive);
 }
@@ -569,6 +571,7 @@ std::string exhibit_to_json(const Exhibit& e, const std::filesystem::path& folde
                     {"shadow_lights", kShadowLights[q.shadow_every_light ? 1 : 0]},
                     {"shadow_min_share", decimal(q.shadow_min_share)},
                     {"coat_transmittance", q.coat_transmittance},
+                    {"reflections", q.reflections},
                     {"target_fps", decimal(q.target_fps)},
                     {"adaptive", q.adaptive}};
   if (!e.environment.file.empty()) {

@@ -6,6 +6,7 @@
 
 #include "core/demo/demo_assets.h"
 #include "core/image/colour.h"
+#include "core/render/planar_reflection.h"
 
 namespace urushi {
 namespace {
@@ -81,6 +82,17 @@ Result<std::unique_ptr<ExhibitScene>> ExhibitScene::make(LoadedExhibit loaded, T
     scene->textures_.push_back(texture);
     scene->closed_.push_back(is_closed(*piece.mesh));
     scene->bounds_.push_back(bounds(*piece.mesh));
+    std::shared_ptr<const Mesh> face;
+    glm::vec4 plane(0.0f);
+    if (piece.mirror) {
+      // The face was found in room space (load.cpp); the renderer draws it with the piece's model, turned.
+      plane = transform_plane(glm::inverse(piece.model), plane_of(piece.mirror->normal, piece.mirror->offset));
+      const Bounds box = scene->bounds_.back();
+      // flat_region.h's grouping tolerance: 1e-5 of the mesh's size.
+      face = std::make_shared<const Mesh>(face_on_plane(*piece.mesh, plane, 1e-5f * glm::length(box.max - box.min)));
+    }
+    scene->mirror_faces_.push_back(face);
+    scene->mirror_planes_.push_back(plane);
   }
   if (const Environment& env = e.environment; !env.file.empty()) {
     auto map = load_environment(env.file, env.rotation_deg, env.intensity);
@@ -142,6 +154,7 @@ RenderLook ExhibitScene::look() const {
   look.quality.coat_transmittance = e.quality.coat_transmittance;
   look.quality.shadow_every_light = e.quality.shadow_every_light;
   look.quality.shadow_min_share = e.quality.shadow_min_share;
+  look.quality.reflections = e.quality.reflections;
   return look;
 }
 
@@ -178,8 +191,8 @@ std::vector<RenderPiece> ExhibitScene::pieces(const Pose& pose) const {
   for (std::size_t i = 0; i < loaded_.pieces.size(); ++i) {
     const LoadedPiece& p = loaded_.pieces[i];
     const bool metal = p.builtin_texture || p.texture;
-    out.push_back(
-        {p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i], bounds_[i]});
+    out.push_back({p.mesh.get(), textures_[i].get(), metal ? p.brdf.get() : nullptr, turn * p.model, closed_[i],
+                   bounds_[i], mirror_faces_[i].get(), mirror_planes_[i]});
   }
   return out;
 }
@@ -214,7 +227,8 @@ std::vector<SphereLight> ExhibitScene::lights(const Pose& pose, const SceneView&
 MakieScene ExhibitScene::trace_scene(const Pose& pose, const SceneView& view) const {
   const Exhibit& e = loaded_.exhibit;
   MakieScene scene;
-  for (const RenderPiece& p : pieces(pose)) scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal});
+  for (const RenderPiece& p : pieces(pose))
+    scene.pieces.push_back({p.mesh, p.model, p.residual, p.metal, p.mirror_face != nullptr});
   const glm::mat4 eye_to_room = glm::inverse(view.view);
   const glm::mat3 offset = light_offset(pose, e.camera);
   for (const ExhibitLight& l : e.lights) {

@@ -19,6 +19,9 @@ struct RenderQuality {
   // With shadow_every_light: a lamp with less than this share of the lamps' radiance casts no shadow (its map is
   // neither drawn nor read; its share of each pixel stays lit): 0, every lamp casts (core/render/shadow_mask.h).
   float shadow_min_share = 0.0f;
+  // A mirror piece's flat face mirrors the other pieces (planar_reflection.h): the user clip plane and the
+  // stencil (docs/fixed_function.md §20, §21), weighted by the coat's Fresnel.
+  bool reflections = false;
   bool operator==(const RenderQuality&) const = default;
 };
 
