@@ -152,13 +152,13 @@ struct Quality {
   QualityLevel level = QualityLevel::kHigh;
   int samples = 4;                 // 1 or 4: multisampled anti-aliasing
   int anisotropy = 16;             // 1, 2, 4, 8 or 16: the makie texture's anisotropic filtering
-  bool shadows = true;             // the key light's shadow map (docs/fidelity.md)
-  int shadow_map_size = 1024;      // 512, 1024, 2048 or 4096 texels a side
+  bool shadows = true;             // the lamps' shadow maps (docs/fidelity.md, "Shadows")
+  int shadow_map_size = 512;       // 512, 1024, 2048 or 4096 texels a side
   bool coat_transmittance = true;  // the urushi's diffuse light through the coat, T(θi)·T(θo)
   float target_fps = 60;           // [10, 240]: the frame rate the governor holds
   bool adaptive = true;            // the governor on; off, the kiosk draws at this quality whatever it costs
   bool shadow_every_light = true;  // "shadow_lights": "key" (false) or "every" (core/render/shadow_mask.h)
-  float shadow_min_share = 0.0f;   // [0, 0.5]: with "every", lamps with less of the lamps' radiance cast none
+  float shadow_min_share = 0.09f;  // [0, 0.5]: with "every", lamps with less of the lamps' radiance cast none
   bool reflections = true;         // a mirror piece mirrors the others (core/render/planar_reflection.h)
   bool operator==(const Quality&) const = default;
 };

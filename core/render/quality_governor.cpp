@@ -20,16 +20,26 @@ std::string number(double value, const char* format) {
   return text;
 }
 
+// " above 9 %": the lamps' least share that casts a shadow.
+std::string above_share(float share) {
+  return " above " + std::to_string(static_cast<int>(std::lround(share * 100.0f))) + " %";
+}
+
 }  // namespace
 
 std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
   // Each step makes one feature cheaper, in the order of the least picture gained per millisecond first
-  // (docs/fidelity.md). A step that changes nothing for this top is skipped.
+  // (docs/fidelity.md). A step that changes nothing for this top is skipped. Anisotropy goes from 16 straight to
+  // trilinear: llvmpipe's filter, and ours, draws every value above 1 alike (docs/fixed_function.md §19), so a
+  // rung at 4 would cost and show the same. The dim lamps' shadows go at a share of 0.09 (the built-in exhibit's
+  // light from the camera, 8 %: +0.03 ΔE on the lacquer, docs/fidelity.md "Shadows").
   using Step = void (*)(RenderQuality&);
   static constexpr Step kSteps[] = {
       [](RenderQuality& q) { q.samples = 1; },
       [](RenderQuality& q) { q.shadow_map_size = q.shadows ? std::min(q.shadow_map_size, 512) : q.shadow_map_size; },
-      [](RenderQuality& q) { q.anisotropy = std::min(q.anisotropy, 4); },
+      [](RenderQuality& q) {
+        if (q.shadows && q.shadow_every_light && q.shadow_min_share < 0.09f) q.shadow_min_share = 0.09f;
+      },
       [](RenderQuality& q) { q.shadows = false; },
       [](RenderQuality& q) { q.reflections = false; },
       [](RenderQuality& q) { q.anisotropy = 1; },
@@ -46,7 +56,8 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
 
 std::string describe(const RenderQuality& q) {
   return "samples " + std::to_string(q.samples) + ", anisotropy " + std::to_string(q.anisotropy) + ", shadows " +
-         (q.shadows ? (q.shadow_every_light ? "every light " : "key light ") + std::to_string(q.shadow_map_size)
+         (q.shadows ? (q.shadow_every_light ? "every light " : "key light ") + std::to_string(q.shadow_map_size) +
+                          (q.shadow_every_light && q.shadow_min_share > 0.0f ? above_share(q.shadow_min_share) : "")
                     : std::string("off")) +
          ", coat transmittance " + (q.coat_transmittance ? "on" : "off") + ", reflections " +
          (q.reflections ? "on" : "off");

@@ -107,7 +107,7 @@ TEST(Parse, FullFileSetsEveryKey) {
   x.attract = {-10.0f, 5.0f, 2.0f, 120.0f, 4.0f};
   x.kiosk = {{1920, 1080}, false, true, 64, KeyChord{true, false, false, true, "f12"}};
   // The medium preset (anisotropy 16, one sample) with its samples overridden.
-  x.quality = {QualityLevel::kMedium, 4, 16, true, 1024, true, 30.0f, false};
+  x.quality = {QualityLevel::kMedium, 4, 16, true, 512, true, 30.0f, false};
   EXPECT_EQ(read_ok(file), x);
 }
 
@@ -231,7 +231,7 @@ TEST(Parse, AQualityLevelIsAPresetThatItsKeysOverride) {
       << fps.error().message;
 }
 
-// quality.shadow_min_share (core/render/shadow_mask.h): 0 by default, a share read and written back, and a
+// quality.shadow_min_share (core/render/shadow_mask.h): 0.09 by default, a share read and written back, and a
 // share outside [0, 0.5] or not a number refused in one line naming the key.
 TEST(Parse, ShadowMinShareIsAShareOfTheLampsRadiance) {
   const auto parse = [](const std::string& share) {
@@ -240,13 +240,13 @@ TEST(Parse, ShadowMinShareIsAShareOfTheLampsRadiance) {
             "}}",
         "q.json");
   };
-  EXPECT_EQ(Exhibit{}.quality.shadow_min_share, 0.0f);
-  auto good = parse("0.09");
+  EXPECT_EQ(Exhibit{}.quality.shadow_min_share, 0.09f);
+  auto good = parse("0.2");
   ASSERT_TRUE(good.ok()) << good.error().message;
-  EXPECT_FLOAT_EQ(good->quality.shadow_min_share, 0.09f);
+  EXPECT_FLOAT_EQ(good->quality.shadow_min_share, 0.2f);
   auto back = parse_exhibit(exhibit_to_json(*good, "."), "q.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
-  EXPECT_FLOAT_EQ(back->quality.shadow_min_share, 0.09f);
+  EXPECT_FLOAT_EQ(back->quality.shadow_min_share, 0.2f);
   for (const auto& [share, problem] : {std::pair{"0.6", "quality.shadow_min_share: 0.6 is out of range [0, 0.5]"},
                                        std::pair{"-0.1", "quality.shadow_min_share: -0.1 is out of range [0, 0.5]"},
                                        std::pair{"\"some\"", "quality.shadow_min_share: "}}) {

@@ -17,7 +17,7 @@ TEST(Quality, DefaultsAreTheHighLevelsShadows) {
   auto e = parse_exhibit(with_quality("{}"), "q.json");
   ASSERT_TRUE(e.ok()) << e.error().message;
   EXPECT_TRUE(e->quality.shadows);
-  EXPECT_EQ(e->quality.shadow_map_size, 1024);
+  EXPECT_EQ(e->quality.shadow_map_size, 512);
   EXPECT_TRUE(e->quality.shadow_every_light) << "every light's mask unless shadow_lights says key";
 }
 

@@ -231,9 +231,9 @@ TEST(KioskCli, AQualityLevelIsOneOfThreeAndTheBenchmarkSaysWhichItDrew) {
       << low.out;
   const auto high = kiosk("--benchmark --frames 1 --size 160x90 --threads 1", d);  // the default level
   ASSERT_EQ(high.exit_code, 0) << high.err;
-  EXPECT_NE(
-      high.out.find("samples 4, anisotropy 16, shadows every light 1024, coat transmittance on, reflections on\n"),
-      std::string::npos)
+  EXPECT_NE(high.out.find(
+                "samples 4, anisotropy 16, shadows every light 512 above 9 %, coat transmittance on, reflections on\n"),
+            std::string::npos)
       << high.out;
 }
 

@@ -11,9 +11,9 @@
 namespace urushi {
 namespace {
 
-// Four rungs: the paper's frame, anisotropy 4, anisotropy 16, and 4 samples on top.
+// Four rungs: the paper's frame, the coat's transmittance, anisotropy 16, and 4 samples on top.
 std::vector<RenderQuality> four_rungs() {
-  return quality_ladder(RenderQuality{.samples = 4, .anisotropy = 16});
+  return quality_ladder(RenderQuality{.samples = 4, .anisotropy = 16, .coat_transmittance = true});
 }
 
 struct Simulated {
@@ -52,7 +52,7 @@ Simulated simulate(
 TEST(QualityLadder, StepsFromTheTopDownToThePapersFrame) {
   const auto ladder = four_rungs();
   ASSERT_EQ(ladder.size(), 4u);
-  EXPECT_EQ(ladder.back(), (RenderQuality{.samples = 4, .anisotropy = 16}));
+  EXPECT_EQ(ladder.back(), (RenderQuality{.samples = 4, .anisotropy = 16, .coat_transmittance = true}));
   EXPECT_EQ(ladder.front(), RenderQuality{});
   for (std::size_t i = 1; i < ladder.size(); ++i) EXPECT_FALSE(ladder[i] == ladder[i - 1]);
   EXPECT_EQ(quality_ladder(RenderQuality{}).size(), 1u);  // already the bottom: nothing to step down
@@ -64,7 +64,7 @@ TEST(QualityLadder, TheReflectionsGoAfterTheShadows) {
   const RenderQuality top{
       .samples = 4, .anisotropy = 16, .shadows = true, .coat_transmittance = true, .reflections = true};
   const auto ladder = quality_ladder(top);
-  ASSERT_EQ(ladder.size(), 8u);
+  ASSERT_EQ(ladder.size(), 7u);
   const auto rung = [&](auto has) {
     for (std::size_t i = ladder.size(); i-- > 0;)
       if (!has(ladder[i])) return i;
@@ -77,6 +77,21 @@ TEST(QualityLadder, TheReflectionsGoAfterTheShadows) {
   EXPECT_EQ(trilinear + 1, no_reflections);
   EXPECT_FALSE(ladder.front().reflections);
   EXPECT_NE(describe(top).find("reflections on"), std::string::npos) << describe(top);
+}
+
+// Every anisotropy above 1 draws alike (docs/fixed_function.md §19), so there is no rung between 16 and trilinear;
+// with every light's shadow, the dim lamps lose theirs before all shadows go.
+TEST(QualityLadder, AnisotropyGoesStraightToTrilinearAndDimLampsLoseTheirShadowsFirst) {
+  const RenderQuality top{.anisotropy = 16, .shadows = true, .shadow_map_size = 512, .shadow_every_light = true};
+  const auto ladder = quality_ladder(top);
+  ASSERT_EQ(ladder.size(), 4u);
+  for (const RenderQuality& q : ladder) EXPECT_TRUE(q.anisotropy == 1 || q.anisotropy == 16) << describe(q);
+  const RenderQuality& dim_lamps_off = ladder[2];
+  EXPECT_TRUE(dim_lamps_off.shadows);
+  EXPECT_FLOAT_EQ(dim_lamps_off.shadow_min_share, 0.09f);
+  EXPECT_NE(describe(dim_lamps_off).find("shadows every light 512 above 9 %,"), std::string::npos)
+      << describe(dim_lamps_off);
+  EXPECT_FALSE(ladder[1].shadows);
 }
 
 TEST(QualityGovernor, AFastMachineKeepsTheTop) {
