@@ -46,7 +46,10 @@ void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int
 
 // One row of cover(): the pixels x0…x1 (`depth` and `id_row` at x0), the edges at x0 in e0…e2 and their steps of
 // a vector's width in stride0…stride2, the depth plane's value at the row's x = 0 in z_row and its slope zx.
-template <DepthFunc func, bool test, bool write, class DI>
+// skip_empty: whether a step whose lanes are all outside is skipped. Without it such a step's test and masked
+// stores leave the pixels as they were (the same bits) at no branch: a sample's row of a triangle a few pixels
+// big is empty or not at random, and the mispredicted skip cost more than the step it saved.
+template <DepthFunc func, bool test, bool write, bool skip_empty, class DI>
 HWY_INLINE void cover_row(DI di, hn::Vec<DI> e0, hn::Vec<DI> e1, hn::Vec<DI> e2, hn::Vec<DI> stride0,
                           hn::Vec<DI> stride1, hn::Vec<DI> stride2, float z_row_value, float zx_value, int x0, int x1,
                           int tile_x1, float* depth, std::uint32_t* id_row, std::uint32_t id) {
@@ -62,7 +65,8 @@ HWY_INLINE void cover_row(DI di, hn::Vec<DI> e0, hn::Vec<DI> e1, hn::Vec<DI> e2,
     // Lanes right of x1 need no mask inside the tile: there they lie outside the triangle's bounding box,
     // which holds every covered pixel, so the edge test already rejects them.
     const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
-    if (hn::AllFalse(di, inside)) continue;
+    if constexpr (skip_empty)
+      if (hn::AllFalse(di, inside)) continue;
     // clamp_depth's order of comparisons: NaN becomes 0.
     auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
     z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
@@ -126,8 +130,9 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
     VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1), e2 = hn::Add(hn::Set(di, r2), step2);
     float* depth = fb.depth_row(y) + x0;
     std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-    cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2, tri.z.a0 + tri.z.ay * static_cast<float>(y),
-                                 tri.z.ax, x0, x1, tile_x1, depth, id_row, id);
+    cover_row<func, test, write, true>(di, e0, e1, e2, stride0, stride1, stride2,
+                                       tri.z.a0 + tri.z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1, depth,
+                                       id_row, id);
   }
 }
 
@@ -137,38 +142,50 @@ template <DepthFunc func, bool test, bool write>
 void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, int x1, int y1, int tile_x1,
                    Framebuffer& fb, std::uint32_t* const* ids, std::uint32_t id) {
   const int samples = fb.samples();
-  TriangleCoverage moved[Framebuffer::kMaxSamples];
-  std::int64_t shifted[Framebuffer::kMaxSamples][3];
-  for (int s = 0; s < samples; ++s) moved[s] = at_sample(tri, c, s, shifted[s]);
   if (!tri.small()) {
-    for (int s = 0; s < samples; ++s)
-      cover_large<func, test, write>(moved[s], shifted[s], x0, y0, x1, y1, fb.sample_plane(s), ids[s], id);
+    for (int s = 0; s < samples; ++s) {
+      std::int64_t shifted[3];
+      const TriangleCoverage moved = at_sample(tri, c, s, shifted);
+      cover_large<func, test, write>(moved, shifted, x0, y0, x1, y1, fb.sample_plane(s), ids[s], id);
+    }
     return;
   }
   const hn::CappedTag<std::int32_t, 8> di;  // rows of a few pixels: wider vectors only move more memory
   using VI = hn::Vec<decltype(di)>;
   const int lanes = static_cast<int>(hn::Lanes(di));
   const int dx = x0 - tri.x0, dy = y0 - tri.y0;
+  // at_sample's K_s and depth plane, without copying the whole triangle per sample: the copy's wide store and
+  // the narrow loads from it that follow do not forward, and stalled the pass.
   std::int32_t r[Framebuffer::kMaxSamples][3];
-  for (int s = 0; s < samples; ++s)
-    for (int e = 0; e < 3; ++e) r[s][e] = moved[s].k0[e] + tri.a[e] * dx + tri.b[e] * dy;
+  float z_a0[Framebuffer::kMaxSamples];
+  for (int s = 0; s < samples; ++s) {
+    const int ox = kSampleOffsets[s][0], oy = kSampleOffsets[s][1];
+    for (int e = 0; e < 3; ++e) {
+      const std::int64_t move = std::int64_t{tri.a[e]} * ox + std::int64_t{tri.b[e]} * oy;
+      const std::int32_t k = tri.k0[e] + static_cast<std::int32_t>((std::int64_t{tri.rem[e]} + move) >> kSubpixelBits);
+      r[s][e] = k + tri.a[e] * dx + tri.b[e] * dy;
+    }
+    const float fx = static_cast<float>(ox) / kSubpixelOne, fy = static_cast<float>(oy) / kSubpixelOne;
+    z_a0[s] = tri.z.a0 + (tri.z.ax * fx + tri.z.ay * fy);
+  }
   const VI lane = hn::Iota(di, 0);
   const VI step0 = hn::Mul(lane, hn::Set(di, tri.a[0])), step1 = hn::Mul(lane, hn::Set(di, tri.a[1])),
            step2 = hn::Mul(lane, hn::Set(di, tri.a[2]));
   const VI stride0 = hn::Set(di, lanes * tri.a[0]), stride1 = hn::Set(di, lanes * tri.a[1]),
            stride2 = hn::Set(di, lanes * tri.a[2]);
-  for (int y = y0; y <= y1; ++y) {
-    for (int s = 0; s < samples; ++s) {
-      VI e0 = hn::Add(hn::Set(di, r[s][0]), step0), e1 = hn::Add(hn::Set(di, r[s][1]), step1),
-         e2 = hn::Add(hn::Set(di, r[s][2]), step2);
-      r[s][0] += tri.b[0];
-      r[s][1] += tri.b[1];
-      r[s][2] += tri.b[2];
-      float* depth = fb.sample_plane(s).depth_row(y) + x0;
+  // Sample by sample, each walking all rows as cover() does: the edges stay in registers, where a loop over the
+  // samples inside each row kept them in memory. The samples' planes and ids are apart, so the order moves no bit.
+  for (int s = 0; s < samples; ++s) {
+    Framebuffer& plane = fb.sample_plane(s);
+    std::int32_t r0 = r[s][0], r1 = r[s][1], r2 = r[s][2];
+    for (int y = y0; y <= y1; ++y, r0 += tri.b[0], r1 += tri.b[1], r2 += tri.b[2]) {
+      const VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1),
+               e2 = hn::Add(hn::Set(di, r2), step2);
+      float* depth = plane.depth_row(y) + x0;
       std::uint32_t* id_row = ids[s] + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-      cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2,
-                                   moved[s].z.a0 + moved[s].z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1,
-                                   depth, id_row, id);
+      cover_row<func, test, write, false>(di, e0, e1, e2, stride0, stride1, stride2,
+                                          z_a0[s] + tri.z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1, depth,
+                                          id_row, id);
     }
   }
 }
