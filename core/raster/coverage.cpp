@@ -48,11 +48,12 @@ void cover_large(const TriangleCoverage& tri, const std::int64_t* c, int x0, int
 // a vector's width in stride0…stride2, the depth plane's value at the row's x = 0 in z_row and its slope zx.
 // skip_empty: whether a step whose lanes are all outside is skipped. Without it such a step's test and masked
 // stores leave the pixels as they were (the same bits) at no branch: a sample's row of a triangle a few pixels
-// big is empty or not at random, and the mispredicted skip cost more than the step it saved.
-template <DepthFunc func, bool test, bool write, bool skip_empty, class DI>
+// big is empty or not at random, and the mispredicted skip cost more than the step it saved. A row of several
+// steps (a large triangle's) keeps the skip: there its branch is predictable and saves whole empty steps.
+template <DepthFunc func, bool test, bool write, class DI>
 HWY_INLINE void cover_row(DI di, hn::Vec<DI> e0, hn::Vec<DI> e1, hn::Vec<DI> e2, hn::Vec<DI> stride0,
                           hn::Vec<DI> stride1, hn::Vec<DI> stride2, float z_row_value, float zx_value, int x0, int x1,
-                          int tile_x1, float* depth, std::uint32_t* id_row, std::uint32_t id) {
+                          int tile_x1, bool skip_empty, float* depth, std::uint32_t* id_row, std::uint32_t id) {
   const hn::RebindToUnsigned<DI> du;
   const hn::RebindToFloat<DI> df;
   const int lanes = static_cast<int>(hn::Lanes(di));
@@ -65,8 +66,7 @@ HWY_INLINE void cover_row(DI di, hn::Vec<DI> e0, hn::Vec<DI> e1, hn::Vec<DI> e2,
     // Lanes right of x1 need no mask inside the tile: there they lie outside the triangle's bounding box,
     // which holds every covered pixel, so the edge test already rejects them.
     const auto inside = hn::Gt(hn::Or(hn::Or(e0, e1), e2), outside);
-    if constexpr (skip_empty)
-      if (hn::AllFalse(di, inside)) continue;
+    if (skip_empty && hn::AllFalse(di, inside)) continue;
     // clamp_depth's order of comparisons: NaN becomes 0.
     auto z = hn::Add(z_row, hn::Mul(zx, hn::Add(lanef, hn::Set(df, static_cast<float>(x)))));
     z = hn::IfThenElse(hn::Gt(z, zero), z, zero);
@@ -130,9 +130,8 @@ void cover(const TriangleCoverage& tri, const std::int64_t* c, int x0, int y0, i
     VI e0 = hn::Add(hn::Set(di, r0), step0), e1 = hn::Add(hn::Set(di, r1), step1), e2 = hn::Add(hn::Set(di, r2), step2);
     float* depth = fb.depth_row(y) + x0;
     std::uint32_t* id_row = ids + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-    cover_row<func, test, write, true>(di, e0, e1, e2, stride0, stride1, stride2,
-                                       tri.z.a0 + tri.z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1, depth,
-                                       id_row, id);
+    cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2, tri.z.a0 + tri.z.ay * static_cast<float>(y),
+                                 tri.z.ax, x0, x1, tile_x1, x1 - x0 >= lanes, depth, id_row, id);
   }
 }
 
@@ -183,9 +182,9 @@ void cover_samples(const TriangleCoverage& tri, const std::int64_t* c, int x0, i
                e2 = hn::Add(hn::Set(di, r2), step2);
       float* depth = plane.depth_row(y) + x0;
       std::uint32_t* id_row = ids[s] + static_cast<std::ptrdiff_t>(y - y0) * kTileSize;
-      cover_row<func, test, write, false>(di, e0, e1, e2, stride0, stride1, stride2,
-                                          z_a0[s] + tri.z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1, depth,
-                                          id_row, id);
+      cover_row<func, test, write>(di, e0, e1, e2, stride0, stride1, stride2,
+                                   z_a0[s] + tri.z.ay * static_cast<float>(y), tri.z.ax, x0, x1, tile_x1, false, depth,
+                                   id_row, id);
     }
   }
 }
