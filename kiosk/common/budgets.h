@@ -18,8 +18,8 @@
 
 namespace urushi::cli {
 
-// 4 GiB: the largest output of every renderer without supersampling (8192 x 8192) fits, and the kiosk's 8K
-// (7680 x 4320) at 4 samples.
+// 4 GiB: the largest output of every renderer without supersampling (8192 x 8192) fits; the kiosk's, counted at
+// 4 samples, up to 6400 x 3600.
 inline constexpr int kDefaultOutputBudgetMb = 4096;
 inline constexpr int kMaxOutputBudgetMb = 1 << 20;  // 1 TiB: beyond it the number is a typo
 
@@ -33,10 +33,11 @@ inline constexpr long long kNashijiBytesPerPixel = 32;  // urushi nashiji, one e
 // Two eyes and the stereo pictures: 60.8, and the in-memory PNG of the widest picture, written last.
 inline constexpr long long kNashijiStereoBytesPerPixel = 72;
 inline constexpr long long kSphereMapBytesPerPixel = 48;  // urushi spheremap: 38.1
-// urushi-kiosk's frame at one sample, shadow masks and room light included: 29.1 measured (quality medium). A
-// multisampled frame adds each sample's colour, depth and stencil: 4 samples, 108.6 measured (quality high). The
-// kiosk counts 4 samples whatever the exhibit asks, since a reload or the governor may choose them.
-inline constexpr long long kKioskBytesPerPixel = 32;
+// urushi-kiosk's frame at one sample, shadow masks, the mirror's image and room light included: 50.1 measured
+// (quality medium). A multisampled frame adds each sample's colour, depth and stencil: 4 samples, 129.9 measured
+// (quality high). The kiosk counts 4 samples whatever the exhibit asks, since a reload or the governor may
+// choose them.
+inline constexpr long long kKioskBytesPerPixel = 56;
 inline constexpr long long kKioskBytesPerSample = 24;
 inline constexpr int kKioskMaxSamples = 4;
 // urushi makie, per photo pixel: the decomposition, the texture, its EXR copy and the three-panel preview.

@@ -202,18 +202,18 @@ TEST(KioskCli, AStageThatRunsOutOfMemoryIsOneLineNotAnAbort) {
 }
 
 // The kiosk's --size against its frame buffers' memory, raised or lowered by --memory-budget-mb: counted at 4
-// samples (128 bytes a pixel), what the default level draws, so a budget that fits only one sample refuses.
+// samples (152 bytes a pixel), what the default level draws, so a budget that fits only one sample refuses.
 TEST(KioskCli, ASizeOverTheMemoryBudgetIsOneLineAndNoFrames) {
   const fs::path d = scratch();
   const auto r =
       kiosk("--headless --frames 1 --size 1024x1024 --memory-budget-mb 64 --out " + (d / "frames").string(), d);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err,
-            "urushi-kiosk: an output of 1024x1024 needs 128 MB, over the budget of 64 MB (--memory-budget-mb "
+            "urushi-kiosk: an output of 1024x1024 needs 152 MB, over the budget of 64 MB (--memory-budget-mb "
             "raises it)\n");
   EXPECT_FALSE(fs::exists(d / "frames" / "frame_000000.png"));
   const auto fits =
-      kiosk("--headless --frames 1 --size 1024x1024 --memory-budget-mb 128 --out " + (d / "frames").string(), d);
+      kiosk("--headless --frames 1 --size 1024x1024 --memory-budget-mb 152 --out " + (d / "frames").string(), d);
   EXPECT_EQ(fits.exit_code, 0) << fits.err;
   EXPECT_TRUE(fs::exists(d / "frames" / "frame_000000.png"));
 }
