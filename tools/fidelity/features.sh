@@ -18,8 +18,9 @@ mkdir -p "$out/exhibits"
 variants='paper|{"level": "low"}
 + anisotropic 16x|{"level": "low", "anisotropy": 16}
 + 4x multisampling|{"level": "low", "anisotropy": 16, "samples": 4}
-+ every light's shadow|{"level": "low", "anisotropy": 16, "samples": 4, "shadows": true, "shadow_lights": "every"}
-+ coat transmittance (high)|{"level": "high"}
++ every light’s shadow|{"level": "low", "anisotropy": 16, "samples": 4, "shadows": true, "shadow_lights": "every", "shadow_map_size": 512, "shadow_min_share": 0.09}
++ coat transmittance|{"level": "low", "anisotropy": 16, "samples": 4, "shadows": true, "shadow_lights": "every", "shadow_map_size": 512, "shadow_min_share": 0.09, "coat_transmittance": true}
++ reflections (high)|{"level": "high"}
 '
 # name | pose, lights and room (light specifications written with '_' for their spaces)
 cases='home|
