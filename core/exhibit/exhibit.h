@@ -158,8 +158,9 @@ struct Quality {
   float target_fps = 60;           // [10, 240]: the frame rate the governor holds
   bool adaptive = true;            // the governor on; off, the kiosk draws at this quality whatever it costs
   bool shadow_every_light = true;  // "shadow_lights": "key" (false) or "every" (core/render/shadow_mask.h)
-  float shadow_min_share = 0.09f;  // [0, 0.5]: with "every", lamps with less of the lamps' radiance cast none
-  bool reflections = true;         // a mirror piece mirrors the others (core/render/planar_reflection.h)
+  // [0, 0.5]: with "every", lamps with less of the lamps' radiance cast none (core/render's kShadowMinShare)
+  float shadow_min_share = 0.09f;
+  bool reflections = true;  // a mirror piece mirrors the others (core/render/planar_reflection.h)
   bool operator==(const Quality&) const = default;
 };
 

@@ -38,7 +38,8 @@ std::vector<RenderQuality> quality_ladder(const RenderQuality& top) {
       [](RenderQuality& q) { q.samples = 1; },
       [](RenderQuality& q) { q.shadow_map_size = q.shadows ? std::min(q.shadow_map_size, 512) : q.shadow_map_size; },
       [](RenderQuality& q) {
-        if (q.shadows && q.shadow_every_light && q.shadow_min_share < 0.09f) q.shadow_min_share = 0.09f;
+        if (q.shadows && q.shadow_every_light && q.shadow_min_share < kShadowMinShare)
+          q.shadow_min_share = kShadowMinShare;
       },
       [](RenderQuality& q) { q.shadows = false; },
       [](RenderQuality& q) { q.reflections = false; },

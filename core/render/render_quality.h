@@ -5,11 +5,18 @@
 
 namespace urushi {
 
+// quality.shadow_min_share: a lamp with less than this share of the lamps' radiance casts no shadow; its share of
+// each pixel still counts (and is never hidden), but its map is neither drawn nor read. On the built-in exhibit
+// this share cuts the light from the camera (8 % of the radiance, its shadows mostly behind the pieces as the
+// camera sees them), a quarter of the maps and of the mask's comparisons, for 0.03 (home) and 0.05 (turned) on
+// the lacquer's mean ΔE00 (docs/fidelity.md, "Shadows"); cutting the cool light too (10 %) adds 0.15 more.
+inline constexpr float kShadowMinShare = 0.09f;
+
 struct RenderQuality {
   int samples = 1;             // ARB_multisample: 1 or 4 samples per pixel
   int anisotropy = 1;          // EXT_texture_filter_anisotropic: the makie texture's largest anisotropy, 1 to 16
-  bool shadows = false;        // ARB_shadow: the key light's shadow map (core/render/shadow_maps.h)
-  int shadow_map_size = 1024;  // its texels a side
+  bool shadows = false;        // ARB_shadow: the lamps' shadow maps (core/render/shadow_maps.h)
+  int shadow_map_size = 1024;  // their texels a side
   // The urushi lit through the coat, T(θi)·T(θo) (coat_transmittance.h): its irradiance per vertex, computed by
   // the kiosk, as the vertex colours instead of GL's lighting.
   bool coat_transmittance = false;

@@ -22,6 +22,7 @@
 
 #include "core/base/thread_pool.h"
 #include "core/raster/framebuffer.h"
+#include "core/render/render_quality.h"
 #include "core/render/shadow_pass.h"
 
 namespace urushi {
@@ -35,21 +36,15 @@ struct LightShadow {
   bool casts = true;
 };
 
-// quality.shadow_min_share: a lamp with less than this share of the lamps' radiance casts no shadow; its share of
-// each pixel still counts (and is never hidden), but its map is neither drawn nor read. On the built-in exhibit
-// this share cuts the light from the camera (8 % of the radiance, its shadows mostly behind the pieces as the
-// camera sees them), a quarter of the maps and of the mask's comparisons, for 0.03 (home) and 0.05 (turned) on
-// the lacquer's mean ΔE00 (docs/fidelity.md, "Shadows"); cutting the cool light too (10 %) adds 0.15 more.
-inline constexpr float kShadowMinShare = 0.09f;
-
 // The light's radiance and direction (eye space) for its mask; its map is drawn by render_key_shadow.
 void set_light(const SphereLight& light, glm::vec3 towards, LightShadow& shadow);
 
+// Sets `casts` of each of `lamps` (set_light first): its share of their summed radiance is at least `min_share`
+// (0: every lamp casts; kShadowMinShare in render_quality.h says why 0.09).
+void choose_casting_lamps(std::span<LightShadow> lamps, float min_share);
+
 // Scales the r, g, b of every pixel of `picture` (one sample, float, with its depth; depth 1 is the cleared
 // background and left alone) drawn through `projection` by the lights' masks.
-// Sets `casts` of each of `lamps` (set_light first): its share of their summed radiance is at least `min_share`
-// (0: every lamp casts).
-void choose_casting_lamps(std::span<LightShadow> lamps, float min_share);
 
 void apply_shadow_masks(Framebuffer& picture, const glm::mat4& projection, std::span<const LightShadow> shadows,
                         ThreadPool& pool);
