@@ -70,20 +70,21 @@ void unproject_row(const Framebuffer& picture, const glm::mat4& m, int y, EyeRow
     const VF fx = hn::ConvertTo(df, hn::Add(hn::Iota(di, 0), hn::Set(di, x)));
     const VF cx = hn::Sub(hn::Mul(hn::Add(fx, half), vsx), one);
     const VF cz = hn::Sub(hn::Mul(hn::Load(df, z_lanes), two), one);
-    VF e[4];
-    for (int c = 0; c < 4; ++c) {
+    // One row of the product at a time: SVE's sizeless vectors cannot be array elements.
+    const auto component = [&](int c) {
       const VF a = hn::Add(hn::Mul(hn::Set(df, m[0][c]), cx), hn::Mul(hn::Set(df, m[1][c]), vcy));
       const VF b = hn::Add(hn::Mul(hn::Set(df, m[2][c]), cz), hn::Mul(hn::Set(df, m[3][c]), one));
-      e[c] = hn::Add(a, b);
-    }
+      return hn::Add(a, b);
+    };
+    const VF ex = component(0), ey = component(1), ez = component(2), ew = component(3);
     const std::size_t i = static_cast<std::size_t>(x) + 1;
-    hn::StoreU(e[0], df, out.ex.data() + i);
-    hn::StoreU(e[1], df, out.ey.data() + i);
-    hn::StoreU(e[2], df, out.ez.data() + i);
-    hn::StoreU(e[3], df, out.ew.data() + i);
-    hn::StoreU(hn::Div(e[0], e[3]), df, out.px.data() + i);
-    hn::StoreU(hn::Div(e[1], e[3]), df, out.py.data() + i);
-    hn::StoreU(hn::Div(e[2], e[3]), df, out.pz.data() + i);
+    hn::StoreU(ex, df, out.ex.data() + i);
+    hn::StoreU(ey, df, out.ey.data() + i);
+    hn::StoreU(ez, df, out.ez.data() + i);
+    hn::StoreU(ew, df, out.ew.data() + i);
+    hn::StoreU(hn::Div(ex, ew), df, out.px.data() + i);
+    hn::StoreU(hn::Div(ey, ew), df, out.py.data() + i);
+    hn::StoreU(hn::Div(ez, ew), df, out.pz.data() + i);
   }
   for (auto* v : {&out.ex, &out.ey, &out.ez, &out.ew, &out.px, &out.py, &out.pz}) {
     (*v)[0] = (*v)[1];
