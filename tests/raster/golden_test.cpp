@@ -9,7 +9,10 @@
 // stencil-mask, planar-mirror and their -4x forms) are drawn in order into one framebuffer, as llvmpipe drew
 // them, and held to the same goals. A failing scene leaves urushi's picture and a diff
 // (red: over the tolerance) in the build tree's test-output/raster-golden/. Every scene is also drawn with the
-// kernels dispatched to each instruction set this processor supports, which must give the same bits.
+// kernels dispatched to each instruction set this processor supports, which must give the same bits: at its
+// trilinear filter (or flat), the one that runs the most kernels; its nearest and bilinear cases on every target
+// are Determinism.WideVectorsGiveTheSamePicture's (rasterizer_test.cpp). Under qemu's SVE each target's draw
+// costs seconds, and the ARM64 CI run has a budget.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -71,7 +74,8 @@ TEST_P(Golden, MatchesLlvmpipe) {
   ASSERT_TRUE(scene->build(setup).ok());
   if (setup.textured()) setup.set_filter(c.filter);
   const ImageRgba8 picture = render(setup);
-  for (const std::int64_t target : simd::available_targets()) {
+  const bool every_target = c.filter == Filter::kLinearMipmapLinear || c.label == "flat";
+  for (const std::int64_t target : every_target ? simd::available_targets() : std::vector<std::int64_t>{}) {
     simd::force_target(target);
     const ImageRgba8 on_target = render(setup);
     simd::force_target(0);
