@@ -5,6 +5,7 @@
 // the tile passes by its triangle id, (chunk << 16) | index in the chunk.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,6 +17,33 @@ namespace urushi::raster {
 
 inline constexpr std::size_t kChunkTriangles = 1024;  // setup work item; at most 7 clipped triangles each fit a uint16
 inline constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;  // the triangle id of a pixel no triangle covers
+
+// A rectangle of pixels, inclusive; empty while x0 > x1 (a tile's dirty rectangle starts so and grows).
+struct TileRect {
+  int x0, y0, x1, y1;
+  bool empty() const { return x0 > x1; }
+  void add(int ax0, int ay0, int ax1, int ay1) {
+    x0 = std::min(x0, ax0);
+    y0 = std::min(y0, ay0);
+    x1 = std::max(x1, ax1);
+    y1 = std::max(y1, ay1);
+  }
+};
+
+// The pixels of tile `tile` (row-major in a grid tiles_x wide) in a width × height target.
+inline TileRect tile_rect(int tile, int tiles_x, int width, int height) {
+  const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+  return {x0, y0, std::min(width, x0 + kTileSize) - 1, std::min(height, y0 + kTileSize) - 1};
+}
+
+// Sets the slots of `dirty` in a tile's triangle ids (kTileSize² slots, the tile's origin at tx0, ty0) back to
+// kNoTriangle, so that the scratch is all kNoTriangle between tiles.
+inline void reset_ids(std::uint32_t* ids, int tx0, int ty0, const TileRect& dirty) {
+  for (int y = dirty.y0; y <= dirty.y1; ++y) {
+    std::uint32_t* row = ids + static_cast<std::size_t>(y - ty0) * kTileSize;
+    std::fill(row + (dirty.x0 - tx0), row + (dirty.x1 - tx0) + 1, kNoTriangle);
+  }
+}
 
 // Starts loading `lines` cache lines from `address` (a hint; no effect on results).
 inline void prefetch(const void* address, int lines) {

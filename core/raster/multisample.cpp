@@ -11,17 +11,6 @@ namespace {
 
 constexpr std::uint32_t kPrefetchAhead = 6;  // as tiles.cpp: setup wrote the records long before
 
-struct TileRect {
-  int x0, y0, x1, y1;
-};
-
-void reset_ids(std::uint32_t* ids, int tx0, int ty0, const TileRect& dirty) {
-  for (int y = dirty.y0; y <= dirty.y1; ++y) {
-    std::uint32_t* row = ids + static_cast<std::size_t>(y - ty0) * kTileSize;
-    std::fill(row + (dirty.x0 - tx0), row + (dirty.x1 - tx0) + 1, kNoTriangle);
-  }
-}
-
 std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, std::size_t active_chunks, int tile,
                           const TileRect& bounds, std::uint32_t* first_ids, std::uint32_t* sample_ids,
                           Framebuffer& fb) {
@@ -40,7 +29,7 @@ std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, s
       const int x0 = std::max<int>(tri.x0, bounds.x0), x1 = std::min<int>(tri.x1, bounds.x1);
       const int y0 = std::max<int>(tri.y0, bounds.y0), y1 = std::min<int>(tri.y1, bounds.y1);
       if (x0 > x1 || y0 > y1) continue;
-      dirty = {std::min(dirty.x0, x0), std::min(dirty.y0, y0), std::max(dirty.x1, x1), std::max(dirty.y1, y1)};
+      dirty.add(x0, y0, x1, y1);
       const std::ptrdiff_t slot = static_cast<std::ptrdiff_t>(y0 - ty0) * kTileSize + (x0 - tx0);
       std::uint32_t* slots[Framebuffer::kMaxSamples];
       for (int s = 0; s < fb.samples(); ++s) slots[s] = ids[s] + slot;
@@ -48,7 +37,7 @@ std::size_t deferred_tile(const FragmentProgram& program, const Chunk* chunks, s
                             (static_cast<std::uint32_t>(c) << 16) | index);
     }
   }
-  if (dirty.x0 > dirty.x1) return 0;  // no triangle in this tile
+  if (dirty.empty()) return 0;  // no triangle in this tile
   const std::size_t shaded =
       program.shade_visible_samples(program, chunks, ids, tx0, ty0, dirty.x0, dirty.y0, dirty.x1, dirty.y1, fb);
   for (int s = 0; s < fb.samples(); ++s) reset_ids(ids[s], tx0, ty0, dirty);
@@ -117,9 +106,7 @@ std::size_t raster_tile_multisampled(int tile, int tiles_x, const DrawState& sta
                                      const Rasterizer::ClearValues* clear_first, const Chunk* chunks,
                                      std::size_t active_chunks, std::vector<std::uint32_t>& ids,
                                      std::vector<std::uint32_t>& sample_ids, Framebuffer& fb) {
-  const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
-  const TileRect bounds{tx0, ty0, std::min(fb.width(), tx0 + kTileSize) - 1,
-                        std::min(fb.height(), ty0 + kTileSize) - 1};
+  const TileRect bounds = tile_rect(tile, tiles_x, fb.width(), fb.height());
   if (clear_first) fb.clear_rect(bounds.x0, bounds.y0, bounds.x1, bounds.y1, clear_first->colour, clear_first->depth);
   if (state.blend != Blend::kOff) return blended_tile(state, program, chunks, active_chunks, tile, bounds, fb);
   const std::size_t slots = static_cast<std::size_t>(kTileSize) * kTileSize;

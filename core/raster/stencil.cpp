@@ -11,17 +11,6 @@ namespace {
 
 constexpr std::size_t kSlots = static_cast<std::size_t>(kTileSize) * kTileSize;
 
-struct Rect {
-  int x0, y0, x1, y1;
-  bool empty() const { return x0 > x1; }
-  void add(int ax0, int ay0, int ax1, int ay1) {
-    x0 = std::min(x0, ax0);
-    y0 = std::min(y0, ay0);
-    x1 = std::max(x1, ax1);
-    y1 = std::max(y1, ay1);
-  }
-};
-
 // The deferred coverage pass of one triangle on one sample plane, in submission order: every covered pixel's
 // fragment through the stencil and depth tests (stencil_and_depth), leaving `id` in the slots (ids: the slot of
 // pixel (x0, y0), rows kTileSize apart) of the fragments that passed both. Pixel by pixel: the ops make each
@@ -68,7 +57,7 @@ bool writes_no_stencil(const StencilState& s) {
 // (rows kTileSize apart from rect's corner), so that the vector coverage pass (coverage.h) leaves exactly the
 // fragments that pass both tests; restore_depth puts the values back. Two passes over the rectangle instead of
 // a scalar coverage pass over every triangle.
-void hide_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, float* saved) {
+void hide_depth(const StencilState& s, Framebuffer& plane, const TileRect& rect, float* saved) {
   for (int y = rect.y0; y <= rect.y1; ++y) {
     const std::uint8_t* stencil = plane.stencil_row(y);
     float* depth = plane.depth_row(y);
@@ -81,7 +70,7 @@ void hide_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, flo
   }
 }
 
-void restore_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, const float* saved) {
+void restore_depth(const StencilState& s, Framebuffer& plane, const TileRect& rect, const float* saved) {
   for (int y = rect.y0; y <= rect.y1; ++y) {
     const std::uint8_t* stencil = plane.stencil_row(y);
     float* depth = plane.depth_row(y);
@@ -91,17 +80,11 @@ void restore_depth(const StencilState& s, Framebuffer& plane, const Rect& rect, 
   }
 }
 
-void reset_ids(std::uint32_t* ids, int tx0, int ty0, const Rect& dirty) {
-  for (int y = dirty.y0; y <= dirty.y1; ++y) {
-    std::uint32_t* row = ids + static_cast<std::size_t>(y - ty0) * kTileSize;
-    std::fill(row + (dirty.x0 - tx0), row + (dirty.x1 - tx0) + 1, kNoTriangle);
-  }
-}
-
 // Calls visit(c, index, tri, x0, y0, x1, y1) for each triangle binned to `tile`, in submission order, with its
 // bounding box clipped to the tile's `bounds`, skipping those that miss it.
 template <typename Visit>
-void for_each_triangle(const Chunk* chunks, std::size_t active_chunks, int tile, const Rect& bounds, Visit&& visit) {
+void for_each_triangle(const Chunk* chunks, std::size_t active_chunks, int tile, const TileRect& bounds,
+                       Visit&& visit) {
   for (std::size_t c = 0; c < active_chunks; ++c) {
     const Chunk& chunk = chunks[c];
     const std::uint32_t end = chunk.offsets[static_cast<std::size_t>(tile) + 1];
@@ -120,7 +103,7 @@ void for_each_triangle(const Chunk* chunks, std::size_t active_chunks, int tile,
 // that passed on any sample (at the pixel centres, as multisample.cpp's blended tile), and blended into each
 // sample that passed. One sample: the ordered quads of tiles.cpp's blended path.
 std::size_t blended_tile(const DrawState& state, const FragmentProgram& program, const Chunk* chunks,
-                         std::size_t active_chunks, int tile, const Rect& bounds, Framebuffer& fb) {
+                         std::size_t active_chunks, int tile, const TileRect& bounds, Framebuffer& fb) {
   const int samples = fb.samples();
   std::size_t shaded = 0;
   for_each_triangle(chunks, active_chunks, tile, bounds,
@@ -180,8 +163,8 @@ std::size_t raster_tile_stencil(int tile, int tiles_x, const DrawState& state, c
                                 const Rasterizer::ClearValues* clear_first, const Chunk* chunks,
                                 std::size_t active_chunks, std::vector<std::uint32_t>& ids,
                                 std::vector<std::uint32_t>& sample_ids, Framebuffer& fb) {
-  const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
-  const Rect bounds{tx0, ty0, std::min(fb.width(), tx0 + kTileSize) - 1, std::min(fb.height(), ty0 + kTileSize) - 1};
+  const TileRect bounds = tile_rect(tile, tiles_x, fb.width(), fb.height());
+  const int tx0 = bounds.x0, ty0 = bounds.y0;
   if (clear_first) fb.clear_rect(bounds.x0, bounds.y0, bounds.x1, bounds.y1, clear_first->colour, clear_first->depth);
   if (state.blend != Blend::kOff) return blended_tile(state, program, chunks, active_chunks, tile, bounds, fb);
 
@@ -191,7 +174,7 @@ std::size_t raster_tile_stencil(int tile, int tiles_x, const DrawState& state, c
   if (sample_ids.size() < sample_slots) sample_ids.assign(sample_slots, kNoTriangle);
   std::uint32_t* slots[Framebuffer::kMaxSamples] = {ids.data()};
   for (int s = 1; s < samples; ++s) slots[s] = sample_ids.data() + static_cast<std::size_t>(s - 1) * kSlots;
-  Rect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
+  TileRect dirty{bounds.x1 + 1, bounds.y1 + 1, bounds.x0 - 1, bounds.y0 - 1};
   if (writes_no_stencil(state.stencil) && state.depth_test && state.depth_func != DepthFunc::kAlways) {
     // The stencil as a depth mask, then the coverage pass of a draw without it (tiles.cpp, multisample.cpp).
     for_each_triangle(chunks, active_chunks, tile, bounds,

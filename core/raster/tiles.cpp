@@ -15,8 +15,8 @@ constexpr std::uint32_t kPrefetchAhead = 6;
 std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const FragmentProgram& program,
                         const Rasterizer::ClearValues* clear_first, const Chunk* chunks, std::size_t active_chunks,
                         std::vector<std::uint32_t>& ids, Framebuffer& fb) {
-  const int tx0 = (tile % tiles_x) * kTileSize, ty0 = (tile / tiles_x) * kTileSize;
-  const int tx1 = std::min(fb.width(), tx0 + kTileSize) - 1, ty1 = std::min(fb.height(), ty0 + kTileSize) - 1;
+  const TileRect bounds = tile_rect(tile, tiles_x, fb.width(), fb.height());
+  const int tx0 = bounds.x0, ty0 = bounds.y0, tx1 = bounds.x1, ty1 = bounds.y1;
   if (clear_first) fb.clear_rect(tx0, ty0, tx1, ty1, clear_first->colour, clear_first->depth);
   const bool deferred = state.blend == Blend::kOff;
   const bool test = state.depth_test, write_depth = state.depth_test && state.depth_write;
@@ -86,10 +86,7 @@ std::size_t raster_tile(int tile, int tiles_x, const DrawState& state, const Fra
     if (state.colour_write)
       shaded_here +=
           program.shade_visible(program, chunks, ids.data(), tx0, ty0, dirty_x0, dirty_y0, dirty_x1, dirty_y1, fb);
-    for (int y = dirty_y0; y <= dirty_y1; ++y) {
-      std::uint32_t* row = ids.data() + static_cast<std::size_t>(y - ty0) * kTileSize;
-      std::fill(row + (dirty_x0 - tx0), row + (dirty_x1 - tx0) + 1, kNoTriangle);
-    }
+    reset_ids(ids.data(), tx0, ty0, {dirty_x0, dirty_y0, dirty_x1, dirty_y1});
   }
   return shaded_here;
 }
